@@ -1,0 +1,91 @@
+"""Target escaping: every value reaches XML, LaTeX and Python through one of these.
+
+Spec names are already ASCII identifiers (the loader rejects anything else), but the
+emitters do not rely on it: each target escapes what it is given.
+"""
+
+from __future__ import annotations
+
+import math
+from xml.sax.saxutils import escape as _xml_escape
+
+_LATEX_SPECIAL = {
+    "\\": r"\textbackslash{}",
+    "{": r"\{",
+    "}": r"\}",
+    "$": r"\$",
+    "&": r"\&",
+    "#": r"\#",
+    "^": r"\textasciicircum{}",
+    "_": r"\_",
+    "~": r"\textasciitilde{}",
+    "%": r"\%",
+    "<": r"\textless{}",
+    ">": r"\textgreater{}",
+    "|": r"\textbar{}",
+}
+
+
+def latex_escape(text: str) -> str:
+    """Plain text -> LaTeX text. Control characters and non-ASCII become '?'; newlines
+    become spaces, so no value can end a command or start a new paragraph."""
+    out = []
+    for ch in text:
+        if ch in _LATEX_SPECIAL:
+            out.append(_LATEX_SPECIAL[ch])
+        elif ch in "\r\n\t":
+            out.append(" ")
+        elif not (32 <= ord(ch) < 127):
+            out.append("?")
+        else:
+            out.append(ch)
+    return "".join(out)
+
+
+def latex_symbol(base: str, subscript: str = "") -> str:
+    r"""Math-mode symbol `base_{\mathrm{subscript}}` with the subscript escaped."""
+    if not subscript:
+        return base
+    return f"{base}_{{\\mathrm{{{latex_escape(subscript)}}}}}"
+
+
+def xml_escape(text: str) -> str:
+    """Text or attribute value -> XML, quotes included; control characters rejected."""
+    for ch in text:
+        if ord(ch) < 32 and ch not in "\t\n\r":
+            raise ValueError(f"control character {ord(ch):#x} cannot appear in XML")
+    return _xml_escape(text, {'"': "&quot;", "'": "&apos;"})
+
+
+def py_literal(value: object) -> str:
+    """A Python literal for a str, int, float, bool, None or tuple/list of those."""
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise ValueError(f"non-finite number {value!r} cannot be emitted")
+        return repr(value)
+    if isinstance(value, str | int | bool) or value is None:
+        return repr(value)
+    if isinstance(value, tuple | list):
+        inner = ", ".join(py_literal(v) for v in value)
+        if isinstance(value, tuple):
+            return f"({inner},)" if len(value) == 1 else f"({inner})"
+        return f"[{inner}]"
+    raise TypeError(f"cannot emit {type(value).__name__} as a Python literal")
+
+
+def fmt(value: float, digits: int = 12) -> str:
+    """Deterministic, round-trippable-enough decimal for XML/LaTeX numbers: `digits`
+    significant digits, no '-0', plain notation where it is short."""
+    if not math.isfinite(value):
+        raise ValueError(f"non-finite number {value!r} cannot be emitted")
+    if value == 0:
+        return "0"
+    s = f"{value:.{digits}g}"
+    if "e" in s:
+        mant, exp = s.split("e")
+        if "." in mant:
+            mant = mant.rstrip("0").rstrip(".")
+        return f"{mant}e{int(exp)}"
+    if "." in s:
+        s = s.rstrip("0").rstrip(".")
+    return "0" if s in ("-0", "") else s

@@ -1,0 +1,66 @@
+"""The record a synthesis pass keeps of its derivation, for the LaTeX and JSON emitters.
+
+Expressions are sympy objects built from typed IR values (never parsed from spec text).
+Symbols are named by `SymbolInfo.name` (an ASCII identifier); emitters map them to their
+own notation (LaTeX: `SymbolInfo.latex`, already escaped by the pass through
+`compiler.emit.escape.latex_symbol`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+
+@dataclass(frozen=True)
+class SymbolInfo:
+    symbol: sp.Symbol
+    latex: str  # LaTeX math for the symbol, e.g. m_{\mathrm{crank}}
+    meaning: str  # plain prose (emitters escape it)
+    value: float | None  # numeric value in SI, None if symbolic only
+    unit: str  # SI unit as plain text: "kg", "m", "kg m^2", "rad", "" for none
+
+
+@dataclass(frozen=True)
+class Equation:
+    lhs: sp.Basic
+    rhs: sp.Basic
+    label: str = ""  # e.g. "eq. (23)" cross-reference to the paper, plain text
+
+
+@dataclass(frozen=True)
+class Step:
+    title: str  # plain prose
+    text: str  # plain prose
+    equations: tuple[Equation, ...] = ()
+
+
+@dataclass(frozen=True)
+class PaperComparison:
+    """One place where the derived result is compared with a printed equation."""
+
+    reference: str  # "eq. (24)"
+    printed: str  # what the paper prints, plain text
+    derived: str  # what the derivation gives, plain text
+    agrees: bool
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class DesignValue:
+    name: str  # identifier-like key, e.g. "counterweight.crank.mass"
+    value: float
+    unit: str
+    meaning: str
+    paper: float | None = None  # the paper's printed value, where there is one
+
+
+@dataclass(frozen=True)
+class Derivation:
+    strategy: str
+    summary: str
+    symbols: tuple[SymbolInfo, ...]
+    steps: tuple[Step, ...]
+    results: tuple[DesignValue, ...]
+    comparisons: tuple[PaperComparison, ...] = ()

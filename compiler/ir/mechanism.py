@@ -1,0 +1,264 @@
+"""Typed, immutable topology IR of a planar mechanism.
+
+Conventions (used by every pass and emitter):
+- Plane x-y, angles counter-clockwise about +z, SI units throughout (m, kg, kg m^2, rad, s).
+- Every body has its own frame; its points, centre of mass and counterweights are given in
+  that frame. A body's pose in the world is (origin, angle) with world = origin + R(angle) p.
+- The body named `ground` is fixed: its frame is the world frame.
+- A revolute joint pins point `point_a` of `body_a` to point `point_b` of `body_b`.
+- A prismatic joint lets `point_b` of `body_b` slide along the line through `point_a` of
+  `body_a` with direction `axis_angle` (in body_a's frame); body_b keeps its orientation
+  relative to body_a (body_b is the slider).
+- The mechanism is solved as an input link followed by class-two Assur groups (dyads),
+  in `dyads` order; each dyad's middle joint is the joint cut to close the loop in the
+  tree models (SDFormat), every other joint is a tree joint.
+
+`Mechanism.verify()` checks the invariants; the pipeline runs it after every pass.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from typing import Literal
+
+from compiler.errors import Diagnostic, SourceMap, locate
+
+Vec2 = tuple[float, float]
+GROUND = "ground"
+
+
+class IRError(Exception):
+    """An IR invariant is broken: a bug in a pass, not a user error."""
+
+
+@dataclass(frozen=True)
+class Counterweight:
+    """A point-like (or disc-like) mass welded to a body; added by a balancing pass."""
+
+    name: str
+    body: str
+    position: Vec2  # in the body's frame
+    mass: float
+    inertia: float = 0.0  # about its own centre of mass, kg m^2
+    radius: float = 0.0  # distance from the body frame origin (design value)
+
+
+@dataclass(frozen=True)
+class Body:
+    name: str
+    mass: float
+    com: Vec2
+    inertia: float  # about the centre of mass, kg m^2
+    points: tuple[tuple[str, Vec2], ...]
+    counterweights: tuple[Counterweight, ...] = ()
+
+    @property
+    def is_ground(self) -> bool:
+        return self.name == GROUND
+
+    def point(self, name: str) -> Vec2:
+        for n, p in self.points:
+            if n == name:
+                return p
+        raise IRError(f"body {self.name!r} has no point {name!r}")
+
+    @property
+    def radius_of_gyration(self) -> float:
+        return math.sqrt(self.inertia / self.mass) if self.mass > 0 else 0.0
+
+    @property
+    def total_mass(self) -> float:
+        return self.mass + sum(c.mass for c in self.counterweights)
+
+
+JointKind = Literal["revolute", "prismatic"]
+
+
+@dataclass(frozen=True)
+class Joint:
+    name: str
+    kind: JointKind
+    body_a: str
+    point_a: str
+    body_b: str
+    point_b: str
+    axis_angle: float = 0.0  # prismatic only: guide direction in body_a's frame
+
+    def other(self, body: str) -> str:
+        if body == self.body_a:
+            return self.body_b
+        if body == self.body_b:
+            return self.body_a
+        raise IRError(f"joint {self.name!r} does not touch body {body!r}")
+
+    def point_on(self, body: str) -> str:
+        if body == self.body_a:
+            return self.point_a
+        if body == self.body_b:
+            return self.point_b
+        raise IRError(f"joint {self.name!r} does not touch body {body!r}")
+
+
+@dataclass(frozen=True)
+class InputMotion:
+    """The driven joint: a revolute joint to ground turning at constant speed."""
+
+    joint: str
+    body: str  # the input link (the joint's non-ground body)
+    angle0: float  # input link angle at t = 0 (rad, relative to ground)
+    speed: float  # rad/s, constant
+
+
+DyadKind = Literal["RRR", "RRP"]
+
+
+@dataclass(frozen=True)
+class Dyad:
+    """A class-two Assur group solved from already-known bodies.
+
+    RRR: `link` (outer joint `joint_link`) and `other` (outer joint `joint_other`) are pinned
+    together at `middle`; `mode` = +1 puts the middle joint on the left of the directed line
+    from the link's outer joint to the other's outer joint, -1 on the right.
+    RRP: `link` is pinned at `joint_link` to a known body and at `middle` to the slider
+    `other`, whose prismatic joint `joint_other` guides it along a line of a known body;
+    `mode` = +1 puts the middle joint ahead (along the guide direction) of the foot of the
+    perpendicular from the link's outer joint, -1 behind.
+    """
+
+    kind: DyadKind
+    link: str
+    other: str
+    joint_link: str
+    middle: str
+    joint_other: str
+    mode: int
+
+
+@dataclass(frozen=True)
+class AssemblyHint:
+    """The spec's choice of closure for the loop whose middle joint is `joint`:
+    RRR: `joint` lies left (`side` = +1) or right (-1) of the directed line from joint
+    `left_of[0]` to joint `left_of[1]` (the dyad's outer joints, in either order);
+    RRP: `joint` lies ahead (+1) or behind (-1) along the guide direction."""
+
+    joint: str
+    side: int
+    line: tuple[str, str] | None = None  # RRR only
+
+
+@dataclass(frozen=True)
+class Mechanism:
+    """`dyads` is empty until the topology pass has decomposed the mechanism."""
+
+    name: str
+    bodies: tuple[Body, ...]
+    joints: tuple[Joint, ...]
+    input: InputMotion
+    dyads: tuple[Dyad, ...] = ()
+    assembly: tuple[AssemblyHint, ...] = ()
+    source_file: str = "<spec>"
+    source_map: Mapping[str, tuple[int, int]] = field(default_factory=dict, compare=False)
+
+    # ---- lookup -------------------------------------------------------------------------
+    def body(self, name: str) -> Body:
+        for b in self.bodies:
+            if b.name == name:
+                return b
+        raise IRError(f"no body {name!r}")
+
+    def joint(self, name: str) -> Joint:
+        for j in self.joints:
+            if j.name == name:
+                return j
+        raise IRError(f"no joint {name!r}")
+
+    def joints_of(self, body: str) -> tuple[Joint, ...]:
+        return tuple(j for j in self.joints if body in (j.body_a, j.body_b))
+
+    @property
+    def moving_bodies(self) -> tuple[Body, ...]:
+        return tuple(b for b in self.bodies if not b.is_ground)
+
+    @property
+    def counterweights(self) -> tuple[Counterweight, ...]:
+        return tuple(c for b in self.bodies for c in b.counterweights)
+
+    @property
+    def cut_joints(self) -> tuple[str, ...]:
+        return tuple(d.middle for d in self.dyads)
+
+    @property
+    def mobility(self) -> int:
+        """Grubler-Kutzbach for planar lower pairs: M = 3 (n - 1) - 2 j."""
+        return 3 * (len(self.bodies) - 1) - 2 * len(self.joints)
+
+    def with_counterweights(self, cws: tuple[Counterweight, ...], name: str) -> Mechanism:
+        bodies = tuple(
+            replace(b, counterweights=b.counterweights + tuple(c for c in cws if c.body == b.name))
+            for b in self.bodies
+        )
+        return replace(self, bodies=bodies, name=name)
+
+    def diagnostic(self, fld: str, message: str) -> Diagnostic:
+        line, col = locate(self.source_map, fld)
+        return Diagnostic(self.source_file, line, col, fld, message)
+
+    # ---- invariants ---------------------------------------------------------------------
+    def verify(self) -> None:
+        names = [b.name for b in self.bodies]
+        if len(set(names)) != len(names):
+            raise IRError("duplicate body names")
+        if GROUND not in names:
+            raise IRError("no ground body")
+        jnames = [j.name for j in self.joints]
+        if len(set(jnames)) != len(jnames):
+            raise IRError("duplicate joint names")
+        for b in self.bodies:
+            if not b.is_ground and not (b.mass > 0 and math.isfinite(b.mass)):
+                raise IRError(f"body {b.name}: mass must be positive and finite")
+            if b.inertia < 0 or not math.isfinite(b.inertia):
+                raise IRError(f"body {b.name}: inertia must be >= 0")
+            for c in b.counterweights:
+                if c.body != b.name or not (c.mass > 0 and math.isfinite(c.mass)):
+                    raise IRError(f"counterweight {c.name}: bad body or mass")
+        for j in self.joints:
+            for bn, pn in ((j.body_a, j.point_a), (j.body_b, j.point_b)):
+                self.body(bn).point(pn)
+            if j.body_a == j.body_b:
+                raise IRError(f"joint {j.name} connects a body to itself")
+        inp = self.joint(self.input.joint)
+        if inp.kind != "revolute" or GROUND not in (inp.body_a, inp.body_b):
+            raise IRError("input must be a revolute joint to ground")
+        if inp.other(GROUND) != self.input.body:
+            raise IRError("input body mismatch")
+        if not self.dyads:
+            return
+        # Dyads: each solved from known bodies, together covering every moving body once.
+        known = {GROUND, self.input.body}
+        used = {self.input.joint}
+        for d in self.dyads:
+            for jn in (d.joint_link, d.middle, d.joint_other):
+                if jn in used:
+                    raise IRError(f"dyad reuses joint {jn}")
+                used.add(jn)
+            jl, jm, jo = self.joint(d.joint_link), self.joint(d.middle), self.joint(d.joint_other)
+            if jl.other(d.link) not in known or jo.other(d.other) not in known:
+                raise IRError(f"dyad {d.middle}: outer joints must attach to known bodies")
+            if {jm.body_a, jm.body_b} != {d.link, d.other}:
+                raise IRError(f"dyad {d.middle}: middle joint must join its two links")
+            want = ("revolute", "revolute", "revolute" if d.kind == "RRR" else "prismatic")
+            if (jl.kind, jm.kind, jo.kind) != want:
+                raise IRError(f"dyad {d.middle}: joint kinds do not match {d.kind}")
+            if d.kind == "RRP" and jo.body_b != d.other:
+                raise IRError(f"dyad {d.middle}: the slider must be body_b of its prismatic joint")
+            if d.mode not in (-1, 1):
+                raise IRError(f"dyad {d.middle}: mode must be +1 or -1")
+            known |= {d.link, d.other}
+        if known != set(names) or used != set(jnames):
+            raise IRError("dyads do not cover the mechanism")
+
+
+def source_of(m: Mechanism) -> SourceMap:
+    return m.source_map

@@ -1,0 +1,35 @@
+"""Passes and the pipeline state they transform.
+
+A pass is a small frozen dataclass with a `name` and one `apply(state) -> state`
+method. The pipeline runs passes in order and verifies the IR after each one, so a broken
+pass is caught where it breaks. A pass refuses to run out of order (it checks what the
+state already holds) instead of producing nonsense.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+from compiler.ir.derivation import Derivation
+from compiler.ir.mechanism import Mechanism
+from compiler.spec.config import LoadedSpec
+
+
+class PassOrderError(Exception):
+    """A pass ran before the passes it depends on: a pipeline bug."""
+
+
+@dataclass(frozen=True)
+class State:
+    spec: LoadedSpec
+    mechanism: Mechanism  # the design being transformed
+    original: Mechanism | None = None  # the decomposed mechanism before balancing
+    derivation: Derivation | None = None
+    assembled: bool = False  # the assembly pass has checked the full motion
+
+
+class Pass(Protocol):
+    name: str
+
+    def apply(self, state: State) -> State: ...

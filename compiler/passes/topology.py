@@ -1,0 +1,149 @@
+"""Topology pass: mobility (Grubler-Kutzbach) and decomposition into the input link and
+class-two Assur groups (dyads), in solving order, with each loop's assembly mode taken
+from the spec's `assembly:` section."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from compiler.errors import Diagnostic, DesignError
+from compiler.ir.mechanism import GROUND, AssemblyHint, Dyad, Joint, Mechanism
+from compiler.passes.base import PassOrderError, State
+
+
+def _outer(mech: Mechanism, body: str, known: set[str], used: set[str]) -> list[Joint]:
+    return [
+        j
+        for j in mech.joints_of(body)
+        if j.name not in used and j.other(body) in known
+    ]
+
+
+def _mode(mech: Mechanism, dyad: Dyad, hints: dict[str, AssemblyHint]) -> Diagnostic | int:
+    hint = hints.get(dyad.middle)
+    fld = f"mechanism.assembly.{dyad.middle}"
+    if hint is None:
+        if dyad.kind == "RRR":
+            want = f"{{left_of: [{dyad.joint_link}, {dyad.joint_other}]}}"
+        else:
+            want = "{along_guide: ahead}"
+        return mech.diagnostic(
+            "mechanism.assembly",
+            f"no closure chosen for the loop closed at joint {dyad.middle}: add "
+            f"`{dyad.middle}: {want}` (or the opposite side)",
+        )
+    if dyad.kind == "RRP":
+        if hint.line is not None:
+            return mech.diagnostic(
+                f"{fld}.left_of",
+                f"joint {dyad.middle} closes an RRP group (a slider): "
+                "expected `along_guide: ahead|behind`",
+            )
+        return hint.side
+    if hint.line is None:
+        return mech.diagnostic(
+            fld,
+            f"joint {dyad.middle} closes an RRR group: expected "
+            f"`left_of: [{dyad.joint_link}, {dyad.joint_other}]`",
+        )
+    if hint.line == (dyad.joint_link, dyad.joint_other):
+        return hint.side
+    if hint.line == (dyad.joint_other, dyad.joint_link):
+        return -hint.side
+    return mech.diagnostic(
+        f"{fld}.left_of",
+        f"must name the outer joints of the group closed at {dyad.middle}: "
+        f"[{dyad.joint_link}, {dyad.joint_other}], got [{hint.line[0]}, {hint.line[1]}]",
+    )
+
+
+def decompose(mech: Mechanism) -> Mechanism:
+    n, j = len(mech.bodies), len(mech.joints)
+    if mech.mobility != 1:
+        raise DesignError(
+            [
+                mech.diagnostic(
+                    "mechanism.joints",
+                    f"mobility (Grubler-Kutzbach) M = 3(n - 1) - 2j = 3({n} - 1) - 2*{j} = "
+                    f"{mech.mobility}; a linkage with one input needs M = 1",
+                )
+            ]
+        )
+    hints = {h.joint: h for h in mech.assembly}
+    known = {GROUND, mech.input.body}
+    used = {mech.input.joint}
+    dyads: list[Dyad] = []
+    problems: list[Diagnostic] = []
+    progress = True
+    while progress and len(known) < n:
+        progress = False
+        for jm in mech.joints:
+            if jm.name in used or jm.kind != "revolute":
+                continue
+            a, b = jm.body_a, jm.body_b
+            if a in known or b in known:
+                continue
+            oa, ob = _outer(mech, a, known, used), _outer(mech, b, known, used)
+            if len(oa) != 1 or len(ob) != 1:
+                continue
+            ja, jb = oa[0], ob[0]
+            if ja.kind == "prismatic" and jb.kind == "prismatic":
+                continue
+            if ja.kind == "prismatic":
+                (a, ja), (b, jb) = (b, jb), (a, ja)
+            kind = "RRP" if jb.kind == "prismatic" else "RRR"
+            if kind == "RRP" and (jb.body_b != b or jb.body_a != GROUND):
+                problems.append(
+                    mech.diagnostic(
+                        f"mechanism.joints.{jb.name}.connects",
+                        "a prismatic joint connects [ground.<guide point>, <slider>.<point>]: "
+                        "guides on moving links are not supported in spec v1",
+                    )
+                )
+                return _fail(problems)
+            dyad = Dyad(kind, link=a, other=b, joint_link=ja.name, middle=jm.name,
+                        joint_other=jb.name, mode=1)
+            mode = _mode(mech, dyad, hints)
+            if isinstance(mode, Diagnostic):
+                problems.append(mode)
+                mode = 1
+            dyads.append(replace(dyad, mode=mode))
+            known |= {a, b}
+            used |= {ja.name, jm.name, jb.name}
+            progress = True
+            break
+    if len(known) < n:
+        rest = ", ".join(b.name for b in mech.bodies if b.name not in known)
+        problems.append(
+            mech.diagnostic(
+                "mechanism.joints",
+                "cannot decompose the linkage into its input link and class-two Assur groups "
+                f"(RRR, RRP dyads); bodies left unsolved: {rest}",
+            )
+        )
+    unused = [h.joint for h in mech.assembly if h.joint not in {d.middle for d in dyads}]
+    for name in unused:
+        problems.append(
+            mech.diagnostic(
+                f"mechanism.assembly.{name}",
+                f"joint {name} does not close a loop; the loops close at: "
+                + ", ".join(d.middle for d in dyads),
+            )
+        )
+    if problems:
+        return _fail(problems)
+    return replace(mech, dyads=tuple(dyads))
+
+
+def _fail(problems: list[Diagnostic]) -> Mechanism:
+    raise DesignError(problems)
+
+
+@dataclass(frozen=True)
+class TopologyPass:
+    name: str = "topology"
+
+    def apply(self, state: State) -> State:
+        if state.mechanism.dyads:
+            raise PassOrderError("topology pass ran twice")
+        return replace(state, mechanism=decompose(state.mechanism))
