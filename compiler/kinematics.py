@@ -14,14 +14,17 @@ from `solve`.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from compiler.ir.mechanism import GROUND, Dyad, Mechanism
 
-C = NDArray[np.complex128]
-R = NDArray[np.float64]
+# numpy's dtype algebra is not precise enough for mypy to follow complex results, so the
+# aliases only name intent: C holds complex (planar vector) samples, R real ones.
+C = NDArray[Any]
+R = NDArray[Any]
 
 
 @dataclass(frozen=True)

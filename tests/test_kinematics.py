@@ -16,7 +16,7 @@ def test_fourbar_positions_match_closed_form() -> None:
     a = 0.2 * np.exp(1j * th)
     c = 0.30
     b = mo["rocker"].point(0.25 + 0j)[0]
-    # Closed form: B = C + l3 e^{i theta3} with theta3 from the triangle A-C-B, B on the left of A->C
+    # Closed form: B = A + l2 e^{i psi} from the triangle A-C-B, B left of A->C
     dv = c - a
     dist = np.abs(dv)
     cos_psi = (0.27**2 + dist**2 - 0.25**2) / (2 * 0.27 * dist)

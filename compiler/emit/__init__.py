@@ -1,0 +1,26 @@
+"""Emitters: one module per artifact; `artifacts` renders all of them in memory."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from compiler.pipeline import CompileResult
+
+ARTIFACTS = ("original.sdf", "balanced.sdf", "plant.py", "derivation.tex", "design.json")
+
+
+def artifacts(result: CompileResult) -> dict[str, str]:
+    """Every compiled output, by file name, rendered in memory (nothing written)."""
+    from compiler.emit.design_json import render_design
+    from compiler.emit.latex import render_derivation
+    from compiler.emit.plant import render_plant
+    from compiler.emit.sdf import render_sdf
+
+    return {
+        "original.sdf": render_sdf(result.original, "original"),
+        "balanced.sdf": render_sdf(result.balanced, "balanced"),
+        "plant.py": render_plant(result),
+        "derivation.tex": render_derivation(result),
+        "design.json": render_design(result),
+    }

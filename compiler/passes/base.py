@@ -30,6 +30,7 @@ class State:
 
 
 class Pass(Protocol):
-    name: str
+    @property
+    def name(self) -> str: ...
 
     def apply(self, state: State) -> State: ...

@@ -6,17 +6,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from compiler.errors import Diagnostic, DesignError
-from compiler.ir.mechanism import GROUND, AssemblyHint, Dyad, Joint, Mechanism
+from compiler.errors import DesignError, Diagnostic
+from compiler.ir.mechanism import GROUND, AssemblyHint, Dyad, DyadKind, Joint, Mechanism
 from compiler.passes.base import PassOrderError, State
 
 
 def _outer(mech: Mechanism, body: str, known: set[str], used: set[str]) -> list[Joint]:
-    return [
-        j
-        for j in mech.joints_of(body)
-        if j.name not in used and j.other(body) in known
-    ]
+    return [j for j in mech.joints_of(body) if j.name not in used and j.other(body) in known]
 
 
 def _mode(mech: Mechanism, dyad: Dyad, hints: dict[str, AssemblyHint]) -> Diagnostic | int:
@@ -91,7 +87,7 @@ def decompose(mech: Mechanism) -> Mechanism:
                 continue
             if ja.kind == "prismatic":
                 (a, ja), (b, jb) = (b, jb), (a, ja)
-            kind = "RRP" if jb.kind == "prismatic" else "RRR"
+            kind: DyadKind = "RRP" if jb.kind == "prismatic" else "RRR"
             if kind == "RRP" and (jb.body_b != b or jb.body_a != GROUND):
                 problems.append(
                     mech.diagnostic(
@@ -101,8 +97,15 @@ def decompose(mech: Mechanism) -> Mechanism:
                     )
                 )
                 return _fail(problems)
-            dyad = Dyad(kind, link=a, other=b, joint_link=ja.name, middle=jm.name,
-                        joint_other=jb.name, mode=1)
+            dyad = Dyad(
+                kind,
+                link=a,
+                other=b,
+                joint_link=ja.name,
+                middle=jm.name,
+                joint_other=jb.name,
+                mode=1,
+            )
             mode = _mode(mech, dyad, hints)
             if isinstance(mode, Diagnostic):
                 problems.append(mode)

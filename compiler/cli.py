@@ -1,0 +1,141 @@
+"""`balance`: the command line. Thin: parse arguments, call the pipeline, map errors to
+exit codes (2: bad spec or infeasible design, 1: stale output or failed verification)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Annotated, TypeVar
+
+import typer
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    help="Compile YAML mechanism specs into dynamically balanced designs and verify them in Drake.",
+)
+
+T = TypeVar("T")
+EXIT_BAD_INPUT = 2
+EXIT_FAILED = 1
+
+
+def _guard(fn: Callable[[], T]) -> T:
+    """Run `fn`, turning compiler errors into located messages and exit code 2."""
+    from compiler.errors import CompilerError
+
+    try:
+        return fn()
+    except CompilerError as e:
+        for d in e.diagnostics:
+            typer.echo(f"error: {d}", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    except OSError as e:
+        typer.echo(f"error: {e.filename or ''}: {e.strerror}", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+
+
+def _default_out(spec_name: str) -> Path:
+    return Path("generated") / spec_name
+
+
+SpecArg = Annotated[Path, typer.Argument(help="Spec file (YAML).", show_default=False)]
+
+
+@app.command()
+def check(specs: Annotated[list[Path], typer.Argument(help="Spec files.")]) -> None:
+    """Load, type-check and analyse specs (topology, assembly, synthesis) without writing."""
+    from compiler.pipeline import run
+    from compiler.spec.loader import load_spec
+
+    for spec_path in specs:
+        state = _guard(lambda p=spec_path: run(load_spec(str(p))))  # type: ignore[misc]
+        m = state.mechanism
+        typer.echo(
+            f"{spec_path}: ok: {len(m.bodies)} bodies, {len(m.joints)} joints, "
+            f"mobility {m.mobility}, loops closed at {', '.join(m.cut_joints) or '-'}, "
+            f"strategy {state.spec.balance.strategy}"
+        )
+
+
+@app.command("compile")
+def compile_(
+    specs: Annotated[list[Path], typer.Argument(help="Spec files.")],
+    out: Annotated[
+        Path | None,
+        typer.Option("-o", "--out", help="Output directory (default generated/<spec name>/)."),
+    ] = None,
+    check_only: Annotated[
+        bool, typer.Option("--check", help="Compare with the output on disk; exit 1 if stale.")
+    ] = False,
+) -> None:
+    """Compile specs into SDFormat models, a pydrake plant script, a LaTeX derivation and a
+    design record."""
+    from compiler.emit import artifacts
+    from compiler.output import stale_files, write_atomically
+    from compiler.pipeline import load_and_compile
+
+    if out is not None and len(specs) > 1:
+        typer.echo("error: -o/--out takes a single spec", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    rendered = []
+    for spec_path in specs:
+        result = _guard(lambda p=spec_path: load_and_compile(str(p)))  # type: ignore[misc]
+        files = _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
+        rendered.append((spec_path, out or _default_out(result.spec.name), files))
+    stale_any = False
+    for spec_path, out_dir, files in rendered:
+        if check_only:
+            stale = stale_files(out_dir, files)
+            if stale:
+                stale_any = True
+                typer.echo(f"{spec_path}: {out_dir} is stale: {', '.join(stale)}", err=True)
+            else:
+                typer.echo(f"{spec_path}: {out_dir} is up to date")
+        else:
+            write_atomically(out_dir, files)
+            typer.echo(f"{spec_path}: wrote {out_dir}/ ({', '.join(files)})")
+    if stale_any:
+        typer.echo("run `balance compile` on these specs and commit the result", err=True)
+        raise typer.Exit(EXIT_FAILED)
+
+
+@app.command()
+def verify(
+    spec: SpecArg,
+    out: Annotated[
+        Path | None,
+        typer.Option("-o", "--out", help="Where plots and CSV go (default build/verify/<name>/)."),
+    ] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
+    dynamic: Annotated[
+        bool, typer.Option("--dynamic/--no-dynamic", help="Also run the SAP simulation check.")
+    ] = True,
+) -> None:
+    """Compile, then check the balanced design in Drake (exact momentum and SAP simulation)."""
+    from compiler.emit import artifacts
+    from compiler.output import write_atomically
+    from compiler.pipeline import load_and_compile
+
+    result = _guard(lambda: load_and_compile(str(spec)))
+    files = _guard(lambda: artifacts(result))
+    out_dir = out or Path("build") / "verify" / result.spec.name
+    write_atomically(out_dir / "model", files)
+    from compiler.verify.report import verify as run_verify
+
+    report = run_verify(result, out_dir, dynamic=dynamic)
+    if as_json:
+        typer.echo(report.to_json())
+    else:
+        typer.echo(report.table())
+    if not report.passed:
+        raise typer.Exit(EXIT_FAILED)
+
+
+def main() -> None:  # pragma: no cover - console entry point
+    app()
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,143 @@
+"""Assembly pass: the linkage assembles at the initial input angle, and (crank input) it
+closes over a full input turn without reaching a singular or change-point configuration.
+
+A four-bar whose crank cannot turn fully gets the Grashof statement with the lengths at
+fault; other loops get the input-angle range where they fail to close.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from compiler.errors import DesignError, Diagnostic
+from compiler.ir.mechanism import GROUND, Dyad, Mechanism
+from compiler.kinematics import AssemblyFailure, solve
+from compiler.passes.base import PassOrderError, State
+
+TURN_SAMPLES = 3600
+SINGULAR = 1e-6  # |sin| of the angle between the two directions of a dyad
+
+
+def _length(mech: Mechanism, body: str, j1: str, j2: str) -> float:
+    b = mech.body(body)
+    p = b.point(mech.joint(j1).point_on(body))
+    q = b.point(mech.joint(j2).point_on(body))
+    return math.hypot(q[0] - p[0], q[1] - p[1])
+
+
+def _angle_ranges(theta: np.ndarray, bad: np.ndarray) -> str:
+    deg = np.degrees(theta[bad])
+    return f"{deg.min():.1f} deg to {deg.max():.1f} deg"
+
+
+def _four_bar_message(mech: Mechanism, d: Dyad) -> str | None:
+    """Grashof statement if `d` closes a four-bar with the input link and the ground."""
+    jl, jo = mech.joint(d.joint_link), mech.joint(d.joint_other)
+    if d.kind != "RRR" or jl.other(d.link) != mech.input.body or jo.other(d.other) != GROUND:
+        return None
+    inp = mech.joint(mech.input.joint)
+    crank = _length(mech, mech.input.body, inp.name, jl.name)
+    coupler = _length(mech, d.link, jl.name, d.middle)
+    rocker = _length(mech, d.other, d.middle, jo.name)
+    g = mech.body(GROUND)
+    p, q = g.point(inp.point_on(GROUND)), g.point(jo.point_on(GROUND))
+    base = math.hypot(q[0] - p[0], q[1] - p[1])
+    links = {
+        f"crank {mech.input.body}": crank,
+        f"coupler {d.link}": coupler,
+        f"rocker {d.other}": rocker,
+        "base (ground)": base,
+    }
+    s_name = min(links, key=lambda k: links[k])
+    l_name = max(links, key=lambda k: links[k])
+    s, long = links[s_name], links[l_name]
+    pq = sum(links.values()) - s - long
+    cond = "s + l <= p + q"
+    if s + long > pq:
+        why = f"Grashof condition {cond} fails: s + l = {s:.6g} + {long:.6g} m > p + q = {pq:.6g} m"
+    elif links[s_name] != crank and links[s_name] != base:
+        why = f"Grashof linkage whose shortest link is the {s_name}, not the crank or the base"
+    else:
+        why = "the loop cannot close over a full turn"
+    return (
+        f"the crank cannot turn a full revolution: {why} "
+        f"(crank {crank:.6g} m, coupler {coupler:.6g} m, rocker {rocker:.6g} m, "
+        f"base {base:.6g} m); shorten the crank or lengthen the coupler or rocker"
+    )
+
+
+def _failure(mech: Mechanism, e: AssemblyFailure, initial: bool) -> Diagnostic:
+    d = e.dyad
+    field = f"mechanism.joints.{d.middle}"
+    if initial:
+        return mech.diagnostic(
+            "mechanism.input.angle",
+            f"the linkage cannot assemble at the initial input angle: the loop closed at joint "
+            f"{d.middle} does not close (links {d.link} and {d.other} are too short or too "
+            "long for the distance between their outer joints)",
+        )
+    four_bar = _four_bar_message(mech, d)
+    if four_bar:
+        return mech.diagnostic(field, four_bar)
+    where = _angle_ranges(e.theta, e.bad)
+    if d.kind == "RRP":
+        length = _length(mech, d.link, d.joint_link, d.middle)
+        return mech.diagnostic(
+            field,
+            f"the input cannot turn a full revolution: link {d.link} "
+            f"({length:.6g} m) cannot reach the guide {d.joint_other} for input angles "
+            f"{where}; lengthen {d.link} or move the guide closer",
+        )
+    return mech.diagnostic(
+        field,
+        f"the input cannot turn a full revolution: the loop closed at joint {d.middle} "
+        f"(links {d.link}, {d.other}) cannot close for input angles {where}; change the "
+        "lengths of these links",
+    )
+
+
+def check_motion(mech: Mechanism, theta: np.ndarray | None = None) -> None:
+    """DesignError unless the mechanism closes, away from singularity, along `theta`
+    (default: a full turn from the initial angle)."""
+    try:
+        solve(mech, mech.input.angle0)
+    except AssemblyFailure as e:
+        raise DesignError([_failure(mech, e, initial=True)]) from None
+    th = (
+        theta
+        if theta is not None
+        else mech.input.angle0 + np.linspace(0.0, 2 * math.pi, TURN_SAMPLES, endpoint=False)
+    )
+    try:
+        motion = solve(mech, th)
+    except AssemblyFailure as e:
+        raise DesignError([_failure(mech, e, initial=False)]) from None
+    for d in mech.dyads:
+        cond = motion.conditioning[d.middle]
+        i = int(np.argmin(cond))
+        if cond[i] < SINGULAR:
+            kind = "aligned" if d.kind == "RRR" else "perpendicular to the guide"
+            raise DesignError(
+                [
+                    mech.diagnostic(
+                        f"mechanism.joints.{d.middle}",
+                        f"the loop closed at joint {d.middle} reaches a singular (change-point) "
+                        f"configuration at input angle {math.degrees(th[i]) % 360:.2f} deg (links "
+                        f"{d.link} and {d.other} {kind}); change their lengths to avoid it",
+                    )
+                ]
+            )
+
+
+@dataclass(frozen=True)
+class AssemblyPass:
+    name: str = "assembly"
+
+    def apply(self, state: State) -> State:
+        if not state.mechanism.dyads:
+            raise PassOrderError("assembly needs the topology pass")
+        check_motion(state.mechanism)
+        return replace(state, assembled=True)

@@ -1,0 +1,563 @@
+"""Synthesis pass: complete shaking-force balancing by counterweights.
+
+Method of linearly independent vectors (Briot & Arakelian 2016, section 2, after [18]):
+the total mass moment  M r_G = sum_b (m_b r_Sb) + sum_cw (m_cw r_cw)  is written with
+sympy in complex form (x + i y) from the body poses; each loop closure eliminates the
+orientation of one link of its Assur group, so that M r_G becomes a constant plus a
+linear combination of independent time-varying quantities: the unit vectors e_b of the
+links pivoted to ground and the travels s_j of sliders on ground guides. The shaking force
+f = d^2(M r_G)/dt^2 vanishes for every motion when every coefficient vanishes. Each
+counterweight adds its unknown mass moment w_b = m_cw (position in its body frame) to the
+coefficient of its body's orientation: a linear system in the w_b, solved exactly. The
+designer fixes each counterweight's radius (or mass); its mass (or radius) is |w_b| / r and
+its direction arg(w_b).
+
+For in-line four-bars this reproduces eqs. (4)-(5) and (23); for slider-cranks eqs.
+(72)-(75). Nothing here reads spec text: symbols are built from IR names (identifiers).
+"""
+
+from __future__ import annotations
+
+import cmath
+import math
+from dataclasses import dataclass, replace
+
+import sympy as sp
+
+from compiler.emit.escape import latex_symbol
+from compiler.errors import DesignError
+from compiler.ir.derivation import (
+    Derivation,
+    DesignValue,
+    Equation,
+    PaperComparison,
+    Step,
+    SymbolInfo,
+)
+from compiler.ir.mechanism import GROUND, Counterweight, Mechanism
+from compiler.passes.base import PassOrderError, State
+from compiler.spec.config import CounterweightRequest
+
+ZERO_TOL = 1e-12  # |w| below this (kg m) needs no counterweight
+
+
+class _Symbols:
+    """Symbols for one mechanism, created once per name, with their LaTeX and values."""
+
+    def __init__(self) -> None:
+        self.info: dict[str, SymbolInfo] = {}
+
+    def get(
+        self, name: str, latex: str, meaning: str, value: float | None, unit: str, real: bool = True
+    ) -> sp.Symbol:
+        if name not in self.info:
+            sym = sp.Symbol(name, real=True) if real else sp.Symbol(name)
+            self.info[name] = SymbolInfo(sym, latex, meaning, value, unit)
+        return self.info[name].symbol
+
+    def coord(self, value: float, name: str, latex: str, meaning: str) -> sp.Expr:
+        """A body-frame coordinate: a symbol where it is nonzero, exactly 0 otherwise."""
+        if value == 0.0:
+            return sp.Integer(0)
+        return self.get(name, latex, meaning, value, "m")
+
+    def values(self) -> dict[sp.Symbol, float]:
+        return {i.symbol: i.value for i in self.info.values() if i.value is not None}
+
+
+@dataclass
+class _Model:
+    """Complex-form pose of every body: world point = origin + p * orient."""
+
+    origin: dict[str, sp.Expr]
+    orient: dict[str, sp.Expr]
+    independent: list[tuple[sp.Symbol, str]]  # (variable, plain-text description)
+    closures: list[Equation]
+
+
+def _point(sy: _Symbols, mech: Mechanism, body: str, point: str) -> sp.Expr:
+    x, y = mech.body(body).point(point)
+    return sy.coord(
+        x,
+        f"x_{point}_{body}",
+        latex_symbol(f"x^{{{_tex(point)}}}", body),
+        f"x of point {point} in the frame of {body}",
+    ) + sp.I * sy.coord(
+        y,
+        f"y_{point}_{body}",
+        latex_symbol(f"y^{{{_tex(point)}}}", body),
+        f"y of point {point} in the frame of {body}",
+    )
+
+
+def _tex(name: str) -> str:
+    from compiler.emit.escape import latex_escape
+
+    return r"\mathrm{" + latex_escape(name) + "}"
+
+
+def _model(mech: Mechanism, sy: _Symbols) -> _Model:
+    origin: dict[str, sp.Expr] = {GROUND: sp.Integer(0)}
+    orient: dict[str, sp.Expr] = {GROUND: sp.Integer(1)}
+    independent: list[tuple[sp.Symbol, str]] = []
+    closures: list[Equation] = []
+
+    def world(body: str, point: str) -> sp.Expr:
+        return origin[body] + _point(sy, mech, body, point) * orient[body]
+
+    def pivot(body: str, joint: str) -> None:
+        """Body pinned to a known body at `joint`: its orientation is an independent unit
+        vector if the known body is the ground."""
+        j = mech.joint(joint)
+        known = j.other(body)
+        e = sy.get(
+            f"e_{body}",
+            latex_symbol(r"\mathbf{e}", body),
+            f"unit vector exp(i theta) of the orientation of {body}",
+            None,
+            "",
+            real=False,
+        )
+        if known != GROUND:
+            raise PassOrderError("pivot() is for ground-pivoted bodies")
+        independent.append((e, f"orientation of {body} (pivoted to ground at {joint})"))
+        orient[body] = e
+        origin[body] = (
+            world(known, j.point_on(known)) - _point(sy, mech, body, j.point_on(body)) * e
+        )
+
+    pivot(mech.input.body, mech.input.joint)
+    for d in mech.dyads:
+        jl, jm, jo = mech.joint(d.joint_link), mech.joint(d.middle), mech.joint(d.joint_other)
+        if d.kind == "RRR":
+            # Keep the orientation of the link pivoted to ground (the paper's choice: the
+            # rocker); eliminate the other one through the loop closure at the middle joint.
+            keep, drop = (d.other, d.link)
+            jk, jd = jo, jl
+            if jo.other(d.other) != GROUND and jl.other(d.link) == GROUND:
+                keep, drop, jk, jd = d.link, d.other, jl, jo
+            if jk.other(keep) == GROUND:
+                pivot(keep, jk.name)
+            else:
+                e = sy.get(
+                    f"e_{keep}",
+                    latex_symbol(r"\mathbf{e}", keep),
+                    f"unit vector of the orientation of {keep}",
+                    None,
+                    "",
+                    real=False,
+                )
+                independent.append((e, f"orientation of {keep}"))
+                orient[keep] = e
+                kb = jk.other(keep)
+                origin[keep] = (
+                    world(kb, jk.point_on(kb)) - _point(sy, mech, keep, jk.point_on(keep)) * e
+                )
+            kd = jd.other(drop)
+            outer_world = world(kd, jd.point_on(kd))
+            middle_world = world(keep, jm.point_on(keep))
+            rel = _point(sy, mech, drop, jm.point_on(drop)) - _point(
+                sy, mech, drop, jd.point_on(drop)
+            )
+            e_drop = sp.Symbol(f"E_{drop}")
+            closures.append(
+                Equation(
+                    outer_world + rel * e_drop, middle_world, f"loop closure at joint {d.middle}"
+                )
+            )
+            orient[drop] = (middle_world - outer_world) / rel
+            origin[drop] = outer_world - _point(sy, mech, drop, jd.point_on(drop)) * orient[drop]
+        else:  # RRP: slider on a ground guide, link pinned to a known body
+            u = cmath.exp(1j * jo.axis_angle)
+            u_s = sp.nsimplify(u.real, rational=False) + sp.I * sp.nsimplify(u.imag, rational=False)
+            if abs(u.imag) < 1e-15:
+                u_s = sp.Integer(1) if u.real > 0 else sp.Integer(-1)
+            s = sy.get(
+                f"s_{jo.name}",
+                latex_symbol("s", jo.name),
+                f"travel of the slider {d.other} along guide {jo.name}",
+                None,
+                "m",
+            )
+            independent.append((s, f"travel of slider {d.other} along {jo.name}"))
+            orient[d.other] = u_s
+            p_g = world(GROUND, jo.point_a)
+            origin[d.other] = p_g + (s - _point(sy, mech, d.other, jo.point_b)) * u_s
+            middle_world = world(d.other, jm.point_on(d.other))
+            ko = jl.other(d.link)
+            outer_world = world(ko, jl.point_on(ko))
+            rel = _point(sy, mech, d.link, jm.point_on(d.link)) - _point(
+                sy, mech, d.link, jl.point_on(d.link)
+            )
+            closures.append(
+                Equation(
+                    outer_world + rel * sp.Symbol(f"E_{d.link}"),
+                    middle_world,
+                    f"loop closure at joint {d.middle}",
+                )
+            )
+            orient[d.link] = (middle_world - outer_world) / rel
+            origin[d.link] = (
+                outer_world - _point(sy, mech, d.link, jl.point_on(d.link)) * orient[d.link]
+            )
+    return _Model(origin, orient, independent, closures)
+
+
+def _mass_symbols(mech: Mechanism, sy: _Symbols) -> dict[str, tuple[sp.Symbol, sp.Expr]]:
+    out: dict[str, tuple[sp.Symbol, sp.Expr]] = {}
+    for b in mech.moving_bodies:
+        m = sy.get(f"m_{b.name}", latex_symbol("m", b.name), f"mass of {b.name}", b.mass, "kg")
+        com = sy.coord(
+            b.com[0],
+            f"xS_{b.name}",
+            latex_symbol("x^{S}", b.name),
+            f"x of the centre of mass of {b.name} (body frame)",
+        ) + sp.I * sy.coord(
+            b.com[1],
+            f"yS_{b.name}",
+            latex_symbol("y^{S}", b.name),
+            f"y of the centre of mass of {b.name} (body frame)",
+        )
+        out[b.name] = (m, com)
+    return out
+
+
+def synthesize(
+    mech: Mechanism, requests: tuple[CounterweightRequest, ...]
+) -> tuple[Mechanism, Derivation]:
+    sy = _Symbols()
+    model = _model(mech, sy)
+    masses = _mass_symbols(mech, sy)
+    unknowns: dict[str, tuple[sp.Symbol, sp.Symbol]] = {}
+    cw_mass: dict[str, sp.Symbol] = {}
+    for r in requests:
+        unknowns[r.body] = (
+            sy.get(
+                f"wx_{r.body}",
+                latex_symbol("w^{x}", r.body),
+                f"x of the counterweight mass moment on {r.body} (body frame)",
+                None,
+                "kg m",
+            ),
+            sy.get(
+                f"wy_{r.body}",
+                latex_symbol("w^{y}", r.body),
+                f"y of the counterweight mass moment on {r.body} (body frame)",
+                None,
+                "kg m",
+            ),
+        )
+        # The counterweight's mass rides with its body's frame origin: m_cw z_b + w_b e_b.
+        cw_mass[r.body] = sy.get(
+            f"mcw_{r.body}",
+            latex_symbol("m^{cw}", r.body),
+            f"mass of the counterweight on {r.body}",
+            None,
+            "kg",
+        )
+    big_m = sp.Symbol("M", real=True)
+    r_g = sp.Symbol("r_G")
+    # Total mass moment M r_G
+    terms = []
+    for b in mech.moving_bodies:
+        m, com = masses[b.name]
+        terms.append(m * (model.origin[b.name] + com * model.orient[b.name]))
+        if b.name in unknowns:
+            wx, wy = unknowns[b.name]
+            terms.append(cw_mass[b.name] * model.origin[b.name])
+            terms.append((wx + sp.I * wy) * model.orient[b.name])
+    total = sp.expand(sp.Add(*terms))
+    variables = [v for v, _ in model.independent]
+    coeffs = [sp.expand(sp.diff(total, v)) for v in variables]
+    constant = sp.expand(total.subs({v: 0 for v in variables}))
+    residual = sp.expand(
+        total - constant - sum(c * v for c, v in zip(coeffs, variables, strict=True))
+    )
+    if residual != 0:
+        raise PassOrderError("mass moment is not linear in the independent vectors")
+    eqs: list[sp.Expr] = []
+    for c in coeffs:
+        re_c, im_c = sp.expand_complex(c).as_real_imag()
+        eqs.extend([sp.expand(re_c), sp.expand(im_c)])
+    unk = [s for pair in unknowns.values() for s in pair]
+    solution = sp.solve(eqs, unk, dict=True) if unk else []
+    if len(solution) != 1 or any(s not in solution[0] for s in unk):
+        raise DesignError(
+            [
+                mech.diagnostic(
+                    "balance.counterweights",
+                    "the counterweights on "
+                    + (", ".join(unknowns) or "no body")
+                    + " cannot cancel the shaking force: the coefficients of "
+                    + ", ".join(desc for _, desc in model.independent)
+                    + " must all vanish; put a counterweight on each body listed"
+                    " (or on the links that carry them)",
+                )
+            ]
+        )
+    sol = solution[0]
+    values = sy.values()
+    # The solution is linear in the w_b for given counterweight masses, and the masses of
+    # radius-given counterweights are |w_b| / r_b: a fixed point. The dependence is
+    # triangular (a distal counterweight's mass loads the proximal links only), so the
+    # iteration is exact after at most one pass per counterweight; it is run to a fixed point.
+    req = {r.body: r for r in requests}
+    masses_now: dict[str, float] = {}
+    for bn in unknowns:
+        given = req[bn].mass
+        masses_now[bn] = given if given is not None else 0.0
+    numeric: dict[str, complex] = {}
+    for _ in range(len(unknowns) + 2):
+        subs = dict(values)
+        subs.update({cw_mass[bn]: masses_now[bn] for bn in unknowns})
+        numeric = {
+            bn: complex(float(sol[wx].subs(subs)), float(sol[wy].subs(subs)))
+            for bn, (wx, wy) in unknowns.items()
+        }
+        new_masses: dict[str, float] = {}
+        for bn in unknowns:
+            given = req[bn].mass
+            new_masses[bn] = (
+                given if given is not None else abs(numeric[bn]) / float(req[bn].radius or 1.0)
+            )
+        done = all(
+            abs(new_masses[bn] - masses_now[bn]) <= 1e-15 * max(1.0, new_masses[bn])
+            for bn in unknowns
+        )
+        masses_now = new_masses
+        if done:
+            break
+    else:
+        raise DesignError(
+            [
+                mech.diagnostic(
+                    "balance.counterweights",
+                    "the counterweight masses do not converge; give masses "
+                    "instead of radii for the counterweights on the coupling links",
+                )
+            ]
+        )
+    for bn in unknowns:
+        values[cw_mass[bn]] = masses_now[bn]
+    # The remaining coefficients must vanish identically once the solution is substituted
+    # (a check of the linear algebra, exact in sympy).
+    for c in coeffs:
+        left = c.subs(sol).subs(values)
+        if abs(complex(left)) > 1e-9:
+            raise DesignError(
+                [
+                    mech.diagnostic(
+                        "balance.counterweights",
+                        f"the counterweights leave an uncancelled coefficient {complex(left):.3g}",
+                    )
+                ]
+            )
+
+    counterweights: list[Counterweight] = []
+    results: list[DesignValue] = []
+    for r in requests:
+        w = numeric[r.body]
+        mag = abs(w)
+        if mag < ZERO_TOL:
+            results.append(
+                DesignValue(
+                    f"counterweight.{r.body}.mass", 0.0, "kg", f"{r.body} needs no counterweight"
+                )
+            )
+            continue
+        if r.radius is not None:
+            radius, mass = r.radius, mag / r.radius
+        else:
+            assert r.mass is not None
+            mass, radius = r.mass, mag / r.mass
+        direction = cmath.phase(w)
+        pos = (radius * math.cos(direction), radius * math.sin(direction))
+        counterweights.append(
+            Counterweight(
+                name=f"{r.body}__cw",
+                body=r.body,
+                position=pos,
+                mass=mass,
+                inertia=mass * r.radius_of_gyration**2,
+                radius=radius,
+            )
+        )
+        results.extend(
+            [
+                DesignValue(
+                    f"counterweight.{r.body}.mass",
+                    mass,
+                    "kg",
+                    f"mass of the counterweight on {r.body}",
+                ),
+                DesignValue(
+                    f"counterweight.{r.body}.radius",
+                    radius,
+                    "m",
+                    f"distance of the counterweight from the frame origin of {r.body}",
+                ),
+                DesignValue(
+                    f"counterweight.{r.body}.angle",
+                    math.degrees(direction),
+                    "deg",
+                    f"direction of the counterweight in the frame of {r.body}",
+                ),
+            ]
+        )
+    balanced = mech.with_counterweights(tuple(counterweights), f"{mech.name}_balanced")
+
+    steps = (
+        Step(
+            "Body poses",
+            "Each body frame is written in complex form: a body point p is at z + p e in the "
+            "world, where z is the frame origin and e the unit vector of the orientation. "
+            "Links pivoted to ground and slider travels are the independent quantities.",
+            tuple(
+                Equation(sp.Symbol(f"z_{b.name}"), model.origin[b.name]) for b in mech.moving_bodies
+            ),
+        ),
+        Step(
+            "Loop closures",
+            "Each class-two Assur group closes one loop; the closure gives the orientation "
+            "of one of its links in terms of the independent quantities.",
+            tuple(model.closures)
+            + tuple(
+                Equation(sp.Symbol(f"E_{b}"), model.orient[b]) for b in _eliminated(mech, model)
+            ),
+        ),
+        Step(
+            "Total mass moment",
+            "The mass moment of the whole mechanism with a counterweight of unknown mass "
+            "moment w on each chosen body.",
+            (Equation(big_m * r_g, total),),
+        ),
+        Step(
+            "Linearly independent vectors",
+            "The shaking force is the second time derivative of the mass moment. It vanishes "
+            "for every motion when the coefficient of each independent quantity vanishes: "
+            + "; ".join(desc for _, desc in model.independent)
+            + ".",
+            tuple(Equation(sp.Symbol(f"K_{v}"), c) for v, c in zip(variables, coeffs, strict=True)),
+        ),
+        Step(
+            "Solved conditions",
+            "The linear system solved for the counterweight mass moments (body frames).",
+            tuple(Equation(s, sp.simplify(sol[s])) for s in unk),
+        ),
+    )
+    comparisons = _paper_comparisons(mech, requests, numeric)
+    deriv = Derivation(
+        strategy="counterweights",
+        summary="Complete shaking-force balancing by counterweights (method of linearly "
+        "independent vectors).",
+        symbols=tuple(sy.info[k] for k in sorted(sy.info)),
+        steps=steps,
+        results=tuple(results),
+        comparisons=comparisons,
+    )
+    return balanced, deriv
+
+
+def _eliminated(mech: Mechanism, model: _Model) -> list[str]:
+    indep = {str(v) for v, _ in model.independent}
+    return [
+        b.name
+        for b in mech.moving_bodies
+        if f"e_{b.name}" not in indep
+        and not isinstance(model.orient[b.name], sp.Integer)
+        and any(b.name in (d.link, d.other) for d in mech.dyads)
+        and not b.name.startswith("__")
+        and not model.orient[b.name].is_number
+    ]
+
+
+def _inline(mech: Mechanism) -> bool:
+    """All centres of mass and points on the body x-axes (the papers' in-line links)."""
+    return all(b.com[1] == 0 and all(p[1] == 0 for _, p in b.points) for b in mech.moving_bodies)
+
+
+def _paper_comparisons(
+    mech: Mechanism, requests: tuple[CounterweightRequest, ...], w: dict[str, complex]
+) -> tuple[PaperComparison, ...]:
+    """Evaluate the printed formulas on this mechanism where they apply (in-line four-bar
+    and slider-crank with the standard frames) and compare with the derived values."""
+    out: list[PaperComparison] = []
+    if not _inline(mech) or len(mech.dyads) != 1:
+        return ()
+    d = mech.dyads[0]
+    crank = mech.body(mech.input.body)
+    l1 = (
+        abs(crank.point(mech.joint(d.joint_link).point_on(crank.name))[0])
+        if mech.joint(d.joint_link).other(d.link) == crank.name
+        else None
+    )
+    if l1 is None:
+        return ()
+    link = mech.body(d.link)
+    l2 = abs(link.point(mech.joint(d.middle).point_on(d.link))[0])
+    r2 = link.com[0]
+    m1, m2 = crank.mass, link.mass
+    r1 = crank.com[0]
+    rq = {r.body: r for r in requests}
+    if d.kind == "RRR" and crank.name in rq and rq[crank.name].radius is not None:
+        rcw1 = -float(rq[crank.name].radius or 0.0)
+        printed = -(l1 / rcw1) * (m1 * r1 / l1 + m2 * (l2 - r2) / l2)
+        derived = abs(w[crank.name]) / -rcw1
+        out.append(
+            PaperComparison(
+                "eq. (23)",
+                f"m_cw1 = -(l1/r_cw1)(m1 r1/l1 + m2 (l2 - r2)/l2) = {printed:.6g} kg",
+                f"m_cw1 = {derived:.6g} kg",
+                math.isclose(printed, derived, rel_tol=1e-9),
+            )
+        )
+        rocker = mech.body(d.other)
+        l3 = abs(rocker.point(mech.joint(d.middle).point_on(d.other))[0])
+        if rocker.name in rq and rq[rocker.name].radius is not None:
+            rcw3 = float(rq[rocker.name].radius or 0.0)
+            printed3 = (m2 * r2 * l3 / l2 + rocker.mass * rocker.com[0]) / rcw3
+            derived3 = abs(w[rocker.name]) / rcw3
+            out.append(
+                PaperComparison(
+                    "eqs. (4)-(5)",
+                    f"m3 r3 = m2 r2 l3/l2 with the counterweight in m3 r3: "
+                    f"m_cw3 = {printed3:.6g} kg",
+                    f"m_cw3 = {derived3:.6g} kg",
+                    math.isclose(printed3, derived3, rel_tol=1e-9),
+                )
+            )
+    if d.kind == "RRP" and crank.name in rq and d.link in rq:
+        slider = mech.body(d.other)
+        rq2, rq1 = rq[d.link], rq[crank.name]
+        if rq2.radius is not None and rq1.radius is not None:
+            rcw2 = -rq2.radius / l2
+            mcw2 = -(m2 * r2 / l2 + slider.mass) / rcw2
+            rcw1 = -rq1.radius / l1
+            mcw1 = -(m1 * r1 / l1 + m2 + mcw2 + slider.mass) / rcw1
+            for ref, printed, body, name in (
+                ("eq. (75), m_cw2", mcw2, d.link, "m_cw2"),
+                ("eq. (75), m_cw1", mcw1, crank.name, "m_cw1"),
+            ):
+                derived = abs(w[body]) / float(rq[body].radius or 1.0)
+                out.append(
+                    PaperComparison(
+                        ref,
+                        f"{name} = {printed:.6g} kg",
+                        f"{name} = {derived:.6g} kg",
+                        math.isclose(printed, derived, rel_tol=1e-9),
+                    )
+                )
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class CounterweightBalancing:
+    name: str = "counterweights"
+
+    def apply(self, state: State) -> State:
+        if not state.mechanism.dyads or not state.assembled:
+            raise PassOrderError("counterweight balancing needs the topology and assembly passes")
+        if state.derivation is not None:
+            raise PassOrderError("the mechanism is already balanced")
+        balanced, deriv = synthesize(state.mechanism, state.spec.balance.counterweights)
+        return replace(state, mechanism=balanced, original=state.mechanism, derivation=deriv)

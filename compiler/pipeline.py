@@ -1,0 +1,57 @@
+"""The compile pipeline: spec -> IR -> passes (verified after each) -> artifacts."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from compiler.ir.derivation import Derivation
+from compiler.ir.mechanism import Mechanism
+from compiler.passes.assembly import AssemblyPass
+from compiler.passes.base import Pass, State
+from compiler.passes.topology import TopologyPass
+from compiler.spec.config import LoadedSpec
+
+
+@dataclass(frozen=True)
+class CompileResult:
+    spec: LoadedSpec
+    original: Mechanism  # decomposed (dyads set), no counterweights
+    balanced: Mechanism  # the same plus the balancing elements
+    derivation: Derivation
+
+
+def strategy_pass(spec: LoadedSpec) -> Pass:
+    """One synthesis pass per balancing strategy (compiler/passes/<strategy>.py)."""
+    if spec.balance.strategy == "counterweights":
+        from compiler.passes.counterweights import CounterweightBalancing
+
+        return CounterweightBalancing()
+    raise NotImplementedError(spec.balance.strategy)  # the spec model admits no other yet
+
+
+def passes(spec: LoadedSpec) -> tuple[Pass, ...]:
+    return (TopologyPass(), AssemblyPass(), strategy_pass(spec))
+
+
+def run(spec: LoadedSpec, dump_after: Callable[[str, State], None] | None = None) -> State:
+    state = State(spec=spec, mechanism=spec.mechanism)
+    state.mechanism.verify()
+    for p in passes(spec):
+        state = p.apply(state)
+        state.mechanism.verify()
+        if dump_after is not None:
+            dump_after(p.name, state)
+    return state
+
+
+def compile_spec(spec: LoadedSpec) -> CompileResult:
+    state = run(spec)
+    assert state.original is not None and state.derivation is not None
+    return CompileResult(spec, state.original, state.mechanism, state.derivation)
+
+
+def load_and_compile(path: str) -> CompileResult:
+    from compiler.spec.loader import load_spec
+
+    return compile_spec(load_spec(path))
