@@ -159,7 +159,7 @@ def _model(mech: Mechanism, sy: _Symbols) -> _Model:
             rel = _point(sy, mech, drop, jm.point_on(drop)) - _point(
                 sy, mech, drop, jd.point_on(drop)
             )
-            e_drop = sp.Symbol(f"E_{drop}")
+            e_drop = _orientation_symbol(sy, drop)
             closures.append(
                 Equation(
                     outer_world + rel * e_drop, middle_world, f"loop closure at joint {d.middle}"
@@ -191,7 +191,7 @@ def _model(mech: Mechanism, sy: _Symbols) -> _Model:
             )
             closures.append(
                 Equation(
-                    outer_world + rel * sp.Symbol(f"E_{d.link}"),
+                    outer_world + rel * _orientation_symbol(sy, d.link),
                     middle_world,
                     f"loop closure at joint {d.middle}",
                 )
@@ -201,6 +201,17 @@ def _model(mech: Mechanism, sy: _Symbols) -> _Model:
                 outer_world - _point(sy, mech, d.link, jl.point_on(d.link)) * orient[d.link]
             )
     return _Model(origin, orient, independent, closures)
+
+
+def _orientation_symbol(sy: _Symbols, body: str) -> sp.Symbol:
+    return sy.get(
+        f"e_{body}",
+        latex_symbol(r"\mathbf{e}", body),
+        f"unit vector exp(i theta) of the orientation of {body}",
+        None,
+        "",
+        real=False,
+    )
 
 
 def _mass_symbols(mech: Mechanism, sy: _Symbols) -> dict[str, tuple[sp.Symbol, sp.Expr]]:
@@ -255,8 +266,15 @@ def synthesize(
             None,
             "kg",
         )
-    big_m = sp.Symbol("M", real=True)
-    r_g = sp.Symbol("r_G")
+    big_m = sy.get("M", "M", "total mass of the moving links", None, "kg")
+    r_g = sy.get(
+        "r_G",
+        r"\mathbf{r}_{G}",
+        "world position of the total centre of mass",
+        None,
+        "m",
+        real=False,
+    )
     # Total mass moment M r_G
     terms = []
     for b in mech.moving_bodies:
@@ -341,14 +359,16 @@ def synthesize(
         values[cw_mass[bn]] = masses_now[bn]
     # The remaining coefficients must vanish identically once the solution is substituted
     # (a check of the linear algebra, exact in sympy).
-    for c in coeffs:
-        left = c.subs(sol).subs(values)
-        if abs(complex(left)) > 1e-9:
+    for c, (_, desc) in zip(coeffs, model.independent, strict=True):
+        left = complex(c.subs(sol).subs(values))
+        if abs(left) > 1e-9:
             raise DesignError(
                 [
                     mech.diagnostic(
                         "balance.counterweights",
-                        f"the counterweights leave an uncancelled coefficient {complex(left):.3g}",
+                        f"the counterweights on {', '.join(unknowns) or 'no body'} cannot cancel "
+                        f"the shaking force: the coefficient of the {desc} stays "
+                        f"{abs(left):.6g} kg m; add a counterweight on that body",
                     )
                 ]
             )
@@ -413,7 +433,18 @@ def synthesize(
             "world, where z is the frame origin and e the unit vector of the orientation. "
             "Links pivoted to ground and slider travels are the independent quantities.",
             tuple(
-                Equation(sp.Symbol(f"z_{b.name}"), model.origin[b.name]) for b in mech.moving_bodies
+                Equation(
+                    sy.get(
+                        f"z_{b.name}",
+                        latex_symbol("z", b.name),
+                        f"world position of the frame origin of {b.name}",
+                        None,
+                        "m",
+                        real=False,
+                    ),
+                    model.origin[b.name],
+                )
+                for b in mech.moving_bodies
             ),
         ),
         Step(
@@ -422,7 +453,8 @@ def synthesize(
             "of one of its links in terms of the independent quantities.",
             tuple(model.closures)
             + tuple(
-                Equation(sp.Symbol(f"E_{b}"), model.orient[b]) for b in _eliminated(mech, model)
+                Equation(_orientation_symbol(sy, b), model.orient[b])
+                for b in _eliminated(mech, model)
             ),
         ),
         Step(
@@ -437,12 +469,25 @@ def synthesize(
             "for every motion when the coefficient of each independent quantity vanishes: "
             + "; ".join(desc for _, desc in model.independent)
             + ".",
-            tuple(Equation(sp.Symbol(f"K_{v}"), c) for v, c in zip(variables, coeffs, strict=True)),
+            tuple(
+                Equation(
+                    sy.get(
+                        f"K_{v}",
+                        latex_symbol("K", str(v)),
+                        f"coefficient of {v} in the mass moment",
+                        None,
+                        "kg m",
+                        real=False,
+                    ),
+                    c,
+                )
+                for v, c in zip(variables, coeffs, strict=True)
+            ),
         ),
         Step(
             "Solved conditions",
             "The linear system solved for the counterweight mass moments (body frames).",
-            tuple(Equation(s, sp.simplify(sol[s])) for s in unk),
+            tuple(Equation(s, sp.factor_terms(sp.together(sol[s]))) for s in unk),
         ),
     )
     comparisons = _paper_comparisons(mech, requests, numeric)
@@ -459,15 +504,12 @@ def synthesize(
 
 
 def _eliminated(mech: Mechanism, model: _Model) -> list[str]:
+    """Links whose orientation a loop closure expressed through the independent ones."""
     indep = {str(v) for v, _ in model.independent}
     return [
         b.name
         for b in mech.moving_bodies
-        if f"e_{b.name}" not in indep
-        and not isinstance(model.orient[b.name], sp.Integer)
-        and any(b.name in (d.link, d.other) for d in mech.dyads)
-        and not b.name.startswith("__")
-        and not model.orient[b.name].is_number
+        if f"e_{b.name}" not in indep and not model.orient[b.name].is_number
     ]
 
 
