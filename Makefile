@@ -1,0 +1,43 @@
+# balance-compiler: `make demo` sets everything up, then compiles and verifies every spec;
+# `make test` runs the quality gates and the test suite. Both work on a fresh machine.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+SPECS  := $(sort $(wildcard specs/*.yaml))
+STAMP  := $(VENV)/.installed
+
+.PHONY: setup demo test lint generated check-generated bench clean
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $@
+
+demo: setup
+	$(BIN)/balance compile $(SPECS)
+	$(BIN)/balance verify $(SPECS)
+
+lint: setup
+	$(BIN)/ruff check compiler tests benchmarks
+	$(BIN)/ruff format --check compiler tests benchmarks
+	$(BIN)/mypy compiler
+	$(BIN)/ruff check --no-cache generated/*/plant.py
+	$(BIN)/ruff format --check --no-cache generated/*/plant.py
+
+check-generated: setup
+	$(BIN)/balance compile --check $(SPECS)
+
+test: lint check-generated
+	$(BIN)/python -m pytest -q
+
+generated: setup
+	$(BIN)/balance compile $(SPECS)
+
+bench: setup
+	$(BIN)/python benchmarks/run.py
+
+clean:
+	rm -rf build .pytest_cache .mypy_cache .ruff_cache
