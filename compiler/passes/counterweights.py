@@ -44,8 +44,9 @@ ZERO_TOL = 1e-12  # |w| below this (kg m) needs no counterweight
 class _Symbols:
     """Symbols for one mechanism, created once per name, with their LaTeX and values."""
 
-    def __init__(self) -> None:
+    def __init__(self, keep: frozenset[str] = frozenset()) -> None:
         self.info: dict[str, SymbolInfo] = {}
+        self.keep = keep  # names kept symbolic even where their value is zero
 
     def get(
         self, name: str, latex: str, meaning: str, value: float | None, unit: str, real: bool = True
@@ -57,7 +58,7 @@ class _Symbols:
 
     def coord(self, value: float, name: str, latex: str, meaning: str) -> sp.Expr:
         """A body-frame coordinate: a symbol where it is nonzero, exactly 0 otherwise."""
-        if value == 0.0:
+        if value == 0.0 and name not in self.keep:
             return sp.Integer(0)
         return self.get(name, latex, meaning, value, "m")
 
@@ -233,10 +234,31 @@ def _mass_symbols(mech: Mechanism, sy: _Symbols) -> dict[str, tuple[sp.Symbol, s
     return out
 
 
-def synthesize(
-    mech: Mechanism, requests: tuple[CounterweightRequest, ...]
-) -> tuple[Mechanism, Derivation]:
-    sy = _Symbols()
+@dataclass
+class ForceSolution:
+    """The solved force-balancing conditions, symbolic and numeric (for sweeps that vary
+    geometry without re-deriving: lambdify `sol` over the symbols kept symbolic)."""
+
+    sy: _Symbols
+    model: _Model
+    total: sp.Expr
+    variables: list[sp.Symbol]
+    coeffs: list[sp.Expr]
+    unknowns: dict[str, tuple[sp.Symbol, sp.Symbol]]
+    cw_mass: dict[str, sp.Symbol]
+    sol: dict[sp.Symbol, sp.Expr]
+    values: dict[sp.Symbol, float]  # every numeric value, solved counterweight masses included
+    numeric: dict[str, complex]  # counterweight mass moment per body (body frame)
+
+
+def solve_force(
+    mech: Mechanism,
+    requests: tuple[CounterweightRequest, ...],
+    symbolic: frozenset[str] = frozenset(),
+) -> ForceSolution:
+    """Derive and solve the force-balancing conditions. `symbolic` names symbols (e.g.
+    "x_P2_rocker") that stay symbols even where their value is zero."""
+    sy = _Symbols(symbolic)
     model = _model(mech, sy)
     masses = _mass_symbols(mech, sy)
     unknowns: dict[str, tuple[sp.Symbol, sp.Symbol]] = {}
@@ -266,8 +288,8 @@ def synthesize(
             None,
             "kg",
         )
-    big_m = sy.get("M", "M", "total mass of the moving links", None, "kg")
-    r_g = sy.get(
+    sy.get("M", "M", "total mass of the moving links", None, "kg")
+    sy.get(
         "r_G",
         r"\mathbf{r}_{G}",
         "world position of the total centre of mass",
@@ -373,6 +395,21 @@ def synthesize(
                 ]
             )
 
+    return ForceSolution(
+        sy, model, total, variables, coeffs, unknowns, cw_mass, sol, values, numeric
+    )
+
+
+def synthesize(
+    mech: Mechanism,
+    requests: tuple[CounterweightRequest, ...],
+    symbolic: frozenset[str] = frozenset(),
+) -> tuple[Mechanism, Derivation]:
+    fs = solve_force(mech, requests, symbolic)
+    sy, model, total, variables, coeffs = fs.sy, fs.model, fs.total, fs.variables, fs.coeffs
+    unknowns, sol, numeric = fs.unknowns, fs.sol, fs.numeric
+    unk = [s for pair in unknowns.values() for s in pair]
+    big_m, r_g = sy.info["M"].symbol, sy.info["r_G"].symbol
     counterweights: list[Counterweight] = []
     results: list[DesignValue] = []
     for r in requests:

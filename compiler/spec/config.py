@@ -23,9 +23,47 @@ class CounterweightRequest:
 
 
 @dataclass(frozen=True)
+class AddedLink:
+    """A link of an added Assur group, in-line: its centre of mass at `com` from its
+    proximal joint along the link (the slider of an RRP group: length 0, com 0)."""
+
+    name: str
+    length: float
+    com: float
+    mass: float
+    radius_of_gyration: float | None = None  # solved by the moment-balancing pass
+
+
+@dataclass(frozen=True)
+class AssurGroupConfig:
+    """Briot & Arakelian section 2: an RRR or RRP group added to the rocker `attach_to`.
+
+    alpha: angle from C->B to C->P2 (RRR) or C->D (RRP), counter-clockwise, rad; None when
+    `optimize` names the criterion that picks it ("peak-input-torque").
+    RRR: `link` = link 4 (P2-P2'), `other` = link 5 (P3-P2'); P3 at C + l4 along the base
+    direction O->C (eqs. 12-13: l3' = l5, e = l4).
+    RRP: `link` = link 4 (D-E), `other` = the slider 5 on a guide through C at
+    `guide_angle` (relative to the base direction O->C); l3' = l4 (eq. 38).
+    coupler_pendulum: "set" gives the coupler the radius of gyration of eq. (28);
+    "require" rejects a coupler that is not a physical pendulum.
+    """
+
+    kind: str  # "RRR" | "RRP"
+    attach_to: str
+    link: AddedLink
+    other: AddedLink
+    alpha: float | None = None
+    optimize: str | None = None
+    guide_angle: float = -1.5707963267948966
+    coupler_pendulum: str = "set"
+    sweep_points: int = 181
+
+
+@dataclass(frozen=True)
 class BalanceConfig:
-    strategy: str  # "counterweights" (force balancing); later "assur-rrr", "assur-rrp"
+    strategy: str  # "counterweights" (force balancing), "assur-rrr", "assur-rrp"
     counterweights: tuple[CounterweightRequest, ...]
+    assur: AssurGroupConfig | None = None  # for the assur-* strategies
 
 
 @dataclass(frozen=True)
