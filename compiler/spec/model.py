@@ -1,0 +1,535 @@
+"""Pydantic models of the spec format, version 1 (docs/spec.md is the reference).
+
+The models describe the file exactly: frozen, strict types, no unknown keys, every name
+an ASCII identifier, every physical quantity parsed by `compiler.spec.units` into SI.
+They check one field (or one mapping) at a time; references between sections (a joint
+naming a body's point, the input joint, ...) are checked by the loader afterwards.
+
+Extension points that stay inside version 1:
+- `mechanism` is a union discriminated by `kind` (today only `planar-linkage`); a
+  `planar-parallel` or `serial-arm` model is one more member of `MechanismSpec`.
+- `balance` is a union discriminated by `strategy` (today only `counterweights`); the
+  Assur-group strategies (`assur-rrr`, `assur-rrp`, with their own fields such as
+  `alpha`) are more members of `BalanceSpec`.
+- joints are a union discriminated by `type` (`revolute`, `prismatic`).
+
+Custom errors raised here have type `"spec"` and carry the final message (in the spec's
+wording) in `ctx["message"]`, and optionally a sub-field in `ctx["field"]`; the loader
+turns them, and pydantic's own errors, into located diagnostics.
+"""
+
+from __future__ import annotations
+
+import types
+import typing
+from dataclasses import dataclass
+from typing import Annotated, Any, Literal, get_args, get_origin
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    GetCoreSchemaHandler,
+    GetJsonSchemaHandler,
+    StringConstraints,
+    model_validator,
+)
+from pydantic.json_schema import JsonSchemaValue
+from pydantic_core import PydanticCustomError, core_schema
+
+from compiler.spec.units import (
+    EXAMPLES,
+    SI_UNITS,
+    UNITS,
+    Dimension,
+    QuantityError,
+    parse_number,
+    parse_quantity,
+    quantity_pattern,
+    show,
+)
+
+SPEC_VERSION = 1
+IDENTIFIER_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*$"
+REFERENCE_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*$"
+NAME_MAX_LENGTH = 64
+
+
+def spec_error(message: str, field: str | None = None) -> PydanticCustomError:
+    ctx: dict[str, Any] = {"message": message}
+    if field is not None:
+        ctx["field"] = field
+    return PydanticCustomError("spec", "{message}", ctx)
+
+
+def _fmt(bound: float) -> str:
+    return f"{bound:g}"
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """`Annotated[float, Quantity("length", gt=0)]`: a number in SI or "<number> <unit>".
+    `dimension=None` is a plain dimensionless number (no string form)."""
+
+    dimension: Dimension | None
+    gt: float | None = None
+    ge: float | None = None
+    nonzero: bool = False
+
+    def validate(self, value: object) -> float:
+        try:
+            if self.dimension is None:
+                x = parse_number(value)
+            else:
+                x = parse_quantity(value, self.dimension)
+        except QuantityError as e:
+            raise spec_error(str(e)) from None
+        if self.gt is not None and not x > self.gt:
+            raise spec_error(f"must be > {_fmt(self.gt)}, got {show(value)}")
+        if self.ge is not None and not x >= self.ge:
+            raise spec_error(f"must be >= {_fmt(self.ge)}, got {show(value)}")
+        if self.nonzero and x == 0:
+            raise spec_error(f"must be nonzero, got {show(value)}")
+        return x
+
+    def __get_pydantic_core_schema__(
+        self, source: Any, handler: GetCoreSchemaHandler
+    ) -> core_schema.CoreSchema:
+        return core_schema.no_info_plain_validator_function(self.validate)
+
+    def __get_pydantic_json_schema__(
+        self, schema: core_schema.CoreSchema, handler: GetJsonSchemaHandler
+    ) -> JsonSchemaValue:
+        number: dict[str, Any] = {"type": "number"}
+        if self.gt is not None:
+            number["exclusiveMinimum"] = self.gt
+        if self.ge is not None:
+            number["minimum"] = self.ge
+        if self.nonzero:
+            number["not"] = {"const": 0}
+        if self.dimension is None:
+            return number
+        dim = self.dimension
+        signed = self.gt is None and self.ge is None
+        return {
+            "anyOf": [number, {"type": "string", "pattern": quantity_pattern(dim, signed)}],
+            "description": (
+                f"{dim.replace('_', ' ')}: a number in {SI_UNITS[dim]}, or a string such as "
+                f"'{EXAMPLES[dim]}' (units: {', '.join(UNITS[dim])})"
+            ),
+        }
+
+
+@dataclass(frozen=True)
+class SpecVersion:
+    """The integer 1 (not `true`, not 1.0)."""
+
+    def validate(self, value: object) -> int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise spec_error(f"expected an integer, got {show(value)}")
+        if value != SPEC_VERSION:
+            raise spec_error(
+                f"unsupported spec_version {show(value)} (this compiler reads "
+                f"spec_version: {SPEC_VERSION})"
+            )
+        return value
+
+    def __get_pydantic_core_schema__(
+        self, source: Any, handler: GetCoreSchemaHandler
+    ) -> core_schema.CoreSchema:
+        return core_schema.no_info_plain_validator_function(self.validate)
+
+    def __get_pydantic_json_schema__(
+        self, schema: core_schema.CoreSchema, handler: GetJsonSchemaHandler
+    ) -> JsonSchemaValue:
+        return {"const": SPEC_VERSION, "type": "integer"}
+
+
+@dataclass(frozen=True)
+class NotNull:
+    """`Annotated[X | None, NotNull()] = None`: the field may be absent (None), but an
+    explicit YAML `null` is an error, as for every other field."""
+
+    def __get_pydantic_core_schema__(
+        self, source: Any, handler: GetCoreSchemaHandler
+    ) -> core_schema.CoreSchema:
+        schema = handler(source)
+        while schema.get("type") == "nullable":
+            schema = schema["schema"]  # type: ignore[typeddict-item]
+        return schema
+
+
+def describe(text: str, dimension: Dimension) -> str:
+    """A field description with the accepted forms of its quantity."""
+    return (
+        f"{text}: a number in {SI_UNITS[dimension]} or a string such as "
+        f"'{EXAMPLES[dimension]}' (units: {', '.join(UNITS[dimension])})"
+    )
+
+
+Name = Annotated[str, StringConstraints(pattern=IDENTIFIER_PATTERN, max_length=NAME_MAX_LENGTH)]
+Reference = Annotated[str, StringConstraints(pattern=REFERENCE_PATTERN)]
+
+Length = Annotated[float, Quantity("length")]
+Angle = Annotated[float, Quantity("angle")]
+PositiveMass = Annotated[float, Quantity("mass", gt=0)]
+PositiveLength = Annotated[float, Quantity("length", gt=0)]
+NonNegativeLength = Annotated[float, Quantity("length", ge=0)]
+NonNegativeInertia = Annotated[float, Quantity("inertia", ge=0)]
+NonZeroSpeed = Annotated[float, Quantity("angular_speed", nonzero=True)]
+PositiveNumber = Annotated[float, Quantity(None, gt=0)]
+PositiveTime = Annotated[float, Quantity("time", gt=0)]
+# Optional fields: absent means None; an explicit YAML `null` is rejected by Quantity.
+OptPositiveMass = Annotated[float | None, Quantity("mass", gt=0)]
+OptPositiveLength = Annotated[float | None, Quantity("length", gt=0)]
+OptNonNegativeLength = Annotated[float | None, Quantity("length", ge=0)]
+OptNonNegativeInertia = Annotated[float | None, Quantity("inertia", ge=0)]
+OptPositiveNumber = Annotated[float | None, Quantity(None, gt=0)]
+OptPositiveTime = Annotated[float | None, Quantity("time", gt=0)]
+
+Point = Annotated[
+    list[Length],
+    Field(min_length=2, max_length=2, description="[x, y] in the body's frame"),
+]
+
+
+_POINTS = "named points [x, y] in the body's frame (at least one)"
+
+
+class SpecModel(BaseModel):
+    model_config = ConfigDict(strict=True, extra="forbid", frozen=True)
+
+    # Extra words for the "unknown key" message, by key (see RevoluteJoint).
+    key_hints: typing.ClassVar[dict[str, str]] = {}
+
+
+def _exactly_one(model: BaseModel, a: str, b: str) -> None:
+    has_a, has_b = getattr(model, a) is not None, getattr(model, b) is not None
+    if has_a and has_b:
+        raise spec_error(f"give exactly one of {a} or {b}, not both", b)
+    if not has_a and not has_b:
+        raise spec_error(f"give exactly one of {a} or {b}")
+
+
+def _one_of_schema(*keys: str) -> dict[str, Any]:
+    return {"oneOf": [{"required": [k]} for k in keys]}
+
+
+# ---- mechanism ---------------------------------------------------------------------------
+class GroundSpec(SpecModel):
+    """The fixed body: its frame is the world frame; it has only points."""
+
+    points: Annotated[dict[Name, Point], Field(min_length=1, description=_POINTS)]
+
+
+class BodySpec(SpecModel):
+    """A moving rigid body; `com` and `points` in its own frame."""
+
+    model_config = ConfigDict(json_schema_extra=_one_of_schema("radius_of_gyration", "inertia"))
+
+    mass: PositiveMass = Field(description=describe("mass of the body, > 0", "mass"))
+    com: Point = Field(description="centre of mass [x, y] in the body's frame")
+    radius_of_gyration: OptNonNegativeLength = Field(
+        default=None,
+        description=describe(
+            "radius of gyration about the centre of mass, >= 0 (or give inertia)", "length"
+        ),
+    )
+    inertia: OptNonNegativeInertia = Field(
+        default=None,
+        description=describe(
+            "moment of inertia about the centre of mass, >= 0 (or give radius_of_gyration)",
+            "inertia",
+        ),
+    )
+    points: Annotated[dict[Name, Point], Field(min_length=1, description=_POINTS)]
+
+    @model_validator(mode="after")
+    def _inertia_given_once(self) -> BodySpec:
+        _exactly_one(self, "radius_of_gyration", "inertia")
+        return self
+
+
+class BodiesSpec(SpecModel):
+    """`ground` plus any number of named moving bodies, in file order."""
+
+    model_config = ConfigDict(
+        extra="allow",
+        json_schema_extra={
+            "propertyNames": {"pattern": IDENTIFIER_PATTERN, "maxLength": NAME_MAX_LENGTH}
+        },
+    )
+    __pydantic_extra__: dict[Name, BodySpec] = Field(init=False)  # type: ignore[assignment]
+
+    ground: GroundSpec
+
+    def moving(self) -> dict[str, BodySpec]:
+        return dict(self.__pydantic_extra__ or {})
+
+
+Connects = Annotated[
+    list[Reference],
+    Field(min_length=2, max_length=2, description="[body.point, body.point]"),
+]
+
+
+class RevoluteJoint(SpecModel):
+    """Pins the two points together."""
+
+    key_hints: typing.ClassVar[dict[str, str]] = {"axis": "only prismatic joints have an axis"}
+
+    type: Literal["revolute"]
+    connects: Connects = Field(description="[body.point, body.point]: the points pinned together")
+
+
+class PrismaticJoint(SpecModel):
+    """The second point slides along the line through the first point with direction
+    `axis` (in the first body's frame); the second body is the slider."""
+
+    type: Literal["prismatic"]
+    connects: Connects = Field(
+        description="[guide_body.point, slider.point]: the slider's point stays on the guide line"
+    )
+    axis: Angle = Field(
+        description=describe("direction of the guide line in the guide body's frame", "angle")
+    )
+
+
+JointSpec = Annotated[RevoluteJoint | PrismaticJoint, Field(discriminator="type")]
+
+
+class AssemblySpec(SpecModel):
+    """Which of the two closures of a loop: `left_of: [J1, J2]` puts the middle joint on
+    the left of the directed line J1 -> J2 (RRR); `along_guide: ahead|behind` puts it
+    ahead of or behind the foot of the perpendicular along the guide (RRP)."""
+
+    model_config = ConfigDict(json_schema_extra=_one_of_schema("left_of", "along_guide"))
+
+    left_of: Annotated[
+        list[Name] | None,
+        NotNull(),
+        Field(
+            min_length=2,
+            max_length=2,
+            description="[J1, J2]: the middle joint lies left of the directed line J1 -> J2",
+        ),
+    ] = None
+    along_guide: Annotated[
+        Literal["ahead", "behind"] | None,
+        NotNull(),
+        Field(description="the slider's joint lies ahead of / behind the crank pin's foot"),
+    ] = None
+
+    @model_validator(mode="after")
+    def _one_mode(self) -> AssemblySpec:
+        _exactly_one(self, "left_of", "along_guide")
+        return self
+
+
+class InputSpec(SpecModel):
+    """The driven joint: revolute, to ground, constant speed."""
+
+    joint: Name = Field(description="the driven joint: revolute, between ground and the crank")
+    angle: Angle = Field(
+        default=0.0, description=describe("crank angle relative to ground at t = 0", "angle")
+    )
+    speed: NonZeroSpeed = Field(
+        description=describe("constant crank speed, nonzero (> 0 is CCW)", "angular_speed")
+    )
+
+
+class PlanarLinkage(SpecModel):
+    kind: Literal["planar-linkage"] = Field(description="a planar linkage of lower pairs")
+    bodies: BodiesSpec = Field(description="`ground` and the moving bodies, by name")
+    joints: Annotated[dict[Name, JointSpec], Field(min_length=1)] = Field(
+        description="revolute and prismatic joints, by name"
+    )
+    assembly: dict[Name, AssemblySpec] = Field(
+        default_factory=dict,
+        description="for each loop, by the name of its middle joint: which closure",
+    )
+    input: InputSpec = Field(description="the driven joint and its motion")
+
+
+# One member today; later `PlanarLinkage | PlanarParallel | SerialArm`.
+MechanismSpec = Annotated[PlanarLinkage, Field(discriminator="kind")]
+
+
+# ---- balance -----------------------------------------------------------------------------
+class CounterweightSpec(SpecModel):
+    """Give `radius` (the compiler solves mass and direction) or `mass` (it solves radius
+    and direction)."""
+
+    model_config = ConfigDict(json_schema_extra=_one_of_schema("radius", "mass"))
+
+    radius: OptPositiveLength = Field(
+        default=None,
+        description=describe("distance from the body's frame origin, > 0 (or give mass)", "length"),
+    )
+    mass: OptPositiveMass = Field(
+        default=None, description=describe("counterweight mass, > 0 (or give radius)", "mass")
+    )
+    radius_of_gyration: NonNegativeLength = Field(
+        default=0.0,
+        description=describe("of the counterweight about its own centre, >= 0", "length"),
+    )
+
+    @model_validator(mode="after")
+    def _one_given(self) -> CounterweightSpec:
+        _exactly_one(self, "radius", "mass")
+        return self
+
+
+class CounterweightBalance(SpecModel):
+    strategy: Literal["counterweights"] = Field(
+        description="complete shaking-force balancing by counterweights"
+    )
+    counterweights: Annotated[dict[Name, CounterweightSpec], Field(min_length=1)] = Field(
+        description="one counterweight per named moving body"
+    )
+
+
+# One member today; later `CounterweightBalance | AssurRRR | AssurRRP`.
+BalanceSpec = Annotated[CounterweightBalance, Field(discriminator="strategy")]
+
+
+# ---- verify ------------------------------------------------------------------------------
+class TolerancesSpec(SpecModel):
+    """Absent fields take the compiler's defaults (compiler.spec.config.Tolerances)."""
+
+    force_ratio: OptPositiveNumber = Field(
+        default=None, description="exact check: balanced / original peak shaking force, > 0"
+    )
+    moment_ratio: OptPositiveNumber = Field(
+        default=None, description="exact check: balanced / original peak shaking moment, > 0"
+    )
+    dynamic_force_ratio: OptPositiveNumber = Field(
+        default=None, description="simulation check: balanced / original peak force, > 0"
+    )
+    dynamic_time_step: OptPositiveTime = Field(
+        default=None, description=describe("simulation time step, > 0", "time")
+    )
+
+
+class VerifySpec(SpecModel):
+    cycles: Annotated[int, Field(ge=1)] = Field(
+        default=1, description="crank turns simulated in the dynamic check, >= 1"
+    )
+    samples: Annotated[int, Field(ge=16)] = Field(
+        default=360, description="crank positions per turn in the exact check, >= 16"
+    )
+    tolerances: TolerancesSpec = Field(
+        default_factory=TolerancesSpec, description="pass/fail thresholds of the checks"
+    )
+
+
+# ---- the file ------------------------------------------------------------------------------
+class SpecV1(SpecModel):
+    """A balance-compiler design spec, format version 1."""
+
+    model_config = ConfigDict(title="balance-compiler spec v1")
+
+    spec_version: Annotated[int, SpecVersion()] = Field(description="the format version: 1")
+    name: Name = Field(description="design name: an ASCII identifier, names the outputs")
+    description: str = Field(default="", description="free text, echoed in the report")
+    mechanism: MechanismSpec = Field(description="the mechanism to balance")
+    balance: BalanceSpec = Field(description="how to balance it")
+    verify: VerifySpec = Field(
+        default_factory=VerifySpec, description="settings of the checks of the result"
+    )
+
+
+# ---- type walking (for messages) -----------------------------------------------------------
+def _strip(tp: Any) -> Any:
+    """Drop Annotated and Optional wrappers."""
+    while True:
+        origin = get_origin(tp)
+        if origin is Annotated:
+            tp = get_args(tp)[0]
+        elif origin in (typing.Union, types.UnionType):
+            members = [a for a in get_args(tp) if a is not type(None)]
+            if len(members) != 1:
+                return tp
+            tp = members[0]
+        else:
+            return tp
+
+
+def _is_model(tp: Any) -> bool:
+    return isinstance(tp, type) and issubclass(tp, BaseModel)
+
+
+def _tags(model: type[BaseModel], discriminator: str) -> set[Any]:
+    field = model.model_fields.get(discriminator)
+    if field is None or get_origin(field.annotation) is not Literal:
+        return set()
+    return set(get_args(field.annotation))
+
+
+def _discriminator(tp: Any) -> str | None:
+    """The discriminator of an `Annotated[..., Field(discriminator=...)]`, if any."""
+    if get_origin(tp) is Annotated:
+        for meta in get_args(tp)[1:]:
+            disc = getattr(meta, "discriminator", None)
+            if isinstance(disc, str):
+                return disc
+    return None
+
+
+def _extra_type(model: type[BaseModel]) -> Any:
+    if model.model_config.get("extra") != "allow":
+        return None
+    ann = typing.get_type_hints(model, include_extras=True).get("__pydantic_extra__")
+    return get_args(ann)[1] if ann is not None else None
+
+
+def walk_loc(
+    loc: tuple[int | str, ...], root: type[BaseModel] = SpecV1
+) -> tuple[tuple[int | str, ...], Any]:
+    """A pydantic error location -> (the path in the data, the declared type there).
+
+    Pydantic puts the tag of a discriminated union into `loc` (`joints.O.revolute.axis`);
+    the path drops it (`joints.O.axis`), as it drops the `[key]` marker of an invalid
+    mapping key. The type is None when the location leaves the models."""
+    path: list[int | str] = []
+    tp: Any = root
+    disc: str | None = None
+    for elem in loc:
+        if elem == "[key]":
+            return tuple(path), str
+        if disc is not None:  # elem is the tag that chose the member
+            tp = _strip(tp)
+            members = get_args(tp) if get_origin(tp) in (typing.Union, types.UnionType) else (tp,)
+            chosen = [m for m in members if _is_model(m) and elem in _tags(m, disc)]
+            tp, disc = (chosen[0] if len(chosen) == 1 else None), None
+            continue
+        path.append(elem)
+        tp = _strip(tp)
+        origin = get_origin(tp)
+        if _is_model(tp):
+            field = tp.model_fields.get(elem) if isinstance(elem, str) else None
+            if field is not None:
+                tp, disc = field.annotation, field.discriminator
+                if not isinstance(disc, str):
+                    disc = None
+            elif (extra := _extra_type(tp)) is not None:
+                tp, disc = extra, _discriminator(extra)
+            else:
+                tp = None
+        elif origin is dict:
+            tp = get_args(tp)[1]
+            disc = _discriminator(tp)
+        elif origin is list:
+            tp = get_args(tp)[0]
+            disc = _discriminator(tp)
+        else:
+            tp = None
+    return tuple(path), (_strip(tp) if tp is not None else None)
+
+
+def allowed_keys(loc: tuple[int | str, ...]) -> tuple[tuple[str, ...], dict[str, str]]:
+    """The keys the mapping at `loc` may have, and hints for some forbidden ones."""
+    tp = walk_loc(loc)[1]
+    if _is_model(tp):
+        return tuple(tp.model_fields), dict(getattr(tp, "key_hints", {}))
+    return (), {}
