@@ -1,0 +1,559 @@
+"""Spec file -> `LoadedSpec`: parse, validate, check references, lower to the IR.
+
+1. YAML: `yaml.compose` with the SafeLoader (nothing is constructed, nothing evaluated);
+   the node tree is walked here into plain values (dict, list, str, int, float, bool,
+   None) while a source map `dotted.path -> (line, column)` is recorded (1-based; a
+   mapping entry is located at its key, a list item `path.N` at the item). Plain scalars
+   are resolved with the YAML 1.2 core schema (so `1e-4` is a number and `no` or `on` are
+   strings, unlike PyYAML's YAML 1.1 rules). Duplicate keys, unsupported tags, complex
+   keys and recursive aliases are errors.
+2. Schema: `compiler.spec.model.SpecV1`; every pydantic error becomes a located
+   `Diagnostic` worded for spec authors.
+3. References: joints name existing points, the input joint is revolute to ground, ...
+4. Lowering: `Mechanism` (dyads empty: the topology pass decomposes it), the balance and
+   verify settings, and the spec as plain SI data (`LoadedSpec.inputs`).
+
+All problems of a stage are collected and raised as one `SpecError`; stage 3 runs only
+on a spec that passed stages 1 and 2.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from typing import Any, Final
+
+import yaml
+from pydantic import ValidationError
+
+from compiler.errors import Diagnostic, SpecError, diagnostic
+from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint, Mechanism
+from compiler.spec.config import (
+    BalanceConfig,
+    CounterweightRequest,
+    LoadedSpec,
+    Tolerances,
+    VerifyConfig,
+)
+from compiler.spec.model import (
+    IDENTIFIER_PATTERN,
+    REFERENCE_PATTERN,
+    BodySpec,
+    PrismaticJoint,
+    SpecV1,
+    allowed_keys,
+    walk_loc,
+)
+from compiler.spec.units import show
+
+__all__ = ["load_spec", "load_text", "field_path"]
+
+_IDENT_RE: Final = re.compile(IDENTIFIER_PATTERN)
+_MAX_DEPTH: Final = 64
+_MAX_NODES: Final = 100_000  # bounds alias expansion ("billion laughs")
+
+# ---- YAML 1.2 core schema for plain scalars ------------------------------------------------
+_NULLS: Final = {"", "~", "null", "Null", "NULL"}
+_BOOLS: Final = {"true": True, "True": True, "TRUE": True}
+_BOOLS.update({"false": False, "False": False, "FALSE": False})
+_INT_RE: Final = re.compile(r"[-+]?[0-9]+")
+_OCT_RE: Final = re.compile(r"0o[0-7]+")
+_HEX_RE: Final = re.compile(r"0x[0-9a-fA-F]+")
+_FLOAT_RE: Final = re.compile(r"[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?")
+_INF_RE: Final = re.compile(r"[-+]?\.(?:inf|Inf|INF)")
+_NAN_RE: Final = re.compile(r"\.(?:nan|NaN|NAN)")
+
+_TAG: Final = "tag:yaml.org,2002:"
+_STR, _INT, _FLOAT, _BOOL, _NULL = (_TAG + t for t in ("str", "int", "float", "bool", "null"))
+_SEQ, _MAP = _TAG + "seq", _TAG + "map"
+_RESOLVER: Final = yaml.resolver.Resolver()
+
+
+def _core_scalar(text: str) -> Any:
+    """A plain scalar by the YAML 1.2 core schema."""
+    if text in _NULLS:
+        return None
+    if text in _BOOLS:
+        return _BOOLS[text]
+    try:
+        if _INT_RE.fullmatch(text):
+            return int(text, 10)
+        if _OCT_RE.fullmatch(text):
+            return int(text[2:], 8)
+        if _HEX_RE.fullmatch(text):
+            return int(text[2:], 16)
+    except ValueError:  # more digits than int() converts
+        return float(text) if _INT_RE.fullmatch(text) else text
+    if _FLOAT_RE.fullmatch(text):
+        return float(text)
+    if _INF_RE.fullmatch(text):
+        return -math.inf if text.startswith("-") else math.inf
+    if _NAN_RE.fullmatch(text):
+        return math.nan
+    return text
+
+
+# ---- paths -----------------------------------------------------------------------------------
+def _part(key: int | str) -> str:
+    """One component of a dotted path: names as they are, list indices as digits, any
+    other key as a JSON string (one line, ASCII)."""
+    if isinstance(key, int):
+        return str(key)
+    if _IDENT_RE.fullmatch(key) or key == "":
+        return key if key else '""'
+    return json.dumps(key)
+
+
+def field_path(parts: tuple[int | str, ...] | list[int | str]) -> str:
+    return ".".join(_part(p) for p in parts)
+
+
+def _join(path: str, key: int | str) -> str:
+    return f"{path}.{_part(key)}" if path else _part(key)
+
+
+# ---- stage 1: YAML -> plain data + source map ---------------------------------------------
+class _Walker:
+    def __init__(self, file: str):
+        self.file = file
+        self.smap: dict[str, tuple[int, int]] = {}
+        self.diags: list[Diagnostic] = []
+        self.bad: list[str] = []  # paths whose value is not usable (suppress follow-ups)
+        self.nodes = 0
+        self.stack: set[int] = set()
+        self.too_big = False
+
+    def error(self, node: yaml.Node, path: str, message: str) -> None:
+        mark = node.start_mark
+        self.diags.append(Diagnostic(self.file, mark.line + 1, mark.column + 1, path, message))
+        self.bad.append(path)
+
+    def value(self, node: yaml.Node, path: str, depth: int) -> Any:
+        self.nodes += 1
+        if self.nodes > _MAX_NODES:
+            if not self.too_big:
+                self.too_big = True
+                self.error(node, path, f"document too large (more than {_MAX_NODES} nodes)")
+            return None
+        if depth > _MAX_DEPTH:
+            self.error(node, path, f"nested more than {_MAX_DEPTH} levels deep")
+            return None
+        if id(node) in self.stack:
+            self.error(node, path, "recursive alias")
+            return None
+        if isinstance(node, yaml.ScalarNode):
+            return self.scalar(node, path)
+        self.stack.add(id(node))
+        try:
+            if isinstance(node, yaml.SequenceNode):
+                return self.sequence(node, path, depth)
+            if isinstance(node, yaml.MappingNode):
+                return self.mapping(node, path, depth)
+        finally:
+            self.stack.discard(id(node))
+        self.error(node, path, "unsupported YAML node")  # pragma: no cover
+        return None
+
+    def scalar(self, node: yaml.ScalarNode, path: str) -> Any:
+        text = node.value
+        implicit = _RESOLVER.resolve(yaml.ScalarNode, text, (True, False))
+        if node.style is None and node.tag == implicit:
+            return _core_scalar(text)  # plain and untagged
+        if node.tag == _STR:
+            return text
+        if node.tag in (_INT, _FLOAT, _BOOL, _NULL):  # explicit !!int etc.
+            value = _core_scalar(text)
+            ok = {
+                _INT: isinstance(value, int) and not isinstance(value, bool),
+                _FLOAT: isinstance(value, int | float) and not isinstance(value, bool),
+                _BOOL: isinstance(value, bool),
+                _NULL: value is None,
+            }[node.tag]
+            if ok:
+                return float(value) if node.tag == _FLOAT else value
+            self.error(node, path, f"invalid {node.tag.replace(_TAG, '!!')} value {show(text)}")
+            return None
+        self.error(node, path, f"unsupported YAML tag {_tag(node)}")
+        return None
+
+    def sequence(self, node: yaml.SequenceNode, path: str, depth: int) -> Any:
+        if node.tag != _SEQ:
+            self.error(node, path, f"unsupported YAML tag {_tag(node)}")
+            return None
+        out = []
+        for i, item in enumerate(node.value):
+            p = _join(path, i)
+            self.smap.setdefault(p, (item.start_mark.line + 1, item.start_mark.column + 1))
+            out.append(self.value(item, p, depth + 1))
+        return out
+
+    def mapping(self, node: yaml.MappingNode, path: str, depth: int) -> Any:
+        if node.tag != _MAP:
+            self.error(node, path, f"unsupported YAML tag {_tag(node)}")
+            return None
+        out: dict[str, Any] = {}
+        first: dict[str, int] = {}
+        for key_node, value_node in node.value:
+            if not isinstance(key_node, yaml.ScalarNode):
+                self.error(key_node, path, "a mapping key must be a name, not a list or mapping")
+                continue
+            key = key_node.value
+            p = _join(path, key)
+            line, col = key_node.start_mark.line + 1, key_node.start_mark.column + 1
+            if key in out:
+                self.diags.append(
+                    Diagnostic(
+                        self.file,
+                        line,
+                        col,
+                        p,
+                        f"duplicate key {show(key)} (first given on line {first[key]})",
+                    )
+                )
+                continue
+            first[key] = line
+            self.smap.setdefault(p, (line, col))
+            out[key] = self.value(value_node, p, depth + 1)
+        return out
+
+
+def _tag(node: yaml.Node) -> str:
+    tag = str(node.tag)
+    return show("!!" + tag[len(_TAG) :] if tag.startswith(_TAG) else tag)
+
+
+def _yaml_error(file: str, text: str, e: yaml.YAMLError) -> Diagnostic:
+    if isinstance(e, yaml.reader.ReaderError):
+        pos = max(0, min(e.position, len(text)))
+        line = text.count("\n", 0, pos) + 1
+        col = pos - (text.rfind("\n", 0, pos) + 1) + 1
+        what = f"#x{e.character:04x}" if isinstance(e.character, int) else show(e.character)
+        return Diagnostic(file, line, col, "", f"YAML syntax error: unacceptable character {what}")
+    mark = getattr(e, "problem_mark", None) or getattr(e, "context_mark", None)
+    line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
+    if isinstance(e, yaml.MarkedYAMLError) and e.problem:
+        message = e.problem + (f" ({e.context})" if e.context else "")
+    else:
+        message = (str(e).splitlines() or [type(e).__name__])[0]
+    return Diagnostic(file, line, col, "", f"YAML syntax error: {message}")
+
+
+def _parse(text: str, file: str) -> tuple[Any, _Walker]:
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError as e:
+        raise SpecError([_yaml_error(file, text, e)]) from None
+    except RecursionError:
+        raise SpecError([Diagnostic(file, 1, 1, "", "YAML nested too deeply")]) from None
+    if root is None:
+        raise SpecError([Diagnostic(file, 1, 1, "", "empty spec: expected a mapping")])
+    w = _Walker(file)
+    w.smap[""] = (root.start_mark.line + 1, root.start_mark.column + 1)
+    return w.value(root, "", 0), w
+
+
+# ---- stage 2: schema ---------------------------------------------------------------------
+_PLAIN_TYPES: Final = {
+    "model_type": "a mapping",
+    "model_attributes_type": "a mapping",
+    "dict_type": "a mapping",
+    "list_type": "a list",
+    "tuple_type": "a list",
+    "string_type": "a string",
+    "int_type": "an integer",
+    "float_type": "a number",
+    "bool_type": "true or false",
+}
+_PATTERN_NAMES: Final = {
+    IDENTIFIER_PATTERN: "an ASCII identifier",
+    REFERENCE_PATTERN: "'body.point' (two ASCII identifiers joined by a dot)",
+}
+
+
+def _quoted_list(text: str) -> list[str]:
+    return re.findall(r"'([^']*)'", text)
+
+
+def _translate(err: Any) -> tuple[tuple[int | str, ...], str]:
+    """One pydantic error -> (path in the data, message in our wording)."""
+    kind: str = err["type"]
+    loc: tuple[int | str, ...] = tuple(err["loc"])
+    ctx: dict[str, Any] = err.get("ctx") or {}
+    value = err.get("input")
+    path, tp = walk_loc(loc)
+    if kind == "spec":
+        sub = ctx.get("field")
+        return (path + (sub,) if sub else path), str(ctx.get("message", "invalid value"))
+    if kind == "missing":
+        return path, "required field missing"
+    if kind == "extra_forbidden":
+        keys, hints = allowed_keys(loc[:-1])
+        key = path[-1] if path else ""
+        message = f"unknown key {show(key)} (expected one of: {', '.join(keys)})"
+        if isinstance(key, str) and key in hints:
+            message += f"; {hints[key]}"
+        return path, message
+    if kind in ("union_tag_invalid", "union_tag_not_found"):
+        disc = ctx.get("discriminator", "").strip("'")
+        sub_path = path + (disc,) if disc else path
+        if kind == "union_tag_not_found":
+            return sub_path, "required field missing"
+        tags = _quoted_list(str(ctx.get("expected_tags", "")))
+        got = value.get(disc) if isinstance(value, dict) else ctx.get("tag")
+        return sub_path, f"must be one of: {', '.join(tags)}, got {show(got)}"
+    if kind in _PLAIN_TYPES:
+        return path, f"expected {_PLAIN_TYPES[kind]}, got {show(value)}"
+    if kind == "literal_error":
+        options = [str(a) for a in _literal_args(tp)] or _quoted_list(str(ctx.get("expected")))
+        return path, f"must be one of: {', '.join(options)}, got {show(value)}"
+    if kind == "string_pattern_mismatch":
+        what = _PATTERN_NAMES.get(str(ctx.get("pattern")), f"match {ctx.get('pattern')}")
+        return path, f"must be {what}, got {show(value)}"
+    if kind == "string_too_long":
+        return path, f"must be at most {ctx.get('max_length')} characters, got {show(value)}"
+    if kind in ("too_short", "too_long"):
+        things = "entries" if ctx.get("field_type") == "Dictionary" else "items"
+        if kind == "too_short":
+            bound = f"at least {ctx.get('min_length')}"
+        else:
+            bound = f"at most {ctx.get('max_length')}"
+        return path, f"must have {bound} {things}, got {ctx.get('actual_length')}"
+    if kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
+        op = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<"}.get(kind, "<=")
+        bound = next(iter(ctx.values()), "?")
+        return path, f"must be {op} {bound}, got {show(value)}"
+    if kind == "finite_number":
+        return path, f"must be a finite number, got {show(value)}"
+    msg = str(err.get("msg", "invalid value"))
+    return path, f"{msg[:1].lower()}{msg[1:]}, got {show(value)}"
+
+
+def _literal_args(tp: Any) -> tuple[Any, ...]:
+    from typing import Literal, get_args, get_origin
+
+    return get_args(tp) if get_origin(tp) is Literal else ()
+
+
+def _validate(
+    data: Any, file: str, smap: dict[str, tuple[int, int]], bad: list[str]
+) -> tuple[SpecV1 | None, list[Diagnostic]]:
+    try:
+        return SpecV1.model_validate(data), []
+    except ValidationError as e:
+        errors = e.errors(include_url=False)
+    diags = []
+    for err in errors:
+        path, message = _translate(err)
+        fld = field_path(path)
+        if any(fld == b or fld.startswith(b + ".") or b == "" for b in bad):
+            continue  # already reported by the YAML stage
+        diags.append(diagnostic(file, smap, fld, message))
+    return None, diags
+
+
+# ---- stage 3: references ------------------------------------------------------------------
+def _names(names: Any) -> str:
+    return ", ".join(names) if names else "none"
+
+
+def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Diagnostic]:
+    diags: list[Diagnostic] = []
+
+    def err(fld: str, message: str) -> None:
+        diags.append(diagnostic(file, smap, fld, message))
+
+    mech = spec.mechanism
+    bodies: dict[str, Any] = {GROUND: mech.bodies.ground, **mech.bodies.moving()}
+    for jname, joint in mech.joints.items():
+        base = f"mechanism.joints.{jname}.connects"
+        ends = []
+        for i, ref in enumerate(joint.connects):
+            bname, _, pname = ref.partition(".")
+            ends.append(bname)
+            body = bodies.get(bname)
+            if body is None:
+                err(f"{base}.{i}", f"unknown body {show(bname)} (bodies: {_names(bodies)})")
+            elif pname not in body.points:
+                err(
+                    f"{base}.{i}",
+                    f"body {show(bname)} has no point {show(pname)} "
+                    f"(its points: {_names(body.points)})",
+                )
+        if ends[0] == ends[1]:
+            err(base, f"a joint must connect two different bodies, got {show(ends[0])} twice")
+    joints = mech.joints
+    for mid, hint in mech.assembly.items():
+        base = f"mechanism.assembly.{mid}"
+        if mid not in joints:
+            err(base, f"unknown joint {show(mid)} (joints: {_names(joints)})")
+        if hint.left_of is not None:
+            for i, jn in enumerate(hint.left_of):
+                if jn not in joints:
+                    err(
+                        f"{base}.left_of.{i}",
+                        f"unknown joint {show(jn)} (joints: {_names(joints)})",
+                    )
+                elif jn == mid:
+                    err(f"{base}.left_of.{i}", f"the line must join two other joints than {mid}")
+            if hint.left_of[0] == hint.left_of[1]:
+                err(
+                    f"{base}.left_of",
+                    f"must name two different joints, got {show(hint.left_of[0])} twice",
+                )
+    inp = mech.input
+    driver = joints.get(inp.joint)
+    if driver is None:
+        err("mechanism.input.joint", f"unknown joint {show(inp.joint)} (joints: {_names(joints)})")
+    else:
+        ends = [r.partition(".")[0] for r in driver.connects]
+        if driver.type != "revolute":
+            err(
+                "mechanism.input.joint",
+                f"the input joint must be revolute, {inp.joint} is {driver.type}",
+            )
+        elif GROUND not in ends:
+            err(
+                "mechanism.input.joint",
+                f"the input joint must connect ground, "
+                f"{inp.joint} connects {ends[0]} and {ends[1]}",
+            )
+    balance = spec.balance
+    for bname in balance.counterweights:
+        fld = f"balance.counterweights.{bname}"
+        if bname == GROUND:
+            err(fld, "ground is fixed: it cannot carry a counterweight")
+        elif bname not in bodies:
+            err(fld, f"unknown body {show(bname)} (bodies: {_names(bodies)})")
+    return diags
+
+
+# ---- stage 4: lowering ------------------------------------------------------------------------
+def _vec(p: list[float]) -> tuple[float, float]:
+    return (float(p[0]), float(p[1]))
+
+
+def _body(name: str, b: BodySpec) -> Body:
+    if b.inertia is not None:
+        inertia = b.inertia
+    else:
+        k = b.radius_of_gyration or 0.0
+        inertia = b.mass * k * k
+    points = tuple((n, _vec(p)) for n, p in b.points.items())
+    return Body(name, b.mass, _vec(b.com), inertia, points)
+
+
+def _lower(
+    spec: SpecV1, raw: dict[str, Any], file: str, smap: dict[str, tuple[int, int]]
+) -> LoadedSpec:
+    mech = spec.mechanism
+    moving = mech.bodies.moving()
+    ground = Body(
+        GROUND,
+        0.0,
+        (0.0, 0.0),
+        0.0,
+        tuple((n, _vec(p)) for n, p in mech.bodies.ground.points.items()),
+    )
+    bodies = [ground if name == GROUND else _body(name, moving[name]) for name in _order(raw)]
+    joints = []
+    for jname, j in mech.joints.items():
+        (ba, _, pa), (bb, _, pb) = (r.partition(".") for r in j.connects)
+        if isinstance(j, PrismaticJoint):
+            joints.append(Joint(jname, "prismatic", ba, pa, bb, pb, j.axis))
+        else:
+            joints.append(Joint(jname, "revolute", ba, pa, bb, pb))
+    inp_joint = mech.joints[mech.input.joint]
+    ends = [r.partition(".")[0] for r in inp_joint.connects]
+    driven = ends[1] if ends[0] == GROUND else ends[0]
+    hints = []
+    for mid, h in mech.assembly.items():
+        if h.left_of is not None:
+            hints.append(AssemblyHint(mid, 1, (h.left_of[0], h.left_of[1])))
+        else:
+            hints.append(AssemblyHint(mid, 1 if h.along_guide == "ahead" else -1))
+    mechanism = Mechanism(
+        name=spec.name,
+        bodies=tuple(bodies),
+        joints=tuple(joints),
+        input=InputMotion(mech.input.joint, driven, mech.input.angle, mech.input.speed),
+        assembly=tuple(hints),
+        source_file=file,
+        source_map=smap,
+    )
+    balance = BalanceConfig(
+        strategy=spec.balance.strategy,
+        counterweights=tuple(
+            CounterweightRequest(body, c.radius, c.mass, c.radius_of_gyration)
+            for body, c in spec.balance.counterweights.items()
+        ),
+    )
+    tol = spec.verify.tolerances
+    defaults = Tolerances()
+    tolerances = Tolerances(
+        **{
+            f: (getattr(tol, f) if getattr(tol, f) is not None else getattr(defaults, f))
+            for f in type(tol).model_fields
+        }
+    )
+    verify = VerifyConfig(spec.verify.cycles, spec.verify.samples, tolerances)
+    return LoadedSpec(
+        path=file,
+        name=spec.name,
+        description=spec.description,
+        mechanism=mechanism,
+        balance=balance,
+        verify=verify,
+        source_map=smap,
+        inputs=_inputs(spec, raw, tolerances),
+    )
+
+
+def _order(raw: dict[str, Any]) -> list[str]:
+    """Body names in file order (ground is a declared field, the others are extras)."""
+    return list(raw["mechanism"]["bodies"])
+
+
+def _inputs(spec: SpecV1, raw: dict[str, Any], tolerances: Tolerances) -> dict[str, Any]:
+    """The spec as plain data: quantities as SI floats, defaults filled in, absent
+    optional fields left out, mappings in file order."""
+    data = spec.model_dump(mode="python", exclude_none=True)
+    bodies = data["mechanism"]["bodies"]
+    data["mechanism"]["bodies"] = {name: bodies[name] for name in _order(raw)}
+    data["verify"]["tolerances"] = {
+        f: getattr(tolerances, f) for f in type(spec.verify.tolerances).model_fields
+    }
+    return data
+
+
+# ---- entry points -------------------------------------------------------------------------------
+def _sorted(diags: list[Diagnostic]) -> list[Diagnostic]:
+    return sorted(diags, key=lambda d: (d.line, d.column))
+
+
+def load_text(text: str, path: str) -> LoadedSpec:
+    """Load a spec from its text; `path` names it in diagnostics. Raises `SpecError`
+    (all problems found, one diagnostic each) and nothing else on a bad spec."""
+    data, walker = _parse(text, path)
+    spec, diags = _validate(data, path, walker.smap, walker.bad)
+    diags = walker.diags + diags
+    if diags or spec is None:
+        raise SpecError(_sorted(diags) or [Diagnostic(path, 1, 1, "", "invalid spec")])
+    problems = _check(spec, path, walker.smap)
+    if problems:
+        raise SpecError(_sorted(problems))
+    return _lower(spec, data, path, walker.smap)
+
+
+def load_spec(path: str) -> LoadedSpec:
+    """Load the spec file at `path` (UTF-8)."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except UnicodeDecodeError as e:
+        raise SpecError([Diagnostic(path, 1, 1, "", f"not UTF-8 text: {e.reason}")]) from None
+    except OSError as e:
+        raise SpecError(
+            [Diagnostic(path, 1, 1, "", f"cannot read the spec: {e.strerror}")]
+        ) from None
+    return load_text(text, path)
