@@ -1,0 +1,318 @@
+"""design.json: the machine-readable record of a compiled design.
+
+Byte-deterministic: dicts are built in a fixed order and dumped without sorting (the order
+is the document's reading order), every float goes through `_num` (12 significant digits,
+no -0) and figures that are round-off of the kinematic model are written as bounds, so the
+file does not change between runs, hash seeds or machines. Drake's own verification
+figures are written by `balance verify`, not here; only its tolerances are echoed.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping
+from dataclasses import fields
+from typing import Any
+
+from compiler.emit.report import (
+    ROUNDOFF_RELATIVE,
+    TOOL,
+    CompileResultLike,
+    Figures,
+    at_roundoff,
+    figures,
+    one_turn,
+    tool_version,
+)
+from compiler.ir.derivation import Derivation
+from compiler.ir.mechanism import Mechanism
+from compiler.kinematics import solve
+
+SCHEMA_VERSION = 1
+SIGNIFICANT = 12
+# Round-off relative to the figure's own scale: digits below it are not printed (a value
+# 1e-8 of the original peak keeps 4 digits, one at 1e-3 keeps 9).
+NOISE_RELATIVE = 1e-12
+
+Json = dict[str, Any]
+
+
+def _num(value: float, digits: int = SIGNIFICANT) -> float:
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"non-finite number {v!r} cannot be written to JSON")
+    r = float(f"{v:.{digits}g}")
+    return 0.0 if r == 0 else r
+
+
+def _len(value: float, scale: float) -> float:
+    """A length or angle: values below 1e-12 of `scale` are round-off, written as 0."""
+    return 0.0 if abs(value) <= NOISE_RELATIVE * scale else _num(value)
+
+
+def _vec(p: tuple[float, float] | complex, scale: float) -> list[float]:
+    x, y = (p.real, p.imag) if isinstance(p, complex) else p
+    return [_len(x, scale), _len(y, scale)]
+
+
+def _angle(a: float) -> float:
+    """Wrapped to (-pi, pi], so that a body along -x does not flip between +pi and -pi."""
+    w = math.remainder(a, 2.0 * math.pi)
+    if w <= -math.pi + NOISE_RELATIVE:
+        w += 2.0 * math.pi
+    return _len(w, 1.0)
+
+
+def _plain(value: Any, where: str = "inputs") -> Any:
+    """Spec data (already SI, plain) -> JSON values, key order kept."""
+    if isinstance(value, Mapping):
+        out: Json = {}
+        for k, v in value.items():
+            if not isinstance(k, str):
+                raise TypeError(f"{where}: key {k!r} is not a string")
+            out[k] = _plain(v, f"{where}.{k}")
+        return out
+    if isinstance(value, list | tuple):
+        return [_plain(v, f"{where}[{i}]") for i, v in enumerate(value)]
+    if isinstance(value, bool) or value is None or isinstance(value, str):
+        return value
+    if isinstance(value, int):
+        return value
+    if isinstance(value, float):
+        return _num(value)
+    raise TypeError(f"{where}: cannot write {type(value).__name__} to JSON")
+
+
+def _length_scale(mech: Mechanism) -> float:
+    s = max((math.hypot(*p) for b in mech.bodies for _, p in b.points), default=1.0)
+    return s if s > 0 else 1.0
+
+
+def _topology(mech: Mechanism, scale: float) -> Json:
+    bodies = [
+        {
+            "name": b.name,
+            "mass": _num(b.mass),
+            "com": _vec(b.com, scale),
+            "inertia": _num(b.inertia),
+            "radius_of_gyration": _num(b.radius_of_gyration),
+            "points": {n: _vec(p, scale) for n, p in b.points},
+        }
+        for b in mech.bodies
+    ]
+    joints = []
+    for j in mech.joints:
+        row: Json = {
+            "name": j.name,
+            "kind": j.kind,
+            "body_a": j.body_a,
+            "point_a": j.point_a,
+            "body_b": j.body_b,
+            "point_b": j.point_b,
+        }
+        if j.kind == "prismatic":
+            row["axis_angle"] = _angle(j.axis_angle)
+        joints.append(row)
+    dyads = [
+        {
+            "kind": d.kind,
+            "link": d.link,
+            "other": d.other,
+            "joint_link": d.joint_link,
+            "middle": d.middle,
+            "joint_other": d.joint_other,
+            "mode": d.mode,
+        }
+        for d in mech.dyads
+    ]
+    return {
+        "bodies": bodies,
+        "joints": joints,
+        "input": {
+            "joint": mech.input.joint,
+            "body": mech.input.body,
+            "angle0": _num(mech.input.angle0),
+            "speed": _num(mech.input.speed),
+        },
+        "dyads": dyads,
+        "cut_joints": list(mech.cut_joints),
+        "mobility": mech.mobility,
+    }
+
+
+def _initial_configuration(mech: Mechanism, scale: float) -> Json:
+    motion = solve(mech, mech.input.angle0)
+    poses = []
+    for b in mech.bodies:
+        bm = motion[b.name]
+        poses.append(
+            {
+                "body": b.name,
+                "origin": _vec(complex(bm.origin[0]), scale),
+                "angle": _angle(float(bm.angle[0])),
+            }
+        )
+    joints = []
+    for j in mech.joints:
+        bm = motion[j.body_b]
+        p = mech.body(j.body_b).point(j.point_b)
+        pos, _, _ = bm.point(complex(p[0], p[1]))
+        joints.append({"joint": j.name, "position": _vec(complex(pos[0]), scale)})
+    return {"input_angle": _num(mech.input.angle0), "poses": poses, "joints": joints}
+
+
+def _design(derivation: Derivation, balanced: Mechanism, scale: float) -> Json:
+    values = []
+    for r in derivation.results:
+        rel: float | None = None
+        if r.paper is not None and r.paper != 0:
+            d = (r.value - r.paper) / abs(r.paper)
+            rel = 0.0 if abs(d) <= NOISE_RELATIVE else _num(d)
+        values.append(
+            {
+                "name": r.name,
+                "value": _num(r.value),
+                "unit": r.unit,
+                "meaning": r.meaning,
+                "paper": None if r.paper is None else _num(r.paper),
+                "relative_difference": rel,
+            }
+        )
+    counterweights = [
+        {
+            "name": c.name,
+            "body": c.body,
+            "position": _vec(c.position, scale),
+            "mass": _num(c.mass),
+            "inertia": _num(c.inertia),
+            "radius_of_gyration": _num(math.sqrt(c.inertia / c.mass)),
+            "radius": _num(c.radius),
+        }
+        for c in balanced.counterweights
+    ]
+    return {
+        "strategy": derivation.strategy,
+        "summary": derivation.summary,
+        "values": values,
+        "counterweights": counterweights,
+    }
+
+
+def _measured(value: float, scale: float, relative_to: str) -> float | Json:
+    """A figure of the kinematic model with only the digits above its round-off."""
+    if at_roundoff(value, scale):
+        return {"below": ROUNDOFF_RELATIVE, "relative_to": relative_to}
+    if scale <= 0:
+        return _num(value)
+    digits = min(SIGNIFICANT, int(math.floor(math.log10(abs(value) / (NOISE_RELATIVE * scale)))))
+    return _num(value, max(digits, 1))
+
+
+def _ratio(value: float) -> float | Json:
+    """balanced / original, with only the digits above round-off."""
+    if value <= ROUNDOFF_RELATIVE:
+        return {"below": ROUNDOFF_RELATIVE}
+    return _measured(value, 1.0, "")
+
+
+def _shaking_quantity(orig: Figures, bal: Figures, unit: str, name: str) -> Json:
+    scale = orig.peak
+    ref = f"shaking.{name}.original.peak"
+    ratio_peak = bal.peak / scale if scale > 0 else 0.0
+    ratio_rms = bal.rms / orig.rms if orig.rms > 0 else 0.0
+    return {
+        "unit": unit,
+        "original": {"peak": _num(orig.peak), "rms": _num(orig.rms)},
+        "balanced": {
+            "peak": _measured(bal.peak, scale, ref),
+            "rms": _measured(bal.rms, scale, ref),
+        },
+        "ratio": {"peak": _ratio(ratio_peak), "rms": _ratio(ratio_rms)},
+        "balanced_at_roundoff": at_roundoff(bal.peak, scale),
+    }
+
+
+def _shaking(result: CompileResultLike) -> Json:
+    samples = max(result.spec.verify.samples, 2)
+    sweep = one_turn(result.original, result.balanced, samples, endpoint=False)
+    return {
+        "model": "kinematic, constant input speed, no gravity (compiler.kinematics)",
+        "samples_per_turn": samples,
+        "moment_about": [0.0, 0.0],
+        "force": _shaking_quantity(
+            figures(sweep.force_original), figures(sweep.force_balanced), "N", "force"
+        ),
+        "moment": _shaking_quantity(
+            figures(sweep.moment_original), figures(sweep.moment_balanced), "N m", "moment"
+        ),
+    }
+
+
+def _verification(result: CompileResultLike) -> Json:
+    v = result.spec.verify
+    tol = v.tolerances
+    return {
+        "cycles": v.cycles,
+        "samples": v.samples,
+        "tolerances": {f.name: _plain(getattr(tol, f.name)) for f in fields(tol)},
+    }
+
+
+def design_document(result: CompileResultLike) -> Json:
+    """The design record as plain JSON data, in reading order."""
+    spec = result.spec
+    scale = _length_scale(result.original)
+    comparisons = [
+        {
+            "reference": c.reference,
+            "printed": c.printed,
+            "derived": c.derived,
+            "agrees": c.agrees,
+            "note": c.note,
+        }
+        for c in result.derivation.comparisons
+    ]
+    return {
+        "tool": {"name": TOOL, "version": tool_version()},
+        "schema_version": SCHEMA_VERSION,
+        "spec": {
+            "name": spec.name,
+            "description": spec.description,
+            "inputs": _plain(spec.inputs),
+        },
+        "topology": _topology(result.original, scale),
+        "initial_configuration": _initial_configuration(result.balanced, scale),
+        "design": _design(result.derivation, result.balanced, scale),
+        "comparisons": comparisons,
+        "shaking": _shaking(result),
+        "verification": _verification(result),
+    }
+
+
+def _dumps(value: Any, indent: str = "") -> str:
+    """json.dumps(indent=2) layout, except that arrays of scalars (coordinates) stay on one
+    line. Scalars and keys go through json.dumps itself (ASCII only, no NaN)."""
+    inner = indent + "  "
+    if isinstance(value, dict):
+        if not value:
+            return "{}"
+        items = [f"{inner}{_scalar(k)}: {_dumps(v, inner)}" for k, v in value.items()]
+        return "{\n" + ",\n".join(items) + "\n" + indent + "}"
+    if isinstance(value, list):
+        if all(not isinstance(v, dict | list) for v in value):
+            return "[" + ", ".join(_scalar(v) for v in value) + "]"
+        return "[\n" + ",\n".join(inner + _dumps(v, inner) for v in value) + "\n" + indent + "]"
+    return _scalar(value)
+
+
+def _scalar(value: Any) -> str:
+    return json.dumps(value, ensure_ascii=True, allow_nan=False)
+
+
+def render_design(result: CompileResultLike) -> str:
+    """design.json text: 2-space indent, ASCII only, trailing newline."""
+    return _dumps(design_document(result)) + "\n"
+
+
+__all__ = ["design_document", "render_design"]

@@ -1,0 +1,112 @@
+"""What the derivation (LaTeX) and design (JSON) emitters read from a compile result, and
+the one-turn sweep of the kinematic model that both report.
+
+The emitters are written against `CompileResult` of `compiler.pipeline`; they depend only
+on the four attributes below (a structural Protocol), so they neither import the pipeline
+nor care whether the result is the pipeline's own dataclass or a test's stand-in.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from importlib import metadata
+from pathlib import Path
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from compiler.ir.derivation import Derivation
+from compiler.ir.mechanism import Mechanism
+from compiler.kinematics import inertial, solve
+from compiler.spec.config import LoadedSpec
+
+R = NDArray[np.float64]
+
+TOOL = "balance-compiler"
+
+# A balanced figure below this fraction of the original's peak is round-off of the kinematic
+# model (double precision, a handful of terms of size |f|: ~1e-15 relative), not a residual
+# of the design; emitters report it as a bound, never as digits that change between machines.
+ROUNDOFF_RELATIVE = 1e-9
+
+
+class CompileResultLike(Protocol):
+    """Structural view of `compiler.pipeline.CompileResult`."""
+
+    @property
+    def spec(self) -> LoadedSpec: ...
+
+    @property
+    def original(self) -> Mechanism: ...  # decomposed, no counterweights
+
+    @property
+    def balanced(self) -> Mechanism: ...  # the same plus the counterweights
+
+    @property
+    def derivation(self) -> Derivation: ...
+
+
+@dataclass(frozen=True)
+class ShakingSweep:
+    """Shaking force magnitude |f| (N) and shaking moment about the world origin (N m) of
+    the original and the balanced mechanism over one input turn, at the spec's constant
+    input speed, no gravity (`compiler.kinematics.inertial`)."""
+
+    turn: R  # input angle travelled since angle0, rad, 0 .. 2 pi (sign of the speed ignored)
+    force_original: R
+    force_balanced: R
+    moment_original: R
+    moment_balanced: R
+
+
+def one_turn(
+    original: Mechanism, balanced: Mechanism, samples: int, endpoint: bool
+) -> ShakingSweep:
+    """`samples` input angles over one turn from angle0, in the direction of the input speed;
+    `endpoint=True` closes the curve (plots), False samples the period uniformly (RMS)."""
+    if samples < 2:
+        raise ValueError("a sweep needs at least two samples")
+    turn = np.linspace(0.0, 2.0 * math.pi, samples, endpoint=endpoint)
+    direction = -1.0 if original.input.speed < 0 else 1.0
+    theta = original.input.angle0 + direction * turn
+    io = inertial(original, solve(original, theta))
+    ib = inertial(balanced, solve(balanced, theta))
+    return ShakingSweep(
+        turn=turn,
+        force_original=np.abs(io.force),
+        force_balanced=np.abs(ib.force),
+        moment_original=np.asarray(io.moment, dtype=np.float64),
+        moment_balanced=np.asarray(ib.moment, dtype=np.float64),
+    )
+
+
+@dataclass(frozen=True)
+class Figures:
+    peak: float  # max |x| over the samples
+    rms: float  # root mean square over the samples
+
+
+def figures(values: R) -> Figures:
+    v = np.asarray(values, dtype=np.float64)
+    return Figures(peak=float(np.max(np.abs(v))), rms=float(np.sqrt(np.mean(v * v))))
+
+
+def at_roundoff(value: float, reference: float) -> bool:
+    """True when `value` is round-off relative to `reference` (see ROUNDOFF_RELATIVE)."""
+    return abs(value) <= ROUNDOFF_RELATIVE * abs(reference)
+
+
+def tool_version() -> str:
+    """The installed distribution's version; from the source tree (PYTHONPATH), the version
+    pyproject.toml declares."""
+    try:
+        return metadata.version(TOOL)
+    except metadata.PackageNotFoundError:
+        pyproject = Path(__file__).resolve().parents[2] / "pyproject.toml"
+        try:
+            return str(tomllib.loads(pyproject.read_text(encoding="utf-8"))["project"]["version"])
+        except (OSError, KeyError, tomllib.TOMLDecodeError):
+            return "unknown"
