@@ -1,0 +1,622 @@
+"""derivation.tex: the derivation of a balanced design as a standalone LaTeX document.
+
+Escape by default: the template environment's `finalize` runs `latex_escape` on every
+value it prints, except `Tex` values, which are LaTeX this module produced itself (sympy
+printer output, symbol names the passes built with `latex_symbol`, numbers from `fmt`,
+TikZ coordinates). Plain text from the spec or the derivation can therefore never reach
+the document unescaped, whatever the template does. Expressions are printed here, with
+`DerivationPrinter`, never in the template; the template holds the document's layout and
+the TikZ/pgfplots drawing vocabulary, and only loops over what this module prepares.
+
+Output is byte-deterministic: no dates, every number through `fmt`, and the plotted data
+quantised to 1e-6 of each curve's scale, so round-off of the kinematic model (the balanced
+shaking force of a force-balanced mechanism) is drawn as zero, not as machine noise.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from functools import cache
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import jinja2
+import numpy as np
+import sympy as sp
+from sympy.core.function import AppliedUndef
+from sympy.printing.latex import LatexPrinter
+
+from compiler.emit.escape import fmt, latex_escape
+from compiler.emit.report import (
+    ROUNDOFF_RELATIVE,
+    CompileResultLike,
+    Figures,
+    ShakingSweep,
+    at_roundoff,
+    figures,
+    one_turn,
+    tool_version,
+)
+from compiler.emit.templates import environment
+from compiler.ir.derivation import Derivation, Equation, SymbolInfo
+from compiler.ir.mechanism import GROUND, Body, Mechanism
+from compiler.kinematics import Motion, solve
+
+TEMPLATE = "derivation.tex.j2"
+PLOT_SAMPLES = 145  # one point every 2.5 degrees of input angle, both ends included
+DIGITS = 6  # significant digits of the numbers a reader reads (design.json keeps 12)
+
+
+class Tex(str):
+    """LaTeX source produced by this module: printed verbatim by the template."""
+
+
+def _finalize(value: object) -> str:
+    if isinstance(value, Tex):
+        return value
+    if isinstance(value, str):
+        return latex_escape(value)
+    if isinstance(value, bool) or not isinstance(value, int):
+        # floats must go through `number` (fmt) here, not be str()-ed by the template
+        raise TypeError(f"the LaTeX template cannot print a {type(value).__name__} directly")
+    return str(value)
+
+
+_SOURCE_TEMPLATES = Path(__file__).resolve().parents[2] / "templates"
+
+
+@cache
+def _environment() -> jinja2.Environment:
+    """The shared environment with LaTeX-friendly delimiters (`<< >>`, `<% %>`, `<# #>`:
+    braces are LaTeX's own) and escape-by-default."""
+    base = environment()
+    loader = base.loader
+    try:
+        resources.files("compiler.templates")
+    except ModuleNotFoundError:
+        # Run from the source tree (PYTHONPATH), where `templates/` is not the package
+        # `compiler.templates` (that mapping is made by the installed distribution).
+        loader = jinja2.FileSystemLoader(str(_SOURCE_TEMPLATES))
+    return base.overlay(
+        block_start_string="<%",
+        block_end_string="%>",
+        variable_start_string="<<",
+        variable_end_string=">>",
+        comment_start_string="<#",
+        comment_end_string="#>",
+        finalize=_finalize,
+        loader=loader,
+    )
+
+
+# ---- numbers and units ----------------------------------------------------------------
+
+
+def math_number(value: float, digits: int = DIGITS) -> str:
+    """`fmt` digits as math-mode source, scientific notation as a \\times 10^{e}."""
+    s = fmt(value, digits)
+    if "e" not in s:
+        return s
+    mant, exp = s.split("e")
+    if mant in ("1", "-1"):
+        return f"{mant[:-1]}10^{{{exp}}}"
+    return f"{mant}\\times 10^{{{exp}}}"
+
+
+def number(value: float, digits: int = DIGITS) -> Tex:
+    """A number for text mode (in $...$)."""
+    return Tex(f"${math_number(value, digits)}$")
+
+
+def vector(p: tuple[float, float], digits: int = DIGITS) -> Tex:
+    return Tex(f"$({fmt(p[0], digits)},\\ {fmt(p[1], digits)})$")
+
+
+_UNIT_TOKEN = re.compile(r"([A-Za-z]+)(?:\^(-?[0-9]+))?")
+
+
+def math_unit(text: str) -> str | None:
+    """SI unit in the derivation's plain notation ("kg m^2", "rad/s", "N m") as upright
+    math source; None for an empty unit or one outside that grammar."""
+    out = []
+    for i, group in enumerate(text.split("/")):
+        tokens = group.split()
+        if not tokens:
+            return None
+        parts = []
+        for tok in tokens:
+            m = _UNIT_TOKEN.fullmatch(tok)
+            if m is None:
+                return None
+            parts.append(m.group(1) + (f"^{{{m.group(2)}}}" if m.group(2) else ""))
+        out.append(("/" if i else "") + r"\,".join(parts))
+    return "\\mathrm{" + "".join(out) + "}"
+
+
+def unit(text: str) -> Tex:
+    """A unit for text mode; one outside the grammar of `math_unit` is escaped text."""
+    if not text:
+        return Tex("")
+    m = math_unit(text)
+    return Tex(f"${m}$") if m is not None else Tex(latex_escape(text))
+
+
+# ---- expressions ----------------------------------------------------------------------
+
+_IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+
+
+class DerivationPrinter(LatexPrinter):
+    """sympy's LaTeX printer with the derivation's own notation: a symbol (or an undefined
+    function of time) whose name is in the symbol table prints as its `SymbolInfo.latex`;
+    any other name is escaped, so no symbol name can inject LaTeX."""
+
+    def __init__(self, symbols: Iterable[SymbolInfo], settings: Mapping[str, Any] | None = None):
+        super().__init__(dict(settings or {}))
+        self._names = {s.symbol.name: s.latex for s in symbols}
+
+    def _print_Symbol(self, expr: sp.Symbol, style: str = "plain") -> str:
+        tex = self._names.get(expr.name)
+        if tex is not None:
+            return tex
+        if _IDENTIFIER.fullmatch(expr.name):
+            return str(super()._print_Symbol(expr, style=style))
+        return rf"\text{{{latex_escape(expr.name)}}}"
+
+    def _print_Function(self, expr: sp.Function, exp: Any = None) -> str:
+        if not isinstance(expr, AppliedUndef):
+            return str(super()._print_Function(expr, exp))
+        name = expr.func.__name__
+        head = self._names.get(name) or rf"\operatorname{{{latex_escape(name)}}}"
+        args = ", ".join(str(self._print(a)) for a in expr.args)
+        tex = rf"{head}\left({args}\right)"
+        return rf"{tex}^{{{exp}}}" if exp is not None else tex
+
+    def equation(self, eq: Equation) -> Tex:
+        return Tex(f"{self.doprint(eq.lhs)} = {self.doprint(eq.rhs)}")
+
+
+# ---- the document's parts -------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Condition:
+    tex: Tex
+    label: str
+
+
+def _solved_conditions(derivation: Derivation, printer: DerivationPrinter) -> list[_Condition]:
+    """The last equation of the derivation for each tabulated unknown (lhs a symbol with a
+    value), with its rhs evaluated on the symbol table's values as a check."""
+    info = {s.symbol.name: s for s in derivation.symbols}
+    values = {s.symbol: s.value for s in derivation.symbols if s.value is not None}
+    last: dict[str, Equation] = {}
+    for step in derivation.steps:
+        for eq in step.equations:
+            if isinstance(eq.lhs, sp.Symbol) and eq.lhs.name in info:
+                if info[eq.lhs.name].value is not None:
+                    last.pop(eq.lhs.name, None)
+                    last[eq.lhs.name] = eq
+    out = []
+    for name, eq in last.items():
+        si = info[name]
+        assert si.value is not None
+        tex = printer.equation(eq)
+        rhs_value: float | None = None
+        if not isinstance(eq.rhs, sp.Symbol) and eq.rhs.free_symbols <= set(values):
+            try:
+                rhs_value = float(eq.rhs.xreplace(values))  # type: ignore[arg-type]
+            except (TypeError, ValueError):
+                rhs_value = None
+        shown = si.value if rhs_value is None else rhs_value
+        u = math_unit(si.unit) if si.unit else None
+        quantity = math_number(shown) + (rf"\ {u}" if u else "")
+        if rhs_value is not None and not math.isclose(rhs_value, si.value, rel_tol=1e-9):
+            quantity += rf"\quad\text{{(symbol table: }}{math_number(si.value)}\text{{)}}"
+        out.append(_Condition(Tex(f"{tex} = {quantity}"), eq.label))
+    return out
+
+
+def _points_text(body: Body) -> Tex:
+    return Tex(
+        "; ".join(f"{latex_escape(n)}\\,{vector(p)}" for n, p in body.points) if body.points else ""
+    )
+
+
+def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, object]:
+    bodies = [
+        {
+            "name": b.name,
+            "mass": number(b.mass) if not b.is_ground else Tex("--"),
+            "com": vector(b.com) if not b.is_ground else Tex("--"),
+            "gyration": number(b.radius_of_gyration) if not b.is_ground else Tex("--"),
+            "points": _points_text(b),
+        }
+        for b in original.bodies
+    ]
+    joints = []
+    for j in original.joints:
+        axis = (
+            Tex(f"axis {number(math.degrees(j.axis_angle))}$^\\circ$")
+            if j.kind == "prismatic"
+            else Tex("")
+        )
+        joints.append(
+            {
+                "name": j.name,
+                "kind": j.kind,
+                "a": f"{j.body_a}.{j.point_a}",
+                "b": f"{j.body_b}.{j.point_b}",
+                "axis": axis,
+            }
+        )
+    counterweights = [
+        {
+            "name": c.name,
+            "body": c.body,
+            "position": vector(c.position),
+            "mass": number(c.mass),
+            "radius": number(c.radius),
+            "gyration": number(math.sqrt(c.inertia / c.mass)),
+        }
+        for c in balanced.counterweights
+    ]
+    dyads = [
+        {
+            "kind": d.kind,
+            "link": d.link,
+            "other": d.other,
+            "joints": f"{d.joint_link}, {d.middle}, {d.joint_other}",
+            "middle": d.middle,
+            "mode": Tex(f"${d.mode:+d}$"),
+        }
+        for d in original.dyads
+    ]
+    inp = original.input
+    return {
+        "bodies": bodies,
+        "joints": joints,
+        "counterweights": counterweights,
+        "dyads": dyads,
+        "cut_joints": ", ".join(original.cut_joints) or "none",
+        "mobility": original.mobility,
+        "input": {
+            "joint": inp.joint,
+            "body": inp.body,
+            "angle0": number(math.degrees(inp.angle0)),
+            "speed": number(inp.speed),
+            "rev": number(inp.speed / (2.0 * math.pi)),
+        },
+    }
+
+
+def _rel_difference(value: float, paper: float | None) -> Tex:
+    if paper is None:
+        return Tex("--")
+    if paper == 0:
+        return Tex("--") if value == 0 else Tex(r"$\infty$")
+    d = (value - paper) / abs(paper)
+    return number(0.0 if abs(d) < 1e-12 else d, 3)
+
+
+# ---- the schematic --------------------------------------------------------------------
+
+
+def _coord(z: complex) -> Tex:
+    """TikZ coordinate in metres (the picture's unit vectors carry the scale); round-off
+    below a micrometre is dropped, so noise cannot change the file."""
+    return Tex(f"({fmt(_snap(z.real), 6)},{fmt(_snap(z.imag), 6)})")
+
+
+def _snap(x: float) -> float:
+    return 0.0 if abs(x) < 1e-9 else round(x, 6)
+
+
+@dataclass(frozen=True)
+class _Sketch:
+    name: str
+    bars: list[Tex]  # TikZ paths, drawn as links
+    plates: list[Tex]  # closed paths: bodies with three or more points
+    arms: list[Tex]  # counterweight arms
+    pivots: list[Tex]  # ground pivot positions
+    guides: list[Tex]  # slider guide segments
+    sliders: list[dict[str, Tex]]  # at, rotate
+    pins: list[Tex]  # revolute joint positions
+    discs: list[dict[str, Tex]]  # counterweights: at, radius
+    labels: list[dict[str, object]]  # at, options (TikZ node options), text
+    driver: dict[str, Tex]  # the input joint: at, start, end (arrow arc, degrees)
+    com: Tex  # the whole mechanism's centre of mass
+
+
+def _world(motion: Motion, body: str, p: tuple[float, float]) -> complex:
+    pos, _, _ = motion[body].point(complex(p[0], p[1]))
+    return complex(pos[0])
+
+
+def _sketch_points(mech: Mechanism, motion: Motion) -> list[complex]:
+    pts = [_world(motion, b.name, p) for b in mech.bodies for _, p in b.points]
+    pts += [_world(motion, c.body, c.position) for c in mech.counterweights]
+    return pts
+
+
+def _anchor_away(direction: complex) -> Tex:
+    """Node options placing a label on the `direction` side of its point."""
+    if abs(direction) < 1e-12:
+        direction = 1j
+    deg = round(math.degrees(math.atan2(-direction.imag, -direction.real)))
+    return Tex(f"anchor={deg % 360}")
+
+
+def _sketch(mech: Mechanism, motion: Motion, disc_scale: float) -> _Sketch:
+    bars: list[Tex] = []
+    plates: list[Tex] = []
+    labels: list[dict[str, object]] = []
+    sliders: list[dict[str, Tex]] = []
+    guides: list[Tex] = []
+    slider_bodies = {j.body_b for j in mech.joints if j.kind == "prismatic"}
+    joint_at = {
+        j.name: _world(motion, j.body_b, mech.body(j.body_b).point(j.point_b)) for j in mech.joints
+    }
+    centre = sum(joint_at.values(), 0j) / max(len(joint_at), 1)
+    drawn = {
+        b.name: [_world(motion, b.name, p) for _, p in b.points]
+        for b in mech.moving_bodies
+        if b.name not in slider_bodies and len(b.points) > 1
+    }
+    mids = {name: sum(world, 0j) / len(world) for name, world in drawn.items()}
+    for name, world in drawn.items():
+        path = " -- ".join(_coord(z) for z in world)
+        mid = mids[name]
+        if len(world) > 2:
+            plates.append(Tex(path + " -- cycle"))
+            labels.append({"at": _coord(mid), "options": Tex("anchor=center"), "text": name})
+            continue
+        bars.append(Tex(path))
+        # beside the bar, on the side away from the nearest other bar (else from the centre)
+        others = [z for n, z in mids.items() if n != name]
+        ref = min(others, key=lambda z: (abs(z - mid), z.real, z.imag)) if others else centre
+        n = 1j * (world[1] - world[0])
+        if ((mid - ref) * n.conjugate()).real < 0:
+            n = -n
+        labels.append({"at": _coord(mid), "options": _anchor_away(n), "text": name})
+    for j in mech.joints:
+        if j.kind != "prismatic":
+            continue
+        slider = j.body_b
+        at = _world(motion, slider, mech.body(slider).point(j.point_b))
+        a = motion[j.body_a]
+        angle = float(a.angle[0]) + j.axis_angle
+        u = complex(math.cos(angle), math.sin(angle))
+        g = _world(motion, j.body_a, mech.body(j.body_a).point(j.point_a))
+        s = ((at - g) * u.conjugate()).real
+        lo, hi = min(0.0, s) - 0.05, max(0.0, s) + 0.05
+        guides.append(Tex(f"{_coord(g + lo * u)} -- {_coord(g + hi * u)}"))
+        rot = math.degrees(angle)
+        sliders.append({"at": _coord(at), "rotate": Tex(fmt(round(rot, 6), 6))})
+        labels.append(
+            {"at": _coord(at), "options": Tex("anchor=north, yshift=-3mm"), "text": slider}
+        )
+    pins = []
+    pivots = []
+    for j in mech.joints:
+        if j.kind != "revolute":
+            continue
+        at = joint_at[j.name]
+        pins.append(_coord(at))
+        if GROUND in (j.body_a, j.body_b):
+            pivots.append(_coord(at))
+            # above the pivot's triangle, on the outer side
+            side = "south east" if (at - centre).real < 0 else "south west"
+            opts = Tex(f"anchor={side}")
+        else:
+            opts = _anchor_away(at - centre)
+        labels.append({"at": _coord(at), "options": opts, "text": j.name})
+    arms = []
+    discs = []
+    m_max = max((c.mass for c in mech.counterweights), default=1.0)
+    for c in mech.counterweights:
+        body = mech.body(c.body)
+        at = _world(motion, c.body, c.position)
+        anchors = [_world(motion, c.body, p) for _, p in body.points]
+        near = min(anchors, key=lambda z: (abs(z - at), z.real, z.imag))
+        arms.append(Tex(f"{_coord(near)} -- {_coord(at)}"))
+        # disc area proportional to mass
+        r_mm = disc_scale * math.sqrt(c.mass / m_max)
+        discs.append({"at": _coord(at), "radius": Tex(fmt(round(r_mm, 3), 4) + "mm")})
+    total = 0j
+    mass = 0.0
+    for b in mech.moving_bodies:
+        total += b.mass * _world(motion, b.name, b.com)
+        mass += b.mass
+        for c in b.counterweights:
+            total += c.mass * _world(motion, b.name, c.position)
+            mass += c.mass
+    inp = mech.joint(mech.input.joint)
+    # the arrow of the input's sense of rotation, on the side of the pivot behind the link
+    behind = round(math.degrees(float(motion[mech.input.body].angle[0]))) + 110
+    turn = 90 if mech.input.speed >= 0 else -90
+    start, end = (behind, behind + turn) if turn > 0 else (behind - turn, behind)
+    driver = {
+        "at": _coord(joint_at[inp.name]),
+        "start": Tex(str(start)),
+        "end": Tex(str(end)),
+    }
+    return _Sketch(
+        name=mech.name,
+        bars=bars,
+        plates=plates,
+        arms=arms,
+        pivots=pivots,
+        guides=guides,
+        sliders=sliders,
+        pins=pins,
+        discs=discs,
+        labels=labels,
+        driver=driver,
+        com=_coord(total / mass if mass > 0 else 0j),
+    )
+
+
+def _schematic(original: Mechanism, balanced: Mechanism) -> dict[str, object]:
+    mo = solve(original, original.input.angle0)
+    mb = solve(balanced, balanced.input.angle0)
+    pts = _sketch_points(original, mo) + _sketch_points(balanced, mb)
+    xs = [z.real for z in pts]
+    ys = [z.imag for z in pts]
+    width = max(max(xs) - min(xs), 1e-3)
+    height = max(max(ys) - min(ys), 1e-3)
+    # both pictures at one scale, each fitting a half-width column (about 7 cm x 6 cm)
+    cm_per_m = round(min(6.5 / width, 5.5 / height), 4)
+    margin = 0.7 / cm_per_m  # 7 mm around the drawing, for pivots, discs and labels
+    lo = complex(min(xs) - margin, min(ys) - margin)
+    hi = complex(max(xs) + margin, max(ys) + margin)
+    return {
+        "unit": Tex(fmt(cm_per_m, 6) + "cm"),
+        "box": Tex(f"{_coord(lo)} rectangle {_coord(hi)}"),
+        "original": _sketch(original, mo, 3.0),
+        "balanced": _sketch(balanced, mb, 3.0),
+    }
+
+
+# ---- the plots ------------------------------------------------------------------------
+
+
+def _curve(x_deg: np.ndarray, y: np.ndarray, scale: float) -> Tex:
+    """pgfplots coordinates, y quantised to 1e-6 of the curve's scale."""
+    q = 10.0 ** (math.floor(math.log10(scale)) - 5) if scale > 0 else 1.0
+    pts = []
+    for xd, yv in zip(x_deg, y, strict=True):
+        yq = round(float(yv) / q) * q
+        pts.append(f"({fmt(round(float(xd), 6), 6)},{fmt(yq, 8)})")
+    lines = [" ".join(pts[i : i + 6]) for i in range(0, len(pts), 6)]
+    return Tex("\n    ".join(lines))
+
+
+def _plots(sweep: ShakingSweep) -> dict[str, object]:
+    x = np.degrees(sweep.turn)
+    fscale = float(max(np.max(sweep.force_original), np.max(sweep.force_balanced)))
+    mscale = float(
+        max(np.max(np.abs(sweep.moment_original)), np.max(np.abs(sweep.moment_balanced)))
+    )
+    return {
+        "force_original": _curve(x, sweep.force_original, fscale),
+        "force_balanced": _curve(x, sweep.force_balanced, fscale),
+        "moment_original": _curve(x, sweep.moment_original, mscale),
+        "moment_balanced": _curve(x, sweep.moment_balanced, mscale),
+    }
+
+
+def _figure_row(name: Tex, unit_text: str, orig: Figures, bal: Figures) -> dict[str, object]:
+    def bounded(value: float) -> Tex:
+        if at_roundoff(value, orig.peak):
+            return Tex(f"$<{math_number(ROUNDOFF_RELATIVE)}$\\,rel.")
+        return number(value)
+
+    ratio = bal.peak / orig.peak if orig.peak > 0 else 0.0
+    return {
+        "name": name,
+        "unit": unit(unit_text),
+        "orig_peak": number(orig.peak),
+        "orig_rms": number(orig.rms),
+        "bal_peak": bounded(bal.peak),
+        "bal_rms": bounded(bal.rms),
+        "ratio": Tex(f"$<{math_number(ROUNDOFF_RELATIVE)}$")
+        if ratio <= ROUNDOFF_RELATIVE
+        else number(ratio, 4),
+    }
+
+
+def _shaking(result: CompileResultLike) -> dict[str, object]:
+    samples = max(result.spec.verify.samples, 2)
+    table = one_turn(result.original, result.balanced, samples, endpoint=False)
+    fo, fb = figures(table.force_original), figures(table.force_balanced)
+    mo, mb = figures(table.moment_original), figures(table.moment_balanced)
+    plot = one_turn(result.original, result.balanced, PLOT_SAMPLES, endpoint=True)
+    return {
+        "samples": samples,
+        "rows": [
+            _figure_row(Tex(r"force $|\mathbf{f}|$"), "N", fo, fb),
+            _figure_row(Tex(r"moment $M$"), "N m", mo, mb),
+        ],
+        "force_roundoff": at_roundoff(fb.peak, fo.peak),
+        "moment_roundoff": at_roundoff(mb.peak, mo.peak),
+        "bound": number(ROUNDOFF_RELATIVE),
+        "plot": _plots(plot),
+    }
+
+
+# ---- the document ---------------------------------------------------------------------
+
+
+def _symbols(symbols: Sequence[SymbolInfo]) -> list[dict[str, object]]:
+    return [
+        {
+            "symbol": Tex(f"${s.latex}$"),
+            "meaning": s.meaning,
+            "value": number(s.value) if s.value is not None else Tex("symbolic"),
+            "unit": unit(s.unit),
+        }
+        for s in symbols
+    ]
+
+
+def derivation_context(result: CompileResultLike) -> dict[str, object]:
+    """Everything the template prints, prepared: Tex values are LaTeX, str values text."""
+    d = result.derivation
+    printer = DerivationPrinter(d.symbols)
+    steps = [
+        {
+            "title": s.title,
+            "text": s.text,
+            "equations": [{"tex": printer.equation(e), "label": e.label} for e in s.equations],
+        }
+        for s in d.steps
+    ]
+    results = [
+        {
+            "name": r.name,
+            "meaning": r.meaning,
+            "value": number(r.value),
+            "unit": unit(r.unit),
+            "paper": number(r.paper) if r.paper is not None else Tex("--"),
+            "difference": _rel_difference(r.value, r.paper),
+        }
+        for r in d.results
+    ]
+    comparisons = [
+        {
+            "reference": c.reference,
+            "printed": c.printed,
+            "derived": c.derived,
+            "agrees": Tex(r"$\checkmark$" if c.agrees else r"$\times$"),
+            "note": c.note,
+        }
+        for c in d.comparisons
+    ]
+    return {
+        "name": result.spec.name,
+        "description": result.spec.description,
+        "version": tool_version(),
+        "strategy": d.strategy,
+        "summary": d.summary,
+        "mechanism": _mechanism_tables(result.original, result.balanced),
+        "symbols": _symbols(d.symbols),
+        "steps": steps,
+        "conditions": _solved_conditions(d, printer),
+        "results": results,
+        "comparisons": comparisons,
+        "schematic": _schematic(result.original, result.balanced),
+        "shaking": _shaking(result),
+    }
+
+
+def render_derivation(result: CompileResultLike) -> str:
+    """derivation.tex text: a standalone article that `latexmk -pdf` compiles."""
+    return _environment().get_template(TEMPLATE).render(**derivation_context(result))
+
+
+__all__ = ["DerivationPrinter", "Tex", "derivation_context", "number", "render_derivation", "unit"]
