@@ -13,6 +13,7 @@ from typing import Protocol
 
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
+from compiler.ir.study import AlphaStudy
 from compiler.spec.config import LoadedSpec
 
 
@@ -27,6 +28,7 @@ class State:
     original: Mechanism | None = None  # the decomposed mechanism before balancing
     derivation: Derivation | None = None
     assembled: bool = False  # the assembly pass has checked the full motion
+    study: AlphaStudy | None = None  # the free-angle study of an added Assur group
 
 
 class Pass(Protocol):

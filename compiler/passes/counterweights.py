@@ -204,6 +204,26 @@ def _model(mech: Mechanism, sy: _Symbols) -> _Model:
     return _Model(origin, orient, independent, closures)
 
 
+def _floats(values: dict[sp.Symbol, float]) -> dict[sp.Symbol, sp.Expr]:
+    """Numeric substitution map for `xreplace` (much faster than `subs` here)."""
+    return {k: sp.Float(v) for k, v in values.items()}
+
+
+def _solve_linear(eqs: list[sp.Expr], unk: list[sp.Symbol]) -> list[dict[sp.Symbol, sp.Expr]]:
+    """The unique solution of the linear system, or [] (none, or not unique). Least-squares
+    style: redundant equations are fine as long as the solution satisfies all of them."""
+    if not unk:
+        return []
+    a, b = sp.linear_eq_to_matrix(eqs, unk)
+    sols = sp.linsolve((a, b), unk)
+    if not sols:
+        return []
+    (vec,) = tuple(sols)
+    if any(v.free_symbols & set(unk) for v in vec):
+        return []
+    return [dict(zip(unk, vec, strict=True))]
+
+
 def _orientation_symbol(sy: _Symbols, body: str) -> sp.Symbol:
     return sy.get(
         f"e_{body}",
@@ -309,7 +329,7 @@ def solve_force(
     total = sp.expand(sp.Add(*terms))
     variables = [v for v, _ in model.independent]
     coeffs = [sp.expand(sp.diff(total, v)) for v in variables]
-    constant = sp.expand(total.subs({v: 0 for v in variables}))
+    constant = sp.expand(total.xreplace({v: sp.Integer(0) for v in variables}))
     residual = sp.expand(
         total - constant - sum(c * v for c, v in zip(coeffs, variables, strict=True))
     )
@@ -320,7 +340,7 @@ def solve_force(
         re_c, im_c = sp.expand_complex(c).as_real_imag()
         eqs.extend([sp.expand(re_c), sp.expand(im_c)])
     unk = [s for pair in unknowns.values() for s in pair]
-    solution = sp.solve(eqs, unk, dict=True) if unk else []
+    solution = _solve_linear(eqs, unk)
     if len(solution) != 1 or any(s not in solution[0] for s in unk):
         raise DesignError(
             [
@@ -351,7 +371,9 @@ def solve_force(
         subs = dict(values)
         subs.update({cw_mass[bn]: masses_now[bn] for bn in unknowns})
         numeric = {
-            bn: complex(float(sol[wx].subs(subs)), float(sol[wy].subs(subs)))
+            bn: complex(
+                float(sol[wx].xreplace(_floats(subs))), float(sol[wy].xreplace(_floats(subs)))
+            )
             for bn, (wx, wy) in unknowns.items()
         }
         new_masses: dict[str, float] = {}
@@ -382,7 +404,7 @@ def solve_force(
     # The remaining coefficients must vanish identically once the solution is substituted
     # (a check of the linear algebra, exact in sympy).
     for c, (_, desc) in zip(coeffs, model.independent, strict=True):
-        left = complex(c.subs(sol).subs(values))
+        left = complex(c.xreplace(sol).xreplace(_floats(values)))
         if abs(left) > 1e-9:
             raise DesignError(
                 [
@@ -639,4 +661,6 @@ class CounterweightBalancing:
         if state.derivation is not None:
             raise PassOrderError("the mechanism is already balanced")
         balanced, deriv = synthesize(state.mechanism, state.spec.balance.counterweights)
-        return replace(state, mechanism=balanced, original=state.mechanism, derivation=deriv)
+        # An earlier pass (an added Assur group) may already have kept the original.
+        original = state.original or state.mechanism
+        return replace(state, mechanism=balanced, original=original, derivation=deriv)
