@@ -3,6 +3,7 @@ exit codes (2: bad spec or infeasible design, 1: stale output or failed verifica
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, TypeVar
@@ -131,6 +132,59 @@ def verify(
         typer.echo(report.table())
     if not report.passed:
         raise typer.Exit(EXIT_FAILED)
+
+
+@app.command()
+def sweep(
+    spec: SpecArg,
+    parameter: Annotated[str, typer.Argument(help="The free parameter: alpha.")],
+    out: Annotated[
+        Path | None,
+        typer.Option("-o", "--out", help="Where CSV and plots go (default build/sweep/<name>/)."),
+    ] = None,
+    points: Annotated[int, typer.Option(help="Number of alpha values over a full turn.")] = 181,
+) -> None:
+    """Sweep the free angle alpha of an added Assur group: admissible range, radii of
+    gyration, counterweight mass and peak input torque (the paper's Figs. 6-9)."""
+    import time
+
+    from compiler.spec.loader import load_spec
+    from compiler.sweep import PAPER, plot, study_for, to_csv
+    from compiler.sweep import sweep as run_sweep
+
+    if parameter != "alpha":
+        typer.echo(f"error: cannot sweep {parameter!r}: the sweepable parameter is alpha", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    if points < 3:
+        typer.echo("error: --points must be >= 3", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    loaded = _guard(lambda: load_spec(str(spec)))
+    study = _guard(lambda: study_for(loaded))
+    t0 = time.perf_counter()
+    with typer.progressbar(length=points, label="alpha sweep", file=sys.stderr) as bar:
+        sw, summary = _guard(lambda: run_sweep(study, loaded.verify.samples, points, bar.update))
+    elapsed = time.perf_counter() - t0
+    out_dir = out or Path("build") / "sweep" / loaded.name
+    out_dir.mkdir(parents=True, exist_ok=True)
+    csv_path = out_dir / f"{loaded.name}_alpha_sweep.csv"
+    csv_path.write_text(to_csv(study, sw), encoding="utf-8")
+    figures = plot(study, sw, summary, out_dir, loaded.name)
+    paper_alpha, paper_ratio = PAPER[summary.kind]
+    typer.echo(
+        f"swept {points} alpha values x {loaded.verify.samples} crank positions in {elapsed:.3f} s"
+    )
+    typer.echo(f"admissible alpha: {summary.ranges}")
+    typer.echo(
+        f"optimum alpha: {summary.optimum_deg:.1f} deg, peak input torque "
+        f"{summary.optimum_torque:.6g} N m (paper: {paper_alpha:.0f} deg)"
+    )
+    typer.echo(
+        f"worst admissible alpha: {summary.worst_deg:.1f} deg, peak input torque "
+        f"{summary.worst_torque:.6g} N m"
+    )
+    typer.echo(f"reduction worst/optimum: {summary.ratio:.3g}x (paper: {paper_ratio:.2g}x)")
+    for p in (csv_path, *figures):
+        typer.echo(f"wrote {p}")
 
 
 def main() -> None:  # pragma: no cover - console entry point

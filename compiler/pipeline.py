@@ -21,17 +21,21 @@ class CompileResult:
     derivation: Derivation
 
 
-def strategy_pass(spec: LoadedSpec) -> Pass:
-    """One synthesis pass per balancing strategy (compiler/passes/<strategy>.py)."""
-    if spec.balance.strategy == "counterweights":
-        from compiler.passes.counterweights import CounterweightBalancing
+def strategy_passes(spec: LoadedSpec) -> tuple[Pass, ...]:
+    """The synthesis passes of each balancing strategy (compiler/passes/<strategy>.py)."""
+    from compiler.passes.counterweights import CounterweightBalancing
 
-        return CounterweightBalancing()
-    raise NotImplementedError(spec.balance.strategy)  # the spec model admits no other yet
+    if spec.balance.strategy == "counterweights":
+        return (CounterweightBalancing(),)
+    if spec.balance.strategy in ("assur-rrr", "assur-rrp"):
+        from compiler.passes.assur import AssurGroupInsertion, MomentBalancing
+
+        return (AssurGroupInsertion(), CounterweightBalancing(), MomentBalancing())
+    raise NotImplementedError(spec.balance.strategy)  # the spec model admits no other
 
 
 def passes(spec: LoadedSpec) -> tuple[Pass, ...]:
-    return (TopologyPass(), AssemblyPass(), strategy_pass(spec))
+    return (TopologyPass(), AssemblyPass(), *strategy_passes(spec))
 
 
 def run(spec: LoadedSpec, dump_after: Callable[[str, State], None] | None = None) -> State:

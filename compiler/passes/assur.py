@@ -749,21 +749,22 @@ def run_study(
 
 
 def admissible_ranges(study: Study) -> tuple[tuple[float, float], ...]:
+    """Admissible alpha intervals (rad) on a fine grid; an interval through 0 is returned
+    as (lo, hi) with hi > 2 pi."""
     alpha = np.linspace(0.0, 2 * np.pi, STUDY_GRID)
     ok = _in_band(alpha, study.band)
     for v in study.k_squared(alpha).values():
         ok &= v > 0
     for v in study.masses(alpha).values():
         ok &= v > 0
-    out = []
-    for i, j in _intervals(alpha, ok):
-        out.append(
-            (
-                float(alpha[max(i - 1, 0)] if i > 0 else alpha[i]),
-                float(alpha[min(j + 1, len(alpha) - 1)]),
-            )
-        )
-    return tuple(out)
+    runs = [
+        (float(alpha[max(i - 1, 0)]), float(alpha[min(j + 1, len(alpha) - 1)]))
+        for i, j in _intervals(alpha, ok)
+    ]
+    if len(runs) > 1 and ok[0] and ok[-1]:
+        first, last = runs[0], runs[-1]
+        runs = [*runs[1:-1], (last[0], first[1] + 2 * np.pi)]
+    return tuple(sorted(runs))
 
 
 def _golden(f: Callable[[float], float], a: float, b: float, iters: int = 40) -> float:
@@ -785,7 +786,14 @@ def _golden(f: Callable[[float], float], a: float, b: float, iters: int = 40) ->
 def fmt_ranges(ranges: tuple[tuple[float, float], ...]) -> str:
     if not ranges:
         return "none"
-    return " or ".join(f"{math.degrees(a):.1f} deg to {math.degrees(b):.1f} deg" for a, b in ranges)
+
+    def one(a: float, b: float) -> str:
+        lo, hi = math.degrees(a), math.degrees(b)
+        if hi > 360.0:
+            return f"{lo:.1f} deg to {hi - 360.0:.1f} deg (through 0 deg)"
+        return f"{lo:.1f} deg to {hi:.1f} deg"
+
+    return " or ".join(one(a, b) for a, b in ranges)
 
 
 def alpha_study(
@@ -892,6 +900,45 @@ def check_alpha(
 # ---- passes ------------------------------------------------------------------------------
 
 
+def prepare_four_bar(mech: Mechanism, cfg: AssurGroupConfig) -> Mechanism:
+    """The four-bar with its coupler a physical pendulum (eq. 28): set, or required."""
+    if cfg.coupler_pendulum == "set":
+        fb = four_bar(mech, cfg.attach_to)
+        if not 0 < fb.r2 < fb.l2:
+            raise DesignError(
+                [
+                    mech.diagnostic(
+                        f"mechanism.bodies.{fb.coupler}.com",
+                        "the coupler cannot be a physical pendulum "
+                        "(eq. 28: k2^2 = r2 (l2 - r2)) with its centre of mass at "
+                        f"r2 = {fb.r2:.6g} m outside A-B "
+                        f"(l2 = {fb.l2:.6g} m)",
+                    )
+                ]
+            )
+        k2sq = fb.r2 * (fb.l2 - fb.r2)
+        bodies = tuple(
+            replace(b, inertia=b.mass * k2sq) if b.name == fb.coupler else b for b in mech.bodies
+        )
+        mech = replace(mech, bodies=bodies)
+    else:
+        fb = four_bar(mech, cfg.attach_to)
+        c = mech.body(fb.coupler)
+        need = fb.r2 * (fb.l2 - fb.r2)
+        if not math.isclose(c.inertia / c.mass, need, rel_tol=1e-9, abs_tol=1e-15):
+            raise DesignError(
+                [
+                    mech.diagnostic(
+                        f"mechanism.bodies.{fb.coupler}",
+                        f"the coupler is not a physical pendulum (eq. 28): k2^2 = "
+                        f"{c.inertia / c.mass:.6g} m^2, needs r2 (l2 - r2) = {need:.6g} m^2 "
+                        f"(k2 = {math.sqrt(max(need, 0)):.6g} m)",
+                    )
+                ]
+            )
+    return mech
+
+
 @dataclass(frozen=True)
 class AssurGroupInsertion:
     name: str = "assur-group"
@@ -902,42 +949,7 @@ class AssurGroupInsertion:
         cfg = state.spec.balance.assur
         if cfg is None:
             raise PassOrderError("assur strategy without a group")
-        mech = state.mechanism
-        if cfg.coupler_pendulum == "set":
-            fb = four_bar(mech, cfg.attach_to)
-            if not 0 < fb.r2 < fb.l2:
-                raise DesignError(
-                    [
-                        mech.diagnostic(
-                            f"mechanism.bodies.{fb.coupler}.com",
-                            "the coupler cannot be a physical pendulum "
-                            "(eq. 28: k2^2 = r2 (l2 - r2)) with its centre of mass at "
-                            f"r2 = {fb.r2:.6g} m outside A-B "
-                            f"(l2 = {fb.l2:.6g} m)",
-                        )
-                    ]
-                )
-            k2sq = fb.r2 * (fb.l2 - fb.r2)
-            bodies = tuple(
-                replace(b, inertia=b.mass * k2sq) if b.name == fb.coupler else b
-                for b in mech.bodies
-            )
-            mech = replace(mech, bodies=bodies)
-        else:
-            fb = four_bar(mech, cfg.attach_to)
-            c = mech.body(fb.coupler)
-            need = fb.r2 * (fb.l2 - fb.r2)
-            if not math.isclose(c.inertia / c.mass, need, rel_tol=1e-9, abs_tol=1e-15):
-                raise DesignError(
-                    [
-                        mech.diagnostic(
-                            f"mechanism.bodies.{fb.coupler}",
-                            f"the coupler is not a physical pendulum (eq. 28): k2^2 = "
-                            f"{c.inertia / c.mass:.6g} m^2, needs r2 (l2 - r2) = {need:.6g} m^2 "
-                            f"(k2 = {math.sqrt(max(need, 0)):.6g} m)",
-                        )
-                    ]
-                )
+        mech = prepare_four_bar(state.mechanism, cfg)
         study_obj = build_study(mech, cfg, state.spec.balance.counterweights)
         samples = state.spec.verify.samples
         st = alpha_study(study_obj, samples)

@@ -1,0 +1,161 @@
+"""`balance sweep SPEC alpha`: the free angle of an added Assur group over its full turn:
+admissibility, the radii of gyration and counterweight mass it needs (Figs. 6 and 8 of
+Briot & Arakelian 2016) and the peak input torque (Figs. 7 and 9)."""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from compiler.errors import DesignError
+from compiler.passes.assembly import AssemblyPass
+from compiler.passes.assur import Study, Sweep, build_study, fmt_ranges, prepare_four_bar, run_study
+from compiler.passes.base import State
+from compiler.passes.topology import TopologyPass
+from compiler.spec.config import LoadedSpec
+
+# The paper's figures (section 2.3): optimum alpha and peak torque ratio worst/optimum.
+PAPER = {"RRR": (164.0, 2140.0 / 1010.0), "RRP": (205.0, 2300.0 / 1380.0)}
+
+
+@dataclass(frozen=True)
+class SweepSummary:
+    kind: str
+    optimum_deg: float
+    optimum_torque: float
+    worst_deg: float
+    worst_torque: float
+    ranges: str
+
+    @property
+    def ratio(self) -> float:
+        return self.worst_torque / self.optimum_torque
+
+
+def study_for(spec: LoadedSpec) -> Study:
+    if spec.balance.assur is None:
+        raise DesignError(
+            [
+                spec.mechanism.diagnostic(
+                    "balance.strategy",
+                    f"sweep alpha needs an assur-rrr or assur-rrp strategy, got "
+                    f"{spec.balance.strategy}",
+                )
+            ]
+        )
+    state = State(spec=spec, mechanism=spec.mechanism)
+    for p in (TopologyPass(), AssemblyPass()):
+        state = p.apply(state)
+    mech = prepare_four_bar(state.mechanism, spec.balance.assur)
+    return build_study(mech, spec.balance.assur, spec.balance.counterweights)
+
+
+def sweep(
+    study: Study, samples: int, points: int, progress: Callable[[int], None] | None = None
+) -> tuple[Sweep, SweepSummary]:
+    sw = run_study(study, samples, points, progress)
+    ok = sw.admissible & np.isfinite(sw.peak_torque)
+    if not ok.any():
+        raise DesignError(
+            [study.mech.diagnostic("balance.group", "no admissible alpha in the sweep")]
+        )
+    t = np.where(ok, sw.peak_torque, np.nan)
+    i, j = int(np.nanargmin(t)), int(np.nanargmax(t))
+    summary = SweepSummary(
+        study.cfg.kind,
+        math.degrees(sw.alpha[i]),
+        float(t[i]),
+        math.degrees(sw.alpha[j]),
+        float(t[j]),
+        fmt_ranges(_ranges_of(study)),
+    )
+    return sw, summary
+
+
+def _ranges_of(study: Study) -> tuple[tuple[float, float], ...]:
+    from compiler.passes.assur import admissible_ranges
+
+    return admissible_ranges(study)
+
+
+def to_csv(study: Study, sw: Sweep) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    ks = sorted(sw.k_squared)
+    ms = sorted(sw.masses)
+    w.writerow(
+        [
+            "alpha_deg",
+            "geometric",
+            "admissible",
+            *[f"k_{b}_m" for b in ks],
+            *[f"m_cw_{b}_kg" for b in ms],
+            "peak_input_torque_Nm",
+        ]
+    )
+    for n in range(len(sw.alpha)):
+        kv = [math.sqrt(sw.k_squared[b][n]) if sw.k_squared[b][n] > 0 else math.nan for b in ks]
+        w.writerow(
+            [
+                f"{math.degrees(sw.alpha[n]):.6g}",
+                int(sw.geometric[n]),
+                int(sw.admissible[n]),
+                *[f"{v:.9g}" for v in kv],
+                *[f"{sw.masses[b][n]:.9g}" for b in ms],
+                f"{sw.peak_torque[n]:.9g}",
+            ]
+        )
+    return buf.getvalue()
+
+
+def plot(study: Study, sw: Sweep, summary: SweepSummary, out: Path, name: str) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    deg = np.degrees(sw.alpha)
+    ok = sw.admissible
+    fig_no = ("6", "7") if study.cfg.kind == "RRR" else ("8", "9")
+    paths = []
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    for b, v in sorted(sw.k_squared.items()):
+        ax[0].plot(deg[ok], np.sqrt(np.where(ok, v, np.nan))[ok], ".", ms=3, label=f"k ({b})")
+    ax[0].set_xlabel("alpha (deg)")
+    ax[0].set_ylabel("radius of gyration (m)")
+    ax[0].legend()
+    rocker = study.fb.rocker
+    ax[1].plot(deg[ok], sw.masses[rocker][ok], ".", ms=3, label=f"m_cw ({rocker})")
+    ax[1].set_xlabel("alpha (deg)")
+    ax[1].set_ylabel("counterweight mass (kg)")
+    ax[1].legend()
+    fig.suptitle(
+        f"{name}: design parameters against alpha (cf. paper Fig. {fig_no[0]}); "
+        "admissible alpha only"
+    )
+    fig.tight_layout()
+    p = out / f"{name}_fig{fig_no[0]}_parameters.png"
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    paths.append(p)
+    fig, ax1 = plt.subplots(figsize=(6, 4))
+    ax1.plot(deg[ok], sw.peak_torque[ok], ".", ms=3)
+    ax1.axvline(
+        summary.optimum_deg, color="g", lw=0.8, label=f"optimum {summary.optimum_deg:.1f} deg"
+    )
+    ax1.set_xlabel("alpha (deg)")
+    ax1.set_ylabel("max |input torque| (N m)")
+    ax1.set_title(f"{name}: peak input torque (cf. paper Fig. {fig_no[1]})")
+    ax1.legend()
+    fig.tight_layout()
+    p = out / f"{name}_fig{fig_no[1]}_torque.png"
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    paths.append(p)
+    return paths
