@@ -113,7 +113,11 @@ def number(value: float, digits: int = DIGITS) -> Tex:
 
 
 def vector(p: tuple[float, float], digits: int = DIGITS) -> Tex:
-    return Tex(f"$({fmt(p[0], digits)},\\ {fmt(p[1], digits)})$")
+    """A planar vector; a component below 1e-12 of the vector's length is round-off (the
+    sine of a direction of 180 degrees, say) and printed as 0."""
+    floor = 1e-12 * math.hypot(p[0], p[1])
+    x, y = (0.0 if abs(c) <= floor else c for c in p)
+    return Tex(f"$({math_number(x, digits)},\\ {math_number(y, digits)})$")
 
 
 _UNIT_TOKEN = re.compile(r"([A-Za-z]+)(?:\^(-?[0-9]+))?")
@@ -176,48 +180,95 @@ class DerivationPrinter(LatexPrinter):
         tex = rf"{head}\left({args}\right)"
         return rf"{tex}^{{{exp}}}" if exp is not None else tex
 
-    def equation(self, eq: Equation) -> Tex:
-        return Tex(f"{self.doprint(eq.lhs)} = {self.doprint(eq.rhs)}")
+    def equation(self, eq: Equation, suffix: str = "") -> Tex:
+        """`lhs = rhs` followed by `suffix` (LaTeX), for an equation environment. A sum too
+        wide for the line is broken after whole terms into a `split` (amsmath), aligned at
+        the equals sign; the paper's label, when there is one, ends the last line."""
+        if eq.label:
+            suffix += rf"\qquad\text{{(paper {latex_escape(eq.label)})}}"
+        lhs = str(self.doprint(eq.lhs))
+        one_line = f"{lhs} = {self.doprint(eq.rhs)}"
+        if _width(one_line + suffix) <= LINE_WIDTH or not isinstance(eq.rhs, sp.Add):
+            return Tex(one_line + suffix)
+        lines: list[list[str]] = [[]]
+        used = _width(lhs) + 2
+        for piece in self._sum_pieces(eq.rhs):
+            w = _width(piece)
+            if lines[-1] and used + w > LINE_WIDTH:
+                lines.append([])
+                used = CONTINUATION_INDENT
+            lines[-1].append(piece)
+            used += w
+        first = f"{lhs} &= " + " ".join(lines[0])
+        rest = [r"&\quad{} " + " ".join(line) for line in lines[1:]]
+        body = " \\\\\n".join([first, *rest]) + suffix
+        return Tex("\\begin{split}\n" + body + "\n\\end{split}")
+
+    def _sum_pieces(self, expr: sp.Add) -> list[str]:
+        """The terms of a sum as `_print_Add` prints them, each with its sign."""
+        pieces = []
+        for i, term in enumerate(self._as_ordered_terms(expr, order=None)):
+            sign = ""
+            if i > 0:
+                sign = "+ "
+                if term.could_extract_minus_sign():
+                    sign, term = "- ", -term
+            tex = str(self._print(term))
+            if self._needs_add_brackets(term):
+                tex = rf"\left({tex}\right)"
+            pieces.append(sign + tex)
+        return pieces
+
+
+# Width of a display line, in glyphs of `_width` (about 80 at 11 pt on A4 with these
+# margins; `_width` overestimates fractions and indices, so this errs towards breaking).
+LINE_WIDTH = 95
+CONTINUATION_INDENT = 8
+_STRUCTURE = re.compile(r"\\(?:left|right|mathrm|mathbf|mathit|operatorname|text|frac|dfrac)\b")
+_COMMAND = re.compile(r"\\[A-Za-z]+")
+
+
+def _width(tex: str) -> int:
+    """Rough printed width of math source: commands that only structure count nothing,
+    other commands (\\theta, \\sin) one glyph, braces and index markers nothing."""
+    s = _COMMAND.sub("x", _STRUCTURE.sub("", tex))
+    return sum(1 for ch in s if ch not in "{}^_ ")
 
 
 # ---- the document's parts -------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class _Condition:
-    tex: Tex
-    label: str
-
-
-def _solved_conditions(derivation: Derivation, printer: DerivationPrinter) -> list[_Condition]:
-    """The last equation of the derivation for each tabulated unknown (lhs a symbol with a
-    value), with its rhs evaluated on the symbol table's values as a check."""
+def _solved_conditions(derivation: Derivation, printer: DerivationPrinter) -> list[Tex]:
+    """Each symbol's last equation whose right-hand side is an expression the symbol table
+    determines (every free symbol has a value), evaluated: the numbers the derivation solves
+    for.
+    A value that disagrees with the symbol's own tabulated value is shown beside it."""
     info = {s.symbol.name: s for s in derivation.symbols}
     values = {s.symbol: s.value for s in derivation.symbols if s.value is not None}
-    last: dict[str, Equation] = {}
+    last: dict[str, tuple[Equation, float]] = {}
     for step in derivation.steps:
         for eq in step.equations:
-            if isinstance(eq.lhs, sp.Symbol) and eq.lhs.name in info:
-                if info[eq.lhs.name].value is not None:
-                    last.pop(eq.lhs.name, None)
-                    last[eq.lhs.name] = eq
-    out = []
-    for name, eq in last.items():
-        si = info[name]
-        assert si.value is not None
-        tex = printer.equation(eq)
-        rhs_value: float | None = None
-        if not isinstance(eq.rhs, sp.Symbol) and eq.rhs.free_symbols <= set(values):
+            if not (isinstance(eq.lhs, sp.Symbol) and eq.lhs.name in info):
+                continue
+            free = eq.rhs.free_symbols
+            if isinstance(eq.rhs, sp.Symbol) or not free or not free <= set(values):
+                continue  # an alias, a constant or not determined: nothing solved
             try:
-                rhs_value = float(eq.rhs.xreplace(values))  # type: ignore[arg-type]
-            except (TypeError, ValueError):
-                rhs_value = None
-        shown = si.value if rhs_value is None else rhs_value
+                value = float(eq.rhs.xreplace(values))  # type: ignore[arg-type]
+            except (TypeError, ValueError):  # complex or not a number
+                continue
+            if not math.isfinite(value):
+                continue
+            last.pop(eq.lhs.name, None)
+            last[eq.lhs.name] = (eq, value)
+    out = []
+    for name, (eq, value) in last.items():
+        si = info[name]
         u = math_unit(si.unit) if si.unit else None
-        quantity = math_number(shown) + (rf"\ {u}" if u else "")
-        if rhs_value is not None and not math.isclose(rhs_value, si.value, rel_tol=1e-9):
+        quantity = math_number(value) + (rf"\ {u}" if u else "")
+        if si.value is not None and not math.isclose(value, si.value, rel_tol=1e-9, abs_tol=0.0):
             quantity += rf"\quad\text{{(symbol table: }}{math_number(si.value)}\text{{)}}"
-        out.append(_Condition(Tex(f"{tex} = {quantity}"), eq.label))
+        out.append(printer.equation(eq, f" = {quantity}"))
     return out
 
 
@@ -572,7 +623,7 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
         {
             "title": s.title,
             "text": s.text,
-            "equations": [{"tex": printer.equation(e), "label": e.label} for e in s.equations],
+            "equations": [printer.equation(e) for e in s.equations],
         }
         for s in d.steps
     ]
