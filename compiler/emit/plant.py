@@ -1,0 +1,101 @@
+"""Plant-script emitter: `plant.py`, a standalone pydrake simulation of both designs.
+
+The script (depends on pydrake, numpy and matplotlib only) sits next to `original.sdf` and
+`balanced.sdf`, builds a discrete SAP MultibodyPlant of each (gravity off), drives the
+input joint at the spec's constant speed through a PD-controlled actuator, starts from the
+kinematically consistent joint velocities, and records the wrench at the ground weld
+(the shaking force and moment) and the input torque. `compiler.verify.dynamic` imports
+the very same file and calls its `simulate`, so the artifact users run is the one verified.
+
+Every constant reaches the script through the `py` filter (repr); the block that holds
+them is fenced with `# fmt: off` / `# fmt: on` so the formatter keeps repr's quoting.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from compiler.emit.sdf import WELD_JOINT, joint_states, spanning_tree
+from compiler.emit.templates import render
+from compiler.ir.derivation import Derivation
+from compiler.ir.mechanism import Mechanism
+from compiler.kinematics import inertial, solve
+from compiler.spec.config import LoadedSpec
+
+MODELS = ("original", "balanced")
+# PD gains of the input actuator: critically damped, natural frequency this multiple of
+# the input speed, on the largest generalised inertia the input sees over a turn.
+PD_BANDWIDTH = 50.0
+PD_DAMPING_RATIO = 1.0
+GAIN_SAMPLES = 360
+TRANSIENT_FRACTION = 0.1  # the start-up part of a run left out of its statistics
+
+
+class CompiledDesign(Protocol):
+    """What the plant emitter and the verifier read from `compiler.pipeline.CompileResult`."""
+
+    @property
+    def spec(self) -> LoadedSpec: ...
+
+    @property
+    def original(self) -> Mechanism: ...
+
+    @property
+    def balanced(self) -> Mechanism: ...
+
+    @property
+    def derivation(self) -> Derivation: ...
+
+
+@dataclass(frozen=True)
+class PdGains:
+    p: float  # N m / rad
+    d: float  # N m s / rad
+
+
+def input_inertia(mech: Mechanism, samples: int = GAIN_SAMPLES) -> float:
+    """Largest generalised inertia about the input over a turn: max 2 T / omega^2."""
+    th = mech.input.angle0 + np.linspace(0.0, 2.0 * math.pi, samples, endpoint=False)
+    ke = inertial(mech, solve(mech, th)).kinetic_energy
+    return float(np.max(2.0 * ke / mech.input.speed**2))
+
+
+def pd_gains(*mechs: Mechanism) -> PdGains:
+    inertia = max(input_inertia(m) for m in mechs)
+    wn = PD_BANDWIDTH * abs(mechs[0].input.speed)
+    return PdGains(inertia * wn**2, 2.0 * PD_DAMPING_RATIO * inertia * wn)
+
+
+def initial_velocities(mech: Mechanism) -> tuple[tuple[str, float], ...]:
+    """Tree joint velocities at t = 0 (crank at angle0), from the kinematics engine."""
+    states = joint_states(mech, solve(mech, mech.input.angle0))
+    return tuple((tj.name, float(states[tj.name].v[0])) for tj in spanning_tree(mech))
+
+
+def render_plant(result: CompiledDesign) -> str:
+    """The text of `plant.py` for a compile result."""
+    orig, bal = result.original, result.balanced
+    v0 = initial_velocities(orig)
+    if v0 != initial_velocities(bal):
+        raise ValueError("original and balanced designs must share their kinematics")
+    gains = pd_gains(orig, bal)
+    verify = result.spec.verify
+    return render(
+        "plant.py.j2",
+        mechanism=result.spec.name,
+        models=MODELS,
+        input_joint=orig.input.joint,
+        weld_joint=WELD_JOINT,
+        speed=float(orig.input.speed),
+        angle0=float(orig.input.angle0),
+        cycles=int(verify.cycles),
+        time_step=float(verify.tolerances.dynamic_time_step),
+        p_gain=gains.p,
+        d_gain=gains.d,
+        transient=TRANSIENT_FRACTION,
+        initial_velocities=v0,
+    )
