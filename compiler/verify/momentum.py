@@ -1,0 +1,216 @@
+"""Exact check: shaking force and moment of an emitted SDFormat model, from Drake.
+
+The model is loaded into a MultibodyPlant and set, for each sampled crank position, to the
+joint positions and velocities the kinematics engine solves (the tree coordinates of
+`compiler.emit.sdf.joint_states`). The shaking force and moment are the time derivative of
+the total momentum `CalcSpatialMomentumInWorldAboutPoint(context, origin)`; the plant is
+converted with `ToAutoDiffXd()` and seeded with (qdot, vdot), so the derivative along the
+motion comes out directly and exactly (to round-off), without any differencing.
+
+Everything Drake sees comes from the SDFormat text (masses, centres of mass, inertias,
+poses), so this checks the emitted artifact, not the IR. The kinematics engine's own
+`inertial(...)` is an independent evaluation; the check reports how far the two differ.
+
+pydrake is imported lazily: importing this module costs nothing until a check runs.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from compiler.emit.sdf import joint_states, render_sdf
+from compiler.ir.mechanism import Mechanism
+from compiler.kinematics import inertial, solve
+
+R = NDArray[np.float64]
+
+_IMPORT_SECONDS: list[float] = []
+
+
+def import_pydrake() -> float:
+    """Import pydrake once; return how long that first import took (s)."""
+    if not _IMPORT_SECONDS:
+        t0 = time.perf_counter()
+        import pydrake.all  # noqa: F401
+
+        _IMPORT_SECONDS.append(time.perf_counter() - t0)
+    return _IMPORT_SECONDS[0]
+
+
+@dataclass(frozen=True)
+class MomentumCheck:
+    """Shaking force (x, y) and moment about the world origin over one crank turn."""
+
+    model: str
+    theta: R  # crank angle samples (rad)
+    force: R  # (n, 2): dL/dt, the force the frame applies to the mechanism
+    moment: R  # (n,): dH/dt about the world origin
+    peak_force: float
+    rms_force: float
+    peak_moment: float
+    rms_moment: float
+    # Cross-checks against the kinematics engine (absolute, SI units)
+    force_difference: float  # max |f_drake - f_kinematics|
+    moment_difference: float
+    momentum_difference: float  # max |L_drake - L_kinematics| (linear, kg m/s)
+    angular_momentum_difference: float  # max |H_drake - H_kinematics| (kg m^2/s)
+    momentum_scale: float  # max |L_kinematics|, to read the differences against
+    angular_momentum_scale: float
+    pose_difference: float  # max distance between Drake's and the engine's body points (m)
+    loop_gap: float  # max distance between the two points of a ball constraint (m)
+    seconds: float  # wall time: parse, plant construction, evaluation (pydrake import excluded)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "model": self.model,
+            "samples": int(self.theta.shape[0]),
+            "peak_force": self.peak_force,
+            "rms_force": self.rms_force,
+            "peak_moment": self.peak_moment,
+            "rms_moment": self.rms_moment,
+            "force_difference": self.force_difference,
+            "moment_difference": self.moment_difference,
+            "momentum_difference": self.momentum_difference,
+            "angular_momentum_difference": self.angular_momentum_difference,
+            "momentum_scale": self.momentum_scale,
+            "angular_momentum_scale": self.angular_momentum_scale,
+            "pose_difference": self.pose_difference,
+            "loop_gap": self.loop_gap,
+            "seconds": self.seconds,
+        }
+
+
+def load_plant(sdf_text: str, time_step: float = 0.0) -> tuple[Any, Any]:
+    """A finalised MultibodyPlant (no SceneGraph) of `sdf_text` under strict parsing, and
+    its model instance. A continuous plant is enough for kinematics and momentum: Drake
+    refuses ball constraints only when it computes dynamics."""
+    from pydrake.multibody.parsing import Parser
+    from pydrake.multibody.plant import MultibodyPlant
+
+    plant = MultibodyPlant(time_step)
+    parser = Parser(plant)
+    parser.SetStrictParsing()
+    (instance,) = parser.AddModelsFromString(sdf_text, "sdf")
+    plant.Finalize()
+    return plant, instance
+
+
+def crank_samples(mech: Mechanism, samples: int) -> R:
+    return mech.input.angle0 + np.linspace(0.0, 2.0 * math.pi, samples, endpoint=False)
+
+
+def check_momentum(
+    mech: Mechanism, sdf_text: str | None = None, samples: int = 360, model: str = ""
+) -> MomentumCheck:
+    """Exact shaking force and moment of the SDFormat model of `mech` (rendered if not
+    given) over one crank turn of `samples` positions at the spec's constant speed."""
+    import_pydrake()
+    # Held as Any: the pydrake stubs type these array arguments wrongly.
+    autodiff: Any = importlib.import_module("pydrake.autodiffutils")
+
+    t0 = time.perf_counter()
+    text = render_sdf(mech, model or mech.name) if sdf_text is None else sdf_text
+    plant, instance = load_plant(text)
+    plant_ad = plant.ToAutoDiffXd()
+    ctx = plant.CreateDefaultContext()
+    ctx_ad = plant_ad.CreateDefaultContext()
+
+    theta = crank_samples(mech, samples)
+    motion = solve(mech, theta)
+    states = joint_states(mech, motion)
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    q = np.zeros((samples, nq))
+    v = np.zeros((samples, nv))
+    vdot = np.zeros((samples, nv))
+    for name, st in states.items():
+        joint = plant.GetJointByName(name, instance)
+        q[:, joint.position_start()] = st.q
+        v[:, joint.velocity_start()] = st.v
+        vdot[:, joint.velocity_start()] = st.vdot
+    if nq != nv or len(states) != nv:
+        raise ValueError("the model must have exactly one coordinate per tree joint")
+    # Revolute and prismatic joints only, so qdot = v: seed q with v and v with vdot.
+    origin = autodiff.InitializeAutoDiff(np.zeros(3), np.zeros((3, 1)))[:, 0]
+    lin = np.zeros((samples, 3))
+    ang = np.zeros((samples, 3))
+    dlin = np.zeros((samples, 3))
+    dang = np.zeros((samples, 3))
+    for k in range(samples):
+        plant_ad.SetPositions(ctx_ad, autodiff.InitializeAutoDiff(q[k], v[k][:, None])[:, 0])
+        plant_ad.SetVelocities(ctx_ad, autodiff.InitializeAutoDiff(v[k], vdot[k][:, None])[:, 0])
+        h = plant_ad.CalcSpatialMomentumInWorldAboutPoint(ctx_ad, origin)
+        for arr, darr, vec in ((ang, dang, h.rotational()), (lin, dlin, h.translational())):
+            arr[k] = autodiff.ExtractValue(vec)[:, 0]
+            grad = autodiff.ExtractGradient(vec)
+            darr[k] = grad[:, 0] if grad.shape[1] else 0.0
+
+    pose_diff, loop_gap = _geometry_residuals(plant, instance, mech, motion, q, ctx)
+
+    ref = inertial(mech, motion)
+    f = dlin[:, :2]
+    m = dang[:, 2]
+    f_abs = np.hypot(f[:, 0], f[:, 1])
+    seconds = time.perf_counter() - t0
+    return MomentumCheck(
+        model=model or mech.name,
+        theta=theta,
+        force=f,
+        moment=m,
+        peak_force=float(np.max(f_abs)),
+        rms_force=float(np.sqrt(np.mean(f_abs**2))),
+        peak_moment=float(np.max(np.abs(m))),
+        rms_moment=float(np.sqrt(np.mean(m**2))),
+        force_difference=float(np.max(np.abs(f[:, 0] + 1j * f[:, 1] - ref.force))),
+        moment_difference=float(np.max(np.abs(m - ref.moment))),
+        momentum_difference=float(np.max(np.abs(lin[:, 0] + 1j * lin[:, 1] - ref.momentum))),
+        angular_momentum_difference=float(np.max(np.abs(ang[:, 2] - ref.angular_momentum))),
+        momentum_scale=float(np.max(np.abs(ref.momentum))),
+        angular_momentum_scale=float(np.max(np.abs(ref.angular_momentum))),
+        pose_difference=pose_diff,
+        loop_gap=loop_gap,
+        seconds=seconds,
+    )
+
+
+def _geometry_residuals(
+    plant: Any, instance: Any, mech: Mechanism, motion: Any, q: R, ctx: Any
+) -> tuple[float, float]:
+    """Max distance between Drake's and the engine's world positions of every body point,
+    and the max gap of the ball constraints, over the samples."""
+    world = plant.world_frame()
+    pose_diff = 0.0
+    gap = 0.0
+    bodies = [(b, plant.GetBodyByName(b.name, instance).body_frame()) for b in mech.moving_bodies]
+    cuts = [mech.joint(n) for n in mech.cut_joints]
+    cut_frames = [
+        (
+            plant.GetBodyByName(j.body_a, instance).body_frame(),
+            mech.body(j.body_a).point(j.point_a),
+            plant.GetBodyByName(j.body_b, instance).body_frame(),
+            mech.body(j.body_b).point(j.point_b),
+        )
+        for j in cuts
+    ]
+    for k in range(q.shape[0]):
+        plant.SetPositions(ctx, q[k])
+        for b, frame in bodies:
+            pts = [p for _, p in b.points] or [b.com]
+            p_b = np.array([[x for x, _ in pts], [y for _, y in pts], [0.0] * len(pts)])
+            p_w = plant.CalcPointsPositions(ctx, frame, p_b, world)
+            bm = motion[b.name]
+            ref = bm.origin[k] + np.array([complex(x, y) for x, y in pts]) * np.exp(
+                1j * bm.angle[k]
+            )
+            pose_diff = max(pose_diff, float(np.max(np.abs(p_w[0] + 1j * p_w[1] - ref))))
+        for fa, pa, fb, pb in cut_frames:
+            wa = plant.CalcPointsPositions(ctx, fa, np.array([[pa[0]], [pa[1]], [0.0]]), world)
+            wb = plant.CalcPointsPositions(ctx, fb, np.array([[pb[0]], [pb[1]], [0.0]]), world)
+            gap = max(gap, float(np.linalg.norm(wa - wb)))
+    return pose_diff, gap
