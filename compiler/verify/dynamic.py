@@ -1,0 +1,176 @@
+"""Dynamic check: the emitted `plant.py` simulates both designs (SAP, discrete time).
+
+The generated module is imported from the output directory and its own `simulate` runs,
+so what is verified is the artifact users get. SAP regularises the loop constraints: the
+residual shaking force of a balanced design is first order in the time step (DRAKE-NOTES),
+so each design runs at `dt` and `dt / 2` and the check reports both ratios and their
+quotient (about 2 for first order). Statistics leave out the first `transient` fraction
+of every run (start-up: the constraint forces build up over the first steps).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+R = NDArray[np.float64]
+MODELS = ("original", "balanced")
+TRANSIENT_FRACTION = 0.1
+
+
+@dataclass(frozen=True)
+class RunStats:
+    model: str
+    dt: float
+    steps: int
+    peak_force: float  # after the transient
+    rms_force: float
+    peak_moment: float
+    rms_moment: float
+    peak_torque: float  # input actuator effort
+    seconds: float
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "model": self.model,
+            "dt": self.dt,
+            "steps": self.steps,
+            "peak_force": self.peak_force,
+            "rms_force": self.rms_force,
+            "peak_moment": self.peak_moment,
+            "rms_moment": self.rms_moment,
+            "peak_torque": self.peak_torque,
+            "seconds": self.seconds,
+        }
+
+
+@dataclass(frozen=True)
+class DynamicCheck:
+    dt: float
+    cycles: int
+    transient: float
+    runs: dict[str, RunStats]  # keys "<model>@dt", "<model>@dt/2"
+    series: dict[str, dict[str, R]]  # the runs at dt, by model (arrays of plant.simulate)
+    series_half: dict[str, dict[str, R]]  # the runs at dt / 2
+    seconds: float
+
+    def run(self, model: str, half: bool = False) -> RunStats:
+        return self.runs[f"{model}@{'dt/2' if half else 'dt'}"]
+
+    @property
+    def force_ratio(self) -> float:
+        return ratio(self.run("balanced").peak_force, self.run("original").peak_force)
+
+    @property
+    def force_ratio_half(self) -> float:
+        return ratio(self.run("balanced", True).peak_force, self.run("original", True).peak_force)
+
+    @property
+    def moment_ratio(self) -> float:
+        return ratio(self.run("balanced").peak_moment, self.run("original").peak_moment)
+
+    @property
+    def moment_ratio_half(self) -> float:
+        return ratio(self.run("balanced", True).peak_moment, self.run("original", True).peak_moment)
+
+    @property
+    def convergence(self) -> float:
+        """Force ratio at dt over force ratio at dt / 2: about 2 when first order in dt."""
+        return ratio(self.force_ratio, self.force_ratio_half)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "dt": self.dt,
+            "cycles": self.cycles,
+            "transient_fraction": self.transient,
+            "force_ratio": self.force_ratio,
+            "force_ratio_half_dt": self.force_ratio_half,
+            "moment_ratio": self.moment_ratio,
+            "moment_ratio_half_dt": self.moment_ratio_half,
+            "dt_convergence": self.convergence,
+            "runs": [self.runs[k].as_dict() for k in self.runs],
+            "seconds": self.seconds,
+        }
+
+
+def ratio(a: float, b: float) -> float:
+    if b == 0:
+        return 0.0 if a == 0 else math.inf
+    return a / b
+
+
+def load_plant_module(plant_py: Path) -> ModuleType:
+    """Import a generated plant.py under a private module name (not added to sys.modules,
+    so two output directories never share one module)."""
+    tag = hashlib.sha1(str(plant_py.resolve()).encode()).hexdigest()[:12]
+    spec = importlib.util.spec_from_file_location(f"_balance_plant_{tag}", plant_py)
+    if spec is None or spec.loader is None:
+        raise ImportError(f"cannot import {plant_py}")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def steady(result: dict[str, R], transient: float) -> dict[str, R]:
+    start = int(math.ceil(transient * len(result["t"])))
+    return {name: values[start:] for name, values in result.items()}
+
+
+def run_stats(
+    model: str, dt: float, result: dict[str, R], transient: float, seconds: float
+) -> RunStats:
+    run = steady(result, transient)
+    force = np.hypot(run["fx"], run["fy"])
+    return RunStats(
+        model=model,
+        dt=dt,
+        steps=int(len(result["t"])),
+        peak_force=float(np.max(force)),
+        rms_force=float(np.sqrt(np.mean(force**2))),
+        peak_moment=float(np.max(np.abs(run["mz"]))),
+        rms_moment=float(np.sqrt(np.mean(run["mz"] ** 2))),
+        peak_torque=float(np.max(np.abs(run["torque"]))),
+        seconds=seconds,
+    )
+
+
+def check_dynamic(
+    model_dir: Path,
+    dt: float | None = None,
+    cycles: int | None = None,
+    transient: float = TRANSIENT_FRACTION,
+) -> DynamicCheck:
+    """Simulate original and balanced with the plant.py in `model_dir` at dt and dt / 2
+    (dt, cycles default to the script's TIME_STEP and CYCLES, i.e. the spec's)."""
+    t_all = time.perf_counter()
+    module = load_plant_module(model_dir / "plant.py")
+    step = float(module.TIME_STEP if dt is None else dt)
+    turns = int(module.CYCLES if cycles is None else cycles)
+    runs: dict[str, RunStats] = {}
+    series: dict[str, dict[str, R]] = {}
+    series_half: dict[str, dict[str, R]] = {}
+    for label, h, store in (("dt", step, series), ("dt/2", step / 2, series_half)):
+        for model in MODELS:
+            t0 = time.perf_counter()
+            result = module.simulate(model_dir / f"{model}.sdf", h, turns)
+            seconds = time.perf_counter() - t0
+            store[model] = {k: np.asarray(v, dtype=np.float64) for k, v in result.items()}
+            runs[f"{model}@{label}"] = run_stats(model, h, store[model], transient, seconds)
+    return DynamicCheck(
+        dt=step,
+        cycles=turns,
+        transient=transient,
+        runs=runs,
+        series=series,
+        series_half=series_half,
+        seconds=time.perf_counter() - t_all,
+    )
