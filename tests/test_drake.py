@@ -1,0 +1,274 @@
+"""Drake checks of the emitted models: SDFormat loading, exact momentum, SAP simulation.
+
+Counterweights are computed here from the conditions of the paper (not by the synthesis
+pass), so these tests check the emitters and the verifier on their own.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+from collections.abc import Callable
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from compiler.emit.plant import render_plant
+from compiler.emit.sdf import joint_states, render_sdf, spanning_tree
+from compiler.ir.derivation import Derivation
+from compiler.ir.mechanism import Counterweight, Mechanism
+from compiler.kinematics import inertial, solve
+from compiler.pipeline import CompileResult
+from compiler.spec.config import BalanceConfig, LoadedSpec, VerifyConfig
+from compiler.verify.dynamic import check_dynamic
+from compiler.verify.momentum import check_momentum, load_plant
+from compiler.verify.report import ensure_artifacts, verify
+from tests.builders import fourbar, slider_crank
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _c(p: tuple[float, float]) -> complex:
+    return complex(p[0], p[1])
+
+
+def _counterweight(body: str, w: complex, r: float, scale: float = 1.0) -> Counterweight:
+    """The counterweight of mass moment w (body frame) at distance r from the origin."""
+    pos = r * w / abs(w)
+    return Counterweight(f"{body}__cw", body, (pos.real, pos.imag), scale * abs(w) / r, 0.0, r)
+
+
+def balanced_fourbar(scale: float = 1.0) -> tuple[Mechanism, Mechanism]:
+    m = fourbar()
+    crank, coupler, rocker = m.body("crank"), m.body("coupler"), m.body("rocker")
+    l1 = _c(crank.point("A"))
+    l2 = abs(_c(coupler.point("B")) - _c(coupler.point("A")))
+    l3 = _c(rocker.point("B"))
+    s2 = _c(coupler.com)
+    w1 = -(crank.mass * _c(crank.com) + coupler.mass * l1 * (1 - s2 / l2))
+    w3 = -(rocker.mass * _c(rocker.com) + coupler.mass * s2 * l3 / l2)
+    cws = (_counterweight("crank", w1, 0.1, scale), _counterweight("rocker", w3, 0.25))
+    return m, m.with_counterweights(cws, "fourbar_balanced")
+
+
+def balanced_slider_crank(scale: float = 1.0) -> tuple[Mechanism, Mechanism]:
+    m = slider_crank()
+    crank, rod, slider = m.body("crank"), m.body("rod"), m.body("slider")
+    length = abs(_c(rod.point("B")) - _c(rod.point("A")))
+    # Rod (frame at A, x to B) plus slider: their mass moment about A must vanish.
+    w2 = -(rod.mass * _c(rod.com) + slider.mass * length)
+    cw2 = _counterweight("rod", w2, 0.1)
+    # Then rod, its counterweight and the slider act as a point mass at A on the crank.
+    w1 = -(crank.mass * _c(crank.com) + (rod.mass + cw2.mass + slider.mass) * _c(crank.point("A")))
+    cws = (_counterweight("crank", w1, 0.08, scale), cw2)
+    return m, m.with_counterweights(cws, "slider_crank_balanced")
+
+
+BUILDERS: dict[str, Callable[[], tuple[Mechanism, Mechanism]]] = {
+    "fourbar": balanced_fourbar,
+    "slider_crank": balanced_slider_crank,
+}
+
+
+def compile_result(original: Mechanism, balanced: Mechanism) -> CompileResult:
+    spec = LoadedSpec(
+        path="<test>",
+        name=original.name,
+        description="",
+        mechanism=original,
+        balance=BalanceConfig("counterweights", ()),
+        verify=VerifyConfig(),
+    )
+    return CompileResult(spec, original, balanced, Derivation("counterweights", "", (), (), ()))
+
+
+def _turn(m: Mechanism, n: int = 360) -> np.ndarray:
+    return m.input.angle0 + np.linspace(0, 2 * math.pi, n, endpoint=False)
+
+
+@pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())
+def test_test_counterweights_balance_the_force(build) -> None:  # type: ignore[no-untyped-def]
+    original, balanced = build()
+    f0 = np.abs(inertial(original, solve(original, _turn(original))).force).max()
+    f1 = np.abs(inertial(balanced, solve(balanced, _turn(balanced))).force).max()
+    assert f1 / f0 < 1e-14
+    if build is balanced_fourbar:
+        assert balanced.body("crank").counterweights[0].mass == pytest.approx(2.0)  # paper
+
+
+@pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())
+@pytest.mark.parametrize("which", [0, 1], ids=["original", "balanced"])
+def test_sdf_loads_under_strict_parsing(build, which) -> None:  # type: ignore[no-untyped-def]
+    mech = build()[which]
+    plant, instance = load_plant(render_sdf(mech, "m"), time_step=1e-4)
+    tree = spanning_tree(mech)
+    assert plant.num_positions() == len(tree)
+    assert plant.num_constraints() == len(mech.cut_joints)
+    assert plant.num_actuators() == 1
+    actuator = plant.get_joint_actuator(plant.GetJointActuatorIndices(instance)[0])
+    assert actuator.joint().name() == mech.input.joint
+    assert actuator.effort_limit() > 0
+    for cw in mech.counterweights:
+        body = plant.GetBodyByName(f"{cw.body}__cw", instance)
+        assert body.default_mass() == pytest.approx(cw.mass, rel=1e-11)
+
+
+@pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())
+def test_zero_joint_positions_are_the_assembled_configuration(build) -> None:  # type: ignore[no-untyped-def]
+    _, mech = build()
+    plant, instance = load_plant(render_sdf(mech, "m"))
+    ctx = plant.CreateDefaultContext()
+    assert not plant.GetPositions(ctx).any()
+    motion0 = solve(mech, mech.input.angle0)
+    states = joint_states(mech, motion0)
+    assert all(abs(s.q[0]) < 1e-15 for s in states.values())
+    world = plant.world_frame()
+    for j in map(mech.joint, mech.cut_joints):  # the ball constraints hold at q = 0
+        pa, pb = mech.body(j.body_a).point(j.point_a), mech.body(j.body_b).point(j.point_b)
+        fa = plant.GetBodyByName(j.body_a, instance).body_frame()
+        fb = plant.GetBodyByName(j.body_b, instance).body_frame()
+        wa = plant.CalcPointsPositions(ctx, fa, np.array([[pa[0]], [pa[1]], [0.0]]), world)
+        wb = plant.CalcPointsPositions(ctx, fb, np.array([[pb[0]], [pb[1]], [0.0]]), world)
+        assert np.linalg.norm(wa - wb) < 1e-12
+    # The SDFormat numbers carry 12 significant digits (the `num` filter).
+    for b in mech.moving_bodies:
+        x = plant.GetBodyByName(b.name, instance).EvalPoseInWorld(ctx)
+        bm = motion0[b.name]
+        assert abs(complex(*x.translation()[:2]) - bm.origin[0]) < 1e-12
+        yaw = math.atan2(x.rotation().matrix()[1, 0], x.rotation().matrix()[0, 0])
+        assert abs(np.angle(np.exp(1j * (yaw - bm.angle[0])))) < 1e-11
+
+
+@pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())
+def test_exact_check_matches_kinematics_and_balances(build) -> None:  # type: ignore[no-untyped-def]
+    original, balanced = build()
+    o = check_momentum(original, samples=180, model="original")
+    b = check_momentum(balanced, samples=180, model="balanced")
+    for chk in (o, b):
+        assert chk.momentum_difference < 1e-10 * o.momentum_scale
+        assert chk.angular_momentum_difference < 1e-10 * o.angular_momentum_scale
+        assert chk.force_difference < 1e-10 * o.peak_force
+        assert chk.pose_difference < 1e-12 and chk.loop_gap < 1e-12
+    ref = inertial(original, solve(original, o.theta))
+    assert np.allclose(
+        o.force[:, 0] + 1j * o.force[:, 1], ref.force, rtol=0, atol=1e-9 * o.peak_force
+    )
+    assert np.allclose(o.moment, ref.moment, rtol=0, atol=1e-9 * o.peak_moment)
+    assert b.peak_force / o.peak_force < 1e-9
+    assert b.peak_moment > 0.1 * o.peak_moment  # counterweights do not balance the moment
+
+
+def test_wrong_counterweight_fails_the_exact_criterion(tmp_path: Path) -> None:
+    original, balanced = balanced_fourbar(scale=1.1)
+    report = verify(compile_result(original, balanced), tmp_path, dynamic=False)
+    crit = {c.name: c for c in report.criteria}
+    assert not crit["exact_force_ratio"].passed
+    assert crit["exact_force_ratio"].value > 1e-3
+    assert crit["drake_matches_kinematics"].passed  # the model is right, the design is not
+    assert not report.passed
+    assert "FAIL  exact_force_ratio" in report.table()
+
+
+@pytest.fixture(scope="module")
+def fourbar_report(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-def]
+    out = tmp_path_factory.mktemp("verify_fourbar")
+    return verify(compile_result(*balanced_fourbar()), out), out
+
+
+def test_verify_fourbar_passes_with_dynamic_check(fourbar_report) -> None:  # type: ignore[no-untyped-def]
+    report, out = fourbar_report
+    assert report.passed, report.table()
+    assert report.force_ratio < 1e-9
+    dyn = report.dynamic
+    assert dyn is not None
+    assert dyn.force_ratio < 2e-2
+    # SAP's regularised constraints: the residual is first order in the time step.
+    assert dyn.force_ratio_half < dyn.force_ratio
+    assert 1.6 < dyn.convergence < 2.5
+    assert dyn.run("original").peak_force > 1e3
+    for m in ("original", "balanced"):
+        diff = report.torque_difference(m)
+        assert diff is not None and diff < 0.05
+    for name in report.files:
+        assert (out / name).is_file()
+    assert report.to_json() == report.to_json()
+    assert list(__import__("json").loads(report.to_json()))[:4] == [
+        "name",
+        "strategy",
+        "passed",
+        "criteria",
+    ]
+
+
+def test_exact_check_is_fast(fourbar_report) -> None:  # type: ignore[no-untyped-def]
+    report, _ = fourbar_report
+    for m in ("original", "balanced"):
+        assert report.exact[m].seconds < 2.0
+
+
+def test_dynamic_check_of_the_slider_crank(tmp_path: Path) -> None:
+    result = compile_result(*balanced_slider_crank())
+    ensure_artifacts(result, tmp_path)
+    dyn = check_dynamic(tmp_path, dt=2e-4)
+    assert dyn.force_ratio < 2e-2
+    assert 1.6 < dyn.convergence < 2.5
+
+
+def test_plant_script_runs_standalone(tmp_path: Path) -> None:
+    """`python plant.py` needs only pydrake, numpy and matplotlib (no compiler on the path)."""
+    result = compile_result(*balanced_slider_crank())
+    ensure_artifacts(result, tmp_path)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env["MPLBACKEND"] = "Agg"
+    proc = subprocess.run(
+        [sys.executable, "-I", "plant.py", "--dt", "4e-4", "--out", "sim"],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    for name in ("shaking_original.csv", "shaking_balanced.csv", "shaking.png"):
+        assert (tmp_path / "sim" / name).is_file()
+    header = (tmp_path / "sim" / "shaking_balanced.csv").read_text().splitlines()[0]
+    assert header == "t,crank_angle,fx,fy,mz,torque"
+
+
+@pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())
+def test_generated_plant_script_passes_ruff(build, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    path = tmp_path / "plant.py"
+    path.write_text(render_plant(compile_result(*build())), encoding="utf-8")
+    ruff = [sys.executable, "-m", "ruff"]
+    cfg = ["--config", str(REPO / "pyproject.toml"), "--no-cache"]
+    for args in (["check", *cfg, str(path)], ["format", "--check", *cfg, str(path)]):
+        proc = subprocess.run([*ruff, *args], capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+@pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())
+def test_rendering_is_deterministic(build) -> None:  # type: ignore[no-untyped-def]
+    original, balanced = build()
+    assert render_sdf(balanced, "balanced") == render_sdf(balanced, "balanced")
+    result = compile_result(original, balanced)
+    assert render_plant(result) == render_plant(result)
+    other = compile_result(replace(original, name="renamed"), replace(balanced, name="x"))
+    assert render_sdf(other.balanced, "balanced") == render_sdf(balanced, "balanced")
+
+
+def test_verify_modules_do_not_import_pydrake() -> None:
+    """`balance compile` must never import pydrake: only running a check does."""
+    code = (
+        "import sys\n"
+        "import compiler.emit.sdf, compiler.emit.plant\n"
+        "import compiler.verify.momentum, compiler.verify.dynamic, compiler.verify.report\n"
+        "assert 'pydrake' not in sys.modules, 'pydrake imported'\n"
+    )
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO), env.get("PYTHONPATH", "")]))
+    proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
