@@ -64,16 +64,25 @@ def input_inertia(mech: Mechanism, samples: int = GAIN_SAMPLES) -> float:
     return float(np.max(2.0 * ke / mech.input.speed**2))
 
 
+def rounded(x: float, digits: int) -> float:
+    """`x` to `digits` significant digits. Computed constants are rounded before `repr`
+    prints them, so a last-bit difference of the trigonometry between machines does not
+    change the emitted file (`balance compile --check` compares bytes)."""
+    return float(f"{x:.{digits}g}")
+
+
 def pd_gains(*mechs: Mechanism) -> PdGains:
     inertia = max(input_inertia(m) for m in mechs)
     wn = PD_BANDWIDTH * abs(mechs[0].input.speed)
-    return PdGains(inertia * wn**2, 2.0 * PD_DAMPING_RATIO * inertia * wn)
+    p = inertia * wn**2
+    return PdGains(rounded(p, 3), rounded(2.0 * PD_DAMPING_RATIO * math.sqrt(p * inertia), 3))
 
 
 def initial_velocities(mech: Mechanism) -> tuple[tuple[str, float], ...]:
-    """Tree joint velocities at t = 0 (crank at angle0), from the kinematics engine."""
+    """Tree joint velocities at t = 0 (crank at angle0), from the kinematics engine
+    (12 significant digits, as the SDFormat numbers)."""
     states = joint_states(mech, solve(mech, mech.input.angle0))
-    return tuple((tj.name, float(states[tj.name].v[0])) for tj in spanning_tree(mech))
+    return tuple((tj.name, rounded(float(states[tj.name].v[0]), 12)) for tj in spanning_tree(mech))
 
 
 def render_plant(result: CompiledDesign) -> str:

@@ -22,9 +22,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from compiler.emit.plant import TRANSIENT_FRACTION
+
 R = NDArray[np.float64]
 MODELS = ("original", "balanced")
-TRANSIENT_FRACTION = 0.1
 
 
 @dataclass(frozen=True)
