@@ -22,7 +22,7 @@ from __future__ import annotations
 import json
 import math
 import re
-from typing import Any, Final
+from typing import Any, Final, Literal, get_args, get_origin
 
 import yaml
 from pydantic import ValidationError
@@ -330,8 +330,6 @@ def _translate(err: Any) -> tuple[tuple[int | str, ...], str]:
 
 
 def _literal_args(tp: Any) -> tuple[Any, ...]:
-    from typing import Literal, get_args, get_origin
-
     return get_args(tp) if get_origin(tp) is Literal else ()
 
 
