@@ -1,0 +1,147 @@
+"""Assur-group balancing (Briot & Arakelian 2016, section 2) on the paper's data: the
+printed counterweights, the ERRATA reference values, exact force and moment cancellation
+along the motion (kinematics engine), and the feasibility errors."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from compiler.errors import DesignError
+from compiler.kinematics import inertial, solve
+from compiler.passes.assembly import AssemblyPass
+from compiler.passes.assur import AssurGroupInsertion, MomentBalancing, build_study, check_alpha
+from compiler.passes.base import State
+from compiler.passes.counterweights import CounterweightBalancing
+from compiler.spec.config import (
+    AddedLink,
+    AssurGroupConfig,
+    BalanceConfig,
+    CounterweightRequest,
+    LoadedSpec,
+    VerifyConfig,
+)
+from tests.builders import fourbar
+
+TURN = np.linspace(0, 2 * np.pi, 360, endpoint=False)
+
+
+def rrr(alpha_deg: float | None = 164.0, m4: float = 1.5) -> AssurGroupConfig:
+    return AssurGroupConfig(
+        "RRR",
+        "rocker",
+        AddedLink("link4", 0.8, 0.4, m4),
+        AddedLink("link5", 0.25, 0.125, 1.0),
+        alpha=None if alpha_deg is None else math.radians(alpha_deg),
+        optimize=None if alpha_deg is not None else "peak-input-torque",
+    )
+
+
+def rrp(alpha_deg: float | None = 150.0) -> AssurGroupConfig:
+    return AssurGroupConfig(
+        "RRP",
+        "rocker",
+        AddedLink("link4", 0.25, 0.125, 0.35),
+        AddedLink("slider5", 0.0, 0.0, 0.1),
+        alpha=None if alpha_deg is None else math.radians(alpha_deg),
+        optimize=None if alpha_deg is not None else "peak-input-torque",
+    )
+
+
+def requests(third: str) -> tuple[CounterweightRequest, ...]:
+    return (
+        CounterweightRequest("crank", radius=0.1),
+        CounterweightRequest("rocker", radius=0.25),
+        CounterweightRequest(third, radius=0.125),
+    )
+
+
+def run(cfg: AssurGroupConfig) -> State:
+    m = fourbar()
+    third = "link5" if cfg.kind == "RRR" else "link4"
+    spec = LoadedSpec(
+        "<test>",
+        "t",
+        "",
+        m,
+        BalanceConfig(f"assur-{cfg.kind.lower()}", requests(third), cfg),
+        VerifyConfig(samples=90),
+    )
+    state = AssemblyPass().apply(State(spec=spec, mechanism=m))
+    for p in (AssurGroupInsertion(), CounterweightBalancing(), MomentBalancing()):
+        state = p.apply(state)
+        state.mechanism.verify()
+    return state
+
+
+def ratios(state: State) -> tuple[float, float]:
+    assert state.original is not None
+    i0 = inertial(state.original, solve(state.original, TURN))
+    i1 = inertial(state.mechanism, solve(state.mechanism, TURN))
+    return (
+        float(np.abs(i1.force).max() / np.abs(i0.force).max()),
+        float(np.abs(i1.moment).max() / np.abs(i0.moment).max()),
+    )
+
+
+def test_rrr_paper_values_and_exact_balance() -> None:
+    state = run(rrr(164.0))
+    cw = {c.body: c.mass for c in state.mechanism.counterweights}
+    assert cw["crank"] == pytest.approx(2.0, rel=1e-9)  # paper: m_cw1 = 2 kg
+    assert cw["link5"] == pytest.approx(2.5, rel=1e-9)  # paper: m_cw3 = 2.5 kg
+    assert cw["rocker"] == pytest.approx(0.34729, abs=5e-6)  # ERRATA item 5 reference
+    m = state.mechanism
+    assert m.body("link4").inertia / 1.5 == pytest.approx(0.07810, abs=5e-6)
+    assert m.body("link5").inertia / 1.0 == pytest.approx(0.02129, abs=5e-6)
+    f, mo = ratios(state)
+    assert f < 1e-12 and mo < 1e-12
+
+
+def test_rrr_is_crossed_and_satisfies_eq_36() -> None:
+    state = run(rrr(164.0))
+    mo = solve(state.mechanism, TURN)
+    # theta3' - theta4' + theta5' = 0 for the anti-parallelogram (eq. 36)
+    s = mo["rocker"].omega - mo["link4"].omega + mo["link5"].omega
+    assert np.max(np.abs(s)) < 1e-9 * np.max(np.abs(mo["rocker"].omega))
+
+
+def test_rrp_paper_values_and_exact_balance() -> None:
+    state = run(rrp(150.0))
+    cw = {c.body: c.mass for c in state.mechanism.counterweights}
+    assert cw["crank"] == pytest.approx(2.0, rel=1e-9)  # paper: m_cw1 = 2 kg
+    assert cw["link4"] == pytest.approx(0.55, rel=1e-9)  # paper: m_cw3 = 0.55 kg
+    f, mo = ratios(state)
+    assert f < 1e-12 and mo < 1e-12
+
+
+def test_rrp_reference_values_at_210_deg() -> None:
+    # ERRATA item 1b reference values (independent of the base length)
+    study = build_study(fourbar(), rrp(210.0), requests("link4"))
+    a = np.radians([210.0])
+    assert study.masses(a)["rocker"][0] == pytest.approx(0.51764, abs=5e-6)
+    assert study.k_squared(a)["link4"][0] == pytest.approx(0.36803, abs=5e-6)
+
+
+def test_alpha_in_singular_band_is_rejected_with_range() -> None:
+    with pytest.raises(DesignError, match=r"collinear.*admissible alpha: .*deg to .*deg"):
+        run(rrr(90.0))
+
+
+def test_negative_radius_of_gyration_squared_is_rejected() -> None:
+    cfg = rrr(164.0, m4=0.2)  # k4^2 = -I3/m4 - r4^2 + r4 l4 < 0
+    study = build_study(fourbar(), cfg, requests("link5"))
+    with pytest.raises(DesignError, match=r"k\^2 = -.* link4 \(eq\. \(33\)\).*admissible alpha"):
+        check_alpha(fourbar(), study, (), math.radians(164.0))
+
+
+def test_optimized_alpha_lies_in_the_admissible_range() -> None:
+    state = run(rrr(None))
+    st = state.study
+    assert st is not None and st.optimum is not None
+    assert any(lo <= st.chosen <= hi for lo, hi in st.ranges)
+    ok = st.admissible & np.isfinite(st.peak_torque)
+    assert st.peak_torque[ok].min() >= 0
+    f, mo = ratios(state)
+    assert f < 1e-12 and mo < 1e-12
