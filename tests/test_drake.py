@@ -272,3 +272,25 @@ def test_verify_modules_do_not_import_pydrake() -> None:
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO), env.get("PYTHONPATH", "")]))
     proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
+
+
+def _inclined_slider_crank() -> Mechanism:
+    m = slider_crank(offset=0.03)
+    joints = tuple(replace(j, axis_angle=0.4) if j.name == "guide" else j for j in m.joints)
+    bodies = tuple(replace(b, com=(0.01, 0.005)) if b.name == "slider" else b for b in m.bodies)
+    return replace(m, joints=joints, bodies=bodies)
+
+
+@pytest.mark.parametrize(
+    "build",
+    [lambda: fourbar(side=-1, angle0=1.0), _inclined_slider_crank],
+    ids=["fourbar_crossed_angle0", "slider_crank_inclined_offset"],
+)
+def test_exact_check_on_other_geometries(build) -> None:  # type: ignore[no-untyped-def]
+    """Other assembly mode and start angle; a guide off the origin and inclined."""
+    mech = build()
+    mech.verify()
+    chk = check_momentum(mech, samples=90)
+    assert chk.pose_difference < 1e-11 and chk.loop_gap < 1e-11
+    assert chk.momentum_difference < 1e-10 * chk.momentum_scale
+    assert chk.force_difference < 1e-9 * chk.peak_force
