@@ -64,6 +64,8 @@ class BalanceConfig:
     strategy: str  # "counterweights" (force balancing), "assur-rrr", "assur-rrp"
     counterweights: tuple[CounterweightRequest, ...]
     assur: AssurGroupConfig | None = None  # for the assur-* strategies
+    # published values to compare with: design-value name -> SI value
+    references: Mapping[str, float] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

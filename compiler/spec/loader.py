@@ -30,6 +30,8 @@ from pydantic import ValidationError
 from compiler.errors import Diagnostic, SpecError, diagnostic
 from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint, Mechanism
 from compiler.spec.config import (
+    AddedLink,
+    AssurGroupConfig,
     BalanceConfig,
     CounterweightRequest,
     LoadedSpec,
@@ -39,8 +41,11 @@ from compiler.spec.config import (
 from compiler.spec.model import (
     IDENTIFIER_PATTERN,
     REFERENCE_PATTERN,
+    AssurRRPBalance,
+    AssurRRRBalance,
     BodySpec,
     PrismaticJoint,
+    RRRGroupSpec,
     SpecV1,
     allowed_keys,
     walk_loc,
@@ -417,12 +422,35 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
                 f"{inp.joint} connects {ends[0]} and {ends[1]}",
             )
     balance = spec.balance
+    added: dict[str, str] = {}  # bodies the strategy adds -> field that names them
+    if isinstance(balance, AssurRRRBalance | AssurRRPBalance):
+        g = balance.group
+        if g.attach_to == GROUND or g.attach_to not in bodies:
+            err(
+                "balance.group.attach_to",
+                f"unknown moving body {show(g.attach_to)} (bodies: {_names(bodies)})",
+            )
+        new = (
+            ((g.coupler.name, "coupler"), (g.rocker.name, "rocker"))
+            if isinstance(g, RRRGroupSpec)
+            else ((g.link.name, "link"), (g.slider.name, "slider"))
+        )
+        for name, key in new:
+            fld = f"balance.group.{key}.name"
+            if name == GROUND or name in bodies or name in added:
+                err(fld, f"{show(name)} is already a body: the added links need new names")
+            added[name] = fld
+    known = set(bodies) | set(added)
     for bname in balance.counterweights:
         fld = f"balance.counterweights.{bname}"
         if bname == GROUND:
             err(fld, "ground is fixed: it cannot carry a counterweight")
-        elif bname not in bodies:
-            err(fld, f"unknown body {show(bname)} (bodies: {_names(bodies)})")
+        elif bname not in known:
+            err(fld, f"unknown body {show(bname)} (bodies: {', '.join(sorted(known))})")
+    for bname in balance.references.counterweights:
+        fld = f"balance.references.counterweights.{bname}"
+        if bname not in balance.counterweights:
+            err(fld, f"no counterweight is asked for on {show(bname)}")
     return diags
 
 
@@ -485,6 +513,10 @@ def _lower(
             CounterweightRequest(body, c.radius, c.mass, c.radius_of_gyration)
             for body, c in spec.balance.counterweights.items()
         ),
+        assur=_assur(spec.balance),
+        references={
+            f"counterweight.{b}.mass": v for b, v in spec.balance.references.counterweights.items()
+        },
     )
     tol = spec.verify.tolerances
     defaults = Tolerances()
@@ -504,6 +536,40 @@ def _lower(
         verify=verify,
         source_map=smap,
         inputs=_inputs(spec, raw, tolerances),
+    )
+
+
+def _assur(balance: Any) -> AssurGroupConfig | None:
+    if not isinstance(balance, AssurRRRBalance | AssurRRPBalance):
+        return None
+    g = balance.group
+    alpha = g.alpha if isinstance(g.alpha, float) else None
+    optimize = None if isinstance(g.alpha, float) else g.alpha.optimize
+    if isinstance(g, RRRGroupSpec):
+        link = AddedLink(g.coupler.name, g.coupler.length, g.coupler.com, g.coupler.mass)
+        other = AddedLink(g.rocker.name, g.rocker.length, g.rocker.com, g.rocker.mass)
+        return AssurGroupConfig(
+            "RRR",
+            g.attach_to,
+            link,
+            other,
+            alpha,
+            optimize,
+            coupler_pendulum=g.coupler_pendulum,
+            sweep_points=balance.sweep_points,
+        )
+    link = AddedLink(g.link.name, g.link.length, g.link.com, g.link.mass)
+    slider = AddedLink(g.slider.name, 0.0, 0.0, g.slider.mass)
+    return AssurGroupConfig(
+        "RRP",
+        g.attach_to,
+        link,
+        slider,
+        alpha,
+        optimize,
+        guide_angle=g.guide_angle,
+        coupler_pendulum=g.coupler_pendulum,
+        sweep_points=balance.sweep_points,
     )
 
 

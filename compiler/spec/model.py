@@ -380,6 +380,15 @@ class CounterweightSpec(SpecModel):
         return self
 
 
+class ReferencesSpec(SpecModel):
+    """Published values to compare the design with (e.g. a paper's printed results): the
+    derivation lists each next to the derived value and their relative difference."""
+
+    counterweights: dict[Name, PositiveMass] = Field(
+        default_factory=dict, description="expected counterweight mass per body"
+    )
+
+
 class CounterweightBalance(SpecModel):
     strategy: Literal["counterweights"] = Field(
         description="complete shaking-force balancing by counterweights"
@@ -387,10 +396,97 @@ class CounterweightBalance(SpecModel):
     counterweights: Annotated[dict[Name, CounterweightSpec], Field(min_length=1)] = Field(
         description="one counterweight per named moving body"
     )
+    references: ReferencesSpec = Field(
+        default_factory=ReferencesSpec, description="published values to compare with"
+    )
 
 
-# One member today; later `CounterweightBalance | AssurRRR | AssurRRP`.
-BalanceSpec = Annotated[CounterweightBalance, Field(discriminator="strategy")]
+class AddedLinkSpec(SpecModel):
+    """An in-line link of the added Assur group: centre of mass on the line of its joints."""
+
+    name: Name = Field(description="name of the new body")
+    length: PositiveLength = Field(description=describe("distance between its joints", "length"))
+    com: Length = Field(
+        description=describe("centre of mass from its proximal joint, along the link", "length")
+    )
+    mass: PositiveMass = Field(description=describe("mass of the link, > 0", "mass"))
+
+
+class SliderSpec(SpecModel):
+    name: Name = Field(description="name of the new body (the slider)")
+    mass: PositiveMass = Field(description=describe("mass of the slider, > 0", "mass"))
+
+
+class OptimizeSpec(SpecModel):
+    optimize: Literal["peak-input-torque"] = Field(
+        description="choose alpha in its admissible range to minimise this criterion"
+    )
+
+
+class _GroupBase(SpecModel):
+    attach_to: Name = Field(description="the rocker of the four-bar the group is attached to")
+    alpha: Annotated[float, Quantity("angle")] | OptimizeSpec = Field(
+        description="free angle from C->B to the group's joint on the rocker, "
+        "counter-clockwise (e.g. '164 deg'), or {optimize: peak-input-torque}"
+    )
+    coupler_pendulum: Literal["set", "require"] = Field(
+        default="set",
+        description="eq. (28): set the coupler's radius of gyration to sqrt(r2 (l2 - r2)), "
+        "or require it of the spec's coupler",
+    )
+
+
+class RRRGroupSpec(_GroupBase):
+    """The RRR group C-P2-P2'-P3: `coupler` joins P2 (on the rocker, at l3' = its `rocker`
+    length from C) to P2'; `rocker` joins P3 (on ground at e = coupler length from C along
+    O->C) to P2'. Assembled crossed (anti-parallelogram)."""
+
+    coupler: AddedLinkSpec = Field(description="link 4 of the paper: P2-P2'")
+    rocker: AddedLinkSpec = Field(description="link 5 of the paper: P3-P2'")
+
+
+class RRPGroupSpec(_GroupBase):
+    """The RRP group: `link` joins D (on the rocker, at l3' = its length from C) to the
+    slider at E, which runs on a straight guide through C (a Scott-Russell mechanism)."""
+
+    link: AddedLinkSpec = Field(description="link 4 of the paper: D-E")
+    slider: SliderSpec = Field(description="the slider 5 at E")
+    guide_angle: Annotated[float, Quantity("angle")] = Field(
+        default=-1.5707963267948966,
+        description="direction of the slider guide through C, from the base direction O->C "
+        "(default -90 deg)",
+    )
+
+
+class _AssurBalance(SpecModel):
+    counterweights: Annotated[dict[Name, CounterweightSpec], Field(min_length=1)] = Field(
+        description="one counterweight per named moving body (added links included)"
+    )
+    references: ReferencesSpec = Field(
+        default_factory=ReferencesSpec, description="published values to compare with"
+    )
+    sweep_points: Annotated[int, Field(ge=3, le=10001)] = Field(
+        default=181, description="alpha values of the study that picks or checks alpha"
+    )
+
+
+class AssurRRRBalance(_AssurBalance):
+    strategy: Literal["assur-rrr"] = Field(
+        description="complete shaking force and moment balancing by an added RRR Assur group"
+    )
+    group: RRRGroupSpec = Field(description="the added RRR group")
+
+
+class AssurRRPBalance(_AssurBalance):
+    strategy: Literal["assur-rrp"] = Field(
+        description="complete shaking force and moment balancing by an added RRP Assur group"
+    )
+    group: RRPGroupSpec = Field(description="the added RRP group")
+
+
+BalanceSpec = Annotated[
+    CounterweightBalance | AssurRRRBalance | AssurRRPBalance, Field(discriminator="strategy")
+]
 
 
 # ---- verify ------------------------------------------------------------------------------
