@@ -203,3 +203,17 @@ def test_slider_crank_has_a_prismatic_joint_and_its_bound() -> None:
     guide = {j["name"]: j for j in doc["topology"]["joints"]}["guide"]
     assert guide["kind"] == "prismatic" and guide["axis_angle"] == 0.0
     assert doc["shaking"]["force"]["balanced_at_roundoff"] is True
+
+
+def test_topology_marks_what_the_balancing_changed() -> None:
+    r = fourbar_result()
+    doc = design_document(r)
+    assert doc["topology"]["added_bodies"] == [] and doc["topology"]["modified_bodies"] == []
+    # moment balancing sets inertias: the body is reported as changed, with its new data
+    rocker = replace(r.balanced.body("rocker"), inertia=0.02)
+    balanced = replace(
+        r.balanced, bodies=tuple(rocker if b.name == "rocker" else b for b in r.balanced.bodies)
+    )
+    doc = design_document(replace(r, balanced=balanced))
+    assert doc["topology"]["modified_bodies"] == ["rocker"]
+    assert {b["name"]: b for b in doc["topology"]["bodies"]}["rocker"]["inertia"] == 0.02

@@ -7,6 +7,7 @@ import re
 import shutil
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -193,3 +194,14 @@ def test_fourbar_document_compiles(tmp_path: Path) -> None:
 def test_slider_crank_document_compiles(tmp_path: Path) -> None:
     log = _latexmk(tmp_path, "slider_crank", render_derivation(slider_crank_result()))
     assert "Overfull" not in log.read_text(errors="replace")
+
+
+def test_mechanism_table_marks_what_the_balancing_changed() -> None:
+    r = fourbar_result()
+    assert r"$^{\dag}$" not in render_derivation(r)
+    rocker = replace(r.balanced.body("rocker"), inertia=0.02)
+    balanced = replace(
+        r.balanced, bodies=tuple(rocker if b.name == "rocker" else b for b in r.balanced.bodies)
+    )
+    tex = render_derivation(replace(r, balanced=balanced))
+    assert r"\texttt{rocker}$^{\dag}$" in tex and "changed by the balancing" in tex

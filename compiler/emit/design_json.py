@@ -21,6 +21,7 @@ from compiler.emit.report import (
     CompileResultLike,
     Figures,
     at_roundoff,
+    changes,
     figures,
     one_turn,
     tool_version,
@@ -89,7 +90,10 @@ def _length_scale(mech: Mechanism) -> float:
     return s if s > 0 else 1.0
 
 
-def _topology(mech: Mechanism, scale: float) -> Json:
+def _topology(original: Mechanism, mech: Mechanism, scale: float) -> Json:
+    """The balanced design's topology (counterweights are listed under design), with what
+    the balancing added or changed relative to the original mechanism."""
+    ch = changes(original, mech)
     bodies = [
         {
             "name": b.name,
@@ -138,6 +142,9 @@ def _topology(mech: Mechanism, scale: float) -> Json:
         "dyads": dyads,
         "cut_joints": list(mech.cut_joints),
         "mobility": mech.mobility,
+        "added_bodies": list(ch.added_bodies),
+        "added_joints": list(ch.added_joints),
+        "modified_bodies": list(ch.modified_bodies),
     }
 
 
@@ -262,7 +269,7 @@ def _verification(result: CompileResultLike) -> Json:
 def design_document(result: CompileResultLike) -> Json:
     """The design record as plain JSON data, in reading order."""
     spec = result.spec
-    scale = _length_scale(result.original)
+    scale = _length_scale(result.balanced)
     comparisons = [
         {
             "reference": c.reference,
@@ -281,7 +288,7 @@ def design_document(result: CompileResultLike) -> Json:
             "description": spec.description,
             "inputs": _plain(spec.inputs),
         },
-        "topology": _topology(result.original, scale),
+        "topology": _topology(result.original, result.balanced, scale),
         "initial_configuration": _initial_configuration(result.balanced, scale),
         "design": _design(result.derivation, result.balanced, scale),
         "comparisons": comparisons,

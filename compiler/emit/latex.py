@@ -37,6 +37,7 @@ from compiler.emit.report import (
     Figures,
     ShakingSweep,
     at_roundoff,
+    changes,
     figures,
     one_turn,
     tool_version,
@@ -181,28 +182,54 @@ class DerivationPrinter(LatexPrinter):
         return rf"{tex}^{{{exp}}}" if exp is not None else tex
 
     def equation(self, eq: Equation, suffix: str = "") -> Tex:
-        """`lhs = rhs` followed by `suffix` (LaTeX), for an equation environment. A sum too
-        wide for the line is broken after whole terms into a `split` (amsmath), aligned at
-        the equals sign; the paper's label, when there is one, ends the last line."""
+        """`lhs = rhs` followed by `suffix` (LaTeX), for an equation environment.
+
+        An equation too wide for the line becomes a `split` (amsmath) aligned at the equals
+        sign, broken after whole terms of the right-hand side: of a sum, or of the numerator
+        of a fraction (printed as 1/den times the bracketed sum). A long left-hand side gets
+        a line of its own. The paper's label, when there is one, ends the last line."""
         if eq.label:
             suffix += rf"\qquad\text{{(paper {latex_escape(eq.label)})}}"
         lhs = str(self.doprint(eq.lhs))
         one_line = f"{lhs} = {self.doprint(eq.rhs)}"
-        if _width(one_line + suffix) <= LINE_WIDTH or not isinstance(eq.rhs, sp.Add):
+        if _width(one_line + suffix) <= LINE_WIDTH:
             return Tex(one_line + suffix)
+        pieces = self._rhs_pieces(eq.rhs)
+        own_line = _width(lhs) > LINE_WIDTH * 2 // 5
+        if len(pieces) == 1 and not own_line:
+            return Tex(one_line + suffix)  # nothing to break at
         lines: list[list[str]] = [[]]
-        used = _width(lhs) + 2
-        for piece in self._sum_pieces(eq.rhs):
+        used = 2 if own_line else _width(lhs) + 2
+        for piece in pieces:
             w = _width(piece)
             if lines[-1] and used + w > LINE_WIDTH:
                 lines.append([])
                 used = CONTINUATION_INDENT
             lines[-1].append(piece)
             used += w
-        first = f"{lhs} &= " + " ".join(lines[0])
-        rest = [r"&\quad{} " + " ".join(line) for line in lines[1:]]
-        body = " \\\\\n".join([first, *rest]) + suffix
+        rows = (
+            [f"&{lhs}", "&= " + " ".join(lines[0])]
+            if own_line
+            else [f"{lhs} &= " + " ".join(lines[0])]
+        )
+        rows += [r"&\quad{} " + " ".join(line) for line in lines[1:]]
+        body = " \\\\\n".join(rows) + suffix
         return Tex("\\begin{split}\n" + body + "\n\\end{split}")
+
+    def _rhs_pieces(self, expr: sp.Basic) -> list[str]:
+        if isinstance(expr, sp.Add):
+            return self._sum_pieces(expr)
+        if isinstance(expr, sp.Expr):
+            num, den = sp.fraction(expr)
+            sign = ""
+            if num.could_extract_minus_sign():
+                sign, num = "-", -num
+            if den != 1 and isinstance(num, sp.Add):
+                pieces = self._sum_pieces(num)
+                pieces[0] = rf"{sign}\frac{{1}}{{{self._print(den)}}}\Bigl(" + pieces[0]
+                pieces[-1] += r"\Bigr)"
+                return pieces
+        return [str(self._print(expr))]
 
     def _sum_pieces(self, expr: sp.Add) -> list[str]:
         """The terms of a sum as `_print_Add` prints them, each with its sign."""
@@ -273,24 +300,32 @@ def _solved_conditions(derivation: Derivation, printer: DerivationPrinter) -> li
 
 
 def _points_text(body: Body) -> Tex:
-    return Tex(
-        "; ".join(f"{latex_escape(n)}\\,{vector(p)}" for n, p in body.points) if body.points else ""
-    )
+    return Tex("; ".join(f"\\mbox{{{latex_escape(n)}\\,{vector(p)}}}" for n, p in body.points))
 
 
 def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, object]:
+    """The balanced design's bodies and joints, marking what the balancing added (an Assur
+    group) or changed (a body's own data); counterweights are listed apart."""
+    ch = changes(original, balanced)
+
+    def mark(name: str) -> Tex:
+        tag = "*" if name in ch.added_bodies or name in ch.added_joints else ""
+        tag = "\\dag" if name in ch.modified_bodies else tag
+        return Tex(f"$^{{{tag}}}$" if tag else "")
+
     bodies = [
         {
             "name": b.name,
+            "mark": mark(b.name),
             "mass": number(b.mass) if not b.is_ground else Tex("--"),
             "com": vector(b.com) if not b.is_ground else Tex("--"),
             "gyration": number(b.radius_of_gyration) if not b.is_ground else Tex("--"),
             "points": _points_text(b),
         }
-        for b in original.bodies
+        for b in balanced.bodies
     ]
     joints = []
-    for j in original.joints:
+    for j in balanced.joints:
         axis = (
             Tex(f"axis {number(math.degrees(j.axis_angle))}$^\\circ$")
             if j.kind == "prismatic"
@@ -299,6 +334,7 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
         joints.append(
             {
                 "name": j.name,
+                "mark": mark(j.name) if j.name in ch.added_joints else Tex(""),
                 "kind": j.kind,
                 "a": f"{j.body_a}.{j.point_a}",
                 "b": f"{j.body_b}.{j.point_b}",
@@ -325,16 +361,18 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
             "middle": d.middle,
             "mode": Tex(f"${d.mode:+d}$"),
         }
-        for d in original.dyads
+        for d in balanced.dyads
     ]
-    inp = original.input
+    inp = balanced.input
     return {
         "bodies": bodies,
         "joints": joints,
+        "added": bool(ch.added_bodies or ch.added_joints),
+        "modified": bool(ch.modified_bodies),
         "counterweights": counterweights,
         "dyads": dyads,
-        "cut_joints": ", ".join(original.cut_joints) or "none",
-        "mobility": original.mobility,
+        "cut_joints": ", ".join(balanced.cut_joints) or "none",
+        "mobility": balanced.mobility,
         "input": {
             "joint": inp.joint,
             "body": inp.body,

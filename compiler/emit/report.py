@@ -50,6 +50,31 @@ class CompileResultLike(Protocol):
 
 
 @dataclass(frozen=True)
+class Changes:
+    """What the balancing changed besides adding counterweights: bodies and joints it added
+    (an Assur group) and bodies whose own data it changed (a point to attach the group to,
+    an inertia set by moment balancing)."""
+
+    added_bodies: tuple[str, ...]
+    modified_bodies: tuple[str, ...]
+    added_joints: tuple[str, ...]
+
+
+def changes(original: Mechanism, balanced: Mechanism) -> Changes:
+    before = {b.name: b for b in original.bodies}
+    joints = {j.name for j in original.joints}
+    added = tuple(b.name for b in balanced.bodies if b.name not in before)
+    modified = tuple(
+        b.name
+        for b in balanced.bodies
+        if b.name in before
+        and (b.mass, b.com, b.inertia, b.points)
+        != (before[b.name].mass, before[b.name].com, before[b.name].inertia, before[b.name].points)
+    )
+    return Changes(added, modified, tuple(j.name for j in balanced.joints if j.name not in joints))
+
+
+@dataclass(frozen=True)
 class ShakingSweep:
     """Shaking force magnitude |f| (N) and shaking moment about the world origin (N m) of
     the original and the balanced mechanism over one input turn, at the spec's constant
