@@ -35,7 +35,9 @@ def strategy_passes(spec: LoadedSpec) -> tuple[Pass, ...]:
 
 
 def passes(spec: LoadedSpec) -> tuple[Pass, ...]:
-    return (TopologyPass(), AssemblyPass(), *strategy_passes(spec))
+    from compiler.passes.references import ReferencePass
+
+    return (TopologyPass(), AssemblyPass(), *strategy_passes(spec), ReferencePass())
 
 
 def run(spec: LoadedSpec, dump_after: Callable[[str, State], None] | None = None) -> State:

@@ -1195,7 +1195,18 @@ def _paper_comparisons(
             r5, l5 = other.com, other.length
             r_cw3 = -cw[other.name].radius
             printed = (m5 * (-(r5**2) + r_cw3 * r5) + m4 * r4 / l4 * l5 * (l5 - r_cw3) + i3) / m5
-            out.append(_cmp("eq. (34)", "k5^2", printed, k5, "m^2"))
+            out.append(
+                _cmp(
+                    "eq. (34)",
+                    "k5^2",
+                    printed,
+                    k5,
+                    "m^2",
+                    "not in ERRATA.md: from I5 = I3 with eq. (32), the terms other than I3 "
+                    "enter with a minus sign: k5^2 = (I3 - m5 (r5^2 - r_cw3 r5) - m4 (r4/l4) "
+                    "l5 (l5 - r_cw3))/m5",
+                )
+            )
     else:
         mcw3 = cw[link.name].mass if link.name in cw else 0.0
         printed_i3 = (
