@@ -482,7 +482,8 @@ def _sketch(mech: Mechanism, motion: Motion, disc_scale: float) -> _Sketch:
         u = complex(math.cos(angle), math.sin(angle))
         g = _world(motion, j.body_a, mech.body(j.body_a).point(j.point_a))
         s = ((at - g) * u.conjugate()).real
-        lo, hi = min(0.0, s) - 0.05, max(0.0, s) + 0.05
+        pad = 0.2 * max(abs(s), 0.05)  # the guide runs a little past its point and the slider
+        lo, hi = min(0.0, s) - pad, max(0.0, s) + pad
         guides.append(Tex(f"{_coord(g + lo * u)} -- {_coord(g + hi * u)}"))
         rot = math.degrees(angle)
         sliders.append({"at": _coord(at), "rotate": Tex(fmt(round(rot, 6), 6))})
