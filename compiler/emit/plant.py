@@ -88,9 +88,10 @@ def initial_velocities(mech: Mechanism) -> tuple[tuple[str, float], ...]:
 def render_plant(result: CompiledDesign) -> str:
     """The text of `plant.py` for a compile result."""
     orig, bal = result.original, result.balanced
-    v0 = initial_velocities(orig)
-    if v0 != initial_velocities(bal):
-        raise ValueError("original and balanced designs must share their kinematics")
+    if orig.input != bal.input:
+        raise ValueError("original and balanced designs must share their input motion")
+    # Per model: a balancing strategy may add bodies and joints (an Assur group).
+    v0 = (("original", initial_velocities(orig)), ("balanced", initial_velocities(bal)))
     gains = pd_gains(orig, bal)
     verify = result.spec.verify
     return render(
