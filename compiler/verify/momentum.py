@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 
 from compiler.emit.sdf import joint_states, render_sdf
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import inertial, solve
+from compiler.kinematics import Motion, inertial, solve
 
 R = NDArray[np.float64]
 
@@ -61,7 +61,10 @@ class MomentumCheck:
     moment_difference: float
     momentum_difference: float  # max |L_drake - L_kinematics| (linear, kg m/s)
     angular_momentum_difference: float  # max |H_drake - H_kinematics| (kg m^2/s)
-    momentum_scale: float  # max |L_kinematics|, to read the differences against
+    # Gross momentum, max over samples of sum |m v| (and sum |m r x v| + |I w| about the
+    # origin): the size of the terms that cancel in a balanced design, so the scale that
+    # round-off in the differences above is relative to.
+    momentum_scale: float
     angular_momentum_scale: float
     pose_difference: float  # max distance between Drake's and the engine's body points (m)
     loop_gap: float  # max distance between the two points of a ball constraint (m)
@@ -154,6 +157,7 @@ def check_momentum(
     pose_diff, loop_gap = _geometry_residuals(plant, instance, mech, motion, q, ctx)
 
     ref = inertial(mech, motion)
+    lin_scale, ang_scale = gross_momentum(mech, motion)
     f = dlin[:, :2]
     m = dang[:, 2]
     f_abs = np.hypot(f[:, 0], f[:, 1])
@@ -171,12 +175,29 @@ def check_momentum(
         moment_difference=float(np.max(np.abs(m - ref.moment))),
         momentum_difference=float(np.max(np.abs(lin[:, 0] + 1j * lin[:, 1] - ref.momentum))),
         angular_momentum_difference=float(np.max(np.abs(ang[:, 2] - ref.angular_momentum))),
-        momentum_scale=float(np.max(np.abs(ref.momentum))),
-        angular_momentum_scale=float(np.max(np.abs(ref.angular_momentum))),
+        momentum_scale=lin_scale,
+        angular_momentum_scale=ang_scale,
         pose_difference=pose_diff,
         loop_gap=loop_gap,
         seconds=seconds,
     )
+
+
+def gross_momentum(mech: Mechanism, motion: Motion) -> tuple[float, float]:
+    """Max over the samples of sum |m v| and of sum (|m r x v| + |I w|), every mass of
+    every moving body (counterweights included), r about the world origin."""
+    n = motion.theta.shape[0]
+    lin = np.zeros(n)
+    ang = np.zeros(n)
+    for b in mech.moving_bodies:
+        bm = motion[b.name]
+        items = [(b.com, b.mass, b.inertia)]
+        items += [(c.position, c.mass, c.inertia) for c in b.counterweights]
+        for p, m, inertia in items:
+            r, v, _ = bm.point(complex(p[0], p[1]))
+            lin += m * np.abs(v)
+            ang += m * np.abs(np.imag(np.conj(r) * v)) + inertia * np.abs(bm.omega)
+    return float(np.max(lin)), float(np.max(ang))
 
 
 def _geometry_residuals(

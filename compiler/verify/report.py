@@ -34,8 +34,9 @@ if TYPE_CHECKING:
     from compiler.verify.momentum import MomentumCheck
 
 MODELS = ("original", "balanced")
-# Self-consistency of the emitted models against the kinematics engine: relative to the
-# original's momentum (12 significant digits in the SDFormat numbers: ~1e-12 expected).
+# Self-consistency of the emitted models against the kinematics engine, relative to the
+# gross momentum (sum of |m v| over the masses; 12 significant digits in the SDFormat
+# numbers leave ~1e-12).
 CONSISTENCY = 1e-9
 LOOP_GAP = 1e-9  # m, at every sample (q from the kinematics)
 FORCE_ONLY = "counterweights"  # strategies that balance the shaking force only
@@ -296,12 +297,14 @@ def verify(
         _criterion(
             "drake_matches_kinematics",
             max(
-                max(exact[m].momentum_difference for m in MODELS) / max(o.momentum_scale, 1e-300),
-                max(exact[m].angular_momentum_difference for m in MODELS)
-                / max(o.angular_momentum_scale, 1e-300),
+                max(
+                    _ratio(exact[m].momentum_difference, exact[m].momentum_scale),
+                    _ratio(exact[m].angular_momentum_difference, exact[m].angular_momentum_scale),
+                )
+                for m in MODELS
             ),
             CONSISTENCY,
-            "max momentum difference Drake - kinematics engine, relative to the original's",
+            "max momentum difference Drake - kinematics engine, relative to the gross momentum",
         ),
         _criterion(
             "loop_closure",
