@@ -149,8 +149,8 @@ def test_exact_check_matches_kinematics_and_balances(build) -> None:  # type: ig
     o = check_momentum(original, samples=180, model="original")
     b = check_momentum(balanced, samples=180, model="balanced")
     for chk in (o, b):
-        assert chk.momentum_difference < 1e-10 * o.momentum_scale
-        assert chk.angular_momentum_difference < 1e-10 * o.angular_momentum_scale
+        assert chk.momentum_difference < 1e-11 * chk.momentum_scale
+        assert chk.angular_momentum_difference < 1e-11 * chk.angular_momentum_scale
         assert chk.force_difference < 1e-10 * o.peak_force
         assert chk.pose_difference < 1e-12 and chk.loop_gap < 1e-12
     ref = inertial(original, solve(original, o.theta))
@@ -294,3 +294,16 @@ def test_exact_check_on_other_geometries(build) -> None:  # type: ignore[no-unty
     assert chk.pose_difference < 1e-11 and chk.loop_gap < 1e-11
     assert chk.momentum_difference < 1e-10 * chk.momentum_scale
     assert chk.force_difference < 1e-9 * chk.peak_force
+
+
+@pytest.mark.parametrize("spec", ["fourbar_rrr", "fourbar_rrp"])
+def test_assur_designs_balance_force_and_moment_in_drake(spec: str, tmp_path: Path) -> None:
+    """The compiled Assur-group designs (added bodies and joints, two loops), exact check."""
+    from compiler.pipeline import load_and_compile
+
+    result = load_and_compile(str(REPO / "specs" / f"{spec}.yaml"))
+    report = verify(result, tmp_path, dynamic=False)
+    crit = {c.name: c for c in report.criteria}
+    assert {"exact_force_ratio", "exact_moment_ratio"} <= set(crit)
+    assert report.passed, report.table()
+    assert len(result.balanced.cut_joints) == 2
