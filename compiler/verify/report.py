@@ -342,7 +342,7 @@ def verify(
     out_dir.mkdir(parents=True, exist_ok=True)
     files = [f"verify_{stem}.csv", f"verify_{stem}.png", f"verify_{stem}.json"]
     _write_csv(out_dir / files[0], exact, torque)
-    _plot(out_dir / files[1], spec.name, exact, torque, dyn)
+    _plot(out_dir / files[1], spec.name, exact, torque, dyn, strategy != FORCE_ONLY)
     report = VerifyReport(
         name=spec.name,
         strategy=strategy,
@@ -383,9 +383,11 @@ def _plot(
     exact: dict[str, MomentumCheck],
     torque: dict[str, np.ndarray],
     dyn: DynamicCheck | None,
+    moment_balanced: bool,
 ) -> None:
     """Shaking force, shaking moment and input torque over one crank turn, original
-    against balanced (Fig. 5 layout), and the balanced residual force on a log scale."""
+    against balanced (Fig. 5 layout), and the balanced residuals on a log scale (the
+    moment too where the strategy balances it)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -404,28 +406,34 @@ def _plot(
     ax_m.set_ylabel("shaking moment M (N m)")
     ax_t.set_ylabel("input torque (N m)")
     floor = 1e-300
-    ax_r.semilogy(
-        deg,
-        np.maximum(np.hypot(b.force[:, 0], b.force[:, 1]), floor),
-        color="tab:blue",
-        label="balanced, exact",
-    )
-    if dyn is not None:
+    residuals = [("|F| (N)", "tab:blue", lambda fx, fy, mz: np.hypot(fx, fy))]
+    if moment_balanced:
+        residuals.append(("|M| (N m)", "tab:purple", lambda fx, fy, mz: np.abs(mz)))
+    for label, colour, size in residuals:
+        ax_r.semilogy(
+            deg,
+            np.maximum(size(b.force[:, 0], b.force[:, 1], b.moment), floor),
+            color=colour,
+            label=f"{label}, exact",
+        )
+        if dyn is None:
+            continue
         for series, h, ls in ((dyn.series, dyn.dt, "-"), (dyn.series_half, dyn.dt / 2, ":")):
             run = series["balanced"]
             start = int(math.ceil(dyn.transient * len(run["t"])))
             ang = np.degrees(run["crank_angle"][start:] - o.theta[0]) % 360.0
             order = np.argsort(ang, kind="stable")
-            f = np.hypot(run["fx"][start:], run["fy"][start:])
+            values = size(run["fx"][start:], run["fy"][start:], run["mz"][start:])
             ax_r.semilogy(
                 ang[order],
-                np.maximum(f[order], floor),
-                color="tab:green",
+                np.maximum(values[order], floor),
+                color=colour,
+                alpha=0.6,
                 ls=ls,
                 lw=0.8,
-                label=f"balanced, SAP dt = {h:g} s",
+                label=f"{label}, SAP dt = {h:g} s",
             )
-    ax_r.set_ylabel("balanced residual |F| (N)")
+    ax_r.set_ylabel("balanced residual")
     for ax in axes.flat:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
