@@ -231,8 +231,8 @@ def test_duplicate_key() -> None:
         ),
         (
             "strategy: counterweights",
-            "strategy: assur-rrr",
-            "48:3: balance.strategy: must be one of: counterweights, got 'assur-rrr'",
+            "strategy: assur-rrx",
+            "48:3: balance.strategy: must be one of: counterweights, assur-rrr, assur-rrp, got 'assur-rrx'",
         ),
         (
             "{type: revolute, connects: [crank.A",

@@ -446,7 +446,7 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
         if bname == GROUND:
             err(fld, "ground is fixed: it cannot carry a counterweight")
         elif bname not in known:
-            err(fld, f"unknown body {show(bname)} (bodies: {', '.join(sorted(known))})")
+            err(fld, f"unknown body {show(bname)} (bodies: {', '.join([*bodies, *added])})")
     for bname in balance.references.counterweights:
         fld = f"balance.references.counterweights.{bname}"
         if bname not in balance.counterweights:
