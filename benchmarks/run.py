@@ -1,0 +1,140 @@
+"""Benchmarks: prints the figures the README records (run: `make bench`).
+
+- compile: wall time of `balance compile SPEC` as a fresh process (what a user waits for,
+  interpreter start and imports included), and of the in-process work alone (load, passes,
+  emitters), per spec; median of several runs.
+- verify (exact): Drake momentum check of original and balanced over one turn, per spec,
+  with the one-time pydrake import reported apart.
+- kinematics: configurations per second of the four-bar solve (positions, velocities,
+  accelerations of every body) on 10^6 input angles.
+- sweep: the alpha study of the Assur-group specs (181 alpha x 360 crank positions).
+
+Timings on shared machines are noisy: read them as orders of magnitude, not as limits.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+SPECS = sorted((ROOT / "specs").glob("*.yaml"))
+BALANCE = Path(sys.executable).with_name("balance")
+
+
+def median_time(fn, runs: int) -> float:  # type: ignore[no-untyped-def]
+    times = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def bench_compile(runs: int = 5) -> None:
+    from compiler.emit import artifacts
+    from compiler.pipeline import load_and_compile
+
+    print("compile (median of %d)" % runs)
+    print(f"  {'spec':24s} {'process [s]':>12s} {'in-process [s]':>15s}")
+    for spec in SPECS:
+        with tempfile.TemporaryDirectory() as out:
+
+            def cold(spec: Path = spec, out: str = out) -> None:
+                subprocess.run(
+                    [str(BALANCE), "compile", str(spec), "-o", out],
+                    check=True,
+                    capture_output=True,
+                    cwd=ROOT,
+                )
+
+            t_proc = median_time(cold, runs)
+        load_and_compile(str(spec))  # warm the caches once
+        t_warm = median_time(lambda spec=spec: artifacts(load_and_compile(str(spec))), runs)
+        print(f"  {spec.stem:24s} {t_proc:12.3f} {t_warm:15.3f}")
+    with tempfile.TemporaryDirectory() as out:
+        t0 = time.perf_counter()
+        subprocess.run(
+            [str(BALANCE), "compile", *map(str, SPECS)], check=True, capture_output=True, cwd=out
+        )
+        t_all = time.perf_counter() - t0
+    print(
+        f"  all {len(SPECS)} specs in one process: {t_all:.3f} s "
+        f"({t_all / len(SPECS):.3f} s per spec)"
+    )
+
+
+def bench_verify(runs: int = 3) -> None:
+    from compiler.emit.sdf import render_sdf
+    from compiler.pipeline import load_and_compile
+    from compiler.verify.momentum import check_momentum, import_pydrake
+
+    t_import = import_pydrake()
+    print(f"verify, exact momentum check (pydrake import once: {t_import:.3f} s; median of {runs})")
+    print(f"  {'spec':24s} {'original+balanced [s]':>22s}")
+    for spec in SPECS:
+        r = load_and_compile(str(spec))
+        texts = {m: render_sdf(getattr(r, m), m) for m in ("original", "balanced")}
+
+        def exact(r=r, texts=texts) -> None:  # type: ignore[no-untyped-def]
+            for m in ("original", "balanced"):
+                check_momentum(getattr(r, m), texts[m], r.spec.verify.samples, model=m)
+
+        print(f"  {spec.stem:24s} {median_time(exact, runs):22.3f}")
+
+
+def bench_kinematics() -> None:
+    import numpy as np
+
+    from compiler.kinematics import solve
+    from compiler.pipeline import load_and_compile
+
+    m = load_and_compile(str(ROOT / "specs" / "fourbar_force.yaml")).original
+    th = np.linspace(0.0, 2 * np.pi, 1_000_000)
+    solve(m, th[:1000])
+    t = median_time(lambda: solve(m, th), 5)
+    print(
+        f"kinematics, four-bar: {th.size / t:.3e} configurations/s "
+        f"({th.size} input angles in {t:.3f} s)"
+    )
+    m6 = load_and_compile(str(ROOT / "specs" / "fourbar_rrr.yaml")).balanced
+    t6 = median_time(lambda: solve(m6, th), 3)
+    print(f"kinematics, six-bar (RRR group): {th.size / t6:.3e} configurations/s")
+
+
+def bench_sweep() -> None:
+    from compiler.spec.loader import load_spec
+    from compiler.sweep import study_for, sweep
+
+    for name in ("fourbar_rrr", "fourbar_rrp"):
+        spec = load_spec(str(ROOT / "specs" / f"{name}.yaml"))
+        t0 = time.perf_counter()
+        study = study_for(spec)
+        t_build = time.perf_counter() - t0
+        t = median_time(lambda study=study: sweep(study, 360, 181), 3)
+        print(
+            f"sweep {name}: 181 alpha x 360 crank positions in {t:.3f} s "
+            f"(symbolic set-up once: {t_build:.3f} s)"
+        )
+
+
+def main() -> None:
+    os.chdir(ROOT)
+    which = set(sys.argv[1:]) or {"compile", "verify", "kinematics", "sweep"}
+    if "kinematics" in which:
+        bench_kinematics()
+    if "sweep" in which:
+        bench_sweep()
+    if "compile" in which:
+        bench_compile()
+    if "verify" in which:
+        bench_verify()
+
+
+if __name__ == "__main__":
+    main()
