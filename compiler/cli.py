@@ -6,7 +6,7 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated, TypeVar
+from typing import Annotated, Any, TypeVar
 
 import typer
 
@@ -104,34 +104,73 @@ def compile_(
 
 @app.command()
 def verify(
-    spec: SpecArg,
+    specs: Annotated[list[Path], typer.Argument(help="Spec files.")],
     out: Annotated[
         Path | None,
-        typer.Option("-o", "--out", help="Where plots and CSV go (default build/verify/<name>/)."),
+        typer.Option(
+            "-o", "--out", help="Where models, plots and CSV go (default build/verify/<name>/)."
+        ),
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
     dynamic: Annotated[
         bool, typer.Option("--dynamic/--no-dynamic", help="Also run the SAP simulation check.")
     ] = True,
 ) -> None:
-    """Compile, then check the balanced design in Drake (exact momentum and SAP simulation)."""
+    """Compile, then check each balanced design in Drake: exact (momentum along the motion)
+    and dynamic (SAP simulation of the emitted plant.py). Exit 1 if any check fails."""
+    import json
+
     from compiler.emit import artifacts
     from compiler.output import write_atomically
     from compiler.pipeline import load_and_compile
 
-    result = _guard(lambda: load_and_compile(str(spec)))
-    files = _guard(lambda: artifacts(result))
-    out_dir = out or Path("build") / "verify" / result.spec.name
-    write_atomically(out_dir / "model", files)
+    if out is not None and len(specs) > 1:
+        typer.echo("error: -o/--out takes a single spec", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    results = []
+    for spec_path in specs:  # every spec is compiled (and its errors reported) first
+        result = _guard(lambda p=spec_path: load_and_compile(str(p)))  # type: ignore[misc]
+        files = _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
+        results.append((spec_path, result, files))
     from compiler.verify.report import verify as run_verify
 
-    report = run_verify(result, out_dir, dynamic=dynamic)
+    reports = []
+    for _, result, files in results:
+        out_dir = out or Path("build") / "verify" / result.spec.name
+        write_atomically(out_dir / "model", files)
+        report = run_verify(result, out_dir, dynamic=dynamic)
+        reports.append(report)
+        if not as_json:
+            typer.echo(report.table())
+            typer.echo(f"plots and CSV: {out_dir}/")
+            typer.echo("")
     if as_json:
-        typer.echo(report.to_json())
-    else:
-        typer.echo(report.table())
-    if not report.passed:
+        docs = [json.loads(r.to_json()) for r in reports]
+        typer.echo(json.dumps(docs[0] if len(docs) == 1 else docs, indent=2))
+    elif len(reports) > 1:
+        typer.echo(summary_table(reports))
+    if not all(r.passed for r in reports):
         raise typer.Exit(EXIT_FAILED)
+
+
+def summary_table(reports: list[Any]) -> str:
+    head = (
+        f"{'spec':22s} {'strategy':15s} {'force ratio':>12s} {'moment ratio':>13s} "
+        f"{'dyn. force':>11s} {'torque orig':>12s} {'torque bal':>11s}  verdict"
+    )
+    lines = [
+        "summary (exact ratios: Drake momentum, balanced / original; torques: peak, N m)",
+        head,
+        "-" * len(head),
+    ]
+    for r in reports:
+        dyn = f"{r.dynamic.force_ratio:11.2e}" if r.dynamic is not None else f"{'-':>11s}"
+        lines.append(
+            f"{r.name:22s} {r.strategy:15s} {r.force_ratio:12.2e} {r.moment_ratio:13.2e} "
+            f"{dyn} {r.torque_peak('original'):12.1f} {r.torque_peak('balanced'):11.1f}  "
+            f"{'PASS' if r.passed else 'FAIL'}"
+        )
+    return "\n".join(lines)
 
 
 @app.command()

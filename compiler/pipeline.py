@@ -27,6 +27,10 @@ def strategy_passes(spec: LoadedSpec) -> tuple[Pass, ...]:
 
     if spec.balance.strategy == "counterweights":
         return (CounterweightBalancing(),)
+    if spec.balance.strategy == "given":
+        from compiler.passes.counterweights import GivenCounterweights
+
+        return (GivenCounterweights(),)
     if spec.balance.strategy in ("assur-rrr", "assur-rrp"):
         from compiler.passes.assur import AssurGroupInsertion, MomentBalancing
 

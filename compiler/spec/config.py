@@ -20,6 +20,7 @@ class CounterweightRequest:
     radius: float | None = None
     mass: float | None = None
     radius_of_gyration: float = 0.0  # of the counterweight about its own centre
+    position: tuple[float, float] | None = None  # strategy "given": as built, body frame
 
 
 @dataclass(frozen=True)
@@ -61,7 +62,7 @@ class AssurGroupConfig:
 
 @dataclass(frozen=True)
 class BalanceConfig:
-    strategy: str  # "counterweights" (force balancing), "assur-rrr", "assur-rrp"
+    strategy: str  # "counterweights", "assur-rrr", "assur-rrp", "given" (check only)
     counterweights: tuple[CounterweightRequest, ...]
     assur: AssurGroupConfig | None = None  # for the assur-* strategies
     # published values to compare with: design-value name -> SI value

@@ -44,6 +44,7 @@ from compiler.spec.model import (
     AssurRRPBalance,
     AssurRRRBalance,
     BodySpec,
+    GivenCounterweightSpec,
     PrismaticJoint,
     RRRGroupSpec,
     SpecV1,
@@ -509,10 +510,7 @@ def _lower(
     )
     balance = BalanceConfig(
         strategy=spec.balance.strategy,
-        counterweights=tuple(
-            CounterweightRequest(body, c.radius, c.mass, c.radius_of_gyration)
-            for body, c in spec.balance.counterweights.items()
-        ),
+        counterweights=tuple(_request(body, c) for body, c in spec.balance.counterweights.items()),
         assur=_assur(spec.balance),
         references={
             f"counterweight.{b}.mass": v for b, v in spec.balance.references.counterweights.items()
@@ -537,6 +535,12 @@ def _lower(
         source_map=smap,
         inputs=_inputs(spec, raw, tolerances),
     )
+
+
+def _request(body: str, c: Any) -> CounterweightRequest:
+    if isinstance(c, GivenCounterweightSpec):
+        return CounterweightRequest(body, None, c.mass, c.radius_of_gyration, _vec(c.position))
+    return CounterweightRequest(body, c.radius, c.mass, c.radius_of_gyration)
 
 
 def _assur(balance: Any) -> AssurGroupConfig | None:

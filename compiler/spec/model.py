@@ -401,6 +401,30 @@ class CounterweightBalance(SpecModel):
     )
 
 
+class GivenCounterweightSpec(SpecModel):
+    """A counterweight as built: the compiler places it as given and checks the design."""
+
+    position: Point = Field(description="[x, y] in the body's frame")
+    mass: PositiveMass = Field(description=describe("counterweight mass, > 0", "mass"))
+    radius_of_gyration: NonNegativeLength = Field(
+        default=0.0,
+        description=describe("of the counterweight about its own centre, >= 0", "length"),
+    )
+
+
+class GivenBalance(SpecModel):
+    strategy: Literal["given"] = Field(
+        description="no synthesis: place the counterweights as given and check whether the "
+        "design is force-balanced (for existing or hand-tuned designs)"
+    )
+    counterweights: dict[Name, GivenCounterweightSpec] = Field(
+        default_factory=dict, description="the counterweights as built, by body"
+    )
+    references: ReferencesSpec = Field(
+        default_factory=ReferencesSpec, description="published values to compare with"
+    )
+
+
 class AddedLinkSpec(SpecModel):
     """An in-line link of the added Assur group: centre of mass on the line of its joints."""
 
@@ -485,7 +509,8 @@ class AssurRRPBalance(_AssurBalance):
 
 
 BalanceSpec = Annotated[
-    CounterweightBalance | AssurRRRBalance | AssurRRPBalance, Field(discriminator="strategy")
+    CounterweightBalance | AssurRRRBalance | AssurRRPBalance | GivenBalance,
+    Field(discriminator="strategy"),
 ]
 
 

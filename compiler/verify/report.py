@@ -7,7 +7,7 @@ Criteria (all must pass):
   otherwise the exact check would not be checking the emitted models;
 - exact peak shaking force, balanced / original < `tolerances.force_ratio`;
 - exact peak shaking moment ratio < `tolerances.moment_ratio`, only for strategies that
-  balance the moment (not "counterweights");
+  balance the moment (assur-*; not "counterweights" or "given");
 - dynamic (SAP) peak shaking force ratio at the spec's time step < `dynamic_force_ratio`.
 The dt-convergence of the dynamic residual and the input torque of the simulation against
 the kinematic one are reported as figures, not judged.
@@ -39,7 +39,8 @@ MODELS = ("original", "balanced")
 # numbers leave ~1e-12).
 CONSISTENCY = 1e-9
 LOOP_GAP = 1e-9  # m, at every sample (q from the kinematics)
-FORCE_ONLY = "counterweights"  # strategies that balance the shaking force only
+# strategies that balance the shaking force only ("given" designs are checked for force)
+FORCE_ONLY = ("counterweights", "given")
 
 
 @dataclass(frozen=True)
@@ -319,7 +320,7 @@ def verify(
             "peak shaking force, balanced / original, exact",
         ),
     ]
-    if strategy != FORCE_ONLY:
+    if strategy not in FORCE_ONLY:
         criteria.append(
             _criterion(
                 "exact_moment_ratio",
@@ -342,7 +343,7 @@ def verify(
     out_dir.mkdir(parents=True, exist_ok=True)
     files = [f"verify_{stem}.csv", f"verify_{stem}.png", f"verify_{stem}.json"]
     _write_csv(out_dir / files[0], exact, torque)
-    _plot(out_dir / files[1], spec.name, exact, torque, dyn, strategy != FORCE_ONLY)
+    _plot(out_dir / files[1], spec.name, exact, torque, dyn, strategy not in FORCE_ONLY)
     report = VerifyReport(
         name=spec.name,
         strategy=strategy,
