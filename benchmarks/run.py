@@ -40,7 +40,7 @@ def bench_compile(runs: int = 5) -> None:
     from compiler.emit import artifacts
     from compiler.pipeline import load_and_compile
 
-    print("compile (median of %d)" % runs)
+    print(f"compile (median of {runs})")
     print(f"  {'spec':24s} {'process [s]':>12s} {'in-process [s]':>15s}")
     for spec in SPECS:
         with tempfile.TemporaryDirectory() as out:
