@@ -63,4 +63,4 @@ balance:
 verify:
   cycles: 1
   samples: 360
-  tolerances: {moment_ratio: 1e-9}
+  tolerances: {moment_ratio: 1.0e-9}

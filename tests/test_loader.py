@@ -675,6 +675,10 @@ def test_examples_validate_against_the_schema() -> None:
     jsonschema = pytest.importorskip("jsonschema")
     validator = jsonschema.Draft202012Validator(json_schema())
     validator.check_schema(json_schema())
+    shipped = [p.read_text() for p in sorted(Path("specs").glob("*.yaml"))]
+    assert len(shipped) >= 4
+    for text in shipped:
+        assert list(validator.iter_errors(yaml.safe_load(text))) == []
     for text in (FOURBAR_TEXT, SLIDER_TEXT):
         data = yaml.safe_load(text)
         assert list(validator.iter_errors(data)) == []
