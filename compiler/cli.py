@@ -210,7 +210,8 @@ def sweep(
     figures = plot(study, sw, summary, out_dir, loaded.name)
     paper_alpha, paper_ratio = PAPER[summary.kind]
     typer.echo(
-        f"swept {points} alpha values x {loaded.verify.samples} crank positions in {elapsed:.3f} s"
+        f"swept {points} alpha values x {loaded.verify.samples} crank positions and refined "
+        f"the optimum in {elapsed:.3f} s"
     )
     typer.echo(f"admissible alpha: {summary.ranges}")
     typer.echo(

@@ -15,7 +15,15 @@ import numpy as np
 
 from compiler.errors import DesignError
 from compiler.passes.assembly import AssemblyPass
-from compiler.passes.assur import Study, Sweep, build_study, fmt_ranges, prepare_four_bar, run_study
+from compiler.passes.assur import (
+    Study,
+    Sweep,
+    build_study,
+    fmt_ranges,
+    prepare_four_bar,
+    refine_optimum,
+    run_study,
+)
 from compiler.passes.base import State
 from compiler.passes.topology import TopologyPass
 from compiler.spec.config import LoadedSpec
@@ -66,11 +74,13 @@ def sweep(
             [study.mech.diagnostic("balance.group", "no admissible alpha in the sweep")]
         )
     t = np.where(ok, sw.peak_torque, np.nan)
-    i, j = int(np.nanargmin(t)), int(np.nanargmax(t))
+    j = int(np.nanargmax(t))
+    best = refine_optimum(study, sw, samples)  # the grid's best, refined (as compile does)
+    assert best is not None
     summary = SweepSummary(
         study.cfg.kind,
-        math.degrees(sw.alpha[i]),
-        float(t[i]),
+        math.degrees(best),
+        study.peak_torque(best, samples),
         math.degrees(sw.alpha[j]),
         float(t[j]),
         fmt_ranges(_ranges_of(study)),

@@ -2,8 +2,11 @@
 # Briot & Arakelian (2016), section 2.3.2, by an added RRP Assur group forming a
 # Scott-Russell mechanism with the rocker (section 2.2). Base length OC = 300 mm and
 # 10 rev/s as in fourbar_rrr.yaml (not printed in the paper). The slider guide runs
-# through C at -90 deg (ERRATA item 6). The paper's optimum alpha = 205 deg lies in a
-# singular band for this base length, so alpha is optimised within the admissible range.
+# through C along O->C (guide_angle 0 deg): with it the admissible alpha comes out as
+# 27.1-100.3 or 207.1-280.3 deg before the singularity margin, the paper's "25-100 or
+# 205-280 deg"; ERRATA item 6's reading (guide at -90 deg) gives 117-190 or 297-10 deg.
+# alpha is optimised for the lowest peak input torque (the paper: 205 deg, at the band's
+# edge; here the band's edge is 2 deg inside the singular configuration).
 spec_version: 1
 name: fourbar_rrp
 description: Four-bar of Briot & Arakelian 2.3.2 balanced by an added RRP (Scott-Russell) group.
@@ -51,7 +54,7 @@ balance:
   group:
     attach_to: rocker
     alpha: {optimize: peak-input-torque}
-    guide_angle: -90 deg
+    guide_angle: 0 deg
     link: {name: link4, length: 250 mm, com: 125 mm, mass: 0.35 kg}   # l4 = l3', r4, m4
     slider: {name: slider5, mass: 0.1 kg}                              # m5
   counterweights:

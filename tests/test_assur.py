@@ -39,7 +39,7 @@ def rrr(alpha_deg: float | None = 164.0, m4: float = 1.5) -> AssurGroupConfig:
     )
 
 
-def rrp(alpha_deg: float | None = 150.0) -> AssurGroupConfig:
+def rrp(alpha_deg: float | None = 240.0) -> AssurGroupConfig:
     return AssurGroupConfig(
         "RRP",
         "rocker",
@@ -108,7 +108,7 @@ def test_rrr_is_crossed_and_satisfies_eq_36() -> None:
 
 
 def test_rrp_paper_values_and_exact_balance() -> None:
-    state = run(rrp(150.0))
+    state = run(rrp(240.0))
     cw = {c.body: c.mass for c in state.mechanism.counterweights}
     assert cw["crank"] == pytest.approx(2.0, rel=1e-9)  # paper: m_cw1 = 2 kg
     assert cw["link4"] == pytest.approx(0.55, rel=1e-9)  # paper: m_cw3 = 0.55 kg

@@ -429,8 +429,11 @@ def test_sweep_alpha_writes_csv_and_figures_and_prints_the_optimum(tmp_path: Pat
     admissible = [r for r in rows if r["admissible"] == "1"]
     assert 0 < len(admissible) < len(rows)
     best = min(admissible, key=lambda r: float(r["peak_input_torque_Nm"]))
-    assert float(best["alpha_deg"]) == pytest.approx(optimum, abs=0.05)
-    assert float(best["peak_input_torque_Nm"]) == pytest.approx(torque, rel=1e-5)
+    # the printed optimum is the best grid row refined between its neighbours (10 deg apart)
+    step = 360.0 / 37
+    assert abs(float(best["alpha_deg"]) - optimum) <= step + 1e-9
+    assert torque <= float(best["peak_input_torque_Nm"]) * (1 + 1e-9)
+    assert torque >= 0.8 * float(best["peak_input_torque_Nm"])
     assert _where(optimum, ranges)[0]
     for r in rows:
         inside, near = _where(float(r["alpha_deg"]), ranges)

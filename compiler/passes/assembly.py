@@ -56,16 +56,23 @@ def _four_bar_message(mech: Mechanism, d: Dyad) -> str | None:
     s, long = links[s_name], links[l_name]
     pq = sum(links.values()) - s - long
     cond = "s + l <= p + q"
+    others = [k for k in links if k not in (s_name, l_name)]
     if s + long > pq:
         why = f"Grashof condition {cond} fails: s + l = {s:.6g} + {long:.6g} m > p + q = {pq:.6g} m"
+        fix = (
+            f"shorten the {l_name} (l) or the {s_name} (s), or lengthen the "
+            f"{' or the '.join(others)} (p, q)"
+        )
     elif links[s_name] != crank and links[s_name] != base:
         why = f"Grashof linkage whose shortest link is the {s_name}, not the crank or the base"
+        fix = "make the crank the shortest link"
     else:
         why = "the loop cannot close over a full turn"
+        fix = "change the link lengths"
     return (
         f"the crank cannot turn a full revolution: {why} "
         f"(crank {crank:.6g} m, coupler {coupler:.6g} m, rocker {rocker:.6g} m, "
-        f"base {base:.6g} m); shorten the crank or lengthen the coupler or rocker"
+        f"base {base:.6g} m); {fix}"
     )
 
 

@@ -525,20 +525,22 @@ def moment_model(
 
 
 def _band(fb: FourBar, cfg: AssurGroupConfig, mech: Mechanism) -> tuple[tuple[float, float], ...]:
-    """Alpha intervals (rad, in [0, 2 pi)) where the added group never reaches its change
-    point: RRR: C, P2, P3 collinear; RRP: C-D perpendicular to the guide."""
+    """Alpha intervals (rad, in [0, 2 pi)) where the added group stays at least the
+    spec's singularity margin away from its change point over the motion: RRR: C, P2, P3
+    collinear; RRP: C-D perpendicular to the guide."""
     th = mech.input.angle0 + np.linspace(0, 2 * np.pi, 3600, endpoint=False)
     mo = solve(mech, th)
     phi = np.unwrap(mo[fb.rocker].angle) + cmath.phase(fb.u_cb)  # world angle of C->B
     lo, hi = float(phi.min()), float(phi.max())
     base = cmath.phase(fb.u_base)
     forbidden = base if cfg.kind == "RRR" else base + cfg.guide_angle + math.pi / 2
-    width = math.pi - (hi - lo)
+    margin = cfg.singularity_margin
+    width = math.pi - (hi - lo) - 2 * margin
     if width <= 0:
         return ()
     out = []
     for k in (0, 1):
-        a = (forbidden - lo + k * math.pi) % (2 * math.pi)
+        a = (forbidden - lo + k * math.pi + margin) % (2 * math.pi)
         out.append((a, a + width))
     return tuple(sorted(out))
 
@@ -728,7 +730,7 @@ def run_study(
 ) -> Sweep:
     """Sweep `points` alpha values over [0, 2 pi): admissibility and peak input torque."""
     n = points or study.cfg.sweep_points
-    alpha = np.linspace(0.0, 2 * np.pi, n)
+    alpha = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
     geometric = _in_band(alpha, study.band)
     ks = study.k_squared(alpha)
     ms = study.masses(alpha)
@@ -796,6 +798,34 @@ def fmt_ranges(ranges: tuple[tuple[float, float], ...]) -> str:
     return " or ".join(one(a, b) for a, b in ranges)
 
 
+def refine_optimum(study: Study, sw: Sweep, samples: int) -> float | None:
+    """Alpha of lowest peak input torque: the best grid value of the sweep, refined by a
+    golden-section search between its neighbours (inadmissible alpha counts as +inf),
+    rounded to 0.01 deg."""
+    alpha, admissible, torque = sw.alpha, sw.admissible, sw.peak_torque
+    if not admissible.any():
+        return None
+    i = int(np.nanargmin(np.where(admissible, torque, np.nan)))
+    lo = float(alpha[i - 1]) if i > 0 else float(alpha[i]) - (alpha[1] - alpha[0])
+    hi = float(alpha[i + 1]) if i + 1 < len(alpha) else float(alpha[i]) + (alpha[1] - alpha[0])
+
+    def f(a: float) -> float:
+        if not _admissible_at(study, a):
+            return math.inf
+        v = study.peak_torque(a, samples)
+        return v if math.isfinite(v) else math.inf
+
+    optimum = _golden(f, lo, hi)
+    # A designer builds alpha to a hundredth of a degree; rounding also keeps the
+    # emitted design free of the search's last digits.
+    rounded = math.radians(round(math.degrees(optimum), 2))
+    if math.isfinite(f(rounded)):
+        optimum = rounded
+    if not math.isfinite(f(optimum)) or f(optimum) > torque[i]:
+        optimum = float(alpha[i])
+    return optimum % (2 * math.pi)
+
+
 def alpha_study(
     study: Study, samples: int, progress: Callable[[int], None] | None = None
 ) -> AlphaStudy:
@@ -803,21 +833,7 @@ def alpha_study(
     sw = run_study(study, samples, progress=progress)
     alpha, admissible, torque = sw.alpha, sw.admissible, sw.peak_torque
     ranges = admissible_ranges(study)
-    optimum = None
-    if admissible.any():
-        i = int(np.nanargmin(np.where(admissible, torque, np.nan)))
-        lo = float(alpha[max(i - 1, 0)])
-        hi = float(alpha[min(i + 1, len(alpha) - 1)])
-
-        def f(a: float) -> float:
-            if not _admissible_at(study, a):
-                return math.inf
-            v = study.peak_torque(a, samples)
-            return v if math.isfinite(v) else math.inf
-
-        optimum = _golden(f, lo, hi)
-        if not math.isfinite(f(optimum)) or f(optimum) > torque[i]:
-            optimum = float(alpha[i])
+    optimum = refine_optimum(study, sw, samples)
     chosen = cfg.alpha if cfg.alpha is not None else optimum
     if chosen is None:
         chosen = math.nan
@@ -1045,6 +1061,23 @@ class MomentBalancing:
                     math.degrees(st.optimum),
                     "deg",
                     "alpha of lowest peak input torque",
+                )
+            )
+        for n, (lo, hi) in enumerate(st.ranges):
+            results.append(
+                DesignValue(
+                    f"alpha.admissible.{n}.from",
+                    round(math.degrees(lo), 3),
+                    "deg",
+                    "admissible alpha interval: start",
+                )
+            )
+            results.append(
+                DesignValue(
+                    f"alpha.admissible.{n}.to",
+                    round(math.degrees(hi), 3),
+                    "deg",
+                    "admissible alpha interval: end (> 360: through 0)",
                 )
             )
         ranges_text = fmt_ranges(st.ranges)

@@ -44,7 +44,8 @@ class AssurGroupConfig:
     RRR: `link` = link 4 (P2-P2'), `other` = link 5 (P3-P2'); P3 at C + l4 along the base
     direction O->C (eqs. 12-13: l3' = l5, e = l4).
     RRP: `link` = link 4 (D-E), `other` = the slider 5 on a guide through C at
-    `guide_angle` (relative to the base direction O->C); l3' = l4 (eq. 38).
+    `guide_angle` (relative to the base direction O->C; 0: along it, which reproduces the
+    paper's admissible bands of alpha); l3' = l4 (eq. 38).
     coupler_pendulum: "set" gives the coupler the radius of gyration of eq. (28);
     "require" rejects a coupler that is not a physical pendulum.
     """
@@ -55,9 +56,13 @@ class AssurGroupConfig:
     other: AddedLink
     alpha: float | None = None
     optimize: str | None = None
-    guide_angle: float = -1.5707963267948966
+    guide_angle: float = 0.0
     coupler_pendulum: str = "set"
     sweep_points: int = 181
+    # least angle between the group's arm (C->P2, C->D) and its singular direction over
+    # the motion: the branches of the group meet there, and the velocity solution is
+    # ill-conditioned near it (numerically, and for a real machine with clearances)
+    singularity_margin: float = 0.03490658503988659  # 2 deg
 
 
 @dataclass(frozen=True)

@@ -561,6 +561,7 @@ def _assur(balance: Any) -> AssurGroupConfig | None:
             optimize,
             coupler_pendulum=g.coupler_pendulum,
             sweep_points=balance.sweep_points,
+            singularity_margin=g.singularity_margin,
         )
     link = AddedLink(g.link.name, g.link.length, g.link.com, g.link.mass)
     slider = AddedLink(g.slider.name, 0.0, 0.0, g.slider.mass)
@@ -574,6 +575,7 @@ def _assur(balance: Any) -> AssurGroupConfig | None:
         guide_angle=g.guide_angle,
         coupler_pendulum=g.coupler_pendulum,
         sweep_points=balance.sweep_points,
+        singularity_margin=g.singularity_margin,
     )
 
 

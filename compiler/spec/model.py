@@ -453,6 +453,11 @@ class _GroupBase(SpecModel):
         description="free angle from C->B to the group's joint on the rocker, "
         "counter-clockwise (e.g. '164 deg'), or {optimize: peak-input-torque}"
     )
+    singularity_margin: Annotated[float, Quantity("angle", ge=0)] = Field(
+        default=0.03490658503988659,
+        description="least angle kept between the group's arm on the rocker and its singular "
+        "direction during the motion (default 2 deg); it narrows the admissible alpha",
+    )
     coupler_pendulum: Literal["set", "require"] = Field(
         default="set",
         description="eq. (28): set the coupler's radius of gyration to sqrt(r2 (l2 - r2)), "
@@ -476,9 +481,9 @@ class RRPGroupSpec(_GroupBase):
     link: AddedLinkSpec = Field(description="link 4 of the paper: D-E")
     slider: SliderSpec = Field(description="the slider 5 at E")
     guide_angle: Annotated[float, Quantity("angle")] = Field(
-        default=-1.5707963267948966,
+        default=0.0,
         description="direction of the slider guide through C, from the base direction O->C "
-        "(default -90 deg)",
+        "(default 0 deg: along it)",
     )
 
 

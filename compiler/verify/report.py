@@ -162,7 +162,8 @@ class VerifyReport:
         lines.append("")
         for c in self.criteria:
             mark = "PASS" if c.passed else "FAIL"
-            lines.append(f"{mark}  {c.name}: {c.value:.3e} < {c.limit:.1e}  ({c.meaning})")
+            rel = "<" if c.passed else ">="
+            lines.append(f"{mark}  {c.name}: {c.value:.3e} {rel} {c.limit:.1e}  ({c.meaning})")
         lines.append("")
         lines.append(
             "Drake vs kinematics: max |L| difference "

@@ -41,8 +41,8 @@ SPEED = 62.83185307179586  # rad/s, constant input speed
 ANGLE0 = 0.0  # rad, input angle at t = 0 (all joint positions zero)
 CYCLES = 1  # input turns simulated
 TIME_STEP = 0.0001  # s, discrete plant step
-P_GAIN = 10600000.0  # N m/rad, input actuator PD gains
-D_GAIN = 6770.0  # N m s/rad
+P_GAIN = 13400000.0  # N m/rad, input actuator PD gains
+D_GAIN = 8510.0  # N m s/rad
 TRANSIENT = 0.1  # fraction of a run left out of the printed statistics
 # Tree joint velocities at t = 0 by model, consistent with the loop closures (rad/s, m/s).
 INITIAL_VELOCITIES = {
@@ -54,7 +54,7 @@ INITIAL_VELOCITIES = {
     'balanced': (
         ('O', 62.8318530718),
         ('C', -125.663706144),
-        ('guide5', -0.502654824574),
+        ('guide5', -55.1276530386),
         ('A', -188.495559215),
         ('D', 251.327412287),
     ),
