@@ -9,6 +9,7 @@ Criteria (all must pass):
 - exact peak shaking moment ratio < `tolerances.moment_ratio`, only for strategies that
   balance the moment (assur-*; not "counterweights" or "given");
 - dynamic (SAP) peak shaking force ratio at the spec's time step < `dynamic_force_ratio`.
+- the simulated peak input torque within 5% of the Lagrangian one (both models).
 The dt-convergence of the dynamic residual and the input torque of the simulation against
 the kinematic one are reported as figures, not judged.
 """
@@ -39,6 +40,8 @@ MODELS = ("original", "balanced")
 # numbers leave ~1e-12).
 CONSISTENCY = 1e-9
 LOOP_GAP = 1e-9  # m, at every sample (q from the kinematics)
+# SAP's PD-tracked input and regularised constraints vs the exact Lagrangian torque
+TORQUE_AGREEMENT = 0.05
 # strategies that balance the shaking force only ("given" designs are checked for force)
 FORCE_ONLY = ("counterweights", "given")
 
@@ -337,6 +340,21 @@ def verify(
                 dyn.force_ratio,
                 tol.dynamic_force_ratio,
                 f"peak shaking force, balanced / original, SAP at dt = {dyn.dt:g} s",
+            )
+        )
+        # The input torque (the criterion that picks alpha) from the Lagrangian along the
+        # kinematic motion, against the simulated actuator effort at the same crank angles.
+        diffs = []
+        for m in MODELS:
+            sim = dyn.run(m).peak_torque
+            kin = torque_sim[m]
+            diffs.append(_ratio(abs(sim - kin), kin))
+        criteria.append(
+            _criterion(
+                "input_torque_matches_simulation",
+                max(diffs),
+                TORQUE_AGREEMENT,
+                "peak input torque, |simulated - Lagrangian| / Lagrangian, worse model",
             )
         )
 
