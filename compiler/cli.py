@@ -181,7 +181,10 @@ def sweep(
         Path | None,
         typer.Option("-o", "--out", help="Where CSV and plots go (default build/sweep/<name>/)."),
     ] = None,
-    points: Annotated[int, typer.Option(help="Number of alpha values over a full turn.")] = 181,
+    points: Annotated[
+        int | None,
+        typer.Option(help="Alpha values over a full turn (default: the spec's sweep_points)."),
+    ] = None,
 ) -> None:
     """Sweep the free angle alpha of an added Assur group: admissible range, radii of
     gyration, counterweight mass and peak input torque (the paper's Figs. 6-9)."""
@@ -194,11 +197,12 @@ def sweep(
     if parameter != "alpha":
         typer.echo(f"error: cannot sweep {parameter!r}: the sweepable parameter is alpha", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
-    if points < 3:
+    if points is not None and points < 3:
         typer.echo("error: --points must be >= 3", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
     loaded = _guard(lambda: load_spec(str(spec)))
     study = _guard(lambda: study_for(loaded))
+    points = points or study.cfg.sweep_points
     t0 = time.perf_counter()
     with typer.progressbar(length=points, label="alpha sweep", file=sys.stderr) as bar:
         sw, summary = _guard(lambda: run_sweep(study, loaded.verify.samples, points, bar.update))

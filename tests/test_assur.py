@@ -145,3 +145,41 @@ def test_optimized_alpha_lies_in_the_admissible_range() -> None:
     assert st.peak_torque[ok].min() >= 0
     f, mo = ratios(state)
     assert f < 1e-12 and mo < 1e-12
+
+
+def _spec_text(old: str, new: str) -> str:
+    from pathlib import Path
+
+    text = Path("specs/fourbar_rrr.yaml").read_text(encoding="utf-8")
+    assert text.count(old) == 1
+    return text.replace(old, new)
+
+
+def test_alpha_that_is_neither_angle_nor_optimize_gets_one_message() -> None:
+    from compiler.errors import SpecError
+    from compiler.spec.loader import load_text
+
+    with pytest.raises(SpecError) as e:
+        load_text(_spec_text("alpha: 164 deg", "alpha: {optimise: peak-input-torque}"), "x.yaml")
+    (d,) = e.value.diagnostics
+    assert d.field == "balance.group.alpha"
+    assert "expected an angle (e.g. 164 deg) or {optimize: peak-input-torque}" in d.message
+
+
+def test_redundant_counterweight_is_named() -> None:
+    from compiler.pipeline import compile_spec
+    from compiler.spec.loader import load_text
+
+    text = _spec_text(
+        "    link5: {radius: 125 mm}", "    link5: {radius: 125 mm}\n    link4: {mass: 1 kg}"
+    )
+    with pytest.raises(DesignError, match=r"not determined.*link4"):
+        compile_spec(load_text(text, "x.yaml"))
+
+
+def test_alpha_is_normalised_to_one_turn() -> None:
+    from compiler.spec.loader import load_text
+
+    spec = load_text(_spec_text("alpha: 164 deg", "alpha: 524 deg"), "x.yaml")
+    assert spec.balance.assur is not None and spec.balance.assur.alpha is not None
+    assert math.degrees(spec.balance.assur.alpha) == pytest.approx(164.0)

@@ -1063,6 +1063,21 @@ class MomentBalancing:
                     "alpha of lowest peak input torque",
                 )
             )
+        coupler = balanced.body(fb.coupler)
+        given = state.original.body(fb.coupler)
+        results.append(
+            DesignValue(
+                f"radius_of_gyration.{fb.coupler}",
+                coupler.radius_of_gyration,
+                "m",
+                f"radius of gyration of the coupler {fb.coupler}: physical pendulum, eq. (28)"
+                + (
+                    f" (set; the spec gave {given.radius_of_gyration:.6g} m)"
+                    if not math.isclose(coupler.inertia, given.inertia, rel_tol=1e-12)
+                    else " (as given)"
+                ),
+            )
+        )
         for n, (lo, hi) in enumerate(st.ranges):
             results.append(
                 DesignValue(

@@ -209,9 +209,15 @@ def _floats(values: dict[sp.Symbol, float]) -> dict[sp.Symbol, sp.Expr]:
     return {k: sp.Float(v) for k, v in values.items()}
 
 
+class _Underdetermined(Exception):
+    def __init__(self, free: list[sp.Symbol]):
+        self.free = free
+
+
 def _solve_linear(eqs: list[sp.Expr], unk: list[sp.Symbol]) -> list[dict[sp.Symbol, sp.Expr]]:
-    """The unique solution of the linear system, or [] (none, or not unique). Least-squares
-    style: redundant equations are fine as long as the solution satisfies all of them."""
+    """The unique solution of the linear system, or [] (none). Redundant equations are
+    fine as long as the solution satisfies all of them; unknowns left free raise
+    _Underdetermined with them."""
     if not unk:
         return []
     a, b = sp.linear_eq_to_matrix(eqs, unk)
@@ -219,8 +225,9 @@ def _solve_linear(eqs: list[sp.Expr], unk: list[sp.Symbol]) -> list[dict[sp.Symb
     if not sols:
         return []
     (vec,) = tuple(sols)
-    if any(v.free_symbols & set(unk) for v in vec):
-        return []
+    free = sorted({s for v in vec for s in v.free_symbols & set(unk)}, key=str)
+    if free:
+        raise _Underdetermined(free)
     return [dict(zip(unk, vec, strict=True))]
 
 
@@ -340,7 +347,23 @@ def solve_force(
         re_c, im_c = sp.expand_complex(c).as_real_imag()
         eqs.extend([sp.expand(re_c), sp.expand(im_c)])
     unk = [s for pair in unknowns.values() for s in pair]
-    solution = _solve_linear(eqs, unk)
+    try:
+        solution = _solve_linear(eqs, unk)
+    except _Underdetermined as e:
+        free_bodies = sorted({b for b, pair in unknowns.items() if set(pair) & set(e.free)})
+        raise DesignError(
+            [
+                mech.diagnostic(
+                    f"balance.counterweights.{free_bodies[0]}",
+                    "the counterweights are not determined: the shaking-force conditions "
+                    f"leave the one(s) on {', '.join(free_bodies)} free (more counterweights "
+                    "than independent conditions: "
+                    + ", ".join(desc for _, desc in model.independent)
+                    + "); remove the counterweight on a body whose orientation is not "
+                    "listed",
+                )
+            ]
+        ) from None
     if len(solution) != 1 or any(s not in solution[0] for s in unk):
         raise DesignError(
             [

@@ -547,7 +547,7 @@ def _assur(balance: Any) -> AssurGroupConfig | None:
     if not isinstance(balance, AssurRRRBalance | AssurRRPBalance):
         return None
     g = balance.group
-    alpha = g.alpha if isinstance(g.alpha, float) else None
+    alpha = g.alpha % (2 * math.pi) if isinstance(g.alpha, float) else None
     optimize = None if isinstance(g.alpha, float) else g.alpha.optimize
     if isinstance(g, RRRGroupSpec):
         link = AddedLink(g.coupler.name, g.coupler.length, g.coupler.com, g.coupler.mass)

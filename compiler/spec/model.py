@@ -8,9 +8,8 @@ naming a body's point, the input joint, ...) are checked by the loader afterward
 Extension points that stay inside version 1:
 - `mechanism` is a union discriminated by `kind` (today only `planar-linkage`); a
   `planar-parallel` or `serial-arm` model is one more member of `MechanismSpec`.
-- `balance` is a union discriminated by `strategy` (today only `counterweights`); the
-  Assur-group strategies (`assur-rrr`, `assur-rrp`, with their own fields such as
-  `alpha`) are more members of `BalanceSpec`.
+- `balance` is a union discriminated by `strategy` (`counterweights`, `assur-rrr`,
+  `assur-rrp`, `given`); a new strategy is one more member of `BalanceSpec`.
 - joints are a union discriminated by `type` (`revolute`, `prismatic`).
 
 Custom errors raised here have type `"spec"` and carry the final message (in the spec's
@@ -447,9 +446,53 @@ class OptimizeSpec(SpecModel):
     )
 
 
+OPTIMIZE_CRITERIA = ("peak-input-torque",)
+
+
+@dataclass(frozen=True)
+class AlphaValue:
+    """An angle, or `{optimize: <criterion>}`: one validator, so that a wrong value gets
+    one message in the spec's words (not one per member of a union)."""
+
+    def validate(self, value: object) -> float | OptimizeSpec:
+        expected = "expected an angle (e.g. 164 deg) or {optimize: peak-input-torque}"
+        if isinstance(value, dict):
+            if set(value) != {"optimize"}:
+                keys = ", ".join(map(str, value)) or "none"
+                raise spec_error(f"{expected}, got a mapping with keys: {keys}")
+            crit = value["optimize"]
+            if crit not in OPTIMIZE_CRITERIA:
+                raise spec_error(
+                    f"optimize: must be one of: {', '.join(OPTIMIZE_CRITERIA)}, got {show(crit)}",
+                    "optimize",
+                )
+            return OptimizeSpec(optimize=crit)
+        try:
+            return parse_quantity(value, "angle")
+        except QuantityError:
+            raise spec_error(f"{expected}, got {show(value)}") from None
+
+    def __get_pydantic_core_schema__(
+        self, source: Any, handler: GetCoreSchemaHandler
+    ) -> core_schema.CoreSchema:
+        return core_schema.no_info_plain_validator_function(self.validate)
+
+    def __get_pydantic_json_schema__(
+        self, schema: core_schema.CoreSchema, handler: GetJsonSchemaHandler
+    ) -> JsonSchemaValue:
+        angle = Quantity("angle").__get_pydantic_json_schema__(schema, handler)
+        optimize = {
+            "type": "object",
+            "properties": {"optimize": {"enum": list(OPTIMIZE_CRITERIA)}},
+            "required": ["optimize"],
+            "additionalProperties": False,
+        }
+        return {"anyOf": [angle, optimize]}
+
+
 class _GroupBase(SpecModel):
     attach_to: Name = Field(description="the rocker of the four-bar the group is attached to")
-    alpha: Annotated[float, Quantity("angle")] | OptimizeSpec = Field(
+    alpha: Annotated[float | OptimizeSpec, AlphaValue()] = Field(
         description="free angle from C->B to the group's joint on the rocker, "
         "counter-clockwise (e.g. '164 deg'), or {optimize: peak-input-torque}"
     )
