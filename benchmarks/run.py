@@ -108,6 +108,7 @@ def bench_kinematics() -> None:
 
 
 def bench_sweep() -> None:
+    from compiler.passes.assur import run_study
     from compiler.spec.loader import load_spec
     from compiler.sweep import study_for, sweep
 
@@ -116,9 +117,11 @@ def bench_sweep() -> None:
         t0 = time.perf_counter()
         study = study_for(spec)
         t_build = time.perf_counter() - t0
-        t = median_time(lambda study=study: sweep(study, 360, 181), 3)
+        t_grid = median_time(lambda study=study: run_study(study, 360, 181), 3)
+        t_all = median_time(lambda study=study: sweep(study, 360, 181), 3)
         print(
-            f"sweep {name}: 181 alpha x 360 crank positions in {t:.3f} s "
+            f"sweep {name}: 181 alpha x 360 crank positions in {t_grid:.3f} s; with the "
+            f"golden-section refinement of the optimum {t_all:.3f} s "
             f"(symbolic set-up once: {t_build:.3f} s)"
         )
 

@@ -769,7 +769,9 @@ def admissible_ranges(study: Study) -> tuple[tuple[float, float], ...]:
     return tuple(sorted(runs))
 
 
-def _golden(f: Callable[[float], float], a: float, b: float, iters: int = 40) -> float:
+def _golden(f: Callable[[float], float], a: float, b: float, iters: int = 22) -> float:
+    """Minimum of a unimodal f on [a, b]: 22 golden steps shrink a 4 deg bracket below
+    0.001 deg, finer than the 0.01 deg the optimum is rounded to."""
     g = (math.sqrt(5) - 1) / 2
     c, d = b - g * (b - a), a + g * (b - a)
     fc, fd = f(c), f(d)
