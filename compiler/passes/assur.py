@@ -194,6 +194,18 @@ def insert_group(
             g = fb.c_world + (link.length * fb.u_base if rrr else 0)
             b = replace(b, points=b.points + ((names.ground_point, (g.real, g.imag)),))
         bodies.append(b)
+    # the group's two revolute joints: to the rocker, and between its two links
+    common = (
+        Joint(
+            names.joint_attach,
+            "revolute",
+            fb.rocker,
+            names.attach_point,
+            link.name,
+            names.attach_point,
+        ),
+        Joint(names.joint_middle, "revolute", link.name, names.middle, other.name, names.middle),
+    )
     bodies.append(
         Body(
             link.name,
@@ -214,17 +226,7 @@ def insert_group(
             )
         )
         joints = (
-            Joint(
-                names.joint_attach,
-                "revolute",
-                fb.rocker,
-                names.attach_point,
-                link.name,
-                names.attach_point,
-            ),
-            Joint(
-                names.joint_middle, "revolute", link.name, names.middle, other.name, names.middle
-            ),
+            *common,
             Joint(
                 names.joint_ground,
                 "revolute",
@@ -246,17 +248,7 @@ def insert_group(
         )
         guide_dir = cmath.phase(fb.u_base) + cfg.guide_angle
         joints = (
-            Joint(
-                names.joint_attach,
-                "revolute",
-                fb.rocker,
-                names.attach_point,
-                link.name,
-                names.attach_point,
-            ),
-            Joint(
-                names.joint_middle, "revolute", link.name, names.middle, other.name, names.middle
-            ),
+            *common,
             Joint(
                 names.joint_ground,
                 "prismatic",

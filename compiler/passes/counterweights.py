@@ -231,6 +231,26 @@ def _solve_linear(eqs: list[sp.Expr], unk: list[sp.Symbol]) -> list[dict[sp.Symb
     return [dict(zip(unk, vec, strict=True))]
 
 
+def _coefficient_equations(
+    sy: _Symbols, variables: list[sp.Symbol], coeffs: list[sp.Expr]
+) -> tuple[Equation, ...]:
+    """K_v = (coefficient of the independent quantity v in the total mass moment)."""
+    return tuple(
+        Equation(
+            sy.get(
+                f"K_{v}",
+                latex_symbol("K", str(v)),
+                f"coefficient of {v} in the mass moment",
+                None,
+                "kg m",
+                real=False,
+            ),
+            c,
+        )
+        for v, c in zip(variables, coeffs, strict=True)
+    )
+
+
 def _orientation_symbol(sy: _Symbols, body: str) -> sp.Symbol:
     return sy.get(
         f"e_{body}",
@@ -551,20 +571,7 @@ def synthesize(
             "for every motion when the coefficient of each independent quantity vanishes: "
             + "; ".join(desc for _, desc in model.independent)
             + ".",
-            tuple(
-                Equation(
-                    sy.get(
-                        f"K_{v}",
-                        latex_symbol("K", str(v)),
-                        f"coefficient of {v} in the mass moment",
-                        None,
-                        "kg m",
-                        real=False,
-                    ),
-                    c,
-                )
-                for v, c in zip(variables, coeffs, strict=True)
-            ),
+            _coefficient_equations(sy, variables, coeffs),
         ),
         Step(
             "Solved conditions",
@@ -769,20 +776,7 @@ def evaluate(mech: Mechanism) -> Derivation:
             "Coefficients of the independent quantities",
             "The design is force-balanced when every coefficient vanishes; their values "
             "are listed in the design table.",
-            tuple(
-                Equation(
-                    sy.get(
-                        f"K_{v}",
-                        latex_symbol("K", str(v)),
-                        f"coefficient of {v} in the mass moment",
-                        None,
-                        "kg m",
-                        real=False,
-                    ),
-                    c,
-                )
-                for v, c in zip(variables, coeffs, strict=True)
-            ),
+            _coefficient_equations(sy, variables, coeffs),
         ),
     )
     return Derivation(
