@@ -183,3 +183,45 @@ def test_alpha_is_normalised_to_one_turn() -> None:
     spec = load_text(_spec_text("alpha: 164 deg", "alpha: 524 deg"), "x.yaml")
     assert spec.balance.assur is not None and spec.balance.assur.alpha is not None
     assert math.degrees(spec.balance.assur.alpha) == pytest.approx(164.0)
+
+
+@pytest.mark.parametrize("cfg", [rrr(164.0), rrp(240.0)], ids=["RRR", "RRP"])
+def test_angular_momentum_is_the_sum_of_the_derived_inertias(cfg: AssurGroupConfig) -> None:
+    """The derivation's H = I1 w1 + I3 w3 + I4 w4 (+ I5 w5), evaluated with its own I_k,
+    against the angular momentum of the whole balanced mechanism from the kinematics engine
+    (every body and counterweight, about O): an independent check of the dynamic
+    substitution and of the per-pivot decomposition."""
+    from compiler.passes.assur import four_bar, moment_model
+    from compiler.passes.counterweights import _floats
+
+    state = run(cfg)
+    m = state.mechanism
+    assert state.original is not None
+    fb = four_bar(state.original, cfg.attach_to)
+    mm = moment_model(m, fb, cfg, {c.body: c for c in m.counterweights})
+    values = {i.symbol: i.value for i in mm.symbols.values() if i.value is not None}
+    ks = {
+        s.symbol: float(m.body(b).inertia / m.body(b).mass)
+        for b in mm.k_squared
+        for s in mm.symbols.values()
+        if s.symbol.name == f"ksq_{b}"
+    }
+    values.update(ks)
+    inertia = {k: float(v.xreplace(_floats(values))) for k, v in mm.inertias.items()}
+    mo = solve(m, TURN)
+    h = inertial(m, mo).angular_momentum
+    h_derived = (
+        inertia["I3"] * mo["rocker"].omega
+        + inertia["I4"] * mo[cfg.link.name].omega
+        + (inertia["I5"] * mo[cfg.other.name].omega if "I5" in inertia else 0.0)
+    )
+    # The derived terms cancel each other (that is the design), so measure against the
+    # size of one of them; the crank's share I1 w1 is constant: compare time-varying parts.
+    scale = np.max(np.abs(inertia["I3"] * mo["rocker"].omega))
+    assert scale > 1.0
+    diff = (h - h_derived) - np.mean(h - h_derived)
+    assert np.max(np.abs(diff)) < 1e-12 * scale
+    assert np.max(np.abs(h - np.mean(h))) < 1e-12 * scale  # H constant: no shaking moment
+    # and the decomposition is not vacuous: with k4 off by 1% it no longer holds
+    bad = h_derived + 0.01 * inertia["I4"] * mo[cfg.link.name].omega
+    assert np.max(np.abs((h - bad) - np.mean(h - bad))) > 1e-4 * scale
