@@ -864,11 +864,13 @@ def check_alpha(
     where = "balance.group.alpha"
     admissible = f"admissible alpha: {fmt_ranges(ranges)}"
     if not _in_band(a, study.band)[0]:
+        margin = math.degrees(study.cfg.singularity_margin)
         what = (
-            "C, P2 and P3 become collinear (a change point of the anti-parallelogram)"
+            f"C, P2 and P3 come within {margin:g} deg of collinear (the change point of the "
+            "anti-parallelogram)"
             if study.cfg.kind == "RRR"
-            else "C-D becomes perpendicular to the slider guide (a singular configuration of "
-            "the Scott-Russell mechanism)"
+            else f"C-D comes within {margin:g} deg of perpendicular to the slider guide (the "
+            "singular configuration of the Scott-Russell mechanism)"
         )
         raise DesignError(
             [
