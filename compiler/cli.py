@@ -156,15 +156,19 @@ def verify(
 def summary_table(reports: list[Any]) -> str:
     head = (
         f"{'spec':22s} {'strategy':15s} {'force ratio':>12s} {'moment ratio':>13s} "
-        f"{'dyn. force':>11s} {'torque orig':>12s} {'torque bal':>11s}  verdict"
+        f"{'dyn. force':>11s} {'dt->0':>9s} {'torque orig':>12s} {'torque bal':>11s}  verdict"
     )
     lines = [
-        "summary (exact ratios: Drake momentum, balanced / original; torques: peak, N m)",
+        "summary (exact ratios: Drake momentum, balanced / original; dyn. force: SAP at dt, "
+        "dt->0: extrapolated from dt and dt/2; torques: peak, N m)",
         head,
         "-" * len(head),
     ]
     for r in reports:
-        dyn = f"{r.dynamic.force_ratio:11.2e}" if r.dynamic is not None else f"{'-':>11s}"
+        if r.dynamic is not None:
+            dyn = f"{r.dynamic.force_ratio:11.2e} {r.dynamic.extrapolated_force_ratio:9.2e}"
+        else:
+            dyn = f"{'-':>11s} {'-':>9s}"
         lines.append(
             f"{r.name:22s} {r.strategy:15s} {r.force_ratio:12.2e} {r.moment_ratio:13.2e} "
             f"{dyn} {r.torque_peak('original'):12.1f} {r.torque_peak('balanced'):11.1f}  "

@@ -360,6 +360,23 @@ def test_verify_fails_on_a_wrong_design(tmp_path: Path) -> None:
     assert "verdict: FAIL" in proc.stdout
 
 
+def test_the_dynamic_check_alone_catches_the_wrong_design(tmp_path: Path) -> None:
+    """The raw SAP ratio at dt cannot tell a 10 % counterweight error from the time-step
+    residual (both about 1e-2); extrapolated to dt -> 0 from dt and dt/2 it can."""
+    out = tmp_path / "verify"
+    proc = balance("verify", WRONG_CW, "--json", "-o", out)
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    crit = {c["name"]: c for c in json.loads(proc.stdout)["criteria"]}
+    assert crit["dynamic_force_ratio"]["passed"] is True
+    assert crit["extrapolated_force_ratio"]["passed"] is False
+    # it lands on the exact check's figure: the design error, not the time step
+    exact, extrapolated = (
+        crit["exact_force_ratio"]["value"],
+        crit["extrapolated_force_ratio"]["value"],
+    )
+    assert abs(extrapolated - exact) < 0.1 * exact
+
+
 def test_verify_json_is_parseable_and_carries_the_verdict(tmp_path: Path) -> None:
     proc = balance("verify", WRONG_CW, "--no-dynamic", "--json", "-o", tmp_path / "verify")
     assert proc.returncode == 1, proc.stdout + proc.stderr
@@ -377,6 +394,7 @@ def test_verify_with_the_dynamic_check_on_the_slider_crank(tmp_path: Path) -> No
     proc = balance("verify", SLIDER, "-o", out)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert re.search(r"^PASS\s+dynamic_force_ratio", proc.stdout, re.M), proc.stdout
+    assert re.search(r"^PASS\s+extrapolated_force_ratio", proc.stdout, re.M), proc.stdout
     assert "verdict: PASS" in proc.stdout
     report = json.loads((out / "verify_slider_crank_force.json").read_text(encoding="utf-8"))
     assert report["passed"] is True

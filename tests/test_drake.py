@@ -30,6 +30,7 @@ from compiler.verify.report import ensure_artifacts, verify
 from tests.builders import fourbar, slider_crank
 
 REPO = Path(__file__).resolve().parents[1]
+SPEC_NAMES = sorted(p.stem for p in (REPO / "specs").glob("*.yaml"))
 
 
 def _c(p: tuple[float, float]) -> complex:
@@ -307,3 +308,47 @@ def test_assur_designs_balance_force_and_moment_in_drake(spec: str, tmp_path: Pa
     assert {"exact_force_ratio", "exact_moment_ratio"} <= set(crit)
     assert report.passed, report.table()
     assert len(result.balanced.cut_joints) == 2
+
+
+@pytest.mark.parametrize("spec", SPEC_NAMES)
+def test_plant_script_starts_the_warm_up_on_the_motion(spec: str) -> None:
+    """plant.py's INITIAL_STATE (a fraction of a turn before the initial configuration)
+    closes every loop in Drake, with zero relative velocity of the cut joints' points, and
+    puts the input at angle0 - WARMUP_TURNS turn."""
+    from pydrake.multibody.tree import JacobianWrtVariable
+
+    from compiler.pipeline import load_and_compile
+    from compiler.verify.dynamic import load_plant_module
+
+    result = load_and_compile(str(REPO / "specs" / f"{spec}.yaml"))
+    module = load_plant_module(REPO / "generated" / spec / "plant.py")
+    mechs = {"original": result.original, "balanced": result.balanced}
+    for model, mech in mechs.items():
+        text = (REPO / "generated" / spec / f"{model}.sdf").read_text(encoding="utf-8")
+        plant, instance = load_plant(text)
+        ctx = plant.CreateDefaultContext()
+        q = np.zeros(plant.num_positions())
+        v = np.zeros(plant.num_velocities())
+        for name, qj, vj in module.INITIAL_STATE[model]:
+            joint = plant.GetJointByName(name, instance)
+            q[joint.position_start()], v[joint.velocity_start()] = qj, vj
+        plant.SetPositions(ctx, q)
+        plant.SetVelocities(ctx, v)
+        lead = 2.0 * math.pi * module.WARMUP_TURNS
+        q_input = q[plant.GetJointByName(mech.input.joint, instance).position_start()]
+        assert q_input == pytest.approx(-math.copysign(lead, mech.input.speed), abs=1e-11)
+        world = plant.world_frame()
+        assert mech.cut_joints
+        for cut in (mech.joint(n) for n in mech.cut_joints):
+            ends = []
+            for body, point in ((cut.body_a, cut.point_a), (cut.body_b, cut.point_b)):
+                frame = plant.GetBodyByName(body, instance).body_frame()
+                p = np.array([[*mech.body(body).point(point), 0.0]]).T
+                pos = plant.CalcPointsPositions(ctx, frame, p, world)[:, 0]
+                jac = plant.CalcJacobianTranslationalVelocity(
+                    ctx, JacobianWrtVariable.kV, frame, p, world, world
+                )
+                ends.append((pos, jac @ v))
+            (pa, va), (pb, vb) = ends
+            assert np.linalg.norm(pa - pb) < 1e-9, (model, cut.name)
+            assert np.linalg.norm(va - vb) < 1e-8 * abs(mech.input.speed), (model, cut.name)

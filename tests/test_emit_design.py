@@ -179,6 +179,7 @@ def test_verification_echoes_the_spec_tolerances() -> None:
         "force_ratio": t.force_ratio,
         "moment_ratio": t.moment_ratio,
         "dynamic_force_ratio": t.dynamic_force_ratio,
+        "extrapolated_force_ratio": t.extrapolated_force_ratio,
         "dynamic_time_step": t.dynamic_time_step,
     }
     assert doc["verification"]["samples"] == 360

@@ -2,10 +2,12 @@
 
 The script (depends on pydrake, numpy and matplotlib only) sits next to `original.sdf` and
 `balanced.sdf`, builds a discrete SAP MultibodyPlant of each (gravity off), drives the
-input joint at the spec's constant speed through a PD-controlled actuator, starts from the
-kinematically consistent joint velocities, and records the wrench at the ground weld
-(the shaking force and moment) and the input torque. `compiler.verify.dynamic` imports
-the very same file and calls its `simulate`, so the artifact users run is the one verified.
+input joint at the spec's constant speed through a PD-controlled actuator, starts a quarter
+turn before the initial configuration from the kinematically consistent joint positions and
+velocities there (a warm-up), and records, over whole turns from the initial configuration
+on, the wrench at the ground weld (the shaking force and moment) and the input torque.
+`compiler.verify.dynamic` imports the very same file and calls its `simulate`, so the
+artifact users run is the one verified.
 
 Every constant reaches the script through the `py` filter (repr); the block that holds
 them is fenced with `# fmt: off` / `# fmt: on` so the formatter keeps repr's quoting.
@@ -32,7 +34,10 @@ MODELS = ("original", "balanced")
 PD_BANDWIDTH = 50.0
 PD_DAMPING_RATIO = 1.0
 GAIN_SAMPLES = 360
-TRANSIENT_FRACTION = 0.1  # the start-up part of a run left out of its statistics
+# The simulation starts this fraction of a turn before angle0, from the kinematic state
+# there, so that the start-up of the SAP constraint forces (about 30 deg of crank at the
+# paper's speeds) has decayed before the recorded turns begin at angle0.
+WARMUP_TURNS = 0.25
 
 
 class CompiledDesign(Protocol):
@@ -78,11 +83,25 @@ def pd_gains(*mechs: Mechanism) -> PdGains:
     return PdGains(rounded(p, 3), rounded(2.0 * PD_DAMPING_RATIO * math.sqrt(p * inertia), 3))
 
 
-def initial_velocities(mech: Mechanism) -> tuple[tuple[str, float], ...]:
-    """Tree joint velocities at t = 0 (crank at angle0), from the kinematics engine
-    (12 significant digits, as the SDFormat numbers)."""
-    states = joint_states(mech, solve(mech, mech.input.angle0))
-    return tuple((tj.name, rounded(float(states[tj.name].v[0]), 12)) for tj in spanning_tree(mech))
+def warmup_angle(mech: Mechanism) -> float:
+    """Input angle at the start of the simulation: WARMUP_TURNS before angle0 along the
+    motion (the input turns at constant speed, either sign)."""
+    return mech.input.angle0 - math.copysign(2.0 * math.pi * WARMUP_TURNS, mech.input.speed)
+
+
+def initial_state(mech: Mechanism) -> tuple[tuple[str, float, float], ...]:
+    """(joint, position, velocity) of every tree joint at the start of the simulation
+    (crank at `warmup_angle`), from the kinematics engine: positions are relative to the
+    model's zero configuration (angle0), 12 significant digits as the SDFormat numbers."""
+    states = joint_states(mech, solve(mech, warmup_angle(mech)))
+    return tuple(
+        (
+            tj.name,
+            rounded(float(states[tj.name].q[0]), 12),
+            rounded(float(states[tj.name].v[0]), 12),
+        )
+        for tj in spanning_tree(mech)
+    )
 
 
 def render_plant(result: CompiledDesign) -> str:
@@ -91,7 +110,7 @@ def render_plant(result: CompiledDesign) -> str:
     if orig.input != bal.input:
         raise ValueError("original and balanced designs must share their input motion")
     # Per model: a balancing strategy may add bodies and joints (an Assur group).
-    v0 = (("original", initial_velocities(orig)), ("balanced", initial_velocities(bal)))
+    x0 = (("original", initial_state(orig)), ("balanced", initial_state(bal)))
     gains = pd_gains(orig, bal)
     verify = result.spec.verify
     return render(
@@ -106,6 +125,6 @@ def render_plant(result: CompiledDesign) -> str:
         time_step=float(verify.tolerances.dynamic_time_step),
         p_gain=gains.p,
         d_gain=gains.d,
-        transient=TRANSIENT_FRACTION,
-        initial_velocities=v0,
+        warmup=WARMUP_TURNS,
+        initial_state=x0,
     )

@@ -81,6 +81,9 @@ class Tolerances:
     moment_ratio: float = 1e-9  # applied only by strategies that balance the moment
     # dynamic check (SAP simulation, regularised constraints: first order in time_step)
     dynamic_force_ratio: float = 2e-2
+    # the same ratio with the O(dt) error removed (Richardson: 2 F(dt/2) - F(dt), sample
+    # by sample): 4e-5 to 7e-4 on the shipped specs, 1.3e-2 with a 10 % counterweight error
+    extrapolated_force_ratio: float = 2e-3
     dynamic_time_step: float = 1e-4
 
 

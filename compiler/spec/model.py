@@ -575,6 +575,11 @@ class TolerancesSpec(SpecModel):
     dynamic_force_ratio: OptPositiveNumber = Field(
         default=None, description="simulation check: balanced / original peak force, > 0"
     )
+    extrapolated_force_ratio: OptPositiveNumber = Field(
+        default=None,
+        description="simulation check extrapolated to dt -> 0 (from dt and dt/2): "
+        "balanced / original peak force, > 0",
+    )
     dynamic_time_step: OptPositiveTime = Field(
         default=None, description=describe("simulation time step, > 0", "time")
     )

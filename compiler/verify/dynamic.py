@@ -4,8 +4,13 @@ The generated module is imported from the output directory and its own `simulate
 so what is verified is the artifact users get. SAP regularises the loop constraints: the
 residual shaking force of a balanced design is first order in the time step (DRAKE-NOTES),
 so each design runs at `dt` and `dt / 2` and the check reports both ratios and their
-quotient (about 2 for first order). Statistics leave out the first `transient` fraction
-of every run (start-up: the constraint forces build up over the first steps).
+quotient (about 2 for first order). The two runs also give, sample by sample, the
+Richardson extrapolation 2 W(dt/2) - W(dt) of the shaking wrench W: its first-order
+error removed, it estimates the continuous-time wrench, which must vanish for a balanced
+design (the exact check's claim, reached here from the dynamics alone). Every run starts
+with a warm-up (plant.py's WARMUP_TURNS, from the kinematic state a fraction of a turn
+before the initial configuration: the constraint forces build up over the first steps),
+so the statistics cover whole recorded turns.
 """
 
 from __future__ import annotations
@@ -22,8 +27,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from compiler.emit.plant import TRANSIENT_FRACTION
-
 R = NDArray[np.float64]
 MODELS = ("original", "balanced")
 
@@ -33,7 +36,7 @@ class RunStats:
     model: str
     dt: float
     steps: int
-    peak_force: float  # after the transient
+    peak_force: float
     rms_force: float
     peak_moment: float
     rms_moment: float
@@ -58,7 +61,7 @@ class RunStats:
 class DynamicCheck:
     dt: float
     cycles: int
-    transient: float
+    warmup: float  # turns simulated before the recorded ones
     runs: dict[str, RunStats]  # keys "<model>@dt", "<model>@dt/2"
     series: dict[str, dict[str, R]]  # the runs at dt, by model (arrays of plant.simulate)
     series_half: dict[str, dict[str, R]]  # the runs at dt / 2
@@ -83,6 +86,27 @@ class DynamicCheck:
     def moment_ratio_half(self) -> float:
         return ratio(self.run("balanced", True).peak_moment, self.run("original", True).peak_moment)
 
+    def extrapolated(self, model: str) -> dict[str, R]:
+        """2 W(dt/2) - W(dt) at the recorded instants of the run at dt (fx, fy, mz)."""
+        a, b = self.series[model], self.series_half[model]
+        n = len(a["t"])
+        if len(b["t"]) < 2 * n or not np.allclose(b["t"][1 : 2 * n : 2], a["t"], rtol=1e-9):
+            raise ValueError(f"{model}: the runs at dt and dt/2 do not share their instants")
+        return {k: 2.0 * b[k][1 : 2 * n : 2] - a[k] for k in ("fx", "fy", "mz")}
+
+    def extrapolated_peaks(self, model: str) -> tuple[float, float]:
+        """Peak |F| and peak |M| of the extrapolated shaking wrench of `model`."""
+        w = self.extrapolated(model)
+        return float(np.max(np.hypot(w["fx"], w["fy"]))), float(np.max(np.abs(w["mz"])))
+
+    @property
+    def extrapolated_force_ratio(self) -> float:
+        return ratio(self.extrapolated_peaks("balanced")[0], self.extrapolated_peaks("original")[0])
+
+    @property
+    def extrapolated_moment_ratio(self) -> float:
+        return ratio(self.extrapolated_peaks("balanced")[1], self.extrapolated_peaks("original")[1])
+
     @property
     def convergence(self) -> float:
         """Force ratio at dt over force ratio at dt / 2: about 2 when first order in dt."""
@@ -92,12 +116,14 @@ class DynamicCheck:
         return {
             "dt": self.dt,
             "cycles": self.cycles,
-            "transient_fraction": self.transient,
+            "warmup_turns": self.warmup,
             "force_ratio": self.force_ratio,
             "force_ratio_half_dt": self.force_ratio_half,
             "moment_ratio": self.moment_ratio,
             "moment_ratio_half_dt": self.moment_ratio_half,
             "dt_convergence": self.convergence,
+            "extrapolated_force_ratio": self.extrapolated_force_ratio,
+            "extrapolated_moment_ratio": self.extrapolated_moment_ratio,
             "runs": [self.runs[k].as_dict() for k in self.runs],
             "seconds": self.seconds,
         }
@@ -121,20 +147,12 @@ def load_plant_module(plant_py: Path) -> ModuleType:
     return module
 
 
-def steady(result: dict[str, R], transient: float) -> dict[str, R]:
-    start = int(math.ceil(transient * len(result["t"])))
-    return {name: values[start:] for name, values in result.items()}
-
-
-def run_stats(
-    model: str, dt: float, result: dict[str, R], transient: float, seconds: float
-) -> RunStats:
-    run = steady(result, transient)
+def run_stats(model: str, dt: float, run: dict[str, R], seconds: float) -> RunStats:
     force = np.hypot(run["fx"], run["fy"])
     return RunStats(
         model=model,
         dt=dt,
-        steps=int(len(result["t"])),
+        steps=int(len(run["t"])),
         peak_force=float(np.max(force)),
         rms_force=float(np.sqrt(np.mean(force**2))),
         peak_moment=float(np.max(np.abs(run["mz"]))),
@@ -148,7 +166,6 @@ def check_dynamic(
     model_dir: Path,
     dt: float | None = None,
     cycles: int | None = None,
-    transient: float = TRANSIENT_FRACTION,
 ) -> DynamicCheck:
     """Simulate original and balanced with the plant.py in `model_dir` at dt and dt / 2
     (dt, cycles default to the script's TIME_STEP and CYCLES, i.e. the spec's)."""
@@ -165,11 +182,11 @@ def check_dynamic(
             result = module.simulate(model_dir / f"{model}.sdf", h, turns)
             seconds = time.perf_counter() - t0
             store[model] = {k: np.asarray(v, dtype=np.float64) for k, v in result.items()}
-            runs[f"{model}@{label}"] = run_stats(model, h, store[model], transient, seconds)
+            runs[f"{model}@{label}"] = run_stats(model, h, store[model], seconds)
     return DynamicCheck(
         dt=step,
         cycles=turns,
-        transient=transient,
+        warmup=float(module.WARMUP_TURNS),
         runs=runs,
         series=series,
         series_half=series_half,

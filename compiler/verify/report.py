@@ -8,10 +8,14 @@ Criteria (all must pass):
 - exact peak shaking force, balanced / original < `tolerances.force_ratio`;
 - exact peak shaking moment ratio < `tolerances.moment_ratio`, only for strategies that
   balance the moment (assur-*; not "counterweights" or "given");
-- dynamic (SAP) peak shaking force ratio at the spec's time step < `dynamic_force_ratio`.
+- dynamic (SAP) peak shaking force ratio at the spec's time step < `dynamic_force_ratio`;
+- the same extrapolated to dt -> 0 from the runs at dt and dt/2 (Richardson, sample by
+  sample) < `extrapolated_force_ratio`: the SAP residual of a balanced design is first
+  order in dt, a design error is not, so this separates the two;
 - the simulated peak input torque within 5% of the Lagrangian one (both models).
-The dt-convergence of the dynamic residual and the input torque of the simulation against
-the kinematic one are reported as figures, not judged.
+The dt-convergence quotient of the dynamic residual and the extrapolated moment ratio are
+reported as figures, not judged (the moment's extrapolation is less clean: 7e-3 to 1.5e-2
+on the shipped Assur specs).
 """
 
 from __future__ import annotations
@@ -86,8 +90,8 @@ class VerifyReport:
     exact: dict[str, MomentumCheck]  # by model
     kinematic_torque: dict[str, np.ndarray]  # input torque over the exact samples, by model
     dynamic: DynamicCheck | None
-    # kinematic input torque peak over the simulated crank angles at dt (after the
-    # transient), by model: what the simulation's actuator effort peak is compared with
+    # kinematic input torque peak over the simulated crank angles at dt, by model: what
+    # the simulation's actuator effort peak is compared with
     kinematic_torque_simulated: dict[str, float]
     criteria: tuple[Criterion, ...]
     files: tuple[str, ...]  # written into out_dir
@@ -133,7 +137,7 @@ class VerifyReport:
             d = self.dynamic
             lines.append(
                 f"dynamic: plant.py, SAP, dt = {d.dt:g} s and {d.dt / 2:g} s, {d.cycles} "
-                f"turn(s), first {d.transient:.0%} left out"
+                f"turn(s) after a {d.warmup:g}-turn warm-up"
             )
         head = f"{'':34}{'original':>14}{'balanced':>14}{'ratio':>12}"
         rows = [head, "-" * len(head)]
@@ -181,6 +185,15 @@ class VerifyReport:
                 f"dt-convergence of the dynamic force ratio: {d.force_ratio:.3e} at dt, "
                 f"{d.force_ratio_half:.3e} at dt/2, quotient {d.convergence:.2f} "
                 "(2 = first order in dt)"
+            )
+            moment = (
+                ""
+                if self.strategy in FORCE_ONLY
+                else f", peak |M| {d.extrapolated_moment_ratio:.3e}"
+            )
+            lines.append(
+                "extrapolated to dt -> 0 (2 W(dt/2) - W(dt)): balanced / original peak |F| "
+                f"{d.extrapolated_force_ratio:.3e}{moment}"
             )
             lines.append(
                 "simulated vs kinematic input torque peak (same crank angles): "
@@ -288,11 +301,11 @@ def verify(
     dyn = None
     torque_sim: dict[str, float] = {}
     if dynamic:
-        from compiler.verify.dynamic import check_dynamic, steady
+        from compiler.verify.dynamic import check_dynamic
 
         dyn = check_dynamic(models_at, tol.dynamic_time_step, spec.verify.cycles)
         for m in MODELS:
-            angles = steady(dyn.series[m], dyn.transient)["crank_angle"]
+            angles = dyn.series[m]["crank_angle"]
             tau = input_torque(mechs[m], solve(mechs[m], angles))
             torque_sim[m] = float(np.max(np.abs(tau)))
 
@@ -340,6 +353,15 @@ def verify(
                 dyn.force_ratio,
                 tol.dynamic_force_ratio,
                 f"peak shaking force, balanced / original, SAP at dt = {dyn.dt:g} s",
+            )
+        )
+        criteria.append(
+            _criterion(
+                "extrapolated_force_ratio",
+                dyn.extrapolated_force_ratio,
+                tol.extrapolated_force_ratio,
+                "peak shaking force, balanced / original, SAP extrapolated to dt -> 0 "
+                "(2 F(dt/2) - F(dt))",
             )
         )
         # The input torque (the criterion that picks alpha) from the Lagrangian along the
@@ -440,10 +462,9 @@ def _plot(
             continue
         for series, h, ls in ((dyn.series, dyn.dt, "-"), (dyn.series_half, dyn.dt / 2, ":")):
             run = series["balanced"]
-            start = int(math.ceil(dyn.transient * len(run["t"])))
-            ang = np.degrees(run["crank_angle"][start:] - o.theta[0]) % 360.0
+            ang = np.degrees(run["crank_angle"] - o.theta[0]) % 360.0
             order = np.argsort(ang, kind="stable")
-            values = size(run["fx"][start:], run["fy"][start:], run["mz"][start:])
+            values = size(run["fx"], run["fy"], run["mz"])
             ax_r.semilogy(
                 ang[order],
                 np.maximum(values[order], floor),

@@ -6,8 +6,11 @@ Run `python plant.py [--dt DT] [--cycles N] [--out DIR]` in this directory. Each
 MultibodyPlant (SAP solver, gravity off; the loops are closed by ball constraints), the
 input joint is driven at constant speed by a PD-controlled actuator, and the wrench the
 world applies to the welded `ground` link (the shaking force and moment, equal to the rate
-of change of the mechanism's momentum) is recorded with the input torque. Writes
-`shaking_<model>.csv` and `shaking.png` into DIR (default ./sim).
+of change of the mechanism's momentum) is recorded with the input torque. Each run starts a
+warm-up (WARMUP_TURNS of a turn) before the initial configuration, from the kinematically
+consistent state there, so that the start-up of the constraint forces has decayed when the
+recorded turns begin at ANGLE0. Writes `shaking_<model>.csv` and `shaking.png` into DIR
+(default ./sim).
 
 SAP regularises the constraints: the residual shaking force of a balanced design is first
 order in the time step, so compare runs at two time steps before reading it.
@@ -43,20 +46,22 @@ CYCLES = 1  # input turns simulated
 TIME_STEP = 0.0001  # s, discrete plant step
 P_GAIN = 13400000.0  # N m/rad, input actuator PD gains
 D_GAIN = 8510.0  # N m s/rad
-TRANSIENT = 0.1  # fraction of a run left out of the printed statistics
-# Tree joint velocities at t = 0 by model, consistent with the loop closures (rad/s, m/s).
-INITIAL_VELOCITIES = {
+WARMUP_TURNS = 0.25  # input turns simulated before t = 0, not recorded
+# Tree joint positions and velocities at the start of the warm-up (input angle
+# ANGLE0 - WARMUP_TURNS turn), by model, consistent with the loop closures: (joint,
+# position in rad or m from the all-zero configuration, velocity in rad/s or m/s).
+INITIAL_STATE = {
     'original': (
-        ('O', 62.8318530718),
-        ('C', -125.663706144),
-        ('A', -188.495559215),
+        ('O', -1.57079632679, 62.8318530718),
+        ('C', 1.32138484075, -10.8505680294),
+        ('A', 1.74079047082, -17.7871509204),
     ),
     'balanced': (
-        ('O', 62.8318530718),
-        ('C', -125.663706144),
-        ('guide5', -55.1276530386),
-        ('A', -188.495559215),
-        ('D', 251.327412287),
+        ('O', -1.57079632679, 62.8318530718),
+        ('C', 1.32138484075, -10.8505680294),
+        ('guide5', 0.244437362754, 1.34750762194),
+        ('A', 1.74079047082, -17.7871509204),
+        ('D', -2.6427696815, 21.7011360587),
     ),
 }
 # fmt: on
@@ -65,8 +70,9 @@ COLUMNS = ("t", "crank_angle", "fx", "fy", "mz", "torque")
 
 
 def build(sdf_path: Path | str, dt: float, duration: float):
-    """Diagram of the plant of `sdf_path` with its desired-state source; returns
-    (diagram, plant, model instance)."""
+    """Diagram of the plant of `sdf_path` with its desired-state source (the input joint
+    from its INITIAL_STATE position at t = 0 on at constant speed, for `duration`);
+    returns (diagram, plant, model instance, its INITIAL_STATE as {joint: (q, v)})."""
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlantSceneGraph(builder, time_step=dt)
     plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
@@ -77,38 +83,47 @@ def build(sdf_path: Path | str, dt: float, duration: float):
     actuator = plant.GetJointActuatorByName(INPUT_JOINT, instance)
     actuator.set_controller_gains(PdControllerGains(p=P_GAIN, d=D_GAIN))
     plant.Finalize()
-    # Desired input state [q, v] = [SPEED t, SPEED] (joint positions are zero at t = 0).
+    model = plant.GetModelInstanceName(instance)
+    if model not in INITIAL_STATE:
+        raise ValueError(f"{sdf_path}: model {model!r} is none of {sorted(INITIAL_STATE)}")
+    state = {name: (q, v) for name, q, v in INITIAL_STATE[model]}
+    q0 = state[INPUT_JOINT][0]
+    # Desired input state [q, v] = [q0 + SPEED t, SPEED].
     # SAP imposes the desired state read at the start of a step on the state at its end,
     # so the trajectory is fed one step ahead: otherwise the input lags by SPEED dt.
     end = duration + 10.0 * dt
     desired = PiecewisePolynomial.FirstOrderHold(
-        [0.0, end], np.array([[SPEED * dt, SPEED * (end + dt)], [SPEED, SPEED]])
+        [0.0, end], np.array([[q0 + SPEED * dt, q0 + SPEED * (end + dt)], [SPEED, SPEED]])
     )
     source = builder.AddSystem(TrajectorySource(desired))
     builder.Connect(source.get_output_port(), plant.get_desired_state_input_port(instance))
-    return builder.Build(), plant, instance
+    return builder.Build(), plant, instance, state
 
 
 def simulate(sdf_path: Path | str, dt: float = TIME_STEP, cycles: int = CYCLES) -> dict:
-    """Simulate `cycles` input turns at time step `dt`; one row per step (after it).
+    """Simulate the warm-up, then `cycles` input turns from ANGLE0 at time step `dt`; one
+    row per recorded step (after it), t = 0 when the input passes ANGLE0.
 
     Returns arrays: t (s), crank_angle (rad), fx, fy (N), mz (N m, about the world
     origin): the wrench the world applies to the ground link, equal to the rate of change
     of the mechanism's momentum; torque (N m): the input actuator's effort.
     """
-    duration = cycles * 2.0 * math.pi / abs(SPEED)
-    steps = round(duration / dt)
-    diagram, plant, instance = build(sdf_path, dt, duration)
+    period = 2.0 * math.pi / abs(SPEED)
+    warmup = round(WARMUP_TURNS * period / dt)  # steps before the input passes ANGLE0
+    steps = round(cycles * period / dt)
+    diagram, plant, instance, state = build(sdf_path, dt, (warmup + steps) * dt)
     simulator = Simulator(diagram)
     context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
-    model = plant.GetModelInstanceName(instance)
-    if model not in INITIAL_VELOCITIES:
-        raise ValueError(f"{sdf_path}: model {model!r} is none of {sorted(INITIAL_VELOCITIES)}")
+    q0 = np.zeros(plant.num_positions())
     v0 = np.zeros(plant.num_velocities())
-    for name, rate in INITIAL_VELOCITIES[model]:
-        v0[plant.GetJointByName(name, instance).velocity_start()] = rate
+    for name, (q, v) in state.items():
+        joint = plant.GetJointByName(name, instance)
+        q0[joint.position_start()] = q
+        v0[joint.velocity_start()] = v
+    plant.SetPositions(context, q0)
     plant.SetVelocities(context, v0)
     simulator.Initialize()
+    simulator.AdvanceTo(warmup * dt)
     weld = int(plant.GetJointByName(WELD_JOINT, instance).index())
     joint = plant.GetJointByName(INPUT_JOINT, instance)
     column = plant.GetJointActuatorByName(INPUT_JOINT, instance).input_start()
@@ -116,20 +131,13 @@ def simulate(sdf_path: Path | str, dt: float = TIME_STEP, cycles: int = CYCLES) 
     actuation = plant.get_net_actuation_output_port()
     rows = np.zeros((steps, len(COLUMNS)))
     for k in range(steps):
-        t = (k + 1) * dt
-        simulator.AdvanceTo(t)
+        simulator.AdvanceTo((warmup + k + 1) * dt)
         wrench = reactions.Eval(context)[weld]
         force, moment = wrench.translational(), wrench.rotational()
         torque = actuation.Eval(context)[column]
         angle = ANGLE0 + joint.GetOnePosition(context)
-        rows[k] = (t, angle, force[0], force[1], moment[2], torque)
+        rows[k] = ((k + 1) * dt, angle, force[0], force[1], moment[2], torque)
     return {name: rows[:, i].copy() for i, name in enumerate(COLUMNS)}
-
-
-def steady(result: dict, transient: float = TRANSIENT) -> dict:
-    """The run without its first `transient` fraction (start-up)."""
-    start = int(math.ceil(transient * len(result["t"])))
-    return {name: values[start:] for name, values in result.items()}
 
 
 def write_csv(path: Path, result: dict) -> None:
@@ -177,7 +185,7 @@ def main(argv: list[str] | None = None) -> int:
     for model in MODELS:
         results[model] = simulate(here / f"{model}.sdf", args.dt, args.cycles)
         write_csv(args.out / f"shaking_{model}.csv", results[model])
-        run = steady(results[model])
+        run = results[model]
         force = np.hypot(run["fx"], run["fy"])
         print(
             f"{model}: peak |F| {force.max():.6g} N, peak |M| {np.abs(run['mz']).max():.6g} N m, "
