@@ -352,3 +352,26 @@ def test_plant_script_starts_the_warm_up_on_the_motion(spec: str) -> None:
             (pa, va), (pb, vb) = ends
             assert np.linalg.norm(pa - pb) < 1e-9, (model, cut.name)
             assert np.linalg.norm(va - vb) < 1e-8 * abs(mech.input.speed), (model, cut.name)
+
+
+@pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())
+def test_drake_inverse_dynamics_gives_the_lagrangian_input_torque(build) -> None:  # type: ignore[no-untyped-def]
+    """Drake's M vdot + C v of the tree, projected onto the motion, is the torque of the
+    kinematics engine's Lagrangian; a model whose coupler (connecting rod) inertia differs
+    by 10 % in the SDFormat alone is told apart."""
+    from compiler.kinematics import input_torque
+
+    for mech in build():
+        chk = check_momentum(mech, samples=120)
+        lagrangian = input_torque(mech, solve(mech, chk.theta))
+        peak = np.max(np.abs(lagrangian))
+        assert np.max(np.abs(chk.input_torque - lagrangian)) < 1e-10 * peak
+        name = "coupler" if any(b.name == "coupler" for b in mech.bodies) else "rod"
+        heavier = replace(
+            mech,
+            bodies=tuple(
+                replace(b, inertia=1.1 * b.inertia) if b.name == name else b for b in mech.bodies
+            ),
+        )
+        wrong = check_momentum(mech, render_sdf(heavier, mech.name), samples=120)
+        assert np.max(np.abs(wrong.input_torque - lagrangian)) > 1e-3 * peak

@@ -7,6 +7,13 @@ the total momentum `CalcSpatialMomentumInWorldAboutPoint(context, origin)`; the 
 converted with `ToAutoDiffXd()` and seeded with (qdot, vdot), so the derivative along the
 motion comes out directly and exactly (to round-off), without any differencing.
 
+The input torque comes from Drake too: the inverse dynamics of the spanning tree
+(`CalcInverseDynamics`, M(q) vdot + C(q, v) v, no gravity or external force) at the same
+states, projected onto the motion: the tree velocities per unit input rate, N = v / w_in,
+span the null space of the loop-closure Jacobian, so the constraint forces of the cut
+joints do no work along N and the input torque is N . tau (virtual work). It is compared
+with the kinematics engine's Lagrangian torque (eq. 58), which never sees Drake.
+
 Everything Drake sees comes from the SDFormat text (masses, centres of mass, inertias,
 poses), so this checks the emitted artifact, not the IR. The kinematics engine's own
 `inertial(...)` is an independent evaluation; the check reports how far the two differ.
@@ -68,6 +75,7 @@ class MomentumCheck:
     angular_momentum_scale: float
     pose_difference: float  # max distance between Drake's and the engine's body points (m)
     loop_gap: float  # max distance between the two points of a ball constraint (m)
+    input_torque: R  # (n,): Drake inverse dynamics projected onto the motion (N m)
     seconds: float  # wall time: parse, plant construction, evaluation (pydrake import excluded)
 
     def as_dict(self) -> dict[str, Any]:
@@ -86,6 +94,7 @@ class MomentumCheck:
             "angular_momentum_scale": self.angular_momentum_scale,
             "pose_difference": self.pose_difference,
             "loop_gap": self.loop_gap,
+            "peak_input_torque": float(np.max(np.abs(self.input_torque))),
             "seconds": self.seconds,
         }
 
@@ -155,6 +164,7 @@ def check_momentum(
             darr[k] = grad[:, 0] if grad.shape[1] else 0.0
 
     pose_diff, loop_gap = _geometry_residuals(plant, instance, mech, motion, q, ctx)
+    torque = _input_torque(plant, ctx, q, v, vdot, float(mech.input.speed))
 
     ref = inertial(mech, motion)
     lin_scale, ang_scale = gross_momentum(mech, motion)
@@ -179,8 +189,23 @@ def check_momentum(
         angular_momentum_scale=ang_scale,
         pose_difference=pose_diff,
         loop_gap=loop_gap,
+        input_torque=torque,
         seconds=seconds,
     )
+
+
+def _input_torque(plant: Any, ctx: Any, q: R, v: R, vdot: R, speed: float) -> R:
+    """N . tau_ID per sample, N = v / speed (see the module docstring)."""
+    from pydrake.multibody.tree import MultibodyForces
+
+    no_forces = MultibodyForces(plant)  # zero: no gravity, no applied forces
+    out = np.zeros(q.shape[0])
+    for k in range(q.shape[0]):
+        plant.SetPositions(ctx, q[k])
+        plant.SetVelocities(ctx, v[k])
+        tau = plant.CalcInverseDynamics(ctx, vdot[k], no_forces)
+        out[k] = float(np.dot(v[k], tau)) / speed
+    return out
 
 
 def gross_momentum(mech: Mechanism, motion: Motion) -> tuple[float, float]:

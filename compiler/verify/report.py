@@ -5,6 +5,8 @@ figure in the layout of Briot and Arakelian's Fig. 5.
 Criteria (all must pass):
 - the Drake models reproduce the kinematics engine (momentum, body points, loop closure):
   otherwise the exact check would not be checking the emitted models;
+- Drake's inverse dynamics of the tree, projected onto the motion, gives the Lagrangian
+  input torque of the kinematics engine (the torque that picks alpha), to 1e-9 of its peak;
 - exact peak shaking force, balanced / original < `tolerances.force_ratio`;
 - exact peak shaking moment ratio < `tolerances.moment_ratio`, only for strategies that
   balance the moment (assur-*; not "counterweights" or "given");
@@ -154,6 +156,11 @@ class VerifyReport:
             "input torque peak, kinematic (N m)",
             self.torque_peak("original"),
             self.torque_peak("balanced"),
+        )
+        row(
+            "input torque peak, Drake ID (N m)",
+            float(np.max(np.abs(o.input_torque))),
+            float(np.max(np.abs(b.input_torque))),
         )
         if self.dynamic is not None:
             d = self.dynamic
@@ -325,6 +332,18 @@ def verify(
             "max momentum difference Drake - kinematics engine, relative to the gross momentum",
         ),
         _criterion(
+            "input_torque_matches_drake",
+            max(
+                _ratio(
+                    float(np.max(np.abs(exact[m].input_torque - torque[m]))),
+                    float(np.max(np.abs(torque[m]))),
+                )
+                for m in MODELS
+            ),
+            CONSISTENCY,
+            "max |Drake inverse dynamics - Lagrangian| input torque, relative to its peak",
+        ),
+        _criterion(
             "loop_closure",
             max(exact[m].loop_gap for m in MODELS),
             LOOP_GAP,
@@ -410,10 +429,12 @@ def _write_csv(path: Path, exact: dict[str, MomentumCheck], torque: dict[str, np
         "fy_original": o.force[:, 1],
         "m_original": o.moment,
         "torque_original": torque["original"],
+        "torque_drake_original": o.input_torque,
         "fx_balanced": b.force[:, 0],
         "fy_balanced": b.force[:, 1],
         "m_balanced": b.moment,
         "torque_balanced": torque["balanced"],
+        "torque_drake_balanced": b.input_torque,
     }
     table = np.column_stack(list(cols.values()))
     np.savetxt(path, table, fmt="%.12g", delimiter=",", header=",".join(cols), comments="")
