@@ -62,6 +62,15 @@ class _Symbols:
             return sp.Integer(0)
         return self.get(name, latex, meaning, value, "m")
 
+    def planar(
+        self, xy: tuple[float, float], stem: str, latex: tuple[str, str], meaning: str
+    ) -> sp.Expr:
+        """x + i y of a body-frame point: symbols `x<stem>`, `y<stem>` (LaTeX `latex`),
+        meaning "x of <meaning>" and "y of <meaning>"; a zero coordinate is exactly 0."""
+        return self.coord(xy[0], f"x{stem}", latex[0], f"x of {meaning}") + sp.I * self.coord(
+            xy[1], f"y{stem}", latex[1], f"y of {meaning}"
+        )
+
     def values(self) -> dict[sp.Symbol, float]:
         return {i.symbol: i.value for i in self.info.values() if i.value is not None}
 
@@ -77,17 +86,14 @@ class _Model:
 
 
 def _point(sy: _Symbols, mech: Mechanism, body: str, point: str) -> sp.Expr:
-    x, y = mech.body(body).point(point)
-    return sy.coord(
-        x,
-        f"x_{point}_{body}",
-        latex_symbol(f"x^{{{_tex(point)}}}", body),
-        f"x of point {point} in the frame of {body}",
-    ) + sp.I * sy.coord(
-        y,
-        f"y_{point}_{body}",
-        latex_symbol(f"y^{{{_tex(point)}}}", body),
-        f"y of point {point} in the frame of {body}",
+    return sy.planar(
+        mech.body(body).point(point),
+        f"_{point}_{body}",
+        (
+            latex_symbol(f"x^{{{_tex(point)}}}", body),
+            latex_symbol(f"y^{{{_tex(point)}}}", body),
+        ),
+        f"point {point} in the frame of {body}",
     )
 
 
@@ -266,16 +272,11 @@ def _mass_symbols(mech: Mechanism, sy: _Symbols) -> dict[str, tuple[sp.Symbol, s
     out: dict[str, tuple[sp.Symbol, sp.Expr]] = {}
     for b in mech.moving_bodies:
         m = sy.get(f"m_{b.name}", latex_symbol("m", b.name), f"mass of {b.name}", b.mass, "kg")
-        com = sy.coord(
-            b.com[0],
-            f"xS_{b.name}",
-            latex_symbol("x^{S}", b.name),
-            f"x of the centre of mass of {b.name} (body frame)",
-        ) + sp.I * sy.coord(
-            b.com[1],
-            f"yS_{b.name}",
-            latex_symbol("y^{S}", b.name),
-            f"y of the centre of mass of {b.name} (body frame)",
+        com = sy.planar(
+            b.com,
+            f"S_{b.name}",
+            (latex_symbol("x^{S}", b.name), latex_symbol("y^{S}", b.name)),
+            f"the centre of mass of {b.name} (body frame)",
         )
         out[b.name] = (m, com)
     return out
@@ -714,16 +715,11 @@ def evaluate(mech: Mechanism) -> Derivation:
                 c.mass,
                 "kg",
             )
-            pos = sy.coord(
-                c.position[0],
-                f"xcw_{b.name}",
-                latex_symbol("x^{cw}", b.name),
-                f"x of the counterweight on {b.name}",
-            ) + sp.I * sy.coord(
-                c.position[1],
-                f"ycw_{b.name}",
-                latex_symbol("y^{cw}", b.name),
-                f"y of the counterweight on {b.name}",
+            pos = sy.planar(
+                c.position,
+                f"cw_{b.name}",
+                (latex_symbol("x^{cw}", b.name), latex_symbol("y^{cw}", b.name)),
+                f"the counterweight on {b.name}",
             )
             terms.append(mc * (model.origin[b.name] + pos * model.orient[b.name]))
     total = sp.expand(sp.Add(*terms))
