@@ -46,17 +46,20 @@ SpecArg = Annotated[Path, typer.Argument(help="Spec file (YAML).", show_default=
 
 @app.command()
 def check(specs: Annotated[list[Path], typer.Argument(help="Spec files.")]) -> None:
-    """Load, type-check and analyse specs (topology, assembly, synthesis) without writing."""
-    from compiler.pipeline import run
+    """Load, type-check and analyse specs (topology, assembly, synthesis, and rendering
+    the outputs in memory) without writing anything."""
+    from compiler.emit import artifacts
+    from compiler.pipeline import compile_spec
     from compiler.spec.loader import load_spec
 
     for spec_path in specs:
-        state = _guard(lambda p=spec_path: run(load_spec(str(p))))  # type: ignore[misc]
-        m = state.mechanism
+        result = _guard(lambda p=spec_path: compile_spec(load_spec(str(p))))  # type: ignore[misc]
+        _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
+        m = result.balanced
         typer.echo(
             f"{spec_path}: ok: {len(m.bodies)} bodies, {len(m.joints)} joints, "
             f"mobility {m.mobility}, loops closed at {', '.join(m.cut_joints) or '-'}, "
-            f"strategy {state.spec.balance.strategy}"
+            f"strategy {result.spec.balance.strategy}"
         )
 
 

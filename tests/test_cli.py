@@ -217,6 +217,80 @@ def test_compile_rejects_a_four_bar_that_cannot_assemble(tmp_path: Path) -> None
     assert not out.exists()
 
 
+@pytest.mark.parametrize(
+    ("source", "old", "new", "field", "words"),
+    [
+        # a crank of zero length (A on the input pivot O)
+        (
+            FOURBAR,
+            "A: [200 mm, 0]",
+            "A: [0 mm, 0]",
+            "mechanism.bodies.crank.points.A",
+            "input link crank has zero length",
+        ),
+        # a coupler of zero length in the six-bar's four-bar
+        (
+            RRR,
+            "B: [270 mm, 0]",
+            "B: [0, 0]",
+            "mechanism.bodies.coupler.points.B",
+            "link coupler has zero length",
+        ),
+        # a counterweight radius so small that its mass overflows
+        (
+            FOURBAR,
+            "rocker: {radius: 250 mm}",
+            "rocker: {radius: 1e-320 mm}",
+            "balance.counterweights.rocker.radius",
+            "not a finite number",
+        ),
+        # a mass so large that the simulation's PD gains overflow
+        (
+            SLIDER,
+            "rod: {radius: 100 mm}",
+            "rod: {radius: 1e-300 mm}",
+            "balance",
+            "PD gains are not finite",
+        ),
+    ],
+    ids=["zero_crank", "zero_coupler", "counterweight_mass_overflows", "gains_overflow"],
+)
+def test_degenerate_designs_are_located_errors(
+    source: Path, old: str, new: str, field: str, words: str, tmp_path: Path
+) -> None:
+    """Found by fuzzing the shipped specs' numbers: each crashed the compiler before."""
+    text = edit(source.read_text(encoding="utf-8"), old, new)
+    spec = write_spec(tmp_path, "degenerate", text)
+    out = tmp_path / "out"
+    for command in (("check", spec), ("compile", spec, "-o", out)):
+        proc = balance(*command)
+        assert proc.returncode == 2, proc.stdout + proc.stderr
+        no_traceback(proc)
+        assert re.match(
+            rf"error: {re.escape(str(spec))}:\d+:\d+: {re.escape(field)}: ", proc.stderr
+        ), proc.stderr
+        assert words in proc.stderr, proc.stderr
+    assert not out.exists()
+
+
+def test_a_huge_counterweight_radius_still_draws(tmp_path: Path) -> None:
+    """A 1000 km counterweight arm compiled to a derivation whose TikZ unit TeX could not
+    read (6.5e-06cm): the sketch is now written in page coordinates (cm)."""
+    text = edit(FOURBAR_TEXT, "crank: {radius: 100 mm}", "crank: {radius: 1e9 mm}")
+    spec = write_spec(tmp_path, "huge", text)
+    out = tmp_path / "out"
+    proc = balance("compile", spec, "-o", out)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    tex = (out / "derivation.tex").read_text(encoding="utf-8")
+    assert "[x=1cm, y=1cm]" in tex
+    boxes = re.findall(
+        r"useasboundingbox \(([-\d.]+),([-\d.]+)\) rectangle \(([-\d.]+),([-\d.]+)\)", tex
+    )
+    assert boxes
+    for box in boxes:
+        assert all(abs(float(v)) < 10.0 for v in box), box  # on the page, in cm
+
+
 def test_a_failed_compile_leaves_the_previous_output_intact(tmp_path: Path) -> None:
     out = tmp_path / "out"
     out.mkdir()

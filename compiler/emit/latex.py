@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
@@ -396,8 +396,8 @@ def _rel_difference(value: float, paper: float | None) -> Tex:
 
 
 def _coord(z: complex) -> Tex:
-    """TikZ coordinate in metres (the picture's unit vectors carry the scale); round-off
-    below a micrometre is dropped, so noise cannot change the file."""
+    """TikZ coordinate (cm on the page); round-off below 1e-6 cm is dropped, so noise
+    cannot change the file."""
     return Tex(f"({fmt(_snap(z.real), 6)},{fmt(_snap(z.imag), 6)})")
 
 
@@ -440,7 +440,15 @@ def _anchor_away(direction: complex) -> Tex:
     return Tex(f"anchor={deg % 360}")
 
 
-def _sketch(mech: Mechanism, motion: Motion, disc_scale: float) -> _Sketch:
+def _sketch(
+    mech: Mechanism, motion: Motion, disc_scale: float, paper: Callable[[complex], complex]
+) -> _Sketch:
+    """The TikZ drawing of `mech` at the first sample of `motion`; `paper` maps a world
+    point (m) to the page (cm), so that every number TikZ reads stays small."""
+
+    def page(z: complex) -> Tex:
+        return _coord(paper(z))
+
     bars: list[Tex] = []
     plates: list[Tex] = []
     labels: list[dict[str, object]] = []
@@ -458,11 +466,11 @@ def _sketch(mech: Mechanism, motion: Motion, disc_scale: float) -> _Sketch:
     }
     mids = {name: sum(world, 0j) / len(world) for name, world in drawn.items()}
     for name, world in drawn.items():
-        path = " -- ".join(_coord(z) for z in world)
+        path = " -- ".join(page(z) for z in world)
         mid = mids[name]
         if len(world) > 2:
             plates.append(Tex(path + " -- cycle"))
-            labels.append({"at": _coord(mid), "options": Tex("anchor=center"), "text": name})
+            labels.append({"at": page(mid), "options": Tex("anchor=center"), "text": name})
             continue
         bars.append(Tex(path))
         # beside the bar, on the side away from the nearest other bar (else from the centre)
@@ -471,7 +479,7 @@ def _sketch(mech: Mechanism, motion: Motion, disc_scale: float) -> _Sketch:
         n = 1j * (world[1] - world[0])
         if ((mid - ref) * n.conjugate()).real < 0:
             n = -n
-        labels.append({"at": _coord(mid), "options": _anchor_away(n), "text": name})
+        labels.append({"at": page(mid), "options": _anchor_away(n), "text": name})
     for j in mech.joints:
         if j.kind != "prismatic":
             continue
@@ -484,27 +492,25 @@ def _sketch(mech: Mechanism, motion: Motion, disc_scale: float) -> _Sketch:
         s = ((at - g) * u.conjugate()).real
         pad = 0.2 * max(abs(s), 0.05)  # the guide runs a little past its point and the slider
         lo, hi = min(0.0, s) - pad, max(0.0, s) + pad
-        guides.append(Tex(f"{_coord(g + lo * u)} -- {_coord(g + hi * u)}"))
+        guides.append(Tex(f"{page(g + lo * u)} -- {page(g + hi * u)}"))
         rot = math.degrees(angle)
-        sliders.append({"at": _coord(at), "rotate": Tex(fmt(round(rot, 6), 6))})
-        labels.append(
-            {"at": _coord(at), "options": Tex("anchor=north, yshift=-3mm"), "text": slider}
-        )
+        sliders.append({"at": page(at), "rotate": Tex(fmt(round(rot, 6), 6))})
+        labels.append({"at": page(at), "options": Tex("anchor=north, yshift=-3mm"), "text": slider})
     pins = []
     pivots = []
     for j in mech.joints:
         if j.kind != "revolute":
             continue
         at = joint_at[j.name]
-        pins.append(_coord(at))
+        pins.append(page(at))
         if GROUND in (j.body_a, j.body_b):
-            pivots.append(_coord(at))
+            pivots.append(page(at))
             # above the pivot's triangle, on the outer side
             side = "south east" if (at - centre).real < 0 else "south west"
             opts = Tex(f"anchor={side}")
         else:
             opts = _anchor_away(at - centre)
-        labels.append({"at": _coord(at), "options": opts, "text": j.name})
+        labels.append({"at": page(at), "options": opts, "text": j.name})
     arms = []
     discs = []
     m_max = max((c.mass for c in mech.counterweights), default=1.0)
@@ -513,10 +519,10 @@ def _sketch(mech: Mechanism, motion: Motion, disc_scale: float) -> _Sketch:
         at = _world(motion, c.body, c.position)
         anchors = [_world(motion, c.body, p) for _, p in body.points]
         near = min(anchors, key=lambda z: (abs(z - at), z.real, z.imag))
-        arms.append(Tex(f"{_coord(near)} -- {_coord(at)}"))
+        arms.append(Tex(f"{page(near)} -- {page(at)}"))
         # disc area proportional to mass
         r_mm = disc_scale * math.sqrt(c.mass / m_max)
-        discs.append({"at": _coord(at), "radius": Tex(fmt(round(r_mm, 3), 4) + "mm")})
+        discs.append({"at": page(at), "radius": Tex(fmt(round(r_mm, 3), 4) + "mm")})
     total = 0j
     mass = 0.0
     for b in mech.moving_bodies:
@@ -531,7 +537,7 @@ def _sketch(mech: Mechanism, motion: Motion, disc_scale: float) -> _Sketch:
     turn = 90 if mech.input.speed >= 0 else -90
     start, end = (behind, behind + turn) if turn > 0 else (behind - turn, behind)
     driver = {
-        "at": _coord(joint_at[inp.name]),
+        "at": page(joint_at[inp.name]),
         "start": Tex(str(start)),
         "end": Tex(str(end)),
     }
@@ -547,7 +553,7 @@ def _sketch(mech: Mechanism, motion: Motion, disc_scale: float) -> _Sketch:
         discs=discs,
         labels=labels,
         driver=driver,
-        com=_coord(total / mass if mass > 0 else 0j),
+        com=page(total / mass if mass > 0 else 0j),
     )
 
 
@@ -559,16 +565,22 @@ def _schematic(original: Mechanism, balanced: Mechanism) -> dict[str, object]:
     ys = [z.imag for z in pts]
     width = max(max(xs) - min(xs), 1e-3)
     height = max(max(ys) - min(ys), 1e-3)
-    # both pictures at one scale, each fitting a half-width column (about 7 cm x 6 cm)
-    cm_per_m = round(min(6.5 / width, 5.5 / height), 4)
-    margin = 0.7 / cm_per_m  # 7 mm around the drawing, for pivots, discs and labels
-    lo = complex(min(xs) - margin, min(ys) - margin)
-    hi = complex(max(xs) + margin, max(ys) + margin)
+    # both pictures at one scale, each fitting a half-width column (about 7 cm x 6 cm);
+    # coordinates are written in cm on the page, from the lower left corner of the drawing
+    cm_per_m = float(f"{min(6.5 / width, 5.5 / height):.4g}")
+    corner = complex(min(xs), min(ys))
+
+    def paper(z: complex) -> complex:
+        return (z - corner) * cm_per_m
+
+    margin = 0.7  # cm around the drawing, for pivots, discs and labels
+    lo = complex(-margin, -margin)
+    hi = paper(complex(max(xs), max(ys))) + complex(margin, margin)
     return {
-        "unit": Tex(fmt(cm_per_m, 6) + "cm"),
+        "unit": Tex("1cm"),
         "box": Tex(f"{_coord(lo)} rectangle {_coord(hi)}"),
-        "original": _sketch(original, mo, 3.0),
-        "balanced": _sketch(balanced, mb, 3.0),
+        "original": _sketch(original, mo, 3.0, paper),
+        "balanced": _sketch(balanced, mb, 3.0, paper),
     }
 
 

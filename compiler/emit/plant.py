@@ -23,6 +23,7 @@ import numpy as np
 
 from compiler.emit.sdf import WELD_JOINT, joint_states, spanning_tree
 from compiler.emit.templates import render
+from compiler.errors import DesignError
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import inertial, solve
@@ -80,7 +81,23 @@ def pd_gains(*mechs: Mechanism) -> PdGains:
     inertia = max(input_inertia(m) for m in mechs)
     wn = PD_BANDWIDTH * abs(mechs[0].input.speed)
     p = inertia * wn**2
-    return PdGains(rounded(p, 3), rounded(2.0 * PD_DAMPING_RATIO * math.sqrt(p * inertia), 3))
+    d = 2.0 * PD_DAMPING_RATIO * math.sqrt(p * inertia)
+    if not (math.isfinite(p) and math.isfinite(d)):
+        cws = [c for m in mechs for c in m.counterweights]
+        heavy = max(cws, key=lambda c: c.mass, default=None)
+        culprit = f"; heaviest counterweight: {heavy.mass:.6g} kg on {heavy.body}" if heavy else ""
+        raise DesignError(
+            [
+                mechs[-1].diagnostic(
+                    "balance",
+                    f"the design is out of range for simulation: the input sees a generalised "
+                    f"inertia of {inertia:.6g} kg m^2 at {abs(mechs[0].input.speed):.6g} rad/s, "
+                    f"so the input actuator's PD gains are not finite numbers{culprit}; "
+                    "check the masses, lengths and counterweight radii",
+                )
+            ]
+        )
+    return PdGains(rounded(p, 3), rounded(d, 3))
 
 
 def warmup_angle(mech: Mechanism) -> float:

@@ -19,6 +19,7 @@ from compiler.passes.base import PassOrderError, State
 
 TURN_SAMPLES = 3600
 SINGULAR = 1e-6  # |sin| of the angle between the two directions of a dyad
+MIN_LINK = 1e-9  # m: joints of a link closer than this coincide (a link of zero length)
 
 
 def _length(mech: Mechanism, body: str, j1: str, j2: str) -> float:
@@ -106,9 +107,47 @@ def _failure(mech: Mechanism, e: AssemblyFailure, initial: bool) -> Diagnostic:
     )
 
 
+def _links(mech: Mechanism) -> list[tuple[str, str, str, str]]:
+    """(role, body, joint, joint) of every moving link whose two joints must be apart: the
+    input link (its input joint to each other joint) and the links of every dyad."""
+    inp = mech.joint(mech.input.joint)
+    out = [
+        (f"the input link {mech.input.body}", mech.input.body, inp.name, j.name)
+        for j in mech.joints
+        if j.name != inp.name and mech.input.body in (j.body_a, j.body_b)
+    ]
+    for d in mech.dyads:
+        out.append((f"link {d.link}", d.link, d.joint_link, d.middle))
+        if d.kind == "RRR":
+            out.append((f"link {d.other}", d.other, d.middle, d.joint_other))
+    return out
+
+
+def check_link_lengths(mech: Mechanism) -> None:
+    """DesignError for every link whose two joints coincide (zero length: the loop is
+    degenerate and the link drives nothing), located at the second joint's point."""
+    problems = []
+    for role, body, j1, j2 in _links(mech):
+        length = _length(mech, body, j1, j2)
+        if length < MIN_LINK:
+            point = mech.joint(j2).point_on(body)
+            x, y = mech.body(body).point(point)
+            problems.append(
+                mech.diagnostic(
+                    f"mechanism.bodies.{body}.points.{point}",
+                    f"{role} has zero length: joints {j1} and {j2} coincide on {body} "
+                    f"(at [{x:.6g}, {y:.6g}] m); move {point} away from "
+                    f"{mech.joint(j1).point_on(body)}",
+                )
+            )
+    if problems:
+        raise DesignError(problems)
+
+
 def check_motion(mech: Mechanism, theta: np.ndarray | None = None) -> None:
     """DesignError unless the mechanism closes, away from singularity, along `theta`
     (default: a full turn from the initial angle)."""
+    check_link_lengths(mech)
     try:
         solve(mech, mech.input.angle0)
     except AssemblyFailure as e:

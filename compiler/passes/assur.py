@@ -999,7 +999,7 @@ class MomentBalancing:
         values = {i.symbol: i.value for i in mm.symbols.values() if i.value is not None}
         ksq = {b: float(e.xreplace(_floats(values))) for b, e in mm.k_squared.items()}
         for b, v in ksq.items():
-            if v <= 0:
+            if not (v > 0 and math.isfinite(v)):
                 raise DesignError(
                     [
                         six.diagnostic(

@@ -426,6 +426,18 @@ def solve_force(
             new_masses[bn] = (
                 given if given is not None else abs(numeric[bn]) / float(req[bn].radius or 1.0)
             )
+        for bn in unknowns:
+            if not math.isfinite(new_masses[bn]):
+                raise DesignError(
+                    [
+                        mech.diagnostic(
+                            f"balance.counterweights.{bn}.radius",
+                            f"the counterweight on {bn} needs m r = {abs(numeric[bn]):.6g} kg m: "
+                            f"with radius {req[bn].radius:.6g} m its mass would be "
+                            f"{new_masses[bn]:.6g} kg, not a finite number; give a larger radius",
+                        )
+                    ]
+                )
         done = all(
             abs(new_masses[bn] - masses_now[bn]) <= 1e-15 * max(1.0, new_masses[bn])
             for bn in unknowns
@@ -493,6 +505,19 @@ def synthesize(
         else:
             assert r.mass is not None
             mass, radius = r.mass, mag / r.mass
+        if not (math.isfinite(mass) and math.isfinite(radius)):
+            given, derived = ("radius", "mass") if r.radius is not None else ("mass", "radius")
+            raise DesignError(
+                [
+                    mech.diagnostic(
+                        f"balance.counterweights.{r.body}.{given}",
+                        f"the counterweight on {r.body} needs m r = {mag:.6g} kg m: with "
+                        f"{given} {getattr(r, given):.6g} its {derived} would be "
+                        f"{mass if derived == 'mass' else radius:.6g}, not a finite number; "
+                        f"give a larger {given}",
+                    )
+                ]
+            )
         direction = cmath.phase(w)
         pos = (radius * math.cos(direction), radius * math.sin(direction))
         counterweights.append(
