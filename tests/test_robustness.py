@@ -1,0 +1,90 @@
+"""Property tests over the whole compiler: perturb the numbers of the shipped specs.
+
+- Every perturbed spec either compiles (passes and every emitter) or is rejected with the
+  compiler's own located error: never anything else. (Fuzzing this way found four crashes:
+  zero-length links, overflowing counterweight masses and PD gains, an unreadable TikZ
+  unit; see test_cli.test_degenerate_designs_are_located_errors.)
+- Every perturbed spec the compiler accepts verifies: the synthesis balances whatever
+  feasible design it is given, as Drake's exact momentum check judges.
+"""
+
+from __future__ import annotations
+
+import re
+import tempfile
+from pathlib import Path
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from compiler.emit import artifacts
+from compiler.errors import CompilerError
+from compiler.pipeline import compile_spec
+from compiler.spec.loader import load_text
+
+REPO = Path(__file__).resolve().parents[1]
+SPECS = {p.stem: p.read_text(encoding="utf-8") for p in sorted((REPO / "specs").glob("*.yaml"))}
+NUMBER = re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?(?:e-?\d+)?)(?![\w.])")
+SKIP = ("spec_version", "samples", "cycles")  # not design data
+
+
+def _numbers(text: str) -> list[tuple[int, int, int]]:
+    """(line, start, end) of every number of the design data."""
+    out = []
+    for i, line in enumerate(text.splitlines(keepends=True)):
+        if line.lstrip().startswith("#") or any(k in line for k in SKIP):
+            continue
+        code = line.split("#", 1)[0]
+        out += [(i, m.start(1), m.end(1)) for m in NUMBER.finditer(code)]
+    return out
+
+
+@st.composite
+def perturbed(draw: st.DrawFn, names: tuple[str, ...], wild: bool) -> str:
+    lines = SPECS[draw(st.sampled_from(names))].splitlines(keepends=True)
+    for _ in range(draw(st.integers(min_value=1, max_value=3))):
+        i, a, b = draw(st.sampled_from(_numbers("".join(lines))))
+        value = float(lines[i][a:b])
+        if wild:
+            new = draw(
+                st.one_of(
+                    st.floats(0.3, 2.0).map(lambda f, v=value: v * f),
+                    st.just(-value),
+                    st.just(0.0),
+                    st.floats(-200.0, 200.0).map(lambda d, v=value: v + d),
+                    st.sampled_from([1e-320, 1e-300, 1e-12, 1e12, 1e300, 90.0, 180.0, 360.0]),
+                )
+            )
+        else:  # a plausible redesign: one number moved by up to -40 % / +60 %
+            new = value * draw(st.floats(0.6, 1.6)) if value else draw(st.floats(-50.0, 50.0))
+        lines[i] = f"{lines[i][:a]}{new!r}{lines[i][b:]}"
+    return "".join(lines)
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(perturbed(tuple(SPECS), wild=True))
+def test_perturbed_specs_compile_or_raise_a_compiler_error(text: str) -> None:
+    try:
+        result = compile_spec(load_text(text, "perturbed.yaml"))
+        files = artifacts(result)
+    except CompilerError as e:
+        assert e.diagnostics
+        for d in e.diagnostics:
+            assert d.line >= 1 and d.column >= 1 and d.file == "perturbed.yaml"
+        return
+    for name, body in files.items():
+        assert not re.search(r"\b(nan|inf|NaN|Infinity)\b", body), name
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(perturbed(tuple(SPECS), wild=False))
+def test_every_accepted_redesign_verifies_in_drake(text: str) -> None:
+    from compiler.verify.report import verify
+
+    try:
+        result = compile_spec(load_text(text, "redesign.yaml"))
+    except CompilerError:
+        return  # infeasible redesigns are rejected; what is accepted must balance
+    with tempfile.TemporaryDirectory() as out:
+        report = verify(result, Path(out), dynamic=False)
+    assert report.passed, report.table()
