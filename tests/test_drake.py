@@ -375,3 +375,27 @@ def test_drake_inverse_dynamics_gives_the_lagrangian_input_torque(build) -> None
         )
         wrong = check_momentum(mech, render_sdf(heavier, mech.name), samples=120)
         assert np.max(np.abs(wrong.input_torque - lagrangian)) > 1e-3 * peak
+
+
+@pytest.mark.parametrize(
+    ("spec", "old", "new"),
+    [
+        ("fourbar_rrp", "guide_angle: 0 deg", "guide_angle: 40 deg"),
+        ("fourbar_rrp", "guide_angle: 0 deg", "guide_angle: -17 deg"),
+        ("slider_crank_force", "axis: 0 deg", "axis: 25 deg"),
+    ],
+    ids=["rrp_guide_40deg", "rrp_guide_-17deg", "slider_crank_axis_25deg"],
+)
+def test_inclined_guides_balance_in_drake(spec: str, old: str, new: str, tmp_path: Path) -> None:
+    """A guide off the axes: its direction is a named angle in the derivation (a float
+    cosine once became surds whose lambdified form overflowed at 40 deg)."""
+    from compiler.pipeline import load_and_compile
+
+    text = (REPO / "specs" / f"{spec}.yaml").read_text(encoding="utf-8")
+    assert text.count(old) == 1
+    path = tmp_path / f"{spec}.yaml"
+    path.write_text(text.replace(old, new), encoding="utf-8")
+    result = load_and_compile(str(path))
+    assert any(i.symbol.name.startswith("phi_") for i in result.derivation.symbols)
+    report = verify(result, tmp_path / "verify", dynamic=False)
+    assert report.passed, report.table()

@@ -97,6 +97,23 @@ def _point(sy: _Symbols, mech: Mechanism, body: str, point: str) -> sp.Expr:
     )
 
 
+def _direction(sy: _Symbols, joint: str, angle: float) -> sp.Expr:
+    """exp(i angle) of a guide fixed to the ground: exact along the axes (1, i, -1, -i),
+    else cos + i sin of a named constant angle (a float cosine would be rewritten by
+    sympy into surds and powers that neither print nor evaluate well)."""
+    quarter = angle / (math.pi / 2)
+    if abs(quarter - round(quarter)) < 1e-12:
+        return sp.I ** (round(quarter) % 4)
+    phi = sy.get(
+        f"phi_{joint}",
+        latex_symbol("\\varphi", joint),
+        f"direction of guide {joint} in the ground frame",
+        angle,
+        "rad",
+    )
+    return sp.cos(phi) + sp.I * sp.sin(phi)
+
+
 def _tex(name: str) -> str:
     from compiler.emit.escape import latex_escape
 
@@ -175,10 +192,7 @@ def _model(mech: Mechanism, sy: _Symbols) -> _Model:
             orient[drop] = (middle_world - outer_world) / rel
             origin[drop] = outer_world - _point(sy, mech, drop, jd.point_on(drop)) * orient[drop]
         else:  # RRP: slider on a ground guide, link pinned to a known body
-            u = cmath.exp(1j * jo.axis_angle)
-            u_s = sp.nsimplify(u.real, rational=False) + sp.I * sp.nsimplify(u.imag, rational=False)
-            if abs(u.imag) < 1e-15:
-                u_s = sp.Integer(1) if u.real > 0 else sp.Integer(-1)
+            u_s = _direction(sy, jo.name, jo.axis_angle)
             s = sy.get(
                 f"s_{jo.name}",
                 latex_symbol("s", jo.name),
