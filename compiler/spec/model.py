@@ -52,6 +52,9 @@ SPEC_VERSION = 1
 IDENTIFIER_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*$"
 REFERENCE_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*$"
 NAME_MAX_LENGTH = 64
+# Every number of a spec, in SI units, is at most this in magnitude: products of a few
+# spec values (m k^2, m w^2 l, PD gains) then stay far inside the range of a float.
+MAX_MAGNITUDE = 1e9
 
 
 def spec_error(message: str, field: str | None = None) -> PydanticCustomError:
@@ -83,6 +86,12 @@ class Quantity:
                 x = parse_quantity(value, self.dimension)
         except QuantityError as e:
             raise spec_error(str(e)) from None
+        if abs(x) > MAX_MAGNITUDE:
+            unit = f" {SI_UNITS[self.dimension]}" if self.dimension is not None else ""
+            raise spec_error(
+                f"out of range: the magnitude must be <= {_fmt(MAX_MAGNITUDE)}{unit}, "
+                f"got {show(value)}"
+            )
         if self.gt is not None and not x > self.gt:
             raise spec_error(f"must be > {_fmt(self.gt)}, got {show(value)}")
         if self.ge is not None and not x >= self.ge:
@@ -99,7 +108,9 @@ class Quantity:
     def __get_pydantic_json_schema__(
         self, schema: core_schema.CoreSchema, handler: GetJsonSchemaHandler
     ) -> JsonSchemaValue:
-        number: dict[str, Any] = {"type": "number"}
+        number: dict[str, Any] = {"type": "number", "maximum": MAX_MAGNITUDE}
+        if self.gt is None and self.ge is None:
+            number["minimum"] = -MAX_MAGNITUDE
         if self.gt is not None:
             number["exclusiveMinimum"] = self.gt
         if self.ge is not None:
@@ -586,11 +597,13 @@ class TolerancesSpec(SpecModel):
 
 
 class VerifySpec(SpecModel):
-    cycles: Annotated[int, Field(ge=1)] = Field(
-        default=1, description="crank turns simulated in the dynamic check, >= 1"
+    cycles: Annotated[int, Field(ge=1, le=100)] = Field(
+        default=1, description="crank turns simulated in the dynamic check, 1 to 100"
     )
-    samples: Annotated[int, Field(ge=16)] = Field(
-        default=360, description="crank positions per turn in the exact check, >= 16"
+    samples: Annotated[int, Field(ge=16, le=36000)] = Field(
+        default=360,
+        description="crank positions per turn in the exact check (and per alpha in the "
+        "alpha study), 16 to 36000",
     )
     tolerances: TolerancesSpec = Field(
         default_factory=TolerancesSpec, description="pass/fail thresholds of the checks"
