@@ -172,10 +172,9 @@ def _initial_configuration(mech: Mechanism, scale: float) -> Json:
 def _design(derivation: Derivation, balanced: Mechanism, scale: float) -> Json:
     values = []
     for r in derivation.results:
-        rel: float | None = None
-        if r.paper is not None and r.paper != 0:
-            d = (r.value - r.paper) / abs(r.paper)
-            rel = 0.0 if abs(d) <= NOISE_RELATIVE else _num(d)
+        # null without a paper value and where the quotient is infinite (paper value 0)
+        d = r.relative_difference
+        rel = None if d is None or math.isinf(d) else (0.0 if abs(d) <= NOISE_RELATIVE else _num(d))
         values.append(
             {
                 "name": r.name,

@@ -43,7 +43,7 @@ from compiler.emit.report import (
     tool_version,
 )
 from compiler.emit.templates import environment
-from compiler.ir.derivation import Derivation, Equation, SymbolInfo
+from compiler.ir.derivation import Derivation, DesignValue, Equation, SymbolInfo
 from compiler.ir.mechanism import GROUND, Body, Mechanism
 from compiler.kinematics import Motion, solve
 
@@ -383,12 +383,12 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
     }
 
 
-def _rel_difference(value: float, paper: float | None) -> Tex:
-    if paper is None:
+def _rel_difference(r: DesignValue) -> Tex:
+    d = r.relative_difference
+    if d is None or (r.paper == 0 and d == 0):
         return Tex("--")
-    if paper == 0:
-        return Tex("--") if value == 0 else Tex(r"$\infty$")
-    d = (value - paper) / abs(paper)
+    if math.isinf(d):
+        return Tex(r"$\infty$")
     return number(0.0 if abs(d) < 1e-12 else d, 3)
 
 
@@ -685,7 +685,7 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
             "value": number(r.value),
             "unit": unit(r.unit),
             "paper": number(r.paper) if r.paper is not None else Tex("--"),
-            "difference": _rel_difference(r.value, r.paper),
+            "difference": _rel_difference(r),
         }
         for r in d.results
     ]

@@ -8,6 +8,7 @@ own notation (LaTeX: `SymbolInfo.latex`, already escaped by the pass through
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import sympy as sp
@@ -54,6 +55,19 @@ class DesignValue:
     unit: str
     meaning: str
     paper: float | None = None  # the paper's printed value, where there is one
+
+    @property
+    def relative_difference(self) -> float | None:
+        """(value - paper) / |paper|; None without a paper value; inf where the paper's
+        value is 0 (or so small that the quotient overflows) and the value is not."""
+        if self.paper is None:
+            return None
+        if self.value == self.paper:
+            return 0.0
+        if self.paper == 0:
+            return math.inf
+        d = (self.value - self.paper) / abs(self.paper)
+        return d if math.isfinite(d) else math.inf
 
 
 @dataclass(frozen=True)
