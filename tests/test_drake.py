@@ -399,3 +399,22 @@ def test_inclined_guides_balance_in_drake(spec: str, old: str, new: str, tmp_pat
     assert any(i.symbol.name.startswith("phi_") for i in result.derivation.symbols)
     report = verify(result, tmp_path / "verify", dynamic=False)
     assert report.passed, report.table()
+
+
+@pytest.mark.parametrize("spec", ["fourbar_force", "fourbar_rrr"])
+def test_a_mechanism_far_from_the_origin_verifies_as_tightly(spec: str, tmp_path: Path) -> None:
+    """The ground pivots 50 m from the spec's origin: SDFormat coordinates keep 1e-12 m
+    (12 significant digits alone left loop gaps of 3e-11 m at 11 m and failed the 1e-9
+    torque check; found by test_robustness)."""
+    from compiler.pipeline import load_and_compile
+
+    text = (REPO / "specs" / f"{spec}.yaml").read_text(encoding="utf-8")
+    old = "        O: [0, 0]\n        C: [300 mm, 0]\n"
+    assert text.count(old) == 1
+    path = tmp_path / f"{spec}.yaml"
+    path.write_text(text.replace(old, "        O: [50, -20]\n        C: [50.3, -20]\n"), "utf-8")
+    result = load_and_compile(str(path))
+    report = verify(result, tmp_path / "verify", dynamic=False)
+    assert report.passed, report.table()
+    chk = report.exact["balanced"]
+    assert chk.loop_gap < 1e-11 and chk.pose_difference < 1e-11

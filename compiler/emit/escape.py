@@ -73,6 +73,14 @@ def py_literal(value: object) -> str:
     raise TypeError(f"cannot emit {type(value).__name__} as a Python literal")
 
 
+def fmt_position(value: float) -> str:
+    """A coordinate in metres: 12 significant digits, and at least down to 1e-12 m (a
+    mechanism far from the origin keeps the precision of one near it; 17 digits at most)."""
+    if not math.isfinite(value) or abs(value) < 1.0:
+        return fmt(value)
+    return fmt(value, min(17, 13 + int(math.floor(math.log10(abs(value))))))
+
+
 def fmt(value: float, digits: int = 12) -> str:
     """Deterministic, round-trippable-enough decimal for XML/LaTeX numbers: `digits`
     significant digits, no '-0', plain notation where it is short."""

@@ -7,7 +7,7 @@ from importlib import resources
 
 import jinja2
 
-from compiler.emit.escape import fmt, latex_escape, py_literal, xml_escape
+from compiler.emit.escape import fmt, fmt_position, latex_escape, py_literal, xml_escape
 
 
 def _load(name: str) -> str:
@@ -28,6 +28,7 @@ def environment() -> jinja2.Environment:
     env.filters["tex"] = latex_escape
     env.filters["py"] = py_literal
     env.filters["num"] = fmt
+    env.filters["pos"] = fmt_position  # coordinates (m): absolute resolution 1e-12 m
     return env
 
 
