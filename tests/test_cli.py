@@ -236,21 +236,22 @@ def test_compile_rejects_a_four_bar_that_cannot_assemble(tmp_path: Path) -> None
             "mechanism.bodies.coupler.points.B",
             "link coupler has zero length",
         ),
-        # a counterweight radius so small that its mass overflows
+        # a counterweight radius so small that its mass would overflow (the passes also
+        # refuse a non-finite mass: test_counterweights)
         (
             FOURBAR,
             "rocker: {radius: 250 mm}",
             "rocker: {radius: 1e-320 mm}",
             "balance.counterweights.rocker.radius",
-            "not a finite number",
+            "out of range: a nonzero magnitude must be >= 1e-30 m",
         ),
-        # a mass so large that the simulation's PD gains overflow
+        # ... and one that made the simulation's PD gains overflow (test_drake)
         (
             SLIDER,
             "rod: {radius: 100 mm}",
             "rod: {radius: 1e-300 mm}",
-            "balance",
-            "PD gains are not finite",
+            "balance.counterweights.rod.radius",
+            "out of range",
         ),
     ],
     ids=["zero_crank", "zero_coupler", "counterweight_mass_overflows", "gains_overflow"],
@@ -258,7 +259,8 @@ def test_compile_rejects_a_four_bar_that_cannot_assemble(tmp_path: Path) -> None
 def test_degenerate_designs_are_located_errors(
     source: Path, old: str, new: str, field: str, words: str, tmp_path: Path
 ) -> None:
-    """Found by fuzzing the shipped specs' numbers: each crashed the compiler before."""
+    """Found by fuzzing the shipped specs' numbers: each crashed the compiler before (the
+    last two are now refused by the loader's range, the passes refuse them as well)."""
     text = edit(source.read_text(encoding="utf-8"), old, new)
     spec = write_spec(tmp_path, "degenerate", text)
     out = tmp_path / "out"

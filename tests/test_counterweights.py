@@ -73,3 +73,12 @@ def test_off_axis_centre_of_mass_gets_a_turned_counterweight() -> None:
 def test_wrong_bodies_cannot_balance() -> None:
     with pytest.raises(DesignError, match="cannot cancel the shaking force"):
         synthesize(fourbar(), (Req("crank", radius=0.1),))
+
+
+@pytest.mark.parametrize("request_", [Req("crank", radius=1e-320), Req("crank", mass=1e-320)])
+def test_a_counterweight_that_would_not_be_a_finite_number_is_a_design_error(
+    request_: Req,
+) -> None:
+    """Below the loader's range (it refuses 1e-320), the pass refuses it too."""
+    with pytest.raises(DesignError, match="not a finite number"):
+        synthesize(fourbar(), (request_, Req("rocker", radius=0.25)))

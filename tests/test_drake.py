@@ -418,3 +418,19 @@ def test_a_mechanism_far_from_the_origin_verifies_as_tightly(spec: str, tmp_path
     assert report.passed, report.table()
     chk = report.exact["balanced"]
     assert chk.loop_gap < 1e-11 and chk.pose_difference < 1e-11
+
+
+def test_pd_gains_that_would_overflow_are_a_design_error() -> None:
+    """A design too heavy to simulate is a located error, not a non-finite plant.py."""
+    from compiler.emit.plant import pd_gains
+    from compiler.errors import DesignError
+
+    original, balanced = balanced_fourbar()
+    heavy = replace(
+        balanced,
+        bodies=tuple(
+            replace(b, mass=b.mass * 1e300) if b.name == "coupler" else b for b in balanced.bodies
+        ),
+    )
+    with pytest.raises(DesignError, match="PD gains are not finite"):
+        pd_gains(original, heavy)

@@ -55,6 +55,9 @@ NAME_MAX_LENGTH = 64
 # Every number of a spec, in SI units, is at most this in magnitude: products of a few
 # spec values (m k^2, m w^2 l, PD gains) then stay far inside the range of a float.
 MAX_MAGNITUDE = 1e9
+# ... and a nonzero one at least this (subnormal floats are not even read back by
+# SDFormat; 1e-30 still admits the inertias of micromechanisms, ~1e-20 kg m^2)
+MIN_MAGNITUDE = 1e-30
 
 
 def spec_error(message: str, field: str | None = None) -> PydanticCustomError:
@@ -86,11 +89,16 @@ class Quantity:
                 x = parse_quantity(value, self.dimension)
         except QuantityError as e:
             raise spec_error(str(e)) from None
+        unit = f" {SI_UNITS[self.dimension]}" if self.dimension is not None else ""
         if abs(x) > MAX_MAGNITUDE:
-            unit = f" {SI_UNITS[self.dimension]}" if self.dimension is not None else ""
             raise spec_error(
                 f"out of range: the magnitude must be <= {_fmt(MAX_MAGNITUDE)}{unit}, "
                 f"got {show(value)}"
+            )
+        if x != 0 and abs(x) < MIN_MAGNITUDE:
+            raise spec_error(
+                f"out of range: a nonzero magnitude must be >= {_fmt(MIN_MAGNITUDE)}{unit} "
+                f"(or exactly 0 where 0 is allowed), got {show(value)}"
             )
         if self.gt is not None and not x > self.gt:
             raise spec_error(f"must be > {_fmt(self.gt)}, got {show(value)}")
