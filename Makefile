@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 SPECS  := $(sort $(wildcard specs/*.yaml))
 STAMP  := $(VENV)/.installed
 
-.PHONY: setup demo test lint generated check-generated bench clean
+.PHONY: setup demo test lint generated check-generated bench fuzz clean
 
 setup: $(STAMP)
 
@@ -38,6 +38,10 @@ generated: setup
 
 bench: setup
 	$(BIN)/python benchmarks/run.py
+
+# The robustness property tests at 20x their CI size (about 4 minutes here).
+fuzz: setup
+	BALANCE_FUZZ_SCALE=20 $(BIN)/python -m pytest -q tests/test_robustness.py
 
 clean:
 	rm -rf build .pytest_cache .mypy_cache .ruff_cache

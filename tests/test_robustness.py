@@ -10,6 +10,7 @@
 
 from __future__ import annotations
 
+import os
 import re
 import tempfile
 from pathlib import Path
@@ -26,6 +27,8 @@ REPO = Path(__file__).resolve().parents[1]
 SPECS = {p.stem: p.read_text(encoding="utf-8") for p in sorted((REPO / "specs").glob("*.yaml"))}
 NUMBER = re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?(?:e-?\d+)?)(?![\w.])")
 SKIP = ("spec_version", "samples", "cycles")  # not design data
+# `make fuzz` raises these (BALANCE_FUZZ_SCALE=20: 2400 compiles, 240 verifications)
+SCALE = int(os.environ.get("BALANCE_FUZZ_SCALE", "1"))
 
 
 def _numbers(text: str) -> list[tuple[int, int, int]]:
@@ -61,7 +64,7 @@ def perturbed(draw: st.DrawFn, names: tuple[str, ...], wild: bool) -> str:
     return "".join(lines)
 
 
-@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=120 * SCALE, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(perturbed(tuple(SPECS), wild=True))
 def test_perturbed_specs_compile_or_raise_a_compiler_error(text: str) -> None:
     try:
@@ -76,7 +79,7 @@ def test_perturbed_specs_compile_or_raise_a_compiler_error(text: str) -> None:
         assert not re.search(r"\b(nan|inf|NaN|Infinity)\b", body), name
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=12 * SCALE, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(perturbed(tuple(SPECS), wild=False))
 def test_every_accepted_redesign_verifies_in_drake(text: str) -> None:
     from compiler.verify.report import verify
