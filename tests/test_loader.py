@@ -749,8 +749,8 @@ def _get(node: Any, path: tuple[Any, ...]) -> Any:
 
 
 @st.composite
-def mutated_specs(draw: st.DrawFn) -> str:
-    text = draw(st.sampled_from([FOURBAR_TEXT, SLIDER_TEXT]))
+def mutated_specs(draw: st.DrawFn, texts: tuple[str, ...] = (FOURBAR_TEXT, SLIDER_TEXT)) -> str:
+    text = draw(st.sampled_from(texts))
     data = yaml.safe_load(text)
     for _ in range(draw(st.integers(min_value=1, max_value=3))):
         op = draw(st.sampled_from(["delete", "replace", "insert", "rename"]))

@@ -4,6 +4,8 @@
   compiler's own located error: never anything else. (Fuzzing this way found four crashes:
   zero-length links, overflowing counterweight masses and PD gains, an unreadable TikZ
   unit; see test_cli.test_degenerate_designs_are_located_errors.)
+- The same for structural mutations (keys deleted, renamed, inserted, values replaced by
+  other types, lines duplicated or cut) of all the shipped specs, through every pass.
 - Every perturbed spec the compiler accepts verifies: the synthesis balances whatever
   feasible design it is given, as Drake's exact momentum check judges.
 """
@@ -22,6 +24,7 @@ from compiler.emit import artifacts
 from compiler.errors import CompilerError
 from compiler.pipeline import compile_spec
 from compiler.spec.loader import load_text
+from tests.test_loader import mutated_specs
 
 REPO = Path(__file__).resolve().parents[1]
 SPECS = {p.stem: p.read_text(encoding="utf-8") for p in sorted((REPO / "specs").glob("*.yaml"))}
@@ -77,6 +80,17 @@ def test_perturbed_specs_compile_or_raise_a_compiler_error(text: str) -> None:
         return
     for name, body in files.items():
         assert not re.search(r"\b(nan|inf|NaN|Infinity)\b", body), name
+
+
+@settings(max_examples=150 * SCALE, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(mutated_specs(tuple(SPECS.values())))
+def test_mutated_specs_compile_or_raise_a_compiler_error(text: str) -> None:
+    try:
+        artifacts(compile_spec(load_text(text, "mutated.yaml")))
+    except CompilerError as e:
+        assert e.diagnostics
+        for d in e.diagnostics:
+            assert d.line >= 1 and d.column >= 1 and d.file == "mutated.yaml"
 
 
 @settings(max_examples=12 * SCALE, deadline=None, suppress_health_check=[HealthCheck.too_slow])
