@@ -1,5 +1,7 @@
 """`balance`: the command line. Thin: parse arguments, call the pipeline, map errors to
-exit codes (2: bad spec or infeasible design, 1: stale output or failed verification)."""
+exit codes (2: bad spec or infeasible design, 1: stale output or failed verification,
+3: an internal error, i.e. a bug of the compiler: one line, no traceback unless
+BALANCE_TRACEBACK=1)."""
 
 from __future__ import annotations
 
@@ -20,6 +22,7 @@ app = typer.Typer(
 T = TypeVar("T")
 EXIT_BAD_INPUT = 2
 EXIT_FAILED = 1
+EXIT_INTERNAL = 3
 
 
 def _guard(fn: Callable[[], T]) -> T:
@@ -238,8 +241,26 @@ def sweep(
         typer.echo(f"wrote {p}")
 
 
-def main() -> None:  # pragma: no cover - console entry point
-    app()
+def main() -> None:
+    """The console entry point: `app`, with a last line of defence. A compiler error is
+    reported (and exits) inside the commands; anything else reaching here is a bug."""
+    import os
+
+    try:
+        app()
+    except KeyboardInterrupt:
+        typer.echo("interrupted", err=True)
+        sys.exit(130)
+    except Exception as e:
+        if os.environ.get("BALANCE_TRACEBACK"):
+            raise
+        typer.echo(
+            f"error: internal error ({type(e).__name__}: {e}); this is a bug in "
+            "balance-compiler, please report it with the spec (BALANCE_TRACEBACK=1 shows "
+            "the traceback)",
+            err=True,
+        )
+        sys.exit(EXIT_INTERNAL)
 
 
 if __name__ == "__main__":  # pragma: no cover

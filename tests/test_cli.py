@@ -581,3 +581,28 @@ def test_negative_radius_of_gyration_squared_is_rejected(tmp_path: Path) -> None
     assert "k^2" in proc.stderr and "eq. (33)" in proc.stderr and "link4" in proc.stderr
     assert re.search(r"k\^2 = -\d", proc.stderr), proc.stderr  # the negative value itself
     assert not out.exists()
+
+
+def test_an_internal_error_is_one_line_and_exit_3(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The last line of defence: a bug (here: a pass that raises) is reported in one line
+    with exit code 3, not as a traceback; BALANCE_TRACEBACK=1 lets it through."""
+    import compiler.pipeline
+    from compiler import cli
+
+    def broken(path: str) -> None:
+        raise RuntimeError("simulated bug")
+
+    monkeypatch.setattr(compiler.pipeline, "load_and_compile", broken)
+    monkeypatch.setattr(sys, "argv", ["balance", "verify", str(FOURBAR), "--no-dynamic"])
+    monkeypatch.delenv("BALANCE_TRACEBACK", raising=False)
+    with pytest.raises(SystemExit) as exit_info:
+        cli.main()
+    assert exit_info.value.code == 3
+    err = capsys.readouterr().err
+    assert err.startswith("error: internal error (RuntimeError: simulated bug)"), err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    monkeypatch.setenv("BALANCE_TRACEBACK", "1")
+    with pytest.raises(RuntimeError, match="simulated bug"):
+        cli.main()
