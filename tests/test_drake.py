@@ -434,3 +434,30 @@ def test_pd_gains_that_would_overflow_are_a_design_error() -> None:
     )
     with pytest.raises(DesignError, match="PD gains are not finite"):
         pd_gains(original, heavy)
+
+
+def test_warm_up_of_a_fractional_number_of_steps(tmp_path: Path) -> None:
+    """At 7 rev/s the quarter-turn warm-up is 357.14 steps of 1e-4 s: the recorded t is
+    still the time since the input passed angle0 (crank angle = angle0 + w t), and the
+    runs at dt and dt/2, whose instants no longer coincide, still extrapolate."""
+    from compiler.pipeline import load_and_compile
+
+    text = (REPO / "specs" / "fourbar_force.yaml").read_text(encoding="utf-8")
+    path = tmp_path / "fourbar_7rps.yaml"
+    path.write_text(text.replace("speed: 10 rev/s", "speed: 7 rev/s"), encoding="utf-8")
+    result = load_and_compile(str(path))
+    report = verify(result, tmp_path / "verify", dynamic=True)
+    assert report.passed, report.table()
+    dyn = report.dynamic
+    assert dyn is not None
+    speed, angle0 = result.balanced.input.speed, result.balanced.input.angle0
+    lead = 0.25 * 2 * math.pi / speed  # the warm-up, s
+    for series, dt in ((dyn.series, dyn.dt), (dyn.series_half, dyn.dt / 2)):
+        run = series["balanced"]
+        steps = round(lead / dt)
+        assert abs(steps * dt - lead) > 0.1 * dt  # not a whole number of steps
+        assert run["t"][0] == pytest.approx((steps + 1) * dt - lead, abs=1e-12)
+        lag = run["crank_angle"] - (angle0 + speed * run["t"])
+        assert np.max(np.abs(lag)) < 1e-3  # the PD-driven input's tracking error
+        assert abs(run["t"][-1] - 2 * math.pi / speed) < dt
+    assert dyn.extrapolated_force_ratio < 2e-3

@@ -87,12 +87,13 @@ class DynamicCheck:
         return ratio(self.run("balanced", True).peak_moment, self.run("original", True).peak_moment)
 
     def extrapolated(self, model: str) -> dict[str, R]:
-        """2 W(dt/2) - W(dt) at the recorded instants of the run at dt (fx, fy, mz)."""
+        """2 W(dt/2) - W(dt) at the recorded instants of the run at dt (fx, fy, mz) that lie
+        within the run at dt/2. W(dt/2) is interpolated linearly in time: exact where the
+        instants coincide (the warm-up a whole number of steps), else an O(dt^2) error."""
         a, b = self.series[model], self.series_half[model]
-        n = len(a["t"])
-        if len(b["t"]) < 2 * n or not np.allclose(b["t"][1 : 2 * n : 2], a["t"], rtol=1e-9):
-            raise ValueError(f"{model}: the runs at dt and dt/2 do not share their instants")
-        return {k: 2.0 * b[k][1 : 2 * n : 2] - a[k] for k in ("fx", "fy", "mz")}
+        inside = (a["t"] >= b["t"][0]) & (a["t"] <= b["t"][-1])
+        t = a["t"][inside]
+        return {k: 2.0 * np.interp(t, b["t"], b[k]) - a[k][inside] for k in ("fx", "fy", "mz")}
 
     def extrapolated_peaks(self, model: str) -> tuple[float, float]:
         """Peak |F| and peak |M| of the extrapolated shaking wrench of `model`."""

@@ -109,7 +109,8 @@ def simulate(sdf_path: Path | str, dt: float = TIME_STEP, cycles: int = CYCLES) 
     of the mechanism's momentum; torque (N m): the input actuator's effort.
     """
     period = 2.0 * math.pi / abs(SPEED)
-    warmup = round(WARMUP_TURNS * period / dt)  # steps before the input passes ANGLE0
+    lead = WARMUP_TURNS * period  # s from the start of the run to the input passing ANGLE0
+    warmup = round(lead / dt)  # steps not recorded
     steps = round(cycles * period / dt)
     diagram, plant, instance, state = build(sdf_path, dt, (warmup + steps) * dt)
     simulator = Simulator(diagram)
@@ -136,7 +137,8 @@ def simulate(sdf_path: Path | str, dt: float = TIME_STEP, cycles: int = CYCLES) 
         force, moment = wrench.translational(), wrench.rotational()
         torque = actuation.Eval(context)[column]
         angle = ANGLE0 + joint.GetOnePosition(context)
-        rows[k] = ((k + 1) * dt, angle, force[0], force[1], moment[2], torque)
+        t = (warmup + k + 1) * dt - lead  # (k + 1) dt when lead is a whole number of steps
+        rows[k] = (t, angle, force[0], force[1], moment[2], torque)
     return {name: rows[:, i].copy() for i, name in enumerate(COLUMNS)}
 
 
