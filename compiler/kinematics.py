@@ -73,7 +73,9 @@ def _c(p: tuple[float, float]) -> complex:
 
 
 def _solve2(a: C, b: C, r: C) -> tuple[R, R]:
-    """Real x, y with a x + b y = r (complex a, b, r), elementwise."""
+    """Real x, y with a x + b y = r (complex a, b, r), elementwise. At a singular
+    configuration (a parallel to b) the result is inf or nan, without a warning: the
+    dyad's conditioning reports it (Motion.conditioning, checked by the assembly pass)."""
     den = np.imag(a * np.conj(b))
     return np.imag(r * np.conj(b)) / den, np.imag(r * np.conj(a)) / (-den)
 
@@ -94,7 +96,19 @@ def solve(
 
     `omega` and `alpha` are the input link's angular speed and acceleration (default: the
     spec's constant speed and zero). Raises AssemblyFailure where a dyad cannot close.
+    At a singular configuration velocities and accelerations are inf or nan, silently:
+    `Motion.conditioning` says where, and the passes report it as a design error.
     """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return _solve(mech, theta, omega, alpha)
+
+
+def _solve(
+    mech: Mechanism,
+    theta: R | float,
+    omega: R | float | None,
+    alpha: R | float,
+) -> Motion:
     th = np.atleast_1d(np.asarray(theta, dtype=np.float64))
     n = th.shape[0]
     w_in = np.broadcast_to(np.asarray(mech.input.speed if omega is None else omega, float), (n,))
