@@ -441,17 +441,7 @@ def solve_force(
                 given if given is not None else abs(numeric[bn]) / float(req[bn].radius or 1.0)
             )
         for bn in unknowns:
-            if not math.isfinite(new_masses[bn]):
-                raise DesignError(
-                    [
-                        mech.diagnostic(
-                            f"balance.counterweights.{bn}.radius",
-                            f"the counterweight on {bn} needs m r = {abs(numeric[bn]):.6g} kg m: "
-                            f"with radius {req[bn].radius:.6g} m its mass would be "
-                            f"{new_masses[bn]:.6g} kg, not a finite number; give a larger radius",
-                        )
-                    ]
-                )
+            _require_finite(mech, req[bn], abs(numeric[bn]), new_masses[bn])
         done = all(
             abs(new_masses[bn] - masses_now[bn]) <= 1e-15 * max(1.0, new_masses[bn])
             for bn in unknowns
@@ -492,6 +482,26 @@ def solve_force(
     )
 
 
+def _require_finite(mech: Mechanism, r: CounterweightRequest, mag: float, derived: float) -> None:
+    """DesignError unless the counterweight's derived mass (radius given) or radius (mass
+    given), `derived` = mag / given, is a finite number."""
+    if math.isfinite(derived):
+        return
+    given, other, units = (
+        ("radius", "mass", ("m", "kg")) if r.radius is not None else ("mass", "radius", ("kg", "m"))
+    )
+    raise DesignError(
+        [
+            mech.diagnostic(
+                f"balance.counterweights.{r.body}.{given}",
+                f"the counterweight on {r.body} needs m r = {mag:.6g} kg m: with {given} "
+                f"{getattr(r, given):.6g} {units[0]} its {other} would be {derived:.6g} "
+                f"{units[1]}, not a finite number; give a larger {given}",
+            )
+        ]
+    )
+
+
 def synthesize(
     mech: Mechanism,
     requests: tuple[CounterweightRequest, ...],
@@ -519,19 +529,7 @@ def synthesize(
         else:
             assert r.mass is not None
             mass, radius = r.mass, mag / r.mass
-        if not (math.isfinite(mass) and math.isfinite(radius)):
-            given, derived = ("radius", "mass") if r.radius is not None else ("mass", "radius")
-            raise DesignError(
-                [
-                    mech.diagnostic(
-                        f"balance.counterweights.{r.body}.{given}",
-                        f"the counterweight on {r.body} needs m r = {mag:.6g} kg m: with "
-                        f"{given} {getattr(r, given):.6g} its {derived} would be "
-                        f"{mass if derived == 'mass' else radius:.6g}, not a finite number; "
-                        f"give a larger {given}",
-                    )
-                ]
-            )
+        _require_finite(mech, r, mag, mass if r.radius is not None else radius)
         direction = cmath.phase(w)
         pos = (radius * math.cos(direction), radius * math.sin(direction))
         counterweights.append(
