@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
@@ -22,20 +22,10 @@ class CompileResult:
 
 
 def strategy_passes(spec: LoadedSpec) -> tuple[Pass, ...]:
-    """The synthesis passes of each balancing strategy (compiler/passes/<strategy>.py)."""
-    from compiler.passes.counterweights import CounterweightBalancing
+    """The synthesis passes of the spec's balancing strategy (compiler/passes/registry.py)."""
+    from compiler.passes.registry import strategy
 
-    if spec.balance.strategy == "counterweights":
-        return (CounterweightBalancing(),)
-    if spec.balance.strategy == "given":
-        from compiler.passes.counterweights import GivenCounterweights
-
-        return (GivenCounterweights(),)
-    if spec.balance.strategy in ("assur-rrr", "assur-rrp"):
-        from compiler.passes.assur import AssurGroupInsertion, MomentBalancing
-
-        return (AssurGroupInsertion(), CounterweightBalancing(), MomentBalancing())
-    raise NotImplementedError(spec.balance.strategy)  # the spec model admits no other
+    return strategy(spec.balance.strategy).passes()
 
 
 def passes(spec: LoadedSpec) -> tuple[Pass, ...]:
@@ -56,9 +46,12 @@ def run(spec: LoadedSpec, dump_after: Callable[[str, State], None] | None = None
 
 
 def compile_spec(spec: LoadedSpec) -> CompileResult:
+    from compiler.passes.registry import strategy
+
     state = run(spec)
     assert state.original is not None and state.derivation is not None
-    return CompileResult(spec, state.original, state.mechanism, state.derivation)
+    derivation = replace(state.derivation, claims=strategy(spec.balance.strategy).claims)
+    return CompileResult(spec, state.original, state.mechanism, derivation)
 
 
 def load_and_compile(path: str) -> CompileResult:

@@ -32,7 +32,7 @@ def fourbar(
         "fourbar",
         bodies,
         joints,
-        InputMotion("O", "crank", angle0, speed),
+        (InputMotion("O", "crank", angle0, speed),),
         assembly=(AssemblyHint("B", side, ("A", "C")),),
     )
     return decompose(m)
@@ -62,7 +62,7 @@ def slider_crank(
         "slider_crank",
         bodies,
         joints,
-        InputMotion("O", "crank", angle0, speed),
+        (InputMotion("O", "crank", angle0, speed),),
         assembly=(AssemblyHint("B", side),),
     )
     return decompose(m)

@@ -65,7 +65,7 @@ def fourbar_mechanism() -> Mechanism:
         name="fourbar_force",
         bodies=bodies,
         joints=joints,
-        input=InputMotion(joint="O", body="crank", angle0=0.0, speed=20.0 * math.pi),
+        inputs=(InputMotion(joint="O", body="crank", angle0=0.0, speed=20.0 * math.pi),),
         dyads=(
             Dyad(
                 "RRR",
@@ -189,6 +189,7 @@ def fourbar_derivation(text: str = "") -> Derivation:
         steps=steps,
         results=results,
         comparisons=comparisons,
+        claims=("shaking_force",),
     )
 
 
@@ -246,7 +247,7 @@ def slider_crank_result() -> FakeResult:
         name="slider_crank_force",
         bodies=bodies,
         joints=joints,
-        input=InputMotion("O", "crank", math.radians(30.0), 40.0 * math.pi),
+        inputs=(InputMotion("O", "crank", math.radians(30.0), 40.0 * math.pi),),
         dyads=(Dyad("RRP", "rod", "slider", "A", "B", "guide", +1),),
     )
     original.verify()
@@ -277,5 +278,6 @@ def slider_crank_result() -> FakeResult:
             DesignValue("counterweight.crank.mass", m_cw_crank, "kg", "crank counterweight mass"),
             DesignValue("counterweight.rod.mass", m_cw_rod, "kg", "rod counterweight mass"),
         ),
+        claims=("shaking_force",),
     )
     return FakeResult(spec, original, balanced, derivation)

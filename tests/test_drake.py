@@ -84,7 +84,12 @@ def compile_result(original: Mechanism, balanced: Mechanism) -> CompileResult:
         balance=BalanceConfig("counterweights", ()),
         verify=VerifyConfig(),
     )
-    return CompileResult(spec, original, balanced, Derivation("counterweights", "", (), (), ()))
+    return CompileResult(
+        spec,
+        original,
+        balanced,
+        Derivation("counterweights", "", (), (), (), claims=("shaking_force",)),
+    )
 
 
 def _turn(m: Mechanism, n: int = 360) -> np.ndarray:
@@ -200,8 +205,8 @@ def test_verify_fourbar_passes_with_dynamic_check(fourbar_report) -> None:  # ty
     assert list(__import__("json").loads(report.to_json()))[:4] == [
         "name",
         "strategy",
+        "claims",
         "passed",
-        "criteria",
     ]
 
 

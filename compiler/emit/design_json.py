@@ -199,6 +199,7 @@ def _design(derivation: Derivation, balanced: Mechanism, scale: float) -> Json:
     ]
     return {
         "strategy": derivation.strategy,
+        "claims": list(derivation.claims),
         "summary": derivation.summary,
         "values": values,
         "counterweights": counterweights,

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from compiler.ir.claims import Claim
+
 
 @dataclass(frozen=True)
 class SymbolInfo:
@@ -78,3 +80,5 @@ class Derivation:
     steps: tuple[Step, ...]
     results: tuple[DesignValue, ...]
     comparisons: tuple[PaperComparison, ...] = ()
+    # what the design claims (set by the pipeline from the strategy registry)
+    claims: tuple[Claim, ...] = ()

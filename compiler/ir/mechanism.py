@@ -46,6 +46,27 @@ class Counterweight:
 
 
 @dataclass(frozen=True)
+class CounterRotation:
+    """A counter-rotating disc: a real body on a revolute axis of its `carrier` at
+    `position` (carrier frame), geared so that its angle relative to the carrier is
+    `ratio` times the drive coordinate: the relative angle of joint `drive_joint`
+    (child minus parent: body_b minus body_a), or, when `drive_disc` is set, the relative
+    angle of that disc to its own carrier (a gear train). Absolute angle of the disc:
+    carrier angle + ratio * drive. In the models it is a link with a revolute joint to the
+    carrier whose coordinate follows the drive through `drake:mimic` (so the drive must be
+    a tree coordinate: the structure pass chooses the spanning tree accordingly)."""
+
+    name: str
+    carrier: str
+    position: Vec2  # on the carrier, carrier frame
+    ratio: float
+    inertia: float  # axial, about its own centre (on the axis), kg m^2
+    mass: float = 0.0  # kg; its mass moment is part of the force balance when > 0
+    drive_joint: str | None = None
+    drive_disc: str | None = None
+
+
+@dataclass(frozen=True)
 class Body:
     name: str
     mass: float
@@ -103,7 +124,8 @@ class Joint:
 
 @dataclass(frozen=True)
 class InputMotion:
-    """The driven joint: a revolute joint to ground turning at constant speed."""
+    """A driven joint: a revolute joint to ground turning at constant speed. A mechanism
+    has one per degree of freedom (`Mechanism.inputs`)."""
 
     joint: str
     body: str  # the input link (the joint's non-ground body)
@@ -155,11 +177,25 @@ class Mechanism:
     name: str
     bodies: tuple[Body, ...]
     joints: tuple[Joint, ...]
-    input: InputMotion
+    inputs: tuple[InputMotion, ...]
     dyads: tuple[Dyad, ...] = ()
     assembly: tuple[AssemblyHint, ...] = ()
+    counter_rotations: tuple[CounterRotation, ...] = ()
     source_file: str = "<spec>"
     source_map: Mapping[str, tuple[int, int]] = field(default_factory=dict, compare=False)
+
+    @property
+    def input(self) -> InputMotion:
+        """The input of a single-input mechanism (code written for one crank)."""
+        if len(self.inputs) != 1:
+            raise IRError(f"{self.name}: {len(self.inputs)} inputs, not one")
+        return self.inputs[0]
+
+    def counter_rotation(self, name: str) -> CounterRotation:
+        for d in self.counter_rotations:
+            if d.name == name:
+                return d
+        raise IRError(f"no counter-rotation {name!r}")
 
     # ---- lookup -------------------------------------------------------------------------
     def body(self, name: str) -> Body:
@@ -188,6 +224,10 @@ class Mechanism:
     @property
     def cut_joints(self) -> tuple[str, ...]:
         return tuple(d.middle for d in self.dyads)
+
+    @property
+    def input_joints(self) -> tuple[str, ...]:
+        return tuple(i.joint for i in self.inputs)
 
     @property
     def mobility(self) -> int:
@@ -228,16 +268,20 @@ class Mechanism:
                 self.body(bn).point(pn)
             if j.body_a == j.body_b:
                 raise IRError(f"joint {j.name} connects a body to itself")
-        inp = self.joint(self.input.joint)
-        if inp.kind != "revolute" or GROUND not in (inp.body_a, inp.body_b):
-            raise IRError("input must be a revolute joint to ground")
-        if inp.other(GROUND) != self.input.body:
-            raise IRError("input body mismatch")
+        if not self.inputs or len(set(self.input_joints)) != len(self.inputs):
+            raise IRError("inputs must be distinct joints, at least one")
+        for im in self.inputs:
+            inp = self.joint(im.joint)
+            if inp.kind != "revolute" or GROUND not in (inp.body_a, inp.body_b):
+                raise IRError(f"input {im.joint} must be a revolute joint to ground")
+            if inp.other(GROUND) != im.body:
+                raise IRError(f"input {im.joint}: input body mismatch")
+        self._verify_counter_rotations(names, jnames)
         if not self.dyads:
             return
         # Dyads: each solved from known bodies, together covering every moving body once.
-        known = {GROUND, self.input.body}
-        used = {self.input.joint}
+        known = {GROUND, *(i.body for i in self.inputs)}
+        used = set(self.input_joints)
         for d in self.dyads:
             for jn in (d.joint_link, d.middle, d.joint_other):
                 if jn in used:
@@ -258,6 +302,37 @@ class Mechanism:
             known |= {d.link, d.other}
         if known != set(names) or used != set(jnames):
             raise IRError("dyads do not cover the mechanism")
+
+    def _verify_counter_rotations(self, names: list[str], jnames: list[str]) -> None:
+        dnames = [d.name for d in self.counter_rotations]
+        if len(set(dnames)) != len(dnames) or set(dnames) & (set(names) | set(jnames)):
+            raise IRError("counter-rotation names must be unique among bodies and joints")
+        for d in self.counter_rotations:
+            if d.carrier not in names:
+                raise IRError(f"counter-rotation {d.name}: no carrier {d.carrier!r}")
+            if (d.drive_joint is None) == (d.drive_disc is None):
+                raise IRError(f"counter-rotation {d.name}: give a drive joint or a drive disc")
+            if d.drive_joint is not None and d.drive_joint not in jnames:
+                raise IRError(f"counter-rotation {d.name}: no drive joint {d.drive_joint!r}")
+            if d.drive_disc is not None and d.drive_disc not in dnames:
+                raise IRError(f"counter-rotation {d.name}: no drive disc {d.drive_disc!r}")
+            if not (math.isfinite(d.ratio) and d.ratio != 0):
+                raise IRError(f"counter-rotation {d.name}: ratio must be finite, nonzero")
+            if not (d.inertia >= 0 and d.mass >= 0 and math.isfinite(d.inertia + d.mass)):
+                raise IRError(f"counter-rotation {d.name}: inertia and mass must be >= 0")
+        _no_cycle(self.counter_rotations)
+
+
+def _no_cycle(discs: tuple[CounterRotation, ...]) -> None:
+    by = {d.name: d for d in discs}
+    for d in discs:
+        seen = {d.name}
+        cur = d
+        while cur.drive_disc is not None:
+            if cur.drive_disc in seen:
+                raise IRError(f"counter-rotation {d.name}: gear train drives itself")
+            seen.add(cur.drive_disc)
+            cur = by[cur.drive_disc]
 
 
 def source_of(m: Mechanism) -> SourceMap:

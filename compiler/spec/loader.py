@@ -503,7 +503,7 @@ def _lower(
         name=spec.name,
         bodies=tuple(bodies),
         joints=tuple(joints),
-        input=InputMotion(mech.input.joint, driven, mech.input.angle, mech.input.speed),
+        inputs=(InputMotion(mech.input.joint, driven, mech.input.angle, mech.input.speed),),
         assembly=tuple(hints),
         source_file=file,
         source_map=smap,

@@ -34,6 +34,7 @@ import numpy as np
 
 from compiler.emit.plant import CompiledDesign, render_plant
 from compiler.emit.sdf import render_sdf
+from compiler.ir.claims import SHAKING_MOMENT, Claim
 from compiler.kinematics import input_torque, solve
 
 if TYPE_CHECKING:
@@ -49,7 +50,6 @@ LOOP_GAP = 1e-9  # m, at every sample (q from the kinematics)
 # SAP's PD-tracked input and regularised constraints vs the exact Lagrangian torque
 TORQUE_AGREEMENT = 0.05
 # strategies that balance the shaking force only ("given" designs are checked for force)
-FORCE_ONLY = ("counterweights", "given")
 
 
 @dataclass(frozen=True)
@@ -88,6 +88,7 @@ def _ratio(a: float, b: float) -> float:
 class VerifyReport:
     name: str
     strategy: str
+    claims: tuple[Claim, ...]
     samples: int
     exact: dict[str, MomentumCheck]  # by model
     kinematic_torque: dict[str, np.ndarray]  # input torque over the exact samples, by model
@@ -195,7 +196,7 @@ class VerifyReport:
             )
             moment = (
                 ""
-                if self.strategy in FORCE_ONLY
+                if SHAKING_MOMENT not in self.claims
                 else f", peak |M| {d.extrapolated_moment_ratio:.3e}"
             )
             lines.append(
@@ -228,6 +229,7 @@ class VerifyReport:
         return {
             "name": self.name,
             "strategy": self.strategy,
+            "claims": list(self.claims),
             "passed": self.passed,
             "criteria": [c.as_dict() for c in self.criteria],
             "exact": {
@@ -317,6 +319,9 @@ def verify(
             torque_sim[m] = float(np.max(np.abs(tau)))
 
     strategy = result.derivation.strategy
+    claims = result.derivation.claims
+    if not claims:
+        raise ValueError(f"{spec.name}: the design claims nothing to verify")
     o, b = exact["original"], exact["balanced"]
     criteria = [
         _criterion(
@@ -356,7 +361,7 @@ def verify(
             "peak shaking force, balanced / original, exact",
         ),
     ]
-    if strategy not in FORCE_ONLY:
+    if SHAKING_MOMENT in claims:
         criteria.append(
             _criterion(
                 "exact_moment_ratio",
@@ -403,10 +408,11 @@ def verify(
     out_dir.mkdir(parents=True, exist_ok=True)
     files = [f"verify_{stem}.csv", f"verify_{stem}.png", f"verify_{stem}.json"]
     _write_csv(out_dir / files[0], exact, torque)
-    _plot(out_dir / files[1], spec.name, exact, torque, dyn, strategy not in FORCE_ONLY)
+    _plot(out_dir / files[1], spec.name, exact, torque, dyn, SHAKING_MOMENT in claims)
     report = VerifyReport(
         name=spec.name,
         strategy=strategy,
+        claims=claims,
         samples=samples,
         exact=exact,
         kinematic_torque=torque,

@@ -1,0 +1,17 @@
+"""What a balanced design claims, and so what `verify` must check.
+
+A strategy declares its claims (compiler/passes/registry.py); the design record carries
+them, and the verification criteria follow the claims, not the strategy's name.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+Claim = Literal["shaking_force", "shaking_moment", "decoupled_dynamics"]
+
+SHAKING_FORCE: Claim = "shaking_force"  # the frame receives no force (linear momentum const.)
+SHAKING_MOMENT: Claim = "shaking_moment"  # nor a moment (angular momentum constant)
+DECOUPLED_DYNAMICS: Claim = "decoupled_dynamics"  # serial arms: tau_i = k_i q_i''
+
+ALL_CLAIMS: tuple[Claim, ...] = (SHAKING_FORCE, SHAKING_MOMENT, DECOUPLED_DYNAMICS)
