@@ -18,10 +18,11 @@ import numpy as np
 import pytest
 
 from compiler.emit.plant import render_plant
-from compiler.emit.sdf import joint_states, render_sdf, spanning_tree
+from compiler.emit.sdf import render_sdf
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.kinematics import inertial, solve
+from compiler.passes.structure import joint_states, spanning_tree
 from compiler.pipeline import CompileResult
 from compiler.spec.config import BalanceConfig, LoadedSpec, VerifyConfig
 from compiler.verify.dynamic import check_dynamic

@@ -21,12 +21,13 @@ from typing import Protocol
 
 import numpy as np
 
-from compiler.emit.sdf import WELD_JOINT, joint_states, spanning_tree
 from compiler.emit.templates import render
 from compiler.errors import DesignError
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import inertial, solve
+from compiler.passes.lowering import WELD_JOINT
+from compiler.passes.structure import joint_states, spanning_tree
 from compiler.spec.config import LoadedSpec
 
 MODELS = ("original", "balanced")

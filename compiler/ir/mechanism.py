@@ -10,8 +10,9 @@ Conventions (used by every pass and emitter):
   `body_a` with direction `axis_angle` (in body_a's frame); body_b keeps its orientation
   relative to body_a (body_b is the slider).
 - The mechanism is solved as an input link followed by class-two Assur groups (dyads),
-  in `dyads` order; each dyad's middle joint is the joint cut to close the loop in the
-  tree models (SDFormat), every other joint is a tree joint.
+  in `dyads` order; one joint of each dyad is cut to close its loop in the tree models
+  (`Mechanism.cut_joints`: the middle joint unless a gear is driven by it), every other
+  joint is a tree joint.
 
 `Mechanism.verify()` checks the invariants; the pipeline runs it after every pass.
 """
@@ -223,7 +224,24 @@ class Mechanism:
 
     @property
     def cut_joints(self) -> tuple[str, ...]:
-        return tuple(d.middle for d in self.dyads)
+        """The joint cut to close each dyad's loop in the tree models (ball constraints),
+        in `dyads` order: the middle joint, unless a counter-rotation is geared to it (a
+        geared angle must be a tree coordinate); then the first of the dyad's outer joints
+        that is revolute and drives no gear. Any one of a dyad's three joints opens its
+        loop and leaves the bodies solved before it a tree."""
+        geared = {d.drive_joint for d in self.counter_rotations}
+        cuts: list[str] = []
+        for d in self.dyads:
+            for jn in (d.middle, d.joint_link, d.joint_other):
+                if jn not in geared and self.joint(jn).kind == "revolute":
+                    cuts.append(jn)
+                    break
+            else:
+                raise IRError(
+                    f"the loop of the group at {d.middle} has no revolute joint left to cut: "
+                    "every one drives a counter-rotation"
+                )
+        return tuple(cuts)
 
     @property
     def input_joints(self) -> tuple[str, ...]:

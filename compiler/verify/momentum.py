@@ -2,7 +2,7 @@
 
 The model is loaded into a MultibodyPlant and set, for each sampled crank position, to the
 joint positions and velocities the kinematics engine solves (the tree coordinates of
-`compiler.emit.sdf.joint_states`). The shaking force and moment are the time derivative of
+`compiler.passes.structure.joint_states`). The shaking force and moment are the time derivative of
 the total momentum `CalcSpatialMomentumInWorldAboutPoint(context, origin)`; the plant is
 converted with `ToAutoDiffXd()` and seeded with (qdot, vdot), so the derivative along the
 motion comes out directly and exactly (to round-off), without any differencing.
@@ -32,9 +32,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from compiler.emit.sdf import joint_states, render_sdf
+from compiler.emit.sdf import render_sdf
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import Motion, inertial, solve
+from compiler.passes.structure import joint_states
 
 R = NDArray[np.float64]
 

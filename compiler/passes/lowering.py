@@ -1,0 +1,182 @@
+"""Lowering pass: planar design IR (`Mechanism`) -> multibody IR (`MultibodySystem`).
+
+Every body becomes a rigid body posed at the reference configuration (the input at
+`angle0`, so all joint coordinates zero is the assembled mechanism; SDFormat's strict
+parsing rejects initial positions), in the plane z = 0, with the planar scalar inertia as
+its z moment. The world holds `ground` through the weld `ground_weld` (its reaction is the
+shaking wrench). Counterweights are bodies welded to their body. The spanning tree and
+cut joints come from the structure pass: tree joints keep their IR name and points (the
+joint frame at the child's joint point, axis z for a revolute, the guide direction for a
+prismatic), cut joints become ball-constraint loop closures.
+
+A counter-rotation disc is a body (role `disc`) on a revolute joint `<disc>__axle` to its
+carrier at its position, posed at carrier angle + ratio * drive at the reference, and a
+coupling makes the axle's coordinate `multiplier * leader`: the leader is the drive
+joint's tree coordinate, with multiplier = ratio when the tree runs through the joint from
+body_a to body_b and -ratio when it runs from body_b to body_a (the planar drive is
+body_b minus body_a, the tree coordinate child minus parent); a disc driven by a disc
+follows that disc's axle with multiplier = ratio. Every input joint is actuated.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from compiler.ir.mechanism import GROUND, IRError, Mechanism
+from compiler.ir.multibody import (
+    WORLD,
+    Coupling,
+    Inertia,
+    LoopClosure,
+    MbJoint,
+    MultibodySystem,
+    Pose,
+    RigidBody,
+)
+from compiler.kinematics import input_torque, solve
+from compiler.passes.structure import (
+    counterweight_link_names,
+    disc_angles,
+    disc_joint_name,
+    disc_leader,
+    prismatic_axis_in_parent,
+    reference_motion,
+    spanning_tree,
+)
+from compiler.passes.visuals import body_visuals, counter_rotation_visual, counterweight_visual
+
+WELD_JOINT = "ground_weld"
+# The input actuator's effort limit: this multiple of the peak kinematic input torque over
+# one turn (SAP enforces effort limits on PD-controlled actuators).
+EFFORT_MARGIN = 10.0
+EFFORT_SAMPLES = 360
+
+
+def _c(p: tuple[float, float]) -> complex:
+    return complex(p[0], p[1])
+
+
+def input_effort_limit(mech: Mechanism) -> float:
+    """EFFORT_MARGIN x the peak kinematic input torque over one turn, rounded up to two
+    significant digits (a stable number in the emitted file)."""
+    th = mech.input.angle0 + np.linspace(0.0, 2.0 * math.pi, EFFORT_SAMPLES, endpoint=False)
+    peak = float(np.max(np.abs(input_torque(mech, solve(mech, th)))))
+    limit = EFFORT_MARGIN * peak
+    if not (limit > 0 and math.isfinite(limit)):
+        return 1.0
+    scale = 10.0 ** (math.floor(math.log10(limit)) - 1)
+    return math.ceil(limit / scale - 1e-9) * scale
+
+
+def effort_limits(mech: Mechanism) -> dict[str, float]:
+    """Effort limit of every input joint's actuator."""
+    if len(mech.inputs) != 1:
+        raise IRError(
+            f"{mech.name}: effort limits of {len(mech.inputs)} inputs need the kinematics "
+            "of several inputs"
+        )
+    return {mech.input.joint: input_effort_limit(mech)}
+
+
+def lower(mech: Mechanism) -> MultibodySystem:
+    """The multibody model of `mech` (verified)."""
+    tree = spanning_tree(mech)
+    motion0 = reference_motion(mech)
+    visuals = body_visuals(mech)
+    cw_names = counterweight_link_names(mech)
+    bodies: list[RigidBody] = []
+    joints: list[MbJoint] = [MbJoint(WELD_JOINT, "weld", WORLD, GROUND)]
+    pose_of: dict[str, tuple[complex, float]] = {}
+    for b in mech.bodies:
+        bm = motion0[b.name]
+        z0, phi0 = complex(bm.origin[0]), float(bm.angle[0])
+        pose_of[b.name] = (z0, phi0)
+        bodies.append(
+            RigidBody(
+                b.name,
+                "ground" if b.is_ground else "link",
+                Pose.planar(z0.real, z0.imag, phi0),
+                b.mass,
+                (b.com[0], b.com[1], 0.0),
+                Inertia.planar(b.inertia),
+                visuals[b.name],
+            )
+        )
+        for cw in b.counterweights:
+            ln = cw_names[cw.name]
+            zc = z0 + _c(cw.position) * complex(np.exp(1j * phi0))
+            bodies.append(
+                RigidBody(
+                    ln,
+                    "counterweight",
+                    Pose.planar(zc.real, zc.imag, phi0),
+                    cw.mass,
+                    (0.0, 0.0, 0.0),
+                    Inertia.planar(cw.inertia),
+                    (counterweight_visual(ln, cw),),
+                )
+            )
+            joints.append(MbJoint(f"{ln}_weld", "weld", b.name, ln))
+    efforts = effort_limits(mech)
+    for tj in tree:
+        p = _c(mech.body(tj.child).point(tj.joint.point_on(tj.child)))
+        if tj.kind == "revolute":
+            axis = (0.0, 0.0, 1.0)
+        else:
+            a_par = prismatic_axis_in_parent(mech, tj, motion0)
+            rel = float(motion0[tj.parent].angle[0] - motion0[tj.child].angle[0])
+            a = a_par * complex(np.exp(1j * rel))  # parent frame -> child frame
+            axis = (a.real, a.imag, 0.0)
+        joints.append(
+            MbJoint(
+                tj.name,
+                "revolute" if tj.kind == "revolute" else "prismatic",
+                tj.parent,
+                tj.child,
+                (p.real, p.imag, 0.0),
+                axis,
+                efforts.get(tj.name, 0.0),
+            )
+        )
+    couplings: list[Coupling] = []
+    angles0 = disc_angles(mech, motion0)
+    for disc in mech.counter_rotations:
+        if not disc.mass > 0:
+            raise IRError(
+                f"counter-rotation {disc.name}: a disc body needs a positive mass "
+                "(Drake rejects a massless body with an inertia)"
+            )
+        zc, phic = pose_of[disc.carrier]
+        zd = zc + _c(disc.position) * complex(np.exp(1j * phic))
+        yaw = phic + float(angles0[disc.name][0])
+        bodies.append(
+            RigidBody(
+                disc.name,
+                "disc",
+                Pose.planar(zd.real, zd.imag, yaw),
+                disc.mass,
+                (0.0, 0.0, 0.0),
+                Inertia.disc(disc.inertia),
+                (counter_rotation_visual(disc),),
+            )
+        )
+        axle = disc_joint_name(disc)
+        joints.append(MbJoint(axle, "revolute", disc.carrier, disc.name))
+        leader, multiplier = disc_leader(mech, disc)
+        couplings.append(Coupling(axle, leader, multiplier))
+    closures = []
+    for name in mech.cut_joints:
+        j = mech.joint(name)
+        if j.kind != "revolute":
+            raise IRError(f"cut joint {name} must be revolute (a ball constraint closes it)")
+        pa, pb = mech.body(j.body_a).point(j.point_a), mech.body(j.body_b).point(j.point_b)
+        closures.append(
+            LoopClosure(name, j.body_a, (pa[0], pa[1], 0.0), j.body_b, (pb[0], pb[1], 0.0))
+        )
+    system = MultibodySystem(
+        mech.name, tuple(bodies), tuple(joints), tuple(couplings), tuple(closures)
+    )
+    system.verify()
+    return system
