@@ -156,3 +156,41 @@ def spatial_rrp_with_discs() -> MultibodySystem:
     return MultibodySystem(
         "arm_with_discs", (b1, b2, b3, slider, d1, d2), joints, couplings, gravity=base.gravity
     )
+
+
+def dh_rrr(h: float = 0.4, l2: float = 0.35) -> MultibodySystem:
+    """The spatial RRR of serial-arm papers (standard DH: a base revolute about the vertical,
+    shoulder and elbow about parallel horizontal axes; alpha_1 = pi/2), link frames on the
+    joint axes, x along each link, centres of mass on the links, principal inertias."""
+    b1 = RigidBody("link1", "link", Pose(), 3.0, (0.0, 0.0, 0.2), Inertia(0.05, 0.05, 0.01))
+    b2 = RigidBody(
+        "link2",
+        "link",
+        Pose((0.0, 0.0, h), (math.pi / 2, 0.0, 0.0)),
+        2.0,
+        (0.15, 0.0, 0.0),
+        Inertia(0.002, 0.03, 0.03),
+    )
+    b3 = RigidBody(
+        "link3",
+        "link",
+        Pose((l2, 0.0, h), (math.pi / 2, 0.0, 0.0)),
+        1.0,
+        (0.12, 0.0, 0.0),
+        Inertia(0.001, 0.012, 0.012),
+    )
+    joints = (
+        MbJoint("base", "revolute", WORLD, "link1", effort_limit=50.0),
+        MbJoint("shoulder", "revolute", "link1", "link2", effort_limit=50.0),
+        MbJoint("elbow", "revolute", "link2", "link3", effort_limit=50.0),
+    )
+    return MultibodySystem("dh_rrr", (b1, b2, b3), joints)
+
+
+# The unknowns of the serial-arm formulation: masses, centres of mass along the links,
+# principal inertias.
+DH_RRR_UNKNOWNS = (
+    "link1.mass", "link2.mass", "link3.mass",
+    "link1.com.z", "link2.com.x", "link3.com.x",
+    *(f"link{i}.inertia.{a}" for i in (1, 2, 3) for a in ("ixx", "iyy", "izz")),
+)  # fmt: skip

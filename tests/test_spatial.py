@@ -20,11 +20,12 @@ from compiler.emit.sdf import render_system
 from compiler.ir.mechanism import IRError
 from compiler.ir.multibody import MultibodySystem
 from compiler.symbolic.spatial import SpatialModel, spatial_model
-from tests.arms import planar_rr, spatial_rrp_with_discs, spatial_rrr
+from tests.arms import dh_rrr, planar_rr, spatial_rrp_with_discs, spatial_rrr
 
 ARMS: dict[str, Callable[[], MultibodySystem]] = {
     "planar_rr": planar_rr,
     "spatial_rrr": spatial_rrr,
+    "dh_rrr": dh_rrr,
     "rrp_discs": spatial_rrp_with_discs,
 }
 REL = 1e-10
