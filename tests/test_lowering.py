@@ -221,3 +221,26 @@ def _set(plant, ctx, instance, joint, value: float, position: bool):  # type: ig
     x = x.copy()
     x[joint.position_start() if position else joint.velocity_start()] = value
     return x
+
+
+def test_plant_script_starts_discs_on_their_gears(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """plant.py sets every moving joint, disc axles included, from the kinematics, so the
+    couplings hold from the first step; the script runs a whole turn of the geared model."""
+    from compiler.emit.plant import initial_state, render_plant
+    from compiler.verify.dynamic import load_plant_module
+    from tests.test_drake import compile_result
+
+    original = fourbar(angle0=0.7)
+    geared = replace(geared_fourbar(DRIVES["middle_geared"]), name="geared")
+    x0 = {name: (q, v) for name, q, v in initial_state(geared)}
+    assert list(x0)[-2:] == ["disc0__axle", "disc1__axle"]
+    for c in lower(geared).couplings:
+        assert x0[c.follower][1] == pytest.approx(c.multiplier * x0[c.leader][1], rel=1e-11)
+        assert abs(x0[c.leader][1]) > 1.0
+    (tmp_path / "plant.py").write_text(render_plant(compile_result(original, geared)))
+    (tmp_path / "original.sdf").write_text(render_sdf(original, "original"))
+    (tmp_path / "balanced.sdf").write_text(render_sdf(geared, "balanced"))
+    module = load_plant_module(tmp_path / "plant.py")
+    result = module.simulate(tmp_path / "balanced.sdf", 1e-4, 1)
+    assert np.all(np.isfinite(result["fx"])) and np.all(np.isfinite(result["torque"]))
+    assert np.ptp(result["crank_angle"]) > 6.0  # a whole turn was simulated

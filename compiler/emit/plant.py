@@ -27,7 +27,7 @@ from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import inertial, solve
 from compiler.passes.lowering import WELD_JOINT
-from compiler.passes.structure import joint_states, spanning_tree
+from compiler.passes.structure import joint_states
 from compiler.spec.config import LoadedSpec
 
 MODELS = ("original", "balanced")
@@ -108,17 +108,14 @@ def warmup_angle(mech: Mechanism) -> float:
 
 
 def initial_state(mech: Mechanism) -> tuple[tuple[str, float, float], ...]:
-    """(joint, position, velocity) of every tree joint at the start of the simulation
-    (crank at `warmup_angle`), from the kinematics engine: positions are relative to the
-    model's zero configuration (angle0), 12 significant digits as the SDFormat numbers."""
+    """(joint, position, velocity) of every moving joint of the model (tree joints, then
+    disc axles) at the start of the simulation (crank at `warmup_angle`), from the
+    kinematics engine: positions are relative to the model's zero configuration (angle0),
+    12 significant digits as the SDFormat numbers."""
     states = joint_states(mech, solve(mech, warmup_angle(mech)))
     return tuple(
-        (
-            tj.name,
-            rounded(float(states[tj.name].q[0]), 12),
-            rounded(float(states[tj.name].v[0]), 12),
-        )
-        for tj in spanning_tree(mech)
+        (name, rounded(float(st.q[0]), 12), rounded(float(st.v[0]), 12))
+        for name, st in states.items()
     )
 
 
