@@ -4,7 +4,8 @@ The same spatial RRR (tests/arms.py `dh_rrr`, masses, centres of mass and princi
 inertias as symbols, lengths numeric) is derived twice:
 - baseline: `KanesMethod` (frames, points, bodies, gravity loads) + `simplify` of each
   entry of its mass matrix (what issue 9 item 6 measures against);
-- ours: `compiler.symbolic.spatial` mass matrix and gravity term from the multibody IR.
+- ours: `compiler.symbolic.spatial` mass matrix, bias and gravity terms from the
+  multibody IR.
 Both mass matrices are evaluated at random parameters and configurations and must agree.
 Run: `.venv/bin/python benchmarks/spatial.py` (also part of `make bench`).
 """
@@ -72,7 +73,7 @@ def kane(symbols: dict[str, sp.Symbol]) -> tuple[sp.Matrix, tuple[sp.Symbol, ...
 
 def ours(system, unknowns):  # type: ignore[no-untyped-def]
     model = spatial_model(system, unknowns)
-    return model, model.mass_matrix, model.gravity
+    return model, model.mass_matrix, model.bias, model.gravity
 
 
 def timed(fn, runs: int = 3):  # type: ignore[no-untyped-def]
@@ -88,7 +89,7 @@ def main() -> None:
     system = dh_rrr(H, L2)
     symbols = {p: sp.Symbol(p.replace(".", "_"), real=True) for p in DH_RRR_UNKNOWNS}
     t_kane, (M_kane, q_kane) = timed(lambda: kane(symbols))
-    t_ours, (model, M_ours, _) = timed(lambda: ours(system, symbols))
+    t_ours, (model, M_ours, _, _) = timed(lambda: ours(system, symbols))
     # Same arm, same matrix: compare at random parameters and configurations.
     rng = np.random.default_rng(3)
     syms = list(symbols.values())
@@ -102,7 +103,7 @@ def main() -> None:
         worst = max(worst, float(np.max(np.abs(a - b)) / np.max(np.abs(a))))
     print("spatial RRR symbolic model (masses, centres of mass, inertias as symbols; median of 3)")
     print(f"  KanesMethod + simplify(M)        {t_kane:8.3f} s")
-    print(f"  compiler.symbolic.spatial M, g   {t_ours:8.3f} s  ({t_kane / t_ours:.0f}x faster)")
+    print(f"  compiler.symbolic.spatial M, v, g {t_ours:7.3f} s  ({t_kane / t_ours:.0f}x faster)")
     print(f"  mass matrices agree to           {worst:8.1e} (relative, 5 random points)")
     if worst > 1e-12:
         raise SystemExit("the two mass matrices differ")

@@ -1,11 +1,11 @@
 """The spatial symbolic back end against Drake, on models it reads only from SDFormat.
 
 Each arm is built in the multibody IR (tests/arms.py), emitted as SDFormat and parsed
-strictly by Drake; the symbolic mass matrix, gravity term and momentum, evaluated at random
-configurations and velocities, must equal Drake's `CalcMassMatrix`,
+strictly by Drake; the symbolic mass matrix, bias, gravity term and momentum, evaluated at random
+configurations and velocities, must equal Drake's `CalcMassMatrix`, `CalcBiasTerm`,
 `CalcGravityGeneralizedForces` (= -g) and `CalcSpatialMomentumInWorldAboutPoint` to 1e-10
-relative. With gear couplings, C^T M C must equal Drake's mass matrix reduced by the C
-that the model's drake:mimic elements define.
+relative. With gear couplings, C^T M C, C^T v and C^T g must equal Drake's reduced by the
+C that the model's drake:mimic elements define.
 """
 
 from __future__ import annotations
@@ -67,6 +67,7 @@ def test_mass_matrix_gravity_momentum_equal_drake(arm: str) -> None:
     ctx = plant.CreateDefaultContext()
     M = _f(model, model.mass_matrix)
     g = _f(model, model.gravity)
+    bias = _f(model, model.bias, model.qd)
     L = _f(model, model.linear_momentum(), model.qd)
     point = (0.3, -0.2, 0.1)
     H = _f(model, model.angular_momentum(point), model.qd)
@@ -81,6 +82,7 @@ def test_mass_matrix_gravity_momentum_equal_drake(arm: str) -> None:
             -np.array(g(q), dtype=float).ravel(),
             perm.T @ plant.CalcGravityGeneralizedForces(ctx),
         )
+        _close(np.array(bias(q, v), dtype=float).ravel(), perm.T @ plant.CalcBiasTerm(ctx))
         h = plant.CalcSpatialMomentumInWorldAboutPoint(ctx, np.array(point))
         _close(np.array(L(q, v), dtype=float).ravel(), h.translational())
         _close(np.array(H(q, v), dtype=float).ravel(), h.rotational())
@@ -98,12 +100,20 @@ def test_reduced_mass_matrix_equals_drake_reduced_by_c() -> None:
     assert plant.num_constraints() == 2  # the drake:mimic couplings
     ctx = plant.CreateDefaultContext()
     Mr = sp.lambdify((model.independent,), model.reduced_mass_matrix, "numpy")
+    vr = sp.lambdify((model.independent, model.independent_rates), model.reduced_bias, "numpy")
+    gr = sp.lambdify((model.independent,), model.reduced_gravity, "numpy")
     rng = np.random.default_rng(11)
     for _ in range(5):
         qi = rng.uniform(-np.pi, np.pi, C.shape[1])
+        wi = rng.uniform(-3.0, 3.0, C.shape[1])
         plant.SetPositions(ctx, perm @ (C @ qi + c0))
+        plant.SetVelocities(ctx, perm @ (C @ wi))
         want = C.T @ (perm.T @ plant.CalcMassMatrix(ctx) @ perm) @ C
         _close(np.array(Mr(qi), dtype=float), want)
+        want_v = C.T @ perm.T @ plant.CalcBiasTerm(ctx)
+        _close(np.array(vr(qi, wi), dtype=float).ravel(), want_v)
+        want_g = -C.T @ perm.T @ plant.CalcGravityGeneralizedForces(ctx)
+        _close(np.array(gr(qi), dtype=float).ravel(), want_g)
 
 
 def test_design_parameters_are_symbols() -> None:

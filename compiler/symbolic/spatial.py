@@ -2,10 +2,11 @@
 
 From the tree (reference poses, joint origins and axes) this builds, in sympy, each body's
 pose and Jacobians, and from them the linear and angular momentum of the whole system, the
-mass matrix M(q), the gravity term g(q) of `M(q) q'' + v(q, q') + g(q) = u`, the coupling
-matrix C of the gears (q_moving = C q_independent + c0) and the reduced mass matrix
-M' = C^T M C. Chosen inertial fields (a body's mass, centre-of-mass coordinates, inertia
-entries) are sympy symbols, the design unknowns; every other number is the system's.
+mass matrix M(q), the bias v(q, q') and gravity g(q) terms of
+`M(q) q'' + v(q, q') + g(q) = u`, the coupling matrix C of the gears
+(q_moving = C q_independent + c0) and the reduced M' = C^T M C, v' = C^T v, g' = C^T g.
+Chosen inertial fields (a body's mass, centre-of-mass coordinates, inertia entries) are
+sympy symbols, the design unknowns; every other number is the system's.
 
 Method (for speed, no blind `simplify`): every quantity is a polynomial in cos q_i, sin q_i
 (revolute), q_i (prismatic), the velocities and the design symbols, so it is computed as
@@ -272,6 +273,37 @@ class SpatialModel:
         """g(q), the gravity term of M q'' + v + g = u (Drake's gravity forces are -g)."""
         return self.to_sympy([[x] for x in self.gravity_poly])
 
+    def diff_q(self, e: TrigPoly, k: int) -> TrigPoly:
+        """d e / d q_k: cos' = -sin, sin' = cos for a revolute coordinate."""
+        j = self.system.moving_joints[k]
+        if j.kind != "revolute":
+            return e.partial(self._index[f"q:{j.name}"])
+        ci, si = self._index[f"cos:{j.name}"], self._index[f"sin:{j.name}"]
+        return e.partial(si) * self.ring.gen(ci) - e.partial(ci) * self.ring.gen(si)
+
+    @cached_property
+    def bias_poly(self) -> list[TrigPoly]:
+        """v(q, qd) = Mdot qd - 1/2 d(qd^T M qd)/dq: Coriolis and centripetal terms."""
+        n = len(self.q)
+        M = self.mass_matrix_poly
+        qd = [self.ring.gen(self._index[f"qd:{k}"]) for k in range(n)]
+        dM = [[[self.diff_q(M[r][c], k) for c in range(n)] for r in range(n)] for k in range(n)]
+        v = []
+        for i in range(n):
+            vi = self.const(0.0)
+            for j in range(n):
+                for k in range(n):
+                    coeff = dM[k][i][j] - 0.5 * dM[i][j][k]
+                    if coeff.terms:
+                        vi = vi + coeff * qd[j] * qd[k]
+            v.append(vi)
+        return v
+
+    @cached_property
+    def bias(self) -> sp.Matrix:
+        """v(q, qd) of M q'' + v + g = u (Drake's `CalcBiasTerm`)."""
+        return self.to_sympy([[x] for x in self.bias_poly])
+
     def _rate(self, cols: list[Vector]) -> Vector:
         out = self.vector((0.0, 0.0, 0.0))
         for k, col in enumerate(cols):
@@ -324,6 +356,26 @@ class SpatialModel:
         """M' = C^T M(C q_independent + c0) C, in the independent coordinates."""
         C, _ = self.coupling
         return C.T * self.substitute_couplings(self.mass_matrix) * C
+
+    @cached_property
+    def reduced_bias(self) -> sp.Matrix:
+        """v' = C^T v(C q_i + c0, C qd_i) (C is constant, so C' = 0), in the independent
+        coordinates and their rates (`independent`, `independent_rates`)."""
+        C, _ = self.coupling
+        rates = C * sp.Matrix(self.independent_rates)
+        v = self.substitute_couplings(self.bias).xreplace(dict(zip(self.qd, rates, strict=True)))
+        return C.T * v
+
+    @cached_property
+    def reduced_gravity(self) -> sp.Matrix:
+        """g' = C^T g(C q_i + c0)."""
+        C, _ = self.coupling
+        return C.T * self.substitute_couplings(self.gravity)
+
+    @cached_property
+    def independent_rates(self) -> tuple[sp.Symbol, ...]:
+        names = [j.name for j in self.system.moving_joints]
+        return tuple(self.qd[names.index(j.name)] for j in self.system.independent_joints)
 
 
 def _exact(x: float) -> sp.Expr:

@@ -108,6 +108,16 @@ class TrigPoly:
 
     __rmul__ = __mul__
 
+    def partial(self, k: int) -> TrigPoly:
+        """Partial derivative with respect to generator k (the others held fixed)."""
+        out: dict[Monomial, float] = {}
+        for m, c in self.terms.items():
+            if m[k]:
+                mono = list(m)
+                mono[k] -= 1
+                out[tuple(mono)] = c * m[k]
+        return TrigPoly(self.ring, out)
+
     def to_expr(self, chop: float = 0.0) -> sp.Expr:
         """The sympy expression; terms below `chop` times the largest coefficient are
         dropped (round-off of float geometry), integral coefficients made exact."""
