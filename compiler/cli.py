@@ -35,9 +35,51 @@ def _guard(fn: Callable[[], T]) -> T:
         for d in e.diagnostics:
             typer.echo(f"error: {d}", err=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
-    except OSError as e:
-        typer.echo(f"error: {e.filename or ''}: {e.strerror}", err=True)
+    except OSError as e:  # a file the user named cannot be read or written
+        from compiler.errors import printable
+
+        typer.echo(f"error: {printable(e.filename or '')}: {printable(e.strerror)}", err=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
+
+
+def _p(path: object) -> str:
+    """A path or name for one terminal line (control characters escaped)."""
+    from compiler.errors import printable
+
+    return printable(path)
+
+
+def _distinct_names(loaded: list[tuple[Path, Any]]) -> None:
+    """Two specs of one command with the same `name` would write the same outputs: exit 2,
+    located at the second one's `name`."""
+    from compiler.errors import SpecError, diagnostic
+
+    first: dict[str, Path] = {}
+    diags = []
+    for path, spec in loaded:
+        if spec.name in first:
+            diags.append(
+                diagnostic(
+                    str(path),
+                    spec.source_map,
+                    "name",
+                    f"{spec.name!r} is also the name of {_p(first[spec.name])} in this command: "
+                    "their outputs would collide (give each design its own name)",
+                )
+            )
+        first.setdefault(spec.name, path)
+    if diags:
+        _guard(lambda: _raise(SpecError(diags)))
+
+
+def _raise(e: Exception) -> None:
+    raise e
+
+
+def _spec_sha256(path: Path) -> str:
+    import hashlib
+
+    return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
 def _default_out(spec_name: str) -> Path:
@@ -55,12 +97,15 @@ def check(specs: Annotated[list[Path], typer.Argument(help="Spec files.")]) -> N
     from compiler.pipeline import compile_spec
     from compiler.spec.loader import load_spec
 
+    seen = []
     for spec_path in specs:
         result = _guard(lambda p=spec_path: compile_spec(load_spec(str(p))))  # type: ignore[misc]
         _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
+        seen.append((spec_path, result.spec))
+        _distinct_names(seen)
         m = result.balanced
         typer.echo(
-            f"{spec_path}: ok: {len(m.bodies)} bodies, {len(m.joints)} joints, "
+            f"{_p(spec_path)}: ok: {len(m.bodies)} bodies, {len(m.joints)} joints, "
             f"mobility {m.mobility}, loops closed at {', '.join(m.cut_joints) or '-'}, "
             f"strategy {result.spec.balance.strategy}"
         )
@@ -80,29 +125,46 @@ def compile_(
     """Compile specs into SDFormat models, a pydrake plant script, a LaTeX derivation and a
     design record."""
     from compiler.emit import artifacts
-    from compiler.output import stale_files, write_atomically
+    from compiler.output import (
+        MANIFEST,
+        check_replaceable,
+        manifest_text,
+        stale_files,
+        write_atomically,
+    )
     from compiler.pipeline import load_and_compile
 
     if out is not None and len(specs) > 1:
         typer.echo("error: -o/--out takes a single spec", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
     rendered = []
+    seen = []
     for spec_path in specs:
         result = _guard(lambda p=spec_path: load_and_compile(str(p)))  # type: ignore[misc]
         files = _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
-        rendered.append((spec_path, out or _default_out(result.spec.name), files))
+        out_dir = out or _default_out(result.spec.name)
+        sha = _guard(lambda p=spec_path: _spec_sha256(p))  # type: ignore[misc]
+        spec_id = {"name": result.spec.name, "sha256": sha}
+        manifest = manifest_text("balance compile", files, spec=spec_id)
+        rendered.append((spec_path, out_dir, {**files, MANIFEST: manifest}))
+        seen.append((spec_path, result.spec))
+        _distinct_names(seen)
     stale_any = False
+    if not check_only:  # every output is checked before the first is written
+        for _, out_dir, _ in rendered:
+            _guard(lambda d=out_dir: check_replaceable(d))  # type: ignore[misc]
     for spec_path, out_dir, files in rendered:
         if check_only:
             stale = stale_files(out_dir, files)
             if stale:
                 stale_any = True
-                typer.echo(f"{spec_path}: {out_dir} is stale: {', '.join(stale)}", err=True)
+                typer.echo(f"{_p(spec_path)}: {_p(out_dir)} is stale: {', '.join(stale)}", err=True)
             else:
-                typer.echo(f"{spec_path}: {out_dir} is up to date")
+                typer.echo(f"{_p(spec_path)}: {_p(out_dir)} is up to date")
         else:
-            write_atomically(out_dir, files)
-            typer.echo(f"{spec_path}: wrote {out_dir}/ ({', '.join(files)})")
+            manifest = files.pop(MANIFEST)
+            _guard(lambda d=out_dir, f=files, m=manifest: write_atomically(d, f, m))  # type: ignore[misc]
+            typer.echo(f"{_p(spec_path)}: wrote {_p(out_dir)}/ ({', '.join(files)})")
     if stale_any:
         typer.echo("run `balance compile` on these specs and commit the result", err=True)
         raise typer.Exit(EXIT_FAILED)
@@ -127,7 +189,13 @@ def verify(
     import json
 
     from compiler.emit import artifacts
-    from compiler.output import write_atomically
+    from compiler.output import (
+        check_replaceable,
+        claim_directory,
+        finish_claim,
+        manifest_text,
+        write_atomically,
+    )
     from compiler.pipeline import load_and_compile
 
     if out is not None and len(specs) > 1:
@@ -138,17 +206,25 @@ def verify(
         result = _guard(lambda p=spec_path: load_and_compile(str(p)))  # type: ignore[misc]
         files = _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
         results.append((spec_path, result, files))
+        _distinct_names([(p, r.spec) for p, r, _ in results])
+    outs = [out or Path("build") / "verify" / r.spec.name for _, r, _ in results]
+    for out_dir in outs:  # every output is checked before the first is written
+        _guard(lambda d=out_dir: check_replaceable(d))  # type: ignore[misc]
     from compiler.verify.report import verify as run_verify
 
     reports = []
-    for _, result, files in results:
-        out_dir = out or Path("build") / "verify" / result.spec.name
-        write_atomically(out_dir / "model", files)
-        report = run_verify(result, out_dir, dynamic=dynamic)
+    for (_, result, files), out_dir in zip(results, outs, strict=True):
+        _guard(lambda d=out_dir: claim_directory(d, "balance verify"))  # type: ignore[misc]
+        try:
+            model = manifest_text("balance verify", files)
+            _guard(lambda d=out_dir, f=files, m=model: write_atomically(d / "model", f, m))  # type: ignore[misc]
+            report = run_verify(result, out_dir, dynamic=dynamic)
+        finally:
+            finish_claim(out_dir, "balance verify")
         reports.append(report)
         if not as_json:
             typer.echo(report.table())
-            typer.echo(f"plots and CSV: {out_dir}/")
+            typer.echo(f"plots and CSV: {_p(out_dir)}/")
             typer.echo("")
     if as_json:
         docs = [json.loads(r.to_json()) for r in reports]
@@ -200,6 +276,7 @@ def sweep(
     gyration, counterweight mass and peak input torque (the paper's Figs. 6-9)."""
     import time
 
+    from compiler.output import check_replaceable, claim_directory, finish_claim
     from compiler.spec.loader import load_spec
     from compiler.sweep import PAPER, plot, study_for, to_csv
     from compiler.sweep import sweep as run_sweep
@@ -211,17 +288,21 @@ def sweep(
         typer.echo("error: --points must be >= 3", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
     loaded = _guard(lambda: load_spec(str(spec)))
+    out_dir = out or Path("build") / "sweep" / loaded.name
+    _guard(lambda: check_replaceable(out_dir))  # before the work, again before writing
     study = _guard(lambda: study_for(loaded))
     points = points or study.cfg.sweep_points
     t0 = time.perf_counter()
     with typer.progressbar(length=points, label="alpha sweep", file=sys.stderr) as bar:
         sw, summary = _guard(lambda: run_sweep(study, loaded.verify.samples, points, bar.update))
     elapsed = time.perf_counter() - t0
-    out_dir = out or Path("build") / "sweep" / loaded.name
-    out_dir.mkdir(parents=True, exist_ok=True)
-    csv_path = out_dir / f"{loaded.name}_alpha_sweep.csv"
-    csv_path.write_text(to_csv(study, sw), encoding="utf-8")
-    figures = plot(study, sw, summary, out_dir, loaded.name)
+    _guard(lambda: claim_directory(out_dir, "balance sweep"))
+    try:
+        csv_path = out_dir / f"{loaded.name}_alpha_sweep.csv"
+        _guard(lambda: csv_path.write_text(to_csv(study, sw), encoding="utf-8"))
+        figures = _guard(lambda: plot(study, sw, summary, out_dir, loaded.name))
+    finally:
+        finish_claim(out_dir, "balance sweep")
     paper_alpha, paper_ratio = PAPER[summary.kind]
     typer.echo(
         f"swept {points} alpha values x {loaded.verify.samples} crank positions and refined "

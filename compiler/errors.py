@@ -12,6 +12,25 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
+_LINE_BREAKING = frozenset("\x85\u2028\u2029")
+
+
+def printable(text: object) -> str:
+    """`text` for a terminal line: control characters (newline, carriage return, escape,
+    ...) and Unicode line separators become Python-style backslash escapes; everything
+    else is kept."""
+    s = str(text)
+    if s.isprintable() and not any(ch in _LINE_BREAKING for ch in s):
+        return s
+    out = []
+    for ch in s:
+        if ch.isprintable() and ch not in _LINE_BREAKING:
+            out.append(ch)
+        else:
+            out.append(ascii(ch)[1:-1])
+    return "".join(out)
+
+
 # A location table: dotted field path -> (line, column), both 1-based.
 SourceMap = Mapping[str, tuple[int, int]]
 
@@ -25,9 +44,15 @@ class Diagnostic:
     message: str
 
     def __str__(self) -> str:
-        where = f"{self.file}:{self.line}:{self.column}"
+        """One line: file, field and message escaped (`printable`), so that nothing in a
+        file name or in spec text can end the line or forge another diagnostic. A line of
+        0 means a path without a position (an output directory)."""
+        where = printable(self.file)
+        if self.line > 0:
+            where += f":{self.line}:{self.column}"
+        message = printable(self.message)
         return (
-            f"{where}: {self.field}: {self.message}" if self.field else f"{where}: {self.message}"
+            f"{where}: {printable(self.field)}: {message}" if self.field else f"{where}: {message}"
         )
 
 

@@ -1,50 +1,356 @@
-"""Atomic output: a compile replaces its output directory whole or not at all."""
+"""Output directories: the tool replaces only what it wrote itself, whole or not at all.
+
+Ownership. Every directory balance writes (`compile`, `verify`, `sweep`; the emitted plant.py
+follows the same rule) carries `MANIFEST`, a small JSON file naming the tool, its version, the
+writer and every entry written. An output path may be used when it does not exist, is an
+empty directory, or is a directory whose manifest is the tool's and lists every entry in it
+(a compile output from before manifests, exactly the five artifacts with the tool's
+design.json, counts as the tool's too). Anything else is refused with an `OutputError`
+naming the path (exit 2) before anything is touched: a non-empty directory the tool did not
+create, a directory holding an entry the tool did not write, a regular file, a device node,
+a symbolic link.
+
+Atomicity (`write_atomically`). The new content is written into a temporary directory beside
+the output (every file fsync'd, then the directory), and put in place with one
+`renameat2(RENAME_EXCHANGE)` (Linux; a plain `rename` when nothing is there yet): the output
+name points at the complete old directory until that call and at the complete new one after
+it, so a kill -9 at any instant leaves one or the other. The old content, now under the
+temporary name, is removed afterwards; one stranded by a kill is removed by the next write.
+Where the exchange is not available the fallback is two renames (old aside, new in place),
+which has a window in which the output name is missing. Concurrent writers into one parent
+directory serialise on an `flock` of that directory (nothing is left behind to clean up).
+
+Write failures (permission, read-only file system, a parent that is a file, a full disk) are
+`OutputError`s too: one line with the path and the reason, the old output intact.
+"""
 
 from __future__ import annotations
 
+import contextlib
+import errno
+import hashlib
+import json
 import os
 import shutil
+import stat
+import sys
 import tempfile
+from collections.abc import Iterator, Mapping
 from pathlib import Path
+from typing import Any
+
+from compiler.errors import CompilerError, Diagnostic
+
+MANIFEST = ".balance-manifest.json"
+TOOL = "balance-compiler"
+_TMP = ".tmp-"  # temporary siblings: .<name>.tmp-XXXXXXXX
+_LEGACY = frozenset({"original.sdf", "balanced.sdf", "plant.py", "derivation.tex", "design.json"})
 
 
-def write_atomically(out_dir: Path, files: dict[str, str]) -> None:
-    """Write `files` into `out_dir`, replacing its previous content in one rename.
+class OutputError(CompilerError):
+    """An output path the tool may not or cannot write (exit code 2)."""
 
-    Everything is written to a sibling temporary directory first; only when all files are
-    on disk is the old directory moved aside and the new one renamed into place, so a
-    failure at any point leaves the previous output intact.
-    """
-    out_dir = out_dir.resolve()
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
+    def __init__(self, path: Path | str, message: str):
+        super().__init__([Diagnostic(str(path), 0, 0, "", message)])
+
+
+def _abs(path: Path | str) -> Path:
+    """Absolute and lexically normalised ('.' and '..' folded); a final symlink is kept,
+    so that it can be refused rather than followed."""
+    return Path(os.path.abspath(path))
+
+
+def _reason(e: OSError) -> str:
+    return e.strerror or type(e).__name__
+
+
+def write_error(e: OSError, path: Path | str) -> OutputError:
+    """An OSError while writing `path` as the user's problem: the path and the reason."""
+    where = e.filename if isinstance(e.filename, str) and e.filename else str(path)
+    return OutputError(where, f"cannot write: {_reason(e)}")
+
+
+def manifest_text(
+    writer: str,
+    files: Mapping[str, str] | None = None,
+    entries: list[str] | None = None,
+    **extra: Any,
+) -> str:
+    """The manifest's bytes (deterministic): `files` (name -> text) are listed with their
+    SHA-256, `entries` (directories, files written by others of the tool) by name."""
+    from compiler.emit.report import tool_version
+
+    listed: dict[str, str | None] = {n: None for n in entries or ()}
+    for name, text in (files or {}).items():
+        listed[name] = hashlib.sha256(text.encode("utf-8")).hexdigest()
+    doc = {
+        "tool": TOOL,
+        "version": tool_version(),
+        "writer": writer,
+        **extra,
+        "entries": {n: listed[n] for n in sorted(listed)},
+    }
+    return json.dumps(doc, indent=2, sort_keys=False) + "\n"
+
+
+def _listed(directory: Path, names: set[str]) -> set[str] | None:
+    """The entries the tool's manifest in `directory` lists, or None if it has none."""
     try:
-        for name, text in files.items():
-            with open(tmp / name, "w", encoding="utf-8", newline="\n") as f:
-                f.write(text)
-                f.flush()
-                os.fsync(f.fileno())
-        os.chmod(tmp, 0o755)
-        old = None
-        if out_dir.exists():
-            old = out_dir.parent / f".{out_dir.name}.old.{os.getpid()}"
-            os.rename(out_dir, old)
-        os.rename(tmp, out_dir)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+        with open(directory / MANIFEST, encoding="utf-8") as f:
+            doc = json.load(f)
+    except (OSError, ValueError):
+        doc = None
+    if isinstance(doc, dict) and doc.get("tool") == TOOL and isinstance(doc.get("entries"), dict):
+        return {str(n) for n in doc["entries"]}
+    if MANIFEST not in names and names <= _LEGACY and "design.json" in names:
+        try:  # a compile output written before manifests existed
+            with open(directory / "design.json", encoding="utf-8") as f:
+                legacy = json.load(f)
+        except (OSError, ValueError):
+            return None
+        if isinstance(legacy, dict) and (legacy.get("tool") or {}).get("name") == TOOL:
+            return set(names)
+    return None
 
 
-def stale_files(out_dir: Path, files: dict[str, str]) -> list[str]:
-    """Names whose bytes on disk differ from `files` (missing and extra files included)."""
+_KINDS = (
+    (stat.S_ISREG, "a regular file"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISFIFO, "a named pipe"),
+    (stat.S_ISSOCK, "a socket"),
+)
+
+
+def check_replaceable(path: Path | str) -> bool:
+    """Raise `OutputError` unless the tool may replace `path`; True if it exists."""
+    target = _abs(path)
+    if target.name in ("", ".", ".."):
+        raise OutputError(path, "cannot be an output directory (the file system root)")
+    try:
+        st = os.lstat(target)
+    except FileNotFoundError:
+        return False
+    except NotADirectoryError:
+        raise OutputError(path, "cannot be created: a parent is not a directory") from None
+    except OSError as e:
+        raise OutputError(path, f"cannot be examined: {_reason(e)}") from None
+    if stat.S_ISLNK(st.st_mode):
+        raise OutputError(
+            path, "is a symbolic link: refusing to replace it (give the directory it names)"
+        )
+    if not stat.S_ISDIR(st.st_mode):
+        kind = next(
+            (k for test, k in _KINDS if test(st.st_mode)), "not a regular file or directory"
+        )
+        raise OutputError(path, f"exists and is not a directory ({kind}): refusing to replace it")
+    try:
+        names = set(os.listdir(target))
+    except OSError as e:
+        raise OutputError(path, f"cannot be listed: {_reason(e)}") from None
+    if not names:
+        return True
+    listed = _listed(target, names)
+    if listed is None:
+        raise OutputError(
+            path,
+            "is a non-empty directory that balance did not create (it has no "
+            f"{MANIFEST}): refusing to replace it; choose a new or empty directory",
+        )
+    extra = sorted(names - listed - {MANIFEST})
+    if extra:
+        shown = ", ".join(json.dumps(n, ensure_ascii=True) for n in extra[:5])
+        more = f" and {len(extra) - 5} more" if len(extra) > 5 else ""
+        raise OutputError(
+            path,
+            f"holds entries balance did not write ({shown}{more}): refusing to replace it; "
+            "move them away or choose another directory",
+        )
+    return True
+
+
+@contextlib.contextmanager
+def _locked(directory: Path) -> Iterator[None]:
+    """Exclusive flock on `directory` for the duration (blocks while another holds it)."""
+    try:
+        fd = os.open(directory, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    except OSError as e:
+        raise write_error(e, directory) from None
+    try:
+        try:
+            import fcntl
+
+            fcntl.flock(fd, fcntl.LOCK_EX)
+        except (ImportError, OSError):  # no flock here: unserialised, as before
+            pass
+        yield
+    finally:
+        os.close(fd)
+
+
+def _make_parent(parent: Path, shown: Path | str) -> None:
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise OutputError(shown, "cannot be created: a parent is not a directory") from None
+    except OSError as e:
+        raise write_error(e, parent) from None
+    if not parent.is_dir():
+        raise OutputError(shown, "cannot be created: a parent is not a directory")
+
+
+def _write_file(path: Path, text: str) -> None:
+    data = text.encode("utf-8")
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
+    try:
+        view = memoryview(data)
+        while view:
+            view = view[os.write(fd, view) :]
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _fsync_dir(directory: Path) -> None:
+    with contextlib.suppress(OSError):
+        fd = os.open(directory, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+
+
+_RENAME_EXCHANGE = 2
+_AT_FDCWD = -100
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Atomically swap the entries `a` and `b`; False where the system cannot."""
+    if not sys.platform.startswith("linux"):
+        return False
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        renameat2 = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    renameat2.argtypes = [
+        ctypes.c_int,
+        ctypes.c_char_p,
+        ctypes.c_int,
+        ctypes.c_char_p,
+        ctypes.c_uint,
+    ]
+    renameat2.restype = ctypes.c_int
+    if renameat2(_AT_FDCWD, os.fsencode(a), _AT_FDCWD, os.fsencode(b), _RENAME_EXCHANGE) == 0:
+        return True
+    err = ctypes.get_errno()
+    if err in (errno.ENOSYS, errno.EINVAL, errno.ENOTSUP, errno.EOPNOTSUPP):
+        return False
+    raise OSError(err, os.strerror(err), str(b))
+
+
+def _remove_leftovers(parent: Path, name: str) -> None:
+    """Temporary siblings of `name` stranded by a killed writer (empty or the tool's own);
+    called with the parent locked, so no live writer is using them."""
+    prefix = f".{name}{_TMP}"
+    with contextlib.suppress(OSError):
+        for entry in os.scandir(parent):
+            if not entry.name.startswith(prefix) or not entry.is_dir(follow_symlinks=False):
+                continue
+            p = Path(entry.path)
+            names = set(os.listdir(p))
+            if not names or _listed(p, names) is not None:
+                shutil.rmtree(p, ignore_errors=True)
+
+
+def write_atomically(
+    out_dir: Path | str, files: Mapping[str, str], manifest: str | None = None
+) -> None:
+    """Replace the output directory `out_dir` by exactly `files` (+ `manifest` as MANIFEST),
+    atomically (see the module docstring). Raises `OutputError` if `out_dir` is not the
+    tool's to replace or cannot be written; the old content is then intact."""
+    target = _abs(out_dir)
+    check_replaceable(out_dir)  # before anything is created
+    parent = target.parent
+    _make_parent(parent, out_dir)
+    with _locked(parent):
+        exists = check_replaceable(out_dir)  # again, now that no other writer runs
+        _remove_leftovers(parent, target.name)
+        try:
+            tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}{_TMP}", dir=parent))
+        except OSError as e:
+            raise write_error(e, out_dir) from None
+        try:
+            if manifest is not None:
+                _write_file(tmp / MANIFEST, manifest)
+            for name, text in files.items():
+                _write_file(tmp / name, text)
+            os.chmod(tmp, 0o755)
+            _fsync_dir(tmp)
+            if not exists:
+                os.rename(tmp, target)
+            elif not _exchange(tmp, target):
+                aside = Path(tempfile.mkdtemp(prefix=f".{target.name}{_TMP}", dir=parent))
+                os.rename(target, aside / "old")
+                os.rename(tmp, target)
+                tmp = aside
+            _fsync_dir(parent)
+        except OSError as e:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise write_error(e, out_dir) from None
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
+        shutil.rmtree(tmp, ignore_errors=True)  # the old content
+
+
+def claim_directory(out_dir: Path | str, writer: str) -> None:
+    """An output directory others of the tool write into file by file (verify, sweep):
+    checked replaceable, created, and claimed by a manifest before anything else is
+    written; `finish_claim` lists every entry in it when done."""
+    target = _abs(out_dir)
+    check_replaceable(out_dir)
+    _make_parent(target.parent, out_dir)
+    with _locked(target.parent):
+        check_replaceable(out_dir)
+        try:
+            target.mkdir(exist_ok=True)
+            _claim(target, writer)
+        except OSError as e:
+            raise write_error(e, out_dir) from None
+
+
+def finish_claim(out_dir: Path | str, writer: str) -> None:
+    """Update the manifest of a claimed directory with every entry now in it."""
+    with contextlib.suppress(OSError):
+        _claim(_abs(out_dir), writer)
+
+
+def _claim(target: Path, writer: str) -> None:
+    entries = sorted(set(os.listdir(target)) - {MANIFEST})
+    tmp = target / f"{MANIFEST}{_TMP}{os.getpid()}"
+    with contextlib.suppress(FileNotFoundError):
+        os.unlink(tmp)
+    _write_file(tmp, manifest_text(writer, entries=entries))
+    os.replace(tmp, target / MANIFEST)
+
+
+def stale_files(out_dir: Path, files: Mapping[str, str]) -> list[str]:
+    """Names whose bytes on disk differ from `files` (missing and extra entries included:
+    files and directories alike)."""
     stale = []
     for name, text in files.items():
         p = out_dir / name
         if not p.is_file() or p.read_bytes() != text.encode("utf-8"):
             stale.append(name)
     if out_dir.is_dir():
-        extra = sorted(p.name for p in out_dir.iterdir() if p.is_file() and p.name not in files)
-        stale.extend(f"{name} (not produced by compile)" for name in extra)
+        for p in sorted(out_dir.iterdir(), key=lambda q: q.name):
+            if p.name in files:
+                continue
+            what = "directory" if p.is_dir() and not p.is_symlink() else "file"
+            stale.append(
+                f"{json.dumps(p.name, ensure_ascii=True)} ({what} not produced by compile)"
+            )
     return stale

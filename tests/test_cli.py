@@ -296,11 +296,9 @@ def test_a_huge_counterweight_radius_still_draws(tmp_path: Path) -> None:
 def test_a_failed_compile_leaves_the_previous_output_intact(tmp_path: Path) -> None:
     out = tmp_path / "out"
     out.mkdir()
-    (out / "notes.txt").write_text("left over\n", encoding="utf-8")
     proc = balance("compile", FOURBAR, "-o", out)
     assert proc.returncode == 0, proc.stderr
     before = snapshot(tmp_path)
-    assert "out/notes.txt" not in before  # a compile replaces the directory whole
     assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no temporary directory left
     assert {"out/design.json", "out/plant.py", "out/balanced.sdf"} <= set(before)
     for name, text in [("negative_mass", _negative_mass()), ("non_grashof", _non_grashof())]:
@@ -339,7 +337,7 @@ def test_compile_is_deterministic_and_matches_the_committed_output(tmp_path: Pat
     problems = []
     for spec in SPECS:
         a, b = (tmp_path / f"seed{s}" / "generated" / spec.stem for s in seeds)
-        assert len(list(a.iterdir())) == 5, sorted(a.iterdir())
+        assert len(list(a.iterdir())) == 6, sorted(a.iterdir())  # 5 artifacts + manifest
         problems += [f"hash seeds 0 vs 12345: {d}" for d in differing(a, b)]
         problems += [
             f"committed generated/{spec.stem} (run `balance compile specs/*.yaml`): {d}"
