@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from compiler.emit.templates import render
+from compiler.ir import names
 from compiler.ir.mechanism import GROUND, IRError, Joint, Mechanism
 from compiler.kinematics import Motion, R, input_torque, solve
 
@@ -36,7 +37,7 @@ STEEL_DENSITY = 7850.0  # kg/m^3, sizes the counterweight discs
 # one turn (SAP enforces effort limits on PD-controlled actuators).
 EFFORT_MARGIN = 10.0
 EFFORT_SAMPLES = 360
-WELD_JOINT = "ground_weld"
+WELD_JOINT = names.WELD_JOINT
 
 _PALETTE = (
     (0.80, 0.33, 0.10),
@@ -196,11 +197,11 @@ class BallConstraint:
 
 def counterweight_link_names(mech: Mechanism) -> dict[str, str]:
     """Counterweight name -> link name: `<body>__cw`, then `<body>__cw2`, ... on one body."""
-    names: dict[str, str] = {}
+    link_of: dict[str, str] = {}
     for b in mech.bodies:
         for i, cw in enumerate(b.counterweights):
-            names[cw.name] = f"{b.name}__cw" if i == 0 else f"{b.name}__cw{i + 1}"
-    return names
+            link_of[cw.name] = names.counterweight_link(b.name, i)
+    return link_of
 
 
 def input_effort_limit(mech: Mechanism) -> float:
@@ -227,7 +228,7 @@ def _bars(name: str, pts: list[complex], colour: tuple[float, float, float]) -> 
         mid = (p + q) / 2
         out.append(
             Visual(
-                f"{name}_bar{i}",
+                names.bar_visual(name, i),
                 "box",
                 mid.real,
                 mid.imag,
@@ -244,7 +245,13 @@ def _pins(
 ) -> list[Visual]:
     return [
         Visual(
-            f"{name}_pin_{pn}", "cylinder", p.real, p.imag, 0.0, (PIN_RADIUS, 0.012, 0.0), colour
+            names.pin_visual(name, pn),
+            "cylinder",
+            p.real,
+            p.imag,
+            0.0,
+            (PIN_RADIUS, 0.012, 0.0),
+            colour,
         )
         for pn, p in pts
     ]
@@ -269,7 +276,7 @@ def _guide_visuals(mech: Mechanism, motion: Motion) -> dict[str, list[Visual]]:
         mid = start + axis * (lo + hi) / 2
         out.setdefault(tj.parent, []).append(
             Visual(
-                f"{tj.name}_rail",
+                names.rail_visual(tj.name),
                 "box",
                 mid.real,
                 mid.imag,
@@ -313,7 +320,9 @@ def model(mech: Mechanism) -> tuple[list[Link], list[SdfJoint], list[BallConstra
             else:
                 p = pts[0] if pts else _c(b.com)
                 visuals.append(
-                    Visual(f"{b.name}_block", "box", p.real, p.imag, 0.0, SLIDER_SIZE, colour)
+                    Visual(
+                        names.block_visual(b.name), "box", p.real, p.imag, 0.0, SLIDER_SIZE, colour
+                    )
                 )
         visuals += rails.get(b.name, [])
         visuals += _pins(b.name, pinned.get(b.name, []), colour)
@@ -323,10 +332,18 @@ def model(mech: Mechanism) -> tuple[list[Link], list[SdfJoint], list[BallConstra
             zc = z0 + _c(cw.position) * complex(np.exp(1j * phi0))
             radius = math.sqrt(cw.mass / (STEEL_DENSITY * math.pi * DISC_THICKNESS))
             disc = Visual(
-                f"{ln}_disc", "cylinder", 0.0, 0.0, 0.0, (radius, DISC_THICKNESS, 0.0), _CW_COLOUR
+                names.counterweight_disc(ln),
+                "cylinder",
+                0.0,
+                0.0,
+                0.0,
+                (radius, DISC_THICKNESS, 0.0),
+                _CW_COLOUR,
             )
             links.append(Link(ln, zc.real, zc.imag, phi0, cw.mass, (0.0, 0.0), cw.inertia, (disc,)))
-            joints.append(SdfJoint(f"{ln}_weld", "fixed", b.name, ln, 0.0, 0.0, (0, 0), 0))
+            joints.append(
+                SdfJoint(names.counterweight_weld(ln), "fixed", b.name, ln, 0.0, 0.0, (0, 0), 0)
+            )
     effort = input_effort_limit(mech)
     for tj in tree:
         p = _c(mech.body(tj.child).point(tj.joint.point_on(tj.child)))
@@ -362,22 +379,22 @@ def model(mech: Mechanism) -> tuple[list[Link], list[SdfJoint], list[BallConstra
                 mech.body(j.body_b).point(j.point_b),
             )
         )
-    _check_names([lk.name for lk in links], "link")
-    _check_names([j.name for j in joints], "joint")
+    # links and joints share one namespace, the visuals of each link another; the loader
+    # rejects every spec that would break this (compiler.ir.names), so this is a backstop
+    _check_names([lk.name for lk in links] + [j.name for j in joints], "link or joint")
+    for lk in links:
+        _check_names([v.name for v in lk.visuals], f"visual of link {lk.name}")
     return links, joints, constraints
 
 
-RESERVED = frozenset({"world", "__model__"})
-
-
-def _check_names(names: list[str], what: str) -> None:
-    """SDFormat needs unique names in a model; `world` and `__model__` are its own."""
+def _check_names(given: list[str], what: str) -> None:
+    """SDFormat needs unique names in a scope and reserves some (`names.is_reserved`)."""
     seen: set[str] = set()
-    for n in names:
-        if n in RESERVED or n.startswith("__"):
+    for n in given:
+        if names.is_reserved(n):
             raise IRError(f"{what} name {n!r} is reserved in SDFormat")
         if n in seen:
-            raise IRError(f"two SDFormat {what}s would be named {n!r}")
+            raise IRError(f"two SDFormat elements ({what}) would be named {n!r}")
         seen.add(n)
 
 

@@ -42,6 +42,7 @@ from compiler.ir.derivation import (
     SymbolInfo,
 )
 from compiler.ir.mechanism import GROUND, AssemblyHint, Body, Counterweight, Joint, Mechanism
+from compiler.ir.names import fresh
 from compiler.ir.study import AlphaStudy
 from compiler.kinematics import AssemblyFailure, input_torque, solve
 from compiler.passes.assembly import check_motion
@@ -143,14 +144,6 @@ def four_bar(mech: Mechanism, rocker: str) -> FourBar:
     )
 
 
-def _fresh(taken: set[str], want: str) -> str:
-    name = want
-    while name in taken:
-        name += "_"
-    taken.add(name)
-    return name
-
-
 @dataclass(frozen=True)
 class GroupNames:
     attach_point: str  # P2 (RRR) or D (RRP), on the rocker
@@ -172,17 +165,18 @@ def insert_group(
     the added links come from `inertia` (body -> kg m^2, default 0 until solved)."""
     inertia = inertia or {}
     link, other = cfg.link, cfg.other
-    jnames = {j.name for j in mech.joints}
+    # links and joints share one SDFormat namespace: the new joints avoid both
+    jnames = {j.name for j in mech.joints} | {b.name for b in mech.bodies} | {link.name, other.name}
     pnames_r = {n for n, _ in mech.body(fb.rocker).points}
     pnames_g = {n for n, _ in mech.body(GROUND).points}
     rrr = cfg.kind == "RRR"
     names = GroupNames(
-        attach_point=_fresh(pnames_r, "P2" if rrr else "D"),
+        attach_point=fresh(pnames_r, "P2" if rrr else "D"),
         middle="P2p" if rrr else "E",
-        ground_point=_fresh(pnames_g, "P3" if rrr else "G5"),
-        joint_attach=_fresh(jnames, "P2" if rrr else "D"),
-        joint_middle=_fresh(jnames, "P2p" if rrr else "E"),
-        joint_ground=_fresh(jnames, "P3" if rrr else "guide5"),
+        ground_point=fresh(pnames_g, "P3" if rrr else "G5"),
+        joint_attach=fresh(jnames, "P2" if rrr else "D"),
+        joint_middle=fresh(jnames, "P2p" if rrr else "E"),
+        joint_ground=fresh(jnames, "P3" if rrr else "guide5"),
     )
     arm = other.length if rrr else link.length  # l3' = l5 (eq. 12) or l3' = l4 (eq. 38)
     p2 = fb.p_c + arm * fb.u_cb * cmath.exp(1j * alpha)

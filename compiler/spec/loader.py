@@ -29,6 +29,7 @@ from pydantic import ValidationError
 
 from compiler.errors import Diagnostic, SpecError, diagnostic
 from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint, Mechanism
+from compiler.ir.names import model_name_problems
 from compiler.spec.config import (
     AddedLink,
     AssurGroupConfig,
@@ -441,6 +442,26 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
             if name == GROUND or name in bodies or name in added:
                 err(fld, f"{show(name)} is already a body: the added links need new names")
             added[name] = fld
+    links = [(n, f"mechanism.bodies.{n}") for n in bodies]
+    links += [(n, fld) for n, fld in added.items() if n != GROUND and n not in bodies]
+    rails = [
+        (
+            jname,
+            f"mechanism.joints.{jname}",
+            [
+                (b, pn, f"mechanism.bodies.{b}.points.{pn}")
+                for b in {r.partition(".")[0] for r in j.connects}
+                if b in bodies
+                for pn in bodies[b].points
+            ],
+        )
+        for jname, j in joints.items()
+        if isinstance(j, PrismaticJoint)
+    ]
+    cw_bodies = [b for b in balance.counterweights if b != GROUND]
+    joint_names = [(n, f"mechanism.joints.{n}") for n in joints]
+    for fld, message in model_name_problems(links, joint_names, cw_bodies, rails):
+        err(fld, message)
     known = set(bodies) | set(added)
     for bname in balance.counterweights:
         fld = f"balance.counterweights.{bname}"
