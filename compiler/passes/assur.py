@@ -47,7 +47,7 @@ from compiler.ir.study import AlphaStudy
 from compiler.kinematics import AssemblyFailure, input_torque, solve
 from compiler.passes.assembly import check_motion
 from compiler.passes.base import PassOrderError, State
-from compiler.passes.counterweights import _floats, solve_force
+from compiler.passes.counterweights import _floats, moment_scale, solve_force
 from compiler.passes.topology import decompose
 from compiler.spec.config import AssurGroupConfig, CounterweightRequest
 
@@ -579,7 +579,7 @@ class Study:
         cws = []
         for r in self.requests:
             wv = complex(self.w[r.body](a)[0])
-            if abs(wv) < 1e-12:
+            if abs(wv) <= 1e-12 * moment_scale(self.mech):  # relative: scale invariance
                 continue
             radius = abs(wv) / ms[r.body]
             d = wv / abs(wv)
@@ -931,7 +931,7 @@ def prepare_four_bar(mech: Mechanism, cfg: AssurGroupConfig) -> Mechanism:
         fb = four_bar(mech, cfg.attach_to)
         c = mech.body(fb.coupler)
         need = fb.r2 * (fb.l2 - fb.r2)
-        if not math.isclose(c.inertia / c.mass, need, rel_tol=1e-9, abs_tol=1e-15):
+        if not math.isclose(c.inertia / c.mass, need, rel_tol=1e-9, abs_tol=1e-15 * fb.l2**2):
             raise DesignError(
                 [
                     mech.diagnostic(

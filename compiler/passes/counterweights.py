@@ -38,7 +38,7 @@ from compiler.ir.mechanism import GROUND, Counterweight, Mechanism
 from compiler.passes.base import PassOrderError, State
 from compiler.spec.config import CounterweightRequest
 
-ZERO_TOL = 1e-12  # |w| below this (kg m) needs no counterweight
+ZERO_TOL = 1e-12  # |w| below this times moment_scale (kg m) needs no counterweight
 
 
 class _Symbols:
@@ -443,7 +443,7 @@ def solve_force(
         for bn in unknowns:
             _require_finite(mech, req[bn], abs(numeric[bn]), new_masses[bn])
         done = all(
-            abs(new_masses[bn] - masses_now[bn]) <= 1e-15 * max(1.0, new_masses[bn])
+            abs(new_masses[bn] - masses_now[bn]) <= 1e-15 * max(new_masses[bn], masses_now[bn])
             for bn in unknowns
         )
         masses_now = new_masses
@@ -463,9 +463,12 @@ def solve_force(
         values[cw_mass[bn]] = masses_now[bn]
     # The remaining coefficients must vanish identically once the solution is substituted
     # (a check of the linear algebra, exact in sympy).
+    # Their round-off is relative to the mass moments in them (scale invariance): a mass
+    # moment is at most the total mass times the largest distance in the mechanism.
+    scale = moment_scale(mech, masses_now, numeric)
     for c, (_, desc) in zip(coeffs, model.independent, strict=True):
         left = complex(c.xreplace(sol).xreplace(_floats(values)))
-        if abs(left) > 1e-9:
+        if abs(left) > 1e-9 * scale:
             raise DesignError(
                 [
                     mech.diagnostic(
@@ -480,6 +483,24 @@ def solve_force(
     return ForceSolution(
         sy, model, total, variables, coeffs, unknowns, cw_mass, sol, values, numeric
     )
+
+
+def moment_scale(
+    mech: Mechanism,
+    masses: dict[str, float] | None = None,
+    moments: dict[str, complex] | None = None,
+) -> float:
+    """Total mass (with the counterweights `masses`, mass moments `moments`) times the largest
+    distance of a point, centre of mass or counterweight from its body's origin: a bound on
+    the size of any mass moment of the mechanism (kg m), the scale its round-off is relative
+    to (a design scaled in mass or length is judged the same)."""
+    masses, moments = masses or {}, moments or {}
+    total = sum(b.mass for b in mech.bodies) + sum(masses.values())
+    reach = max(
+        [abs(complex(*p)) for b in mech.bodies for _, p in (*b.points, ("com", b.com))]
+        + [abs(moments[bn]) / m for bn, m in masses.items() if m > 0 and bn in moments]
+    )
+    return total * reach if total * reach > 0 else 1.0
 
 
 def _require_finite(mech: Mechanism, r: CounterweightRequest, mag: float, derived: float) -> None:
@@ -514,10 +535,11 @@ def synthesize(
     big_m, r_g = sy.info["M"].symbol, sy.info["r_G"].symbol
     counterweights: list[Counterweight] = []
     results: list[DesignValue] = []
+    negligible = ZERO_TOL * moment_scale(mech)
     for r in requests:
         w = numeric[r.body]
         mag = abs(w)
-        if mag < ZERO_TOL:
+        if mag < negligible:
             results.append(
                 DesignValue(
                     f"counterweight.{r.body}.mass", 0.0, "kg", f"{r.body} needs no counterweight"
