@@ -42,6 +42,34 @@ def latex_escape(text: str) -> str:
     return "".join(out)
 
 
+TEX_LINE = 78  # characters per line of wrapped text (TeX reads a line into a fixed buffer)
+
+
+def latex_paragraph(text: str, width: int = TEX_LINE) -> str:
+    """Plain text -> LaTeX text in lines of about `width` characters: `latex_escape`d, white
+    space collapsed (no empty line, so no paragraph break), broken at spaces, and a word
+    longer than a line broken between escaped characters with `%` (TeX joins the lines
+    without a space). Any length of text stays far inside TeX's line buffer."""
+    lines: list[str] = []
+    line = ""
+    for word in text.split():
+        toks = [latex_escape(ch) for ch in word]
+        if line and len(line) + 1 + sum(map(len, toks)) <= width:
+            line += " " + "".join(toks)
+            continue
+        if line:
+            lines.append(line)
+            line = ""
+        for tok in toks:  # the word starts a line; broken if longer than one
+            if line and len(line) + len(tok) > width:
+                lines.append(line + "%")
+                line = ""
+            line += tok
+    if line:
+        lines.append(line)
+    return "\n".join(lines)
+
+
 def latex_symbol(base: str, subscript: str = "") -> str:
     r"""Math-mode symbol `base_{\mathrm{subscript}}` with the subscript escaped."""
     if not subscript:

@@ -30,7 +30,7 @@ import sympy as sp
 from sympy.core.function import AppliedUndef
 from sympy.printing.latex import LatexPrinter
 
-from compiler.emit.escape import fmt, latex_escape
+from compiler.emit.escape import fmt, latex_escape, latex_paragraph
 from compiler.emit.report import (
     ROUNDOFF_RELATIVE,
     CompileResultLike,
@@ -701,7 +701,7 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
     ]
     return {
         "name": result.spec.name,
-        "description": result.spec.description,
+        "description": Tex(latex_paragraph(result.spec.description)),
         "version": tool_version(),
         "strategy": d.strategy,
         "summary": d.summary,

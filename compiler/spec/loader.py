@@ -257,7 +257,10 @@ def _parse(text: str, file: str) -> tuple[Any, _Walker]:
         raise SpecError([Diagnostic(file, 1, 1, "", "empty spec: expected a mapping")])
     w = _Walker(file)
     w.smap[""] = (root.start_mark.line + 1, root.start_mark.column + 1)
-    return w.value(root, "", 0), w
+    data = w.value(root, "", 0)
+    if w.too_big:  # one error: what was cut off would only add follow-ups
+        raise SpecError([d for d in w.diags if "document too large" in d.message])
+    return data, w
 
 
 # ---- stage 2: schema ---------------------------------------------------------------------

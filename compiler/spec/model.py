@@ -52,6 +52,7 @@ SPEC_VERSION = 1
 IDENTIFIER_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*$"
 REFERENCE_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*$"
 NAME_MAX_LENGTH = 64
+DESCRIPTION_MAX_LENGTH = 200_000  # characters of free text
 # Every number of a spec, in SI units, is at most this in magnitude: products of a few
 # spec values (m k^2, m w^2 l, PD gains) then stay far inside the range of a float.
 MAX_MAGNITUDE = 1e9
@@ -626,7 +627,11 @@ class SpecV1(SpecModel):
 
     spec_version: Annotated[int, SpecVersion()] = Field(description="the format version: 1")
     name: Name = Field(description="design name: an ASCII identifier, names the outputs")
-    description: str = Field(default="", description="free text, echoed in the report")
+    description: str = Field(
+        default="",
+        max_length=DESCRIPTION_MAX_LENGTH,
+        description="free text, echoed in the report (the derivation wraps it into lines)",
+    )
     mechanism: MechanismSpec = Field(description="the mechanism to balance")
     balance: BalanceSpec = Field(description="how to balance it")
     verify: VerifySpec = Field(

@@ -19,7 +19,10 @@ order in the time step, so compare runs at two time steps before reading it.
 from __future__ import annotations
 
 import argparse
+import json
 import math
+import os
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -173,14 +176,115 @@ def plot(results: dict, path: Path) -> None:
     plt.close(fig)
 
 
+# Command-line limits. The crank turns 2 pi / steps-per-turn per step, and SAP's residual
+# shaking force is first order in the step: with fewer than MIN_STEPS_PER_TURN steps per turn
+# (more than 1 deg of crank rotation per step) it is no longer small against the original's
+# peak (see the README), so the run is warned about; below FEWEST_STEPS_PER_TURN (45 deg per
+# step) the motion is not resolved at all and the run is refused.
+MIN_STEPS_PER_TURN = 360
+FEWEST_STEPS_PER_TURN = 8
+MAX_STEPS = 10_000_000
+MAX_CYCLES = 100
+MANIFEST = ".balance-manifest.json"  # what balance-compiler wrote into a directory
+
+
+def _time_step(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0 (s), got {text!r}")
+    return value
+
+
+def _cycles(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if not 1 <= value <= MAX_CYCLES:
+        raise argparse.ArgumentTypeError(f"must be 1 to {MAX_CYCLES}, got {text!r}")
+    return value
+
+
+def _listed(out: Path) -> set[str] | None:
+    """Entries the tool's manifest in `out` lists, or None without one."""
+    try:
+        doc = json.loads((out / MANIFEST).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    entries = doc.get("entries") if isinstance(doc, dict) else None
+    if doc.get("tool") != "balance-compiler" or not isinstance(entries, dict):
+        return None
+    return set(entries)
+
+
+def out_problem(out: Path) -> str | None:
+    """Why `out` may not receive the results, or None: it must be missing, empty, or a
+    directory that balance-compiler wrote (every entry listed in its manifest)."""
+    if out.is_symlink() or (out.exists() and not out.is_dir()):
+        return f"{out!s}: exists and is not a directory: refusing to write there"
+    if not out.exists():
+        return None
+    names = set(os.listdir(out))
+    listed = _listed(out)
+    if names and listed is None:
+        return (
+            f"{out!s}: a non-empty directory this script did not create (no {MANIFEST}): "
+            "refusing to write there; choose a new or empty directory"
+        )
+    extra = sorted(names - (listed or set()) - {MANIFEST})
+    if extra:
+        return f"{out!s}: holds files this script did not write ({', '.join(extra)}): refusing"
+    return None
+
+
+def _claim(out: Path) -> None:
+    entries = sorted(set(os.listdir(out)) - {MANIFEST})
+    doc = {"tool": "balance-compiler", "writer": "plant.py", "entries": dict.fromkeys(entries)}
+    (out / MANIFEST).write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--dt", type=float, default=TIME_STEP, help="time step (s)")
-    parser.add_argument("--cycles", type=int, default=CYCLES, help="input turns")
-    parser.add_argument("--out", type=Path, default=Path("sim"), help="output directory")
+    parser.add_argument("--dt", type=_time_step, default=TIME_STEP, help="time step (s), > 0")
+    parser.add_argument(
+        "--cycles", type=_cycles, default=CYCLES, help=f"input turns, 1 to {MAX_CYCLES}"
+    )
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=Path("sim"),
+        help="output directory: new, empty, or one this script wrote",
+    )
     args = parser.parse_args(argv)
+    per_turn = 2.0 * math.pi / abs(SPEED) / args.dt
+    if per_turn < FEWEST_STEPS_PER_TURN:
+        parser.error(
+            f"--dt {args.dt:g} s is {per_turn:.3g} steps per crank turn: at least "
+            f"{FEWEST_STEPS_PER_TURN} are needed (dt <= "
+            f"{2.0 * math.pi / abs(SPEED) / FEWEST_STEPS_PER_TURN:.3g} s)"
+        )
+    if per_turn * (args.cycles + WARMUP_TURNS) > MAX_STEPS:
+        parser.error(f"--dt {args.dt:g} s would take more than {MAX_STEPS} steps")
+    problem = out_problem(args.out)
+    if problem:
+        parser.error(f"--out {problem}")
+    if per_turn < MIN_STEPS_PER_TURN:
+        print(
+            f"warning: --dt {args.dt:g} s is {per_turn:.3g} steps per crank turn (fewer than "
+            f"{MIN_STEPS_PER_TURN}, dt > {2.0 * math.pi / abs(SPEED) / MIN_STEPS_PER_TURN:.3g} s): "
+            "the residual shaking force of SAP's time stepping is no longer small against the "
+            "design's; do not read the balanced force from this run",
+            file=sys.stderr,
+        )
     here = Path(__file__).resolve().parent
-    args.out.mkdir(parents=True, exist_ok=True)
+    try:
+        args.out.mkdir(parents=True, exist_ok=True)
+        _claim(args.out)
+    except OSError as e:
+        parser.error(f"--out {args.out!s}: cannot write: {e.strerror}")
     results = {}
     for model in MODELS:
         results[model] = simulate(here / f"{model}.sdf", args.dt, args.cycles)
@@ -192,6 +296,7 @@ def main(argv: list[str] | None = None) -> int:
             f"peak |torque| {np.abs(run['torque']).max():.6g} N m"
         )
     plot(results, args.out / "shaking.png")
+    _claim(args.out)
     print(f"wrote {args.out}/")
     return 0
 
