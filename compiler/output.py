@@ -65,9 +65,9 @@ def _reason(e: OSError) -> str:
 
 
 def write_error(e: OSError, path: Path | str) -> OutputError:
-    """An OSError while writing `path` as the user's problem: the path and the reason."""
-    where = e.filename if isinstance(e.filename, str) and e.filename else str(path)
-    return OutputError(where, f"cannot write: {_reason(e)}")
+    """An OSError while writing `path` as the user's problem: the path the user gave (not
+    the temporary one beside it) and the reason."""
+    return OutputError(path, f"cannot write: {_reason(e)}")
 
 
 def manifest_text(
