@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from compiler.ir import names as generated
 from compiler.ir.mechanism import GROUND, CounterRotation, IRError, Joint, Mechanism
 from compiler.kinematics import Motion, R, solve
 
@@ -88,14 +89,14 @@ def counterweight_link_names(mech: Mechanism) -> dict[str, str]:
     names: dict[str, str] = {}
     for b in mech.bodies:
         for i, cw in enumerate(b.counterweights):
-            names[cw.name] = f"{b.name}__cw" if i == 0 else f"{b.name}__cw{i + 1}"
+            names[cw.name] = generated.counterweight_link(b.name, i)
     return names
 
 
 def disc_joint_name(disc: CounterRotation) -> str:
     """The revolute joint between a counter-rotation disc (a link named as the disc) and
     its carrier."""
-    return f"{disc.name}__axle"
+    return generated.disc_axle(disc.name)
 
 
 def disc_order(mech: Mechanism) -> tuple[CounterRotation, ...]:
