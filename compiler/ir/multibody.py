@@ -34,12 +34,11 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from compiler.ir import names as generated
 from compiler.ir.mechanism import IRError
 
 Vec3 = tuple[float, float, float]
 WORLD = "world"
-# SDFormat's own names: a link or joint may not take them (nor any name starting "__").
-RESERVED = frozenset({WORLD, "__model__"})
 Role = Literal["ground", "link", "counterweight", "disc"]
 ROLES = ("ground", "link", "counterweight", "disc")
 MbJointKind = Literal["revolute", "prismatic", "weld"]
@@ -302,7 +301,7 @@ class MultibodySystem:
         names = [b.name for b in self.bodies] + [j.name for j in self.joints]
         seen: set[str] = set()
         for n in names:
-            if n in RESERVED or n.startswith("__") or not n:
+            if not n or generated.is_reserved(n):
                 raise IRError(f"name {n!r} is reserved in SDFormat")
             if n in seen:  # SDFormat: links, joints and frames of a model share names
                 raise IRError(f"two links or joints would be named {n!r}")

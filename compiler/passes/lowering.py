@@ -24,6 +24,7 @@ import math
 
 import numpy as np
 
+from compiler.ir import names as generated
 from compiler.ir.mechanism import GROUND, IRError, Mechanism
 from compiler.ir.multibody import (
     WORLD,
@@ -47,7 +48,7 @@ from compiler.passes.structure import (
 )
 from compiler.passes.visuals import body_visuals, counter_rotation_visual, counterweight_visual
 
-WELD_JOINT = "ground_weld"
+WELD_JOINT = generated.WELD_JOINT
 # The input actuator's effort limit: this multiple of the peak kinematic input torque over
 # one turn (SAP enforces effort limits on PD-controlled actuators).
 EFFORT_MARGIN = 10.0
@@ -118,7 +119,7 @@ def lower(mech: Mechanism) -> MultibodySystem:
                     (counterweight_visual(ln, cw),),
                 )
             )
-            joints.append(MbJoint(f"{ln}_weld", "weld", b.name, ln))
+            joints.append(MbJoint(generated.counterweight_weld(ln), "weld", b.name, ln))
     efforts = effort_limits(mech)
     for tj in tree:
         p = _c(mech.body(tj.child).point(tj.joint.point_on(tj.child)))
