@@ -110,11 +110,16 @@ def compile_(
 
 @app.command()
 def verify(
-    specs: Annotated[list[Path], typer.Argument(help="Spec files.")],
+    targets: Annotated[
+        list[Path], typer.Argument(help="Spec files, or compiled directories (compile's output).")
+    ],
     out: Annotated[
         Path | None,
         typer.Option(
-            "-o", "--out", help="Where models, plots and CSV go (default build/verify/<name>/)."
+            "-o",
+            "--out",
+            help="Where plots, CSV and JSON go (default build/verify/<name>/; for a spec also "
+            "its models, in model/).",
         ),
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
@@ -122,29 +127,47 @@ def verify(
         bool, typer.Option("--dynamic/--no-dynamic", help="Also run the SAP simulation check.")
     ] = True,
 ) -> None:
-    """Compile, then check each balanced design in Drake: exact (momentum along the motion)
-    and dynamic (SAP simulation of the emitted plant.py). Exit 1 if any check fails."""
+    """Check designs in Drake from their files: exact (momentum along the drive and at random
+    states, every joint state closed from the SDFormat's own numbers) and dynamic (SAP
+    simulation of the emitted plant.py). A spec is compiled and its artifacts written to
+    <out>/model/ first; a compiled directory is checked as it is on disk (nothing in it is
+    written). Exit 1 if any check fails."""
     import json
 
     from compiler.emit import artifacts
     from compiler.output import write_atomically
     from compiler.pipeline import load_and_compile
 
-    if out is not None and len(specs) > 1:
-        typer.echo("error: -o/--out takes a single spec", err=True)
+    if out is not None and len(targets) > 1:
+        typer.echo("error: -o/--out takes a single spec or directory", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
-    results = []
-    for spec_path in specs:  # every spec is compiled (and its errors reported) first
-        result = _guard(lambda p=spec_path: load_and_compile(str(p)))  # type: ignore[misc]
+    jobs: list[tuple[Path, Any, Path]] = []  # (models directory, compile result, report dir)
+    for target in targets:  # every spec is compiled (and its errors reported) first
+        if target.is_dir():
+            from compiler.verify.plan import load_plan
+
+            plan = _guard(lambda t=target: load_plan(t))  # type: ignore[misc]
+            jobs.append((target, None, out or Path("build") / "verify" / plan.name))
+            continue
+        result = _guard(lambda p=target: load_and_compile(str(p)))  # type: ignore[misc]
         files = _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
-        results.append((spec_path, result, files))
-    from compiler.verify.report import verify as run_verify
+        out_dir = out or Path("build") / "verify" / result.spec.name
+        jobs.append((out_dir / "model", (result, files), out_dir))
+    from compiler.verify.report import VerificationError, verify_directory
 
     reports = []
-    for _, result, files in results:
-        out_dir = out or Path("build") / "verify" / result.spec.name
-        write_atomically(out_dir / "model", files)
-        report = run_verify(result, out_dir, dynamic=dynamic)
+    for models_at, compiled, out_dir in jobs:
+        if compiled is not None:
+            write_atomically(models_at, compiled[1])
+        try:
+            report = _guard(
+                lambda d=models_at, o=out_dir, c=compiled: verify_directory(  # type: ignore[misc]
+                    d, o, compiled=None if c is None else c[0], dynamic=dynamic
+                )
+            )
+        except VerificationError as e:
+            typer.echo(f"FAIL: {e}", err=True)
+            raise typer.Exit(EXIT_FAILED) from None
         reports.append(report)
         if not as_json:
             typer.echo(report.table())

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import tempfile
@@ -48,3 +49,22 @@ def stale_files(out_dir: Path, files: dict[str, str]) -> list[str]:
         extra = sorted(p.name for p in out_dir.iterdir() if p.is_file() and p.name not in files)
         stale.extend(f"{name} (not produced by compile)" for name in extra)
     return stale
+
+
+def write_report_file(path: Path, data: str | bytes) -> None:
+    """One file of a report directory (`balance verify`'s CSV, PNG, JSON), written whole:
+    to a temporary sibling, then renamed over `path`."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    raw = data.encode("utf-8") if isinstance(data, str) else data
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(raw)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise

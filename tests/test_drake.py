@@ -408,7 +408,7 @@ def test_inclined_guides_balance_in_drake(spec: str, old: str, new: str, tmp_pat
 
 @pytest.mark.parametrize("spec", ["fourbar_force", "fourbar_rrr"])
 def test_a_mechanism_far_from_the_origin_verifies_as_tightly(spec: str, tmp_path: Path) -> None:
-    """The ground pivots 50 m from the spec's origin: SDFormat coordinates keep 1e-12 m
+    """The ground pivots 50 m from the spec's origin: SDFormat coordinates are exact doubles
     (12 significant digits alone left loop gaps of 3e-11 m at 11 m and failed the 1e-9
     torque check; found by test_robustness)."""
     from compiler.pipeline import load_and_compile
@@ -422,7 +422,9 @@ def test_a_mechanism_far_from_the_origin_verifies_as_tightly(spec: str, tmp_path
     report = verify(result, tmp_path / "verify", dynamic=False)
     assert report.passed, report.table()
     chk = report.exact["balanced"]
-    assert chk.loop_gap < 1e-11 and chk.pose_difference < 1e-11
+    assert chk.assembly_residual < 1e-11 and chk.closed.residual < 1e-11
+    assert report.compared is not None
+    assert report.compared["balanced"].point_difference < 1e-11
 
 
 def test_pd_gains_that_would_overflow_are_a_design_error() -> None:

@@ -4,7 +4,10 @@ Byte-deterministic: dicts are built in a fixed order and dumped without sorting 
 is the document's reading order), every float goes through `_num` (12 significant digits,
 no -0) and figures that are round-off of the kinematic model are written as bounds, so the
 file does not change between runs, hash seeds or machines. Drake's own verification
-figures are written by `balance verify`, not here; only its tolerances are echoed.
+figures are written by `balance verify`, not here; "verification" holds what it needs to
+check a compiled directory on its own (`balance verify DIR`): tolerances, the models, the
+drive of the input joints (exact doubles: the check from the file must reach the same
+ratios) and the random-state parameters.
 """
 
 from __future__ import annotations
@@ -35,6 +38,10 @@ SIGNIFICANT = 12
 # Round-off relative to the figure's own scale: digits below it are not printed (a value
 # 1e-8 of the original peak keeps 4 digits, one at 1e-3 keeps 9).
 NOISE_RELATIVE = 1e-12
+# The random-state check of `balance verify` (any-motion claims): seeded draws of input
+# positions within `spread` of the motion's range around a random sample of it, and of
+# input velocities and accelerations; at least `min_accepted` must assemble.
+RANDOM_STATES = {"seed": 20161, "draws": 64, "min_accepted": 32, "spread": 0.25}
 
 Json = dict[str, Any]
 
@@ -256,6 +263,44 @@ def _shaking(result: CompileResultLike) -> Json:
     }
 
 
+def _exact(value: float) -> float:
+    """A number `balance verify DIR` computes with: the double itself (json writes the
+    shortest repr that reads back to it), no -0."""
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"non-finite number {v!r} cannot be written to JSON")
+    return 0.0 if v == 0 else v
+
+
+def _drive(mech: Mechanism) -> Json:
+    """The inputs as `balance verify DIR` drives the emitted models: each input joint (its
+    name in the SDFormat) at constant speed, as the joint's own coordinate (zero at the
+    emitted configuration; the sign of the tree joint's parent -> child orientation)."""
+    from compiler.emit.sdf import spanning_tree
+
+    tree = {tj.name: tj for tj in spanning_tree(mech)}
+    inputs = []
+    for im in mech.inputs:
+        tj = tree[im.joint]
+        sign = 1.0 if tj.child == im.body else -1.0
+        inputs.append(
+            {
+                "joint": im.joint,
+                "kind": tj.kind,
+                "law": "constant_speed",
+                "position0": 0.0,
+                "rate": _exact(sign * im.speed),
+                "angle0": _exact(im.angle0),
+                "speed": _exact(im.speed),
+            }
+        )
+    speed = abs(mech.inputs[0].speed)
+    return {
+        "duration": _exact(2.0 * math.pi / speed),  # one turn of the first input
+        "inputs": inputs,
+    }
+
+
 def _verification(result: CompileResultLike) -> Json:
     v = result.spec.verify
     tol = v.tolerances
@@ -263,6 +308,9 @@ def _verification(result: CompileResultLike) -> Json:
         "cycles": v.cycles,
         "samples": v.samples,
         "tolerances": {f.name: _plain(getattr(tol, f.name)) for f in fields(tol)},
+        "models": {"original": "original.sdf", "balanced": "balanced.sdf"},
+        "drive": _drive(result.balanced),
+        "random_states": dict(RANDOM_STATES),
     }
 
 

@@ -16,7 +16,6 @@ so the statistics cover whole recorded turns.
 from __future__ import annotations
 
 import hashlib
-import importlib.util
 import math
 import time
 from dataclasses import dataclass
@@ -138,13 +137,13 @@ def ratio(a: float, b: float) -> float:
 
 def load_plant_module(plant_py: Path) -> ModuleType:
     """Import a generated plant.py under a private module name (not added to sys.modules,
-    so two output directories never share one module)."""
+    so two output directories never share one module). The source is compiled in memory:
+    no `__pycache__` is written next to it (a verified directory is never modified)."""
     tag = hashlib.sha1(str(plant_py.resolve()).encode()).hexdigest()[:12]
-    spec = importlib.util.spec_from_file_location(f"_balance_plant_{tag}", plant_py)
-    if spec is None or spec.loader is None:
-        raise ImportError(f"cannot import {plant_py}")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    source = plant_py.read_bytes()
+    module = ModuleType(f"_balance_plant_{tag}")
+    module.__file__ = str(plant_py)
+    exec(compile(source, str(plant_py), "exec"), module.__dict__)  # the emitted artifact
     return module
 
 

@@ -1,11 +1,13 @@
-"""Exact check: shaking force and moment of an emitted SDFormat model, from Drake.
+"""The compiler's states on an emitted SDFormat model: shaking force and moment, from Drake.
 
-The model is loaded into a MultibodyPlant and set, for each sampled crank position, to the
-joint positions and velocities the kinematics engine solves (the tree coordinates of
-`compiler.emit.sdf.joint_states`). The shaking force and moment are the time derivative of
-the total momentum `CalcSpatialMomentumInWorldAboutPoint(context, origin)`; the plant is
-converted with `ToAutoDiffXd()` and seeded with (qdot, vdot), so the derivative along the
-motion comes out directly and exactly (to round-off), without any differencing.
+`balance verify` closes every joint state from the file itself (compiler.verify.closure,
+compiler.verify.file_check); this module is the other direction, kept for the tests and
+the benchmarks: the model is loaded into a MultibodyPlant and set, for each sampled crank
+position, to the joint positions and velocities the kinematics engine solves (the tree
+coordinates of `compiler.emit.sdf.joint_states`). The shaking force and moment are the
+time derivative of the total momentum `CalcSpatialMomentumInWorldAboutPoint(context,
+origin)`; the plant is converted with `ToAutoDiffXd()` and seeded with (qdot, vdot), so the
+derivative along the motion comes out directly and exactly (to round-off).
 
 The input torque comes from Drake too: the inverse dynamics of the spanning tree
 (`CalcInverseDynamics`, M(q) vdot + C(q, v) v, no gravity or external force) at the same
@@ -35,6 +37,7 @@ from numpy.typing import NDArray
 from compiler.emit.sdf import joint_states, render_sdf
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import Motion, inertial, solve
+from compiler.verify.file_check import load_plant
 
 R = NDArray[np.float64]
 
@@ -97,21 +100,6 @@ class MomentumCheck:
             "peak_input_torque": float(np.max(np.abs(self.input_torque))),
             "seconds": self.seconds,
         }
-
-
-def load_plant(sdf_text: str, time_step: float = 0.0) -> tuple[Any, Any]:
-    """A finalised MultibodyPlant (no SceneGraph) of `sdf_text` under strict parsing, and
-    its model instance. A continuous plant is enough for kinematics and momentum: Drake
-    refuses ball constraints only when it computes dynamics."""
-    from pydrake.multibody.parsing import Parser
-    from pydrake.multibody.plant import MultibodyPlant
-
-    plant = MultibodyPlant(time_step)
-    parser = Parser(plant)
-    parser.SetStrictParsing()
-    (instance,) = parser.AddModelsFromString(sdf_text, "sdf")
-    plant.Finalize()
-    return plant, instance
 
 
 def crank_samples(mech: Mechanism, samples: int) -> R:

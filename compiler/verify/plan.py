@@ -1,0 +1,186 @@
+"""What `balance verify DIR` checks, read from the compiled directory's design.json alone.
+
+design.json's "verification" block carries the drive of the input joints (their SDFormat
+names, law, rates as exact doubles), the number of samples, the tolerances and the random-
+state parameters; its "design" block the claims. Nothing else of the compiler is needed to
+run the checks on the files: the compiler's own kinematics are a separate comparison.
+
+A directory that is not a compiled design (no design.json, or one without these fields)
+is a `VerifyInputError`: one located line, exit 2.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from compiler.errors import CompilerError, Diagnostic
+from compiler.ir.claims import ALL_CLAIMS, Claim
+
+R = NDArray[np.float64]
+DESIGN = "design.json"
+MODELS = ("original", "balanced")
+
+
+class VerifyInputError(CompilerError):
+    """A directory `balance verify` cannot read as a compiled design (exit code 2)."""
+
+    def __init__(self, path: Path | str, field: str, message: str):
+        super().__init__([Diagnostic(str(path), 1, 1, field, message)])
+
+
+@dataclass(frozen=True)
+class DriveInput:
+    joint: str  # the SDFormat joint name
+    kind: str  # revolute or prismatic
+    law: str  # constant_speed
+    position0: float  # joint coordinate at t = 0
+    rate: float  # joint coordinate rate (rad/s or m/s)
+    angle0: float  # the spec's input angle at t = 0 (reported)
+    speed: float  # the spec's input speed (reported)
+
+
+@dataclass(frozen=True)
+class Drive:
+    inputs: tuple[DriveInput, ...]
+    duration: float  # s, the sampled span (one turn of the first input)
+    samples: int
+
+    @property
+    def joints(self) -> tuple[str, ...]:
+        return tuple(i.joint for i in self.inputs)
+
+    def times(self) -> R:
+        return np.linspace(0.0, self.duration, self.samples, endpoint=False)
+
+    def states(self) -> tuple[R, R, R]:
+        """Input joint positions, velocities, accelerations, each (samples, inputs)."""
+        t = self.times()[:, None]
+        rate = np.array([i.rate for i in self.inputs])[None, :]
+        q0 = np.array([i.position0 for i in self.inputs])[None, :]
+        q = q0 + rate * t
+        return q, np.broadcast_to(rate, q.shape).copy(), np.zeros_like(q)
+
+    def input_angles(self) -> R:
+        """The first input's spec angle (rad) at the samples: the report's x axis."""
+        first = self.inputs[0]
+        return first.angle0 + first.speed * self.times()
+
+
+@dataclass(frozen=True)
+class RandomStates:
+    seed: int
+    draws: int
+    min_accepted: int
+    spread: float  # fraction of each input's range of motion
+
+
+@dataclass(frozen=True)
+class VerifyPlan:
+    directory: Path
+    name: str
+    strategy: str
+    claims: tuple[Claim, ...]
+    drive: Drive
+    cycles: int
+    tolerances: dict[str, float]
+    random: RandomStates
+    models: dict[str, str]  # model -> file name in the directory
+    spec_inputs: dict[str, Any]  # the spec as recorded (to recompile for the comparison)
+
+    def sdf_text(self, model: str) -> str:
+        return (self.directory / self.models[model]).read_text(encoding="utf-8")
+
+
+def _get(doc: Any, path: str, kind: type | tuple[type, ...], where: Path) -> Any:
+    cur = doc
+    for part in path.split("."):
+        if not isinstance(cur, dict) or part not in cur:
+            raise VerifyInputError(where, path, "missing (not a design.json of this compiler?)")
+        cur = cur[part]
+    if isinstance(cur, bool) and kind is not bool or not isinstance(cur, kind):
+        raise VerifyInputError(where, path, f"expected {_kind(kind)}, got {cur!r}")
+    return cur
+
+
+def _kind(kind: type | tuple[type, ...]) -> str:
+    kinds = kind if isinstance(kind, tuple) else (kind,)
+    return " or ".join(k.__name__ for k in kinds)
+
+
+def _number(doc: Any, path: str, where: Path, positive: bool = False) -> float:
+    x = float(_get(doc, path, (int, float), where))
+    if not math.isfinite(x) or (positive and x <= 0):
+        raise VerifyInputError(where, path, f"must be a finite{' positive' * positive} number")
+    return x
+
+
+def load_plan(directory: Path) -> VerifyPlan:
+    """The verification plan of the compiled directory (design.json, read only)."""
+    path = directory / DESIGN
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise VerifyInputError(path, "", "no design.json: not a compiled directory") from None
+    except (OSError, UnicodeDecodeError, ValueError) as e:
+        raise VerifyInputError(path, "", f"cannot read: {e}") from None
+    claims = _get(doc, "design.claims", list, path)
+    for c in claims:
+        if c not in ALL_CLAIMS:
+            raise VerifyInputError(path, "design.claims", f"unknown claim {c!r}")
+    if not claims:
+        raise VerifyInputError(path, "design.claims", "the design claims nothing to verify")
+    samples = int(_number(doc, "verification.samples", path, positive=True))
+    inputs = []
+    for i, raw in enumerate(_get(doc, "verification.drive.inputs", list, path)):
+        base = f"verification.drive.inputs[{i}]"
+        item = {"x": raw}
+        law = _get(item, "x.law", str, path)
+        if law != "constant_speed":
+            raise VerifyInputError(path, f"{base}.law", f"unknown drive law {law!r}")
+        inputs.append(
+            DriveInput(
+                joint=_get(item, "x.joint", str, path),
+                kind=_get(item, "x.kind", str, path),
+                law=law,
+                position0=_number(item, "x.position0", path),
+                rate=_number(item, "x.rate", path),
+                angle0=_number(item, "x.angle0", path),
+                speed=_number(item, "x.speed", path),
+            )
+        )
+    if not inputs:
+        raise VerifyInputError(path, "verification.drive.inputs", "no input joint")
+    drive = Drive(
+        tuple(inputs), _number(doc, "verification.drive.duration", path, positive=True), samples
+    )
+    rnd = _get(doc, "verification.random_states", dict, path)
+    tol = _get(doc, "verification.tolerances", dict, path)
+    models = _get(doc, "verification.models", dict, path)
+    for m in MODELS:
+        name = _get(models, m, str, path)
+        if Path(name).name != name or not (directory / name).is_file():
+            raise VerifyInputError(path, f"verification.models.{m}", f"no file {name!r} here")
+    return VerifyPlan(
+        directory=directory,
+        name=_get(doc, "spec.name", str, path),
+        strategy=_get(doc, "design.strategy", str, path),
+        claims=tuple(claims),
+        drive=drive,
+        cycles=int(_number(doc, "verification.cycles", path, positive=True)),
+        tolerances={k: float(v) for k, v in tol.items() if isinstance(v, int | float)},
+        random=RandomStates(
+            seed=int(_number(rnd, "seed", path)),
+            draws=int(_number(rnd, "draws", path, positive=True)),
+            min_accepted=int(_number(rnd, "min_accepted", path, positive=True)),
+            spread=_number(rnd, "spread", path, positive=True),
+        ),
+        models={m: models[m] for m in MODELS},
+        spec_inputs=_get(doc, "spec.inputs", dict, path),
+    )
