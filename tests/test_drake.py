@@ -139,14 +139,15 @@ def test_zero_joint_positions_are_the_assembled_configuration(build) -> None:  #
         fb = plant.GetBodyByName(j.body_b, instance).body_frame()
         wa = plant.CalcPointsPositions(ctx, fa, np.array([[pa[0]], [pa[1]], [0.0]]), world)
         wb = plant.CalcPointsPositions(ctx, fb, np.array([[pb[0]], [pb[1]], [0.0]]), world)
-        assert np.linalg.norm(wa - wb) < 1e-12
-    # The SDFormat numbers carry 12 significant digits (the `num` filter).
+        assert np.linalg.norm(wa - wb) < 1e-15
+    # The SDFormat numbers are the compiler's doubles (the `num` and `pos` filters): what
+    # is left is the round-off of Drake's pose composition.
     for b in mech.moving_bodies:
         x = plant.GetBodyByName(b.name, instance).EvalPoseInWorld(ctx)
         bm = motion0[b.name]
-        assert abs(complex(*x.translation()[:2]) - bm.origin[0]) < 1e-12
+        assert abs(complex(*x.translation()[:2]) - bm.origin[0]) < 1e-15
         yaw = math.atan2(x.rotation().matrix()[1, 0], x.rotation().matrix()[0, 0])
-        assert abs(np.angle(np.exp(1j * (yaw - bm.angle[0])))) < 1e-11
+        assert abs(np.angle(np.exp(1j * (yaw - bm.angle[0])))) < 1e-15
 
 
 @pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())

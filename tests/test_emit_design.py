@@ -134,9 +134,24 @@ def test_round_off_components_are_written_as_zero() -> None:
 
 
 def test_every_float_has_at_most_12_significant_digits() -> None:
+    """Except the drive `balance verify DIR` runs, which is the compiler's own doubles."""
     for doc in (design_document(fourbar_result()), design_document(slider_crank_result())):
+        drive = doc["verification"].pop("drive")
         for f in _floats(doc):
             assert f == float(f"{f:.12g}")
+        assert any(f != float(f"{f:.12g}") for f in _floats(drive))
+
+
+def test_the_drive_is_the_compilers_exact_doubles() -> None:
+    r = fourbar_result()
+    drive = design_document(r)["verification"]["drive"]
+    (first,) = drive["inputs"]
+    im = r.balanced.input
+    assert (first["joint"], first["kind"], first["law"]) == (im.joint, "revolute", "constant_speed")
+    assert first["rate"] == im.speed and first["speed"] == im.speed  # the crank is the child
+    assert first["angle0"] == im.angle0 and first["position0"] == 0.0
+    assert drive["duration"] == 2 * math.pi / abs(im.speed)
+    assert json.loads(json.dumps(drive)) == drive  # round-trips exactly
 
 
 def test_balanced_force_is_a_bound_not_noise_digits() -> None:

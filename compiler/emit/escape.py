@@ -73,12 +73,30 @@ def py_literal(value: object) -> str:
     raise TypeError(f"cannot emit {type(value).__name__} as a Python literal")
 
 
+def fmt_exact(value: float) -> str:
+    """A number of a model file: the shortest decimal that reads back to the same double
+    (repr, at most 17 significant digits), no '-0', exponent without padding. The file's
+    numbers are then the compiler's numbers: a check that reads only the file (closing the
+    loops itself) reaches the compiler's ratios. Rounding to 12 digits moved the points of
+    an Assur design near its singular band by ~1e-12 m, which the loop closure there
+    amplified to a shaking moment ratio of 1.5e-9 (3e-12 from the compiler's states)."""
+    if not math.isfinite(value):
+        raise ValueError(f"non-finite number {value!r} cannot be emitted")
+    if value == 0:
+        return "0"
+    s = repr(float(value))
+    if "e" in s:
+        mant, exp = s.split("e")
+        if mant.endswith(".0"):
+            mant = mant[:-2]
+        return f"{mant}e{int(exp)}"
+    return s[:-2] if s.endswith(".0") else s
+
+
 def fmt_position(value: float) -> str:
-    """A coordinate in metres: 12 significant digits, and at least down to 1e-12 m (a
-    mechanism far from the origin keeps the precision of one near it; 17 digits at most)."""
-    if not math.isfinite(value) or abs(value) < 1.0:
-        return fmt(value)
-    return fmt(value, min(17, 13 + int(math.floor(math.log10(abs(value))))))
+    """A coordinate in metres in a model file: exact (`fmt_exact`), so its resolution is
+    that of the double wherever the mechanism sits."""
+    return fmt_exact(value)
 
 
 def fmt(value: float, digits: int = 12) -> str:

@@ -109,7 +109,8 @@ def warmup_angle(mech: Mechanism) -> float:
 def initial_state(mech: Mechanism) -> tuple[tuple[str, float, float], ...]:
     """(joint, position, velocity) of every tree joint at the start of the simulation
     (crank at `warmup_angle`), from the kinematics engine: positions are relative to the
-    model's zero configuration (angle0), 12 significant digits as the SDFormat numbers."""
+    model's zero configuration (angle0), 12 significant digits (the SAP run does not resolve
+    finer; the SDFormat numbers themselves are exact doubles)."""
     states = joint_states(mech, solve(mech, warmup_angle(mech)))
     return tuple(
         (

@@ -7,7 +7,7 @@ from importlib import resources
 
 import jinja2
 
-from compiler.emit.escape import fmt, fmt_position, latex_escape, py_literal, xml_escape
+from compiler.emit.escape import fmt_exact, fmt_position, latex_escape, py_literal, xml_escape
 
 
 def _load(name: str) -> str:
@@ -27,8 +27,10 @@ def environment() -> jinja2.Environment:
     env.filters["xml"] = xml_escape
     env.filters["tex"] = latex_escape
     env.filters["py"] = py_literal
-    env.filters["num"] = fmt
-    env.filters["pos"] = fmt_position  # coordinates (m): absolute resolution 1e-12 m
+    # numbers of the model files (SDFormat): exact doubles, so a check from the file alone
+    # reaches the compiler's ratios (LaTeX rounds through fmt in compiler.emit.latex)
+    env.filters["num"] = fmt_exact
+    env.filters["pos"] = fmt_position
     return env
 
 

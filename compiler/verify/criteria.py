@@ -39,8 +39,8 @@ if TYPE_CHECKING:
     from compiler.verify.random_states import RandomCheck
 
 MODELS = ("original", "balanced")
-# The files against the kinematics engine (17 significant digits in the SDFormat leave
-# ~1e-14; near a singular configuration the closure amplifies round-off).
+# The files against the kinematics engine (the SDFormat numbers are exact doubles: ~1e-14
+# is left, and near a singular configuration the closure amplifies round-off).
 CONSISTENCY = 1e-9
 LOOP_GAP = 1e-9  # m, at q = 0 and along the drive
 # SAP's PD-tracked input and regularised constraints vs the exact Lagrangian torque
