@@ -3,7 +3,8 @@
 - compile: wall time of `balance compile SPEC` as a fresh process (what a user waits for,
   interpreter start and imports included), and of the in-process work alone (load, passes,
   emitters), per spec; median of several runs.
-- verify (exact): Drake momentum check of original and balanced over one turn, per spec,
+- verify (exact): the check from the files of original and balanced over one turn, per
+  spec (parse, loop closure, momentum rate, inverse dynamics), and the random states,
   with the one-time pydrake import reported apart.
 - kinematics: configurations per second of the four-bar solve (positions, velocities,
   accelerations of every body) on 10^6 input angles.
@@ -21,6 +22,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = sorted((ROOT / "specs").glob("*.yaml"))
@@ -70,22 +72,47 @@ def bench_compile(runs: int = 5) -> None:
 
 
 def bench_verify(runs: int = 3) -> None:
-    from compiler.emit.sdf import render_sdf
-    from compiler.pipeline import load_and_compile
-    from compiler.verify.momentum import check_momentum, import_pydrake
+    """The exact check of `balance verify DIR` on generated/<spec>/: per model, parse the
+    SDFormat, close every joint state from it along the drive, momentum rate (autodiff)
+    and projected inverse dynamics; then the random states of both models."""
+    from compiler.verify.momentum import import_pydrake
 
     t_import = import_pydrake()
-    print(f"verify, exact momentum check (pydrake import once: {t_import:.3f} s; median of {runs})")
-    print(f"  {'spec':24s} {'original+balanced [s]':>22s}")
+    print(
+        "verify, exact check from the files (pydrake import once: "
+        f"{t_import:.3f} s; median of {runs})"
+    )
+    print(
+        f"  {'spec':24s} {'original [s]':>13s} {'balanced [s]':>13s} {'random states [s]':>18s}"
+        f" {'closure residual [m]':>21s}"
+    )
     for spec in SPECS:
-        r = load_and_compile(str(spec))
-        texts = {m: render_sdf(getattr(r, m), m) for m in ("original", "balanced")}
+        times, t_random, residual = _verify_one(ROOT / "generated" / spec.stem, runs)
+        print(
+            f"  {spec.stem:24s} {times['original']:13.3f} {times['balanced']:13.3f} "
+            f"{t_random:18.3f} {residual:21.2e}"
+        )
 
-        def exact(r=r, texts=texts) -> None:  # type: ignore[no-untyped-def]
-            for m in ("original", "balanced"):
-                check_momentum(getattr(r, m), texts[m], r.spec.verify.samples, model=m)
 
-        print(f"  {spec.stem:24s} {median_time(exact, runs):22.3f}")
+def _verify_one(directory: Path, runs: int) -> tuple[dict[str, float], float, float]:
+    from compiler.verify.file_check import FileModel, check_file
+    from compiler.verify.plan import load_plan
+    from compiler.verify.random_states import check_random
+
+    plan = load_plan(directory)
+    models: dict[str, Any] = {}
+    checks: dict[str, Any] = {}
+    times = {}
+    for m in ("original", "balanced"):
+
+        def exact(m: str = m) -> None:
+            models[m] = FileModel(plan.sdf_text(m), plan.drive.joints)
+            checks[m] = check_file(models[m], m, plan.drive)
+
+        times[m] = median_time(exact, runs)
+    t_random = median_time(lambda: check_random(models, checks, plan.drive, plan.random), runs)
+    residual = max(max(c.closed.residual, c.assembly_residual) for c in checks.values())
+    return times, t_random, residual
 
 
 def bench_kinematics() -> None:

@@ -273,6 +273,8 @@ def test_verify_modules_do_not_import_pydrake() -> None:
         "import sys\n"
         "import compiler.emit.sdf, compiler.emit.plant\n"
         "import compiler.verify.momentum, compiler.verify.dynamic, compiler.verify.report\n"
+        "import compiler.verify.closure, compiler.verify.file_check, compiler.verify.compare\n"
+        "import compiler.verify.random_states, compiler.verify.figures, compiler.cli\n"
         "assert 'pydrake' not in sys.modules, 'pydrake imported'\n"
     )
     env = dict(os.environ)
