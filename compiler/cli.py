@@ -147,7 +147,15 @@ def verify(
             from compiler.verify.plan import load_plan
 
             plan = _guard(lambda t=target: load_plan(t))  # type: ignore[misc]
-            jobs.append((target, None, out or Path("build") / "verify" / plan.name))
+            report_dir = out or Path("build") / "verify" / plan.name
+            if report_dir.resolve().is_relative_to(target.resolve()):
+                typer.echo(
+                    f"error: {report_dir}: inside the verified directory {target}, which "
+                    "verify never writes into; choose another -o",
+                    err=True,
+                )
+                raise typer.Exit(EXIT_BAD_INPUT)
+            jobs.append((target, None, report_dir))
             continue
         result = _guard(lambda p=target: load_and_compile(str(p)))  # type: ignore[misc]
         files = _guard(lambda r=result: artifacts(r))  # type: ignore[misc]

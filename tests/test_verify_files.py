@@ -109,6 +109,15 @@ def test_verify_dir_does_not_modify_the_directory(tmp_path: Path) -> None:
     assert _tree_digest(model) == before
 
 
+def test_the_report_may_not_go_into_the_verified_directory(tmp_path: Path) -> None:
+    model = _compiled(tmp_path, "fourbar_force")
+    before = _tree_digest(model)
+    proc = balance("verify", model, "--no-dynamic", "-o", model / "report")
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+    assert "inside the verified directory" in proc.stderr
+    assert _tree_digest(model) == before
+
+
 def test_a_directory_that_is_not_compiled_is_a_located_error(tmp_path: Path) -> None:
     proc = balance("verify", tmp_path, "--no-dynamic", "-o", tmp_path / "report")
     assert proc.returncode == 2, proc.stdout + proc.stderr
