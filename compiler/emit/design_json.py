@@ -276,7 +276,7 @@ def _drive(mech: Mechanism) -> Json:
     """The inputs as `balance verify DIR` drives the emitted models: each input joint (its
     name in the SDFormat) at constant speed, as the joint's own coordinate (zero at the
     emitted configuration; the sign of the tree joint's parent -> child orientation)."""
-    from compiler.emit.sdf import spanning_tree
+    from compiler.passes.structure import spanning_tree
 
     tree = {tj.name: tj for tj in spanning_tree(mech)}
     inputs = []

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from compiler.emit.sdf import joint_states
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import inertial, input_torque, solve
+from compiler.passes.structure import joint_states
 from compiler.verify.file_check import FileCheck, FileModel
 from compiler.verify.momentum import gross_momentum
 
