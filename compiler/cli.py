@@ -172,11 +172,16 @@ def compile_(
 
 @app.command()
 def verify(
-    specs: Annotated[list[Path], typer.Argument(help="Spec files.")],
+    targets: Annotated[
+        list[Path], typer.Argument(help="Spec files, or compiled directories (compile's output).")
+    ],
     out: Annotated[
         Path | None,
         typer.Option(
-            "-o", "--out", help="Where models, plots and CSV go (default build/verify/<name>/)."
+            "-o",
+            "--out",
+            help="Where plots, CSV and JSON go (default build/verify/<name>/; for a spec also "
+            "its models, in model/).",
         ),
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
@@ -184,8 +189,11 @@ def verify(
         bool, typer.Option("--dynamic/--no-dynamic", help="Also run the SAP simulation check.")
     ] = True,
 ) -> None:
-    """Compile, then check each balanced design in Drake: exact (momentum along the motion)
-    and dynamic (SAP simulation of the emitted plant.py). Exit 1 if any check fails."""
+    """Check designs in Drake from their files: exact (momentum along the drive and at random
+    states, every joint state closed from the SDFormat's own numbers) and dynamic (SAP
+    simulation of the emitted plant.py). A spec is compiled and its artifacts written to
+    <out>/model/ first; a compiled directory is checked as it is on disk (nothing in it is
+    written). Exit 1 if any check fails."""
     import json
 
     from compiler.emit import artifacts
@@ -198,27 +206,51 @@ def verify(
     )
     from compiler.pipeline import load_and_compile
 
-    if out is not None and len(specs) > 1:
-        typer.echo("error: -o/--out takes a single spec", err=True)
+    if out is not None and len(targets) > 1:
+        typer.echo("error: -o/--out takes a single spec or directory", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
-    results = []
-    for spec_path in specs:  # every spec is compiled (and its errors reported) first
-        result = _guard(lambda p=spec_path: load_and_compile(str(p)))  # type: ignore[misc]
+    jobs: list[tuple[Path, Any, Path]] = []  # (models directory, compile result, report dir)
+    compiled_specs: list[tuple[Path, Any]] = []
+    for target in targets:  # every spec is compiled (and its errors reported) first
+        if target.is_dir():
+            from compiler.verify.plan import load_plan
+
+            plan = _guard(lambda t=target: load_plan(t))  # type: ignore[misc]
+            report_dir = out or Path("build") / "verify" / plan.name
+            if report_dir.resolve().is_relative_to(target.resolve()):
+                typer.echo(
+                    f"error: {_p(report_dir)}: inside the verified directory {_p(target)}, "
+                    "which verify never writes into; choose another -o",
+                    err=True,
+                )
+                raise typer.Exit(EXIT_BAD_INPUT)
+            jobs.append((target, None, report_dir))
+            continue
+        result = _guard(lambda p=target: load_and_compile(str(p)))  # type: ignore[misc]
         files = _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
-        results.append((spec_path, result, files))
-        _distinct_names([(p, r.spec) for p, r, _ in results])
-    outs = [out or Path("build") / "verify" / r.spec.name for _, r, _ in results]
-    for out_dir in outs:  # every output is checked before the first is written
+        out_dir = out or Path("build") / "verify" / result.spec.name
+        jobs.append((out_dir / "model", (result, files), out_dir))
+        compiled_specs.append((target, result.spec))
+        _distinct_names(compiled_specs)
+    for _, _, out_dir in jobs:  # every output is checked before the first is written
         _guard(lambda d=out_dir: check_replaceable(d))  # type: ignore[misc]
-    from compiler.verify.report import verify as run_verify
+    from compiler.verify.report import VerificationError, verify_directory
 
     reports = []
-    for (_, result, files), out_dir in zip(results, outs, strict=True):
+    for models_at, compiled, out_dir in jobs:
         _guard(lambda d=out_dir: claim_directory(d, "balance verify"))  # type: ignore[misc]
         try:
-            model = manifest_text("balance verify", files)
-            _guard(lambda d=out_dir, f=files, m=model: write_atomically(d / "model", f, m))  # type: ignore[misc]
-            report = run_verify(result, out_dir, dynamic=dynamic)
+            if compiled is not None:
+                model = manifest_text("balance verify", compiled[1])
+                _guard(lambda d=models_at, f=compiled[1], m=model: write_atomically(d, f, m))  # type: ignore[misc]
+            report = _guard(
+                lambda d=models_at, o=out_dir, c=compiled: verify_directory(  # type: ignore[misc]
+                    d, o, compiled=None if c is None else c[0], dynamic=dynamic
+                )
+            )
+        except VerificationError as e:
+            typer.echo(f"FAIL: {_p(e)}", err=True)
+            raise typer.Exit(EXIT_FAILED) from None
         finally:
             finish_claim(out_dir, "balance verify")
         reports.append(report)

@@ -354,3 +354,30 @@ def stale_files(out_dir: Path, files: Mapping[str, str]) -> list[str]:
                 f"{json.dumps(p.name, ensure_ascii=True)} ({what} not produced by compile)"
             )
     return stale
+
+
+def write_report_file(path: Path, data: str | bytes) -> None:
+    """One file of a report directory (`balance verify`'s CSV, PNG, JSON, in a directory
+    claimed with `claim_directory`), written whole: to a temporary sibling, then renamed
+    over `path`. Write failures are `OutputError`s naming `path`."""
+    raw = data.encode("utf-8") if isinstance(data, str) else data
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}{_TMP}", dir=path.parent)
+    except OSError as e:
+        raise write_error(e, path) from None
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(raw)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except OSError as e:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise write_error(e, path) from None
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise

@@ -140,14 +140,15 @@ def test_zero_joint_positions_are_the_assembled_configuration(build) -> None:  #
         fb = plant.GetBodyByName(j.body_b, instance).body_frame()
         wa = plant.CalcPointsPositions(ctx, fa, np.array([[pa[0]], [pa[1]], [0.0]]), world)
         wb = plant.CalcPointsPositions(ctx, fb, np.array([[pb[0]], [pb[1]], [0.0]]), world)
-        assert np.linalg.norm(wa - wb) < 1e-12
-    # The SDFormat numbers carry 12 significant digits (the `num` filter).
+        assert np.linalg.norm(wa - wb) < 1e-15
+    # The SDFormat numbers are the compiler's doubles (the `num` and `pos` filters): what
+    # is left is the round-off of Drake's pose composition.
     for b in mech.moving_bodies:
         x = plant.GetBodyByName(b.name, instance).EvalPoseInWorld(ctx)
         bm = motion0[b.name]
-        assert abs(complex(*x.translation()[:2]) - bm.origin[0]) < 1e-12
+        assert abs(complex(*x.translation()[:2]) - bm.origin[0]) < 1e-15
         yaw = math.atan2(x.rotation().matrix()[1, 0], x.rotation().matrix()[0, 0])
-        assert abs(np.angle(np.exp(1j * (yaw - bm.angle[0])))) < 1e-11
+        assert abs(np.angle(np.exp(1j * (yaw - bm.angle[0])))) < 1e-15
 
 
 @pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())
@@ -273,6 +274,8 @@ def test_verify_modules_do_not_import_pydrake() -> None:
         "import sys\n"
         "import compiler.emit.sdf, compiler.emit.plant\n"
         "import compiler.verify.momentum, compiler.verify.dynamic, compiler.verify.report\n"
+        "import compiler.verify.closure, compiler.verify.file_check, compiler.verify.compare\n"
+        "import compiler.verify.random_states, compiler.verify.figures, compiler.cli\n"
         "assert 'pydrake' not in sys.modules, 'pydrake imported'\n"
     )
     env = dict(os.environ)
@@ -409,7 +412,7 @@ def test_inclined_guides_balance_in_drake(spec: str, old: str, new: str, tmp_pat
 
 @pytest.mark.parametrize("spec", ["fourbar_force", "fourbar_rrr"])
 def test_a_mechanism_far_from_the_origin_verifies_as_tightly(spec: str, tmp_path: Path) -> None:
-    """The ground pivots 50 m from the spec's origin: SDFormat coordinates keep 1e-12 m
+    """The ground pivots 50 m from the spec's origin: SDFormat coordinates are exact doubles
     (12 significant digits alone left loop gaps of 3e-11 m at 11 m and failed the 1e-9
     torque check; found by test_robustness)."""
     from compiler.pipeline import load_and_compile
@@ -423,7 +426,9 @@ def test_a_mechanism_far_from_the_origin_verifies_as_tightly(spec: str, tmp_path
     report = verify(result, tmp_path / "verify", dynamic=False)
     assert report.passed, report.table()
     chk = report.exact["balanced"]
-    assert chk.loop_gap < 1e-11 and chk.pose_difference < 1e-11
+    assert chk.assembly_residual < 1e-11 and chk.closed.residual < 1e-11
+    assert report.compared is not None
+    assert report.compared["balanced"].point_difference < 1e-11
 
 
 def test_pd_gains_that_would_overflow_are_a_design_error() -> None:

@@ -111,7 +111,8 @@ def initial_state(mech: Mechanism) -> tuple[tuple[str, float, float], ...]:
     """(joint, position, velocity) of every moving joint of the model (tree joints, then
     disc axles) at the start of the simulation (crank at `warmup_angle`), from the
     kinematics engine: positions are relative to the model's zero configuration (angle0),
-    12 significant digits as the SDFormat numbers."""
+    12 significant digits (the SAP run does not resolve finer; the SDFormat numbers
+    themselves are exact doubles)."""
     states = joint_states(mech, solve(mech, warmup_angle(mech)))
     return tuple(
         (name, rounded(float(st.q[0]), 12), rounded(float(st.v[0]), 12))
