@@ -4,13 +4,21 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, cast, overload
 
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.passes.assembly import AssemblyPass
 from compiler.passes.base import Pass, State
 from compiler.passes.topology import TopologyPass
+from compiler.ir.claims import Claim
+from compiler.ir.multibody import MultibodySystem
+from compiler.passes.arm_state import ArmState
+from compiler.spec.arm_config import LoadedArmSpec
 from compiler.spec.config import LoadedSpec
+
+if TYPE_CHECKING:
+    from compiler.passes.arm_state import ArmPass
 
 
 @dataclass(frozen=True)
@@ -21,11 +29,40 @@ class CompileResult:
     derivation: Derivation
 
 
+@dataclass(frozen=True)
+class ArmCompileResult:
+    """A serial arm's design: every pass's record (compiler.ir.arm_design) and the two
+    multibody systems the emitters print."""
+
+    spec: LoadedArmSpec
+    state: ArmState
+    original: MultibodySystem
+    balanced: MultibodySystem
+    claims: tuple[Claim, ...]
+
+
+AnyResult = CompileResult | ArmCompileResult
+
+
 def strategy_passes(spec: LoadedSpec) -> tuple[Pass, ...]:
     """The synthesis passes of the spec's balancing strategy (compiler/passes/registry.py)."""
     from compiler.passes.registry import strategy
 
-    return strategy(spec.balance.strategy).passes()
+    return cast(tuple[Pass, ...], strategy(spec.balance.strategy).passes())
+
+
+def compile_arm(spec: LoadedArmSpec) -> ArmCompileResult:
+    """The serial-arm passes of the spec's strategy, in order (each checks its inputs)."""
+    from compiler.passes.registry import strategy
+
+    strat = strategy(spec.strategy)
+    state = ArmState(spec=spec)
+    for p in cast(tuple["ArmPass", ...], strat.passes()):
+        state = p.apply(state)
+    assert state.design is not None
+    return ArmCompileResult(
+        spec, state, state.design.original, state.design.balanced, strat.claims
+    )
 
 
 def passes(spec: LoadedSpec) -> tuple[Pass, ...]:
@@ -45,16 +82,26 @@ def run(spec: LoadedSpec, dump_after: Callable[[str, State], None] | None = None
     return state
 
 
-def compile_spec(spec: LoadedSpec) -> CompileResult:
+@overload
+def compile_spec(spec: LoadedSpec) -> CompileResult: ...
+@overload
+def compile_spec(spec: LoadedArmSpec) -> ArmCompileResult: ...
+@overload
+def compile_spec(spec: LoadedSpec | LoadedArmSpec) -> AnyResult: ...
+
+
+def compile_spec(spec: LoadedSpec | LoadedArmSpec) -> AnyResult:
     from compiler.passes.registry import strategy
 
+    if isinstance(spec, LoadedArmSpec):
+        return compile_arm(spec)
     state = run(spec)
     assert state.original is not None and state.derivation is not None
     derivation = replace(state.derivation, claims=strategy(spec.balance.strategy).claims)
     return CompileResult(spec, state.original, state.mechanism, derivation)
 
 
-def load_and_compile(path: str) -> CompileResult:
+def load_and_compile(path: str) -> AnyResult:
     from compiler.spec.loader import load_spec
 
     return compile_spec(load_spec(path))

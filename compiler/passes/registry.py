@@ -8,16 +8,21 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from compiler.ir.claims import SHAKING_FORCE, SHAKING_MOMENT, Claim
+from compiler.ir.claims import DECOUPLED_DYNAMICS, SHAKING_FORCE, SHAKING_MOMENT, Claim
 from compiler.passes.base import Pass
+
+if TYPE_CHECKING:
+    from compiler.passes.arm_state import ArmPass
 
 
 @dataclass(frozen=True)
 class Strategy:
     name: str
     claims: tuple[Claim, ...]
-    passes: Callable[[], tuple[Pass, ...]]  # imported lazily: sympy-heavy modules
+    # imported lazily (sympy-heavy modules); serial-arm strategies run on the arm state
+    passes: Callable[[], tuple[Pass, ...]] | Callable[[], tuple[ArmPass, ...]]
     summary: str
 
 
@@ -38,6 +43,22 @@ def _assur() -> tuple[Pass, ...]:
     from compiler.passes.counterweights import CounterweightBalancing
 
     return (AssurGroupInsertion(), CounterweightBalancing(), MomentBalancing())
+
+
+def _decoupled() -> tuple[ArmPass, ...]:
+    from compiler.passes.arm_model import ArmModelPass
+    from compiler.passes.arm_realise import ArmRealisationPass
+    from compiler.passes.decoupling import DecouplingPass
+    from compiler.passes.disc_coupling import DiscCouplingPass
+    from compiler.passes.static_balancing import StaticBalancingPass
+
+    return (
+        ArmModelPass(),
+        StaticBalancingPass(),
+        DiscCouplingPass(),
+        DecouplingPass(),
+        ArmRealisationPass(),
+    )
 
 
 STRATEGIES: dict[str, Strategy] = {
@@ -66,6 +87,12 @@ STRATEGIES: dict[str, Strategy] = {
             (SHAKING_FORCE, SHAKING_MOMENT),
             _assur,
             "shaking force and moment balancing by an added RRP group",
+        ),
+        Strategy(
+            "decoupled-dynamics",
+            (DECOUPLED_DYNAMICS,),
+            _decoupled,
+            "serial arm: counterweights and counter-rotating discs make tau_i = k_i q_i''",
         ),
     )
 }

@@ -22,7 +22,7 @@ from __future__ import annotations
 import json
 import math
 import re
-from typing import Any, Final, Literal, get_args, get_origin
+from typing import TYPE_CHECKING, Any, Final, Literal, Union, get_args, get_origin
 
 import yaml
 from pydantic import ValidationError
@@ -45,14 +45,22 @@ from compiler.spec.model import (
     AssurRRPBalance,
     AssurRRRBalance,
     BodySpec,
+    DecoupledBalance,
     GivenCounterweightSpec,
+    PlanarLinkage,
     PrismaticJoint,
     RRRGroupSpec,
+    SerialArmSpec,
     SpecV1,
     allowed_keys,
     walk_loc,
 )
 from compiler.spec.units import show
+
+if TYPE_CHECKING:
+    from compiler.spec.arm_config import LoadedArmSpec
+
+AnySpec = Union[LoadedSpec, "LoadedArmSpec"]
 
 __all__ = ["load_spec", "load_text", "field_path"]
 
@@ -294,7 +302,8 @@ def _translate(err: Any) -> tuple[tuple[int | str, ...], str]:
     path, tp = walk_loc(loc)
     if kind == "spec":
         sub = ctx.get("field")
-        return (path + (sub,) if sub else path), str(ctx.get("message", "invalid value"))
+        sub_path = tuple(str(sub).split(".")) if sub else ()
+        return path + sub_path, str(ctx.get("message", "invalid value"))
     if kind == "missing":
         return path, "required field missing"
     if kind == "extra_forbidden":
@@ -372,6 +381,7 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
         diags.append(diagnostic(file, smap, fld, message))
 
     mech = spec.mechanism
+    assert isinstance(mech, PlanarLinkage) and not isinstance(spec.balance, DecoupledBalance)
     bodies: dict[str, Any] = {GROUND: mech.bodies.ground, **mech.bodies.moving()}
     for jname, joint in mech.joints.items():
         base = f"mechanism.joints.{jname}.connects"
@@ -498,6 +508,7 @@ def _lower(
     spec: SpecV1, raw: dict[str, Any], file: str, smap: dict[str, tuple[int, int]]
 ) -> LoadedSpec:
     mech = spec.mechanism
+    assert isinstance(mech, PlanarLinkage) and not isinstance(spec.balance, DecoupledBalance)
     moving = mech.bodies.moving()
     ground = Body(
         GROUND,
@@ -625,7 +636,7 @@ def _sorted(diags: list[Diagnostic]) -> list[Diagnostic]:
     return sorted(diags, key=lambda d: (d.line, d.column))
 
 
-def load_text(text: str, path: str) -> LoadedSpec:
+def load_text(text: str, path: str) -> AnySpec:
     """Load a spec from its text; `path` names it in diagnostics. Raises `SpecError`
     (all problems found, one diagnostic each) and nothing else on a bad spec."""
     data, walker = _parse(text, path)
@@ -633,13 +644,20 @@ def load_text(text: str, path: str) -> LoadedSpec:
     diags = walker.diags + diags
     if diags or spec is None:
         raise SpecError(_sorted(diags) or [Diagnostic(path, 1, 1, "", "invalid spec")])
+    if isinstance(spec.mechanism, SerialArmSpec):
+        from compiler.spec.arm_loader import check_arm, lower_arm
+
+        problems = check_arm(spec, path, walker.smap)
+        if problems:
+            raise SpecError(_sorted(problems))
+        return lower_arm(spec, data, path, walker.smap)
     problems = _check(spec, path, walker.smap)
     if problems:
         raise SpecError(_sorted(problems))
     return _lower(spec, data, path, walker.smap)
 
 
-def load_spec(path: str) -> LoadedSpec:
+def load_spec(path: str) -> AnySpec:
     """Load the spec file at `path` (UTF-8)."""
     try:
         with open(path, encoding="utf-8") as f:

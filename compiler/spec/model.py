@@ -370,8 +370,11 @@ class PlanarLinkage(SpecModel):
     input: InputSpec = Field(description="the driven joint and its motion")
 
 
-# One member today; later `PlanarLinkage | PlanarParallel | SerialArm`.
-MechanismSpec = Annotated[PlanarLinkage, Field(discriminator="kind")]
+# The serial-arm members live in their own module (it imports this one's building blocks,
+# so it is imported here, after them; import it through this module).
+from compiler.spec.arm_model import DecoupledBalance, SerialArmSpec  # noqa: E402
+
+MechanismSpec = Annotated[PlanarLinkage | SerialArmSpec, Field(discriminator="kind")]
 
 
 # ---- balance -----------------------------------------------------------------------------
@@ -577,7 +580,7 @@ class AssurRRPBalance(_AssurBalance):
 
 
 BalanceSpec = Annotated[
-    CounterweightBalance | AssurRRRBalance | AssurRRPBalance | GivenBalance,
+    CounterweightBalance | AssurRRRBalance | AssurRRPBalance | GivenBalance | DecoupledBalance,
     Field(discriminator="strategy"),
 ]
 
@@ -605,6 +608,16 @@ class TolerancesSpec(SpecModel):
     )
 
 
+class StepSpec(SpecModel):
+    """plant.py of a serial arm: a step of `size` in `joint`'s set point at t = 0."""
+
+    joint: Name = Field(description="the stepped joint")
+    size: Annotated[float, Quantity(None, nonzero=True)] = Field(
+        description="step of the set point, rad (revolute) or m (prismatic), nonzero"
+    )
+    duration: PositiveTime = Field(default=2.0, description=describe("simulated time", "time"))
+
+
 class VerifySpec(SpecModel):
     cycles: Annotated[int, Field(ge=1, le=100)] = Field(
         default=1, description="crank turns simulated in the dynamic check, 1 to 100"
@@ -617,6 +630,16 @@ class VerifySpec(SpecModel):
     tolerances: TolerancesSpec = Field(
         default_factory=TolerancesSpec, description="pass/fail thresholds of the checks"
     )
+    # serial arms only (the linkage settings above do not apply to them)
+    seed: Annotated[int | None, NotNull(), Field(ge=0, le=2**31 - 1)] = Field(
+        default=None, description="serial arms: seed of the random states (default 0)"
+    )
+    step: Annotated[StepSpec | None, NotNull()] = Field(
+        default=None, description="serial arms: the step plant.py applies to one joint"
+    )
+
+
+ARM_VERIFY_FIELDS = ("samples", "seed", "step")
 
 
 # ---- the file ------------------------------------------------------------------------------
@@ -637,6 +660,32 @@ class SpecV1(SpecModel):
     verify: VerifySpec = Field(
         default_factory=VerifySpec, description="settings of the checks of the result"
     )
+
+    @model_validator(mode="after")
+    def _kinds_agree(self) -> SpecV1:
+        arm = isinstance(self.mechanism, SerialArmSpec)
+        if arm != isinstance(self.balance, DecoupledBalance):
+            if arm:
+                raise spec_error(
+                    "a serial-arm mechanism is balanced by strategy decoupled-dynamics",
+                    "balance.strategy",
+                )
+            raise spec_error(
+                "strategy decoupled-dynamics balances a serial-arm mechanism",
+                "balance.strategy",
+            )
+        given = self.verify.model_fields_set
+        wrong = sorted(given - set(ARM_VERIFY_FIELDS)) if arm else sorted(
+            given & {"seed", "step"}
+        )
+        if wrong:
+            what = "a serial arm's" if arm else "a linkage's"
+            raise spec_error(
+                f"{wrong[0]} is not a setting of {what} checks (serial arms: "
+                f"{', '.join(ARM_VERIFY_FIELDS)})",
+                f"verify.{wrong[0]}",
+            )
+        return self
 
 
 # ---- type walking (for messages) -----------------------------------------------------------

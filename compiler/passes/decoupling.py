@@ -1,0 +1,213 @@
+"""Pass: the decoupling conditions (eqs. 26, 37, 48) and the constants k_i (28, 39, 50).
+
+M' must be diagonal and constant: every coefficient of an off-diagonal entry, and every
+non-constant coefficient of a diagonal one, must vanish (then v' = C^T v, the Christoffel
+form of M', vanishes too). The constant off-diagonal coefficients are linear in the gear
+ratios the spec leaves open: they are solved for them (the ratios that make M' diagonal).
+What remains is a set of conditions on the inertias (e.g. J_x = J_y of a link), linear in
+them; each is solved for one principal inertia, J_x before J_y before J_z (the paper's
+choice: the longitudinal DH x axis is the one a designer can thicken), and reported as a
+design requirement with a practicality judgement. The required values are applied to the
+design (the link's or disc's tensor), after checking that a mass distribution has them
+(the triangle inequality of principal moments). Then tau_i = k_i q_i'' with k_i the
+constant diagonal of M'.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+import sympy as sp
+
+from compiler.errors import DesignError, diagnostic
+from compiler.ir.arm_design import Decoupling, Practicality, Requirement, SymbolicArm
+from compiler.passes.arm_state import ArmState
+from compiler.symbolic.coefficients import clean, is_constant_key
+
+_MET = 1e-9  # relative: a requirement the design already meets
+_PRACTICAL = 2.0  # a required inertia within this factor of the design's is practical
+_ORDER = ("inertia.ixx", "inertia.iyy", "inertia.izz")
+
+
+def _numer(e: sp.Expr) -> sp.Expr:
+    return sp.expand(sp.numer(clean(e)))
+
+
+def _error(state: ArmState, field: str, message: str) -> DesignError:
+    return DesignError([diagnostic(state.spec.path, state.spec.source_map, field, message)])
+
+
+def _pick_unknowns(
+    eqs: list[sp.Expr], candidates: list[sp.Symbol], values: dict[sp.Symbol, float]
+) -> list[sp.Symbol]:
+    """Candidates (in preference order) whose columns of the conditions' Jacobian are
+    independent at the design's numbers: as many as the conditions' rank."""
+    present = [c for c in candidates if any(e.has(c) for e in eqs)]
+    if not present:
+        return []
+    jac = sp.Matrix(eqs).jacobian(present)
+    num = np.array(jac.xreplace(values).evalf(), dtype=float)
+    full = np.linalg.matrix_rank(num, tol=1e-9 * max(1.0, float(np.max(np.abs(num)))))
+    chosen: list[int] = []
+    for i in range(len(present)):
+        trial = chosen + [i]
+        sub = num[:, trial]
+        if np.linalg.matrix_rank(sub, tol=1e-9 * max(1.0, float(np.max(np.abs(sub))))) == len(
+            trial
+        ):
+            chosen = trial
+        if len(chosen) == full:
+            break
+    return [present[i] for i in chosen]
+
+
+def _judge(model: SymbolicArm, sym: sp.Symbol, given: float, required: float) -> tuple[
+    Practicality, str
+]:
+    info = model.info(sym)
+    axis = info.field[-1]
+    if abs(required - given) <= _MET * max(abs(given), abs(required), 1e-300):
+        return "met", f"{info.body}: J_{axis} as designed already meets it"
+    factor = required / given if given > 0 else float("inf")
+    is_disc = info.body in {d for d in _disc_names(model)}
+    if is_disc and axis in "xy":
+        return (
+            "practical",
+            f"{info.body}: a disc symmetric about its axle has equal transverse inertias "
+            f"(J_{axis} {given:.6g} -> {required:.6g} kg m^2)",
+        )
+    if 1 / _PRACTICAL <= factor <= _PRACTICAL:
+        return (
+            "practical",
+            f"{info.body}: J_{axis} {given:.6g} -> {required:.6g} kg m^2 ({factor:.3g}x)",
+        )
+    longitudinal = " about its longitudinal DH x axis (a bar is thin about it)" * (axis == "x")
+    return (
+        "impractical",
+        f"{info.body}: J_{axis}{longitudinal} must become {factor:.3g}x its value "
+        f"({given:.6g} -> {required:.6g} kg m^2): a cross-section comparable to the link's "
+        "length, not practical for an industrial arm",
+    )
+
+
+def _disc_names(model: SymbolicArm) -> list[str]:
+    return [s.body for s in model.symbols if s.field == "inertia.izz" and s.meaning.startswith(
+        "axial")]
+
+
+@dataclass(frozen=True)
+class DecouplingPass:
+    name: str = "decoupling"
+
+    def apply(self, state: ArmState) -> ArmState:
+        t0 = time.perf_counter()
+        model = state.need_model()
+        statics = state.need_statics()
+        coupled = state.need_coupled()
+        arm = state.spec.arm
+        n = len(arm.links)
+        eqs: list[sp.Expr] = []
+        for a in range(n):
+            for b in range(a, n):
+                for key, e in coupled.mass[a][b].items():
+                    if a != b or not is_constant_key(key):
+                        eqs.append(_numer(e))
+        eqs = [e for e in eqs if e != 0]
+        rsyms = set(coupled.ratios.values())
+        ratio_eqs = [e for e in eqs if e.free_symbols & rsyms]
+        ratio_sol: dict[sp.Symbol, sp.Expr] = {}
+        if rsyms:
+            sols = sp.solve(ratio_eqs, sorted(rsyms, key=str), dict=True) if ratio_eqs else []
+            if not sols:
+                disc = next(iter(coupled.ratios))
+                raise _error(
+                    state,
+                    f"mechanism.discs.{disc}.drive.ratio",
+                    "no gear ratio makes the coupled mass matrix M' = C^T M C diagonal "
+                    "(the discs cannot cancel the inertia coupling); give the ratio or "
+                    "change the discs' inertias",
+                )
+            ratio_sol = {k: clean(v) for k, v in sols[0].items()}
+            for disc, s in coupled.ratios.items():
+                if s not in ratio_sol:
+                    raise _error(
+                        state,
+                        f"mechanism.discs.{disc}.drive.ratio",
+                        "the decoupling conditions do not fix this ratio: give it",
+                    )
+        rest = [_numer(e.xreplace(ratio_sol)) for e in eqs]
+        rest = [e for e in rest if e != 0]
+        values = dict(statics.values)
+        candidates = [s.symbol for f in _ORDER for s in model.symbols if s.field == f]
+        chosen = _pick_unknowns(rest, candidates, values)
+        req_sol: dict[sp.Symbol, sp.Expr] = {}
+        if rest:
+            sols = sp.solve(rest, chosen, dict=True) if chosen else []
+            if not sols:
+                raise _error(
+                    state,
+                    "mechanism.discs",
+                    "the conditions for v' = 0 cannot be met by the links' and discs' "
+                    "inertias: " + "; ".join(f"{sp.sstr(e)} = 0" for e in rest[:3]),
+                )
+            req_sol = {k: clean(v) for k, v in sols[0].items()}
+        requirements = []
+        for sym in chosen:
+            value = req_sol[sym]
+            given = values[sym]
+            required = float(value.xreplace(values))
+            practicality, judgement = _judge(model, sym, given, required)
+            requirements.append(
+                Requirement(sym - value, sym, value, given, required, practicality, judgement)
+            )
+        for r in requirements:
+            values[r.symbol] = r.required
+        self._check_physical(state, model, values)
+        ratios = {d: clean(ratio_sol[s].xreplace(req_sol)) for d, s in coupled.ratios.items()}
+        ratio_values = {d: float(e.xreplace(values)) for d, e in ratios.items()}
+        for d, s in coupled.ratios.items():
+            values[s] = ratio_values[d]
+        k = tuple(
+            clean(coupled.mass[i][i].get((0,) * len(model.kin), sp.Integer(0)).xreplace(
+                ratio_sol).xreplace(req_sol))
+            for i in range(n)
+        )
+        k_values = tuple(float(e.xreplace(values)) for e in k)
+        loads = tuple(
+            float(coupled.gravity[i].get((0,) * len(model.kin), sp.Integer(0)).xreplace(values))
+            for i in range(n)
+        )
+        dec = Decoupling(
+            ratio_equations=tuple(ratio_eqs),
+            ratios=ratios,
+            ratio_values=ratio_values,
+            requirements=tuple(requirements),
+            k=k,
+            k_values=k_values,
+            loads=loads,
+            values=values,
+        )
+        seconds = {**state.seconds, self.name: time.perf_counter() - t0}
+        return replace(state, decoupling=dec, seconds=seconds)
+
+    def _check_physical(
+        self, state: ArmState, model: SymbolicArm, values: dict[sp.Symbol, float]
+    ) -> None:
+        for body in dict.fromkeys(s.body for s in model.symbols):
+            j = [values[model.symbol(body, f)] for f in _ORDER]
+            for i, axis in enumerate("xyz"):
+                others = sum(j) - j[i]
+                if j[i] <= 0 or j[i] > others * (1 + 1e-12):
+                    where = "links" if body in state.spec.arm.joints or any(
+                        lk.name == body for lk in state.spec.arm.links) else "discs"
+                    raise _error(
+                        state,
+                        f"mechanism.{where}.{body}.inertia",
+                        f"the decoupling requires J_{axis} = {j[i]:.6g} kg m^2 of {body} "
+                        f"(with J = {', '.join(f'{v:.6g}' for v in j)}): no mass "
+                        "distribution has it (each principal inertia must be positive and "
+                        "at most the sum of the other two); raise the other inertias of "
+                        f"{body} or change the masses and lengths",
+                    )

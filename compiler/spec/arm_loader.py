@@ -1,0 +1,158 @@
+"""Stages 3 and 4 of the loader for a `serial-arm` spec: references, then the arm IR.
+
+References: a disc's carrier is a link; a belt names a joint; a gear names another disc;
+gears form no cycle; a counterweight names a link; the stepped joint is a joint; every
+name (links, joints, discs and what the compiler generates from them: counterweight
+links and welds, disc axles) is distinct and not reserved in SDFormat. Gravity and a
+disc's axis must not be the zero vector.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from compiler.errors import Diagnostic, diagnostic
+from compiler.ir import names
+from compiler.ir.arm import ArmLink, CounterweightSpec, Disc, SerialArm
+from compiler.spec.arm_config import ArmVerifyConfig, LoadedArmSpec
+from compiler.spec.arm_model import BeltDrive, DecoupledBalance, SerialArmSpec
+from compiler.spec.model import SpecV1
+from compiler.spec.units import show
+
+
+def check_arm(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Diagnostic]:
+    diags: list[Diagnostic] = []
+
+    def err(fld: str, message: str) -> None:
+        diags.append(diagnostic(file, smap, fld, message))
+
+    arm = spec.mechanism
+    assert isinstance(arm, SerialArmSpec) and isinstance(spec.balance, DecoupledBalance)
+    links = list(arm.links)
+    joints = {lk.joint.name: n for n, lk in arm.links.items()}
+    taken: dict[str, str] = {}
+
+    def claim(name: str, fld: str) -> None:
+        if names.is_reserved(name):
+            err(fld, f"{show(name)} is reserved in SDFormat ({names.RESERVED_RULE})")
+        elif name in taken:
+            err(fld, f"{show(name)} is already the name of {taken[name]}: names must differ")
+        else:
+            taken[name] = fld
+
+    for n, lk in arm.links.items():
+        claim(n, f"mechanism.links.{n}")
+    for n, lk in arm.links.items():
+        claim(lk.joint.name, f"mechanism.links.{n}.joint.name")
+    for n in arm.discs:
+        claim(n, f"mechanism.discs.{n}")
+        claim(names.disc_axle(n), f"mechanism.discs.{n}")
+    for n in spec.balance.counterweights:
+        cw = names.counterweight_link(n)
+        claim(cw, f"balance.counterweights.{n}")
+        claim(names.counterweight_weld(cw), f"balance.counterweights.{n}")
+    if not any(arm.gravity):
+        err("mechanism.gravity", "gravity must not be the zero vector (give the base frame's g)")
+    for n, d in arm.discs.items():
+        base = f"mechanism.discs.{n}"
+        if d.carrier not in arm.links:
+            err(f"{base}.carrier", f"unknown link {show(d.carrier)} (links: {', '.join(links)})")
+        if not any(d.axis):
+            err(f"{base}.axis", "the axle direction must not be the zero vector")
+        if isinstance(d.drive, BeltDrive):
+            if d.drive.belt not in joints:
+                err(
+                    f"{base}.drive.belt",
+                    f"unknown joint {show(d.drive.belt)} (joints: {', '.join(joints)})",
+                )
+        elif d.drive.gear not in arm.discs or d.drive.gear == n:
+            others = ", ".join(x for x in arm.discs if x != n) or "none"
+            err(f"{base}.drive.gear", f"unknown disc {show(d.drive.gear)} (other discs: {others})")
+    for n, d in arm.discs.items():  # gear chains end at a belt
+        seen, cur = {n}, d
+        while not isinstance(cur.drive, BeltDrive) and cur.drive.gear in arm.discs:
+            if cur.drive.gear in seen:
+                err(f"mechanism.discs.{n}.drive.gear", "gears form a cycle: one must be a belt")
+                break
+            seen.add(cur.drive.gear)
+            cur = arm.discs[cur.drive.gear]
+    for n in spec.balance.counterweights:
+        if n not in arm.links:
+            err(f"balance.counterweights.{n}", f"unknown link {show(n)} (links: {', '.join(links)})")
+    step = spec.verify.step
+    if step is not None and step.joint not in joints:
+        err("verify.step.joint", f"unknown joint {show(step.joint)} (joints: {', '.join(joints)})")
+    return diags
+
+
+def _unit(v: list[float]) -> tuple[float, float, float]:
+    n = math.sqrt(sum(x * x for x in v))
+    return (v[0] / n, v[1] / n, v[2] / n)
+
+
+def _v3(v: list[float]) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+def lower_arm(
+    spec: SpecV1, raw: dict[str, Any], file: str, smap: dict[str, tuple[int, int]]
+) -> LoadedArmSpec:
+    arm = spec.mechanism
+    balance = spec.balance
+    assert isinstance(arm, SerialArmSpec) and isinstance(balance, DecoupledBalance)
+    links = tuple(
+        ArmLink(
+            name=n,
+            joint=lk.joint.name,
+            kind=lk.joint.type,
+            a=lk.dh.a,
+            alpha=lk.dh.alpha,
+            d=lk.dh.d,
+            theta=lk.dh.theta,
+            mass=lk.mass,
+            com=_v3(lk.com),
+            moments=(lk.inertia.Jx, lk.inertia.Jy, lk.inertia.Jz),
+            effort_limit=lk.joint.effort_limit,
+        )
+        for n, lk in arm.links.items()
+    )
+    discs = []
+    for n, d in arm.discs.items():
+        jz = d.inertia.Jz
+        jx = d.inertia.Jx if d.inertia.Jx is not None else jz / 2
+        jy = d.inertia.Jy if d.inertia.Jy is not None else jz / 2
+        belt = d.drive.belt if isinstance(d.drive, BeltDrive) else None
+        gear = None if isinstance(d.drive, BeltDrive) else d.drive.gear
+        ratio = None
+        if not isinstance(d.drive, BeltDrive) and d.drive.ratio != "solve":
+            ratio = float(d.drive.ratio)
+        discs.append(
+            Disc(n, d.carrier, _v3(d.position), _unit(d.axis), d.mass, (jx, jy, jz), belt, gear,
+                 ratio)
+        )
+    cws = tuple(
+        CounterweightSpec(n, c.mass, c.radius) for n, c in balance.counterweights.items()
+    )
+    ir = SerialArm(spec.name, links, tuple(discs), cws, _v3(arm.gravity), file, smap)
+    joints = [lk.joint for lk in links]
+    v = spec.verify
+    step = v.step
+    config = ArmVerifyConfig(
+        samples=v.samples if "samples" in v.model_fields_set else 200,
+        seed=v.seed or 0,
+        step_joint=joints.index(step.joint) if step is not None else 0,
+        step=step.size if step is not None else 0.2,
+        duration=step.duration if step is not None else 2.0,
+    )
+    data = spec.model_dump(mode="python", exclude_none=True)
+    return LoadedArmSpec(
+        path=file,
+        name=spec.name,
+        description=spec.description,
+        arm=ir,
+        strategy=balance.strategy,
+        verify=config,
+        source_map=smap,
+        inputs=data,
+    )
