@@ -6,14 +6,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, cast, overload
 
+from compiler.ir.claims import Claim
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
+from compiler.ir.multibody import MultibodySystem
+from compiler.passes.arm_state import ArmState
 from compiler.passes.assembly import AssemblyPass
 from compiler.passes.base import Pass, State
 from compiler.passes.topology import TopologyPass
-from compiler.ir.claims import Claim
-from compiler.ir.multibody import MultibodySystem
-from compiler.passes.arm_state import ArmState
 from compiler.spec.arm_config import LoadedArmSpec
 from compiler.spec.config import LoadedSpec
 
@@ -60,9 +60,7 @@ def compile_arm(spec: LoadedArmSpec) -> ArmCompileResult:
     for p in cast(tuple["ArmPass", ...], strat.passes()):
         state = p.apply(state)
     assert state.design is not None
-    return ArmCompileResult(
-        spec, state, state.design.original, state.design.balanced, strat.claims
-    )
+    return ArmCompileResult(spec, state, state.design.original, state.design.balanced, strat.claims)
 
 
 def passes(spec: LoadedSpec) -> tuple[Pass, ...]:

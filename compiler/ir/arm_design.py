@@ -71,10 +71,7 @@ class StaticBalance:
     solution: dict[sp.Symbol, sp.Expr]  # centre-of-mass coordinates of the lumped links
     free: tuple[sp.Symbol, ...]  # coordinates g does not fix (kept as specified)
     loads: dict[str, sp.Expr]  # constant gravity load on a joint (prismatic along g)
-    com: dict[str, Vec3]  # lumped centre of mass per link, numeric
-    counterweights: tuple[PlacedCounterweightRecord, ...]
-    lumped_inertia: dict[str, Inertia]  # link + counterweights about the lumped com
-    values: dict[sp.Symbol, float]  # numeric value of every symbol after this step
+    values: dict[sp.Symbol, float]  # numbers the spec fixes: lumped masses, disc data
 
 
 @dataclass(frozen=True)
@@ -87,7 +84,7 @@ class CoupledModel:
 
 @dataclass(frozen=True)
 class Requirement:
-    """A condition left for v' = 0 (M' constant), solved for one inertia."""
+    """A condition left for v' = 0 (M' constant), solved for one principal inertia."""
 
     condition: sp.Expr  # = 0
     symbol: sp.Symbol  # the inertia it is solved for
@@ -104,6 +101,10 @@ class Decoupling:
     ratios: dict[str, sp.Expr]  # disc -> solved ratio (symbolic)
     ratio_values: dict[str, float]
     requirements: tuple[Requirement, ...]
+    com_requirements: dict[sp.Symbol, sp.Expr]  # centres of mass the inertia coupling fixes
+    com: dict[str, Vec3]  # lumped centre of mass per link, numeric
+    counterweights: tuple[PlacedCounterweightRecord, ...]
+    lumped_inertia: dict[str, Inertia]  # link + counterweights about the lumped com
     k: tuple[sp.Expr, ...]  # decoupled constants, symbolic
     k_values: tuple[float, ...]
     loads: tuple[float, ...]  # constant generalized gravity force per joint (0 mostly)

@@ -50,7 +50,7 @@ def decoupling_figures(system: MultibodySystem) -> DecouplingCheck:
         return out
 
     Mp = [
-        [reduce([(C[k, a] * C[l, b], M[k][l]) for k in rows for l in rows]) for b in range(n)]
+        [reduce([(C[k, a] * C[m, b], M[k][m]) for k in rows for m in rows]) for b in range(n)]
         for a in range(n)
     ]
     gp = [reduce([(C[k, a], g[k]) for k in rows]) for a in range(n)]
@@ -67,8 +67,12 @@ def decoupling_figures(system: MultibodySystem) -> DecouplingCheck:
     diag = tuple(split(Mp[a][a])[0] for a in range(n))
     dmin = min(abs(d) for d in diag) or 1.0
     off = max(
-        (max((abs(c) for c in Mp[a][b].terms.values()), default=0.0) for a in range(n)
-         for b in range(n) if a != b),
+        (
+            max((abs(c) for c in Mp[a][b].terms.values()), default=0.0)
+            for a in range(n)
+            for b in range(n)
+            if a != b
+        ),
         default=0.0,
     )
     variation = max(split(Mp[a][a])[1] / abs(diag[a] or 1.0) for a in range(n))
@@ -76,9 +80,7 @@ def decoupling_figures(system: MultibodySystem) -> DecouplingCheck:
         1.0e-3,
         max(float(np.linalg.norm(b.pose.position)) for b in system.bodies),
     )
-    weight = sum(b.mass for b in system.bodies) * max(
-        float(np.linalg.norm(system.gravity)), 1e-300
-    )
+    weight = sum(b.mass for b in system.bodies) * max(float(np.linalg.norm(system.gravity)), 1e-300)
     gvar = max(split(p)[1] for p in gp) / (weight * reach)
     return DecouplingCheck(off / dmin, variation, gvar, diag)
 
@@ -90,12 +92,11 @@ class ArmRealisationPass:
     def apply(self, state: ArmState) -> ArmState:
         t0 = time.perf_counter()
         model = state.need_model()
-        statics = state.need_statics()
         dec = state.need_decoupling()
         arm = state.spec.arm
         masses = {}
         for lk in arm.links:
-            lumped = statics.lumped_inertia[lk.name]
+            lumped = dec.lumped_inertia[lk.name]
             before = (lumped.ixx, lumped.iyy, lumped.izz)
             after = [dec.values[model.symbol(lk.name, f)] for f in _FIELDS]
             moments = [m + (a - b) for m, a, b in zip(lk.moments, after, before, strict=True)]
@@ -107,7 +108,7 @@ class ArmRealisationPass:
         built = replace(arm, discs=tuple(discs))
         cws = tuple(
             PlacedCounterweight(c.link, c.mass, c.position, arm.counterweight(c.link).radius)  # type: ignore[union-attr]
-            for c in statics.counterweights
+            for c in dec.counterweights
         )
         ratios = dict(dec.ratio_values)
         balanced = build_system(built, f"{arm.name}_balanced", masses, cws, ratios)

@@ -23,11 +23,16 @@ import sympy as sp
 
 from compiler.errors import DesignError, diagnostic
 from compiler.ir.arm_design import Decoupling, Practicality, Requirement, SymbolicArm
+from compiler.ir.multibody import Inertia
 from compiler.passes.arm_state import ArmState
-from compiler.symbolic.coefficients import clean, is_constant_key
+from compiler.passes.static_balancing import place_counterweights
+from compiler.symbolic.coefficients import clean, exact, is_constant_key
 
 _MET = 1e-9  # relative: a requirement the design already meets
 _PRACTICAL = 2.0  # a required inertia within this factor of the design's is practical
+# a link is slender when the radius of a solid cylinder with its J_x is at most this
+# fraction of its length (a bar 4x longer than wide)
+_SLENDER = 0.125
 _ORDER = ("inertia.ixx", "inertia.iyy", "inertia.izz")
 
 
@@ -63,9 +68,13 @@ def _pick_unknowns(
     return [present[i] for i in chosen]
 
 
-def _judge(model: SymbolicArm, sym: sp.Symbol, given: float, required: float) -> tuple[
-    Practicality, str
-]:
+def _judge(
+    model: SymbolicArm,
+    sym: sp.Symbol,
+    given: float,
+    required: float,
+    sizes: dict[str, tuple[float, float]],
+) -> tuple[Practicality, str]:
     info = model.info(sym)
     axis = info.field[-1]
     if abs(required - given) <= _MET * max(abs(given), abs(required), 1e-300):
@@ -77,6 +86,23 @@ def _judge(model: SymbolicArm, sym: sp.Symbol, given: float, required: float) ->
             "practical",
             f"{info.body}: a disc symmetric about its axle has equal transverse inertias "
             f"(J_{axis} {given:.6g} -> {required:.6g} kg m^2)",
+        )
+    link = sizes.get(info.body)
+    if axis == "x" and link is not None and link[1] > 0:
+        mass, length = link
+        radius = (2 * required / mass) ** 0.5
+        if radius > _SLENDER * length:
+            return (
+                "impractical",
+                f"{info.body}: J_x about its longitudinal DH x axis must be {required:.6g} "
+                f"kg m^2 (designed {given:.6g}): a solid cylinder of the lumped link's mass "
+                f"would need a radius of {radius:.3g} m on a link {length:.3g} m long, an "
+                "extremely large cross-section, not practical for an industrial arm",
+            )
+        return (
+            "practical",
+            f"{info.body}: J_x {given:.6g} -> {required:.6g} kg m^2 (a cross-section of "
+            f"radius {radius:.3g} m on a {length:.3g} m link)",
         )
     if 1 / _PRACTICAL <= factor <= _PRACTICAL:
         return (
@@ -92,9 +118,36 @@ def _judge(model: SymbolicArm, sym: sp.Symbol, given: float, required: float) ->
     )
 
 
+def _own_values(state: ArmState, model: SymbolicArm) -> dict[sp.Symbol, float]:
+    """The spec's own centres of mass and principal inertias of the links."""
+    out: dict[sp.Symbol, float] = {}
+    for lk in state.spec.arm.links:
+        for c, v in zip("xyz", lk.com, strict=True):
+            out[model.symbol(lk.name, f"com.{c}")] = v
+        for f, v in zip(_ORDER, lk.moments, strict=True):
+            out[model.symbol(lk.name, f)] = v
+    return out
+
+
+def _closest(
+    sols: list[dict[sp.Symbol, sp.Expr]], at: dict[sp.Symbol, float]
+) -> dict[sp.Symbol, sp.Expr]:
+    """Of several solutions, the real one nearest the design's numbers."""
+    best, dist = sols[0], float("inf")
+    for sol in sols:
+        try:
+            d = sum((complex(v.xreplace(at)) - at.get(k, 0.0)) ** 2 for k, v in sol.items())
+        except TypeError:
+            continue
+        if abs(d.imag) < 1e-12 and d.real < dist:
+            best, dist = sol, d.real
+    return best
+
+
 def _disc_names(model: SymbolicArm) -> list[str]:
-    return [s.body for s in model.symbols if s.field == "inertia.izz" and s.meaning.startswith(
-        "axial")]
+    return [
+        s.body for s in model.symbols if s.field == "inertia.izz" and s.meaning.startswith("axial")
+    ]
 
 
 @dataclass(frozen=True)
@@ -140,50 +193,90 @@ class DecouplingPass:
         rest = [_numer(e.xreplace(ratio_sol)) for e in eqs]
         rest = [e for e in rest if e != 0]
         values = dict(statics.values)
-        candidates = [s.symbol for f in _ORDER for s in model.symbols if s.field == f]
-        chosen = _pick_unknowns(rest, candidates, values)
+        own = _own_values(state, model)
+        provisional = {**values, **own}
+        candidates = list(statics.free)
+        candidates += [s.symbol for f in _ORDER for s in model.symbols if s.field == f]
+        chosen = _pick_unknowns(rest, candidates, provisional)
         req_sol: dict[sp.Symbol, sp.Expr] = {}
         if rest:
             sols = sp.solve(rest, chosen, dict=True) if chosen else []
+            sols = [x for x in sols if len(x) == len(chosen)]
             if not sols:
                 raise _error(
                     state,
                     "mechanism.discs",
-                    "the conditions for v' = 0 cannot be met by the links' and discs' "
-                    "inertias: " + "; ".join(f"{sp.sstr(e)} = 0" for e in rest[:3]),
+                    "the conditions for v' = 0 cannot be met by the links' centres of mass "
+                    "and the links' and discs' inertias: "
+                    + "; ".join(f"{sp.sstr(e)} = 0" for e in rest[:3]),
                 )
-            req_sol = {k: clean(v) for k, v in sols[0].items()}
+            req_sol = {k: clean(v) for k, v in _closest(sols, provisional).items()}
+        com_req = {k: v for k, v in req_sol.items() if k in statics.free}
+        fixed_com = {u: exact(own[u]) for u in statics.free if u not in com_req}
+        com_expr = {**statics.solution, **com_req, **fixed_com}
+        com: dict[str, tuple[float, float, float]] = {}
+        for lk in arm.links:
+            xyz = []
+            for c in "xyz":
+                u = model.symbol(lk.name, f"com.{c}")
+                v = float(com_expr[u].xreplace(com_req).xreplace(fixed_com).xreplace(values))
+                values[u] = v
+                xyz.append(v)
+            com[lk.name] = (xyz[0], xyz[1], xyz[2])
+        placed, lumped = place_counterweights(state, com)
+        for lk in arm.links:
+            t = lumped[lk.name]
+            for fld, v in zip(_ORDER, (t.ixx, t.iyy, t.izz), strict=True):
+                values[model.symbol(lk.name, fld)] = v
+        sizes = {
+            lk.name: (values[model.symbol(lk.name, "mass")], float(np.hypot(lk.a, lk.d)))
+            for lk in arm.links
+        }
         requirements = []
         for sym in chosen:
-            value = req_sol[sym]
+            if sym in com_req:
+                continue
+            value = clean(req_sol[sym].xreplace(fixed_com))
             given = values[sym]
             required = float(value.xreplace(values))
-            practicality, judgement = _judge(model, sym, given, required)
+            practicality, judgement = _judge(model, sym, given, required, sizes)
             requirements.append(
                 Requirement(sym - value, sym, value, given, required, practicality, judgement)
             )
         for r in requirements:
             values[r.symbol] = r.required
-        self._check_physical(state, model, values)
-        ratios = {d: clean(ratio_sol[s].xreplace(req_sol)) for d, s in coupled.ratios.items()}
+        self._check_physical(state, model, values, lumped)
+        ratios = {
+            d: clean(ratio_sol[s].xreplace(req_sol).xreplace(fixed_com))
+            for d, s in coupled.ratios.items()
+        }
         ratio_values = {d: float(e.xreplace(values)) for d, e in ratios.items()}
         for d, s in coupled.ratios.items():
             values[s] = ratio_values[d]
+        zero = (0,) * len(model.kin)
         k = tuple(
-            clean(coupled.mass[i][i].get((0,) * len(model.kin), sp.Integer(0)).xreplace(
-                ratio_sol).xreplace(req_sol))
+            clean(
+                coupled.mass[i][i]
+                .get(zero, sp.Integer(0))
+                .xreplace(ratio_sol)
+                .xreplace(req_sol)
+                .xreplace(fixed_com)
+            )
             for i in range(n)
         )
         k_values = tuple(float(e.xreplace(values)) for e in k)
         loads = tuple(
-            float(coupled.gravity[i].get((0,) * len(model.kin), sp.Integer(0)).xreplace(values))
-            for i in range(n)
+            float(coupled.gravity[i].get(zero, sp.Integer(0)).xreplace(values)) for i in range(n)
         )
         dec = Decoupling(
             ratio_equations=tuple(ratio_eqs),
             ratios=ratios,
             ratio_values=ratio_values,
             requirements=tuple(requirements),
+            com_requirements=com_req,
+            com=com,
+            counterweights=placed,
+            lumped_inertia=lumped,
             k=k,
             k_values=k_values,
             loads=loads,
@@ -193,21 +286,37 @@ class DecouplingPass:
         return replace(state, decoupling=dec, seconds=seconds)
 
     def _check_physical(
-        self, state: ArmState, model: SymbolicArm, values: dict[sp.Symbol, float]
+        self,
+        state: ArmState,
+        model: SymbolicArm,
+        values: dict[sp.Symbol, float],
+        lumped: dict[str, Inertia],
     ) -> None:
-        for body in dict.fromkeys(s.body for s in model.symbols):
-            j = [values[model.symbol(body, f)] for f in _ORDER]
+        """Every body as built has principal inertias some mass distribution has: a link
+        carries the requirement's change of its lumped inertia (its counterweights'
+        parallel-axis terms stay), a disc the required value itself."""
+        arm = state.spec.arm
+        built: list[tuple[str, str, list[float]]] = []
+        for lk in arm.links:
+            t = lumped[lk.name]
+            now = [values[model.symbol(lk.name, f)] for f in _ORDER]
+            own = [
+                m + a - b for m, a, b in zip(lk.moments, now, (t.ixx, t.iyy, t.izz), strict=True)
+            ]
+            built.append((lk.name, "links", own))
+        for d in arm.discs:
+            built.append((d.name, "discs", [values[model.symbol(d.name, f)] for f in _ORDER]))
+        for body, where, j in built:
             for i, axis in enumerate("xyz"):
                 others = sum(j) - j[i]
                 if j[i] <= 0 or j[i] > others * (1 + 1e-12):
-                    where = "links" if body in state.spec.arm.joints or any(
-                        lk.name == body for lk in state.spec.arm.links) else "discs"
                     raise _error(
                         state,
                         f"mechanism.{where}.{body}.inertia",
-                        f"the decoupling requires J_{axis} = {j[i]:.6g} kg m^2 of {body} "
-                        f"(with J = {', '.join(f'{v:.6g}' for v in j)}): no mass "
-                        "distribution has it (each principal inertia must be positive and "
-                        "at most the sum of the other two); raise the other inertias of "
-                        f"{body} or change the masses and lengths",
+                        f"the decoupling requires {body}'s own J_{axis} = {j[i]:.6g} kg m^2 "
+                        f"(its J as built would be {', '.join(f'{v:.6g}' for v in j)}): no "
+                        "mass distribution has it (each principal inertia must be positive "
+                        "and at most the sum of the other two); raise the other inertias of "
+                        f"{body} (by at least {j[i] - others:.6g} kg m^2) or change the "
+                        "masses and lengths",
                     )

@@ -75,10 +75,10 @@ class DiscCouplingPass:
                 reduce(
                     combine(
                         [
-                            (C[k, a] * C[l, b], model.mass[k][l])
+                            (C[k, a] * C[m, b], model.mass[k][m])
                             for k in rows
-                            for l in rows
-                            if C[k, a] != 0 and C[l, b] != 0
+                            for m in rows
+                            if C[k, a] != 0 and C[m, b] != 0
                         ]
                     )
                 )

@@ -74,9 +74,7 @@ class StaticBalancingPass:
                 else:
                     equations.append(coeff)
         unknowns = [model.symbol(lk.name, f"com.{c}") for lk in arm.links for c in "xyz"]
-        solved = sp.linsolve(equations, unknowns) if equations else sp.FiniteSet(
-            tuple(unknowns)
-        )
+        solved = sp.linsolve(equations, unknowns) if equations else sp.FiniteSet(tuple(unknowns))
         if not solved:
             raise _infeasible(state, equations)
         (tup,) = tuple(solved)  # type: ignore[misc]
@@ -85,76 +83,60 @@ class StaticBalancingPass:
             for c, v in zip("xyz", lk.com, strict=True):
                 own[model.symbol(lk.name, f"com.{c}")] = exact(v)
         free = tuple(u for u, e in zip(unknowns, tup, strict=True) if e == u)
-        keep = {u: own[u] for u in free}
         solution = {
-            u: clean(sp.sympify(e).xreplace(keep))
-            for u, e in zip(unknowns, tup, strict=True)
-            if u not in keep
+            u: clean(sp.sympify(e)) for u, e in zip(unknowns, tup, strict=True) if u not in free
         }
-        solution.update(keep)
-        values = spec_values(state, model)
-        com: dict[str, tuple[float, float, float]] = {}
-        for lk in arm.links:
-            c = [float(solution[model.symbol(lk.name, f"com.{a}")].xreplace(values))
-                 for a in "xyz"]
-            com[lk.name] = (c[0], c[1], c[2])
-            for a, v in zip("xyz", c, strict=True):
-                values[model.symbol(lk.name, f"com.{a}")] = v
-        placed, lumped = self._realise(state, com)
-        for lk in arm.links:
-            t = lumped[lk.name]
-            for fld, v in (("inertia.ixx", t.ixx), ("inertia.iyy", t.iyy), ("inertia.izz", t.izz)):
-                values[model.symbol(lk.name, fld)] = v
         loads = {j: clean(e.xreplace(solution)) for j, e in load_terms.items()}
         statics = StaticBalance(
             equations=tuple(equations),
             solution=solution,
             free=free,
             loads=loads,
-            com=com,
-            counterweights=placed,
-            lumped_inertia=lumped,
-            values=values,
+            values=spec_values(state, model),
         )
         seconds = {**state.seconds, self.name: time.perf_counter() - t0}
         return replace(state, statics=statics, seconds=seconds)
 
-    def _realise(
-        self, state: ArmState, com: dict[str, tuple[float, float, float]]
-    ) -> tuple[tuple[PlacedCounterweightRecord, ...], dict[str, Inertia]]:
-        arm = state.spec.arm
-        placed = []
-        lumped = {}
-        for lk in arm.links:
-            c0, cs = np.array(lk.com), np.array(com[lk.name])
-            cw = arm.counterweight(lk.name)
-            scale = max(1.0, float(np.max(np.abs(c0))), float(np.max(np.abs(cs))))
-            tensor = _shift(np.diag(lk.moments), lk.mass, c0 - cs)
-            if cw is None:
-                if float(np.max(np.abs(cs - c0))) > _SHIFT_TOL * scale:
-                    want = ", ".join(f"{v:.6g}" for v in cs)
-                    raise DesignError(
-                        [
-                            diagnostic(
-                                state.spec.path,
-                                state.spec.source_map,
-                                f"mechanism.links.{lk.name}.com",
-                                f"static balancing (g = 0) needs the centre of mass of "
-                                f"{lk.name} at [{want}] m in its DH frame; add a "
-                                f"counterweight: balance.counterweights.{lk.name}.mass",
-                            )
-                        ]
-                    )
-                lumped[lk.name] = _tensor(tensor)
-                continue
-            m0, mc = lk.mass, cw.mass
-            p = ((m0 + mc) * cs - m0 * c0) / mc
-            placed.append(PlacedCounterweightRecord(lk.name, mc, (float(p[0]), float(p[1]),
-                                                                   float(p[2]))))
-            sphere = 0.4 * mc * cw.radius**2 * np.eye(3)
-            tensor = tensor + _shift(sphere, mc, p - cs)
+
+def place_counterweights(
+    state: ArmState, com: dict[str, tuple[float, float, float]]
+) -> tuple[tuple[PlacedCounterweightRecord, ...], dict[str, Inertia]]:
+    """The counterweights that put each lumped link's centre of mass at `com`, and the
+    lumped links' inertia tensors about those centres (link frame)."""
+    arm = state.spec.arm
+    placed = []
+    lumped = {}
+    for lk in arm.links:
+        c0, cs = np.array(lk.com), np.array(com[lk.name])
+        cw = arm.counterweight(lk.name)
+        scale = max(1.0, float(np.max(np.abs(c0))), float(np.max(np.abs(cs))))
+        tensor = _shift(np.diag(lk.moments), lk.mass, c0 - cs)
+        if cw is None:
+            if float(np.max(np.abs(cs - c0))) > _SHIFT_TOL * scale:
+                want = ", ".join(f"{v:.6g}" for v in cs)
+                raise DesignError(
+                    [
+                        diagnostic(
+                            state.spec.path,
+                            state.spec.source_map,
+                            f"mechanism.links.{lk.name}.com",
+                            f"the balancing (g = 0, M' constant) needs the centre of mass of "
+                            f"{lk.name} at [{want}] m in its DH frame; add a "
+                            f"counterweight: balance.counterweights.{lk.name}.mass",
+                        )
+                    ]
+                )
             lumped[lk.name] = _tensor(tensor)
-        return tuple(placed), lumped
+            continue
+        m0, mc = lk.mass, cw.mass
+        p = ((m0 + mc) * cs - m0 * c0) / mc
+        placed.append(
+            PlacedCounterweightRecord(lk.name, mc, (float(p[0]), float(p[1]), float(p[2])))
+        )
+        sphere = 0.4 * mc * cw.radius**2 * np.eye(3)
+        tensor = tensor + _shift(sphere, mc, p - cs)
+        lumped[lk.name] = _tensor(tensor)
+    return tuple(placed), lumped
 
 
 def _infeasible(state: ArmState, equations: list[sp.Expr]) -> DesignError:

@@ -41,7 +41,7 @@ def check_arm(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list
         else:
             taken[name] = fld
 
-    for n, lk in arm.links.items():
+    for n in arm.links:
         claim(n, f"mechanism.links.{n}")
     for n, lk in arm.links.items():
         claim(lk.joint.name, f"mechanism.links.{n}.joint.name")
@@ -54,8 +54,16 @@ def check_arm(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list
         claim(names.counterweight_weld(cw), f"balance.counterweights.{n}")
     if not any(arm.gravity):
         err("mechanism.gravity", "gravity must not be the zero vector (give the base frame's g)")
+    for n, lk in arm.links.items():
+        _triangle(
+            err, f"mechanism.links.{n}.inertia", (lk.inertia.Jx, lk.inertia.Jy, lk.inertia.Jz)
+        )
     for n, d in arm.discs.items():
         base = f"mechanism.discs.{n}"
+        jz = d.inertia.Jz
+        jx = d.inertia.Jx if d.inertia.Jx is not None else jz / 2
+        jy = d.inertia.Jy if d.inertia.Jy is not None else jz / 2
+        _triangle(err, f"{base}.inertia", (jx, jy, jz))
         if d.carrier not in arm.links:
             err(f"{base}.carrier", f"unknown link {show(d.carrier)} (links: {', '.join(links)})")
         if not any(d.axis):
@@ -79,11 +87,24 @@ def check_arm(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list
             cur = arm.discs[cur.drive.gear]
     for n in spec.balance.counterweights:
         if n not in arm.links:
-            err(f"balance.counterweights.{n}", f"unknown link {show(n)} (links: {', '.join(links)})")
+            err(
+                f"balance.counterweights.{n}", f"unknown link {show(n)} (links: {', '.join(links)})"
+            )
     step = spec.verify.step
     if step is not None and step.joint not in joints:
         err("verify.step.joint", f"unknown joint {show(step.joint)} (joints: {', '.join(joints)})")
     return diags
+
+
+def _triangle(err: Any, fld: str, j: tuple[float, float, float]) -> None:
+    for i, axis in enumerate("xyz"):
+        if j[i] > sum(j) - j[i] + 1e-12 * max(j):
+            err(
+                fld,
+                f"J{axis} = {j[i]:g} kg m^2 exceeds the sum of the other two principal "
+                f"inertias ({sum(j) - j[i]:g}): no mass distribution has these inertias",
+            )
+            return
 
 
 def _unit(v: list[float]) -> tuple[float, float, float]:
@@ -128,12 +149,19 @@ def lower_arm(
         if not isinstance(d.drive, BeltDrive) and d.drive.ratio != "solve":
             ratio = float(d.drive.ratio)
         discs.append(
-            Disc(n, d.carrier, _v3(d.position), _unit(d.axis), d.mass, (jx, jy, jz), belt, gear,
-                 ratio)
+            Disc(
+                n,
+                d.carrier,
+                _v3(d.position),
+                _unit(d.axis),
+                d.mass,
+                (jx, jy, jz),
+                belt,
+                gear,
+                ratio,
+            )
         )
-    cws = tuple(
-        CounterweightSpec(n, c.mass, c.radius) for n, c in balance.counterweights.items()
-    )
+    cws = tuple(CounterweightSpec(n, c.mass, c.radius) for n, c in balance.counterweights.items())
     ir = SerialArm(spec.name, links, tuple(discs), cws, _v3(arm.gravity), file, smap)
     joints = [lk.joint for lk in links]
     v = spec.verify

@@ -675,9 +675,7 @@ class SpecV1(SpecModel):
                 "balance.strategy",
             )
         given = self.verify.model_fields_set
-        wrong = sorted(given - set(ARM_VERIFY_FIELDS)) if arm else sorted(
-            given & {"seed", "step"}
-        )
+        wrong = sorted(given - set(ARM_VERIFY_FIELDS)) if arm else sorted(given & {"seed", "step"})
         if wrong:
             what = "a serial arm's" if arm else "a linkage's"
             raise spec_error(

@@ -39,9 +39,7 @@ def exact(c: float) -> sp.Expr:
 
 def kinematic_indices(model: SpatialModel) -> list[int]:
     """The ring generators that are cos q, sin q or a prismatic q."""
-    return sorted(
-        i for k, i in model._index.items() if k.startswith(("cos:", "sin:", "q:"))
-    )
+    return sorted(i for k, i in model._index.items() if k.startswith(("cos:", "sin:", "q:")))
 
 
 def coefficient_map(p: TrigPoly, kin: list[int]) -> dict[Key, sp.Expr]:
