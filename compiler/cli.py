@@ -103,6 +103,14 @@ def check(specs: Annotated[list[Path], typer.Argument(help="Spec files.")]) -> N
         _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
         seen.append((spec_path, result.spec))
         _distinct_names(seen)
+        if hasattr(result, "state"):  # a serial arm
+            arm = result.spec.arm
+            typer.echo(
+                f"{_p(spec_path)}: ok: serial arm, {len(arm.links)} links, "
+                f"{len(arm.discs)} discs, {len(result.balanced.bodies)} bodies balanced, "
+                f"strategy {result.spec.strategy}"
+            )
+            continue
         m = result.balanced
         typer.echo(
             f"{_p(spec_path)}: ok: {len(m.bodies)} bodies, {len(m.joints)} joints, "

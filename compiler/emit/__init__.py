@@ -5,13 +5,17 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from compiler.pipeline import CompileResult
+    from compiler.pipeline import AnyResult, ArmCompileResult
 
 ARTIFACTS = ("original.sdf", "balanced.sdf", "plant.py", "derivation.tex", "design.json")
 
 
-def artifacts(result: CompileResult) -> dict[str, str]:
+def artifacts(result: AnyResult) -> dict[str, str]:
     """Every compiled output, by file name, rendered in memory (nothing written)."""
+    from compiler.pipeline import ArmCompileResult
+
+    if isinstance(result, ArmCompileResult):
+        return arm_artifacts(result)
     from compiler.emit.design_json import render_design
     from compiler.emit.latex import render_derivation
     from compiler.emit.plant import render_plant
@@ -23,4 +27,20 @@ def artifacts(result: CompileResult) -> dict[str, str]:
         "plant.py": render_plant(result),
         "derivation.tex": render_derivation(result),
         "design.json": render_design(result),
+    }
+
+
+def arm_artifacts(result: ArmCompileResult) -> dict[str, str]:
+    """A serial arm's outputs: the same five files (per-kind emitters and templates)."""
+    from compiler.emit.arm_design_json import render_arm_design
+    from compiler.emit.arm_latex import render_arm_derivation
+    from compiler.emit.arm_plant import render_arm_plant
+    from compiler.emit.sdf import render_system
+
+    return {
+        "original.sdf": render_system(result.original, "original"),
+        "balanced.sdf": render_system(result.balanced, "balanced"),
+        "plant.py": render_arm_plant(result),
+        "derivation.tex": render_arm_derivation(result),
+        "design.json": render_arm_design(result),
     }

@@ -1,0 +1,235 @@
+"""derivation.tex of a serial arm, in the paper's sequence: the arm (DH table, inertial
+data, discs), the model M q'' + v + g = u, static balancing (g = 0), the coupled model
+with the discs (M' = C^T M C, v' = C^T v, g' = C^T g), the conditions (gear ratios, then
+the requirements that remain for v' = 0, with their practicality), the decoupled constants
+k_i and the design table.
+
+Text is escaped with `latex_escape`/`latex_paragraph`; mathematics is printed by sympy
+from the passes' records (symbols carry their LaTeX names); long sums are broken over
+lines (aligned), so no line of the file is longer than TeX's buffer allows.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import sympy as sp
+
+from compiler.emit.escape import fmt, latex_escape, latex_paragraph
+from compiler.ir import names
+
+if TYPE_CHECKING:
+    from compiler.pipeline import ArmCompileResult
+
+_TERMS_PER_LINE = 4
+
+
+def _names(result: ArmCompileResult) -> dict[sp.Symbol, str]:
+    model = result.state.need_model()
+    out = {s.symbol: s.latex for s in model.symbols}
+    n = len(result.spec.arm.links)
+    for j, d in enumerate(result.spec.arm.discs, start=n + 1):
+        out[sp.Symbol(f"beta_{j}", real=True)] = f"\\beta_{{{j}}}"
+    for i, q in enumerate(model.model.q, start=1):
+        out[q] = f"q_{{{i}}}"
+    return out
+
+
+def _tex(e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
+    return sp.latex(e, symbol_names=sn, order="lex", fold_short_frac=True)
+
+
+def _equation(lhs: str, e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
+    """`lhs = e` in an aligned block, a long numerator split over several lines."""
+    e = sp.sympify(e)
+    num, den = sp.fraction(sp.together(e))
+    terms = sp.Add.make_args(sp.expand(num))
+    if len(terms) <= _TERMS_PER_LINE:
+        return f"\\begin{{align*}}\n{lhs} &= {_tex(e, sn)}\n\\end{{align*}}"
+    lines = []
+    for k in range(0, len(terms), _TERMS_PER_LINE):
+        chunk = " + ".join(_tex(t, sn) for t in terms[k : k + _TERMS_PER_LINE])
+        lines.append(chunk.replace("+ -", "- "))
+    pre = f"\\frac{{1}}{{{_tex(den, sn)}}}\\bigl(" if den != 1 else ""
+    post = "\\bigr)" if den != 1 else ""
+    body = " \\\\\n&\\quad + ".join(lines)
+    return f"\\begin{{align*}}\n{lhs} &= {pre}{body}{post}\n\\end{{align*}}"
+
+
+def _num(x: float) -> str:
+    return fmt(x, 6)
+
+
+def render_arm_derivation(result: ArmCompileResult) -> str:
+    spec = result.spec
+    arm = spec.arm
+    st = result.state
+    statics = st.need_statics()
+    coupled = st.need_coupled()
+    dec = st.need_decoupling()
+    assert st.design is not None
+    sn = _names(result)
+    n = len(arm.links)
+    out: list[str] = [
+        "\\documentclass[11pt]{article}",
+        "\\usepackage[a4paper,margin=2.2cm]{geometry}",
+        "\\usepackage{amsmath}",
+        "\\usepackage{booktabs}",
+        "\\allowdisplaybreaks",
+        f"\\title{{Decoupled dynamics of {latex_escape(spec.name)}}}",
+        "\\author{balance-compiler}",
+        "\\date{}",
+        "\\begin{document}",
+        "\\maketitle",
+        latex_paragraph(spec.description),
+        "",
+        "\\section{The arm}",
+        latex_paragraph(
+            "Standard Denavit-Hartenberg convention: frame i is fixed to link i, "
+            "T_{i-1,i} = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i); joint i moves link i about "
+            "(revolute) or along (prismatic) the z axis of frame i-1; q_i is zero at the "
+            "configuration below. Centres of mass and principal inertias are in the link's "
+            "frame. Bodies are numbered as in the paper: links 1 to n, then the discs."
+        ),
+        "\\begin{center}\\begin{tabular}{llrrrrrl}\\toprule",
+        "$i$ & link & $a$ (m) & $\\alpha$ (rad) & $d$ (m) & $\\theta$ (rad) & mass (kg) & "
+        "joint \\\\ \\midrule",
+    ]
+    for i, lk in enumerate(arm.links, start=1):
+        out.append(
+            f"{i} & {latex_escape(lk.name)} & {_num(lk.a)} & {_num(lk.alpha)} & {_num(lk.d)} & "
+            f"{_num(lk.theta)} & {_num(lk.mass)} & {latex_escape(lk.joint)} ({lk.kind}) \\\\"
+        )
+    out += ["\\bottomrule\\end{tabular}\\end{center}", ""]
+    if arm.discs:
+        out += ["Counter-rotating discs:", "\\begin{itemize}"]
+        for j, d in enumerate(arm.discs, start=n + 1):
+            if d.belt_from is not None:
+                drive = f"belt from {d.belt_from}: its angle relative to the carrier is q_k"
+            else:
+                drive = f"gear from {d.gear_from}: ratio times that disc's relative angle"
+            out.append(
+                f"\\item body {j}, {latex_escape(d.name)} on {latex_escape(d.carrier)}: "
+                f"{latex_escape(drive)} (axle {latex_escape(names.disc_axle(d.name))})"
+            )
+        out += ["\\end{itemize}", ""]
+    out += [
+        "\\section{Dynamic model}",
+        latex_paragraph(
+            "M(q) q'' + v(q, q') + g(q) = u (eq. 1), from the spatial back end: every body's "
+            "Jacobians in its own frame, M = sum m Jv^T Jv + Jw^T I Jw, v the Christoffel form of "
+            "M, g = dV/dq. The entries of the gravity term, with every inertial parameter a symbol:"
+        ),
+    ]
+    model = st.need_model()
+    for r, joint in enumerate(model.moving):
+        if joint not in model.joints:
+            continue
+        g = sp.Add(*(c * _key(model, k) for k, c in model.gravity[r].items()))
+        out.append(_equation(f"g_{{{model.joints.index(joint) + 1}}}", g, sn))
+    out += [
+        "\\section{Static balancing}",
+        latex_paragraph(
+            "Every coefficient of g by configuration monomial must vanish (a prismatic joint "
+            "parallel to gravity keeps a constant load). The conditions are linear in the "
+            f"centres of mass: {len(statics.equations)} coefficients give"
+        ),
+    ]
+    for u, e in statics.solution.items():
+        out.append(_equation(sn.get(u, str(u)), e, sn))
+    for joint, load in statics.loads.items():
+        out.append(_equation(f"g_{{\\mathrm{{{latex_escape(joint)}}}}}", load, sn))
+    out.append(
+        latex_paragraph(
+            "Realised by counterweights: the lumped link (link and counterweight) has its centre "
+            "at the solved point when the counterweight of mass m_c sits at "
+            "((m_0 + m_c) c* - m_0 c_0) / m_c in the link frame."
+        )
+    )
+    out += [
+        "\\section{Coupling the discs}",
+        latex_paragraph(
+            "Orsino's subsystem coupling: q_moving = C q, M' = C^T M C, v' = C^T v, "
+            "g' = C^T g (C constant in joint coordinates, so C' = 0). The coupling matrix:"
+        ),
+    ]
+    out.append(f"\\[ C = {_tex(coupled.coupling, sn)} \\]")
+    out.append(latex_paragraph("The constant parts of the off-diagonal entries of M':"))
+    zero = (0,) * len(model.kin)
+    for a in range(n):
+        for b in range(a + 1, n):
+            e = coupled.mass[a][b].get(zero, sp.Integer(0))
+            out.append(_equation(f"D'_{{{a + 1}{b + 1}}}", e, sn))
+    out += ["\\section{Decoupling conditions}"]
+    if dec.ratios:
+        out.append(latex_paragraph("M' diagonal: the gear ratios"))
+        for d, e in dec.ratios.items():
+            sym = coupled.ratios[d]
+            out.append(_equation(sn[sym], e, sn))
+            out.append(f"\\[ {sn[sym]} = {_num(dec.ratio_values[d])} \\]")
+    if dec.com_requirements:
+        out.append(latex_paragraph("Centres of mass the inertia coupling fixes:"))
+        for u, e in dec.com_requirements.items():
+            out.append(_equation(sn[u], e, sn))
+    if dec.requirements:
+        out.append(
+            latex_paragraph(
+                "M' constant (so v' = 0): the conditions that remain, solved for principal "
+                "inertias, each a design requirement:"
+            )
+        )
+        for r in dec.requirements:
+            out.append(_equation(sn[r.symbol], r.value, sn))
+            out.append(latex_paragraph(f"{r.practicality}: {r.judgement}"))
+    else:
+        out.append(latex_paragraph("No condition remains: v' = 0 follows from M' diagonal."))
+    out += [
+        "\\section{Decoupled model}",
+        latex_paragraph("u_i = k_i q_i'' + (constant load): the decoupled constants"),
+    ]
+    for i, (k, kv, load) in enumerate(zip(dec.k, dec.k_values, dec.loads, strict=True), 1):
+        out.append(_equation(f"k_{{{i}}}", k, sn))
+        line = f"\\[ k_{{{i}}} = {_num(kv)}"
+        if load:
+            line += f", \\quad \\text{{constant load }} {_num(load)}"
+        out.append(line + " \\]")
+    check = st.design.check
+    out += [
+        "\\section{Design}",
+        "\\begin{center}\\begin{tabular}{lll}\\toprule",
+        "quantity & value & unit \\\\ \\midrule",
+    ]
+    for c in dec.counterweights:
+        pos = ", ".join(_num(x) for x in c.position)
+        out.append(
+            f"counterweight on {latex_escape(c.link)} & {_num(c.mass)} at ({pos}) & kg, m \\\\"
+        )
+    for r in dec.requirements:
+        info = model.info(r.symbol)
+        out.append(
+            f"{latex_escape(info.body)} {latex_escape(info.field)} & "
+            f"{_num(r.given)} $\\to$ {_num(r.required)} & kg m$^2$ \\\\"
+        )
+    out += [
+        "\\bottomrule\\end{tabular}\\end{center}",
+        latex_paragraph(
+            "Check of the balanced arm as built (spatial back end, numbers only, disc angles as "
+            f"free coordinates): largest off-diagonal coefficient of M' {_small(check.off_diagonal)}"
+            f" of its diagonal, variation of the diagonal {_small(check.variation)}, "
+            f"configuration-dependent gravity {_small(check.gravity_variation)}."
+        ),
+        "\\end{document}",
+        "",
+    ]
+    return "\n".join(out)
+
+
+def _small(x: float) -> str:
+    return "below 1e-12" if x < 1e-12 else f"{x:.3g}"
+
+
+def _key(model: object, key: tuple[int, ...]) -> sp.Expr:
+    from compiler.symbolic.coefficients import key_expr
+
+    m = model.model  # type: ignore[attr-defined]
+    return key_expr(m, list(model.kin), key)  # type: ignore[attr-defined]
