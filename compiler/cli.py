@@ -221,10 +221,10 @@ def verify(
     compiled_specs: list[tuple[Path, Any]] = []
     for target in targets:  # every spec is compiled (and its errors reported) first
         if target.is_dir():
-            from compiler.verify.plan import load_plan
+            from compiler.verify.plan import design_name
 
-            plan = _guard(lambda t=target: load_plan(t))  # type: ignore[misc]
-            report_dir = out or Path("build") / "verify" / plan.name
+            name = _guard(lambda t=target: design_name(t))  # type: ignore[misc]
+            report_dir = out or Path("build") / "verify" / name
             if report_dir.resolve().is_relative_to(target.resolve()):
                 typer.echo(
                     f"error: {_p(report_dir)}: inside the verified directory {_p(target)}, "
@@ -287,6 +287,9 @@ def summary_table(reports: list[Any]) -> str:
         "-" * len(head),
     ]
     for r in reports:
+        if hasattr(r, "summary_row"):  # a serial arm: its own figures
+            lines.append(r.summary_row())
+            continue
         if r.dynamic is not None:
             dyn = f"{r.dynamic.force_ratio:11.2e} {r.dynamic.extrapolated_force_ratio:9.2e}"
         else:

@@ -123,6 +123,7 @@ def arm_document(result: ArmCompileResult) -> Json:
             "seed": spec.verify.seed,
             "tolerance": spec.verify.tolerance,
             "joints": list(arm.joints),
+            "gravity": _vec(arm.gravity),
             "constant_loads": loads,
             "step": {
                 "joint": arm.joints[spec.verify.step_joint],

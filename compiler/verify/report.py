@@ -23,13 +23,14 @@ from typing import TYPE_CHECKING, Any
 
 from compiler.emit.plant import CompiledDesign
 from compiler.errors import CompilerError
-from compiler.ir.claims import SHAKING_FORCE, SHAKING_MOMENT_ANY_MOTION
+from compiler.ir.claims import DECOUPLED_DYNAMICS, SHAKING_FORCE, SHAKING_MOMENT_ANY_MOTION
 from compiler.output import write_report_file
 from compiler.verify.criteria import compiler_criteria, dynamic_criteria, file_criteria
 from compiler.verify.plan import MODELS, VerifyInputError, VerifyPlan, load_plan
 from compiler.verify.summary import VerifyReport
 
 if TYPE_CHECKING:
+    from compiler.verify.arm_report import ArmVerifyReport
     from compiler.verify.compare import CompilerComparison
 
 # what `verify` writes for a compile result; derivation.tex is not needed to verify
@@ -104,8 +105,19 @@ def verify_directory(
     *,
     compiled: CompiledDesign | None = None,
     dynamic: bool = True,
-) -> VerifyReport:
-    """Check the compiled directory `directory` as it is; the report goes to `out_dir`."""
+) -> VerifyReport | ArmVerifyReport:
+    """Check the compiled directory `directory` as it is; the report goes to `out_dir`.
+    The criteria follow the claims: a design claiming decoupled_dynamics (a serial arm)
+    is checked by that claim's criterion set (compiler.verify.arm_report)."""
+    from compiler.verify.arm_check import read_design
+
+    doc = read_design(Path(directory))
+    design = doc.get("design") if doc is not None else None
+    if isinstance(design, dict) and DECOUPLED_DYNAMICS in (design.get("claims") or ()):
+        from compiler.verify.arm_report import verify_arm_directory
+
+        assert doc is not None
+        return verify_arm_directory(Path(directory), Path(out_dir), doc, dynamic=dynamic)
     from compiler.verify.closure import ClosureError
     from compiler.verify.file_check import FileModel, check_file
     from compiler.verify.momentum import import_pydrake

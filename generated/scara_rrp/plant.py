@@ -40,6 +40,7 @@ from pydrake.all import (
 ARM = 'scara_rrp'
 MODELS = ("original", "balanced")
 JOINTS = ('joint1', 'joint2', 'joint3')  # the arm's actuated joints, in order
+GRAVITY = (0.0, 0.0, -9.81)  # m/s^2, in the base (world) frame
 K = (0.80968, 0.1355904, 0.8)  # decoupled constants k_i of the balanced arm (kg m^2 or kg)
 LOADS = (0.0, 0.0, 7.848)  # constant gravity load per joint of the balanced arm (N m or N)
 BANDWIDTH = 12.0  # rad/s, of every joint's PD loop
@@ -59,6 +60,7 @@ def build(sdf_path: Path | str, dt: float):
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlantSceneGraph(builder, time_step=dt)
     plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
+    plant.mutable_gravity_field().set_gravity_vector(np.array(GRAVITY))
     parser = Parser(plant)
     parser.SetStrictParsing()
     (instance,) = parser.AddModels(str(sdf_path))
