@@ -94,7 +94,7 @@ def check(specs: Annotated[list[Path], typer.Argument(help="Spec files.")]) -> N
     """Load, type-check and analyse specs (topology, assembly, synthesis, and rendering
     the outputs in memory) without writing anything."""
     from compiler.emit import artifacts
-    from compiler.pipeline import compile_spec
+    from compiler.pipeline import ArmCompileResult, compile_spec
     from compiler.spec.loader import load_spec
 
     seen = []
@@ -103,7 +103,7 @@ def check(specs: Annotated[list[Path], typer.Argument(help="Spec files.")]) -> N
         _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
         seen.append((spec_path, result.spec))
         _distinct_names(seen)
-        if hasattr(result, "state"):  # a serial arm
+        if isinstance(result, ArmCompileResult):  # a serial arm
             arm = result.spec.arm
             typer.echo(
                 f"{_p(spec_path)}: ok: serial arm, {len(arm.links)} links, "
@@ -330,7 +330,13 @@ def sweep(
     if points is not None and points < 3:
         typer.echo("error: --points must be >= 3", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
-    loaded = _guard(lambda: load_spec(str(spec)))
+    loaded_any = _guard(lambda: load_spec(str(spec)))
+    from compiler.spec.config import LoadedSpec
+
+    if not isinstance(loaded_any, LoadedSpec):
+        typer.echo(f"error: {_p(spec)}: a serial arm has no free angle alpha to sweep", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    loaded = loaded_any
     out_dir = out or Path("build") / "sweep" / loaded.name
     _guard(lambda: check_replaceable(out_dir))  # before the work, again before writing
     study = _guard(lambda: study_for(loaded))

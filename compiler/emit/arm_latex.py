@@ -28,7 +28,7 @@ def _names(result: ArmCompileResult) -> dict[sp.Symbol, str]:
     model = result.state.need_model()
     out = {s.symbol: s.latex for s in model.symbols}
     n = len(result.spec.arm.links)
-    for j, d in enumerate(result.spec.arm.discs, start=n + 1):
+    for j in range(n + 1, n + 1 + len(result.spec.arm.discs)):
         out[sp.Symbol(f"beta_{j}", real=True)] = f"\\beta_{{{j}}}"
     for i, q in enumerate(model.model.q, start=1):
         out[q] = f"q_{{{i}}}"
@@ -122,10 +122,10 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         ),
     ]
     model = st.need_model()
-    for r, joint in enumerate(model.moving):
+    for row, joint in enumerate(model.moving):
         if joint not in model.joints:
             continue
-        g = sp.Add(*(c * _key(model, k) for k, c in model.gravity[r].items()))
+        g = sp.Add(*(c * _key(model, k) for k, c in model.gravity[row].items()))
         out.append(_equation(f"g_{{{model.joints.index(joint) + 1}}}", g, sn))
     out += [
         "\\section{Static balancing}",
@@ -163,10 +163,10 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
     out += ["\\section{Decoupling conditions}"]
     if dec.ratios:
         out.append(latex_paragraph("M' diagonal: the gear ratios"))
-        for d, e in dec.ratios.items():
-            sym = coupled.ratios[d]
+        for disc, e in dec.ratios.items():
+            sym = coupled.ratios[disc]
             out.append(_equation(sn[sym], e, sn))
-            out.append(f"\\[ {sn[sym]} = {_num(dec.ratio_values[d])} \\]")
+            out.append(f"\\[ {sn[sym]} = {_num(dec.ratio_values[disc])} \\]")
     if dec.com_requirements:
         out.append(latex_paragraph("Centres of mass the inertia coupling fixes:"))
         for u, e in dec.com_requirements.items():
@@ -213,9 +213,10 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
     out += [
         "\\bottomrule\\end{tabular}\\end{center}",
         latex_paragraph(
-            "Check of the balanced arm as built (spatial back end, numbers only, disc angles as "
-            f"free coordinates): largest off-diagonal coefficient of M' {_small(check.off_diagonal)}"
-            f" of its diagonal, variation of the diagonal {_small(check.variation)}, "
+            "Check of the balanced arm as built (spatial back end, numbers only, disc angles "
+            "as free coordinates): largest off-diagonal coefficient of M' "
+            f"{_small(check.off_diagonal)} of its diagonal, variation of the diagonal "
+            f"{_small(check.variation)}, "
             f"configuration-dependent gravity {_small(check.gravity_variation)}."
         ),
         "\\end{document}",

@@ -44,6 +44,7 @@ _DISC_FIELDS = (
 
 def arm_symbols(arm: SerialArm) -> tuple[ArmSymbol, ...]:
     out = []
+    bodies: list[tuple[str, tuple[tuple[str, str, str, str], ...]]]
     bodies = [(lk.name, _LINK_FIELDS) for lk in arm.links]
     bodies += [(d.name, _DISC_FIELDS) for d in arm.discs]
     for i, (body, fields) in enumerate(bodies, start=1):

@@ -103,8 +103,8 @@ class ArmRealisationPass:
             masses[lk.name] = LinkMass(lk.mass, lk.com, Inertia(*moments))
         discs = []
         for d in arm.discs:
-            moments = tuple(dec.values[model.symbol(d.name, f)] for f in _FIELDS)
-            discs.append(replace(d, moments=moments))
+            jx, jy, jz = (dec.values[model.symbol(d.name, f)] for f in _FIELDS)
+            discs.append(replace(d, moments=(jx, jy, jz)))
         built = replace(arm, discs=tuple(discs))
         cws = tuple(
             PlacedCounterweight(c.link, c.mass, c.position, arm.counterweight(c.link).radius)  # type: ignore[union-attr]

@@ -302,8 +302,8 @@ def _translate(err: Any) -> tuple[tuple[int | str, ...], str]:
     path, tp = walk_loc(loc)
     if kind == "spec":
         sub = ctx.get("field")
-        sub_path = tuple(str(sub).split(".")) if sub else ()
-        return path + sub_path, str(ctx.get("message", "invalid value"))
+        extra: tuple[int | str, ...] = tuple(str(sub).split(".")) if sub else ()
+        return path + extra, str(ctx.get("message", "invalid value"))
     if kind == "missing":
         return path, "required field missing"
     if kind == "extra_forbidden":

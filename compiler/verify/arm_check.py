@@ -71,7 +71,9 @@ def load_arm_plan(directory: Path, doc: dict[str, Any]) -> ArmPlan:
             models=models,
         )
     except (KeyError, TypeError, ValueError) as e:
-        raise VerifyInputError(path, "verification", f"not a serial-arm design record: {e}")
+        raise VerifyInputError(
+            path, "verification", f"not a serial-arm design record: {e}"
+        ) from None
     for m in MODELS:
         name = plan.models[m]
         if Path(name).name != name or not (directory / name).is_file():
@@ -128,7 +130,7 @@ def check_model(sdf_text: str, model: str, plan: ArmPlan) -> ModelFigures:
     parser = Parser(plant)
     parser.SetStrictParsing()
     parser.AddModelsFromString(sdf_text, "sdf")
-    plant.mutable_gravity_field().set_gravity_vector(np.array(plan.gravity))
+    plant.mutable_gravity_field().set_gravity_vector(np.array(plan.gravity, dtype=float))  # type: ignore[arg-type]
     plant.Finalize()
     ctx = plant.CreateDefaultContext()
     nq, nv = plant.num_positions(), plant.num_velocities()
@@ -169,7 +171,7 @@ def check_model(sdf_text: str, model: str, plan: ArmPlan) -> ModelFigures:
         qi = rng.uniform(-1.0, 1.0, len(plan.joints)) * span
         vi = rng.uniform(-2.0, 2.0, len(plan.joints))
         plant.SetPositions(ctx, C @ qi + c0)  # one position per velocity on these joints
-        plant.SetVelocities(ctx, C @ vi)
+        plant.SetVelocities(ctx, C @ vi)  # type: ignore[arg-type]
         Mr = C.T @ plant.CalcMassMatrix(ctx) @ C
         d = np.diag(Mr).copy()
         off = Mr - np.diag(d)

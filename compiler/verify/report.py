@@ -81,20 +81,25 @@ def verify(
     out_dir = Path(out_dir)
     models_at = Path(model_dir) if model_dir is not None else out_dir / "model"
     ensure_artifacts(result, models_at)
-    return verify_directory(models_at, out_dir, compiled=result, dynamic=dynamic)
+    report = verify_directory(models_at, out_dir, compiled=result, dynamic=dynamic)
+    assert isinstance(report, VerifyReport)  # a linkage's result, a linkage's claims
+    return report
 
 
 def recompile(plan: VerifyPlan) -> tuple[CompiledDesign | None, str]:
     """The compiler's design of the spec design.json records, in memory; or None and why."""
     import yaml
 
-    from compiler.pipeline import compile_spec
+    from compiler.pipeline import CompileResult, compile_spec
     from compiler.spec.loader import load_text
 
     where = f"{plan.directory / 'design.json'} (spec.inputs)"
     try:
         text = yaml.safe_dump(plan.spec_inputs, sort_keys=False)
-        return compile_spec(load_text(text, where)), "recompiled from design.json's spec"
+        design = compile_spec(load_text(text, where))
+        if not isinstance(design, CompileResult):
+            return None, "design.json's spec is not a linkage"
+        return design, "recompiled from design.json's spec"
     except CompilerError as e:
         return None, f"the spec design.json records does not compile: {e.diagnostics[0]}"
 
