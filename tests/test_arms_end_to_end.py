@@ -1,0 +1,216 @@
+"""Serial arms end to end: spec errors (located, exit 2), the compiled design checked in
+Drake from the files (the claim decoupled_dynamics), a tampered file failing (exit 1), the
+originals visibly coupled, the fourth arm (not in the paper) from its spec alone, the
+emitted plant.py's step test, and the speed of the derivation."""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from compiler.emit import artifacts
+from compiler.pipeline import ArmCompileResult, load_and_compile
+
+REPO = Path(__file__).resolve().parents[1]
+ARMS = ("serial_rrr_planar", "serial_rrr_spatial", "scara_rrp", "serial_rrrr_planar")
+
+
+def balance(*args: object) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "compiler.cli", *map(str, args)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+
+
+def write_spec(tmp_path: Path, name: str, edit: tuple[str, str]) -> Path:
+    text = (REPO / "specs" / f"{name}.yaml").read_text()
+    assert edit[0] in text
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(text.replace(edit[0], edit[1], 1))
+    return path
+
+
+@pytest.mark.parametrize(
+    ("name", "edit", "field", "words"),
+    [
+        (
+            "serial_rrr_planar",
+            (
+                "carrier: link1\n      position: [0, 0, 0.05]",
+                "carrier: link9\n      position: [0, 0, 0.05]",
+            ),
+            "mechanism.discs.disc4.carrier",
+            "unknown link",
+        ),
+        (
+            "serial_rrr_planar",
+            ("drive: {belt: joint2}", "drive: {belt: joint7}"),
+            "mechanism.discs.disc4.drive.belt",
+            "unknown joint",
+        ),
+        (
+            "serial_rrr_planar",
+            ("drive: {gear: disc4, ratio: solve}", "drive: {gear: disc5, ratio: solve}"),
+            "mechanism.discs.disc5.drive.gear",
+            "unknown disc",
+        ),
+        (
+            "serial_rrr_spatial",
+            ("Jx: 0.002 kg m^2, Jy: 0.45 kg m^2, Jz: 0.45 kg m^2", "Jx: 0.002, Jy: 0.45, Jz: 0.9"),
+            "mechanism.links.link3.inertia",
+            "exceeds the sum",
+        ),
+        (
+            "scara_rrp",
+            ("strategy: decoupled-dynamics", "strategy: counterweights"),
+            "balance",
+            "",
+        ),
+        (
+            "serial_rrr_planar",
+            ("  samples: 200", "  cycles: 2"),
+            "verify.cycles",
+            "not a setting",
+        ),
+    ],
+)
+def test_bad_arm_specs_are_located(
+    tmp_path: Path, name: str, edit: tuple[str, str], field: str, words: str
+) -> None:
+    spec = write_spec(tmp_path, name, edit)
+    out = tmp_path / "out"
+    proc = balance("compile", spec, "-o", out)
+    assert proc.returncode == 2, proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert re.search(rf"{re.escape(str(spec))}:\d+:\d+: {re.escape(field)}", proc.stderr), (
+        proc.stderr
+    )
+    assert words in proc.stderr
+    assert not out.exists()
+
+
+def test_missing_counterweight_is_an_infeasible_design(tmp_path: Path) -> None:
+    spec = write_spec(
+        tmp_path, "serial_rrr_planar", ("    link3: {mass: 1 kg, radius: 0.03 m}\n", "")
+    )
+    proc = balance("check", spec)
+    assert proc.returncode == 2
+    assert "mechanism.links.link3.com" in proc.stderr
+    assert "balance.counterweights.link3.mass" in proc.stderr
+
+
+def test_impossible_inertia_requirement_names_the_parameter(tmp_path: Path) -> None:
+    """Link 2 of the spatial RRR as a slender bar: J_x2 = J_y2 + m3 l2^2 (1 + m3/m2) cannot
+    be built (triangle inequality): exit 2 naming the link's inertia."""
+    spec = write_spec(
+        tmp_path,
+        "serial_rrr_spatial",
+        (
+            "Jx: 2.3 kg m^2, Jy: 0.2 kg m^2, Jz: 2.4 kg m^2",
+            "Jx: 0.01 kg m^2, Jy: 0.2 kg m^2, Jz: 0.2 kg m^2",
+        ),
+    )
+    proc = balance("check", spec)
+    assert proc.returncode == 2
+    assert "mechanism.links.link2.inertia" in proc.stderr
+    assert "no mass distribution" in proc.stderr
+
+
+@pytest.mark.parametrize("name", ARMS)
+def test_verify_passes_and_originals_are_coupled(tmp_path: Path, name: str) -> None:
+    from compiler.verify.arm_report import verify_arm_directory
+    from compiler.verify.arm_check import read_design
+
+    directory = REPO / "generated" / name
+    doc = read_design(directory)
+    assert doc is not None
+    report = verify_arm_directory(directory, tmp_path, doc, dynamic=False)
+    assert report.passed, report.table()
+    b, o = report.figures["balanced"], report.figures["original"]
+    for fig in (b.off_diagonal, b.variation, b.bias, b.gravity_variation):
+        assert fig < 1e-9
+    assert max(o.off_diagonal, o.variation) > 0.1  # visibly coupled
+    assert o.bias > 1e-3
+
+
+def test_tampered_gear_ratio_fails_verification(tmp_path: Path) -> None:
+    """A gear ratio edited in balanced.sdf: verify DIR exits 1 (M' no longer diagonal)."""
+    d = tmp_path / "arm"
+    shutil.copytree(REPO / "generated" / "scara_rrp", d)
+    sdf = d / "balanced.sdf"
+    text = sdf.read_text()
+    m = re.search(r'multiplier="(-[0-9.]+)"', text)
+    assert m is not None
+    sdf.write_text(text.replace(m.group(0), f'multiplier="{float(m.group(1)) * 1.01!r}"'))
+    proc = balance("verify", d, "--no-dynamic", "-o", tmp_path / "report")
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    assert "FAIL  reduced_mass_off_diagonal" in proc.stdout
+
+
+def test_fourth_arm_from_its_spec_alone() -> None:
+    """The planar RRRR is no case of the passes: three ratios solved, no requirement left,
+    four decoupled constants, the balanced system diagonal to round-off."""
+    result = load_and_compile(str(REPO / "specs" / "serial_rrrr_planar.yaml"))
+    assert isinstance(result, ArmCompileResult)
+    dec = result.state.need_decoupling()
+    assert set(dec.ratios) == {"elbow_gear", "wrist_gear", "knuckle_gear"}
+    assert all(v < 0 for v in dec.ratio_values.values())  # counter-rotating
+    assert not dec.requirements
+    assert len(dec.k_values) == 4 and all(k > 0 for k in dec.k_values)
+    check = result.state.design.check  # type: ignore[union-attr]
+    assert check.off_diagonal < 1e-9 and check.variation < 1e-9
+    files = artifacts(result)
+    assert files["balanced.sdf"].count("drake:mimic") == 6
+    assert files["balanced.sdf"].count("__cw") >= 4
+
+
+def test_compile_is_deterministic_and_matches_generated() -> None:
+    for name in ARMS:
+        a = artifacts(load_and_compile(str(REPO / "specs" / f"{name}.yaml")))
+        for fname, text in a.items():
+            assert (REPO / "generated" / name / fname).read_text() == text, (name, fname)
+
+
+def test_plant_step_shows_decoupling(tmp_path: Path) -> None:
+    proc = subprocess.run(
+        [
+            sys.executable,
+            str(REPO / "generated" / "serial_rrr_planar" / "plant.py"),
+            "--duration",
+            "1",
+            "--out",
+            str(tmp_path / "sim"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env={"MPLBACKEND": "Agg", "PATH": ""},
+    )
+    assert proc.returncode == 0, proc.stderr
+    lines = dict(line.split(": ", 1) for line in proc.stdout.splitlines() if ": " in line)
+
+    def others(model: str) -> float:
+        figs = dict(re.findall(r"(joint\d) ([0-9.e+-]+)", lines[model]))
+        return max(float(figs["joint2"]), float(figs["joint3"]))
+
+    assert others("balanced") < 1e-3 * 0.5
+    assert others("original") > 10 * others("balanced")
+    assert (tmp_path / "sim" / "step.png").is_file()
+
+
+@pytest.mark.parametrize("name", ("serial_rrr_planar", "serial_rrr_spatial", "scara_rrp"))
+def test_derivation_time(name: str) -> None:
+    """The whole derivation of a 3-dof arm (model, statics, discs, conditions, k_i) in a
+    few seconds even on a loaded machine (benchmarks/arms.py compares with KanesMethod)."""
+    t0 = time.perf_counter()
+    load_and_compile(str(REPO / "specs" / f"{name}.yaml"))
+    assert time.perf_counter() - t0 < 20.0
