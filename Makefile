@@ -39,6 +39,7 @@ generated: setup
 bench: setup
 	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/spatial.py
+	$(BIN)/python benchmarks/arms.py
 
 # The robustness property tests at 20x their CI size (about 4 minutes here).
 fuzz: setup
