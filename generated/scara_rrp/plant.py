@@ -41,8 +41,10 @@ ARM = 'scara_rrp'
 MODELS = ("original", "balanced")
 JOINTS = ('joint1', 'joint2', 'joint3')  # the arm's actuated joints, in order
 GRAVITY = (0.0, 0.0, -9.81)  # m/s^2, in the base (world) frame
-K = (0.80968, 0.1355904, 0.8)  # decoupled constants k_i of the balanced arm (kg m^2 or kg)
-LOADS = (0.0, 0.0, 7.848)  # constant gravity load per joint of the balanced arm (N m or N)
+# decoupled constants k_i of the balanced arm (kg m^2 or kg) and its constant gravity
+# load per joint (N m or N)
+K = (0.80968, 0.1355904, 0.8)
+LOADS = (0.0, 0.0, 7.848)
 BANDWIDTH = 12.0  # rad/s, of every joint's PD loop
 KP = tuple(k * BANDWIDTH**2 for k in K)
 KD = tuple(2.0 * k * BANDWIDTH for k in K)
@@ -191,7 +193,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--dt", type=_positive, default=TIME_STEP, help="time step (s), > 0")
     parser.add_argument("--duration", type=_positive, default=DURATION, help="s, > 0")
     parser.add_argument(
-        "--out", type=Path, default=Path("sim"),
+        "--out",
+        type=Path,
+        default=Path("sim"),
         help="output directory: new, empty, or one this script wrote",
     )
     args = parser.parse_args(argv)

@@ -41,8 +41,10 @@ ARM = 'serial_rrr_spatial'
 MODELS = ("original", "balanced")
 JOINTS = ('joint1', 'joint2', 'joint3')  # the arm's actuated joints, in order
 GRAVITY = (0.0, 0.0, -9.81)  # m/s^2, in the base (world) frame
-K = (3.86634, 5.36064, 1.746162048)  # decoupled constants k_i of the balanced arm (kg m^2 or kg)
-LOADS = (0.0, 0.0, 0.0)  # constant gravity load per joint of the balanced arm (N m or N)
+# decoupled constants k_i of the balanced arm (kg m^2 or kg) and its constant gravity
+# load per joint (N m or N)
+K = (3.86634, 5.36064, 1.746162048)
+LOADS = (0.0, 0.0, 0.0)
 BANDWIDTH = 12.0  # rad/s, of every joint's PD loop
 KP = tuple(k * BANDWIDTH**2 for k in K)
 KD = tuple(2.0 * k * BANDWIDTH for k in K)
@@ -191,7 +193,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--dt", type=_positive, default=TIME_STEP, help="time step (s), > 0")
     parser.add_argument("--duration", type=_positive, default=DURATION, help="s, > 0")
     parser.add_argument(
-        "--out", type=Path, default=Path("sim"),
+        "--out",
+        type=Path,
+        default=Path("sim"),
         help="output directory: new, empty, or one this script wrote",
     )
     args = parser.parse_args(argv)
