@@ -6,10 +6,11 @@ They check one field (or one mapping) at a time; references between sections (a 
 naming a body's point, the input joint, ...) are checked by the loader afterwards.
 
 Extension points that stay inside version 1:
-- `mechanism` is a union discriminated by `kind` (today only `planar-linkage`); a
-  `planar-parallel` or `serial-arm` model is one more member of `MechanismSpec`.
+- `mechanism` is a union discriminated by `kind` (`planar-linkage`, `serial-arm` in
+  compiler.spec.arm_model); a `planar-parallel` model would be one more member.
 - `balance` is a union discriminated by `strategy` (`counterweights`, `assur-rrr`,
-  `assur-rrp`, `given`); a new strategy is one more member of `BalanceSpec`.
+  `assur-rrp`, `given`, `decoupled-dynamics` for serial arms); a new strategy is one more
+  member of `BalanceSpec`.
 - joints are a union discriminated by `type` (`revolute`, `prismatic`).
 
 Custom errors raised here have type `"spec"` and carry the final message (in the spec's
