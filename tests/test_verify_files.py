@@ -313,3 +313,68 @@ def test_the_exact_check_from_the_file_is_fast() -> None:
     assert plan.drive.samples == 360
     assert chk.seconds < 1.0
     assert chk.closed.iterations <= 3
+
+
+@pytest.mark.parametrize("case", ["ground_crank", "middle_geared"])
+def test_geared_discs_close_from_the_file(case: str) -> None:
+    """The emitter's drake:mimic couplings (discs geared to a joint, a cut moved off a
+    geared joint, a tree reversed through it) closed from the SDFormat reproduce the
+    kinematics engine's joint states, rates and accelerations over a turn."""
+    from compiler.emit.sdf import render_sdf
+    from compiler.kinematics import solve
+    from compiler.passes.structure import joint_states
+    from tests.test_lowering import DRIVES, geared_fourbar
+
+    m = geared_fourbar(DRIVES[case])
+    text = render_sdf(m, "geared")
+    balls, mimics = read_constraints(text)
+    assert len(mimics) == len(m.counter_rotations) and len(balls) == 1
+    plant, instance = load_plant(text)
+    lc = LoopClosure(plant, instance, text, [m.input.joint])
+    n = 90
+    q_in = np.linspace(0.0, 2.0 * math.pi, n, endpoint=False)
+    speed = m.input.speed
+    closed = lc.close(q_in[:, None], np.full((n, 1), speed), np.zeros((n, 1)))
+    states = joint_states(m, solve(m, m.input.angle0 + q_in))
+    assert len(states) == plant.num_positions()
+    for name, st in states.items():
+        i = plant.GetJointByName(name, instance).position_start()
+        dq = np.angle(np.exp(1j * (closed.q[:, i] - st.q)))
+        assert np.max(np.abs(dq)) < 1e-12, name
+        assert np.max(np.abs(closed.v[:, i] - st.v)) < 1e-12 * abs(speed), name
+        assert np.max(np.abs(closed.vdot[:, i] - st.vdot)) < 1e-11 * speed**2, name
+
+
+def test_a_loop_that_cannot_close_fails_naming_the_file(tmp_path: Path) -> None:
+    """A coupler stretched to 0.81 m (longer than the other three links together): the
+    file does not assemble anywhere, a failed verification (exit 1), not a traceback."""
+    model = _compiled(tmp_path, "fourbar_force")
+    sdf = model / "balanced.sdf"
+    old = "<drake:ball_constraint_p_AP>0.27 0 0</drake:ball_constraint_p_AP>"
+    text = sdf.read_text(encoding="utf-8")
+    assert text.count(old) == 1
+    sdf.write_text(text.replace(old, old.replace("0.27", "0.81")), encoding="utf-8")
+    proc = balance("verify", model, "--no-dynamic", "-o", tmp_path / "report")
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    no_traceback(proc)
+    assert f"FAIL: {sdf}: along the drive: the loops do not close" in proc.stderr
+
+
+def test_a_recorded_spec_that_does_not_compile_fails_the_compiler_criteria(
+    tmp_path: Path,
+) -> None:
+    """The files are still judged (and balanced); the comparison with the compiler cannot
+    be made, and says why."""
+    model = _compiled(tmp_path, "fourbar_force")
+    doc = json.loads((model / "design.json").read_text(encoding="utf-8"))
+    doc["spec"]["inputs"]["mechanism"]["bodies"]["crank"]["mass"] = -1.0
+    (model / "design.json").write_text(json.dumps(doc), encoding="utf-8")
+    proc = balance("verify", model, "--no-dynamic", "--json", "-o", tmp_path / "report")
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    crit = {c["name"]: c for c in json.loads(proc.stdout)["criteria"]}
+    for name in ("drake_matches_kinematics", "closure_matches_kinematics"):
+        assert crit[name]["passed"] is False
+        assert "does not compile" in crit[name]["meaning"]
+        assert "must be > 0" in crit[name]["meaning"]
+    assert crit["exact_force_ratio"]["passed"] is True
+    assert crit["random_force_ratio"]["passed"] is True
