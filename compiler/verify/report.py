@@ -135,14 +135,14 @@ def verify_directory(
     if compiled is None:
         compiled, note = recompile(plan)
     compared: dict[str, CompilerComparison] | None = None
-    if compiled is not None:
-        if len(compiled.balanced.inputs) == 1:
-            from compiler.verify.compare import compare
+    comparable = compiled is None or len(compiled.balanced.inputs) == 1
+    if compiled is not None and comparable:
+        from compiler.verify.compare import compare
 
-            mechs = {"original": compiled.original, "balanced": compiled.balanced}
-            compared = {m: compare(models[m], exact[m], mechs[m]) for m in MODELS}
-        else:
-            note = "the kinematics engine drives one input only"
+        mechs = {"original": compiled.original, "balanced": compiled.balanced}
+        compared = {m: compare(models[m], exact[m], mechs[m]) for m in MODELS}
+    elif compiled is not None:
+        note = "not made: the kinematics engine drives one input only"
 
     random = None
     if SHAKING_FORCE in plan.claims or SHAKING_MOMENT_ANY_MOTION in plan.claims:
@@ -157,7 +157,9 @@ def verify_directory(
         for m in MODELS:
             torque_sim[m] = _torque_at(compiled, m, dyn.series[m]["crank_angle"], exact[m])
 
-    criteria = compiler_criteria(compared, exact, note)
+    # several inputs: the engine cannot drive them, so there is nothing to compare with
+    # (said in the report); a recorded spec that does not compile fails these criteria
+    criteria = compiler_criteria(compared, exact, note) if comparable else []
     criteria += file_criteria(plan.claims, exact, random, plan.tolerances)
     if dyn is not None:
         criteria += dynamic_criteria(dyn, plan.tolerances, torque_sim)
