@@ -66,3 +66,45 @@ def slider_crank(
         assembly=(AssemblyHint("B", side),),
     )
     return decompose(m)
+
+
+def slotted_lever(
+    r: float = 0.1,
+    d: float = 0.25,
+    offset: float = 0.0,
+    axis: float = 0.0,
+    side: int = 1,
+    speed: float = 31.41592653589793,
+    angle0: float = 0.3,
+    pin: tuple[float, float] = (0.01, 0.02),
+) -> Mechanism:
+    """Crank O-A and an RPR group: the sleeve, pinned at A, slides (prismatic joint `slide`)
+    on the lever, pinned to the ground at C a distance d from O (an oscillating cylinder).
+    The lever's guide passes `offset` beside its pin C, at `axis` to its x axis; the
+    sleeve's pin A is at `pin` from its guided point S."""
+    bodies = (
+        Body("ground", 0.0, (0.0, 0.0), 0.0, (("O", (0.0, 0.0)), ("C", (d, 0.0)))),
+        Body("crank", 0.8, (0.04, 0.0), 0.8 * 0.035**2, (("O", (0.0, 0.0)), ("A", (r, 0.0)))),
+        Body(
+            "lever",
+            0.9,
+            (0.15, 0.01),
+            0.9 * 0.11**2,
+            (("C", (0.0, 0.0)), ("G", (0.05, offset))),
+        ),
+        Body("sleeve", 0.4, (0.02, -0.01), 0.4 * 0.03**2, (("A", pin), ("S", (0.0, 0.0)))),
+    )
+    joints = (
+        Joint("O", "revolute", "ground", "O", "crank", "O"),
+        Joint("A", "revolute", "crank", "A", "sleeve", "A"),
+        Joint("slide", "prismatic", "lever", "G", "sleeve", "S", axis),
+        Joint("C", "revolute", "ground", "C", "lever", "C"),
+    )
+    m = Mechanism(
+        "slotted_lever",
+        bodies,
+        joints,
+        (InputMotion("O", "crank", angle0, speed),),
+        assembly=(AssemblyHint("slide", side),),
+    )
+    return decompose(m)

@@ -8,7 +8,7 @@ Conventions (used by every pass and emitter):
 - A revolute joint pins point `point_a` of `body_a` to point `point_b` of `body_b`.
 - A prismatic joint lets `point_b` of `body_b` slide along the line through `point_a` of
   `body_a` with direction `axis_angle` (in body_a's frame); body_b keeps its orientation
-  relative to body_a (body_b is the slider).
+  relative to body_a (body_b is the slider; its angle is body_a's plus `axis_angle`).
 - The mechanism is solved as an input link followed by class-two Assur groups (dyads),
   in `dyads` order; each dyad's middle joint is the joint cut to close the loop in the
   tree models (SDFormat), every other joint is a tree joint.
@@ -133,7 +133,7 @@ class InputMotion:
     speed: float  # rad/s, constant
 
 
-DyadKind = Literal["RRR", "RRP"]
+DyadKind = Literal["RRR", "RRP", "RPR"]
 
 
 @dataclass(frozen=True)
@@ -147,6 +147,9 @@ class Dyad:
     `other`, whose prismatic joint `joint_other` guides it along a line of a known body;
     `mode` = +1 puts the middle joint ahead (along the guide direction) of the foot of the
     perpendicular from the link's outer joint, -1 behind.
+    RPR: `link` and `other` are each pinned to a known body and joined by the prismatic
+    joint `middle` (the leg of a 3-RPR robot); `mode` = +1 puts the slider's pin ahead,
+    along the guide, of the foot of the perpendicular from the guide body's pin, -1 behind.
     """
 
     kind: DyadKind
@@ -292,7 +295,11 @@ class Mechanism:
                 raise IRError(f"dyad {d.middle}: outer joints must attach to known bodies")
             if {jm.body_a, jm.body_b} != {d.link, d.other}:
                 raise IRError(f"dyad {d.middle}: middle joint must join its two links")
-            want = ("revolute", "revolute", "revolute" if d.kind == "RRR" else "prismatic")
+            want = {
+                "RRR": ("revolute", "revolute", "revolute"),
+                "RRP": ("revolute", "revolute", "prismatic"),
+                "RPR": ("revolute", "prismatic", "revolute"),
+            }[d.kind]
             if (jl.kind, jm.kind, jo.kind) != want:
                 raise IRError(f"dyad {d.middle}: joint kinds do not match {d.kind}")
             if d.kind == "RRP" and jo.body_b != d.other:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from compiler.ir.mechanism import GROUND, Mechanism
-from compiler.kinematics.groups import SOLVERS
+from compiler.kinematics.groups import GROUPS
 from compiler.kinematics.motion import BodyMotion, C, Motion, R, fixed, vec
 
 
@@ -69,7 +69,7 @@ def _solve(
     )
 
     for d in mech.dyads:
-        g = SOLVERS[d.kind](mech, d, known_point, th)
+        g = GROUPS[d.kind].solve(mech, d, known_point, th)
         bodies.update(g.bodies)
         slider.update(g.slider)
         conditioning[d.middle] = g.conditioning

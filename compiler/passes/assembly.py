@@ -15,6 +15,7 @@ import numpy as np
 from compiler.errors import DesignError, Diagnostic
 from compiler.ir.mechanism import GROUND, Dyad, Mechanism
 from compiler.kinematics import AssemblyFailure, solve
+from compiler.kinematics.groups import GROUPS
 from compiler.passes.base import PassOrderError, State
 
 TURN_SAMPLES = 3600
@@ -91,20 +92,7 @@ def _failure(mech: Mechanism, e: AssemblyFailure, initial: bool) -> Diagnostic:
     if four_bar:
         return mech.diagnostic(field, four_bar)
     where = _angle_ranges(e.theta, e.bad)
-    if d.kind == "RRP":
-        length = _length(mech, d.link, d.joint_link, d.middle)
-        return mech.diagnostic(
-            field,
-            f"the input cannot turn a full revolution: link {d.link} "
-            f"({length:.6g} m) cannot reach the guide {d.joint_other} for input angles "
-            f"{where}; lengthen {d.link} or move the guide closer",
-        )
-    return mech.diagnostic(
-        field,
-        f"the input cannot turn a full revolution: the loop closed at joint {d.middle} "
-        f"(links {d.link}, {d.other}) cannot close for input angles {where}; change the "
-        "lengths of these links",
-    )
+    return mech.diagnostic(field, GROUPS[d.kind].cannot_close(mech, d, where))
 
 
 def _links(mech: Mechanism) -> list[tuple[str, str, str, str]]:
@@ -120,6 +108,8 @@ def _links(mech: Mechanism) -> list[tuple[str, str, str, str]]:
         out.append((f"link {d.link}", d.link, d.joint_link, d.middle))
         if d.kind == "RRR":
             out.append((f"link {d.other}", d.other, d.middle, d.joint_other))
+        if d.kind == "RPR":  # the pins are on different bodies: no fixed length
+            out.pop()
     return out
 
 
@@ -165,14 +155,11 @@ def check_motion(mech: Mechanism, theta: np.ndarray | None = None) -> None:
         cond = motion.conditioning[d.middle]
         i = int(np.argmin(cond))
         if cond[i] < SINGULAR:
-            kind = "aligned" if d.kind == "RRR" else "perpendicular to the guide"
+            where = f"{math.degrees(th[i]) % 360:.2f} deg"
             raise DesignError(
                 [
                     mech.diagnostic(
-                        f"mechanism.joints.{d.middle}",
-                        f"the loop closed at joint {d.middle} reaches a singular (change-point) "
-                        f"configuration at input angle {math.degrees(th[i]) % 360:.2f} deg (links "
-                        f"{d.link} and {d.other} {kind}); change their lengths to avoid it",
+                        f"mechanism.joints.{d.middle}", GROUPS[d.kind].singular(mech, d, where)
                     )
                 ]
             )

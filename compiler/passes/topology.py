@@ -1,6 +1,6 @@
-"""Topology pass: mobility (Grubler-Kutzbach) and decomposition into the input link and
-class-two Assur groups (dyads), in solving order, with each loop's assembly mode taken
-from the spec's `assembly:` section."""
+"""Topology pass: mobility (Grubler-Kutzbach: one degree of freedom per input) and
+decomposition into the input links and class-two Assur groups (dyads: RRR, RRP, RPR), in
+solving order, with each loop's assembly mode taken from the spec's `assembly:` section."""
 
 from __future__ import annotations
 
@@ -28,11 +28,11 @@ def _mode(mech: Mechanism, dyad: Dyad, hints: dict[str, AssemblyHint]) -> Diagno
             f"no closure chosen for the loop closed at joint {dyad.middle}: add "
             f"`{dyad.middle}: {want}` (or the opposite side)",
         )
-    if dyad.kind == "RRP":
+    if dyad.kind in ("RRP", "RPR"):
         if hint.line is not None:
             return mech.diagnostic(
                 f"{fld}.left_of",
-                f"joint {dyad.middle} closes an RRP group (a slider): "
+                f"joint {dyad.middle} closes an {dyad.kind} group (a slider): "
                 "expected `along_guide: ahead|behind`",
             )
         return hint.side
@@ -54,27 +54,44 @@ def _mode(mech: Mechanism, dyad: Dyad, hints: dict[str, AssemblyHint]) -> Diagno
 
 
 def decompose(mech: Mechanism) -> Mechanism:
+    """The mechanism with its dyads, solved from the ground and the input links: one input
+    per degree of freedom, each a joint to ground (so every input body is known)."""
     n, j = len(mech.bodies), len(mech.joints)
-    if mech.mobility != 1:
+    m = len(mech.inputs)
+    if mech.mobility != m:
+        need = "one input needs M = 1" if m == 1 else f"{m} inputs need M = {m}"
         raise DesignError(
             [
                 mech.diagnostic(
                     "mechanism.joints",
                     f"mobility (Grubler-Kutzbach) M = 3(n - 1) - 2j = 3({n} - 1) - 2*{j} = "
-                    f"{mech.mobility}; a linkage with one input needs M = 1",
+                    f"{mech.mobility}; a linkage with {need}",
                 )
             ]
         )
+    known = {GROUND, *(i.body for i in mech.inputs)}
+    used = set(mech.input_joints)
+    dyads, problems = find_groups(mech, known, used)
+    if problems:
+        return _fail(problems)
+    return replace(mech, dyads=tuple(dyads))
+
+
+def find_groups(
+    mech: Mechanism, known: set[str], used: set[str], what: str = "its input links"
+) -> tuple[list[Dyad], list[Diagnostic]]:
+    """Class-two Assur groups (RRR, RRP, RPR) in solving order, from the bodies `known`
+    and with the joints `used` already accounted for; the located problems otherwise."""
+    n = len(mech.bodies)
     hints = {h.joint: h for h in mech.assembly}
-    known = {GROUND, mech.input.body}
-    used = {mech.input.joint}
+    known, used = set(known), set(used)
     dyads: list[Dyad] = []
     problems: list[Diagnostic] = []
     progress = True
     while progress and len(known) < n:
         progress = False
         for jm in mech.joints:
-            if jm.name in used or jm.kind != "revolute":
+            if jm.name in used:
                 continue
             a, b = jm.body_a, jm.body_b
             if a in known or b in known:
@@ -83,11 +100,17 @@ def decompose(mech: Mechanism) -> Mechanism:
             if len(oa) != 1 or len(ob) != 1:
                 continue
             ja, jb = oa[0], ob[0]
-            if ja.kind == "prismatic" and jb.kind == "prismatic":
-                continue
-            if ja.kind == "prismatic":
-                (a, ja), (b, jb) = (b, jb), (a, ja)
-            kind: DyadKind = "RRP" if jb.kind == "prismatic" else "RRR"
+            kind: DyadKind
+            if jm.kind == "prismatic":
+                if ja.kind != "revolute" or jb.kind != "revolute":
+                    continue
+                kind = "RPR"
+            else:
+                if ja.kind == "prismatic" and jb.kind == "prismatic":
+                    continue
+                if ja.kind == "prismatic":
+                    (a, ja), (b, jb) = (b, jb), (a, ja)
+                kind = "RRP" if jb.kind == "prismatic" else "RRR"
             if kind == "RRP" and (jb.body_b != b or jb.body_a != GROUND):
                 problems.append(
                     mech.diagnostic(
@@ -96,7 +119,7 @@ def decompose(mech: Mechanism) -> Mechanism:
                         "guides on moving links are not supported in spec v1",
                     )
                 )
-                return _fail(problems)
+                return dyads, problems
             dyad = Dyad(
                 kind,
                 link=a,
@@ -120,8 +143,8 @@ def decompose(mech: Mechanism) -> Mechanism:
         problems.append(
             mech.diagnostic(
                 "mechanism.joints",
-                "cannot decompose the linkage into its input link and class-two Assur groups "
-                f"(RRR, RRP dyads); bodies left unsolved: {rest}",
+                f"cannot decompose the linkage into {what} and class-two Assur groups "
+                f"(RRR, RRP, RPR dyads); bodies left unsolved: {rest}",
             )
         )
     unused = [h.joint for h in mech.assembly if h.joint not in {d.middle for d in dyads}]
@@ -133,9 +156,7 @@ def decompose(mech: Mechanism) -> Mechanism:
                 + ", ".join(d.middle for d in dyads),
             )
         )
-    if problems:
-        return _fail(problems)
-    return replace(mech, dyads=tuple(dyads))
+    return dyads, problems
 
 
 def _fail(problems: list[Diagnostic]) -> Mechanism:

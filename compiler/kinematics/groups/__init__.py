@@ -1,10 +1,12 @@
-"""The Assur group kinds, one module each; `SOLVERS` maps a Dyad.kind to its solve."""
+"""The Assur group kinds, one module each; `GROUPS` maps a Dyad.kind to its GroupKind.
+A new kind is a new module here with its `KIND`, added to `GROUPS` (and to the IR's
+DyadKind, the topology pass's recognition and its assembly hint)."""
 
 from __future__ import annotations
 
-from compiler.kinematics.groups import rrp, rrr
-from compiler.kinematics.groups.base import GroupMotion, KnownPoint
+from compiler.kinematics.groups import rpr, rrp, rrr
+from compiler.kinematics.groups.base import GroupKind, GroupMotion, KnownPoint, joint_gap
 
-SOLVERS = {"RRR": rrr.solve, "RRP": rrp.solve}
+GROUPS: dict[str, GroupKind] = {"RRR": rrr.KIND, "RRP": rrp.KIND, "RPR": rpr.KIND}
 
-__all__ = ["SOLVERS", "GroupMotion", "KnownPoint"]
+__all__ = ["GROUPS", "GroupKind", "GroupMotion", "KnownPoint", "joint_gap"]

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from compiler.ir.mechanism import Dyad, Mechanism
-from compiler.kinematics.groups.base import GroupMotion, KnownPoint
+from compiler.kinematics.groups.base import GroupKind, GroupMotion, KnownPoint, length
 from compiler.kinematics.motion import AssemblyFailure, BodyMotion, R, pinned, solve2, vec
 
 
@@ -58,3 +58,23 @@ def solve(mech: Mechanism, d: Dyad, known_point: KnownPoint, th: R) -> GroupMoti
         slider={d.joint_other: (s, sd, sdd)},
         conditioning=np.abs(np.real(u_l * np.conj(u))),
     )
+
+
+def cannot_close(mech: Mechanism, d: Dyad, where: str) -> str:
+    reach = length(mech, d.link, d.joint_link, d.middle)
+    return (
+        f"the input cannot turn a full revolution: link {d.link} "
+        f"({reach:.6g} m) cannot reach the guide {d.joint_other} for input angles "
+        f"{where}; lengthen {d.link} or move the guide closer"
+    )
+
+
+def singular(mech: Mechanism, d: Dyad, where: str) -> str:
+    return (
+        f"the loop closed at joint {d.middle} reaches a singular (change-point) "
+        f"configuration at input angle {where} (links {d.link} and {d.other} perpendicular "
+        "to the guide); change their lengths to avoid it"
+    )
+
+
+KIND = GroupKind(solve, cannot_close, singular)

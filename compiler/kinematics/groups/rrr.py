@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from compiler.ir.mechanism import Dyad, Mechanism
-from compiler.kinematics.groups.base import GroupMotion, KnownPoint
+from compiler.kinematics.groups.base import GroupKind, GroupMotion, KnownPoint
 from compiler.kinematics.motion import AssemblyFailure, R, pinned, solve2, vec
 
 
@@ -53,3 +53,22 @@ def solve(mech: Mechanism, d: Dyad, known_point: KnownPoint, th: R) -> GroupMoti
         slider={},
         conditioning=np.abs(np.imag(u_l * np.conj(u_o))),
     )
+
+
+def cannot_close(mech: Mechanism, d: Dyad, where: str) -> str:
+    return (
+        f"the input cannot turn a full revolution: the loop closed at joint {d.middle} "
+        f"(links {d.link}, {d.other}) cannot close for input angles {where}; change the "
+        "lengths of these links"
+    )
+
+
+def singular(mech: Mechanism, d: Dyad, where: str) -> str:
+    return (
+        f"the loop closed at joint {d.middle} reaches a singular (change-point) "
+        f"configuration at input angle {where} (links {d.link} and {d.other} aligned); "
+        "change their lengths to avoid it"
+    )
+
+
+KIND = GroupKind(solve, cannot_close, singular)
