@@ -108,3 +108,41 @@ def slotted_lever(
         assembly=(AssemblyHint("slide", side),),
     )
     return decompose(m)
+
+
+def fivebar(
+    d: float = 0.2,
+    r1: float = 0.06,
+    r2: float = 0.05,
+    l1: float = 0.2,
+    l2: float = 0.19,
+    speeds: tuple[float, float] = (4 * 3.141592653589793, 6 * 3.141592653589793),
+    angles0: tuple[float, float] = (0.0, 1.0),
+    side: int = 1,
+) -> Mechanism:
+    """A five-bar: cranks O1-A1 and O2-A2 (two inputs), couplers A1-P and A2-P pinned at P."""
+    bodies = (
+        Body("ground", 0.0, (0.0, 0.0), 0.0, (("O1", (0.0, 0.0)), ("O2", (d, 0.0)))),
+        Body("crank1", 0.5, (0.02, 0.0), 0.5 * 0.025**2, (("O1", (0.0, 0.0)), ("A1", (r1, 0.0)))),
+        Body("crank2", 0.4, (0.015, 0.005), 0.4 * 0.02**2, (("O2", (0.0, 0.0)), ("A2", (r2, 0.0)))),
+        Body("link1", 0.7, (0.1, 0.0), 0.7 * 0.06**2, (("A1", (0.0, 0.0)), ("P", (l1, 0.0)))),
+        Body("link2", 0.6, (0.09, 0.01), 0.6 * 0.055**2, (("A2", (0.0, 0.0)), ("P", (l2, 0.0)))),
+    )
+    joints = (
+        Joint("O1", "revolute", "ground", "O1", "crank1", "O1"),
+        Joint("O2", "revolute", "ground", "O2", "crank2", "O2"),
+        Joint("A1", "revolute", "crank1", "A1", "link1", "A1"),
+        Joint("A2", "revolute", "crank2", "A2", "link2", "A2"),
+        Joint("P", "revolute", "link1", "P", "link2", "P"),
+    )
+    m = Mechanism(
+        "fivebar",
+        bodies,
+        joints,
+        (
+            InputMotion("O1", "crank1", angles0[0], speeds[0]),
+            InputMotion("O2", "crank2", angles0[1], speeds[1]),
+        ),
+        assembly=(AssemblyHint("P", side, ("A2", "A1")),),
+    )
+    return decompose(m)

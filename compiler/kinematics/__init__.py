@@ -9,7 +9,7 @@ Everything downstream (synthesis, sweeps, emitters, Drake verification) takes it
 from `solve`.
 """
 
-from compiler.kinematics.dynamics import Inertial, inertial, input_torque
+from compiler.kinematics.dynamics import Inertial, inertial, input_torque, input_torques
 from compiler.kinematics.engine import solve
 from compiler.kinematics.motion import AssemblyFailure, BodyMotion, C, Motion, R
 
@@ -22,5 +22,6 @@ __all__ = [
     "Motion",
     "inertial",
     "input_torque",
+    "input_torques",
     "solve",
 ]

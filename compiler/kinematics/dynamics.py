@@ -61,3 +61,28 @@ def input_torque(mech: Mechanism, motion: Motion) -> R:
         _, v, a = bm.point(p)
         power += m * np.real(np.conj(v) * a) + inertia * bm.omega * bm.alpha
     return power / motion[mech.input.body].omega
+
+
+def input_torques(mech: Mechanism, motion: Motion) -> R:
+    """Input torques (forces, for a prismatic input) without gravity, one column per input,
+    shape (n, m): by virtual power, tau_k = sum m a . v_k + I alpha omega_k, where v_k and
+    omega_k are the velocities of the motion with input k at unit speed and the others
+    still (the partial velocities; the velocity is linear in the input speeds). With one
+    input this is the power balance of `input_torque`."""
+    from compiler.kinematics.engine import solve
+
+    n, m = motion.samples, len(mech.inputs)
+    q = motion.theta.reshape(n, -1)
+    items = _mass_items(mech)
+    out = np.zeros((n, m))
+    for k in range(m):
+        unit = np.zeros(m)
+        unit[k] = 1.0
+        partial = solve(mech, q if m > 1 else q[:, 0], omega=unit if m > 1 else 1.0)
+        for body, p, mass, inertia in items:
+            _, _, a = motion[body].point(p)
+            _, vk, _ = partial[body].point(p)
+            out[:, k] += mass * np.real(np.conj(vk) * a) + inertia * partial[body].omega * (
+                motion[body].alpha
+            )
+    return out

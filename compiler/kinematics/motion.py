@@ -6,7 +6,7 @@ body point p maps to z + p exp(i phi).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -41,11 +41,18 @@ class BodyMotion:
 
 @dataclass(frozen=True)
 class Motion:
-    theta: R  # input angle samples
+    # input angle samples: shape (n,) for one input, (n, m) for m inputs (one column each)
+    theta: R
     bodies: dict[str, BodyMotion]
     slider: dict[str, tuple[R, R, R]]  # prismatic joint -> (s, ds/dt, d2s/dt2)
     # dyad middle joint -> |sin| of the angle between the dyad's two directions (0 = singular)
     conditioning: dict[str, R]
+    # input joint -> (q, dq/dt, d2q/dt2), in the order of Mechanism.inputs
+    inputs: dict[str, tuple[R, R, R]] = field(default_factory=dict)
+
+    @property
+    def samples(self) -> int:
+        return int(self.theta.shape[0])
 
     def __getitem__(self, body: str) -> BodyMotion:
         return self.bodies[body]

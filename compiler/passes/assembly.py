@@ -1,5 +1,6 @@
 """Assembly pass: the linkage assembles at the initial input angle, and (crank input) it
-closes over a full input turn without reaching a singular or change-point configuration.
+closes over a full input turn without reaching a singular or change-point configuration;
+with several inputs, over the period of all inputs (compiler/kinematics/drive.py).
 
 A four-bar whose crank cannot turn fully gets the Grashof statement with the lengths at
 fault; other loops get the input-angle range where they fail to close.
@@ -14,12 +15,13 @@ import numpy as np
 
 from compiler.errors import DesignError, Diagnostic
 from compiler.ir.mechanism import GROUND, Dyad, Mechanism
-from compiler.kinematics import AssemblyFailure, solve
+from compiler.kinematics import AssemblyFailure, drive, solve
 from compiler.kinematics.groups import GROUPS
 from compiler.passes.base import PassOrderError, State
 
 TURN_SAMPLES = 3600
 SINGULAR = 1e-6  # |sin| of the angle between the two directions of a dyad
+GRID_SAMPLES = 200_000  # input-angle combinations when the inputs have no common period
 MIN_LINK = 1e-9  # m: joints of a link closer than this coincide (a link of zero length)
 
 
@@ -97,13 +99,14 @@ def _failure(mech: Mechanism, e: AssemblyFailure, initial: bool) -> Diagnostic:
 
 def _links(mech: Mechanism) -> list[tuple[str, str, str, str]]:
     """(role, body, joint, joint) of every moving link whose two joints must be apart: the
-    input link (its input joint to each other joint) and the links of every dyad."""
-    inp = mech.joint(mech.input.joint)
-    out = [
-        (f"the input link {mech.input.body}", mech.input.body, inp.name, j.name)
-        for j in mech.joints
-        if j.name != inp.name and mech.input.body in (j.body_a, j.body_b)
-    ]
+    input links (the input joint to each other joint) and the links of every dyad."""
+    out = []
+    for im in mech.inputs:
+        out += [
+            (f"the input link {im.body}", im.body, im.joint, j.name)
+            for j in mech.joints
+            if j.name != im.joint and im.body in (j.body_a, j.body_b)
+        ]
     for d in mech.dyads:
         out.append((f"link {d.link}", d.link, d.joint_link, d.middle))
         if d.kind == "RRR":
@@ -136,8 +139,12 @@ def check_link_lengths(mech: Mechanism) -> None:
 
 def check_motion(mech: Mechanism, theta: np.ndarray | None = None) -> None:
     """DesignError unless the mechanism closes, away from singularity, along `theta`
-    (default: a full turn from the initial angle)."""
+    (default: a full turn from the initial angle; several inputs: the period of all inputs,
+    compiler/kinematics/drive.py, or every combination of input angles when the speeds
+    have no common period)."""
     check_link_lengths(mech)
+    if len(mech.inputs) > 1:
+        return _check_several(mech, theta)
     try:
         solve(mech, mech.input.angle0)
     except AssemblyFailure as e:
@@ -160,6 +167,61 @@ def check_motion(mech: Mechanism, theta: np.ndarray | None = None) -> None:
                 [
                     mech.diagnostic(
                         f"mechanism.joints.{d.middle}", GROUPS[d.kind].singular(mech, d, where)
+                    )
+                ]
+            )
+
+
+def _check_several(mech: Mechanism, theta: np.ndarray | None) -> None:
+    q0 = np.array([[i.angle0 for i in mech.inputs]])
+    try:
+        solve(mech, q0)
+    except AssemblyFailure as e:
+        d = e.dyad
+        angles = ", ".join(f"{i.joint} {math.degrees(i.angle0):.6g} deg" for i in mech.inputs)
+        raise DesignError(
+            [
+                mech.diagnostic(
+                    "mechanism.inputs",
+                    f"the linkage cannot assemble at the initial input angles ({angles}): the "
+                    f"loop closed at joint {d.middle} does not close (links {d.link} and "
+                    f"{d.other} are too short or too long for the distance between their "
+                    "outer joints)",
+                )
+            ]
+        ) from None
+    p = drive.period(mech)
+    t: np.ndarray | None = None
+    if theta is not None:
+        q = theta
+    elif p.periodic:
+        t, q = drive.samples(mech, TURN_SAMPLES)
+    else:
+        q = drive.grid(mech, max(8, int(GRID_SAMPLES ** (1.0 / len(mech.inputs)))))
+
+    def where(i: int, count: int | None = None) -> str:
+        angles = ", ".join(
+            f"{im.joint} = {math.degrees(q[i, k]) % 360:.2f} deg"
+            for k, im in enumerate(mech.inputs)
+        )
+        at = f" at t = {t[i]:.6g} s" if t is not None else ""
+        n = f"; {count} of {q.shape[0]} samples fail" if count is not None else ""
+        return f"{angles}{at} (checked over {p.statement}{n})"
+
+    try:
+        motion = solve(mech, q)
+    except AssemblyFailure as e:
+        i = int(np.argmax(e.bad))
+        msg = GROUPS[e.dyad.kind].cannot_close(mech, e.dyad, where(i, int(e.bad.sum())))
+        raise DesignError([mech.diagnostic(f"mechanism.joints.{e.dyad.middle}", msg)]) from None
+    for d in mech.dyads:
+        cond = motion.conditioning[d.middle]
+        i = int(np.argmin(cond))
+        if cond[i] < SINGULAR:
+            raise DesignError(
+                [
+                    mech.diagnostic(
+                        f"mechanism.joints.{d.middle}", GROUPS[d.kind].singular(mech, d, where(i))
                     )
                 ]
             )

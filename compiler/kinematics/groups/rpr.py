@@ -87,8 +87,9 @@ def cannot_close(mech: Mechanism, d: Dyad, where: str) -> str:
     h = abs(float(np.imag(e * np.conj(u))))
     g, jg, s, js = _sides(mech, d)
     return (
-        f"the group closed at the prismatic joint {d.middle} cannot close for input angles {where}: its "
-        f"pins {jg} and {js} come closer than the guide's offset from {jg} ({h:.6g} m); "
+        f"the group closed at the prismatic joint {d.middle} cannot close for input "
+        f"angles {where}: its pins {jg} and {js} come closer than the guide's offset "
+        f"from {jg} ({h:.6g} m); "
         f"move the guide of {d.middle} on {g} closer to {jg}"
     )
 
