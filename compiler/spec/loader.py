@@ -405,20 +405,24 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
                     f"{base}.left_of",
                     f"must name two different joints, got {show(hint.left_of[0])} twice",
                 )
-    inp = mech.input
-    driver = joints.get(inp.joint)
-    if driver is None:
-        err("mechanism.input.joint", f"unknown joint {show(inp.joint)} (joints: {_names(joints)})")
-    else:
+    seen: dict[str, str] = {}
+    for fld, inp in mech.drives:
+        driver = joints.get(inp.joint)
+        if driver is None:
+            err(f"{fld}.joint", f"unknown joint {show(inp.joint)} (joints: {_names(joints)})")
+            continue
+        if inp.joint in seen:
+            err(f"{fld}.joint", f"joint {inp.joint} is already driven by {seen[inp.joint]}")
+        seen[inp.joint] = fld
         ends = [r.partition(".")[0] for r in driver.connects]
         if driver.type != "revolute":
             err(
-                "mechanism.input.joint",
+                f"{fld}.joint",
                 f"the input joint must be revolute, {inp.joint} is {driver.type}",
             )
         elif GROUND not in ends:
             err(
-                "mechanism.input.joint",
+                f"{fld}.joint",
                 f"the input joint must connect ground, "
                 f"{inp.joint} connects {ends[0]} and {ends[1]}",
             )
@@ -490,9 +494,11 @@ def _lower(
             joints.append(Joint(jname, "prismatic", ba, pa, bb, pb, j.axis))
         else:
             joints.append(Joint(jname, "revolute", ba, pa, bb, pb))
-    inp_joint = mech.joints[mech.input.joint]
-    ends = [r.partition(".")[0] for r in inp_joint.connects]
-    driven = ends[1] if ends[0] == GROUND else ends[0]
+    inputs = []
+    for _, inp in mech.drives:
+        ends = [r.partition(".")[0] for r in mech.joints[inp.joint].connects]
+        driven = ends[1] if ends[0] == GROUND else ends[0]
+        inputs.append(InputMotion(inp.joint, driven, inp.angle, inp.speed))
     hints = []
     for mid, h in mech.assembly.items():
         if h.left_of is not None:
@@ -503,7 +509,7 @@ def _lower(
         name=spec.name,
         bodies=tuple(bodies),
         joints=tuple(joints),
-        inputs=(InputMotion(mech.input.joint, driven, mech.input.angle, mech.input.speed),),
+        inputs=tuple(inputs),
         assembly=tuple(hints),
         source_file=file,
         source_map=smap,

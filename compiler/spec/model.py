@@ -345,7 +345,7 @@ class AssemblySpec(SpecModel):
 
 
 class InputSpec(SpecModel):
-    """The driven joint: revolute, to ground, constant speed."""
+    """A driven joint: revolute, to ground, constant speed."""
 
     joint: Name = Field(description="the driven joint: revolute, between ground and the crank")
     angle: Angle = Field(
@@ -366,7 +366,28 @@ class PlanarLinkage(SpecModel):
         default_factory=dict,
         description="for each loop, by the name of its middle joint: which closure",
     )
-    input: InputSpec = Field(description="the driven joint and its motion")
+    input: Annotated[InputSpec | None, NotNull()] = Field(
+        default=None, description="the driven joint and its motion (or give inputs)"
+    )
+    inputs: Annotated[list[InputSpec] | None, NotNull(), Field(min_length=1)] = Field(
+        default=None,
+        description="several driven joints, one per degree of freedom (or give input)",
+    )
+
+    model_config = ConfigDict(json_schema_extra=_one_of_schema("input", "inputs"))
+
+    @model_validator(mode="after")
+    def _one_input_form(self) -> PlanarLinkage:
+        _exactly_one(self, "input", "inputs")
+        return self
+
+    @property
+    def drives(self) -> list[tuple[str, InputSpec]]:
+        """(field, input) of every driven joint, in order."""
+        if self.inputs is not None:
+            return [(f"mechanism.inputs.{k}", i) for k, i in enumerate(self.inputs)]
+        assert self.input is not None
+        return [("mechanism.input", self.input)]
 
 
 # One member today; later `PlanarLinkage | PlanarParallel | SerialArm`.
