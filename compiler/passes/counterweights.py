@@ -32,196 +32,16 @@ from compiler.ir.derivation import (
     Equation,
     PaperComparison,
     Step,
-    SymbolInfo,
 )
-from compiler.ir.mechanism import GROUND, Counterweight, Mechanism
+from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.passes.base import PassOrderError, State
 from compiler.spec.config import CounterweightRequest
+from compiler.symbolic.planar import PlanarModel as _Model
+from compiler.symbolic.planar import Symbols as _Symbols
+from compiler.symbolic.planar import build_model as _model
+from compiler.symbolic.planar import orientation_symbol as _orientation_symbol
 
 ZERO_TOL = 1e-12  # |w| below this (kg m) needs no counterweight
-
-
-class _Symbols:
-    """Symbols for one mechanism, created once per name, with their LaTeX and values."""
-
-    def __init__(self, keep: frozenset[str] = frozenset()) -> None:
-        self.info: dict[str, SymbolInfo] = {}
-        self.keep = keep  # names kept symbolic even where their value is zero
-
-    def get(
-        self, name: str, latex: str, meaning: str, value: float | None, unit: str, real: bool = True
-    ) -> sp.Symbol:
-        if name not in self.info:
-            sym = sp.Symbol(name, real=True) if real else sp.Symbol(name)
-            self.info[name] = SymbolInfo(sym, latex, meaning, value, unit)
-        return self.info[name].symbol
-
-    def coord(self, value: float, name: str, latex: str, meaning: str) -> sp.Expr:
-        """A body-frame coordinate: a symbol where it is nonzero, exactly 0 otherwise."""
-        if value == 0.0 and name not in self.keep:
-            return sp.Integer(0)
-        return self.get(name, latex, meaning, value, "m")
-
-    def planar(
-        self, xy: tuple[float, float], stem: str, latex: tuple[str, str], meaning: str
-    ) -> sp.Expr:
-        """x + i y of a body-frame point: symbols `x<stem>`, `y<stem>` (LaTeX `latex`),
-        meaning "x of <meaning>" and "y of <meaning>"; a zero coordinate is exactly 0."""
-        return self.coord(xy[0], f"x{stem}", latex[0], f"x of {meaning}") + sp.I * self.coord(
-            xy[1], f"y{stem}", latex[1], f"y of {meaning}"
-        )
-
-    def values(self) -> dict[sp.Symbol, float]:
-        return {i.symbol: i.value for i in self.info.values() if i.value is not None}
-
-
-@dataclass
-class _Model:
-    """Complex-form pose of every body: world point = origin + p * orient."""
-
-    origin: dict[str, sp.Expr]
-    orient: dict[str, sp.Expr]
-    independent: list[tuple[sp.Symbol, str]]  # (variable, plain-text description)
-    closures: list[Equation]
-
-
-def _point(sy: _Symbols, mech: Mechanism, body: str, point: str) -> sp.Expr:
-    return sy.planar(
-        mech.body(body).point(point),
-        f"_{point}_{body}",
-        (
-            latex_symbol(f"x^{{{_tex(point)}}}", body),
-            latex_symbol(f"y^{{{_tex(point)}}}", body),
-        ),
-        f"point {point} in the frame of {body}",
-    )
-
-
-def _direction(sy: _Symbols, joint: str, angle: float) -> sp.Expr:
-    """exp(i angle) of a guide fixed to the ground: exact along the axes (1, i, -1, -i),
-    else cos + i sin of a named constant angle (a float cosine would be rewritten by
-    sympy into surds and powers that neither print nor evaluate well)."""
-    quarter = angle / (math.pi / 2)
-    if abs(quarter - round(quarter)) < 1e-12:
-        return sp.I ** (round(quarter) % 4)
-    phi = sy.get(
-        f"phi_{joint}",
-        latex_symbol("\\varphi", joint),
-        f"direction of guide {joint} in the ground frame",
-        angle,
-        "rad",
-    )
-    return sp.cos(phi) + sp.I * sp.sin(phi)
-
-
-def _tex(name: str) -> str:
-    from compiler.emit.escape import latex_escape
-
-    return r"\mathrm{" + latex_escape(name) + "}"
-
-
-def _model(mech: Mechanism, sy: _Symbols) -> _Model:
-    origin: dict[str, sp.Expr] = {GROUND: sp.Integer(0)}
-    orient: dict[str, sp.Expr] = {GROUND: sp.Integer(1)}
-    independent: list[tuple[sp.Symbol, str]] = []
-    closures: list[Equation] = []
-
-    def world(body: str, point: str) -> sp.Expr:
-        return origin[body] + _point(sy, mech, body, point) * orient[body]
-
-    def pivot(body: str, joint: str) -> None:
-        """Body pinned to a known body at `joint`: its orientation is an independent unit
-        vector if the known body is the ground."""
-        j = mech.joint(joint)
-        known = j.other(body)
-        e = sy.get(
-            f"e_{body}",
-            latex_symbol(r"\mathbf{e}", body),
-            f"unit vector exp(i theta) of the orientation of {body}",
-            None,
-            "",
-            real=False,
-        )
-        if known != GROUND:
-            raise PassOrderError("pivot() is for ground-pivoted bodies")
-        independent.append((e, f"orientation of {body} (pivoted to ground at {joint})"))
-        orient[body] = e
-        origin[body] = (
-            world(known, j.point_on(known)) - _point(sy, mech, body, j.point_on(body)) * e
-        )
-
-    pivot(mech.input.body, mech.input.joint)
-    for d in mech.dyads:
-        jl, jm, jo = mech.joint(d.joint_link), mech.joint(d.middle), mech.joint(d.joint_other)
-        if d.kind == "RRR":
-            # Keep the orientation of the link pivoted to ground (the paper's choice: the
-            # rocker); eliminate the other one through the loop closure at the middle joint.
-            keep, drop = (d.other, d.link)
-            jk, jd = jo, jl
-            if jo.other(d.other) != GROUND and jl.other(d.link) == GROUND:
-                keep, drop, jk, jd = d.link, d.other, jl, jo
-            if jk.other(keep) == GROUND:
-                pivot(keep, jk.name)
-            else:
-                e = sy.get(
-                    f"e_{keep}",
-                    latex_symbol(r"\mathbf{e}", keep),
-                    f"unit vector of the orientation of {keep}",
-                    None,
-                    "",
-                    real=False,
-                )
-                independent.append((e, f"orientation of {keep}"))
-                orient[keep] = e
-                kb = jk.other(keep)
-                origin[keep] = (
-                    world(kb, jk.point_on(kb)) - _point(sy, mech, keep, jk.point_on(keep)) * e
-                )
-            kd = jd.other(drop)
-            outer_world = world(kd, jd.point_on(kd))
-            middle_world = world(keep, jm.point_on(keep))
-            rel = _point(sy, mech, drop, jm.point_on(drop)) - _point(
-                sy, mech, drop, jd.point_on(drop)
-            )
-            e_drop = _orientation_symbol(sy, drop)
-            closures.append(
-                Equation(
-                    outer_world + rel * e_drop, middle_world, f"loop closure at joint {d.middle}"
-                )
-            )
-            orient[drop] = (middle_world - outer_world) / rel
-            origin[drop] = outer_world - _point(sy, mech, drop, jd.point_on(drop)) * orient[drop]
-        else:  # RRP: slider on a ground guide, link pinned to a known body
-            u_s = _direction(sy, jo.name, jo.axis_angle)
-            s = sy.get(
-                f"s_{jo.name}",
-                latex_symbol("s", jo.name),
-                f"travel of the slider {d.other} along guide {jo.name}",
-                None,
-                "m",
-            )
-            independent.append((s, f"travel of slider {d.other} along {jo.name}"))
-            orient[d.other] = u_s
-            p_g = world(GROUND, jo.point_a)
-            origin[d.other] = p_g + (s - _point(sy, mech, d.other, jo.point_b)) * u_s
-            middle_world = world(d.other, jm.point_on(d.other))
-            ko = jl.other(d.link)
-            outer_world = world(ko, jl.point_on(ko))
-            rel = _point(sy, mech, d.link, jm.point_on(d.link)) - _point(
-                sy, mech, d.link, jl.point_on(d.link)
-            )
-            closures.append(
-                Equation(
-                    outer_world + rel * _orientation_symbol(sy, d.link),
-                    middle_world,
-                    f"loop closure at joint {d.middle}",
-                )
-            )
-            orient[d.link] = (middle_world - outer_world) / rel
-            origin[d.link] = (
-                outer_world - _point(sy, mech, d.link, jl.point_on(d.link)) * orient[d.link]
-            )
-    return _Model(origin, orient, independent, closures)
 
 
 def _floats(values: dict[sp.Symbol, float]) -> dict[sp.Symbol, sp.Expr]:
@@ -268,17 +88,6 @@ def _coefficient_equations(
             c,
         )
         for v, c in zip(variables, coeffs, strict=True)
-    )
-
-
-def _orientation_symbol(sy: _Symbols, body: str) -> sp.Symbol:
-    return sy.get(
-        f"e_{body}",
-        latex_symbol(r"\mathbf{e}", body),
-        f"unit vector exp(i theta) of the orientation of {body}",
-        None,
-        "",
-        real=False,
     )
 
 
