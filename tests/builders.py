@@ -146,3 +146,69 @@ def fivebar(
         assembly=(AssemblyHint("P", side, ("A2", "A1")),),
     )
     return decompose(m)
+
+
+def rpr3(
+    base: float = 0.5,
+    platform: float = 0.12,
+    pin: float = 0.1,
+    offset: float = 0.0,
+) -> Mechanism:
+    """A 3-RPR planar parallel robot: base pivots B1-B3 on a circle of radius `base`, the
+    platform's pivots P1-P3 on a circle of radius `platform`; leg i is a cylinder
+    `lower_i` (pinned at B_i, guide along its x axis `offset` beside B_i) and a rod
+    `upper_i` (slides in it, pinned to the platform at `pin` along the guide beyond its
+    guided point). Inputs: the three prismatic joints (actuated legs). Not decomposed:
+    its forward kinematics is not a chain of class-two groups; its inverse is."""
+    import math
+
+    bodies = [
+        Body(
+            "ground",
+            0.0,
+            (0.0, 0.0),
+            0.0,
+            tuple(
+                (f"B{i}", (base * math.cos(a), base * math.sin(a)))
+                for i, a in ((1, math.radians(-90)), (2, math.radians(30)), (3, math.radians(150)))
+            ),
+        ),
+        Body(
+            "platform",
+            1.5,
+            (0.0, 0.0),
+            1.5 * 0.07**2,
+            tuple(
+                (f"P{i}", (platform * math.cos(a), platform * math.sin(a)))
+                for i, a in ((1, math.radians(-90)), (2, math.radians(30)), (3, math.radians(150)))
+            ),
+        ),
+    ]
+    joints = []
+    inputs = []
+    hints = []
+    for i in (1, 2, 3):
+        bodies.append(
+            Body(
+                f"lower{i}",
+                0.8,
+                (0.08, 0.0),
+                0.8 * 0.05**2,
+                (("B", (0.0, 0.0)), ("G", (0.0, offset))),
+            )
+        )
+        bodies.append(
+            Body(
+                f"upper{i}", 0.5, (0.05, 0.0), 0.5 * 0.04**2, (("S", (0.0, 0.0)), ("P", (pin, 0.0)))
+            )
+        )
+        joints += [
+            Joint(f"B{i}", "revolute", "ground", f"B{i}", f"lower{i}", "B"),
+            Joint(f"s{i}", "prismatic", f"lower{i}", "G", f"upper{i}", "S", 0.0),
+            Joint(f"P{i}", "revolute", f"upper{i}", "P", "platform", f"P{i}"),
+        ]
+        inputs.append(InputMotion(f"s{i}", f"upper{i}", 0.3, 0.1))
+        hints.append(AssemblyHint(f"s{i}", 1))
+    m = Mechanism("rpr3", tuple(bodies), tuple(joints), tuple(inputs), assembly=tuple(hints))
+    m.verify()
+    return m

@@ -126,12 +126,17 @@ class Joint:
 @dataclass(frozen=True)
 class InputMotion:
     """A driven joint: a revolute joint to ground turning at constant speed. A mechanism
-    has one per degree of freedom (`Mechanism.inputs`)."""
+    has one per degree of freedom (`Mechanism.inputs`).
+
+    A prismatic joint may be an input too (the actuated leg of a 3-RPR robot): then
+    `body` is its slider (body_b), `angle0` its coordinate at t = 0 (m) and `speed` in m/s.
+    Such inputs are solved from a prescribed output-body pose (kinematics/inverse.py);
+    the topology pass decomposes only from revolute inputs to ground."""
 
     joint: str
-    body: str  # the input link (the joint's non-ground body)
-    angle0: float  # input link angle at t = 0 (rad, relative to ground)
-    speed: float  # rad/s, constant
+    body: str  # the input link (the joint's non-ground body; the slider if prismatic)
+    angle0: float  # input link angle at t = 0 (rad, relative to ground), or m if prismatic
+    speed: float  # rad/s, constant (m/s if prismatic)
 
 
 DyadKind = Literal["RRR", "RRP", "RPR"]
@@ -293,13 +298,19 @@ class Mechanism:
             raise IRError("inputs must be distinct joints, at least one")
         for im in self.inputs:
             inp = self.joint(im.joint)
-            if inp.kind != "revolute" or GROUND not in (inp.body_a, inp.body_b):
-                raise IRError(f"input {im.joint} must be a revolute joint to ground")
+            if inp.kind == "prismatic":
+                if inp.body_b != im.body:
+                    raise IRError(f"input {im.joint}: a prismatic input drives its body_b")
+                continue
+            if GROUND not in (inp.body_a, inp.body_b):
+                raise IRError(f"input {im.joint} must be a revolute joint to ground or prismatic")
             if inp.other(GROUND) != im.body:
                 raise IRError(f"input {im.joint}: input body mismatch")
         self._verify_counter_rotations(names, jnames)
         if not self.dyads:
             return
+        if any(self.joint(i.joint).kind != "revolute" for i in self.inputs):
+            raise IRError("dyads are solved from revolute inputs to ground only")
         # Dyads: each solved from known bodies, together covering every moving body once.
         known = {GROUND, *(i.body for i in self.inputs)}
         used = set(self.input_joints)
