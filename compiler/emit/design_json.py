@@ -28,7 +28,7 @@ from compiler.emit.report import (
 )
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import solve
+from compiler.kinematics import drive, solve
 
 SCHEMA_VERSION = 1
 SIGNIFICANT = 12
@@ -149,7 +149,7 @@ def _topology(original: Mechanism, mech: Mechanism, scale: float) -> Json:
 
 
 def _initial_configuration(mech: Mechanism, scale: float) -> Json:
-    motion = solve(mech, mech.input.angle0)
+    motion = solve(mech, drive.initial(mech))
     poses = []
     for b in mech.bodies:
         bm = motion[b.name]

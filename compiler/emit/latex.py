@@ -45,7 +45,7 @@ from compiler.emit.report import (
 from compiler.emit.templates import environment
 from compiler.ir.derivation import Derivation, DesignValue, Equation, SymbolInfo
 from compiler.ir.mechanism import GROUND, Body, Mechanism
-from compiler.kinematics import Motion, solve
+from compiler.kinematics import Motion, drive, solve
 
 TEMPLATE = "derivation.tex.j2"
 PLOT_SAMPLES = 145  # one point every 2.5 degrees of input angle, both ends included
@@ -558,8 +558,8 @@ def _sketch(
 
 
 def _schematic(original: Mechanism, balanced: Mechanism) -> dict[str, object]:
-    mo = solve(original, original.input.angle0)
-    mb = solve(balanced, balanced.input.angle0)
+    mo = solve(original, drive.initial(original))
+    mb = solve(balanced, drive.initial(balanced))
     pts = _sketch_points(original, mo) + _sketch_points(balanced, mb)
     xs = [z.real for z in pts]
     ys = [z.imag for z in pts]

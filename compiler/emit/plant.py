@@ -1,11 +1,12 @@
 """Plant-script emitter: `plant.py`, a standalone pydrake simulation of both designs.
 
 The script (depends on pydrake, numpy and matplotlib only) sits next to `original.sdf` and
-`balanced.sdf`, builds a discrete SAP MultibodyPlant of each (gravity off), drives the
-input joint at the spec's constant speed through a PD-controlled actuator, starts a quarter
-turn before the initial configuration from the kinematically consistent joint positions and
-velocities there (a warm-up), and records, over whole turns from the initial configuration
-on, the wrench at the ground weld (the shaking force and moment) and the input torque.
+`balanced.sdf`, builds a discrete SAP MultibodyPlant of each (gravity off), drives every
+input joint at the spec's constant speed through its own PD-controlled actuator, starts a
+quarter period before the initial configuration from the kinematically consistent joint
+positions and velocities there (a warm-up), and records, over whole periods from the
+initial configuration on, the wrench at the ground weld (the shaking force and moment) and
+the input torques.
 `compiler.verify.dynamic` imports the very same file and calls its `simulate`, so the
 artifact users run is the one verified.
 
@@ -25,7 +26,7 @@ from compiler.emit.templates import render
 from compiler.errors import DesignError
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import inertial, solve
+from compiler.kinematics import drive, inertial, solve
 from compiler.passes.lowering import WELD_JOINT
 from compiler.passes.structure import joint_states, spanning_tree
 from compiler.spec.config import LoadedSpec
@@ -66,9 +67,24 @@ class PdGains:
 
 def input_inertia(mech: Mechanism, samples: int = GAIN_SAMPLES) -> float:
     """Largest generalised inertia about the input over a turn: max 2 T / omega^2."""
-    th = mech.input.angle0 + np.linspace(0.0, 2.0 * math.pi, samples, endpoint=False)
+    th = drive.cycle(mech, samples)
     ke = inertial(mech, solve(mech, th)).kinetic_energy
     return float(np.max(2.0 * ke / mech.input.speed**2))
+
+
+def input_inertias(mech: Mechanism, samples: int = GAIN_SAMPLES) -> list[float]:
+    """Largest diagonal entry of the mass matrix in the input coordinates over the period,
+    per input: M_kk = 2 T of the motion with input k at unit speed and the others still."""
+    if len(mech.inputs) == 1:
+        return [input_inertia(mech, samples)]
+    q = drive.cycle(mech, samples)
+    out = []
+    for k in range(len(mech.inputs)):
+        unit = np.zeros(len(mech.inputs))
+        unit[k] = 1.0
+        ke = inertial(mech, solve(mech, q, omega=unit)).kinetic_energy
+        out.append(float(np.max(2.0 * ke)))
+    return out
 
 
 def rounded(x: float, digits: int) -> float:
@@ -78,9 +94,17 @@ def rounded(x: float, digits: int) -> float:
     return float(f"{x:.{digits}g}")
 
 
-def pd_gains(*mechs: Mechanism) -> PdGains:
-    inertia = max(input_inertia(m) for m in mechs)
-    wn = PD_BANDWIDTH * abs(mechs[0].input.speed)
+def pd_gains(*mechs: Mechanism) -> tuple[PdGains, ...]:
+    """PD gains of every input's actuator (the same for all the models), in input order."""
+    inertias = [max(col) for col in zip(*(input_inertias(m) for m in mechs), strict=True)]
+    return tuple(
+        _gains(mechs, inertia, abs(im.speed))
+        for inertia, im in zip(inertias, mechs[0].inputs, strict=True)
+    )
+
+
+def _gains(mechs: tuple[Mechanism, ...], inertia: float, speed: float) -> PdGains:
+    wn = PD_BANDWIDTH * speed
     p = inertia * wn**2
     d = 2.0 * PD_DAMPING_RATIO * math.sqrt(p * inertia)
     if not (math.isfinite(p) and math.isfinite(d)):
@@ -92,7 +116,7 @@ def pd_gains(*mechs: Mechanism) -> PdGains:
                 mechs[-1].diagnostic(
                     "balance",
                     f"the design is out of range for simulation: the input sees a generalised "
-                    f"inertia of {inertia:.6g} kg m^2 at {abs(mechs[0].input.speed):.6g} rad/s, "
+                    f"inertia of {inertia:.6g} kg m^2 at {speed:.6g} rad/s, "
                     f"so the input actuator's PD gains are not finite numbers{culprit}; "
                     "check the masses, lengths and counterweight radii",
                 )
@@ -107,11 +131,20 @@ def warmup_angle(mech: Mechanism) -> float:
     return mech.input.angle0 - math.copysign(2.0 * math.pi * WARMUP_TURNS, mech.input.speed)
 
 
+def warmup_inputs(mech: Mechanism) -> float | np.ndarray:
+    """The inputs at the start of the simulation, WARMUP_TURNS of the period before t = 0
+    (for one input: WARMUP_TURNS of a turn before angle0)."""
+    if len(mech.inputs) == 1:
+        return warmup_angle(mech)
+    lead = WARMUP_TURNS * drive.period(mech).duration
+    return drive.times_to_inputs(mech, np.array([-lead]))
+
+
 def initial_state(mech: Mechanism) -> tuple[tuple[str, float, float], ...]:
     """(joint, position, velocity) of every tree joint at the start of the simulation
-    (crank at `warmup_angle`), from the kinematics engine: positions are relative to the
-    model's zero configuration (angle0), 12 significant digits as the SDFormat numbers."""
-    states = joint_states(mech, solve(mech, warmup_angle(mech)))
+    (the inputs at `warmup_inputs`), from the kinematics engine: positions are relative to
+    the model's zero configuration (angle0), 12 significant digits as the SDFormat numbers."""
+    states = joint_states(mech, solve(mech, warmup_inputs(mech)))
     return tuple(
         (
             tj.name,
@@ -125,24 +158,25 @@ def initial_state(mech: Mechanism) -> tuple[tuple[str, float, float], ...]:
 def render_plant(result: CompiledDesign) -> str:
     """The text of `plant.py` for a compile result."""
     orig, bal = result.original, result.balanced
-    if orig.input != bal.input:
+    if orig.inputs != bal.inputs:
         raise ValueError("original and balanced designs must share their input motion")
     # Per model: a balancing strategy may add bodies and joints (an Assur group).
     x0 = (("original", initial_state(orig)), ("balanced", initial_state(bal)))
     gains = pd_gains(orig, bal)
     verify = result.spec.verify
+    inputs = tuple(
+        (im.joint, float(im.speed), float(im.angle0), g.p, g.d)
+        for im, g in zip(orig.inputs, gains, strict=True)
+    )
     return render(
         "plant.py.j2",
         mechanism=result.spec.name,
         models=MODELS,
-        input_joint=orig.input.joint,
+        inputs=inputs,
+        period=float(drive.period(orig).duration),
         weld_joint=WELD_JOINT,
-        speed=float(orig.input.speed),
-        angle0=float(orig.input.angle0),
         cycles=int(verify.cycles),
         time_step=float(verify.tolerances.dynamic_time_step),
-        p_gain=gains.p,
-        d_gain=gains.d,
         warmup=WARMUP_TURNS,
         initial_state=x0,
     )

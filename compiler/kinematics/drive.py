@@ -78,3 +78,30 @@ def grid(mech: Mechanism, per_turn: int) -> R:
     axes = [i.angle0 + np.linspace(0.0, 2 * math.pi, per_turn, endpoint=False) for i in mech.inputs]
     mesh = np.meshgrid(*axes, indexing="ij")
     return np.stack([g.ravel() for g in mesh], axis=1)
+
+
+def initial(mech: Mechanism) -> R | float:
+    """The input values at t = 0, in the form `solve` takes (a float for one input)."""
+    if len(mech.inputs) == 1:
+        return mech.inputs[0].angle0
+    return np.array([[i.angle0 for i in mech.inputs]])
+
+
+def cycle(mech: Mechanism, n: int) -> R:
+    """`n` input samples over one period of all inputs, endpoint excluded, in the form
+    `solve` takes: for one input, its angles over one turn (angle0 + 2 pi k / n, as the
+    passes always sampled it); for several, (n, m) values at t = T k / n."""
+    if len(mech.inputs) == 1:
+        return mech.inputs[0].angle0 + np.linspace(0.0, 2.0 * math.pi, n, endpoint=False)
+    return times_to_inputs(mech, cycle_times(mech, n))
+
+
+def cycle_times(mech: Mechanism, n: int) -> R:
+    """The times of `cycle(mech, n)`: T k / n over the period T (one turn of a single
+    input, at its speed)."""
+    return np.linspace(0.0, period(mech).duration, n, endpoint=False)
+
+
+def times_to_inputs(mech: Mechanism, t: R) -> R:
+    """(n, m) input values at times t (constant speeds)."""
+    return np.stack([i.angle0 + i.speed * np.asarray(t) for i in mech.inputs], axis=1)

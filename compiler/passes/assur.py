@@ -43,7 +43,7 @@ from compiler.ir.derivation import (
 )
 from compiler.ir.mechanism import GROUND, AssemblyHint, Body, Counterweight, Joint, Mechanism
 from compiler.ir.study import AlphaStudy
-from compiler.kinematics import AssemblyFailure, input_torque, solve
+from compiler.kinematics import AssemblyFailure, drive, input_torque, solve
 from compiler.passes.assembly import check_motion
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.counterweights import _floats, solve_force
@@ -261,7 +261,7 @@ def insert_group(
         )
     # Closure of the added loop at the initial configuration: the crossed assembly for RRR
     # (ERRATA item 5), the Scott-Russell branch (E away from C) for RRP.
-    base = solve(mech, mech.input.angle0)
+    base = solve(mech, drive.initial(mech))
     p2w = complex(base[fb.rocker].point(p2)[0][0])
     if rrr:
         p3w = fb.c_world + link.length * fb.u_base
@@ -520,7 +520,7 @@ def _band(fb: FourBar, cfg: AssurGroupConfig, mech: Mechanism) -> tuple[tuple[fl
     """Alpha intervals (rad, in [0, 2 pi)) where the added group stays at least the
     spec's singularity margin away from its change point over the motion: RRR: C, P2, P3
     collinear; RRP: C-D perpendicular to the guide."""
-    th = mech.input.angle0 + np.linspace(0, 2 * np.pi, 3600, endpoint=False)
+    th = drive.cycle(mech, 3600)
     mo = solve(mech, th)
     phi = np.unwrap(mo[fb.rocker].angle) + cmath.phase(fb.u_cb)  # world angle of C->B
     lo, hi = float(phi.min()), float(phi.max())
@@ -603,7 +603,7 @@ class Study:
 
     def peak_torque(self, alpha: float, samples: int) -> float:
         m = self.design(alpha)
-        th = m.input.angle0 + np.linspace(0, 2 * np.pi, samples, endpoint=False)
+        th = drive.cycle(m, samples)
         try:
             mo = solve(m, th)
         except AssemblyFailure:

@@ -460,7 +460,7 @@ def _paper_comparisons(
     """Evaluate the printed formulas on this mechanism where they apply (in-line four-bar
     and slider-crank with the standard frames) and compare with the derived values."""
     out: list[PaperComparison] = []
-    if not _inline(mech) or len(mech.dyads) != 1:
+    if not _inline(mech) or len(mech.dyads) != 1 or len(mech.inputs) != 1:
         return ()
     d = mech.dyads[0]
     crank = mech.body(mech.input.body)

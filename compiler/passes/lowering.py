@@ -35,7 +35,7 @@ from compiler.ir.multibody import (
     Pose,
     RigidBody,
 )
-from compiler.kinematics import input_torque, solve
+from compiler.kinematics import drive, input_torque, input_torques, solve
 from compiler.passes.structure import (
     counterweight_link_names,
     disc_angles,
@@ -61,7 +61,7 @@ def _c(p: tuple[float, float]) -> complex:
 def input_effort_limit(mech: Mechanism) -> float:
     """EFFORT_MARGIN x the peak kinematic input torque over one turn, rounded up to two
     significant digits (a stable number in the emitted file)."""
-    th = mech.input.angle0 + np.linspace(0.0, 2.0 * math.pi, EFFORT_SAMPLES, endpoint=False)
+    th = drive.cycle(mech, EFFORT_SAMPLES)
     peak = float(np.max(np.abs(input_torque(mech, solve(mech, th)))))
     limit = EFFORT_MARGIN * peak
     if not (limit > 0 and math.isfinite(limit)):
@@ -71,13 +71,22 @@ def input_effort_limit(mech: Mechanism) -> float:
 
 
 def effort_limits(mech: Mechanism) -> dict[str, float]:
-    """Effort limit of every input joint's actuator."""
-    if len(mech.inputs) != 1:
-        raise IRError(
-            f"{mech.name}: effort limits of {len(mech.inputs)} inputs need the kinematics "
-            "of several inputs"
-        )
-    return {mech.input.joint: input_effort_limit(mech)}
+    """Effort limit of every input joint's actuator: EFFORT_MARGIN x its peak kinematic
+    torque (virtual power, kinematics.input_torques) over the period of all inputs."""
+    if len(mech.inputs) == 1:
+        return {mech.input.joint: input_effort_limit(mech)}
+    tau = input_torques(mech, solve(mech, drive.cycle(mech, EFFORT_SAMPLES)))
+    return {
+        im.joint: _round_up(EFFORT_MARGIN * float(np.max(np.abs(tau[:, k]))))
+        for k, im in enumerate(mech.inputs)
+    }
+
+
+def _round_up(limit: float) -> float:
+    if not (limit > 0 and math.isfinite(limit)):
+        return 1.0
+    scale = 10.0 ** (math.floor(math.log10(limit)) - 1)
+    return math.ceil(limit / scale - 1e-9) * scale
 
 
 def lower(mech: Mechanism) -> MultibodySystem:

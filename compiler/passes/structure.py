@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from compiler.ir.mechanism import GROUND, CounterRotation, IRError, Joint, Mechanism
-from compiler.kinematics import Motion, R, solve
+from compiler.kinematics import Motion, R, drive, solve
 
 
 @dataclass(frozen=True)
@@ -46,7 +46,7 @@ class TreeJoint:
 
 def reference_motion(mech: Mechanism) -> Motion:
     """The reference (assembled) configuration: every tree coordinate is zero here."""
-    return solve(mech, mech.input.angle0)
+    return solve(mech, drive.initial(mech))
 
 
 def spanning_tree(mech: Mechanism) -> tuple[TreeJoint, ...]:

@@ -13,7 +13,7 @@ import numpy as np
 
 from compiler.ir.mechanism import GROUND, CounterRotation, Counterweight, Mechanism
 from compiler.ir.multibody import Pose, Vec3, Visual
-from compiler.kinematics import solve
+from compiler.kinematics import drive, solve
 from compiler.passes.structure import (
     joint_states,
     prismatic_axis_in_parent,
@@ -83,7 +83,7 @@ def _guide_visuals(mech: Mechanism) -> dict[str, list[Visual]]:
     """A rail on the guide's body for each prismatic joint, spanning the slider's travel."""
     out: dict[str, list[Visual]] = {}
     motion0 = reference_motion(mech)
-    th = mech.input.angle0 + np.linspace(0.0, 2.0 * math.pi, TURN_SAMPLES, endpoint=False)
+    th = drive.cycle(mech, TURN_SAMPLES)
     states = joint_states(mech, solve(mech, th))
     for tj in spanning_tree(mech):
         if tj.kind != "prismatic":

@@ -130,7 +130,8 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
             world(known, j.point_on(known)) - body_point(sy, mech, body, j.point_on(body)) * e
         )
 
-    pivot(mech.input.body, mech.input.joint)
+    for im in mech.inputs:
+        pivot(im.body, im.joint)
     for d in mech.dyads:
         jl, jm, jo = mech.joint(d.joint_link), mech.joint(d.middle), mech.joint(d.joint_other)
         if d.kind == "RRR":

@@ -24,7 +24,6 @@ pydrake is imported lazily: importing this module costs nothing until a check ru
 from __future__ import annotations
 
 import importlib
-import math
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -34,7 +33,7 @@ from numpy.typing import NDArray
 
 from compiler.emit.sdf import render_sdf
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import Motion, inertial, solve
+from compiler.kinematics import Motion, drive, inertial, solve
 from compiler.passes.structure import joint_states
 
 R = NDArray[np.float64]
@@ -116,7 +115,7 @@ def load_plant(sdf_text: str, time_step: float = 0.0) -> tuple[Any, Any]:
 
 
 def crank_samples(mech: Mechanism, samples: int) -> R:
-    return mech.input.angle0 + np.linspace(0.0, 2.0 * math.pi, samples, endpoint=False)
+    return drive.cycle(mech, samples)
 
 
 def check_momentum(

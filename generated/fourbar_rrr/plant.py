@@ -3,14 +3,14 @@ do not edit).
 
 Run `python plant.py [--dt DT] [--cycles N] [--out DIR]` in this directory. Each of
 `original.sdf` and `balanced.sdf` (next to this file) is loaded into a discrete
-MultibodyPlant (SAP solver, gravity off; the loops are closed by ball constraints), the
-input joint is driven at constant speed by a PD-controlled actuator, and the wrench the
-world applies to the welded `ground` link (the shaking force and moment, equal to the rate
-of change of the mechanism's momentum) is recorded with the input torque. Each run starts a
-warm-up (WARMUP_TURNS of a turn) before the initial configuration, from the kinematically
-consistent state there, so that the start-up of the constraint forces has decayed when the
-recorded turns begin at ANGLE0. Writes `shaking_<model>.csv` and `shaking.png` into DIR
-(default ./sim).
+MultibodyPlant (SAP solver, gravity off; the loops are closed by ball constraints), every
+input joint is driven at constant speed by its own PD-controlled actuator, and the wrench
+the world applies to the welded `ground` link (the shaking force and moment, equal to the
+rate of change of the mechanism's momentum) is recorded with the input torques. Each run
+starts a warm-up (WARMUP_TURNS of the period) before the initial configuration, from the
+kinematically consistent state there, so that the start-up of the constraint forces has
+decayed when the recorded periods begin at t = 0. Writes `shaking_<model>.csv` and
+`shaking.png` into DIR (default ./sim).
 
 SAP regularises the constraints: the residual shaking force of a balanced design is first
 order in the time step, so compare runs at two time steps before reading it.
@@ -19,7 +19,6 @@ order in the time step, so compare runs at two time steps before reading it.
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 
 import numpy as np
@@ -38,17 +37,18 @@ from pydrake.all import (
 # fmt: off
 MECHANISM = 'fourbar_rrr'
 MODELS = ('original', 'balanced')
-INPUT_JOINT = 'O'  # revolute joint to ground, the only actuated one
 WELD_JOINT = 'ground_weld'  # world -> ground: its reaction is the shaking wrench
-SPEED = 62.83185307179586  # rad/s, constant input speed
-ANGLE0 = 0.0  # rad, input angle at t = 0 (all joint positions zero)
-CYCLES = 1  # input turns simulated
+# Every input joint is actuated: (joint, speed in rad/s, angle at t = 0 in rad (all joint
+# positions zero), PD gains P in N m/rad and D in N m s/rad).
+INPUTS = (
+    ('O', 62.83185307179586, 0.0, 8890000.0, 5660.0),
+)
+PERIOD = 0.1  # s, the motion repeats (one turn of a single input)
+CYCLES = 1  # periods simulated
 TIME_STEP = 0.0001  # s, discrete plant step
-P_GAIN = 8890000.0  # N m/rad, input actuator PD gains
-D_GAIN = 5660.0  # N m s/rad
-WARMUP_TURNS = 0.25  # input turns simulated before t = 0, not recorded
-# Tree joint positions and velocities at the start of the warm-up (input angle
-# ANGLE0 - WARMUP_TURNS turn), by model, consistent with the loop closures: (joint,
+WARMUP_TURNS = 0.25  # periods simulated before t = 0, not recorded
+# Tree joint positions and velocities at the start of the warm-up (WARMUP_TURNS of the
+# period before t = 0), by model, consistent with the loop closures: (joint,
 # position in rad or m from the all-zero configuration, velocity in rad/s or m/s).
 INITIAL_STATE = {
     'original': (
@@ -66,11 +66,22 @@ INITIAL_STATE = {
 }
 # fmt: on
 
-COLUMNS = ("t", "crank_angle", "fx", "fy", "mz", "torque")
+INPUT_JOINT, SPEED, ANGLE0 = INPUTS[0][:3]  # the first input (the crank of a one-input design)
+if len(INPUTS) == 1:
+    COLUMNS = ("t", "crank_angle", "fx", "fy", "mz", "torque")
+else:
+    COLUMNS = (
+        "t",
+        *(f"angle_{j[0]}" for j in INPUTS),
+        "fx",
+        "fy",
+        "mz",
+        *(f"torque_{j[0]}" for j in INPUTS),
+    )
 
 
 def build(sdf_path: Path | str, dt: float, duration: float):
-    """Diagram of the plant of `sdf_path` with its desired-state source (the input joint
+    """Diagram of the plant of `sdf_path` with its desired-state source (every input joint
     from its INITIAL_STATE position at t = 0 on at constant speed, for `duration`);
     returns (diagram, plant, model instance, its INITIAL_STATE as {joint: (q, v)})."""
     builder = DiagramBuilder()
@@ -80,20 +91,29 @@ def build(sdf_path: Path | str, dt: float, duration: float):
     parser = Parser(plant)
     parser.SetStrictParsing()
     (instance,) = parser.AddModels(str(sdf_path))
-    actuator = plant.GetJointActuatorByName(INPUT_JOINT, instance)
-    actuator.set_controller_gains(PdControllerGains(p=P_GAIN, d=D_GAIN))
+    for joint, _, _, p_gain, d_gain in INPUTS:
+        actuator = plant.GetJointActuatorByName(joint, instance)
+        actuator.set_controller_gains(PdControllerGains(p=p_gain, d=d_gain))
     plant.Finalize()
     model = plant.GetModelInstanceName(instance)
     if model not in INITIAL_STATE:
         raise ValueError(f"{sdf_path}: model {model!r} is none of {sorted(INITIAL_STATE)}")
     state = {name: (q, v) for name, q, v in INITIAL_STATE[model]}
-    q0 = state[INPUT_JOINT][0]
-    # Desired input state [q, v] = [q0 + SPEED t, SPEED].
+    # Desired state [q..., v...] in actuator order, input k at q0_k + SPEED_k t.
     # SAP imposes the desired state read at the start of a step on the state at its end,
     # so the trajectory is fed one step ahead: otherwise the input lags by SPEED dt.
+    speed = {joint: w for joint, w, _, _, _ in INPUTS}
+    order = [
+        plant.get_joint_actuator(a).joint().name() for a in plant.GetJointActuatorIndices(instance)
+    ]
     end = duration + 10.0 * dt
+    q0 = np.array([state[j][0] for j in order])
+    w = np.array([speed[j] for j in order])
     desired = PiecewisePolynomial.FirstOrderHold(
-        [0.0, end], np.array([[q0 + SPEED * dt, q0 + SPEED * (end + dt)], [SPEED, SPEED]])
+        [0.0, end],
+        np.column_stack(
+            [np.concatenate([q0 + w * dt, w]), np.concatenate([q0 + w * (end + dt), w])]
+        ),
     )
     source = builder.AddSystem(TrajectorySource(desired))
     builder.Connect(source.get_output_port(), plant.get_desired_state_input_port(instance))
@@ -101,17 +121,18 @@ def build(sdf_path: Path | str, dt: float, duration: float):
 
 
 def simulate(sdf_path: Path | str, dt: float = TIME_STEP, cycles: int = CYCLES) -> dict:
-    """Simulate the warm-up, then `cycles` input turns from ANGLE0 at time step `dt`; one
-    row per recorded step (after it), t = 0 when the input passes ANGLE0.
+    """Simulate the warm-up, then `cycles` periods from t = 0 at time step `dt`; one
+    row per recorded step (after it), t = 0 when the inputs pass their angles at t = 0.
 
-    Returns arrays: t (s), crank_angle (rad), fx, fy (N), mz (N m, about the world
-    origin): the wrench the world applies to the ground link, equal to the rate of change
-    of the mechanism's momentum; torque (N m): the input actuator's effort.
+    Returns arrays: t (s), the input angles (rad; `crank_angle` for one input, else
+    `angle_<joint>`), fx, fy (N), mz (N m, about the world origin): the wrench the world
+    applies to the ground link, equal to the rate of change of the mechanism's momentum;
+    the input actuators' efforts (`torque`, else `torque_<joint>`). With several inputs,
+    `crank_angle` and `torque` are also given, of the first input.
     """
-    period = 2.0 * math.pi / abs(SPEED)
-    lead = WARMUP_TURNS * period  # s from the start of the run to the input passing ANGLE0
+    lead = WARMUP_TURNS * PERIOD  # s from the start of the run to t = 0
     warmup = round(lead / dt)  # steps not recorded
-    steps = round(cycles * period / dt)
+    steps = round(cycles * PERIOD / dt)
     diagram, plant, instance, state = build(sdf_path, dt, (warmup + steps) * dt)
     simulator = Simulator(diagram)
     context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
@@ -126,20 +147,27 @@ def simulate(sdf_path: Path | str, dt: float = TIME_STEP, cycles: int = CYCLES) 
     simulator.Initialize()
     simulator.AdvanceTo(warmup * dt)
     weld = int(plant.GetJointByName(WELD_JOINT, instance).index())
-    joint = plant.GetJointByName(INPUT_JOINT, instance)
-    column = plant.GetJointActuatorByName(INPUT_JOINT, instance).input_start()
+    joints = [plant.GetJointByName(j[0], instance) for j in INPUTS]
+    columns = [plant.GetJointActuatorByName(j[0], instance).input_start() for j in INPUTS]
     reactions = plant.get_reaction_forces_output_port()
     actuation = plant.get_net_actuation_output_port()
     rows = np.zeros((steps, len(COLUMNS)))
+    m = len(INPUTS)
     for k in range(steps):
         simulator.AdvanceTo((warmup + k + 1) * dt)
         wrench = reactions.Eval(context)[weld]
         force, moment = wrench.translational(), wrench.rotational()
-        torque = actuation.Eval(context)[column]
-        angle = ANGLE0 + joint.GetOnePosition(context)
+        effort = actuation.Eval(context)
+        angles = [
+            j[2] + joint.GetOnePosition(context) for j, joint in zip(INPUTS, joints, strict=True)
+        ]
         t = (warmup + k + 1) * dt - lead  # (k + 1) dt when lead is a whole number of steps
-        rows[k] = (t, angle, force[0], force[1], moment[2], torque)
-    return {name: rows[:, i].copy() for i, name in enumerate(COLUMNS)}
+        rows[k] = (t, *angles, force[0], force[1], moment[2], *(effort[c] for c in columns))
+    result = {name: rows[:, i].copy() for i, name in enumerate(COLUMNS)}
+    if m > 1:
+        result["crank_angle"] = rows[:, 1].copy()
+        result["torque"] = rows[:, 4 + m].copy()
+    return result
 
 
 def write_csv(path: Path, result: dict) -> None:
@@ -148,8 +176,9 @@ def write_csv(path: Path, result: dict) -> None:
 
 
 def plot(results: dict, path: Path) -> None:
-    """Shaking force, shaking moment and input torque against the crank angle, original
-    against balanced (the layout of Briot and Arakelian's Fig. 5)."""
+    """Shaking force, shaking moment and input torques, original against balanced (the
+    layout of Briot and Arakelian's Fig. 5): against the crank angle for one input, the
+    time for several."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -159,17 +188,27 @@ def plot(results: dict, path: Path) -> None:
     styles = {"original": ("tab:red", "--"), "balanced": ("tab:blue", "-")}
     for model, result in results.items():
         colour, line = styles.get(model, ("tab:gray", ":"))
-        angle = np.degrees(result["crank_angle"] - ANGLE0)
-        series = (np.hypot(result["fx"], result["fy"]), result["mz"], result["torque"])
-        for ax, values in zip(axes, series, strict=True):
-            ax.plot(angle, values, color=colour, linestyle=line, label=model)
+        if len(INPUTS) == 1:
+            x = np.degrees(result["crank_angle"] - ANGLE0)
+            torques = [("", result["torque"])]
+        else:
+            x = result["t"]
+            torques = [(f" {j[0]}", result[f"torque_{j[0]}"]) for j in INPUTS]
+        axes[0].plot(
+            x, np.hypot(result["fx"], result["fy"]), color=colour, linestyle=line, label=model
+        )
+        axes[1].plot(x, result["mz"], color=colour, linestyle=line, label=model)
+        for name, values in torques:
+            axes[2].plot(x, values, color=colour, linestyle=line, label=model + name)
     labels = ("shaking force |F| (N)", "shaking moment M (N m)", "input torque (N m)")
     for ax, label in zip(axes, labels, strict=True):
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
     axes[0].legend()
+    if len(INPUTS) > 1:
+        axes[2].legend()
     axes[0].set_title(f"{MECHANISM}: Drake SAP simulation")
-    axes[-1].set_xlabel("crank angle from start (deg)")
+    axes[-1].set_xlabel("crank angle from start (deg)" if len(INPUTS) == 1 else "time (s)")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -178,7 +217,7 @@ def plot(results: dict, path: Path) -> None:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dt", type=float, default=TIME_STEP, help="time step (s)")
-    parser.add_argument("--cycles", type=int, default=CYCLES, help="input turns")
+    parser.add_argument("--cycles", type=int, default=CYCLES, help="periods of the motion")
     parser.add_argument("--out", type=Path, default=Path("sim"), help="output directory")
     args = parser.parse_args(argv)
     here = Path(__file__).resolve().parent
@@ -191,7 +230,11 @@ def main(argv: list[str] | None = None) -> int:
         force = np.hypot(run["fx"], run["fy"])
         print(
             f"{model}: peak |F| {force.max():.6g} N, peak |M| {np.abs(run['mz']).max():.6g} N m, "
-            f"peak |torque| {np.abs(run['torque']).max():.6g} N m"
+            + ", ".join(
+                f"peak |{c}| {np.abs(run[c]).max():.6g} N m"
+                for c in COLUMNS
+                if c.startswith("torque")
+            )
         )
     plot(results, args.out / "shaking.png")
     print(f"wrote {args.out}/")
