@@ -133,18 +133,33 @@ def _topology(original: Mechanism, mech: Mechanism, scale: float) -> Json:
     return {
         "bodies": bodies,
         "joints": joints,
-        "input": {
-            "joint": mech.input.joint,
-            "body": mech.input.body,
-            "angle0": _num(mech.input.angle0),
-            "speed": _num(mech.input.speed),
-        },
+        **_inputs(mech),
         "dyads": dyads,
         "cut_joints": list(mech.cut_joints),
         "mobility": mech.mobility,
         "added_bodies": list(ch.added_bodies),
         "added_joints": list(ch.added_joints),
         "modified_bodies": list(ch.modified_bodies),
+    }
+
+
+def _inputs(mech: Mechanism) -> dict[str, Any]:
+    """`input` of a one-input mechanism; `inputs` and the `period` checked for several."""
+    rows = [
+        {
+            "joint": im.joint,
+            "body": im.body,
+            "angle0": _num(im.angle0),
+            "speed": _num(im.speed),
+        }
+        for im in mech.inputs
+    ]
+    if len(rows) == 1:
+        return {"input": rows[0]}
+    p = drive.period(mech)
+    return {
+        "inputs": rows,
+        "period": {"duration": _num(p.duration), "periodic": p.periodic, "statement": p.statement},
     }
 
 
@@ -166,7 +181,12 @@ def _initial_configuration(mech: Mechanism, scale: float) -> Json:
         p = mech.body(j.body_b).point(j.point_b)
         pos, _, _ = bm.point(complex(p[0], p[1]))
         joints.append({"joint": j.name, "position": _vec(complex(pos[0]), scale)})
-    return {"input_angle": _num(mech.input.angle0), "poses": poses, "joints": joints}
+    angles: dict[str, Any] = (
+        {"input_angle": _num(mech.input.angle0)}
+        if len(mech.inputs) == 1
+        else {"input_angles": [_num(im.angle0) for im in mech.inputs]}
+    )
+    return {**angles, "poses": poses, "joints": joints}
 
 
 def _design(derivation: Derivation, balanced: Mechanism, scale: float) -> Json:

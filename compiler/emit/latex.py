@@ -363,7 +363,16 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
         }
         for d in balanced.dyads
     ]
-    inp = balanced.input
+    inputs = [
+        {
+            "joint": inp.joint,
+            "body": inp.body,
+            "angle0": number(math.degrees(inp.angle0)),
+            "speed": number(inp.speed),
+            "rev": number(inp.speed / (2.0 * math.pi)),
+        }
+        for inp in balanced.inputs
+    ]
     return {
         "bodies": bodies,
         "joints": joints,
@@ -373,13 +382,10 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
         "dyads": dyads,
         "cut_joints": ", ".join(balanced.cut_joints) or "none",
         "mobility": balanced.mobility,
-        "input": {
-            "joint": inp.joint,
-            "body": inp.body,
-            "angle0": number(math.degrees(inp.angle0)),
-            "speed": number(inp.speed),
-            "rev": number(inp.speed / (2.0 * math.pi)),
-        },
+        "input": inputs[0],
+        "inputs": inputs,
+        "angles0": Tex(", ".join(str(i["angle0"]) for i in inputs)),
+        "period": drive.period(balanced).statement,
     }
 
 
@@ -531,10 +537,12 @@ def _sketch(
         for c in b.counterweights:
             total += c.mass * _world(motion, b.name, c.position)
             mass += c.mass
-    inp = mech.joint(mech.input.joint)
-    # the arrow of the input's sense of rotation, on the side of the pivot behind the link
-    behind = round(math.degrees(float(motion[mech.input.body].angle[0]))) + 110
-    turn = 90 if mech.input.speed >= 0 else -90
+    first = mech.inputs[0]
+    inp = mech.joint(first.joint)
+    # the arrow of the (first) input's sense of rotation, on the side of the pivot behind
+    # the link
+    behind = round(math.degrees(float(motion[first.body].angle[0]))) + 110
+    turn = 90 if first.speed >= 0 else -90
     start, end = (behind, behind + turn) if turn > 0 else (behind - turn, behind)
     driver = {
         "at": page(joint_at[inp.name]),

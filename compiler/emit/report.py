@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import inertial, solve
+from compiler.kinematics import drive, inertial, solve
 from compiler.spec.config import LoadedSpec
 
 R = NDArray[np.float64]
@@ -90,13 +90,18 @@ class ShakingSweep:
 def one_turn(
     original: Mechanism, balanced: Mechanism, samples: int, endpoint: bool
 ) -> ShakingSweep:
-    """`samples` input angles over one turn from angle0, in the direction of the input speed;
+    """`samples` input angles over one turn from angle0, in the direction of the input speed
+    (several inputs: over their period, `turn` its phase 0..2 pi);
     `endpoint=True` closes the curve (plots), False samples the period uniformly (RMS)."""
     if samples < 2:
         raise ValueError("a sweep needs at least two samples")
     turn = np.linspace(0.0, 2.0 * math.pi, samples, endpoint=endpoint)
-    direction = -1.0 if original.input.speed < 0 else 1.0
-    theta = original.input.angle0 + direction * turn
+    if len(original.inputs) == 1:
+        direction = -1.0 if original.input.speed < 0 else 1.0
+        theta = original.input.angle0 + direction * turn
+    else:  # several inputs: `turn` is the phase of their common period
+        t = turn / (2.0 * math.pi) * drive.period(original).duration
+        theta = drive.times_to_inputs(original, t)
     io = inertial(original, solve(original, theta))
     ib = inertial(balanced, solve(balanced, theta))
     return ShakingSweep(

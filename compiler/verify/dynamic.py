@@ -62,6 +62,7 @@ class DynamicCheck:
     dt: float
     cycles: int
     warmup: float  # turns simulated before the recorded ones
+    period: float  # s, of the motion (plant.py's PERIOD)
     runs: dict[str, RunStats]  # keys "<model>@dt", "<model>@dt/2"
     series: dict[str, dict[str, R]]  # the runs at dt, by model (arrays of plant.simulate)
     series_half: dict[str, dict[str, R]]  # the runs at dt / 2
@@ -188,6 +189,7 @@ def check_dynamic(
         dt=step,
         cycles=turns,
         warmup=float(module.WARMUP_TURNS),
+        period=float(module.PERIOD),
         runs=runs,
         series=series,
         series_half=series_half,

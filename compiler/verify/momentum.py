@@ -164,7 +164,10 @@ def check_momentum(
             darr[k] = grad[:, 0] if grad.shape[1] else 0.0
 
     pose_diff, loop_gap = _geometry_residuals(plant, instance, mech, motion, q, ctx)
-    torque = _input_torque(plant, ctx, q, v, vdot, float(mech.input.speed))
+    if len(mech.inputs) == 1:
+        torque = _input_torque(plant, ctx, q, v, vdot, float(mech.input.speed))
+    else:
+        torque = _input_torques(plant, ctx, q, v, vdot, _partials(mech, plant, instance, theta))
 
     ref = inertial(mech, motion)
     lin_scale, ang_scale = gross_momentum(mech, motion)
@@ -205,6 +208,39 @@ def _input_torque(plant: Any, ctx: Any, q: R, v: R, vdot: R, speed: float) -> R:
         plant.SetVelocities(ctx, v[k])
         tau = plant.CalcInverseDynamics(ctx, vdot[k], no_forces)
         out[k] = float(np.dot(v[k], tau)) / speed
+    return out
+
+
+def _partials(mech: Mechanism, plant: Any, instance: Any, theta: R) -> list[R]:
+    """Tree velocities with input k at unit speed and the others still, per input: the
+    columns of the map from input speeds to tree velocities (the velocity is linear in
+    them), from the kinematics engine."""
+    out = []
+    m = len(mech.inputs)
+    for k in range(m):
+        unit = np.zeros(m)
+        unit[k] = 1.0
+        states = joint_states(mech, solve(mech, theta, omega=unit))
+        nk = np.zeros((theta.shape[0], plant.num_velocities()))
+        for name, st in states.items():
+            nk[:, plant.GetJointByName(name, instance).velocity_start()] = st.v
+        out.append(nk)
+    return out
+
+
+def _input_torques(plant: Any, ctx: Any, q: R, v: R, vdot: R, partials: list[R]) -> R:
+    """N_k . tau_ID per sample and input, shape (n, m): virtual power with the partial
+    velocities N_k (several inputs; the module docstring's N = v / speed for one)."""
+    from pydrake.multibody.tree import MultibodyForces
+
+    no_forces = MultibodyForces(plant)
+    out = np.zeros((q.shape[0], len(partials)))
+    for k in range(q.shape[0]):
+        plant.SetPositions(ctx, q[k])
+        plant.SetVelocities(ctx, v[k])
+        tau = plant.CalcInverseDynamics(ctx, vdot[k], no_forces)
+        for i, nk in enumerate(partials):
+            out[k, i] = float(np.dot(nk[k], tau))
     return out
 
 

@@ -35,7 +35,7 @@ import numpy as np
 from compiler.emit.plant import CompiledDesign, render_plant
 from compiler.emit.sdf import render_sdf
 from compiler.ir.claims import SHAKING_MOMENT, Claim
-from compiler.kinematics import input_torque, solve
+from compiler.kinematics import input_torque, input_torques, solve
 
 if TYPE_CHECKING:
     from compiler.verify.dynamic import DynamicCheck
@@ -306,7 +306,11 @@ def verify(
         )
         for m in MODELS
     }
-    torque = {m: input_torque(mechs[m], solve(mechs[m], exact[m].theta)) for m in MODELS}
+    several = len(result.original.inputs) > 1
+    torque = {
+        m: (input_torques if several else input_torque)(mechs[m], solve(mechs[m], exact[m].theta))
+        for m in MODELS
+    }
     dyn = None
     torque_sim: dict[str, float] = {}
     if dynamic:
@@ -314,8 +318,12 @@ def verify(
 
         dyn = check_dynamic(models_at, tol.dynamic_time_step, spec.verify.cycles)
         for m in MODELS:
-            angles = dyn.series[m]["crank_angle"]
-            tau = input_torque(mechs[m], solve(mechs[m], angles))
+            if several:  # the first input's torque (plant.py's `torque`), at the simulated angles
+                run = dyn.series[m]
+                q = np.stack([run[f"angle_{i.joint}"] for i in mechs[m].inputs], axis=1)
+                tau = input_torques(mechs[m], solve(mechs[m], q))[:, 0]
+            else:
+                tau = input_torque(mechs[m], solve(mechs[m], dyn.series[m]["crank_angle"]))
             torque_sim[m] = float(np.max(np.abs(tau)))
 
     strategy = result.derivation.strategy
@@ -429,18 +437,25 @@ def verify(
 
 def _write_csv(path: Path, exact: dict[str, MomentumCheck], torque: dict[str, np.ndarray]) -> None:
     o, b = exact["original"], exact["balanced"]
+
+    def split(stem: str, values: np.ndarray) -> dict[str, np.ndarray]:
+        """One column, or one per input (`<stem>_<k>`) where there are several."""
+        if values.ndim == 1:
+            return {stem: values}
+        return {f"{stem}_{k}": values[:, k] for k in range(values.shape[1])}
+
     cols = {
-        "theta": o.theta,
+        **split("theta", o.theta),
         "fx_original": o.force[:, 0],
         "fy_original": o.force[:, 1],
         "m_original": o.moment,
-        "torque_original": torque["original"],
-        "torque_drake_original": o.input_torque,
+        **split("torque_original", torque["original"]),
+        **split("torque_drake_original", o.input_torque),
         "fx_balanced": b.force[:, 0],
         "fy_balanced": b.force[:, 1],
         "m_balanced": b.moment,
-        "torque_balanced": torque["balanced"],
-        "torque_drake_balanced": b.input_torque,
+        **split("torque_balanced", torque["balanced"]),
+        **split("torque_drake_balanced", b.input_torque),
     }
     table = np.column_stack(list(cols.values()))
     np.savetxt(path, table, fmt="%.12g", delimiter=",", header=",".join(cols), comments="")
@@ -463,7 +478,13 @@ def _plot(
     import matplotlib.pyplot as plt
 
     o, b = exact["original"], exact["balanced"]
-    deg = np.degrees(o.theta - o.theta[0])
+    several = o.theta.ndim == 2
+    # one input: the crank angle; several: the phase of their common period
+    deg = (
+        np.linspace(0.0, 360.0, o.theta.shape[0], endpoint=False)
+        if several
+        else np.degrees(o.theta - o.theta[0])
+    )
     fig, axes = plt.subplots(2, 2, figsize=(11.0, 7.5), sharex=True)
     (ax_f, ax_m), (ax_t, ax_r) = axes
     style = {"original": dict(color="tab:red", ls="--"), "balanced": dict(color="tab:blue")}
@@ -489,7 +510,10 @@ def _plot(
             continue
         for series, h, ls in ((dyn.series, dyn.dt, "-"), (dyn.series_half, dyn.dt / 2, ":")):
             run = series["balanced"]
-            ang = np.degrees(run["crank_angle"] - o.theta[0]) % 360.0
+            if several:
+                ang = (run["t"] / dyn.period * 360.0) % 360.0
+            else:
+                ang = np.degrees(run["crank_angle"] - o.theta[0]) % 360.0
             order = np.argsort(ang, kind="stable")
             values = size(run["fx"], run["fy"], run["mz"])
             ax_r.semilogy(
@@ -506,7 +530,7 @@ def _plot(
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     for ax in axes[1]:
-        ax.set_xlabel("crank angle from start (deg)")
+        ax.set_xlabel("phase of the period (deg)" if several else "crank angle from start (deg)")
     fig.suptitle(f"{name}: shaking force, moment and input torque, original vs balanced")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
