@@ -76,7 +76,6 @@ def test_linear_momentum_vanishes_for_any_motion_drake(result) -> None:  # type:
         peaks[model] = float(np.max(lin))
     assert peaks["original"] > 0.5
     assert peaks["balanced"] / peaks["original"] < 1e-9, peaks
-    print(f"Drake |L| peaks at random states: {peaks}")
 
 
 def test_one_input_speed_changed_keeps_the_balance(result) -> None:  # type: ignore[no-untyped-def]
