@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from compiler.ir import names as generated
 from compiler.ir.mechanism import GROUND, CounterRotation, Counterweight, Mechanism
 from compiler.ir.multibody import Pose, Vec3, Visual
 from compiler.kinematics import drive, solve
@@ -62,14 +63,18 @@ def _bars(name: str, pts: list[complex], colour: Vec3) -> list[Visual]:
         if abs(d) < 1e-12:
             continue
         size = (abs(d), BAR_WIDTH, BAR_THICKNESS)
-        out.append(_box(f"{name}_bar{i}", (p + q) / 2, math.atan2(d.imag, d.real), size, colour))
+        out.append(
+            _box(
+                generated.bar_visual(name, i), (p + q) / 2, math.atan2(d.imag, d.real), size, colour
+            )
+        )
     return out
 
 
 def _pins(name: str, pts: list[tuple[str, complex]], colour: Vec3) -> list[Visual]:
     return [
         Visual(
-            f"{name}_pin_{pn}",
+            generated.pin_visual(name, pn),
             "cylinder",
             Pose.planar(p.real, p.imag, 0.0),
             (PIN_RADIUS, 0.012, 0.0),
@@ -99,7 +104,9 @@ def _guide_visuals(mech: Mechanism) -> dict[str, list[Visual]]:
         mid = start + axis * (lo + hi) / 2
         size = (hi - lo, GUIDE_WIDTH, BAR_THICKNESS / 2)
         yaw = math.atan2(axis.imag, axis.real)
-        out.setdefault(tj.parent, []).append(_box(f"{tj.name}_rail", mid, yaw, size, GROUND_COLOUR))
+        out.setdefault(tj.parent, []).append(
+            _box(generated.rail_visual(tj.name), mid, yaw, size, GROUND_COLOUR)
+        )
     return out
 
 
@@ -127,7 +134,7 @@ def body_visuals(mech: Mechanism) -> dict[str, tuple[Visual, ...]]:
                 visuals += _bars(b.name, pts, colour)
             else:
                 p = pts[0] if pts else _c(b.com)
-                visuals.append(_box(f"{b.name}_block", p, 0.0, SLIDER_SIZE, colour))
+                visuals.append(_box(generated.block_visual(b.name), p, 0.0, SLIDER_SIZE, colour))
         visuals += rails.get(b.name, [])
         visuals += _pins(b.name, pinned.get(b.name, []), colour)
         out[b.name] = tuple(visuals)
@@ -135,7 +142,13 @@ def body_visuals(mech: Mechanism) -> dict[str, tuple[Visual, ...]]:
 
 
 def _disc(name: str, radius: float) -> Visual:
-    return Visual(f"{name}_disc", "cylinder", Pose(), (radius, DISC_THICKNESS, 0.0), CW_COLOUR)
+    return Visual(
+        generated.counterweight_disc(name),
+        "cylinder",
+        Pose(),
+        (radius, DISC_THICKNESS, 0.0),
+        CW_COLOUR,
+    )
 
 
 def counterweight_visual(link_name: str, cw: Counterweight) -> Visual:
