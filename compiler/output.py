@@ -354,3 +354,22 @@ def stale_files(out_dir: Path, files: Mapping[str, str]) -> list[str]:
                 f"{json.dumps(p.name, ensure_ascii=True)} ({what} not produced by compile)"
             )
     return stale
+
+
+def write_report_file(path: Path, data: str | bytes) -> None:
+    """One file of a report directory (`balance verify`'s CSV, PNG, JSON), written whole:
+    to a temporary sibling, then renamed over `path`."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    raw = data.encode("utf-8") if isinstance(data, str) else data
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(raw)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise

@@ -143,7 +143,8 @@ def warmup_inputs(mech: Mechanism) -> float | np.ndarray:
 def initial_state(mech: Mechanism) -> tuple[tuple[str, float, float], ...]:
     """(joint, position, velocity) of every tree joint at the start of the simulation
     (the inputs at `warmup_inputs`), from the kinematics engine: positions are relative to
-    the model's zero configuration (angle0), 12 significant digits as the SDFormat numbers."""
+    the model's zero configuration (angle0), 12 significant digits (the SAP run does not
+    resolve finer; the SDFormat numbers themselves are exact doubles)."""
     states = joint_states(mech, solve(mech, warmup_inputs(mech)))
     return tuple(
         (
