@@ -319,9 +319,10 @@ def test_assur_designs_balance_force_and_moment_in_drake(spec: str, tmp_path: Pa
 
 @pytest.mark.parametrize("spec", SPEC_NAMES)
 def test_plant_script_starts_the_warm_up_on_the_motion(spec: str) -> None:
-    """plant.py's INITIAL_STATE (a fraction of a turn before the initial configuration)
+    """plant.py's INITIAL_STATE (a fraction of the period before the initial configuration)
     closes every loop in Drake, with zero relative velocity of the cut joints' points, and
-    puts the input at angle0 - WARMUP_TURNS turn."""
+    puts each input WARMUP_TURNS of the period early (one input: angle0 - WARMUP_TURNS
+    turn)."""
     from pydrake.multibody.tree import JacobianWrtVariable
 
     from compiler.pipeline import load_and_compile
@@ -341,9 +342,10 @@ def test_plant_script_starts_the_warm_up_on_the_motion(spec: str) -> None:
             q[joint.position_start()], v[joint.velocity_start()] = qj, vj
         plant.SetPositions(ctx, q)
         plant.SetVelocities(ctx, v)
-        lead = 2.0 * math.pi * module.WARMUP_TURNS
-        q_input = q[plant.GetJointByName(mech.input.joint, instance).position_start()]
-        assert q_input == pytest.approx(-math.copysign(lead, mech.input.speed), abs=1e-11)
+        lead = module.WARMUP_TURNS * module.PERIOD  # s before t = 0
+        for im in mech.inputs:  # each input WARMUP_TURNS of the period early (mod 2 pi)
+            q_input = q[plant.GetJointByName(im.joint, instance).position_start()]
+            assert abs(math.remainder(q_input + im.speed * lead, 2 * math.pi)) < 1e-11
         world = plant.world_frame()
         assert mech.cut_joints
         for cut in (mech.joint(n) for n in mech.cut_joints):
@@ -358,7 +360,8 @@ def test_plant_script_starts_the_warm_up_on_the_motion(spec: str) -> None:
                 ends.append((pos, jac @ v))
             (pa, va), (pb, vb) = ends
             assert np.linalg.norm(pa - pb) < 1e-9, (model, cut.name)
-            assert np.linalg.norm(va - vb) < 1e-8 * abs(mech.input.speed), (model, cut.name)
+            fastest = max(abs(im.speed) for im in mech.inputs)
+            assert np.linalg.norm(va - vb) < 1e-8 * fastest, (model, cut.name)
 
 
 @pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())
