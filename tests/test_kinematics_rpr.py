@@ -109,3 +109,26 @@ def test_conditioning_vanishes_at_the_closest_approach() -> None:
     dist = np.abs(mo["crank"].point(0.1 + 0j)[0] - 0.25)
     e_im = 0.012 + 0.02  # the guide's offset from C plus the sleeve pin's offset from S
     assert np.max(np.abs(mo.conditioning["slide"] - np.sqrt(1 - e_im**2 / dist**2))) < 1e-13
+
+
+def test_a_spec_with_an_rpr_group_assembles_and_the_balancing_model_refuses_it() -> None:
+    """The topology and assembly passes take the RPR group from a spec; the complex-form
+    balancing model has no RPR group yet: a located design error, not a crash."""
+    from pathlib import Path
+
+    from compiler.pipeline import compile_spec
+    from compiler.spec.loader import load_spec
+
+    path = Path(__file__).parent / "data" / "slotted_lever.yaml"
+    spec = load_spec(str(path))
+    with pytest.raises(DesignError) as e:
+        compile_spec(spec)
+    msg = str(e.value)
+    line = (
+        path.read_text(encoding="utf-8")
+        .splitlines()
+        .index("    slide: {type: prismatic, connects: [lever.G, sleeve.S], axis: 0 deg}")
+        + 1
+    )
+    assert msg.startswith(f"{path}:{line}:"), msg
+    assert "mechanism.joints.slide: the RPR group closed at the prismatic joint slide" in msg

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from compiler.emit.escape import latex_symbol
+from compiler.errors import DesignError
 from compiler.ir.derivation import Equation, SymbolInfo
 from compiler.ir.mechanism import GROUND, Mechanism
 from compiler.passes.base import PassOrderError
@@ -173,6 +174,18 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
             orient[drop] = (middle_world - outer_world) / rel
             origin[drop] = (
                 outer_world - body_point(sy, mech, drop, jd.point_on(drop)) * orient[drop]
+            )
+        elif d.kind == "RPR":
+            raise DesignError(
+                [
+                    mech.diagnostic(
+                        f"mechanism.joints.{d.middle}",
+                        f"the RPR group closed at the prismatic joint {d.middle} (bodies "
+                        f"{d.link}, {d.other}) is solved by the kinematics, but the "
+                        "balancing model (complex form) has no RPR group yet: the "
+                        "counterweight and Assur strategies take RRR and RRP groups only",
+                    )
+                ]
             )
         else:  # RRP: slider on a ground guide, link pinned to a known body
             u_s = guide_direction(sy, jo.name, jo.axis_angle)
