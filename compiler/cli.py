@@ -216,7 +216,15 @@ def verify(
             from compiler.verify.plan import load_plan
 
             plan = _guard(lambda t=target: load_plan(t))  # type: ignore[misc]
-            jobs.append((target, None, out or Path("build") / "verify" / plan.name))
+            report_dir = out or Path("build") / "verify" / plan.name
+            if report_dir.resolve().is_relative_to(target.resolve()):
+                typer.echo(
+                    f"error: {_p(report_dir)}: inside the verified directory {_p(target)}, "
+                    "which verify never writes into; choose another -o",
+                    err=True,
+                )
+                raise typer.Exit(EXIT_BAD_INPUT)
+            jobs.append((target, None, report_dir))
             continue
         result = _guard(lambda p=target: load_and_compile(str(p)))  # type: ignore[misc]
         files = _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
@@ -233,18 +241,16 @@ def verify(
         _guard(lambda d=out_dir: claim_directory(d, "balance verify"))  # type: ignore[misc]
         try:
             if compiled is not None:
-                files = compiled[1]
-                model = manifest_text("balance verify", files)
-                _guard(lambda d=models_at, f=files, m=model: write_atomically(d, f, m))  # type: ignore[misc]
-            try:
-                report = _guard(
-                    lambda d=models_at, o=out_dir, c=compiled: verify_directory(  # type: ignore[misc]
-                        d, o, compiled=None if c is None else c[0], dynamic=dynamic
-                    )
+                model = manifest_text("balance verify", compiled[1])
+                _guard(lambda d=models_at, f=compiled[1], m=model: write_atomically(d, f, m))  # type: ignore[misc]
+            report = _guard(
+                lambda d=models_at, o=out_dir, c=compiled: verify_directory(  # type: ignore[misc]
+                    d, o, compiled=None if c is None else c[0], dynamic=dynamic
                 )
-            except VerificationError as e:
-                typer.echo(f"FAIL: {e}", err=True)
-                raise typer.Exit(EXIT_FAILED) from None
+            )
+        except VerificationError as e:
+            typer.echo(f"FAIL: {_p(e)}", err=True)
+            raise typer.Exit(EXIT_FAILED) from None
         finally:
             finish_claim(out_dir, "balance verify")
         reports.append(report)

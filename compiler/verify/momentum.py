@@ -4,8 +4,8 @@
 compiler.verify.file_check); this module is the other direction, kept for the tests and
 the benchmarks: the model is loaded into a MultibodyPlant and set, for each sampled crank
 position, to the joint positions and velocities the kinematics engine solves (the tree
-coordinates of `compiler.passes.structure.joint_states`). The shaking force and moment are the
-time derivative of the total momentum `CalcSpatialMomentumInWorldAboutPoint(context,
+coordinates of `compiler.passes.structure.joint_states`). The shaking force and moment are
+the time derivative of the total momentum `CalcSpatialMomentumInWorldAboutPoint(context,
 origin)`; the plant is converted with `ToAutoDiffXd()` and seeded with (qdot, vdot), so the
 derivative along the motion comes out directly and exactly (to round-off).
 
