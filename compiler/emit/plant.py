@@ -28,7 +28,7 @@ from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import drive, inertial, solve
 from compiler.passes.lowering import WELD_JOINT
-from compiler.passes.structure import joint_states, spanning_tree
+from compiler.passes.structure import joint_states
 from compiler.spec.config import LoadedSpec
 
 MODELS = ("original", "balanced")
@@ -141,18 +141,15 @@ def warmup_inputs(mech: Mechanism) -> float | np.ndarray:
 
 
 def initial_state(mech: Mechanism) -> tuple[tuple[str, float, float], ...]:
-    """(joint, position, velocity) of every tree joint at the start of the simulation
-    (the inputs at `warmup_inputs`), from the kinematics engine: positions are relative to
-    the model's zero configuration (angle0), 12 significant digits (the SAP run does not
-    resolve finer; the SDFormat numbers themselves are exact doubles)."""
+    """(joint, position, velocity) of every moving joint of the model (tree joints, then
+    disc axles) at the start of the simulation (the inputs at `warmup_inputs`), from the
+    kinematics engine: positions are relative to the model's zero configuration (angle0),
+    12 significant digits (the SAP run does not resolve finer; the SDFormat numbers
+    themselves are exact doubles)."""
     states = joint_states(mech, solve(mech, warmup_inputs(mech)))
     return tuple(
-        (
-            tj.name,
-            rounded(float(states[tj.name].q[0]), 12),
-            rounded(float(states[tj.name].v[0]), 12),
-        )
-        for tj in spanning_tree(mech)
+        (name, rounded(float(st.q[0]), 12), rounded(float(st.v[0]), 12))
+        for name, st in states.items()
     )
 
 
