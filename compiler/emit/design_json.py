@@ -31,7 +31,7 @@ from compiler.emit.report import (
 )
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import solve
+from compiler.kinematics import drive, solve
 
 SCHEMA_VERSION = 1
 SIGNIFICANT = 12
@@ -140,12 +140,7 @@ def _topology(original: Mechanism, mech: Mechanism, scale: float) -> Json:
     return {
         "bodies": bodies,
         "joints": joints,
-        "input": {
-            "joint": mech.input.joint,
-            "body": mech.input.body,
-            "angle0": _num(mech.input.angle0),
-            "speed": _num(mech.input.speed),
-        },
+        **_inputs(mech),
         "dyads": dyads,
         "cut_joints": list(mech.cut_joints),
         "mobility": mech.mobility,
@@ -155,8 +150,28 @@ def _topology(original: Mechanism, mech: Mechanism, scale: float) -> Json:
     }
 
 
+def _inputs(mech: Mechanism) -> dict[str, Any]:
+    """`input` of a one-input mechanism; `inputs` and the `period` checked for several."""
+    rows = [
+        {
+            "joint": im.joint,
+            "body": im.body,
+            "angle0": _num(im.angle0),
+            "speed": _num(im.speed),
+        }
+        for im in mech.inputs
+    ]
+    if len(rows) == 1:
+        return {"input": rows[0]}
+    p = drive.period(mech)
+    return {
+        "inputs": rows,
+        "period": {"duration": _num(p.duration), "periodic": p.periodic, "statement": p.statement},
+    }
+
+
 def _initial_configuration(mech: Mechanism, scale: float) -> Json:
-    motion = solve(mech, mech.input.angle0)
+    motion = solve(mech, drive.initial(mech))
     poses = []
     for b in mech.bodies:
         bm = motion[b.name]
@@ -173,7 +188,12 @@ def _initial_configuration(mech: Mechanism, scale: float) -> Json:
         p = mech.body(j.body_b).point(j.point_b)
         pos, _, _ = bm.point(complex(p[0], p[1]))
         joints.append({"joint": j.name, "position": _vec(complex(pos[0]), scale)})
-    return {"input_angle": _num(mech.input.angle0), "poses": poses, "joints": joints}
+    angles: dict[str, Any] = (
+        {"input_angle": _num(mech.input.angle0)}
+        if len(mech.inputs) == 1
+        else {"input_angles": [_num(im.angle0) for im in mech.inputs]}
+    )
+    return {**angles, "poses": poses, "joints": joints}
 
 
 def _design(derivation: Derivation, balanced: Mechanism, scale: float) -> Json:
@@ -294,9 +314,9 @@ def _drive(mech: Mechanism) -> Json:
                 "speed": _exact(im.speed),
             }
         )
-    speed = abs(mech.inputs[0].speed)
     return {
-        "duration": _exact(2.0 * math.pi / speed),  # one turn of the first input
+        # the period of all inputs (one turn of a single input): kinematics/drive.py
+        "duration": _exact(drive.period(mech).duration),
         "inputs": inputs,
     }
 

@@ -1,5 +1,6 @@
 """Assembly pass: the linkage assembles at the initial input angle, and (crank input) it
-closes over a full input turn without reaching a singular or change-point configuration.
+closes over a full input turn without reaching a singular or change-point configuration;
+with several inputs, over the period of all inputs (compiler/kinematics/drive.py).
 
 A four-bar whose crank cannot turn fully gets the Grashof statement with the lengths at
 fault; other loops get the input-angle range where they fail to close.
@@ -14,11 +15,13 @@ import numpy as np
 
 from compiler.errors import DesignError, Diagnostic
 from compiler.ir.mechanism import GROUND, Dyad, Mechanism
-from compiler.kinematics import AssemblyFailure, solve
+from compiler.kinematics import AssemblyFailure, drive, solve
+from compiler.kinematics.groups import GROUPS
 from compiler.passes.base import PassOrderError, State
 
 TURN_SAMPLES = 3600
 SINGULAR = 1e-6  # |sin| of the angle between the two directions of a dyad
+GRID_SAMPLES = 200_000  # input-angle combinations when the inputs have no common period
 MIN_LINK = 1e-9  # m: joints of a link closer than this coincide (a link of zero length)
 
 
@@ -91,35 +94,25 @@ def _failure(mech: Mechanism, e: AssemblyFailure, initial: bool) -> Diagnostic:
     if four_bar:
         return mech.diagnostic(field, four_bar)
     where = _angle_ranges(e.theta, e.bad)
-    if d.kind == "RRP":
-        length = _length(mech, d.link, d.joint_link, d.middle)
-        return mech.diagnostic(
-            field,
-            f"the input cannot turn a full revolution: link {d.link} "
-            f"({length:.6g} m) cannot reach the guide {d.joint_other} for input angles "
-            f"{where}; lengthen {d.link} or move the guide closer",
-        )
-    return mech.diagnostic(
-        field,
-        f"the input cannot turn a full revolution: the loop closed at joint {d.middle} "
-        f"(links {d.link}, {d.other}) cannot close for input angles {where}; change the "
-        "lengths of these links",
-    )
+    return mech.diagnostic(field, GROUPS[d.kind].cannot_close(mech, d, where))
 
 
 def _links(mech: Mechanism) -> list[tuple[str, str, str, str]]:
     """(role, body, joint, joint) of every moving link whose two joints must be apart: the
-    input link (its input joint to each other joint) and the links of every dyad."""
-    inp = mech.joint(mech.input.joint)
-    out = [
-        (f"the input link {mech.input.body}", mech.input.body, inp.name, j.name)
-        for j in mech.joints
-        if j.name != inp.name and mech.input.body in (j.body_a, j.body_b)
-    ]
+    input links (the input joint to each other joint) and the links of every dyad."""
+    out = []
+    for im in mech.inputs:
+        out += [
+            (f"the input link {im.body}", im.body, im.joint, j.name)
+            for j in mech.joints
+            if j.name != im.joint and im.body in (j.body_a, j.body_b)
+        ]
     for d in mech.dyads:
         out.append((f"link {d.link}", d.link, d.joint_link, d.middle))
         if d.kind == "RRR":
             out.append((f"link {d.other}", d.other, d.middle, d.joint_other))
+        if d.kind == "RPR":  # the pins are on different bodies: no fixed length
+            out.pop()
     return out
 
 
@@ -146,8 +139,12 @@ def check_link_lengths(mech: Mechanism) -> None:
 
 def check_motion(mech: Mechanism, theta: np.ndarray | None = None) -> None:
     """DesignError unless the mechanism closes, away from singularity, along `theta`
-    (default: a full turn from the initial angle)."""
+    (default: a full turn from the initial angle; several inputs: the period of all inputs,
+    compiler/kinematics/drive.py, or every combination of input angles when the speeds
+    have no common period)."""
     check_link_lengths(mech)
+    if len(mech.inputs) > 1:
+        return _check_several(mech, theta)
     try:
         solve(mech, mech.input.angle0)
     except AssemblyFailure as e:
@@ -165,14 +162,66 @@ def check_motion(mech: Mechanism, theta: np.ndarray | None = None) -> None:
         cond = motion.conditioning[d.middle]
         i = int(np.argmin(cond))
         if cond[i] < SINGULAR:
-            kind = "aligned" if d.kind == "RRR" else "perpendicular to the guide"
+            where = f"{math.degrees(th[i]) % 360:.2f} deg"
             raise DesignError(
                 [
                     mech.diagnostic(
-                        f"mechanism.joints.{d.middle}",
-                        f"the loop closed at joint {d.middle} reaches a singular (change-point) "
-                        f"configuration at input angle {math.degrees(th[i]) % 360:.2f} deg (links "
-                        f"{d.link} and {d.other} {kind}); change their lengths to avoid it",
+                        f"mechanism.joints.{d.middle}", GROUPS[d.kind].singular(mech, d, where)
+                    )
+                ]
+            )
+
+
+def _check_several(mech: Mechanism, theta: np.ndarray | None) -> None:
+    q0 = np.array([[i.angle0 for i in mech.inputs]])
+    try:
+        solve(mech, q0)
+    except AssemblyFailure as e:
+        d = e.dyad
+        angles = ", ".join(f"{i.joint} {math.degrees(i.angle0):.6g} deg" for i in mech.inputs)
+        raise DesignError(
+            [
+                mech.diagnostic(
+                    "mechanism.inputs",
+                    f"the linkage cannot assemble at the initial input angles ({angles}): the "
+                    f"loop closed at joint {d.middle} does not close (links {d.link} and "
+                    f"{d.other} are too short or too long for the distance between their "
+                    "outer joints)",
+                )
+            ]
+        ) from None
+    p = drive.period(mech)
+    t: np.ndarray | None = None
+    if theta is not None:
+        q = theta
+    elif p.periodic:
+        t, q = drive.samples(mech, TURN_SAMPLES)
+    else:
+        q = drive.grid(mech, max(8, int(GRID_SAMPLES ** (1.0 / len(mech.inputs)))))
+
+    def where(i: int, count: int | None = None) -> str:
+        angles = ", ".join(
+            f"{im.joint} = {math.degrees(q[i, k]) % 360:.2f} deg"
+            for k, im in enumerate(mech.inputs)
+        )
+        at = f" at t = {t[i]:.6g} s" if t is not None else ""
+        n = f"; {count} of {q.shape[0]} samples fail" if count is not None else ""
+        return f"{angles}{at} (checked over {p.statement}{n})"
+
+    try:
+        motion = solve(mech, q)
+    except AssemblyFailure as e:
+        i = int(np.argmax(e.bad))
+        msg = GROUPS[e.dyad.kind].cannot_close(mech, e.dyad, where(i, int(e.bad.sum())))
+        raise DesignError([mech.diagnostic(f"mechanism.joints.{e.dyad.middle}", msg)]) from None
+    for d in mech.dyads:
+        cond = motion.conditioning[d.middle]
+        i = int(np.argmin(cond))
+        if cond[i] < SINGULAR:
+            raise DesignError(
+                [
+                    mech.diagnostic(
+                        f"mechanism.joints.{d.middle}", GROUPS[d.kind].singular(mech, d, where(i))
                     )
                 ]
             )

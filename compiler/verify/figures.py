@@ -23,8 +23,11 @@ def csv_text(exact: dict[str, FileCheck], torque: dict[str, np.ndarray] | None) 
         cols[f"fx_{m}"] = chk.force[:, 0]
         cols[f"fy_{m}"] = chk.force[:, 1]
         cols[f"m_{m}"] = chk.moment[:, 2]
-        if torque is not None:
+        if torque is not None and torque[m].ndim == 1:
             cols[f"torque_{m}"] = torque[m]
+        elif torque is not None:  # several inputs: one column each
+            for i in range(torque[m].shape[1]):
+                cols[f"torque{i + 1}_{m}"] = torque[m][:, i]
         for i in range(chk.input_torque.shape[1]):
             suffix = "" if chk.input_torque.shape[1] == 1 else str(i + 1)
             cols[f"torque_drake{suffix}_{m}"] = chk.input_torque[:, i]
