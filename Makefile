@@ -39,9 +39,11 @@ generated: setup
 bench: setup
 	$(BIN)/python benchmarks/run.py
 
-# The robustness property tests at 20x their CI size (about 4 minutes here).
+# The robustness property tests at 20x their CI size: 5,640 in-process compiles and
+# verifications, 10,000 command-line runs (counted in the output), 300 scaled designs.
 fuzz: setup
-	BALANCE_FUZZ_SCALE=20 $(BIN)/python -m pytest -q tests/test_robustness.py
+	BALANCE_FUZZ_SCALE=20 $(BIN)/python -m pytest -q tests/test_robustness.py \
+		tests/test_reliability_scale.py
 
 clean:
 	rm -rf build .pytest_cache .mypy_cache .ruff_cache

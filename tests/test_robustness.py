@@ -12,11 +12,14 @@
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -105,3 +108,134 @@ def test_every_accepted_redesign_verifies_in_drake(text: str) -> None:
     with tempfile.TemporaryDirectory() as out:
         report = verify(result, Path(out), dynamic=False)
     assert report.passed, report.table()
+
+
+# ---- the command line (issue 7, item 9) -----------------------------------------------------
+# `check` and `compile -o PATH` in this process (typer's CliRunner), on the cheap force-only
+# specs with names replaced (reserved, generated, over-long, clashing), every mass and
+# length scaled, and output paths of every kind (new, empty, the tool's own, holding a user
+# file, a regular file, under a regular file, a symlink, a name with a newline). Never a
+# traceback or an exception (exit 3); exit 0 or 2, every error line `error: ...`; the user's
+# files untouched. `make fuzz` runs 10,000 of these (CI 100).
+CLI_EXAMPLES = 100 if SCALE == 1 else 500 * SCALE
+CHEAP = ("fourbar_force", "slider_crank_force")
+ODD_NAMES = (
+    "world",
+    "__model__",
+    "__x__",
+    "__",
+    "ground",
+    "ground_weld",
+    "crank__cw",
+    "crank__cw_weld",
+    "A",
+    "B",
+    "O",
+    "coupler",
+    "rod",
+    "x" * 64,
+    "x" * 65,
+    "no",
+    "P2",
+)
+PATH_KINDS = ("none", "new", "empty", "owned", "user_file", "file", "under_file", "symlink", "odd")
+_RUNS = {"runs": 0, "exit 0": 0, "exit 2": 0}
+
+
+def _scaled(text: str, mass: float, length: float) -> str:
+    from tests.test_reliability_scale import scaled
+
+    return scaled(text, mass, length)
+
+
+@st.composite
+def cli_cases(draw: st.DrawFn) -> tuple[str, str]:
+    text = SPECS[draw(st.sampled_from(CHEAP))]
+    for _ in range(draw(st.integers(0, 2))):
+        old = draw(st.sampled_from(["crank", "coupler", "rocker", "rod", "slider", "A", "B", "O"]))
+        new = draw(
+            st.one_of(
+                st.sampled_from(ODD_NAMES), st.from_regex(r"[A-Za-z_]\w{0,8}", fullmatch=True)
+            )
+        )
+        text = re.sub(rf"\b{old}\b", new, text)
+    if draw(st.booleans()):
+        mass = 10.0 ** draw(st.integers(-30, 10))
+        length = 10.0 ** draw(st.integers(-10, 10))
+        text = _scaled(text, mass, length)
+    return text, draw(st.sampled_from(PATH_KINDS))
+
+
+def _plant_path(root: Path, kind: str) -> tuple[Path, dict[str, bytes]]:
+    """An output path of `kind` under `root`, and the user's files there to keep."""
+    user: dict[str, bytes] = {}
+    out = root / "out"
+    if kind == "empty":
+        out.mkdir()
+    elif kind == "owned":
+        out.mkdir()
+        (out / "plant.py").write_text("old\n", encoding="utf-8")
+        doc = {"tool": "balance-compiler", "entries": {"plant.py": None}}
+        (out / ".balance-manifest.json").write_text(json.dumps(doc), encoding="utf-8")
+    elif kind == "user_file":
+        out.mkdir()
+        (out / "notes.txt").write_bytes(b"mine")
+        user["out/notes.txt"] = b"mine"
+    elif kind == "file":
+        out.write_bytes(b"mine")
+        user["out"] = b"mine"
+    elif kind == "under_file":
+        (root / "f").write_bytes(b"mine")
+        user["f"] = b"mine"
+        out = root / "f" / "out"
+    elif kind == "symlink":
+        (root / "target").mkdir()
+        (root / "target" / "t.txt").write_bytes(b"mine")
+        user["target/t.txt"] = b"mine"
+        out.symlink_to(root / "target")
+    elif kind == "odd":
+        out = root / "o\nerror: forged \u2028 é"
+    return out, user
+
+
+@settings(max_examples=CLI_EXAMPLES, deadline=None, suppress_health_check=list(HealthCheck))
+@given(cli_cases())
+def test_the_command_line_never_fails_with_a_traceback(case: tuple[str, str]) -> None:
+    from typer.testing import CliRunner
+
+    from compiler.cli import app
+
+    text, kind = case
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        spec = root / "spec.yaml"
+        spec.write_text(text, encoding="utf-8")
+        out, user = _plant_path(root, kind)
+        args = ["check", str(spec)] if kind == "none" else ["compile", str(spec), "-o", str(out)]
+        r = CliRunner().invoke(app, args)
+        if r.exception is not None and not isinstance(r.exception, SystemExit):
+            raise r.exception  # a bug: main() would report it as exit 3
+        _RUNS["runs"] += 1
+        _RUNS[f"exit {r.exit_code}"] = _RUNS.get(f"exit {r.exit_code}", 0) + 1
+        assert r.exit_code in (0, 2), (r.exit_code, r.stderr)
+        assert "Traceback" not in r.stdout + r.stderr
+        if r.exit_code == 2:
+            lines = r.stderr.splitlines()
+            assert lines and all(line.startswith("error: ") for line in lines), r.stderr
+        for rel, data in user.items():
+            assert (root / rel).read_bytes() == data, rel
+        if r.exit_code == 0 and kind != "none":
+            assert (out / ".balance-manifest.json").is_file()
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _report_runs(pytestconfig: pytest.Config) -> Iterator[None]:
+    """`make fuzz` states how many command-line runs it made (pytest's terminal)."""
+    yield
+    capture = pytestconfig.pluginmanager.getplugin("capturemanager")
+    if _RUNS["runs"] and capture is not None:
+        codes = ", ".join(f"{k}: {v}" for k, v in sorted(_RUNS.items()) if k != "runs")
+        with capture.global_and_fixture_disabled():
+            print(
+                f"\ncommand-line fuzzing: {_RUNS['runs']} runs ({codes}); no exit 3, no traceback"
+            )
