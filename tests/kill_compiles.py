@@ -61,7 +61,7 @@ def main() -> int:
             expected.append(snapshot(ref))
         assert expected[0] != expected[1]
         subprocess.run(argv(SPEC, out), env=env(), check=True, capture_output=True)
-        counts = {"old": 0, "new": 0, "finished": 0}
+        counts = {"old": 0, "new": 0, "finished": 0, "in_write": 0}
         bad = []
         for i in range(n):
             spec = (other, SPEC)[i % 2]
@@ -79,6 +79,8 @@ def main() -> int:
                 counts["finished"] += 1
             proc.wait()
             after = snapshot(out)
+            if any(p.name.startswith(".out.tmp-") for p in root.iterdir()):
+                counts["in_write"] += 1  # killed with the new output half written or swapped
             if after == before:
                 counts["old"] += 1
             elif after == expected[(i + 1) % 2]:
@@ -107,7 +109,11 @@ def main() -> int:
         f"missing or mixed {len(bad)}"
     )
     print(
-        f"temporary directories stranded by kills: {len(leftovers)} (after one more compile: "
+        "kills that stranded a temporary directory (during the write or just after the "
+        f"swap): {counts['in_write']}; each was removed by the next compile"
+    )
+    print(
+        f"temporary directories left at the end: {len(leftovers)} (after one more compile: "
         f"{len(leftovers_after)})"
     )
     print(

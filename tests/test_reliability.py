@@ -5,6 +5,7 @@ on the code before the issue was fixed (noted per test)."""
 from __future__ import annotations
 
 import errno
+import hashlib
 import json
 import os
 import shutil
@@ -157,10 +158,34 @@ def test_concurrent_compiles_into_one_directory_serialise(tmp_path: Path) -> Non
         assert p.returncode == 0, err
     doc = json.loads((out / MANIFEST).read_text(encoding="utf-8"))
     for name, sha in doc["entries"].items():  # one compile's complete output, not a mix
-        import hashlib
-
         assert hashlib.sha256((out / name).read_bytes()).hexdigest() == sha, name
     assert sorted(p.name for p in tmp_path.iterdir()) == ["other.yaml", "out"]
+
+
+def test_without_rename_exchange_the_fallback_still_replaces_whole(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    out = tmp_path / "out"
+    assert run("compile", FOURBAR, "-o", out)[0] == 0
+    other = _spec(tmp_path, "other", FOURBAR_TEXT.replace("mass: 1 kg", "mass: 1.25 kg", 1))
+    monkeypatch.setattr(compiler.output, "_exchange", lambda a, b: False)
+    assert run("compile", other, "-o", out)[0] == 0
+    doc = json.loads((out / MANIFEST).read_text(encoding="utf-8"))
+    assert doc["spec"]["sha256"] == hashlib.sha256(other.read_bytes()).hexdigest()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["other.yaml", "out"]
+
+
+def test_a_stranded_temporary_directory_is_removed_by_the_next_compile(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    assert run("compile", FOURBAR, "-o", out)[0] == 0
+    stranded = tmp_path / ".out.tmp-killed"  # what a kill -9 after the swap leaves
+    shutil.copytree(out, stranded)
+    (tmp_path / ".out.tmp-empty").mkdir()  # ... or before the first file
+    user = tmp_path / ".out.tmp-mine"  # not the tool's: kept
+    user.mkdir()
+    (user / "x").write_text("x\n", encoding="utf-8")
+    assert run("compile", FOURBAR, "-o", out)[0] == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".out.tmp-mine", "out"]
 
 
 # ---- 3. write failures are the user's: exit 2, one line, old output intact -------------------
@@ -319,6 +344,24 @@ def test_a_long_description_is_wrapped_in_the_derivation(tmp_path: Path) -> None
     code, _, err = run("check", too_long)
     assert code == 2
     one_error(err, "description: must be at most 200000 characters")
+
+
+def test_a_description_of_the_largest_accepted_length_compiles_in_tex(tmp_path: Path) -> None:
+    """200,000 characters on one line (the limit) and a word longer than a line."""
+    if shutil.which("latexmk") is None:
+        pytest.skip("latexmk is not on PATH")
+    from tests.test_emit_latex import _latexmk
+
+    words = "x" * 5_000 + " " + " ".join(["balance"] * 24_370)
+    words += " " + "y" * (200_000 - len(words) - 1)
+    assert len(words) == 200_000
+    text = FOURBAR_TEXT.replace(
+        "description: In-line four-bar", f"description: {json.dumps(words)}\n# four-bar", 1
+    )
+    out = tmp_path / "out"
+    code, _, err = run("compile", _spec(tmp_path, "longest", text), "-o", out)
+    assert code == 0, err
+    _latexmk(tmp_path, "longest", (out / "derivation.tex").read_text(encoding="utf-8"))
 
 
 def test_a_document_too_large_is_one_error(tmp_path: Path) -> None:
