@@ -18,10 +18,11 @@ import numpy as np
 import pytest
 
 from compiler.emit.plant import render_plant
-from compiler.emit.sdf import joint_states, render_sdf, spanning_tree
+from compiler.emit.sdf import render_sdf
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.kinematics import inertial, solve
+from compiler.passes.structure import joint_states, spanning_tree
 from compiler.pipeline import CompileResult
 from compiler.spec.config import BalanceConfig, LoadedSpec, VerifyConfig
 from compiler.verify.dynamic import check_dynamic
@@ -84,7 +85,12 @@ def compile_result(original: Mechanism, balanced: Mechanism) -> CompileResult:
         balance=BalanceConfig("counterweights", ()),
         verify=VerifyConfig(),
     )
-    return CompileResult(spec, original, balanced, Derivation("counterweights", "", (), (), ()))
+    return CompileResult(
+        spec,
+        original,
+        balanced,
+        Derivation("counterweights", "", (), (), (), claims=("shaking_force",)),
+    )
 
 
 def _turn(m: Mechanism, n: int = 360) -> np.ndarray:
@@ -200,8 +206,8 @@ def test_verify_fourbar_passes_with_dynamic_check(fourbar_report) -> None:  # ty
     assert list(__import__("json").loads(report.to_json()))[:4] == [
         "name",
         "strategy",
+        "claims",
         "passed",
-        "criteria",
     ]
 
 

@@ -10,6 +10,8 @@ Generated names:
 - the joint welding `ground` to the world: `WELD_JOINT`;
 - a counterweight: a link `<body>__cw` (`<body>__cw2`, ... for more on one body) welded by
   the joint `<link>_weld`, with the visual `<link>_disc`;
+- a counter-rotation disc: a link named like the counter-rotation, on the joint
+  `<disc>__axle` to its carrier;
 - visuals: `<body>_bar<i>` (outline), `<body>_block` (a one-point body), `<body>_pin_<point>`
   (a revolute joint's pin), `<joint>_rail` (a prismatic joint's guide, on the guide's body);
 - the joints and points an Assur group adds are chosen by `fresh`, clear of every name the
@@ -40,6 +42,12 @@ def counterweight_weld(link: str) -> str:
 
 def counterweight_disc(link: str) -> str:
     return f"{link}_disc"
+
+
+def disc_axle(disc: str) -> str:
+    """The revolute joint of a counter-rotation disc on its carrier (the disc is a link
+    named like the counter-rotation itself)."""
+    return f"{disc}__axle"
 
 
 def bar_visual(body: str, index: int) -> str:
