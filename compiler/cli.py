@@ -209,7 +209,7 @@ def verify(
         _distinct_names([(p, r.spec) for p, r, _ in results])
     outs = [out or Path("build") / "verify" / r.spec.name for _, r, _ in results]
     for out_dir in outs:  # every output is checked before the first is written
-        _guard(lambda d=out_dir: check_replaceable(d))  # type: ignore[misc]
+        _guard(lambda d=out_dir: check_replaceable(d, results=True))  # type: ignore[misc]
     from compiler.verify.report import verify as run_verify
 
     reports = []
@@ -289,7 +289,9 @@ def sweep(
         raise typer.Exit(EXIT_BAD_INPUT)
     loaded = _guard(lambda: load_spec(str(spec)))
     out_dir = out or Path("build") / "sweep" / loaded.name
-    _guard(lambda: check_replaceable(out_dir))  # before the work, again before writing
+    _guard(
+        lambda: check_replaceable(out_dir, results=True)
+    )  # before the work, again before writing
     study = _guard(lambda: study_for(loaded))
     points = points or study.cfg.sweep_points
     t0 = time.perf_counter()

@@ -31,6 +31,7 @@ import errno
 import hashlib
 import json
 import os
+import re
 import shutil
 import stat
 import sys
@@ -122,8 +123,28 @@ _KINDS = (
 )
 
 
-def check_replaceable(path: Path | str) -> bool:
-    """Raise `OutputError` unless the tool may replace `path`; True if it exists."""
+# What `verify` and `sweep` wrote before manifests existed (recognised by `claim_directory`
+# only, which adds files and never removes any): their result files, and `model/`.
+_LEGACY_RESULTS = re.compile(
+    r"verify_\w+\.(?:csv|png|json)|\w+_alpha_sweep\.csv|\w+_fig\d+_(?:parameters|torque)\.png"
+)
+
+
+def _legacy_results(target: Path, names: set[str]) -> bool:
+    for n in names:
+        if n == "model" and (target / n).is_dir() and not (target / n).is_symlink():
+            inner = set(os.listdir(target / n))
+            if inner and _listed(target / n, inner) is None:
+                return False
+        elif not _LEGACY_RESULTS.fullmatch(n):
+            return False
+    return True
+
+
+def check_replaceable(path: Path | str, results: bool = False) -> bool:
+    """Raise `OutputError` unless the tool may replace `path` (with `results`: write into
+    it, where outputs of verify and sweep from before manifests count as the tool's); True
+    if it exists."""
     target = _abs(path)
     if target.name in ("", ".", ".."):
         raise OutputError(path, "cannot be an output directory (the file system root)")
@@ -151,6 +172,8 @@ def check_replaceable(path: Path | str) -> bool:
     if not names:
         return True
     listed = _listed(target, names)
+    if listed is None and results and _legacy_results(target, names):
+        listed = names
     if listed is None:
         raise OutputError(
             path,
@@ -311,10 +334,10 @@ def claim_directory(out_dir: Path | str, writer: str) -> None:
     checked replaceable, created, and claimed by a manifest before anything else is
     written; `finish_claim` lists every entry in it when done."""
     target = _abs(out_dir)
-    check_replaceable(out_dir)
+    check_replaceable(out_dir, results=True)
     _make_parent(target.parent, out_dir)
     with _locked(target.parent):
-        check_replaceable(out_dir)
+        check_replaceable(out_dir, results=True)
         try:
             target.mkdir(exist_ok=True)
             _claim(target, writer)

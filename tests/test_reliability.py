@@ -141,6 +141,24 @@ def test_verify_and_sweep_refuse_a_directory_they_did_not_write(tmp_path: Path) 
     assert tree(tmp_path) == before
 
 
+def test_verify_and_sweep_outputs_from_before_manifests_are_the_tools(tmp_path: Path) -> None:
+    old = tmp_path / "old"
+    shutil.copytree(GENERATED / "fourbar_force", old / "model")
+    (old / "model" / MANIFEST).unlink()
+    for name in ("verify_fourbar_force.png", "verify_fourbar_force.json"):
+        (old / name).write_bytes(b"old")
+    code, _, err = run("verify", FOURBAR, "--no-dynamic", "-o", old)
+    assert code == 0, err
+    doc = json.loads((old / MANIFEST).read_text(encoding="utf-8"))
+    assert "model" in doc["entries"] and "verify_fourbar_force.csv" in doc["entries"]
+    # compile replaces whole directories: there the old result files are not the tool's
+    code, _, err = run("compile", FOURBAR, "-o", tmp_path / "res")
+    (tmp_path / "res2").mkdir()
+    (tmp_path / "res2" / "verify_x.png").write_bytes(b"?")
+    code, _, err = run("compile", FOURBAR, "-o", tmp_path / "res2")
+    assert code == 2 and (tmp_path / "res2" / "verify_x.png").read_bytes() == b"?"
+
+
 # ---- 2. atomic replacement, concurrency ------------------------------------------------------
 def test_concurrent_compiles_into_one_directory_serialise(tmp_path: Path) -> None:
     # before: the second compile's rename failed while the first had the old output aside
