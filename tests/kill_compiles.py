@@ -14,6 +14,8 @@ Prints the figures.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 import random
 import signal
@@ -35,6 +37,18 @@ def env() -> dict[str, str]:
     e = dict(os.environ)
     e["PYTHONPATH"] = str(REPO)
     return e
+
+
+def whole(files: dict[str, bytes]) -> bool:
+    """One compile's complete output: exactly the files its manifest lists, each with the
+    SHA-256 listed there."""
+    try:
+        entries = json.loads(files[".balance-manifest.json"])["entries"]
+    except (KeyError, ValueError):
+        return False
+    if set(files) != set(entries) | {".balance-manifest.json"}:
+        return False
+    return all(hashlib.sha256(files[n]).hexdigest() == sha for n, sha in entries.items())
 
 
 def snapshot(d: Path) -> dict[str, bytes] | None:
@@ -81,12 +95,14 @@ def main() -> int:
             after = snapshot(out)
             if any(p.name.startswith(".out.tmp-") for p in root.iterdir()):
                 counts["in_write"] += 1  # killed with the new output half written or swapped
-            if after == before:
+            if after is None or not whole(after):
+                bad.append((i, None if after is None else sorted(after)))
+            elif after == before:
                 counts["old"] += 1
             elif after == expected[(i + 1) % 2]:
                 counts["new"] += 1
-            else:
-                bad.append((i, None if after is None else sorted(after)))
+            else:  # whole, but neither output: the code changed under the script
+                bad.append((i, ["a complete output of another compiler version"]))
         leftovers = sorted(p.name for p in root.iterdir() if p.name.startswith(".out"))
         # concurrent writers into one directory serialise on the lock
         concurrent_ok = 0
@@ -98,7 +114,8 @@ def main() -> int:
                 for s in (SPEC, other)
             ]
             codes = [p.wait() for p in procs]
-            if codes == [0, 0] and snapshot(out) in expected:
+            final = snapshot(out)
+            if codes == [0, 0] and final is not None and whole(final) and final in expected:
                 concurrent_ok += 1
         subprocess.run(argv(SPEC, out), env=env(), check=True, capture_output=True)
         leftovers_after = sorted(p.name for p in root.iterdir() if p.name.startswith(".out"))
