@@ -4,8 +4,9 @@
 
 Compiles two designs (fourbar_force and the same spec with a different crank mass, so that
 every artifact differs between them) alternately into one directory, and kill -9s each
-compile at a random instant of its run (uniform over 0-1.1x the measured duration of a
-compile for half the runs, over 0.5-1.1x for the other half).
+compile at a random instant: a third anywhere in the run (uniform over 0-1.1x the measured
+duration of a compile), two thirds in the write (uniform over 3x the measured time of the
+write, from the moment the temporary directory beside the output appears).
 After every kill the directory must exist and hold exactly one of the two complete outputs
 (byte for byte, manifest included): never missing, never a mix. Also starts pairs of
 concurrent compiles into the directory, which must both succeed and leave one output.
@@ -57,6 +58,20 @@ def snapshot(d: Path) -> dict[str, bytes] | None:
     return {p.name: p.read_bytes() for p in d.iterdir()}
 
 
+def _write_time(out: Path) -> float:
+    """Seconds a write_atomically of this output takes here (temporary directory, files,
+    fsync, swap, removal of the old one), times 3 so that kills also land after it."""
+    sys.path.insert(0, str(REPO))
+    from compiler.output import MANIFEST, write_atomically
+
+    files = {p.name: p.read_text(encoding="utf-8") for p in out.iterdir() if p.name != MANIFEST}
+    manifest = (out / MANIFEST).read_text(encoding="utf-8")
+    t0 = time.perf_counter()
+    for _ in range(5):
+        write_atomically(out, files, manifest)
+    return 3.0 * (time.perf_counter() - t0) / 5
+
+
 def main() -> int:
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 200
     rng = random.Random(7)
@@ -75,6 +90,7 @@ def main() -> int:
             expected.append(snapshot(ref))
         assert expected[0] != expected[1]
         subprocess.run(argv(SPEC, out), env=env(), check=True, capture_output=True)
+        write_time = _write_time(out)
         counts = {"old": 0, "new": 0, "finished": 0, "in_write": 0}
         bad = []
         for i in range(n):
@@ -83,10 +99,15 @@ def main() -> int:
             proc = subprocess.Popen(
                 argv(spec, out), env=env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
             )
-            # half the kills anywhere in the run, half in its second half (where the output
-            # is written and swapped in)
-            lo = 0.0 if i % 4 < 2 else 0.5 * duration
-            time.sleep(rng.uniform(lo, duration * 1.1))
+            if i % 3 == 0:  # a third of the kills anywhere in the run
+                time.sleep(rng.uniform(0.0, duration * 1.1))
+            else:  # the others in the write: once the temporary directory appears, within
+                # the time the write and swap take (some ms), or just after
+                while proc.poll() is None and not any(
+                    p.name.startswith(".out.tmp-") for p in root.iterdir()
+                ):
+                    time.sleep(0.0005)
+                time.sleep(rng.uniform(0.0, write_time))
             if proc.poll() is None:
                 os.kill(proc.pid, signal.SIGKILL)
             else:
@@ -119,7 +140,11 @@ def main() -> int:
                 concurrent_ok += 1
         subprocess.run(argv(SPEC, out), env=env(), check=True, capture_output=True)
         leftovers_after = sorted(p.name for p in root.iterdir() if p.name.startswith(".out"))
-    print(f"compile takes {duration:.2f} s; {n} compiles killed with SIGKILL at random instants")
+    print(
+        f"compile takes {duration:.2f} s, its write {write_time / 3 * 1e3:.1f} ms; {n} compiles "
+        "killed with SIGKILL at random instants (1/3 anywhere, 2/3 within 3x the write time "
+        "after the temporary directory appeared)"
+    )
     print(
         f"after the kill: old output intact {counts['old']}, new output complete "
         f"{counts['new']} (of which {counts['finished']} had finished before the kill), "
