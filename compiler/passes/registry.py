@@ -40,6 +40,13 @@ def _assur() -> tuple[Pass, ...]:
     return (AssurGroupInsertion(), CounterweightBalancing(), MomentBalancing())
 
 
+def _counter_rotations() -> tuple[Pass, ...]:
+    from compiler.passes.comparison import SolutionComparison
+    from compiler.passes.counter_rotations import CounterRotationBalancing
+
+    return (CounterRotationBalancing(), SolutionComparison())
+
+
 STRATEGIES: dict[str, Strategy] = {
     s.name: s
     for s in (
@@ -66,6 +73,13 @@ STRATEGIES: dict[str, Strategy] = {
             (SHAKING_FORCE, SHAKING_MOMENT),
             _assur,
             "shaking force and moment balancing by an added RRP group",
+        ),
+        Strategy(
+            "counter-rotations",
+            (SHAKING_FORCE, SHAKING_MOMENT),
+            _counter_rotations,
+            "shaking force and moment balancing by counterweights and geared counter-rotating "
+            "discs",
         ),
     )
 }

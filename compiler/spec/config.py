@@ -66,12 +66,38 @@ class AssurGroupConfig:
 
 
 @dataclass(frozen=True)
+class DiscRequest:
+    """A counter-rotating disc the designer places: axle at point `at` of `carrier`,
+    turned relative to the carrier by `ratio` times the relative angle of `drive_joint`
+    (body_b minus body_a) or of the disc `drive_disc`; its axial inertia is solved."""
+
+    name: str
+    carrier: str
+    at: str
+    ratio: float
+    drive_joint: str | None = None
+    drive_disc: str | None = None
+    mass: float = 0.0
+
+
+@dataclass(frozen=True)
+class CounterRotationConfig:
+    """Strategy counter-rotations: `discs` as placed by the spec (empty: the pass places
+    its default arrangement); `compare`: other complete solutions of the same mechanism
+    (label, balance settings) that the design record compares with."""
+
+    discs: tuple[DiscRequest, ...] = ()
+    compare: tuple[tuple[str, BalanceConfig], ...] = ()
+
+
+@dataclass(frozen=True)
 class BalanceConfig:
-    strategy: str  # "counterweights", "assur-rrr", "assur-rrp", "given" (check only)
+    strategy: str  # "counterweights", "assur-rrr", "assur-rrp", "given", "counter-rotations"
     counterweights: tuple[CounterweightRequest, ...]
     assur: AssurGroupConfig | None = None  # for the assur-* strategies
     # published values to compare with: design-value name -> SI value
     references: Mapping[str, float] = field(default_factory=dict)
+    counter_rotation: CounterRotationConfig | None = None  # strategy counter-rotations
 
 
 @dataclass(frozen=True)

@@ -22,6 +22,7 @@ from __future__ import annotations
 import json
 import math
 import re
+from collections.abc import Callable
 from typing import Any, Final, Literal, get_args, get_origin
 
 import yaml
@@ -38,12 +39,14 @@ from compiler.spec.config import (
     Tolerances,
     VerifyConfig,
 )
+from compiler.spec.counter_rotation import check_counter_rotations, lower_counter_rotations
 from compiler.spec.model import (
     IDENTIFIER_PATTERN,
     REFERENCE_PATTERN,
     AssurRRPBalance,
     AssurRRRBalance,
     BodySpec,
+    CounterRotationBalance,
     GivenCounterweightSpec,
     PrismaticJoint,
     RRRGroupSpec,
@@ -422,13 +425,24 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
                 f"the input joint must connect ground, "
                 f"{inp.joint} connects {ends[0]} and {ends[1]}",
             )
-    balance = spec.balance
+    _check_balance(spec.balance, "balance", bodies, err)
+    if isinstance(spec.balance, CounterRotationBalance):
+        check_counter_rotations(spec.balance, mech, bodies, err)
+        for label, alt in spec.balance.compare.items():
+            _check_balance(alt, f"balance.compare.{label}", bodies, err)
+    return diags
+
+
+def _check_balance(
+    balance: Any, at: str, bodies: dict[str, Any], err: Callable[[str, str], None]
+) -> None:
+    """The balance section's references to bodies (`at`: its field path)."""
     added: dict[str, str] = {}  # bodies the strategy adds -> field that names them
     if isinstance(balance, AssurRRRBalance | AssurRRPBalance):
         g = balance.group
         if g.attach_to == GROUND or g.attach_to not in bodies:
             err(
-                "balance.group.attach_to",
+                f"{at}.group.attach_to",
                 f"unknown moving body {show(g.attach_to)} (bodies: {_names(bodies)})",
             )
         new = (
@@ -437,22 +451,21 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
             else ((g.link.name, "link"), (g.slider.name, "slider"))
         )
         for name, key in new:
-            fld = f"balance.group.{key}.name"
+            fld = f"{at}.group.{key}.name"
             if name == GROUND or name in bodies or name in added:
                 err(fld, f"{show(name)} is already a body: the added links need new names")
             added[name] = fld
     known = set(bodies) | set(added)
     for bname in balance.counterweights:
-        fld = f"balance.counterweights.{bname}"
+        fld = f"{at}.counterweights.{bname}"
         if bname == GROUND:
             err(fld, "ground is fixed: it cannot carry a counterweight")
         elif bname not in known:
             err(fld, f"unknown body {show(bname)} (bodies: {', '.join([*bodies, *added])})")
     for bname in balance.references.counterweights:
-        fld = f"balance.references.counterweights.{bname}"
+        fld = f"{at}.references.counterweights.{bname}"
         if bname not in balance.counterweights:
             err(fld, f"no counterweight is asked for on {show(bname)}")
-    return diags
 
 
 # ---- stage 4: lowering ------------------------------------------------------------------------
@@ -508,14 +521,7 @@ def _lower(
         source_file=file,
         source_map=smap,
     )
-    balance = BalanceConfig(
-        strategy=spec.balance.strategy,
-        counterweights=tuple(_request(body, c) for body, c in spec.balance.counterweights.items()),
-        assur=_assur(spec.balance),
-        references={
-            f"counterweight.{b}.mass": v for b, v in spec.balance.references.counterweights.items()
-        },
-    )
+    balance = _balance_config(spec.balance)
     tol = spec.verify.tolerances
     defaults = Tolerances()
     tolerances = Tolerances(
@@ -534,6 +540,16 @@ def _lower(
         verify=verify,
         source_map=smap,
         inputs=_inputs(spec, raw, tolerances),
+    )
+
+
+def _balance_config(b: Any) -> BalanceConfig:
+    return BalanceConfig(
+        strategy=b.strategy,
+        counterweights=tuple(_request(body, c) for body, c in b.counterweights.items()),
+        assur=_assur(b),
+        references={f"counterweight.{k}.mass": v for k, v in b.references.counterweights.items()},
+        counter_rotation=lower_counter_rotations(b, _balance_config),
     )
 
 

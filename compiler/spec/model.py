@@ -575,8 +575,69 @@ class AssurRRPBalance(_AssurBalance):
     group: RRPGroupSpec = Field(description="the added RRP group")
 
 
+class DiscDriveSpec(SpecModel):
+    """What turns a disc relative to its carrier: `ratio` times the relative angle of a
+    joint (its second body minus its first) or of another disc to its carrier."""
+
+    model_config = ConfigDict(json_schema_extra=_one_of_schema("joint", "disc"))
+
+    joint: Name | None = Field(default=None, description="the driving joint (or give disc)")
+    disc: Name | None = Field(default=None, description="the driving disc (or give joint)")
+    ratio: Annotated[float, Quantity(None, nonzero=True)] = Field(
+        description="gear ratio, nonzero: -1 counter-rotates at the drive's rate"
+    )
+
+    @model_validator(mode="after")
+    def _one_given(self) -> DiscDriveSpec:
+        _exactly_one(self, "joint", "disc")
+        return self
+
+
+class DiscSpec(SpecModel):
+    """A counter-rotating disc on `carrier` (ground or a moving body), its axle at the
+    carrier's point `at`; the compiler solves its axial inertia."""
+
+    carrier: Name = Field(description="the body that carries the disc's axle")
+    at: Name = Field(description="the carrier's point on the disc's axle")
+    drive: DiscDriveSpec = Field(description="the joint or disc that drives it, and the ratio")
+    mass: Annotated[float, Quantity("mass", ge=0)] = Field(
+        default=0.0,
+        description=describe(
+            "mass of the disc, >= 0 (on a moving carrier it enters the force balance)", "mass"
+        ),
+    )
+
+
+class CounterRotationBalance(SpecModel):
+    strategy: Literal["counter-rotations"] = Field(
+        description="complete shaking force and moment balancing the conventional way: "
+        "counterweights, then counter-rotating discs geared to the links"
+    )
+    counterweights: Annotated[dict[Name, CounterweightSpec], Field(min_length=1)] = Field(
+        description="one counterweight per named moving body"
+    )
+    discs: dict[Name, DiscSpec] = Field(
+        default_factory=dict,
+        description="the discs, by name (none: the compiler's default arrangement)",
+    )
+    compare: dict[
+        Name, Annotated[AssurRRRBalance | AssurRRPBalance, Field(discriminator="strategy")]
+    ] = Field(
+        default_factory=dict,
+        description="other complete solutions of the same mechanism to compile and compare "
+        "with (assur-rrr, assur-rrp balance sections), by label",
+    )
+    references: ReferencesSpec = Field(
+        default_factory=ReferencesSpec, description="published values to compare with"
+    )
+
+
 BalanceSpec = Annotated[
-    CounterweightBalance | AssurRRRBalance | AssurRRPBalance | GivenBalance,
+    CounterweightBalance
+    | AssurRRRBalance
+    | AssurRRPBalance
+    | GivenBalance
+    | CounterRotationBalance,
     Field(discriminator="strategy"),
 ]
 
