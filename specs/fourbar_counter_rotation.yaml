@@ -54,6 +54,7 @@ balance:
   counterweights:
     crank: {radius: 100 mm}     # as in fourbar_force.yaml
     rocker: {radius: 250 mm}
+  disc_mass: 1 kg              # each disc; its radius of gyration follows from the solved inertia
   compare:
     rrr:
       strategy: assur-rrr

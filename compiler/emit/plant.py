@@ -21,13 +21,14 @@ from typing import Protocol
 
 import numpy as np
 
+from compiler.dynamics.discs import inertial_with_discs
 from compiler.emit.templates import render
 from compiler.errors import DesignError
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import inertial, solve
+from compiler.kinematics import solve
 from compiler.passes.lowering import WELD_JOINT
-from compiler.passes.structure import joint_states, spanning_tree
+from compiler.passes.structure import disc_joint_name, disc_order, joint_states, spanning_tree
 from compiler.spec.config import LoadedSpec
 
 MODELS = ("original", "balanced")
@@ -67,7 +68,7 @@ class PdGains:
 def input_inertia(mech: Mechanism, samples: int = GAIN_SAMPLES) -> float:
     """Largest generalised inertia about the input over a turn: max 2 T / omega^2."""
     th = mech.input.angle0 + np.linspace(0.0, 2.0 * math.pi, samples, endpoint=False)
-    ke = inertial(mech, solve(mech, th)).kinetic_energy
+    ke = inertial_with_discs(mech, solve(mech, th)).kinetic_energy
     return float(np.max(2.0 * ke / mech.input.speed**2))
 
 
@@ -112,13 +113,15 @@ def initial_state(mech: Mechanism) -> tuple[tuple[str, float, float], ...]:
     (crank at `warmup_angle`), from the kinematics engine: positions are relative to the
     model's zero configuration (angle0), 12 significant digits as the SDFormat numbers."""
     states = joint_states(mech, solve(mech, warmup_angle(mech)))
+    names = [tj.name for tj in spanning_tree(mech)]
+    names += [disc_joint_name(d) for d in disc_order(mech)]  # on their mimic couplings
     return tuple(
         (
-            tj.name,
-            rounded(float(states[tj.name].q[0]), 12),
-            rounded(float(states[tj.name].v[0]), 12),
+            name,
+            rounded(float(states[name].q[0]), 12),
+            rounded(float(states[name].v[0]), 12),
         )
-        for tj in spanning_tree(mech)
+        for name in names
     )
 
 

@@ -18,9 +18,10 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from compiler.dynamics.discs import inertial_with_discs as inertial
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import inertial, solve
+from compiler.kinematics import solve
 from compiler.spec.config import LoadedSpec
 
 R = NDArray[np.float64]
@@ -78,7 +79,8 @@ def changes(original: Mechanism, balanced: Mechanism) -> Changes:
 class ShakingSweep:
     """Shaking force magnitude |f| (N) and shaking moment about the world origin (N m) of
     the original and the balanced mechanism over one input turn, at the spec's constant
-    input speed, no gravity (`compiler.kinematics.inertial`)."""
+    input speed, no gravity (`compiler.kinematics.inertial`, plus the counter-rotation
+    discs: `compiler.dynamics.discs`)."""
 
     turn: R  # input angle travelled since angle0, rad, 0 .. 2 pi (sign of the speed ignored)
     force_original: R

@@ -40,7 +40,6 @@ from compiler.passes.counterweights import _floats, _solve_linear, _Underdetermi
 from compiler.spec.config import DiscRequest
 from compiler.symbolic.planar import Symbols
 from compiler.symbolic.planar_momentum import (
-    AngularMomentum,
     angular_momentum,
     largest_varying,
     split_identity_residual,
@@ -109,8 +108,13 @@ def _fresh(mech: Mechanism, stem: str) -> str:
     return name
 
 
-def default_arrangement(mech: Mechanism, am: AngularMomentum, k: dict[str, float]) -> Mechanism:
-    """Discs by the rule of the module docstring, from the numeric coefficients `k`."""
+def default_arrangement(mech: Mechanism, mass: float) -> tuple[CounterRotation, ...]:
+    """Discs (inertia 0, to be solved) by the rule of the module docstring, from the
+    coefficients of the force-balanced mechanism `mech` without discs."""
+    sy = Symbols()
+    am = angular_momentum(fold_disc_masses(mech), sy)
+    vals = _floats(sy.values())
+    k = {b: float(c.xreplace(vals)) for b, c in am.coefficients.items()}
     tree = am.tree
     scale = max((abs(v) for v in k.values()), default=0.0)
     # towards ground: (carrier, joint) of each body with its own angular velocity
@@ -147,11 +151,12 @@ def default_arrangement(mech: Mechanism, am: AngularMomentum, k: dict[str, float
             position=mech.body(carrier).point(j.point_on(carrier)),
             ratio=ratio,
             inertia=0.0,
+            mass=mass,
             drive_joint=jn,
         )
         discs.append(d)
         out = replace(out, counter_rotations=out.counter_rotations + (d,))
-    return out
+    return tuple(discs)
 
 
 @dataclass(frozen=True)
@@ -167,13 +172,13 @@ def _field(default: bool, disc: str, key: str = "drive.ratio") -> str:
 
 
 def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
-    """Axial inertias of the discs of `balanced` (placed, inertia 0) or, with `default`,
-    of the default arrangement; `balanced` carries its counterweights."""
+    """Axial inertias of the discs of `balanced` (placed, inertia 0; `default`: placed by
+    the default rule), which carries its counterweights."""
     if split_identity_residual() != 0:
         raise PassOrderError("split-link identity failed")
     model_mech = fold_disc_masses(balanced)
     sy0 = Symbols()
-    am0 = angular_momentum(model_mech, sy0)
+    am0 = angular_momentum(replace(model_mech, counter_rotations=()), sy0)
     v0 = _floats(sy0.values())
     k0 = {b: float(c.xreplace(v0)) for b, c in am0.coefficients.items()}
     scale = max((abs(v) for v in k0.values()), default=0.0)
@@ -191,11 +196,7 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
                     )
                 ]
             )
-    if default:
-        placed = default_arrangement(balanced, am0, k0)
-        model_mech = fold_disc_masses(placed)
-    else:
-        placed = balanced
+    placed = balanced
     sy = Symbols()
     unknown = {
         d.name: sy.get(
@@ -384,10 +385,16 @@ class CounterRotationBalancing:
         if cfg is None:
             raise PassOrderError("counter-rotations without their settings")
         mech = state.mechanism
-        placed = replace(mech, counter_rotations=tuple(_placed(mech, r) for r in cfg.discs))
+        requests = state.spec.balance.counterweights
+        if cfg.discs:
+            discs = tuple(_placed(mech, r) for r in cfg.discs)
+        else:  # placed from the coefficients of the force-balanced mechanism
+            bare, _ = synthesize(mech, requests)
+            discs = default_arrangement(bare, cfg.disc_mass)
+        placed = replace(mech, counter_rotations=discs)
         placed.verify()
         folded = fold_disc_masses(placed)
-        forced, cw_deriv = synthesize(folded, state.spec.balance.counterweights)
+        forced, cw_deriv = synthesize(folded, requests)
         balanced = placed.with_counterweights(forced.counterweights, f"{mech.name}_balanced")
         ds = solve_discs(balanced, default=not cfg.discs)
         names = {s.symbol.name for s in cw_deriv.symbols}

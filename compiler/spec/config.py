@@ -77,7 +77,7 @@ class DiscRequest:
     ratio: float
     drive_joint: str | None = None
     drive_disc: str | None = None
-    mass: float = 0.0
+    mass: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -87,6 +87,7 @@ class CounterRotationConfig:
     (label, balance settings) that the design record compares with."""
 
     discs: tuple[DiscRequest, ...] = ()
+    disc_mass: float = 1.0  # of the default arrangement's discs
     compare: tuple[tuple[str, BalanceConfig], ...] = ()
 
 

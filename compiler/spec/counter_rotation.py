@@ -72,9 +72,9 @@ def lower_counter_rotations(
             ratio=d.drive.ratio,
             drive_joint=d.drive.joint,
             drive_disc=d.drive.disc,
-            mass=d.mass,
+            mass=d.mass if d.mass is not None else balance.disc_mass,
         )
         for n, d in balance.discs.items()
     )
     compare = tuple((label, lower_balance(b)) for label, b in balance.compare.items())
-    return CounterRotationConfig(discs, compare)
+    return CounterRotationConfig(discs, balance.disc_mass, compare)

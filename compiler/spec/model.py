@@ -600,10 +600,12 @@ class DiscSpec(SpecModel):
     carrier: Name = Field(description="the body that carries the disc's axle")
     at: Name = Field(description="the carrier's point on the disc's axle")
     drive: DiscDriveSpec = Field(description="the joint or disc that drives it, and the ratio")
-    mass: Annotated[float, Quantity("mass", ge=0)] = Field(
-        default=0.0,
+    mass: OptPositiveMass = Field(
+        default=None,
         description=describe(
-            "mass of the disc, >= 0 (on a moving carrier it enters the force balance)", "mass"
+            "mass of the disc, > 0 (default: balance.disc_mass); on a moving carrier it "
+            "enters the force balance",
+            "mass",
         ),
     )
 
@@ -619,6 +621,10 @@ class CounterRotationBalance(SpecModel):
     discs: dict[Name, DiscSpec] = Field(
         default_factory=dict,
         description="the discs, by name (none: the compiler's default arrangement)",
+    )
+    disc_mass: PositiveMass = Field(
+        default=1.0,
+        description=describe("mass of each disc that gives none, > 0 (default 1 kg)", "mass"),
     )
     compare: dict[
         Name, Annotated[AssurRRRBalance | AssurRRPBalance, Field(discriminator="strategy")]

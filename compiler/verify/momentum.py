@@ -32,9 +32,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from compiler.dynamics.discs import inertial_with_discs
 from compiler.emit.sdf import render_sdf
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import Motion, inertial, solve
+from compiler.kinematics import Motion, solve
 from compiler.passes.structure import joint_states
 
 R = NDArray[np.float64]
@@ -167,7 +168,7 @@ def check_momentum(
     pose_diff, loop_gap = _geometry_residuals(plant, instance, mech, motion, q, ctx)
     torque = _input_torque(plant, ctx, q, v, vdot, float(mech.input.speed))
 
-    ref = inertial(mech, motion)
+    ref = inertial_with_discs(mech, motion)  # discs included
     lin_scale, ang_scale = gross_momentum(mech, motion)
     f = dlin[:, :2]
     m = dang[:, 2]

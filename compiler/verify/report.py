@@ -32,10 +32,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from compiler.dynamics.discs import input_torque_with_discs as input_torque
 from compiler.emit.plant import CompiledDesign, render_plant
 from compiler.emit.sdf import render_sdf
 from compiler.ir.claims import SHAKING_MOMENT, Claim
-from compiler.kinematics import input_torque, solve
+from compiler.kinematics import solve
 
 if TYPE_CHECKING:
     from compiler.verify.dynamic import DynamicCheck
