@@ -24,6 +24,7 @@ import math
 
 import numpy as np
 
+from compiler.dynamics.discs import input_torque_with_discs
 from compiler.ir.mechanism import GROUND, IRError, Mechanism
 from compiler.ir.multibody import (
     WORLD,
@@ -35,7 +36,7 @@ from compiler.ir.multibody import (
     Pose,
     RigidBody,
 )
-from compiler.kinematics import input_torque, solve
+from compiler.kinematics import solve
 from compiler.passes.structure import (
     counterweight_link_names,
     disc_angles,
@@ -62,7 +63,7 @@ def input_effort_limit(mech: Mechanism) -> float:
     """EFFORT_MARGIN x the peak kinematic input torque over one turn, rounded up to two
     significant digits (a stable number in the emitted file)."""
     th = mech.input.angle0 + np.linspace(0.0, 2.0 * math.pi, EFFORT_SAMPLES, endpoint=False)
-    peak = float(np.max(np.abs(input_torque(mech, solve(mech, th)))))
+    peak = float(np.max(np.abs(input_torque_with_discs(mech, solve(mech, th)))))  # with discs
     limit = EFFORT_MARGIN * peak
     if not (limit > 0 and math.isfinite(limit)):
         return 1.0
