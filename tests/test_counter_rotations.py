@@ -141,7 +141,8 @@ def test_negative_inertia_is_a_located_error() -> None:
 def test_missing_disc_is_a_located_error() -> None:
     discs = (
         "  disc_mass: 1 kg",
-        "  disc_mass: 1 kg\n  discs:\n    d1: {carrier: ground, at: O, drive: {joint: O, ratio: -1}}",
+        "  disc_mass: 1 kg\n  discs:\n"
+        "    d1: {carrier: ground, at: O, drive: {joint: O, ratio: -1}}",
     )
     with pytest.raises(DesignError) as e:
         _compile(FOURBAR, discs)
