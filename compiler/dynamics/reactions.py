@@ -21,6 +21,7 @@ singular configurations.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -94,7 +95,7 @@ def reactions(mech: Mechanism, motion: Motion) -> Reactions:
     a = np.zeros((n, 3 * len(bodies), size))
     rhs = np.zeros((n, 3 * len(bodies)))
 
-    def apply_force(body: str, col: int, at: C, unit: complex | C) -> None:
+    def apply_force(body: str, col: int, at: C, unit: Any) -> None:
         """Unknown `col` times the world force `unit` applied to `body` at point `at`."""
         if body == GROUND:
             return
@@ -142,11 +143,11 @@ def reactions(mech: Mechanism, motion: Motion) -> Reactions:
             apply_torque(d.drive_disc, col, -d.ratio)
             apply_torque(mech.counter_rotation(d.drive_disc).carrier, col, d.ratio)
     apply_torque(mech.input.body, index[("tau", mech.input.joint)], 1.0)
-    for b in bodies:
-        r = row[b]
-        rhs[:, r] = mass[b] * np.real(acc[b])
-        rhs[:, r + 1] = mass[b] * np.imag(acc[b])
-        rhs[:, r + 2] = inertia[b] * alpha[b]
+    for name in bodies:
+        r = row[name]
+        rhs[:, r] = mass[name] * np.real(acc[name])
+        rhs[:, r + 1] = mass[name] * np.imag(acc[name])
+        rhs[:, r + 2] = inertia[name] * alpha[name]
     x = np.linalg.solve(a, rhs[..., None])[..., 0]
     force: dict[str, C] = {}
     couple: dict[str, R] = {}

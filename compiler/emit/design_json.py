@@ -197,13 +197,43 @@ def _design(derivation: Derivation, balanced: Mechanism, scale: float) -> Json:
         }
         for c in balanced.counterweights
     ]
-    return {
+    out: Json = {
         "strategy": derivation.strategy,
         "claims": list(derivation.claims),
         "summary": derivation.summary,
         "values": values,
         "counterweights": counterweights,
     }
+    if balanced.counter_rotations:
+        out["counter_rotations"] = [
+            {
+                "name": d.name,
+                "carrier": d.carrier,
+                "position": _vec(d.position, scale),
+                "drive_joint": d.drive_joint,
+                "drive_disc": d.drive_disc,
+                "ratio": _num(d.ratio),
+                "inertia": _num(d.inertia),
+                "mass": _num(d.mass),
+                "radius_of_gyration": _num(math.sqrt(d.inertia / d.mass)),
+            }
+            for d in balanced.counter_rotations
+        ]
+    if derivation.solutions:
+        out["solutions"] = [
+            {
+                "label": f.label,
+                "strategy": f.strategy,
+                "added_mass": _num(f.added_mass),
+                "added_inertia": _num(f.added_inertia),
+                "gear_pairs": f.gear_pairs,
+                "peak_input_torque": _num(f.peak_input_torque),
+                "peak_joint_reaction": _num(f.peak_joint_reaction),
+                "peak_reaction_joint": f.peak_reaction_joint,
+            }
+            for f in derivation.solutions
+        ]
+    return out
 
 
 def _measured(value: float, scale: float, relative_to: str) -> float | Json:

@@ -711,6 +711,30 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
         "conditions": _solved_conditions(d, printer),
         "results": results,
         "comparisons": comparisons,
+        "discs": [
+            {
+                "name": x.name,
+                "carrier": x.carrier,
+                "drive": x.drive_joint or x.drive_disc or "",
+                "ratio": number(x.ratio),
+                "inertia": number(x.inertia),
+                "mass": number(x.mass),
+                "gyration": number(math.sqrt(x.inertia / x.mass)),
+            }
+            for x in result.balanced.counter_rotations
+        ],
+        "solutions": [
+            {
+                "label": f.label if f.strategy in ("none", f.label) else f.strategy,
+                "mass": number(f.added_mass),
+                "inertia": number(f.added_inertia),
+                "gears": number(float(f.gear_pairs)),
+                "torque": number(f.peak_input_torque),
+                "reaction": number(f.peak_joint_reaction),
+                "joint": f.peak_reaction_joint,
+            }
+            for f in d.solutions
+        ],
         "schematic": _schematic(result.original, result.balanced),
         "shaking": _shaking(result),
     }

@@ -73,6 +73,22 @@ class DesignValue:
 
 
 @dataclass(frozen=True)
+class SolutionFigures:
+    """One complete solution of a mechanism, for a side-by-side comparison (the original,
+    unbalanced, is a row too). Peaks are over one input turn at the spec's constant speed."""
+
+    label: str  # plain text, e.g. "counter-rotations"
+    strategy: str
+    added_mass: float  # kg: counterweights, added links, discs
+    added_inertia: float  # kg m^2: own inertias of the added parts (about their centres)
+    gear_pairs: int
+    peak_input_torque: float  # N m
+    peak_joint_reaction: float  # N, the largest joint force
+    peak_reaction_joint: str  # where it occurs
+    note: str = ""  # plain text
+
+
+@dataclass(frozen=True)
 class Derivation:
     strategy: str
     summary: str
@@ -82,3 +98,5 @@ class Derivation:
     comparisons: tuple[PaperComparison, ...] = ()
     # what the design claims (set by the pipeline from the strategy registry)
     claims: tuple[Claim, ...] = ()
+    # complete solutions of the same mechanism side by side (strategy counter-rotations)
+    solutions: tuple[SolutionFigures, ...] = ()

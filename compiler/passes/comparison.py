@@ -1,10 +1,63 @@
-"""Placeholder, replaced below."""
+"""Pass: the complete solutions of one mechanism side by side.
+
+For the design just synthesised, the original mechanism and every alternative the spec
+lists under `balance.compare` (compiled in-process from the same mechanism with that
+balance section): added mass (counterweights, added links, discs), added inertia (the
+own inertias of those parts about their centres), gear pairs, peak input torque and peak
+joint reaction over one input turn at the spec's constant speed (the kinematics engine,
+discs included, and the inverse dynamics of `compiler.dynamics.reactions`).
+"""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
 
-from compiler.passes.base import State
+import numpy as np
+
+from compiler.dynamics.discs import input_torque_with_discs
+from compiler.dynamics.reactions import reactions
+from compiler.ir.derivation import SolutionFigures
+from compiler.ir.mechanism import Mechanism
+from compiler.kinematics import solve
+from compiler.passes.base import PassOrderError, State
+from compiler.passes.counter_rotations import gear_pairs
+
+SAMPLES = 360
+
+
+def figures(label: str, strategy: str, original: Mechanism, design: Mechanism) -> SolutionFigures:
+    before = {b.name: b for b in original.bodies}
+    added = [b for b in design.moving_bodies if b.name not in before]
+    mass = math.fsum(
+        [c.mass for c in design.counterweights]
+        + [b.mass for b in added]
+        + [d.mass for d in design.counter_rotations]
+    )
+    inertia = math.fsum(
+        [c.inertia for c in design.counterweights]
+        + [b.inertia for b in added]
+        + [d.inertia for d in design.counter_rotations]
+        + [
+            b.inertia - before[b.name].inertia
+            for b in design.moving_bodies
+            if b.name in before and b.inertia != before[b.name].inertia
+        ]
+    )
+    th = design.input.angle0 + np.linspace(0.0, 2 * math.pi, SAMPLES, endpoint=False)
+    motion = solve(design, th)
+    torque = float(np.max(np.abs(input_torque_with_discs(design, motion))))
+    joint, peak = reactions(design, motion).peak()
+    return SolutionFigures(
+        label,
+        strategy,
+        mass,
+        inertia,
+        sum(gear_pairs(d) for d in design.counter_rotations),
+        torque,
+        peak,
+        joint,
+    )
 
 
 @dataclass(frozen=True)
@@ -12,4 +65,26 @@ class SolutionComparison:
     name: str = "comparison"
 
     def apply(self, state: State) -> State:
-        return state
+        if state.derivation is None or state.original is None:
+            raise PassOrderError("the comparison needs a balanced design")
+        cfg = state.spec.balance.counter_rotation
+        alternatives = cfg.compare if cfg is not None else ()
+        if not alternatives:
+            return state
+        from compiler.pipeline import run  # the alternatives run the whole pipeline
+
+        rows = [
+            figures("original", "none", state.original, state.original),
+            figures(
+                state.spec.balance.strategy,
+                state.spec.balance.strategy,
+                state.original,
+                state.mechanism,
+            ),
+        ]
+        for label, balance in alternatives:
+            alt = run(replace(state.spec, balance=balance))
+            assert alt.original is not None
+            rows.append(figures(label, balance.strategy, alt.original, alt.mechanism))
+        deriv = replace(state.derivation, solutions=tuple(rows))
+        return replace(state, derivation=deriv)

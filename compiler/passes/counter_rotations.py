@@ -263,6 +263,16 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
     # ---- the derivation ----
     omega_syms = {b: s for b, s in am.omegas.items()}
     h_sym = sy.get("H_O", "H_{O}", "angular momentum about the world origin", None, "kg m^2/s")
+    kd = {
+        b: sy.get(
+            f"K_{b}",
+            latex_symbol("K", b),
+            f"coefficient of the angular velocity of {b} in H, discs included (must vanish)",
+            None,
+            "kg m^2",
+        )
+        for b in am.omegas
+    }
     tree_text = (
         "Bodies carried by revolute joints from ground: "
         + ", ".join(f"{b} (from {p} at {j})" for b, (p, j) in am.tree.parent.items())
@@ -326,10 +336,11 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
         ),
         Step(
             "Moment balancing conditions",
-            "With the discs, H = sum_k C_k omega_k; the shaking moment dH/dt vanishes for "
-            "every motion when each coefficient vanishes (then H = 0).",
-            (Equation(h_sym, sp.Add(*(am.coefficients[b] * w for b, w in omega_syms.items()))),)
-            + tuple(Equation(am.coefficients[b], sp.Integer(0)) for b in am.omegas),
+            "With the discs, H = sum_k K_k omega_k; the shaking moment dH/dt vanishes for "
+            "every motion when each coefficient K_k vanishes (then H = 0): one linear "
+            "condition in the disc inertias per angular velocity.",
+            (Equation(h_sym, sp.Add(*(kd[b] * w for b, w in omega_syms.items()))),)
+            + tuple(Equation(kd[b], am.coefficients[b]) for b in am.omegas),
         ),
         Step(
             "Solved disc inertias",
