@@ -174,3 +174,27 @@ def test_drake_finds_force_and_moment_balanced(path: Path) -> None:
     assert bal.peak_force / orig.peak_force < 1e-9
     assert bal.peak_moment / orig.peak_moment < 1e-9
     assert bal.angular_momentum_difference < 1e-9 * bal.angular_momentum_scale
+
+
+def test_linear_momentum_builder_matches_the_engine() -> None:
+    """L = d(M r_G)/dt from the builder, at the engine's angular velocities, equals the
+    engine's linear momentum (original four-bar), and vanishes for the balanced one."""
+    from compiler.symbolic.planar import build_model
+    from compiler.symbolic.planar_momentum import linear_momentum, omega_symbol
+
+    r = _compile(FOURBAR)
+    th = np.linspace(0.0, 2 * np.pi, 5)
+    for mech in (r.original, replace(r.balanced, counter_rotations=())):
+        sy = Symbols()
+        model = build_model(mech, sy)
+        lin = linear_momentum(mech, sy, model)
+        vals = {k: float(v) for k, v in sy.values().items()}
+        mo = solve(mech, th)
+        ref = inertial_with_discs(mech, mo).momentum
+        for i in range(th.shape[0]):
+            rep = dict(vals)
+            for b in ("crank", "rocker"):
+                rep[sy.info[f"e_{b}"].symbol] = complex(np.exp(1j * mo[b].angle[i]))
+                rep[omega_symbol(sy, b)] = float(mo[b].omega[i])
+            got = complex(lin.xreplace(rep))
+            assert abs(got - ref[i]) < 1e-12 * (1 + np.abs(ref).max())
