@@ -198,3 +198,35 @@ def test_linear_momentum_builder_matches_the_engine() -> None:
                 rep[omega_symbol(sy, b)] = float(mo[b].omega[i])
             got = complex(lin.xreplace(rep))
             assert abs(got - ref[i]) < 1e-12 * (1 + np.abs(ref).max())
+
+
+def test_gear_train_spin_in_the_builder_matches_the_engine() -> None:
+    """A disc driven by another disc (a gear train): the builder's H with given inertias,
+    at the engine's angular velocities, equals the engine's angular momentum."""
+    from compiler.ir.mechanism import CounterRotation
+
+    r = _compile(SLIDER)
+    trains = (
+        CounterRotation("t1", "ground", (0.0, 0.0), -1.0, 0.02, 0.3, drive_joint="O"),
+        CounterRotation("t2", "crank", (0.1, 0.0), 2.0, 0.03, 0.4, drive_disc="t1"),
+        CounterRotation("t3", "rod", (0.05, 0.0), -3.0, 0.01, 0.2, drive_joint="A"),
+    )
+    mech = replace(r.balanced, counter_rotations=r.balanced.counter_rotations + trains)
+    mech.verify()
+    from compiler.passes.counter_rotations import fold_disc_masses
+
+    sy = Symbols()
+    am = angular_momentum(fold_disc_masses(mech), sy)
+    vals = {k: float(v) for k, v in sy.values().items()}
+    th = np.linspace(0.0, 2 * np.pi, 9)
+    mo = solve(mech, th, 11.0, 40.0)
+    ref = inertial_with_discs(mech, mo).angular_momentum
+    h = np.zeros_like(th)
+    for i in range(th.shape[0]):
+        rep = dict(vals)
+        for b in am.omegas:
+            rep[sy.info[f"omega_{b}"].symbol] = float(mo[b].omega[i])
+        for b in am.tree.parent:
+            rep[sy.info[f"e_{b}"].symbol] = complex(np.exp(1j * mo[b].angle[i]))
+        h[i] = complex(am.total.xreplace(rep)).real
+    assert np.allclose(h, ref, atol=1e-12 * np.abs(ref).max())
