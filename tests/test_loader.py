@@ -233,7 +233,7 @@ def test_duplicate_key() -> None:
             "strategy: counterweights",
             "strategy: assur-rrx",
             "48:3: balance.strategy: must be one of: counterweights, assur-rrr, assur-rrp, "
-            "given, got 'assur-rrx'",
+            "given, counter-rotations, got 'assur-rrx'",
         ),
         (
             "{type: revolute, connects: [crank.A",
