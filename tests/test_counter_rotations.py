@@ -230,3 +230,17 @@ def test_gear_train_spin_in_the_builder_matches_the_engine() -> None:
             rep[sy.info[f"e_{b}"].symbol] = complex(np.exp(1j * mo[b].angle[i]))
         h[i] = complex(am.total.xreplace(rep)).real
     assert np.allclose(h, ref, atol=1e-12 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("name", ["crank__cw", "__d__", "coupler", "O"])
+def test_disc_names_that_clash_are_spec_errors(name: str) -> None:
+    from compiler.errors import SpecError
+
+    text = FOURBAR.read_text().replace(
+        "  disc_mass: 1 kg",
+        f"  disc_mass: 1 kg\n  discs:\n    {name}: {{carrier: ground, at: O, drive: "
+        "{joint: O, ratio: -1}}",
+    )
+    with pytest.raises(SpecError) as e:
+        load_text(text, "x.yaml")
+    assert any(d.field == f"balance.discs.{name}" for d in e.value.diagnostics)

@@ -295,6 +295,7 @@ def test_every_generated_sdf_name_comes_from_the_names_module() -> None:
             for i, _ in enumerate(b.counterweights):
                 link = names.counterweight_link(b.name, i)
                 known |= {link, names.counterweight_weld(link)}
+        known |= {x for c in m.counter_rotations for x in (c.name, names.disc_axle(c.name))}
         sdf = (d / "balanced.sdf").read_text(encoding="utf-8")
         found = set(re.findall(r'<(?:link|joint) name="([^"]+)"', sdf))
         assert found and found <= known, found - known

@@ -425,7 +425,3 @@ class CounterRotationBalancing:
         )
         original = state.original or mech
         return replace(state, mechanism=ds.design, original=original, derivation=deriv)
-
-
-def total_disc_inertia(mech: Mechanism) -> float:
-    return math.fsum(d.inertia for d in mech.counter_rotations)

@@ -6,6 +6,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+from compiler.ir import names
 from compiler.spec.config import BalanceConfig, CounterRotationConfig, DiscRequest
 from compiler.spec.model import CounterRotationBalance
 from compiler.spec.units import show
@@ -21,8 +22,15 @@ def check_counter_rotations(
     joints = mech.joints
     for name, d in balance.discs.items():
         at = f"balance.discs.{name}"
+        generated = {names.counterweight_link(b) for b in balance.counterweights}
+        generated |= {names.counterweight_weld(c) for c in generated} | {names.WELD_JOINT}
+        axles = {names.disc_axle(d) for d in balance.discs}
         if name in bodies or name in joints:
             err(at, f"{show(name)} is already a body or joint: a disc needs a new name")
+        elif names.is_reserved(name) or name in generated or name in axles:
+            err(at, f"{show(name)} is a name the models reserve or generate: choose another")
+        elif names.disc_axle(name) in bodies or names.disc_axle(name) in joints:
+            err(at, f"the disc's axle joint {names.disc_axle(name)} would clash with a name")
         carrier = bodies.get(d.carrier)
         if carrier is None:
             err(f"{at}.carrier", f"unknown body {show(d.carrier)} (bodies: {', '.join(bodies)})")
