@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from compiler.ir.claims import SHAKING_FORCE, SHAKING_MOMENT, Claim
+from compiler.ir.claims import SHAKING_FORCE, SHAKING_MOMENT, SHAKING_MOMENT_ANY_MOTION, Claim
 from compiler.passes.base import Pass
 
 
@@ -76,7 +76,7 @@ STRATEGIES: dict[str, Strategy] = {
         ),
         Strategy(
             "counter-rotations",
-            (SHAKING_FORCE, SHAKING_MOMENT),
+            (SHAKING_FORCE, SHAKING_MOMENT, SHAKING_MOMENT_ANY_MOTION),  # H = 0, not only const
             _counter_rotations,
             "shaking force and moment balancing by counterweights and geared counter-rotating "
             "discs",

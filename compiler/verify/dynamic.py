@@ -16,7 +16,6 @@ so the statistics cover whole recorded turns.
 from __future__ import annotations
 
 import hashlib
-import importlib.util
 import math
 import time
 from dataclasses import dataclass
@@ -62,6 +61,7 @@ class DynamicCheck:
     dt: float
     cycles: int
     warmup: float  # turns simulated before the recorded ones
+    period: float  # s, of the motion (plant.py's PERIOD)
     runs: dict[str, RunStats]  # keys "<model>@dt", "<model>@dt/2"
     series: dict[str, dict[str, R]]  # the runs at dt, by model (arrays of plant.simulate)
     series_half: dict[str, dict[str, R]]  # the runs at dt / 2
@@ -138,13 +138,13 @@ def ratio(a: float, b: float) -> float:
 
 def load_plant_module(plant_py: Path) -> ModuleType:
     """Import a generated plant.py under a private module name (not added to sys.modules,
-    so two output directories never share one module)."""
+    so two output directories never share one module). The source is compiled in memory:
+    no `__pycache__` is written next to it (a verified directory is never modified)."""
     tag = hashlib.sha1(str(plant_py.resolve()).encode()).hexdigest()[:12]
-    spec = importlib.util.spec_from_file_location(f"_balance_plant_{tag}", plant_py)
-    if spec is None or spec.loader is None:
-        raise ImportError(f"cannot import {plant_py}")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    source = plant_py.read_bytes()
+    module = ModuleType(f"_balance_plant_{tag}")
+    module.__file__ = str(plant_py)
+    exec(compile(source, str(plant_py), "exec"), module.__dict__)  # the emitted artifact
     return module
 
 
@@ -188,6 +188,7 @@ def check_dynamic(
         dt=step,
         cycles=turns,
         warmup=float(module.WARMUP_TURNS),
+        period=float(module.PERIOD),
         runs=runs,
         series=series,
         series_half=series_half,

@@ -1,0 +1,99 @@
+"""Inertial quantities along a solved motion: shaking force and moment, momenta, kinetic
+energy, and the input torque from the power balance."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from compiler.ir.mechanism import Mechanism
+from compiler.kinematics.discs import disc_motion
+from compiler.kinematics.motion import C, Motion, R, vec
+
+
+@dataclass(frozen=True)
+class Inertial:
+    """Shaking force f = sum m a (eq. 14 of Briot & Arakelian), shaking moment about the
+    world origin M = dH/dt, linear momentum L and angular momentum H about the origin,
+    kinetic energy T, all per sample. The force the frame receives is -f."""
+
+    force: C
+    moment: R
+    momentum: C
+    angular_momentum: R
+    kinetic_energy: R
+
+
+def _mass_items(mech: Mechanism) -> list[tuple[str, complex, float, float]]:
+    items: list[tuple[str, complex, float, float]] = []
+    for b in mech.moving_bodies:
+        items.append((b.name, vec(b.com), b.mass, b.inertia))
+        for cw in b.counterweights:
+            items.append((b.name, vec(cw.position), cw.mass, cw.inertia))
+    return items
+
+
+def _masses(mech: Mechanism, motion: Motion) -> list[tuple[C, C, C, float, float, R, R]]:
+    """(r, v, a, mass, inertia, omega, alpha) of every mass: links, counterweights and the
+    counter-rotation discs (the disc's mass at its axle on the carrier, its inertia at the
+    disc's own angular velocity)."""
+    out = []
+    for body, p, m, inertia in _mass_items(mech):
+        bm = motion[body]
+        out.append((*bm.point(p), m, inertia, bm.omega, bm.alpha))
+    spins = disc_motion(mech, motion)
+    for d in mech.counter_rotations:
+        r, v, a = motion[d.carrier].point(vec(d.position))
+        out.append((r, v, a, d.mass, d.inertia, spins[d.name].omega, spins[d.name].alpha))
+    return out
+
+
+def inertial(mech: Mechanism, motion: Motion) -> Inertial:
+    n = motion.theta.shape[0]
+    f = np.zeros(n, dtype=np.complex128)
+    lin = np.zeros(n, dtype=np.complex128)
+    mom = np.zeros(n)
+    ang = np.zeros(n)
+    ke = np.zeros(n)
+    for r, v, a, m, inertia, w, al in _masses(mech, motion):
+        f += m * a
+        lin += m * v
+        mom += m * np.imag(np.conj(r) * a) + inertia * al
+        ang += m * np.imag(np.conj(r) * v) + inertia * w
+        ke += 0.5 * (m * np.abs(v) ** 2 + inertia * w**2)
+    return Inertial(f, mom, lin, ang, ke)
+
+
+def input_torque(mech: Mechanism, motion: Motion) -> R:
+    """Input torque without gravity, from the power balance tau * omega_in = dT/dt
+    (the Lagrange equation (58) of the 1-dof mechanism, exact along the solved motion;
+    ideal gears of the discs store and lose nothing)."""
+    n = motion.theta.shape[0]
+    power = np.zeros(n)
+    for _, v, a, m, inertia, w, al in _masses(mech, motion):
+        power += m * np.real(np.conj(v) * a) + inertia * w * al
+    return power / motion[mech.input.body].omega
+
+
+def input_torques(mech: Mechanism, motion: Motion) -> R:
+    """Input torques (forces, for a prismatic input) without gravity, one column per input,
+    shape (n, m): by virtual power, tau_k = sum m a . v_k + I alpha omega_k, where v_k and
+    omega_k are the velocities of the motion with input k at unit speed and the others
+    still (the partial velocities; the velocity is linear in the input speeds). With one
+    input this is the power balance of `input_torque`."""
+    from compiler.kinematics.engine import solve
+
+    n, m = motion.samples, len(mech.inputs)
+    q = motion.theta.reshape(n, -1)
+    actual = _masses(mech, motion)
+    out = np.zeros((n, m))
+    for k in range(m):
+        unit = np.zeros(m)
+        unit[k] = 1.0
+        partial = solve(mech, q if m > 1 else q[:, 0], omega=unit if m > 1 else 1.0)
+        for (_, _, a, mass, inertia, _, al), (_, vk, _, _, _, wk, _) in zip(
+            actual, _masses(mech, partial), strict=True
+        ):
+            out[:, k] += mass * np.real(np.conj(vk) * a) + inertia * wk * al
+    return out
