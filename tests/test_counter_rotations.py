@@ -244,3 +244,25 @@ def test_disc_names_that_clash_are_spec_errors(name: str) -> None:
     with pytest.raises(SpecError) as e:
         load_text(text, "x.yaml")
     assert any(d.field == f"balance.discs.{name}" for d in e.value.diagnostics)
+
+
+def test_compared_solutions_are_the_shipped_assur_designs() -> None:
+    """balance.compare holds the balance sections of fourbar_rrr.yaml and fourbar_rrp.yaml
+    (their published references aside), and the compared figures are those designs'."""
+    from compiler.dynamics.discs import input_torque_with_discs as torque
+    from compiler.pipeline import load_and_compile
+    from compiler.spec.loader import load_spec
+
+    spec = load_spec(str(FOURBAR))
+    assert spec.balance.counter_rotation is not None
+    compare = dict(spec.balance.counter_rotation.compare)
+    r = _compile(FOURBAR)
+    rows = {f.label: f for f in r.derivation.solutions}
+    for label, name in (("rrr", "fourbar_rrr"), ("rrp", "fourbar_rrp")):
+        shipped = load_spec(str(REPO / "specs" / f"{name}.yaml"))
+        assert compare[label] == replace(shipped.balance, references={})
+        design = load_and_compile(str(REPO / "specs" / f"{name}.yaml")).balanced
+        th = np.linspace(0.0, 2 * np.pi, 360, endpoint=False)
+        peak = float(np.abs(torque(design, solve(design, th))).max())
+        assert rows[label].peak_input_torque == pytest.approx(peak, rel=1e-12)
+    assert rows["counter-rotations"].gear_pairs == 2 and rows["rrr"].gear_pairs == 0
