@@ -17,7 +17,7 @@ SHAKING_MOMENT: Claim = "shaking_moment"  # nor a moment (angular momentum const
 DECOUPLED_DYNAMICS: Claim = "decoupled_dynamics"  # serial arms: tau_i = k_i q_i''
 # Optional, stronger than SHAKING_MOMENT: the angular momentum vanishes in every state, so
 # the frame receives no moment under any motion (start-up, braking, servo laws), not only
-# at constant input speed. No strategy claims it yet; verify then checks random states.
+# at constant input speed (strategy counter-rotations: H = 0); verify checks random states.
 SHAKING_MOMENT_ANY_MOTION: Claim = "shaking_moment_any_motion"
 
 ALL_CLAIMS: tuple[Claim, ...] = (
