@@ -42,9 +42,9 @@ def kane_mass_matrix(arm: SerialArm, full: bool = True) -> sp.Matrix:
     q = me.dynamicsymbols(f"q1:{n + 1}")
     u = me.dynamicsymbols(f"u1:{n + 1}")
     N = me.ReferenceFrame("N")
-    O = me.Point("O")
-    O.set_vel(N, 0)
-    frame, origin = N, O
+    base = me.Point("O")
+    base.set_vel(N, 0)
+    frame, origin = N, base
     bodies, loads = [], []
     g = arm.gravity[0] * N.x + arm.gravity[1] * N.y + arm.gravity[2] * N.z
     for i, lk in enumerate(arm.links, start=1):
@@ -53,13 +53,13 @@ def kane_mass_matrix(arm: SerialArm, full: bool = True) -> sp.Matrix:
         Fz = frame.orientnew(f"Z{i}", "Axis", [theta, frame.z])
         F = Fz.orientnew(f"F{i}", "Axis", [lk.alpha, Fz.x])
         P = origin.locatenew(f"O{i}", d * frame.z + lk.a * F.x)
-        P.set_vel(N, P.pos_from(O).dt(N))
+        P.set_vel(N, P.pos_from(base).dt(N))
         m = sp.Symbol(f"m{i}", positive=True)
         x, y, z = sp.symbols(f"x{i} y{i} z{i}", real=True)
         if not full:
             y, z = sp.Float(lk.com[1]), sp.Float(lk.com[2])
         G = P.locatenew(f"G{i}", x * F.x + y * F.y + z * F.z)
-        G.set_vel(N, G.pos_from(O).dt(N))
+        G.set_vel(N, G.pos_from(base).dt(N))
         J = sp.symbols(f"Jx{i} Jy{i} Jz{i}", positive=True)
         bodies.append(me.RigidBody(f"L{i}", G, F, m, (me.inertia(F, *J), G)))
         loads.append((G, m * g))
@@ -87,8 +87,7 @@ def main() -> int:
         "(one run); ours: best of 3; ratio = ours / Kane lean"
     )
     print(
-        f"{'arm':22s} {'Kane lean (s)':>14s} {'Kane full (s)':>14s} {'ours (s)':>10s} "
-        f"{'ratio':>7s}"
+        f"{'arm':22s} {'Kane lean (s)':>14s} {'Kane full (s)':>14s} {'ours (s)':>10s} {'ratio':>7s}"
     )
     worst = 0.0
     for name in ARMS:

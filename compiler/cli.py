@@ -241,7 +241,7 @@ def verify(
         compiled_specs.append((target, result.spec))
         _distinct_names(compiled_specs)
     for _, _, out_dir in jobs:  # every output is checked before the first is written
-        _guard(lambda d=out_dir: check_replaceable(d))  # type: ignore[misc]
+        _guard(lambda d=out_dir: check_replaceable(d, results=True))  # type: ignore[misc]
     from compiler.verify.report import VerificationError, verify_directory
 
     reports = []
@@ -338,7 +338,9 @@ def sweep(
         raise typer.Exit(EXIT_BAD_INPUT)
     loaded = loaded_any
     out_dir = out or Path("build") / "sweep" / loaded.name
-    _guard(lambda: check_replaceable(out_dir))  # before the work, again before writing
+    _guard(
+        lambda: check_replaceable(out_dir, results=True)
+    )  # before the work, again before writing
     study = _guard(lambda: study_for(loaded))
     points = points or study.cfg.sweep_points
     t0 = time.perf_counter()

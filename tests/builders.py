@@ -66,3 +66,149 @@ def slider_crank(
         assembly=(AssemblyHint("B", side),),
     )
     return decompose(m)
+
+
+def slotted_lever(
+    r: float = 0.1,
+    d: float = 0.25,
+    offset: float = 0.0,
+    axis: float = 0.0,
+    side: int = 1,
+    speed: float = 31.41592653589793,
+    angle0: float = 0.3,
+    pin: tuple[float, float] = (0.01, 0.02),
+) -> Mechanism:
+    """Crank O-A and an RPR group: the sleeve, pinned at A, slides (prismatic joint `slide`)
+    on the lever, pinned to the ground at C a distance d from O (an oscillating cylinder).
+    The lever's guide passes `offset` beside its pin C, at `axis` to its x axis; the
+    sleeve's pin A is at `pin` from its guided point S."""
+    bodies = (
+        Body("ground", 0.0, (0.0, 0.0), 0.0, (("O", (0.0, 0.0)), ("C", (d, 0.0)))),
+        Body("crank", 0.8, (0.04, 0.0), 0.8 * 0.035**2, (("O", (0.0, 0.0)), ("A", (r, 0.0)))),
+        Body(
+            "lever",
+            0.9,
+            (0.15, 0.01),
+            0.9 * 0.11**2,
+            (("C", (0.0, 0.0)), ("G", (0.05, offset))),
+        ),
+        Body("sleeve", 0.4, (0.02, -0.01), 0.4 * 0.03**2, (("A", pin), ("S", (0.0, 0.0)))),
+    )
+    joints = (
+        Joint("O", "revolute", "ground", "O", "crank", "O"),
+        Joint("A", "revolute", "crank", "A", "sleeve", "A"),
+        Joint("slide", "prismatic", "lever", "G", "sleeve", "S", axis),
+        Joint("C", "revolute", "ground", "C", "lever", "C"),
+    )
+    m = Mechanism(
+        "slotted_lever",
+        bodies,
+        joints,
+        (InputMotion("O", "crank", angle0, speed),),
+        assembly=(AssemblyHint("slide", side),),
+    )
+    return decompose(m)
+
+
+def fivebar(
+    d: float = 0.2,
+    r1: float = 0.06,
+    r2: float = 0.05,
+    l1: float = 0.2,
+    l2: float = 0.19,
+    speeds: tuple[float, float] = (4 * 3.141592653589793, 6 * 3.141592653589793),
+    angles0: tuple[float, float] = (0.0, 1.0),
+    side: int = 1,
+) -> Mechanism:
+    """A five-bar: cranks O1-A1 and O2-A2 (two inputs), couplers A1-P and A2-P pinned at P."""
+    bodies = (
+        Body("ground", 0.0, (0.0, 0.0), 0.0, (("O1", (0.0, 0.0)), ("O2", (d, 0.0)))),
+        Body("crank1", 0.5, (0.02, 0.0), 0.5 * 0.025**2, (("O1", (0.0, 0.0)), ("A1", (r1, 0.0)))),
+        Body("crank2", 0.4, (0.015, 0.005), 0.4 * 0.02**2, (("O2", (0.0, 0.0)), ("A2", (r2, 0.0)))),
+        Body("link1", 0.7, (0.1, 0.0), 0.7 * 0.06**2, (("A1", (0.0, 0.0)), ("P", (l1, 0.0)))),
+        Body("link2", 0.6, (0.09, 0.01), 0.6 * 0.055**2, (("A2", (0.0, 0.0)), ("P", (l2, 0.0)))),
+    )
+    joints = (
+        Joint("O1", "revolute", "ground", "O1", "crank1", "O1"),
+        Joint("O2", "revolute", "ground", "O2", "crank2", "O2"),
+        Joint("A1", "revolute", "crank1", "A1", "link1", "A1"),
+        Joint("A2", "revolute", "crank2", "A2", "link2", "A2"),
+        Joint("P", "revolute", "link1", "P", "link2", "P"),
+    )
+    m = Mechanism(
+        "fivebar",
+        bodies,
+        joints,
+        (
+            InputMotion("O1", "crank1", angles0[0], speeds[0]),
+            InputMotion("O2", "crank2", angles0[1], speeds[1]),
+        ),
+        assembly=(AssemblyHint("P", side, ("A2", "A1")),),
+    )
+    return decompose(m)
+
+
+def rpr3(
+    base: float = 0.5,
+    platform: float = 0.12,
+    pin: float = 0.1,
+    offset: float = 0.0,
+) -> Mechanism:
+    """A 3-RPR planar parallel robot: base pivots B1-B3 on a circle of radius `base`, the
+    platform's pivots P1-P3 on a circle of radius `platform`; leg i is a cylinder
+    `lower_i` (pinned at B_i, guide along its x axis `offset` beside B_i) and a rod
+    `upper_i` (slides in it, pinned to the platform at `pin` along the guide beyond its
+    guided point). Inputs: the three prismatic joints (actuated legs). Not decomposed:
+    its forward kinematics is not a chain of class-two groups; its inverse is."""
+    import math
+
+    bodies = [
+        Body(
+            "ground",
+            0.0,
+            (0.0, 0.0),
+            0.0,
+            tuple(
+                (f"B{i}", (base * math.cos(a), base * math.sin(a)))
+                for i, a in ((1, math.radians(-90)), (2, math.radians(30)), (3, math.radians(150)))
+            ),
+        ),
+        Body(
+            "platform",
+            1.5,
+            (0.0, 0.0),
+            1.5 * 0.07**2,
+            tuple(
+                (f"P{i}", (platform * math.cos(a), platform * math.sin(a)))
+                for i, a in ((1, math.radians(-90)), (2, math.radians(30)), (3, math.radians(150)))
+            ),
+        ),
+    ]
+    joints = []
+    inputs = []
+    hints = []
+    for i in (1, 2, 3):
+        bodies.append(
+            Body(
+                f"lower{i}",
+                0.8,
+                (0.08, 0.0),
+                0.8 * 0.05**2,
+                (("B", (0.0, 0.0)), ("G", (0.0, offset))),
+            )
+        )
+        bodies.append(
+            Body(
+                f"upper{i}", 0.5, (0.05, 0.0), 0.5 * 0.04**2, (("S", (0.0, 0.0)), ("P", (pin, 0.0)))
+            )
+        )
+        joints += [
+            Joint(f"B{i}", "revolute", "ground", f"B{i}", f"lower{i}", "B"),
+            Joint(f"s{i}", "prismatic", f"lower{i}", "G", f"upper{i}", "S", 0.0),
+            Joint(f"P{i}", "revolute", f"upper{i}", "P", "platform", f"P{i}"),
+        ]
+        inputs.append(InputMotion(f"s{i}", f"upper{i}", 0.3, 0.1))
+        hints.append(AssemblyHint(f"s{i}", 1))
+    m = Mechanism("rpr3", tuple(bodies), tuple(joints), tuple(inputs), assembly=tuple(hints))
+    m.verify()
+    return m

@@ -127,8 +127,8 @@ def test_impossible_inertia_requirement_names_the_parameter(tmp_path: Path) -> N
 
 @pytest.mark.parametrize("name", ARMS)
 def test_verify_passes_and_originals_are_coupled(tmp_path: Path, name: str) -> None:
-    from compiler.verify.arm_report import verify_arm_directory
     from compiler.verify.arm_check import read_design
+    from compiler.verify.arm_report import verify_arm_directory
 
     directory = REPO / "generated" / name
     doc = read_design(directory)

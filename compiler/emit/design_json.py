@@ -31,7 +31,7 @@ from compiler.emit.report import (
 )
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import solve
+from compiler.kinematics import drive, solve
 
 SCHEMA_VERSION = 1
 SIGNIFICANT = 12
@@ -140,12 +140,7 @@ def _topology(original: Mechanism, mech: Mechanism, scale: float) -> Json:
     return {
         "bodies": bodies,
         "joints": joints,
-        "input": {
-            "joint": mech.input.joint,
-            "body": mech.input.body,
-            "angle0": _num(mech.input.angle0),
-            "speed": _num(mech.input.speed),
-        },
+        **_inputs(mech),
         "dyads": dyads,
         "cut_joints": list(mech.cut_joints),
         "mobility": mech.mobility,
@@ -155,8 +150,28 @@ def _topology(original: Mechanism, mech: Mechanism, scale: float) -> Json:
     }
 
 
+def _inputs(mech: Mechanism) -> dict[str, Any]:
+    """`input` of a one-input mechanism; `inputs` and the `period` checked for several."""
+    rows = [
+        {
+            "joint": im.joint,
+            "body": im.body,
+            "angle0": _num(im.angle0),
+            "speed": _num(im.speed),
+        }
+        for im in mech.inputs
+    ]
+    if len(rows) == 1:
+        return {"input": rows[0]}
+    p = drive.period(mech)
+    return {
+        "inputs": rows,
+        "period": {"duration": _num(p.duration), "periodic": p.periodic, "statement": p.statement},
+    }
+
+
 def _initial_configuration(mech: Mechanism, scale: float) -> Json:
-    motion = solve(mech, mech.input.angle0)
+    motion = solve(mech, drive.initial(mech))
     poses = []
     for b in mech.bodies:
         bm = motion[b.name]
@@ -173,7 +188,12 @@ def _initial_configuration(mech: Mechanism, scale: float) -> Json:
         p = mech.body(j.body_b).point(j.point_b)
         pos, _, _ = bm.point(complex(p[0], p[1]))
         joints.append({"joint": j.name, "position": _vec(complex(pos[0]), scale)})
-    return {"input_angle": _num(mech.input.angle0), "poses": poses, "joints": joints}
+    angles: dict[str, Any] = (
+        {"input_angle": _num(mech.input.angle0)}
+        if len(mech.inputs) == 1
+        else {"input_angles": [_num(im.angle0) for im in mech.inputs]}
+    )
+    return {**angles, "poses": poses, "joints": joints}
 
 
 def _design(derivation: Derivation, balanced: Mechanism, scale: float) -> Json:
@@ -204,13 +224,43 @@ def _design(derivation: Derivation, balanced: Mechanism, scale: float) -> Json:
         }
         for c in balanced.counterweights
     ]
-    return {
+    out: Json = {
         "strategy": derivation.strategy,
         "claims": list(derivation.claims),
         "summary": derivation.summary,
         "values": values,
         "counterweights": counterweights,
     }
+    if balanced.counter_rotations:
+        out["counter_rotations"] = [
+            {
+                "name": d.name,
+                "carrier": d.carrier,
+                "position": _vec(d.position, scale),
+                "drive_joint": d.drive_joint,
+                "drive_disc": d.drive_disc,
+                "ratio": _num(d.ratio),
+                "inertia": _num(d.inertia),
+                "mass": _num(d.mass),
+                "radius_of_gyration": _num(math.sqrt(d.inertia / d.mass)),
+            }
+            for d in balanced.counter_rotations
+        ]
+    if derivation.solutions:
+        out["solutions"] = [
+            {
+                "label": f.label,
+                "strategy": f.strategy,
+                "added_mass": _num(f.added_mass),
+                "added_inertia": _num(f.added_inertia),
+                "gear_pairs": f.gear_pairs,
+                "peak_input_torque": _num(f.peak_input_torque),
+                "peak_joint_reaction": _num(f.peak_joint_reaction),
+                "peak_reaction_joint": f.peak_reaction_joint,
+            }
+            for f in derivation.solutions
+        ]
+    return out
 
 
 def _measured(value: float, scale: float, relative_to: str) -> float | Json:
@@ -294,9 +344,9 @@ def _drive(mech: Mechanism) -> Json:
                 "speed": _exact(im.speed),
             }
         )
-    speed = abs(mech.inputs[0].speed)
     return {
-        "duration": _exact(2.0 * math.pi / speed),  # one turn of the first input
+        # the period of all inputs (one turn of a single input): kinematics/drive.py
+        "duration": _exact(drive.period(mech).duration),
         "inputs": inputs,
     }
 

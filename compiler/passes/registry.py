@@ -10,7 +10,13 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from compiler.ir.claims import DECOUPLED_DYNAMICS, SHAKING_FORCE, SHAKING_MOMENT, Claim
+from compiler.ir.claims import (
+    DECOUPLED_DYNAMICS,
+    SHAKING_FORCE,
+    SHAKING_MOMENT,
+    SHAKING_MOMENT_ANY_MOTION,
+    Claim,
+)
 from compiler.passes.base import Pass
 
 if TYPE_CHECKING:
@@ -43,6 +49,13 @@ def _assur() -> tuple[Pass, ...]:
     from compiler.passes.counterweights import CounterweightBalancing
 
     return (AssurGroupInsertion(), CounterweightBalancing(), MomentBalancing())
+
+
+def _counter_rotations() -> tuple[Pass, ...]:
+    from compiler.passes.comparison import SolutionComparison
+    from compiler.passes.counter_rotations import CounterRotationBalancing
+
+    return (CounterRotationBalancing(), SolutionComparison())
 
 
 def _decoupled() -> tuple[ArmPass, ...]:
@@ -87,6 +100,13 @@ STRATEGIES: dict[str, Strategy] = {
             (SHAKING_FORCE, SHAKING_MOMENT),
             _assur,
             "shaking force and moment balancing by an added RRP group",
+        ),
+        Strategy(
+            "counter-rotations",
+            (SHAKING_FORCE, SHAKING_MOMENT, SHAKING_MOMENT_ANY_MOTION),  # H = 0, not only const
+            _counter_rotations,
+            "shaking force and moment balancing by counterweights and geared counter-rotating "
+            "discs",
         ),
         Strategy(
             "decoupled-dynamics",

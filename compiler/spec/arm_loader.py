@@ -16,7 +16,7 @@ from compiler.errors import Diagnostic, diagnostic
 from compiler.ir import names
 from compiler.ir.arm import ArmLink, CounterweightSpec, Disc, SerialArm
 from compiler.spec.arm_config import ArmVerifyConfig, LoadedArmSpec
-from compiler.spec.arm_model import BeltDrive, DecoupledBalance, SerialArmSpec
+from compiler.spec.arm_model import ArmBeltDrive, DecoupledBalance, SerialArmSpec
 from compiler.spec.model import SpecV1
 from compiler.spec.units import show
 
@@ -68,7 +68,7 @@ def check_arm(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list
             err(f"{base}.carrier", f"unknown link {show(d.carrier)} (links: {', '.join(links)})")
         if not any(d.axis):
             err(f"{base}.axis", "the axle direction must not be the zero vector")
-        if isinstance(d.drive, BeltDrive):
+        if isinstance(d.drive, ArmBeltDrive):
             if d.drive.belt not in joints:
                 err(
                     f"{base}.drive.belt",
@@ -79,7 +79,7 @@ def check_arm(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list
             err(f"{base}.drive.gear", f"unknown disc {show(d.drive.gear)} (other discs: {others})")
     for n, d in arm.discs.items():  # gear chains end at a belt
         seen, cur = {n}, d
-        while not isinstance(cur.drive, BeltDrive) and cur.drive.gear in arm.discs:
+        while not isinstance(cur.drive, ArmBeltDrive) and cur.drive.gear in arm.discs:
             if cur.drive.gear in seen:
                 err(f"mechanism.discs.{n}.drive.gear", "gears form a cycle: one must be a belt")
                 break
@@ -143,10 +143,10 @@ def lower_arm(
         jz = d.inertia.Jz
         jx = d.inertia.Jx if d.inertia.Jx is not None else jz / 2
         jy = d.inertia.Jy if d.inertia.Jy is not None else jz / 2
-        belt = d.drive.belt if isinstance(d.drive, BeltDrive) else None
-        gear = None if isinstance(d.drive, BeltDrive) else d.drive.gear
+        belt = d.drive.belt if isinstance(d.drive, ArmBeltDrive) else None
+        gear = None if isinstance(d.drive, ArmBeltDrive) else d.drive.gear
         ratio = None
-        if not isinstance(d.drive, BeltDrive) and d.drive.ratio != "solve":
+        if not isinstance(d.drive, ArmBeltDrive) and d.drive.ratio != "solve":
             ratio = float(d.drive.ratio)
         discs.append(
             Disc(

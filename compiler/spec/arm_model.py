@@ -71,11 +71,11 @@ class ArmLinkSpec(SpecModel):
     inertia: PrincipalInertiaSpec = Field(description="principal inertias about the centre")
 
 
-class BeltDrive(SpecModel):
+class ArmBeltDrive(SpecModel):
     belt: Name = Field(description="joint k: the disc turns by q_k relative to its carrier")
 
 
-class GearDrive(SpecModel):
+class ArmGearDrive(SpecModel):
     gear: Name = Field(description="another disc: this disc turns by ratio times its angle")
     ratio: Annotated[float | Literal["solve"], NotNull()] = Field(
         default="solve",
@@ -83,14 +83,14 @@ class GearDrive(SpecModel):
     )
 
     @model_validator(mode="after")
-    def _ratio(self) -> GearDrive:
+    def _ratio(self) -> ArmGearDrive:
         if isinstance(self.ratio, float | int) and not isinstance(self.ratio, bool):
             if self.ratio == 0 or abs(self.ratio) > 1e6:
                 raise spec_error("a gear ratio must be nonzero, |ratio| <= 1e6", "ratio")
         return self
 
 
-class DiscInertiaSpec(SpecModel):
+class ArmDiscInertiaSpec(SpecModel):
     """Axial J_z; transverse J_x, J_y default to J_z / 2 (a thin disc)."""
 
     Jz: PositiveInertia = Field(description=describe("axial inertia J_z, > 0", "inertia"))
@@ -98,7 +98,7 @@ class DiscInertiaSpec(SpecModel):
     Jy: OptNonNegativeInertia = Field(default=None, description="transverse, default Jz/2")
 
 
-class DiscSpec(SpecModel):
+class ArmDiscSpec(SpecModel):
     carrier: Name = Field(description="the link the disc's axle is fixed to")
     position: Vector3 = Field(
         default_factory=lambda: [0.0, 0.0, 0.0],
@@ -110,8 +110,8 @@ class DiscSpec(SpecModel):
         "next joint)",
     )
     mass: PositiveMass = Field(description=describe("mass of the disc, > 0", "mass"))
-    inertia: DiscInertiaSpec = Field(description="the disc's inertias about its centre")
-    drive: BeltDrive | GearDrive = Field(
+    inertia: ArmDiscInertiaSpec = Field(description="the disc's inertias about its centre")
+    drive: ArmBeltDrive | ArmGearDrive = Field(
         description="{belt: joint} (relative angle q_k) or {gear: disc, ratio: x|solve}"
     )
 
@@ -122,7 +122,7 @@ class SerialArmSpec(SpecModel):
     links: Annotated[dict[Name, ArmLinkSpec], Field(min_length=1, max_length=12)] = Field(
         description="links 1..n in order from the base: joint, DH parameters, inertia"
     )
-    discs: dict[Name, DiscSpec] = Field(
+    discs: dict[Name, ArmDiscSpec] = Field(
         default_factory=dict, description="counter-rotating discs, by name"
     )
 

@@ -22,6 +22,7 @@ from __future__ import annotations
 import json
 import math
 import re
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, Final, Literal, Union, get_args, get_origin
 
 import yaml
@@ -39,12 +40,14 @@ from compiler.spec.config import (
     Tolerances,
     VerifyConfig,
 )
+from compiler.spec.counter_rotation import check_counter_rotations, lower_counter_rotations
 from compiler.spec.model import (
     IDENTIFIER_PATTERN,
     REFERENCE_PATTERN,
     AssurRRPBalance,
     AssurRRRBalance,
     BodySpec,
+    CounterRotationBalance,
     DecoupledBalance,
     GivenCounterweightSpec,
     PlanarLinkage,
@@ -419,30 +422,49 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
                     f"{base}.left_of",
                     f"must name two different joints, got {show(hint.left_of[0])} twice",
                 )
-    inp = mech.input
-    driver = joints.get(inp.joint)
-    if driver is None:
-        err("mechanism.input.joint", f"unknown joint {show(inp.joint)} (joints: {_names(joints)})")
-    else:
+    seen: dict[str, str] = {}
+    for fld, inp in mech.drives:
+        driver = joints.get(inp.joint)
+        if driver is None:
+            err(f"{fld}.joint", f"unknown joint {show(inp.joint)} (joints: {_names(joints)})")
+            continue
+        if inp.joint in seen:
+            err(f"{fld}.joint", f"joint {inp.joint} is already driven by {seen[inp.joint]}")
+        seen[inp.joint] = fld
         ends = [r.partition(".")[0] for r in driver.connects]
         if driver.type != "revolute":
             err(
-                "mechanism.input.joint",
+                f"{fld}.joint",
                 f"the input joint must be revolute, {inp.joint} is {driver.type}",
             )
         elif GROUND not in ends:
             err(
-                "mechanism.input.joint",
+                f"{fld}.joint",
                 f"the input joint must connect ground, "
                 f"{inp.joint} connects {ends[0]} and {ends[1]}",
             )
-    balance = spec.balance
+    _check_balance(spec.balance, "balance", bodies, joints, err)
+    if isinstance(spec.balance, CounterRotationBalance):
+        check_counter_rotations(spec.balance, mech, bodies, err)
+        for label, alt in spec.balance.compare.items():
+            _check_balance(alt, f"balance.compare.{label}", bodies, joints, err)
+    return diags
+
+
+def _check_balance(
+    balance: Any,
+    at: str,
+    bodies: dict[str, Any],
+    joints: dict[str, Any],
+    err: Callable[[str, str], None],
+) -> None:
+    """The balance section's references to bodies (`at`: its field path)."""
     added: dict[str, str] = {}  # bodies the strategy adds -> field that names them
     if isinstance(balance, AssurRRRBalance | AssurRRPBalance):
         g = balance.group
         if g.attach_to == GROUND or g.attach_to not in bodies:
             err(
-                "balance.group.attach_to",
+                f"{at}.group.attach_to",
                 f"unknown moving body {show(g.attach_to)} (bodies: {_names(bodies)})",
             )
         new = (
@@ -451,7 +473,7 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
             else ((g.link.name, "link"), (g.slider.name, "slider"))
         )
         for name, key in new:
-            fld = f"balance.group.{key}.name"
+            fld = f"{at}.group.{key}.name"
             if name == GROUND or name in bodies or name in added:
                 err(fld, f"{show(name)} is already a body: the added links need new names")
             added[name] = fld
@@ -477,16 +499,15 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
         err(fld, message)
     known = set(bodies) | set(added)
     for bname in balance.counterweights:
-        fld = f"balance.counterweights.{bname}"
+        fld = f"{at}.counterweights.{bname}"
         if bname == GROUND:
             err(fld, "ground is fixed: it cannot carry a counterweight")
         elif bname not in known:
             err(fld, f"unknown body {show(bname)} (bodies: {', '.join([*bodies, *added])})")
     for bname in balance.references.counterweights:
-        fld = f"balance.references.counterweights.{bname}"
+        fld = f"{at}.references.counterweights.{bname}"
         if bname not in balance.counterweights:
             err(fld, f"no counterweight is asked for on {show(bname)}")
-    return diags
 
 
 # ---- stage 4: lowering ------------------------------------------------------------------------
@@ -525,9 +546,11 @@ def _lower(
             joints.append(Joint(jname, "prismatic", ba, pa, bb, pb, j.axis))
         else:
             joints.append(Joint(jname, "revolute", ba, pa, bb, pb))
-    inp_joint = mech.joints[mech.input.joint]
-    ends = [r.partition(".")[0] for r in inp_joint.connects]
-    driven = ends[1] if ends[0] == GROUND else ends[0]
+    inputs = []
+    for _, inp in mech.drives:
+        ends = [r.partition(".")[0] for r in mech.joints[inp.joint].connects]
+        driven = ends[1] if ends[0] == GROUND else ends[0]
+        inputs.append(InputMotion(inp.joint, driven, inp.angle, inp.speed))
     hints = []
     for mid, h in mech.assembly.items():
         if h.left_of is not None:
@@ -538,19 +561,12 @@ def _lower(
         name=spec.name,
         bodies=tuple(bodies),
         joints=tuple(joints),
-        inputs=(InputMotion(mech.input.joint, driven, mech.input.angle, mech.input.speed),),
+        inputs=tuple(inputs),
         assembly=tuple(hints),
         source_file=file,
         source_map=smap,
     )
-    balance = BalanceConfig(
-        strategy=spec.balance.strategy,
-        counterweights=tuple(_request(body, c) for body, c in spec.balance.counterweights.items()),
-        assur=_assur(spec.balance),
-        references={
-            f"counterweight.{b}.mass": v for b, v in spec.balance.references.counterweights.items()
-        },
-    )
+    balance = _balance_config(spec.balance)
     tol = spec.verify.tolerances
     defaults = Tolerances()
     tolerances = Tolerances(
@@ -569,6 +585,16 @@ def _lower(
         verify=verify,
         source_map=smap,
         inputs=_inputs(spec, raw, tolerances),
+    )
+
+
+def _balance_config(b: Any) -> BalanceConfig:
+    return BalanceConfig(
+        strategy=b.strategy,
+        counterweights=tuple(_request(body, c) for body, c in b.counterweights.items()),
+        assur=_assur(b),
+        references={f"counterweight.{k}.mass": v for k, v in b.references.counterweights.items()},
+        counter_rotation=lower_counter_rotations(b, _balance_config),
     )
 
 

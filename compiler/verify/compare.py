@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import inertial, input_torque, solve
+from compiler.kinematics import drive, inertial, input_torque, input_torques, solve
 from compiler.passes.structure import joint_states
 from compiler.verify.file_check import FileCheck, FileModel
 from compiler.verify.momentum import gross_momentum
@@ -33,7 +33,8 @@ class CompilerComparison:
     momentum_scale: float  # gross momentum: sum |m v| (max over samples)
     angular_momentum_scale: float
     length_scale: float  # m
-    kinematic_torque: R  # (n,) the engine's Lagrangian input torque (eq. 58)
+    # the engine's Lagrangian input torque (eq. 58): (n,), or (n, m) for m inputs
+    kinematic_torque: R
 
     @property
     def momentum_relative(self) -> float:
@@ -67,8 +68,10 @@ def _ratio(a: float, b: float) -> float:
 
 
 def compare(fm: FileModel, fc: FileCheck, mech: Mechanism) -> CompilerComparison:
-    """The engine's motion of `mech` at the file check's input angles against `fc`."""
-    motion = solve(mech, fc.angle)
+    """The engine's motion of `mech` at the file check's input angles against `fc` (for
+    several inputs, every input's angle at the check's times)."""
+    several = len(mech.inputs) > 1
+    motion = solve(mech, drive.times_to_inputs(mech, fc.t) if several else fc.angle)
     q_file = fc.closed.q
     # joint coordinates, by name (revolute differences wrapped to (-pi, pi])
     joint_diff = 0.0
@@ -109,5 +112,7 @@ def compare(fm: FileModel, fc: FileCheck, mech: Mechanism) -> CompilerComparison
         momentum_scale=lin_scale,
         angular_momentum_scale=ang_scale,
         length_scale=fc.size,
-        kinematic_torque=np.asarray(input_torque(mech, motion), dtype=float),
+        kinematic_torque=np.asarray(
+            (input_torques if several else input_torque)(mech, motion), dtype=float
+        ),
     )

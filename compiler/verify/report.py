@@ -153,13 +153,10 @@ def verify_directory(
         compiled, note = recompile(plan)
     compared: dict[str, CompilerComparison] | None = None
     if compiled is not None:
-        if len(compiled.balanced.inputs) == 1:
-            from compiler.verify.compare import compare
+        from compiler.verify.compare import compare
 
-            mechs = {"original": compiled.original, "balanced": compiled.balanced}
-            compared = {m: compare(models[m], exact[m], mechs[m]) for m in MODELS}
-        else:
-            note = "the kinematics engine drives one input only"
+        mechs = {"original": compiled.original, "balanced": compiled.balanced}
+        compared = {m: compare(models[m], exact[m], mechs[m]) for m in MODELS}
 
     random = None
     if SHAKING_FORCE in plan.claims or SHAKING_MOMENT_ANY_MOTION in plan.claims:
@@ -172,7 +169,8 @@ def verify_directory(
 
         dyn = check_dynamic(directory, plan.tolerances.get("dynamic_time_step"), plan.cycles)
         for m in MODELS:
-            torque_sim[m] = _torque_at(compiled, m, dyn.series[m]["crank_angle"], exact[m])
+            run = dyn.series[m]
+            torque_sim[m] = _torque_at(compiled, m, run["crank_angle"], exact[m], run)
 
     criteria = compiler_criteria(compared, exact, note)
     criteria += file_criteria(plan.claims, exact, random, plan.tolerances)
@@ -208,16 +206,21 @@ def verify_directory(
     return report
 
 
-def _torque_at(compiled: CompiledDesign | None, model: str, angles: Any, chk: Any) -> float:
+def _torque_at(
+    compiled: CompiledDesign | None, model: str, angles: Any, chk: Any, run: Any
+) -> float:
     """Peak input torque at the simulated input angles: the engine's Lagrangian there, or
     (no compiled design) the file's own peak along the drive."""
     import numpy as np
 
-    if compiled is None or len(compiled.balanced.inputs) != 1:
+    if compiled is None:
         return float(chk.peak_input_torque)
-    from compiler.kinematics import input_torque, solve
+    from compiler.kinematics import input_torque, input_torques, solve
 
     mech = compiled.original if model == "original" else compiled.balanced
+    if len(mech.inputs) > 1:  # plant.py's `torque` is the first input's
+        q = np.stack([run[f"angle_{im.joint}"] for im in mech.inputs], axis=1)
+        return float(np.max(np.abs(input_torques(mech, solve(mech, q))[:, 0])))
     return float(np.max(np.abs(input_torque(mech, solve(mech, angles)))))
 
 
