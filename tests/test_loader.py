@@ -226,14 +226,14 @@ def test_duplicate_key() -> None:
         ("name: fourbar_force", "name: 12", "6:1: name: expected a string, got 12"),
         (
             "kind: planar-linkage",
-            "kind: serial-arm",
-            "9:3: mechanism.kind: must be one of: planar-linkage, got 'serial-arm'",
+            "kind: parallel-arm",
+            "9:3: mechanism.kind: must be one of: planar-linkage, serial-arm, got 'parallel-arm'",
         ),
         (
             "strategy: counterweights",
             "strategy: assur-rrx",
             "48:3: balance.strategy: must be one of: counterweights, assur-rrr, assur-rrp, "
-            "given, counter-rotations, got 'assur-rrx'",
+            "given, counter-rotations, decoupled-dynamics, got 'assur-rrx'",
         ),
         (
             "{type: revolute, connects: [crank.A",
