@@ -214,3 +214,65 @@ def test_derivation_time(name: str) -> None:
     t0 = time.perf_counter()
     load_and_compile(str(REPO / "specs" / f"{name}.yaml"))
     assert time.perf_counter() - t0 < 20.0
+
+
+def _scaled(spec: object, mass: float, length: float) -> object:
+    """The arm with every mass x `mass`, length x `length`, inertia x mass length^2."""
+    from dataclasses import replace
+
+    arm = spec.arm  # type: ignore[attr-defined]
+    inertia = mass * length**2
+
+    def v(x: tuple[float, ...]) -> tuple[float, float, float]:
+        return (x[0] * length, x[1] * length, x[2] * length)
+
+    links = tuple(
+        replace(
+            lk,
+            a=lk.a * length,
+            d=lk.d * length,
+            mass=lk.mass * mass,
+            com=v(lk.com),
+            moments=tuple(j * inertia for j in lk.moments),
+        )
+        for lk in arm.links
+    )
+    discs = tuple(
+        replace(
+            d,
+            position=v(d.position),
+            mass=d.mass * mass,
+            moments=tuple(j * inertia for j in d.moments),
+        )
+        for d in arm.discs
+    )
+    cws = tuple(
+        replace(c, mass=c.mass * mass, radius=c.radius * length) for c in arm.counterweights
+    )
+    return replace(spec, arm=replace(arm, links=links, discs=discs, counterweights=cws))
+
+
+@pytest.mark.parametrize("name", ARMS)
+@pytest.mark.parametrize(("mass", "length"), [(1e8, 1.0), (1e-20, 1.0), (1.0, 1e-5), (1e3, 1e4)])
+def test_arms_balance_at_any_scale(name: str, mass: float, length: float) -> None:
+    """Ratios are dimensionless, k_i scale by m l^2 (revolute) or m (prismatic), the
+    counterweights' positions by l, and the built arm stays decoupled."""
+    from compiler.pipeline import compile_arm
+    from compiler.spec.loader import load_spec
+
+    spec = load_spec(str(REPO / "specs" / f"{name}.yaml"))
+    ref = compile_arm(spec)  # type: ignore[arg-type]
+    got = compile_arm(_scaled(spec, mass, length))  # type: ignore[arg-type]
+    d0, d1 = ref.state.need_decoupling(), got.state.need_decoupling()
+    for disc, r in d0.ratio_values.items():
+        assert abs(d1.ratio_values[disc] - r) <= 1e-9 * abs(r)
+    for lk, k0, k1 in zip(spec.arm.links, d0.k_values, d1.k_values, strict=True):  # type: ignore[attr-defined]
+        unit = mass * length**2 if lk.kind == "revolute" else mass
+        assert abs(k1 - k0 * unit) <= 1e-9 * abs(k0 * unit)
+    for c0, c1 in zip(d0.counterweights, d1.counterweights, strict=True):
+        for a, b in zip(c0.position, c1.position, strict=True):
+            assert abs(b - a * length) <= 1e-9 * length * max(1.0, abs(a))
+    assert [r.practicality for r in d0.requirements] == [r.practicality for r in d1.requirements]
+    check = got.state.design.check  # type: ignore[union-attr]
+    assert max(check.off_diagonal, check.variation, check.gravity_variation) < 1e-9
+    artifacts(got)

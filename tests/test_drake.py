@@ -32,6 +32,10 @@ from tests.builders import fourbar, slider_crank
 
 REPO = Path(__file__).resolve().parents[1]
 SPEC_NAMES = sorted(p.stem for p in (REPO / "specs").glob("*.yaml"))
+# the linkages (serial arms have their own plant.py and checks: tests/test_arms_end_to_end.py)
+LINKAGE_NAMES = [
+    n for n in SPEC_NAMES if "kind: planar-linkage" in (REPO / "specs" / f"{n}.yaml").read_text()
+]
 
 
 def _c(p: tuple[float, float]) -> complex:
@@ -319,7 +323,7 @@ def test_assur_designs_balance_force_and_moment_in_drake(spec: str, tmp_path: Pa
     assert len(result.balanced.cut_joints) == 2
 
 
-@pytest.mark.parametrize("spec", SPEC_NAMES)
+@pytest.mark.parametrize("spec", LINKAGE_NAMES)
 def test_plant_script_starts_the_warm_up_on_the_motion(spec: str) -> None:
     """plant.py's INITIAL_STATE (a fraction of the period before the initial configuration)
     closes every loop in Drake, with zero relative velocity of the cut joints' points, and

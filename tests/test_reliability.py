@@ -328,10 +328,21 @@ def test_every_generated_sdf_name_comes_from_the_names_module() -> None:
     import re
 
     from compiler.ir import names
-    from compiler.pipeline import load_and_compile
+    from compiler.pipeline import ArmCompileResult, load_and_compile
 
     for d in sorted(p for p in GENERATED.iterdir() if p.is_dir()):
         result = load_and_compile(str(REPO / "specs" / f"{d.name}.yaml"))
+        sdf = (d / "balanced.sdf").read_text(encoding="utf-8")
+        found = set(re.findall(r'<(?:link|joint) name="([^"]+)"', sdf))
+        if isinstance(result, ArmCompileResult):  # a serial arm: spec names and generated
+            arm = result.spec.arm
+            known = {lk.name for lk in arm.links} | set(arm.joints)
+            for c in arm.counterweights:
+                cw = names.counterweight_link(c.link)
+                known |= {cw, names.counterweight_weld(cw)}
+            known |= {x for disc in arm.discs for x in (disc.name, names.disc_axle(disc.name))}
+            assert found and found <= known, found - known
+            continue
         m = result.balanced
         known = {b.name for b in m.bodies} | {j.name for j in m.joints} | {names.WELD_JOINT}
         for b in m.bodies:

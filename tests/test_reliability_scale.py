@@ -29,7 +29,12 @@ from compiler.pipeline import CompileResult, compile_spec
 from compiler.spec.loader import load_text
 
 REPO = Path(__file__).resolve().parents[1]
-SPECS = {p.stem: p.read_text(encoding="utf-8") for p in sorted((REPO / "specs").glob("*.yaml"))}
+# the linkages (serial arms: tests/test_arms_end_to_end.py scales their IR)
+SPECS = {
+    p.stem: p.read_text(encoding="utf-8")
+    for p in sorted((REPO / "specs").glob("*.yaml"))
+    if "kind: planar-linkage" in p.read_text(encoding="utf-8")
+}
 SCALE = int(os.environ.get("BALANCE_FUZZ_SCALE", "1"))
 QUANTITY = re.compile(r"(?<![\w.])(\d+(?:\.\d+)?(?:e-?\d+)?) (kg m\^2|kg|mm|m)\b")
 # Accepted magnitudes are 1e-30 to 1e9 (SI); the heaviest shipped mass is 2.5 kg and the

@@ -36,7 +36,7 @@ def _names(result: ArmCompileResult) -> dict[sp.Symbol, str]:
 
 
 def _tex(e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
-    return sp.latex(e, symbol_names=sn, order="lex", fold_short_frac=True)
+    return sp.latex(e, symbol_names=sn, order="lex")
 
 
 def _equation(lhs: str, e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
@@ -52,7 +52,10 @@ def _equation(lhs: str, e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
         lines.append(chunk.replace("+ -", "- "))
     pre = f"\\frac{{1}}{{{_tex(den, sn)}}}\\bigl(" if den != 1 else ""
     post = "\\bigr)" if den != 1 else ""
-    body = " \\\\\n&\\quad + ".join(lines)
+    body = lines[0] + "".join(
+        f" \\\\\n&\\quad {ln}" if ln.startswith("-") else f" \\\\\n&\\quad + {ln}"
+        for ln in lines[1:]
+    )
     return f"\\begin{{align*}}\n{lhs} &= {pre}{body}{post}\n\\end{{align*}}"
 
 

@@ -77,7 +77,7 @@ def decoupling_figures(system: MultibodySystem) -> DecouplingCheck:
     )
     variation = max(split(Mp[a][a])[1] / abs(diag[a] or 1.0) for a in range(n))
     reach = max(
-        1.0e-3,
+        1e-300,
         max(float(np.linalg.norm(b.pose.position)) for b in system.bodies),
     )
     weight = sum(b.mass for b in system.bodies) * max(float(np.linalg.norm(system.gravity)), 1e-300)

@@ -54,14 +54,19 @@ def _pick_unknowns(
         return []
     jac = sp.Matrix(eqs).jacobian(present)
     num = np.array(jac.xreplace(values).evalf(), dtype=float)
-    full = np.linalg.matrix_rank(num, tol=1e-9 * max(1.0, float(np.max(np.abs(num)))))
+    # conditions and unknowns have different units: rank of the matrix with every column,
+    # then every row, scaled to unit length (so the test does not depend on the scale)
+    cols = np.linalg.norm(num, axis=0)
+    num = num / np.where(cols > 0, cols, 1.0)
+    rows = np.linalg.norm(num, axis=1)
+    num = num / np.where(rows > 0, rows, 1.0)[:, None]
+    top = 1.0
+    full = np.linalg.matrix_rank(num, tol=1e-9 * top)
     chosen: list[int] = []
     for i in range(len(present)):
         trial = chosen + [i]
         sub = num[:, trial]
-        if np.linalg.matrix_rank(sub, tol=1e-9 * max(1.0, float(np.max(np.abs(sub))))) == len(
-            trial
-        ):
+        if np.linalg.matrix_rank(sub, tol=1e-9 * top) == len(trial):
             chosen = trial
         if len(chosen) == full:
             break

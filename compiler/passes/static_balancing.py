@@ -28,7 +28,9 @@ from compiler.ir.multibody import Inertia
 from compiler.passes.arm_state import ArmState
 from compiler.symbolic.coefficients import clean, exact, is_constant_key
 
-_SHIFT_TOL = 1e-12  # m: a centre of mass closer than this to the solved one is in place
+# a centre of mass closer than this (relative to the link's size) to the solved one is in
+# place
+_SHIFT_TOL = 1e-12
 
 
 def _shift(inertia: np.ndarray, mass: float, d: np.ndarray) -> np.ndarray:
@@ -109,7 +111,12 @@ def place_counterweights(
     for lk in arm.links:
         c0, cs = np.array(lk.com), np.array(com[lk.name])
         cw = arm.counterweight(lk.name)
-        scale = max(1.0, float(np.max(np.abs(c0))), float(np.max(np.abs(cs))))
+        scale = max(
+            float(np.max(np.abs(c0))),
+            float(np.max(np.abs(cs))),
+            float(np.hypot(lk.a, lk.d)),
+            1e-300,
+        )
         tensor = _shift(np.diag(lk.moments), lk.mass, c0 - cs)
         if cw is None:
             if float(np.max(np.abs(cs - c0))) > _SHIFT_TOL * scale:

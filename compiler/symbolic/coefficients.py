@@ -10,12 +10,14 @@ own: a condition that holds for every disc angle holds along any gear ratio (and
 necessary for an irrational one).
 
 Float coefficients (products of the spec's geometry) are made rational where a fraction
-with a denominator up to 10^8 matches them to 1e-13, so that the cancellations the
-conditions rely on (0.4 * 0.4 - 0.16) are exact.
+with a denominator up to 10^8 matches their mantissa to 1e-13 (times the power of ten),
+so that the cancellations the conditions rely on (0.4 * 0.4 - 0.16) are exact at any
+length scale.
 """
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 
 import sympy as sp
@@ -29,11 +31,12 @@ CHOP = 1e-12
 
 def exact(c: float) -> sp.Expr:
     """A float coefficient as a rational where one matches it closely."""
-    if c == int(c):
+    if c == int(c) and abs(c) < 2**53:
         return sp.Integer(int(c))
-    f = Fraction(c).limit_denominator(10**8)
-    if abs(float(f) - c) <= 1e-13 * abs(c):
-        return sp.Rational(f.numerator, f.denominator)
+    e = math.floor(math.log10(abs(c)))  # the fraction is sought for the mantissa, so that
+    f = Fraction(c / 10.0**e).limit_denominator(10**8)  # every scale rationalises alike
+    if abs(float(f) * 10.0**e - c) <= 1e-13 * abs(c):
+        return sp.Rational(f.numerator, f.denominator) * sp.Rational(10) ** e
     return sp.Float(c)
 
 

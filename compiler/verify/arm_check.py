@@ -197,10 +197,10 @@ def check_model(sdf_text: str, model: str, plan: ArmPlan) -> ModelFigures:
 
 
 def _reach(plant: Any, ctx: Any) -> float:
-    """Largest distance of a body origin from the world origin at q = 0 (m, >= 1 mm)."""
+    """Largest distance of a body origin from the world origin at q = 0 (m)."""
     from pydrake.all import BodyIndex
 
-    far = 1e-3
+    far = 1e-300
     for i in range(plant.num_bodies()):
         p = plant.get_body(BodyIndex(i)).EvalPoseInWorld(ctx).translation()
         far = max(far, float(np.linalg.norm(p)))
