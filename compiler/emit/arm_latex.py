@@ -11,6 +11,7 @@ lines (aligned), so no line of the file is longer than TeX's buffer allows.
 
 from __future__ import annotations
 
+import re
 from typing import TYPE_CHECKING
 
 import sympy as sp
@@ -21,7 +22,7 @@ from compiler.ir import names
 if TYPE_CHECKING:
     from compiler.pipeline import ArmCompileResult
 
-_TERMS_PER_LINE = 4
+_LINE_WIDTH = 56  # printed characters (estimated) of one line of a long sum
 
 
 def _names(result: ArmCompileResult) -> dict[sp.Symbol, str]:
@@ -40,23 +41,48 @@ def _tex(e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
 
 
 def _equation(lhs: str, e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
-    """`lhs = e` in an aligned block, a long numerator split over several lines."""
+    """`lhs = e` in an aligned block, a long sum split over lines; a long quotient as
+    lhs = N / D with N and D each written out."""
     e = sp.sympify(e)
-    num, den = sp.fraction(sp.together(e))
-    terms = sp.Add.make_args(sp.expand(num))
-    if len(terms) <= _TERMS_PER_LINE:
+    if _width(_tex(e, sn)) <= _LINE_WIDTH:
         return f"\\begin{{align*}}\n{lhs} &= {_tex(e, sn)}\n\\end{{align*}}"
-    lines = []
-    for k in range(0, len(terms), _TERMS_PER_LINE):
-        chunk = " + ".join(_tex(t, sn) for t in terms[k : k + _TERMS_PER_LINE])
-        lines.append(chunk.replace("+ -", "- "))
-    pre = f"\\frac{{1}}{{{_tex(den, sn)}}}\\bigl(" if den != 1 else ""
-    post = "\\bigr)" if den != 1 else ""
+    num, den = sp.fraction(sp.together(e))
+    if den != 1 and _width(_tex(den, sn)) > _LINE_WIDTH // 3:
+        return "\n".join(
+            (
+                f"\\[ {lhs} = N / D \\]",
+                _sum("N", sp.expand(num), sn, ""),
+                _sum("D", sp.expand(den), sn, ""),
+            )
+        )
+    return _sum(lhs, sp.expand(num), sn, "" if den == 1 else _tex(den, sn))
+
+
+def _sum(lhs: str, num: sp.Expr, sn: dict[sp.Symbol, str], den: str) -> str:
+    """lhs = (1/den) (t1 + t2 + ...), about _LINE_WIDTH printed characters per line."""
+    pre = f"\\frac{{1}}{{{den}}}\\bigl(" if den else ""
+    post = "\\bigr)" if den else ""
+    lines: list[str] = []
+    line = ""
+    used = _width(lhs) + _width(pre)
+    for t in sp.Add.make_args(num):
+        tt = _tex(t, sn)
+        if line and used + _width(line) + _width(tt) > _LINE_WIDTH:
+            lines.append(line)
+            line, used = "", 0
+        line = tt if not line else (f"{line} {tt}" if tt.startswith("-") else f"{line} + {tt}")
+    lines.append(line)
     body = lines[0] + "".join(
         f" \\\\\n&\\quad {ln}" if ln.startswith("-") else f" \\\\\n&\\quad + {ln}"
         for ln in lines[1:]
     )
     return f"\\begin{{align*}}\n{lhs} &= {pre}{body}{post}\n\\end{{align*}}"
+
+
+def _width(tex: str) -> int:
+    """Printed characters of a LaTeX math string, roughly: commands that print nothing,
+    braces, and sub-/superscript markers dropped."""
+    return len(re.sub(r"\\left|\\right|\\quad|[{}\\_^ ]", "", tex))
 
 
 def _num(x: float) -> str:
