@@ -29,6 +29,12 @@ def _length(mech: Mechanism, body: str, j1: str, j2: str) -> float:
     return math.hypot(q[0] - p[0], q[1] - p[1])
 
 
+def _label(role: str, body: str) -> str:
+    """The role of a link and its name, once: "crank" for a body named crank, "crank
+    link1" otherwise."""
+    return role if body == role else f"{role} {body}"
+
+
 def _angle_ranges(theta: np.ndarray, bad: np.ndarray) -> str:
     deg = np.degrees(theta[bad])
     return f"{deg.min():.1f} deg to {deg.max():.1f} deg"
@@ -46,26 +52,30 @@ def _four_bar_message(mech: Mechanism, d: Dyad) -> str | None:
     g = mech.body(GROUND)
     p, q = g.point(inp.point_on(GROUND)), g.point(jo.point_on(GROUND))
     base = math.hypot(q[0] - p[0], q[1] - p[1])
-    links = {
-        f"crank {mech.input.body}": crank,
-        f"coupler {d.link}": coupler,
-        f"rocker {d.other}": rocker,
-        "base (ground)": base,
+    lengths = {"crank": crank, "coupler": coupler, "rocker": rocker, "base": base}
+    label = {
+        "crank": _label("crank", mech.input.body),
+        "coupler": _label("coupler", d.link),
+        "rocker": _label("rocker", d.other),
+        "base": "base (ground)",
     }
-    s_name = min(links, key=lambda k: links[k])
-    l_name = max(links, key=lambda k: links[k])
-    s, long = links[s_name], links[l_name]
-    pq = sum(links.values()) - s - long
+    # ties: the first role in this order counts as the shortest / the longest
+    s_role = min(lengths, key=lambda k: lengths[k])
+    l_role = max((k for k in lengths if k != s_role), key=lambda k: lengths[k])
+    s, long = lengths[s_role], lengths[l_role]
+    pq = sum(lengths.values()) - s - long
     cond = "s + l <= p + q"
-    others = [k for k in links if k not in (s_name, l_name)]
+    others = [label[k] for k in lengths if k not in (s_role, l_role)]
     if s + long > pq:
         why = f"Grashof condition {cond} fails: s + l = {s:.6g} + {long:.6g} m > p + q = {pq:.6g} m"
         fix = (
-            f"shorten the {l_name} (l) or the {s_name} (s), or lengthen the "
+            f"shorten the {label[l_role]} (l) or the {label[s_role]} (s), or lengthen the "
             f"{' or the '.join(others)} (p, q)"
         )
-    elif links[s_name] != crank and links[s_name] != base:
-        why = f"Grashof linkage whose shortest link is the {s_name}, not the crank or the base"
+    elif lengths[s_role] < min(crank, base):
+        why = (
+            f"Grashof linkage whose shortest link is the {label[s_role]}, not the crank or the base"
+        )
         fix = "make the crank the shortest link"
     else:
         why = "the loop cannot close over a full turn"
