@@ -46,6 +46,7 @@ from compiler.ir.study import AlphaStudy
 from compiler.kinematics import AssemblyFailure, input_torque, solve
 from compiler.passes.assembly import check_motion
 from compiler.passes.base import PassOrderError, State
+from compiler.passes.counterweight_mass import solve_masses, solve_order
 from compiler.passes.counterweights import _floats, solve_force
 from compiler.passes.topology import decompose
 from compiler.spec.config import AssurGroupConfig, CounterweightRequest
@@ -555,20 +556,13 @@ class Study:
     cfg: AssurGroupConfig
     requests: tuple[CounterweightRequest, ...]
     names: GroupNames
-    w: dict[str, Callable[..., Any]]  # body -> complex w(alpha)
+    # alpha -> (counterweight masses, mass moments about the frame origins) per body
+    solve_cw: Callable[[np.ndarray], tuple[dict[str, np.ndarray], dict[str, np.ndarray]]]
     ksq: dict[str, Callable[..., Any]]  # body -> k^2(alpha)
     band: tuple[tuple[float, float], ...]
 
     def masses(self, alpha: np.ndarray) -> dict[str, np.ndarray]:
-        out = {}
-        for r in self.requests:
-            wa = self.w[r.body](alpha)
-            out[r.body] = (
-                np.full(np.shape(alpha), r.mass)
-                if r.mass is not None
-                else np.abs(wa) / float(r.radius or 1.0)
-            )
-        return out
+        return self.solve_cw(alpha)[0]
 
     def k_squared(self, alpha: np.ndarray) -> dict[str, np.ndarray]:
         ms = self.masses(alpha)
@@ -578,13 +572,14 @@ class Study:
         """The balanced six-bar at `alpha` (counterweights and inertias from the closed forms)."""
         a = np.array([alpha])
         ks = {b: float(v[0]) for b, v in self.k_squared(a).items()}
-        ms = {b: float(v[0]) for b, v in self.masses(a).items()}
+        masses, moments = self.solve_cw(a)
+        ms = {b: float(v[0]) for b, v in masses.items()}
         bodies = {self.cfg.link.name: self.cfg.link, self.cfg.other.name: self.cfg.other}
         inertia = {b: bodies[b].mass * ks[b] for b in ks}
         six, _ = insert_group(self.mech, self.fb, self.cfg, alpha, inertia)
         cws = []
         for r in self.requests:
-            wv = complex(self.w[r.body](a)[0])
+            wv = complex(moments[r.body][0])
             if abs(wv) < 1e-12:
                 continue
             radius = abs(wv) / ms[r.body]
@@ -626,35 +621,43 @@ def build_study(
     sx, sy_ = fs.sy.info[xs].symbol, fs.sy.info[ys].symbol
     cw_syms = [fs.cw_mass[r.body] for r in requests]
     fixed = {k: v for k, v in fs.values.items() if k not in (sx, sy_, *cw_syms)}
-    w_fn: dict[str, Callable[..., Any]] = {}
     raw = {}
     for r in requests:
         wx, wy = fs.unknowns[r.body]
         expr = (fs.sol[wx] + sp.I * fs.sol[wy]).xreplace(_floats(fixed))
         raw[r.body] = sp.lambdify((sx, sy_, *cw_syms), expr, "numpy")
+    order = [r.body for r in requests]
+    order = solve_order(
+        {
+            b: {
+                c.body
+                for c in requests
+                if fs.cw_mass[c.body]
+                in (fs.sol[fs.unknowns[b][0]] + fs.sol[fs.unknowns[b][1]]).free_symbols
+            }
+            for b in order
+        }
+    )
+    pivot = {r.body: _c(six.body(r.body).point(fs.model.pivot[r.body])) for r in requests}
 
-    req = {r.body: r for r in requests}
+    def solve_cw(alpha: np.ndarray) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+        """Counterweight masses and mass moments about the frame origins at `alpha`."""
+        alpha = np.asarray(alpha, dtype=float)
+        p = fb.p_c + arm * fb.u_cb * np.exp(1j * alpha)
 
-    def make_w(body: str) -> Callable[..., Any]:
-        def w_of(alpha: np.ndarray) -> np.ndarray:
-            p = fb.p_c + arm * fb.u_cb * np.exp(1j * np.asarray(alpha, dtype=float))
-            masses = {b: np.zeros(np.shape(alpha)) + (req[b].mass or 0.0) for b in req}
-            out = np.zeros(np.shape(alpha), dtype=complex)
-            for _ in range(len(req) + 2):  # fixed point of the counterweight masses
-                vals = {
-                    b: np.asarray(raw[b](p.real, p.imag, *[masses[c] for c in req])) + 0j
-                    for b in req
-                }
-                for b in req:
-                    if req[b].mass is None:
-                        masses[b] = np.abs(vals[b]) / float(req[b].radius or 1.0)
-                out = vals[body]
-            return np.broadcast_to(out, np.shape(alpha)).copy()
+        def v_of(body: str, known: dict[str, np.ndarray]) -> np.ndarray:
+            args = [known.get(c.body, np.zeros(np.shape(alpha))) for c in requests]
+            return np.asarray(raw[body](p.real, p.imag, *args)) + 0j
 
-        return w_of
+        return solve_masses(
+            order,
+            v_of,
+            pivot,
+            {r.body: r.radius for r in requests},
+            {r.body: r.mass for r in requests},
+            np.shape(alpha),
+        )
 
-    for r in requests:
-        w_fn[r.body] = make_w(r.body)
     cw_probe = {c.body: c for c in _probe_cws(fs, requests)}
     mm = moment_model(six, fb, cfg, cw_probe)
     ksq_fn: dict[str, Callable[..., Any]] = {}
@@ -672,7 +675,7 @@ def build_study(
             return np.broadcast_to(np.asarray(v, dtype=float), np.shape(alpha)).copy()
 
         ksq_fn[body] = k_of
-    return Study(mech, fb, cfg, requests, names, w_fn, ksq_fn, band)
+    return Study(mech, fb, cfg, requests, names, solve_cw, ksq_fn, band)
 
 
 def _probe_cws(fs: Any, requests: tuple[CounterweightRequest, ...]) -> list[Counterweight]:

@@ -7,10 +7,13 @@ orientation of one link of its Assur group, so that M r_G becomes a constant plu
 linear combination of independent time-varying quantities: the unit vectors e_b of the
 links pivoted to ground and the travels s_j of sliders on ground guides. The shaking force
 f = d^2(M r_G)/dt^2 vanishes for every motion when every coefficient vanishes. Each
-counterweight adds its unknown mass moment w_b = m_cw (position in its body frame) to the
-coefficient of its body's orientation: a linear system in the w_b, solved exactly. The
-designer fixes each counterweight's radius (or mass); its mass (or radius) is |w_b| / r and
-its direction arg(w_b).
+counterweight adds its unknown mass moment w_b about its body's pivot P (the body's point
+at the joint that places it), w_b = m_cw (c - p_P), to the coefficient of its body's
+orientation, and its mass m_cw, riding with P, to the bodies placed before: a linear
+system in the w_b, solved exactly. The designer fixes each counterweight's distance r
+from the body's frame origin (or its mass); the mass solves |p_P + w_b / m_cw| = r in
+closed form (passes/counterweight_mass.py; m_cw = |w_b| / r with the frame origin at P)
+and the direction is that of p_P + w_b / m_cw.
 
 For in-line four-bars this reproduces eqs. (4)-(5) and (23); for slider-cranks eqs.
 (72)-(75). Nothing here reads spec text: symbols are built from IR names (identifiers).
@@ -21,6 +24,7 @@ from __future__ import annotations
 import cmath
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 import sympy as sp
 
@@ -35,13 +39,25 @@ from compiler.ir.derivation import (
 )
 from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.passes.base import PassOrderError, State
+from compiler.passes.counterweight_mass import (
+    MassOrderCycle,
+    least_radius,
+    mass_for_radius,
+    solve_masses,
+    solve_order,
+)
 from compiler.spec.config import CounterweightRequest
 from compiler.symbolic.planar import PlanarModel as _Model
 from compiler.symbolic.planar import Symbols as _Symbols
+from compiler.symbolic.planar import body_point as _point
 from compiler.symbolic.planar import build_model as _model
 from compiler.symbolic.planar import orientation_symbol as _orientation_symbol
 
 ZERO_TOL = 1e-12  # |w| below this (kg m) needs no counterweight
+
+
+def _c(p: tuple[float, float]) -> complex:
+    return complex(p[0], p[1])
 
 
 def _floats(values: dict[sp.Symbol, float]) -> dict[sp.Symbol, sp.Expr]:
@@ -135,23 +151,25 @@ def solve_force(
     unknowns: dict[str, tuple[sp.Symbol, sp.Symbol]] = {}
     cw_mass: dict[str, sp.Symbol] = {}
     for r in requests:
+        about = f"about its point {model.pivot[r.body]}"
         unknowns[r.body] = (
             sy.get(
                 f"wx_{r.body}",
                 latex_symbol("w^{x}", r.body),
-                f"x of the counterweight mass moment on {r.body} (body frame)",
+                f"x of the counterweight mass moment on {r.body} {about} (body frame)",
                 None,
                 "kg m",
             ),
             sy.get(
                 f"wy_{r.body}",
                 latex_symbol("w^{y}", r.body),
-                f"y of the counterweight mass moment on {r.body} (body frame)",
+                f"y of the counterweight mass moment on {r.body} {about} (body frame)",
                 None,
                 "kg m",
             ),
         )
-        # The counterweight's mass rides with its body's frame origin: m_cw z_b + w_b e_b.
+        # The counterweight's mass rides with its body's pivot P (a point of the bodies
+        # placed before): m_cw (z_b + p_P e_b) + w_b e_b, w_b its mass moment about P.
         cw_mass[r.body] = sy.get(
             f"mcw_{r.body}",
             latex_symbol("m^{cw}", r.body),
@@ -175,7 +193,8 @@ def solve_force(
         terms.append(m * (model.origin[b.name] + com * model.orient[b.name]))
         if b.name in unknowns:
             wx, wy = unknowns[b.name]
-            terms.append(cw_mass[b.name] * model.origin[b.name])
+            p_pivot = _point(sy, mech, b.name, model.pivot[b.name])
+            terms.append(cw_mass[b.name] * (model.origin[b.name] + p_pivot * model.orient[b.name]))
             terms.append((wx + sp.I * wy) * model.orient[b.name])
     total = sp.expand(sp.Add(*terms))
     variables = [v for v, _ in model.independent]
@@ -209,65 +228,71 @@ def solve_force(
             ]
         ) from None
     if len(solution) != 1 or any(s not in solution[0] for s in unk):
+        # Blame the independent quantities that no counterweight acts on, if any.
+        unacted = [
+            desc
+            for c, (v, desc) in zip(coeffs, model.independent, strict=True)
+            if not (c.free_symbols & set(unk)) and c.xreplace(_floats(sy.values())) != 0
+        ]
+        why = (
+            "no counterweight acts on the " + " or the ".join(unacted) + ", whose coefficient "
+            "in the mass moment must vanish; put a counterweight on the body named there"
+            if unacted
+            else "the coefficients of "
+            + ", ".join(desc for _, desc in model.independent)
+            + " must all vanish; put a counterweight on each body listed"
+            " (or on the links that carry them)"
+        )
         raise DesignError(
             [
                 mech.diagnostic(
                     "balance.counterweights",
                     "the counterweights on "
                     + (", ".join(unknowns) or "no body")
-                    + " cannot cancel the shaking force: the coefficients of "
-                    + ", ".join(desc for _, desc in model.independent)
-                    + " must all vanish; put a counterweight on each body listed"
-                    " (or on the links that carry them)",
+                    + f" cannot cancel the shaking force: {why}",
                 )
             ]
         )
     sol = solution[0]
     values = sy.values()
-    # The solution is linear in the w_b for given counterweight masses, and the masses of
-    # radius-given counterweights are |w_b| / r_b: a fixed point. The dependence is
-    # triangular (a distal counterweight's mass loads the proximal links only), so the
-    # iteration is exact after at most one pass per counterweight; it is run to a fixed point.
+    # The w_b (about each body's pivot) depend only on the masses of counterweights on
+    # bodies placed later: solve body by body, each mass in closed form
+    # (passes/counterweight_mass.py).
     req = {r.body: r for r in requests}
-    masses_now: dict[str, float] = {}
-    for bn in unknowns:
-        given = req[bn].mass
-        masses_now[bn] = given if given is not None else 0.0
-    numeric: dict[str, complex] = {}
-    for _ in range(len(unknowns) + 2):
+    mass_of = {cw_mass[bn]: bn for bn in unknowns}
+    deps = {
+        bn: {mass_of[s] for s in (sol[wx].free_symbols | sol[wy].free_symbols) if s in mass_of}
+        for bn, (wx, wy) in unknowns.items()
+    }
+    try:
+        order = solve_order(deps)
+    except MassOrderCycle as e:
+        raise PassOrderError(f"counterweight masses depend on each other: {e}") from None
+    pivot = {bn: _c(mech.body(bn).point(model.pivot[bn])) for bn in unknowns}
+
+    def v_of(bn: str, known: dict[str, Any]) -> Any:
         subs = dict(values)
-        subs.update({cw_mass[bn]: masses_now[bn] for bn in unknowns})
-        numeric = {
-            bn: complex(
-                float(sol[wx].xreplace(_floats(subs))), float(sol[wy].xreplace(_floats(subs)))
-            )
-            for bn, (wx, wy) in unknowns.items()
-        }
-        new_masses: dict[str, float] = {}
-        for bn in unknowns:
-            given = req[bn].mass
-            new_masses[bn] = (
-                given if given is not None else abs(numeric[bn]) / float(req[bn].radius or 1.0)
-            )
-        for bn in unknowns:
-            _require_finite(mech, req[bn], abs(numeric[bn]), new_masses[bn])
-        done = all(
-            abs(new_masses[bn] - masses_now[bn]) <= 1e-15 * max(1.0, new_masses[bn])
-            for bn in unknowns
-        )
-        masses_now = new_masses
-        if done:
-            break
-    else:
-        raise DesignError(
-            [
-                mech.diagnostic(
-                    "balance.counterweights",
-                    "the counterweight masses do not converge; give masses "
-                    "instead of radii for the counterweights on the coupling links",
-                )
-            ]
-        )
+        subs.update({cw_mass[k]: float(m) for k, m in known.items()})
+        wx, wy = unknowns[bn]
+        v = complex(float(sol[wx].xreplace(_floats(subs))), float(sol[wy].xreplace(_floats(subs))))
+        if req[bn].radius is not None and pivot[bn] != 0:
+            _require_reachable(mech, req[bn], v, pivot[bn], model.pivot[bn])
+        return v
+
+    solved, moments = solve_masses(
+        order,
+        v_of,
+        pivot,
+        {bn: req[bn].radius for bn in unknowns},
+        {bn: req[bn].mass for bn in unknowns},
+    )
+    masses_now = {bn: float(solved[bn]) for bn in unknowns}
+    numeric = {bn: complex(moments[bn]) for bn in unknowns}
+    for bn in unknowns:
+        mag = abs(numeric[bn])
+        given_mass = req[bn].mass
+        derived = masses_now[bn] if given_mass is None else mag / given_mass
+        _require_finite(mech, req[bn], mag, derived)
     for bn in unknowns:
         values[cw_mass[bn]] = masses_now[bn]
     # The remaining coefficients must vanish identically once the solution is substituted
@@ -288,6 +313,29 @@ def solve_force(
 
     return ForceSolution(
         sy, model, total, variables, coeffs, unknowns, cw_mass, sol, values, numeric
+    )
+
+
+def _require_reachable(
+    mech: Mechanism, r: CounterweightRequest, v: complex, pivot: complex, point: str
+) -> None:
+    """DesignError unless a counterweight at the requested radius from the frame origin
+    can have the mass moment `v` about the body's pivot `point` (at `pivot`)."""
+    assert r.radius is not None
+    if abs(v) < ZERO_TOL or math.isfinite(float(mass_for_radius(v, pivot, r.radius))):
+        return
+    least = least_radius(v, pivot)
+    raise DesignError(
+        [
+            mech.diagnostic(
+                f"balance.counterweights.{r.body}.radius",
+                f"the counterweight on {r.body} needs a mass moment of {abs(v):.6g} kg m about "
+                f"{point}, which lies {abs(pivot):.6g} m from the frame origin of {r.body}: no "
+                f"counterweight at {r.radius:.6g} m from the frame origin has it (the line from "
+                f"{point} along it keeps {least:.6g} m away); give a radius above {least:.6g} m, "
+                "or its mass",
+            )
+        ]
     )
 
 
@@ -334,7 +382,7 @@ def synthesize(
             )
             continue
         if r.radius is not None:
-            radius, mass = r.radius, mag / r.radius
+            radius, mass = r.radius, fs.values[fs.cw_mass[r.body]]
         else:
             assert r.mass is not None
             mass, radius = r.mass, mag / r.mass

@@ -11,7 +11,7 @@ from spec text.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import sympy as sp
 
@@ -63,6 +63,9 @@ class PlanarModel:
     orient: dict[str, sp.Expr]
     independent: list[tuple[sp.Symbol, str]]  # (variable, plain-text description)
     closures: list[Equation]
+    # body -> its point at the joint that places it (on ground, or on a body placed before
+    # it): a mass there loads only the bodies placed before, never the body's own terms
+    pivot: dict[str, str] = field(default_factory=dict)
 
 
 def body_point(sy: Symbols, mech: Mechanism, body: str, point: str) -> sp.Expr:
@@ -105,6 +108,7 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
     orient: dict[str, sp.Expr] = {GROUND: sp.Integer(1)}
     independent: list[tuple[sp.Symbol, str]] = []
     closures: list[Equation] = []
+    pivots: dict[str, str] = {}
 
     def world(body: str, point: str) -> sp.Expr:
         return origin[body] + body_point(sy, mech, body, point) * orient[body]
@@ -126,6 +130,7 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
             raise PassOrderError("pivot() is for ground-pivoted bodies")
         independent.append((e, f"orientation of {body} (pivoted to ground at {joint})"))
         orient[body] = e
+        pivots[body] = j.point_on(body)
         origin[body] = (
             world(known, j.point_on(known)) - body_point(sy, mech, body, j.point_on(body)) * e
         )
@@ -154,6 +159,7 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
                 independent.append((e, f"orientation of {keep}"))
                 orient[keep] = e
                 kb = jk.other(keep)
+                pivots[keep] = jk.point_on(keep)
                 origin[keep] = (
                     world(kb, jk.point_on(kb)) - body_point(sy, mech, keep, jk.point_on(keep)) * e
                 )
@@ -170,6 +176,7 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
                 )
             )
             orient[drop] = (middle_world - outer_world) / rel
+            pivots[drop] = jd.point_on(drop)
             origin[drop] = (
                 outer_world - body_point(sy, mech, drop, jd.point_on(drop)) * orient[drop]
             )
@@ -184,6 +191,7 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
             )
             independent.append((s, f"travel of slider {d.other} along {jo.name}"))
             orient[d.other] = u_s
+            pivots[d.other] = jo.point_b
             p_g = world(GROUND, jo.point_a)
             origin[d.other] = p_g + (s - body_point(sy, mech, d.other, jo.point_b)) * u_s
             middle_world = world(d.other, jm.point_on(d.other))
@@ -200,10 +208,11 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
                 )
             )
             orient[d.link] = (middle_world - outer_world) / rel
+            pivots[d.link] = jl.point_on(d.link)
             origin[d.link] = (
                 outer_world - body_point(sy, mech, d.link, jl.point_on(d.link)) * orient[d.link]
             )
-    return PlanarModel(origin, orient, independent, closures)
+    return PlanarModel(origin, orient, independent, closures, pivots)
 
 
 def orientation_symbol(sy: Symbols, body: str) -> sp.Symbol:
