@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from compiler.errors import DesignError
-from compiler.kinematics import inertial, solve
+from compiler.kinematics import inertial, input_torque, solve
 from compiler.passes.assembly import AssemblyPass
 from compiler.passes.assur import AssurGroupInsertion, MomentBalancing, build_study, check_alpha
 from compiler.passes.base import State
@@ -142,7 +142,13 @@ def test_optimized_alpha_lies_in_the_admissible_range() -> None:
     assert st is not None and st.optimum is not None
     assert any(lo <= st.chosen <= hi for lo, hi in st.ranges)
     ok = st.admissible & np.isfinite(st.peak_torque)
-    assert st.peak_torque[ok].min() >= 0
+    assert ok.sum() >= 5  # the sweep found admissible alpha to compare with
+    # the refined optimum's peak torque, from the balanced design's own motion, is no
+    # worse than the best admissible grid value (a broken search would land above it)
+    m = state.mechanism
+    th = m.input.angle0 + np.linspace(0, 2 * np.pi, 90, endpoint=False)
+    peak = float(np.abs(input_torque(m, solve(m, th))).max())
+    assert 0 < peak <= st.peak_torque[ok].min() * (1 + 1e-9)
     f, mo = ratios(state)
     assert f < 1e-12 and mo < 1e-12
 

@@ -49,7 +49,7 @@ from compiler.passes.base import PassOrderError, State
 from compiler.passes.counterweight_mass import solve_masses, solve_order
 from compiler.passes.counterweights import _floats, solve_force
 from compiler.passes.topology import decompose
-from compiler.spec.config import AssurGroupConfig, CounterweightRequest
+from compiler.spec.config import AddedLink, AssurGroupConfig, CounterweightRequest
 
 STUDY_GRID = 20001  # fine alpha grid for the admissible ranges (vectorised, cheap)
 SINGULAR_MARGIN = 1e-6
@@ -568,6 +568,31 @@ class Study:
         ms = self.masses(alpha)
         return {b: f(alpha, ms) for b, f in self.ksq.items()}
 
+    def least_k_squared(self) -> dict[str, float]:
+        """The least k^2 a real link of the group can have (the realisability rule)."""
+        links = {self.cfg.link.name: self.cfg.link, self.cfg.other.name: self.cfg.other}
+        return {b: bare_k_squared(links[b]) for b in self.ksq}
+
+    def conditions(self, alpha: np.ndarray) -> dict[str, np.ndarray]:
+        """Each admissibility condition at `alpha` (bool arrays), in the order they are
+        reported: the transmission-angle margin, every k^2 realisable, every counterweight
+        mass positive."""
+        alpha = np.asarray(alpha, dtype=float)
+        out = {"band": _in_band(alpha, self.band)}
+        masses, _ = self.solve_cw(alpha)
+        least = self.least_k_squared()
+        for b, f in self.ksq.items():
+            out[f"k2:{b}"] = f(alpha, masses) >= least[b]
+        for b, v in masses.items():
+            out[f"mass:{b}"] = v > 0
+        return out
+
+    def admissible(self, alpha: np.ndarray) -> np.ndarray:
+        ok = np.ones(np.shape(alpha), dtype=bool)
+        for v in self.conditions(alpha).values():
+            ok &= v
+        return ok
+
     def design(self, alpha: float) -> Mechanism:
         """The balanced six-bar at `alpha` (counterweights and inertias from the closed forms)."""
         a = np.array([alpha])
@@ -604,6 +629,11 @@ class Study:
         except AssemblyFailure:
             return math.nan
         if any(c.min() < SINGULAR_MARGIN for c in mo.conditioning.values()):
+            return math.nan
+        # the group's transmission angle, measured on the six-bar's motion (the band is
+        # its closed form; this guards the equivalence)
+        least = math.sin(self.cfg.singularity_margin) * (1 - 1e-6)
+        if mo.conditioning[self.names.joint_middle].min() < least:
             return math.nan
         return float(np.max(np.abs(input_torque(m, mo))))
 
@@ -729,11 +759,7 @@ def run_study(
     geometric = _in_band(alpha, study.band)
     ks = study.k_squared(alpha)
     ms = study.masses(alpha)
-    admissible = geometric.copy()
-    for v in ks.values():
-        admissible &= v > 0
-    for v in ms.values():
-        admissible &= v > 0
+    admissible = study.admissible(alpha)
     torque = np.full(n, np.nan)
     for i in range(n):
         if admissible[i]:
@@ -746,22 +772,34 @@ def run_study(
 
 
 def admissible_ranges(study: Study) -> tuple[tuple[float, float], ...]:
-    """Admissible alpha intervals (rad) on a fine grid; an interval through 0 is returned
-    as (lo, hi) with hi > 2 pi."""
+    """Admissible alpha intervals (rad): the grid's runs, each edge refined on a sub-grid
+    between the last inadmissible and the first admissible value, so that both ends are
+    admissible (within EDGE_TOL of the true edge). An interval through 0 is returned as
+    (lo, hi) with hi > 2 pi."""
     alpha = np.linspace(0.0, 2 * np.pi, STUDY_GRID)
-    ok = _in_band(alpha, study.band)
-    for v in study.k_squared(alpha).values():
-        ok &= v > 0
-    for v in study.masses(alpha).values():
-        ok &= v > 0
-    runs = [
-        (float(alpha[max(i - 1, 0)]), float(alpha[min(j + 1, len(alpha) - 1)]))
-        for i, j in _intervals(alpha, ok)
-    ]
+    ok = study.admissible(alpha)
+    runs = []
+    for i, j in _intervals(alpha, ok):
+        lo = _edge(study, float(alpha[i - 1]), float(alpha[i])) if i > 0 else float(alpha[i])
+        last = len(alpha) - 1
+        hi = _edge(study, float(alpha[j + 1]), float(alpha[j])) if j < last else float(alpha[j])
+        runs.append((lo, hi))
     if len(runs) > 1 and ok[0] and ok[-1]:
-        first, last = runs[0], runs[-1]
-        runs = [*runs[1:-1], (last[0], first[1] + 2 * np.pi)]
+        first, last_run = runs[0], runs[-1]
+        runs = [*runs[1:-1], (last_run[0], first[1] + 2 * np.pi)]
     return tuple(sorted(runs))
+
+
+EDGE_TOL = 1e-7  # rad: admissible-range edges are this close to the true edge, or closer
+
+
+def _edge(study: Study, bad: float, good: float) -> float:
+    """The admissible value nearest the edge between `bad` and `good` (one sub-grid)."""
+    n = int(math.ceil(abs(good - bad) / EDGE_TOL)) + 1
+    sub = np.linspace(good, bad, n)
+    ok = study.admissible(sub)
+    k = int(np.argmin(ok)) if not ok.all() else n
+    return float(sub[max(k - 1, 0)])
 
 
 def _golden(f: Callable[[float], float], a: float, b: float, iters: int = 22) -> float:
@@ -782,12 +820,19 @@ def _golden(f: Callable[[float], float], a: float, b: float, iters: int = 22) ->
     return (a + b) / 2
 
 
+def inward(lo: float, hi: float, digits: int) -> tuple[float, float]:
+    """An interval's ends rounded to `digits` decimals towards its inside, so that the
+    printed interval lies within the true one."""
+    f = 10.0**digits
+    return math.ceil(lo * f) / f, math.floor(hi * f) / f
+
+
 def fmt_ranges(ranges: tuple[tuple[float, float], ...]) -> str:
     if not ranges:
         return "none"
 
     def one(a: float, b: float) -> str:
-        lo, hi = math.degrees(a), math.degrees(b)
+        lo, hi = inward(math.degrees(a), math.degrees(b), 1)
         if hi > 360.0:
             return f"{lo:.1f} deg to {hi - 360.0:.1f} deg (through 0 deg)"
         return f"{lo:.1f} deg to {hi:.1f} deg"
@@ -850,35 +895,43 @@ def alpha_study(
 
 
 def _admissible_at(study: Study, alpha: float) -> bool:
-    a = np.array([alpha])
-    if not _in_band(a, study.band)[0]:
-        return False
-    return all(v[0] > 0 for v in study.k_squared(a).values()) and all(
-        v[0] > 0 for v in study.masses(a).values()
-    )
+    return bool(study.admissible(np.array([alpha]))[0])
 
 
 def check_alpha(
-    mech: Mechanism, study: Study, ranges: tuple[tuple[float, float], ...], alpha: float
+    mech: Mechanism,
+    study: Study,
+    ranges: tuple[tuple[float, float], ...] | None,
+    alpha: float,
 ) -> None:
-    """DesignError naming the violated condition and the admissible range."""
+    """DesignError naming the violated condition and the admissible range (computed here
+    when `ranges` is None and alpha is not admissible)."""
     a = np.array([alpha])
     deg = math.degrees(alpha)
     where = "balance.group.alpha"
-    admissible = f"admissible alpha: {fmt_ranges(ranges)}"
-    if not _in_band(a, study.band)[0]:
+    conds = study.conditions(a)
+    if all(bool(v[0]) for v in conds.values()):
+        return
+    admissible = (
+        f"admissible alpha: {fmt_ranges(admissible_ranges(study) if ranges is None else ranges)}"
+    )
+    if not conds["band"][0]:
         margin = math.degrees(study.cfg.singularity_margin)
         what = (
             f"C, P2 and P3 come within {margin:g} deg of collinear (the change point of the "
-            "anti-parallelogram)"
+            f"anti-parallelogram: the group's transmission angle at {study.names.middle} "
+            f"falls below {margin:g} deg)"
             if study.cfg.kind == "RRR"
             else f"C-D comes within {margin:g} deg of perpendicular to the slider guide (the "
-            "singular configuration of the Scott-Russell mechanism)"
+            "singular configuration of the Scott-Russell mechanism: the transmission angle "
+            f"at {study.names.middle} falls below {margin:g} deg)"
         )
         raise DesignError(
             [
                 mech.diagnostic(
-                    where, f"alpha = {deg:.2f} deg: during the motion {what}; {admissible}"
+                    where,
+                    f"alpha = {deg:.2f} deg: during the motion {what}; {admissible}, or lower "
+                    "balance.group.singularity_margin",
                 )
             ]
         )
@@ -886,22 +939,27 @@ def check_alpha(
         study.cfg.link.name: "eq. (33)" if study.cfg.kind == "RRR" else "eq. (57)",
         study.cfg.other.name: "eq. (34)",
     }
+    least = study.least_k_squared()
     for body, v in study.k_squared(a).items():
-        if v[0] <= 0:
+        if not conds[f"k2:{body}"][0]:
+            why = (
+                "no radius of gyration balances the moment"
+                if v[0] <= 0
+                else f"below the {least[body]:.6g} m^2 (l^2/12) of a uniform slender bar of "
+                "its length, the least a real link has"
+            )
             raise DesignError(
                 [
                     mech.diagnostic(
                         where,
-                        (
-                            f"alpha = {deg:.2f} deg gives k^2 = {v[0]:.6g} m^2 <= 0 for {body} "
-                            f"({eqn.get(body, '')}): no radius of gyration balances the moment; "
-                            f"{admissible}, or change the mass or length of {body}"
-                        ),
+                        f"alpha = {deg:.2f} deg gives k^2 = {v[0]:.6g} m^2 for {body} "
+                        f"({eqn.get(body, '')}): {why}; {admissible}, or change the mass or "
+                        f"length of {body}",
                     )
                 ]
             )
-    for body, v in study.masses(a).items():
-        if v[0] <= 0:
+    for body in study.masses(a):
+        if not conds[f"mass:{body}"][0]:
             raise DesignError(
                 [
                     mech.diagnostic(
@@ -910,6 +968,59 @@ def check_alpha(
                     )
                 ]
             )
+
+
+def _realisation(cfg: AssurGroupConfig, ksq: dict[str, float]) -> list[DesignValue]:
+    """How each solved inertia is built: the bare link (a uniform slender bar of its mass
+    and length) plus an added disc at its centre of mass with the rest."""
+    links = {cfg.link.name: cfg.link, cfg.other.name: cfg.other}
+    out = []
+    for b, k2 in ksq.items():
+        link = links[b]
+        bare = link.mass * bare_k_squared(link)
+        out += [
+            DesignValue(
+                f"inertia.{b}.bare_link",
+                bare,
+                "kg m^2",
+                f"inertia of {b} as a uniform slender bar (m l^2/12) about its centre of mass",
+            ),
+            DesignValue(
+                f"inertia.{b}.added_disc",
+                link.mass * k2 - bare,
+                "kg m^2",
+                f"axial inertia to add to {b} at its centre of mass (a disc, its mass part "
+                "of the link's) to reach m k^2",
+            ),
+        ]
+    return out
+
+
+def _realisation_step(cfg: AssurGroupConfig, ksq: dict[str, float]) -> Step:
+    links = {cfg.link.name: cfg.link, cfg.other.name: cfg.other}
+    parts = []
+    for b, k2 in ksq.items():
+        link = links[b]
+        parts.append(
+            f"{b}: m k^2 = {link.mass * k2:.6g} kg m^2 against m l^2/12 = "
+            f"{link.mass * bare_k_squared(link):.6g} kg m^2, a disc of "
+            f"{link.mass * (k2 - bare_k_squared(link)):.6g} kg m^2 added"
+        )
+    return Step(
+        "Realisable inertias",
+        "A link that spans its two joints is taken to have at least the inertia of a uniform "
+        "slender bar of its mass and length about its centre of mass, m l^2/12 (k^2 >= "
+        "l^2/12): the inertia the moment balance asks for is that of the bare bar plus a disc "
+        "at the centre of mass, which a design can add but not remove. Alpha is admissible only "
+        "where every k^2 meets the bound. Here: " + "; ".join(parts) + ".",
+    )
+
+
+def bare_k_squared(link: AddedLink) -> float:
+    """The realisability rule: a link spanning its joints has at least the squared radius
+    of gyration of a uniform slender bar of its length about its centre, l^2/12 (a
+    slider, length 0: no bound)."""
+    return link.length**2 / 12.0
 
 
 # ---- passes ------------------------------------------------------------------------------
@@ -973,9 +1084,11 @@ class AssurGroupInsertion:
                 [
                     mech.diagnostic(
                         "balance.group.alpha",
-                        "no admissible alpha: every alpha reaches a singular "
-                        "configuration or needs a negative radius of gyration squared; change the "
-                        "group's masses or lengths",
+                        "no admissible alpha: every alpha brings the group's transmission "
+                        f"angle below {math.degrees(cfg.singularity_margin):g} deg "
+                        "(singularity_margin), or needs a radius of gyration below that of "
+                        "a uniform bar of the link's length (k^2 < l^2/12) or a counterweight "
+                        "of mass <= 0; change the group's masses or lengths",
                     )
                 ]
             )
@@ -1037,6 +1150,7 @@ class MomentBalancing:
                 DesignValue(f"radius_of_gyration_squared.{b}", v, "m^2", f"k^2 of {b}")
                 for b, v in ksq.items()
             ]
+            + _realisation(cfg, ksq)
             + [
                 DesignValue(
                     "alpha",
@@ -1077,11 +1191,12 @@ class MomentBalancing:
                 ),
             )
         )
-        for n, (lo, hi) in enumerate(st.ranges):
+        for n, (lo_rad, hi_rad) in enumerate(st.ranges):
+            lo, hi = inward(math.degrees(lo_rad), math.degrees(hi_rad), 3)
             results.append(
                 DesignValue(
                     f"alpha.admissible.{n}.from",
-                    round(math.degrees(lo), 3),
+                    lo,
                     "deg",
                     "admissible alpha interval: start",
                 )
@@ -1089,7 +1204,7 @@ class MomentBalancing:
             results.append(
                 DesignValue(
                     f"alpha.admissible.{n}.to",
-                    round(math.degrees(hi), 3),
+                    hi,
                     "deg",
                     "admissible alpha interval: end (> 360: through 0)",
                 )
@@ -1098,12 +1213,16 @@ class MomentBalancing:
         steps = (
             deriv.steps
             + tuple(mm.steps)
+            + (_realisation_step(cfg, ksq),)
             + (
                 Step(
                     "Admissible free angle",
-                    f"The added group stays away from its singular configuration for alpha in "
-                    f"{fmt_ranges(st.band)}; with every radius of gyration squared and every "
-                    f"counterweight mass positive as well, the admissible alpha is {ranges_text}.",
+                    "The added group keeps a transmission angle (at its middle joint; the "
+                    "group's Jacobian is singular where it vanishes and its velocity gain is "
+                    f"1/sin of it) of at least {math.degrees(cfg.singularity_margin):g} deg "
+                    f"over the motion for alpha in {fmt_ranges(st.band)}; with every radius of "
+                    "gyration realisable (k^2 >= l^2/12) and every counterweight mass positive "
+                    f"as well, the admissible alpha is {ranges_text}.",
                 ),
             )
         )

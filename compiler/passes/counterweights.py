@@ -231,7 +231,7 @@ def solve_force(
         # Blame the independent quantities that no counterweight acts on, if any.
         unacted = [
             desc
-            for c, (v, desc) in zip(coeffs, model.independent, strict=True)
+            for c, (_v, desc) in zip(coeffs, model.independent, strict=True)
             if not (c.free_symbols & set(unk)) and c.xreplace(_floats(sy.values())) != 0
         ]
         why = (

@@ -59,10 +59,12 @@ class AssurGroupConfig:
     guide_angle: float = 0.0
     coupler_pendulum: str = "set"
     sweep_points: int = 181
-    # least angle between the group's arm (C->P2, C->D) and its singular direction over
-    # the motion: the branches of the group meet there, and the velocity solution is
-    # ill-conditioned near it (numerically, and for a real machine with clearances)
-    singularity_margin: float = 0.03490658503988659  # 2 deg
+    # least transmission angle of the added group over the motion: the angle at its middle
+    # joint (RRR: between links 4 and 5; RRP: between link 4 and the guide's normal), which
+    # equals the angle between its arm (C->P2, C->D) and its singular direction. The
+    # group's Jacobian is singular where it vanishes (the branches meet) and its velocity
+    # gain is 1/sin of it: 5.8 at 10 deg, 29 at 2 deg (accelerations ~1/sin^3: 190 vs 2.4e4)
+    singularity_margin: float = 0.17453292519943295  # 10 deg
 
 
 @dataclass(frozen=True)

@@ -516,9 +516,10 @@ class _GroupBase(SpecModel):
         "counter-clockwise (e.g. '164 deg'), or {optimize: peak-input-torque}"
     )
     singularity_margin: Annotated[float, Quantity("angle", ge=0)] = Field(
-        default=0.03490658503988659,
-        description="least angle kept between the group's arm on the rocker and its singular "
-        "direction during the motion (default 2 deg); it narrows the admissible alpha",
+        default=0.17453292519943295,
+        description="least transmission angle of the added group during the motion (default "
+        "10 deg): the angle at its middle joint, equal to the angle between the group's arm "
+        "on the rocker and its singular direction; it narrows the admissible alpha",
     )
     coupler_pendulum: Literal["set", "require"] = Field(
         default="set",

@@ -44,8 +44,8 @@ SPEED = 62.83185307179586  # rad/s, constant input speed
 ANGLE0 = 0.0  # rad, input angle at t = 0 (all joint positions zero)
 CYCLES = 1  # input turns simulated
 TIME_STEP = 0.0001  # s, discrete plant step
-P_GAIN = 13400000.0  # N m/rad, input actuator PD gains
-D_GAIN = 8510.0  # N m s/rad
+P_GAIN = 14100000.0  # N m/rad, input actuator PD gains
+D_GAIN = 8970.0  # N m s/rad
 WARMUP_TURNS = 0.25  # input turns simulated before t = 0, not recorded
 # Tree joint positions and velocities at the start of the warm-up (input angle
 # ANGLE0 - WARMUP_TURNS turn), by model, consistent with the loop closures: (joint,
@@ -59,7 +59,7 @@ INITIAL_STATE = {
     'balanced': (
         ('O', -1.57079632679, 62.8318530718),
         ('C', 1.32138484075, -10.8505680294),
-        ('guide5', 0.244437362754, 1.34750762194),
+        ('guide5', 0.163720805531, 2.06578688084),
         ('A', 1.74079047082, -17.7871509204),
         ('D', -2.6427696815, 21.7011360587),
     ),
