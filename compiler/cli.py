@@ -201,7 +201,7 @@ def sweep(
     import time
 
     from compiler.spec.loader import load_spec
-    from compiler.sweep import PAPER, plot, study_for, to_csv
+    from compiler.sweep import paper_values, plot, study_for, to_csv
     from compiler.sweep import sweep as run_sweep
 
     if parameter != "alpha":
@@ -221,8 +221,9 @@ def sweep(
     out_dir.mkdir(parents=True, exist_ok=True)
     csv_path = out_dir / f"{loaded.name}_alpha_sweep.csv"
     csv_path.write_text(to_csv(study, sw), encoding="utf-8")
-    figures = plot(study, sw, summary, out_dir, loaded.name)
-    paper_alpha, paper_ratio = PAPER[summary.kind]
+    paper_alpha, paper_ratio = paper_values(loaded)
+    cites = paper_alpha is not None or paper_ratio is not None
+    figures = plot(study, sw, summary, out_dir, loaded.name, cites)
     typer.echo(
         f"swept {points} alpha values x {loaded.verify.samples} crank positions and refined "
         f"the optimum in {elapsed:.3f} s"
@@ -230,13 +231,17 @@ def sweep(
     typer.echo(f"admissible alpha: {summary.ranges}")
     typer.echo(
         f"optimum alpha: {summary.optimum_deg:.1f} deg, peak input torque "
-        f"{summary.optimum_torque:.6g} N m (paper: {paper_alpha:.0f} deg)"
+        f"{summary.optimum_torque:.6g} N m"
+        + (f" (paper: {paper_alpha:.0f} deg)" if paper_alpha is not None else "")
     )
     typer.echo(
         f"worst admissible alpha: {summary.worst_deg:.1f} deg, peak input torque "
         f"{summary.worst_torque:.6g} N m"
     )
-    typer.echo(f"reduction worst/optimum: {summary.ratio:.3g}x (paper: {paper_ratio:.2g}x)")
+    typer.echo(
+        f"reduction worst/optimum: {summary.ratio:.3g}x"
+        + (f" (paper: {paper_ratio:.3g}x)" if paper_ratio is not None else "")
+    )
     for p in (csv_path, *figures):
         typer.echo(f"wrote {p}")
 

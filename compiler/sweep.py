@@ -28,8 +28,12 @@ from compiler.passes.base import State
 from compiler.passes.topology import TopologyPass
 from compiler.spec.config import LoadedSpec
 
-# The paper's figures (section 2.3): optimum alpha and peak torque ratio worst/optimum.
-PAPER = {"RRR": (164.0, 2140.0 / 1010.0), "RRP": (205.0, 2300.0 / 1380.0)}
+
+def paper_values(spec: LoadedSpec) -> tuple[float | None, float | None]:
+    """The published optimum alpha (deg) and worst/optimum peak-torque ratio that the spec
+    cites (balance.references), each None where it cites none."""
+    refs = spec.balance.references
+    return refs.get("alpha.optimum"), refs.get("alpha.peak_torque_ratio")
 
 
 @dataclass(frozen=True)
@@ -124,7 +128,16 @@ def to_csv(study: Study, sw: Sweep) -> str:
     return buf.getvalue()
 
 
-def plot(study: Study, sw: Sweep, summary: SweepSummary, out: Path, name: str) -> list[Path]:
+def plot(
+    study: Study,
+    sw: Sweep,
+    summary: SweepSummary,
+    out: Path,
+    name: str,
+    cites_paper: bool = False,
+) -> list[Path]:
+    """The two figures; their titles point at the paper's Figs. 6-9 only for a spec that
+    cites the paper's values."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -145,10 +158,8 @@ def plot(study: Study, sw: Sweep, summary: SweepSummary, out: Path, name: str) -
     ax[1].set_xlabel("alpha (deg)")
     ax[1].set_ylabel("counterweight mass (kg)")
     ax[1].legend()
-    fig.suptitle(
-        f"{name}: design parameters against alpha (cf. paper Fig. {fig_no[0]}); "
-        "admissible alpha only"
-    )
+    cf = f" (cf. paper Fig. {fig_no[0]})" if cites_paper else ""
+    fig.suptitle(f"{name}: design parameters against alpha{cf}; admissible alpha only")
     fig.tight_layout()
     p = out / f"{name}_fig{fig_no[0]}_parameters.png"
     fig.savefig(p, dpi=110)
@@ -161,7 +172,8 @@ def plot(study: Study, sw: Sweep, summary: SweepSummary, out: Path, name: str) -
     )
     ax1.set_xlabel("alpha (deg)")
     ax1.set_ylabel("max |input torque| (N m)")
-    ax1.set_title(f"{name}: peak input torque (cf. paper Fig. {fig_no[1]})")
+    cf = f" (cf. paper Fig. {fig_no[1]})" if cites_paper else ""
+    ax1.set_title(f"{name}: peak input torque{cf}")
     ax1.legend()
     fig.tight_layout()
     p = out / f"{name}_fig{fig_no[1]}_torque.png"

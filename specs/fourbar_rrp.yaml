@@ -63,6 +63,8 @@ balance:
     link4: {radius: 125 mm}     # r_cw3 = -0.125 m
   references:                   # printed in section 2.3.2
     counterweights: {crank: 2 kg, link4: 0.55 kg}
+    alpha_optimum: 205 deg        # Fig. 9: lowest peak input torque (1380 N m)
+    peak_torque_ratio: 1.6667     # Fig. 9: 2300 N m at 25 deg over 1380 N m
 verify:
   cycles: 1
   samples: 360

@@ -59,6 +59,8 @@ balance:
     link5: {radius: 125 mm}     # r_cw3 = -0.125 m
   references:                   # printed in section 2.3.1
     counterweights: {crank: 2 kg, link5: 2.5 kg}
+    alpha_optimum: 164 deg        # Fig. 7: lowest peak input torque (1010 N m)
+    peak_torque_ratio: 2.1188     # Fig. 7: 2140 N m at alpha = 0 over 1010 N m
 verify:
   cycles: 1
   samples: 360

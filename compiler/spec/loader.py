@@ -452,6 +452,13 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
         fld = f"balance.references.counterweights.{bname}"
         if bname not in balance.counterweights:
             err(fld, f"no counterweight is asked for on {show(bname)}")
+    if not isinstance(balance, AssurRRRBalance | AssurRRPBalance):
+        for key in ("alpha_optimum", "peak_torque_ratio"):
+            if getattr(balance.references, key) is not None:
+                err(
+                    f"balance.references.{key}",
+                    "only the assur-rrr and assur-rrp strategies have a free angle alpha",
+                )
     return diags
 
 
@@ -512,9 +519,7 @@ def _lower(
         strategy=spec.balance.strategy,
         counterweights=tuple(_request(body, c) for body, c in spec.balance.counterweights.items()),
         assur=_assur(spec.balance),
-        references={
-            f"counterweight.{b}.mass": v for b, v in spec.balance.references.counterweights.items()
-        },
+        references=_references(spec.balance.references),
     )
     tol = spec.verify.tolerances
     defaults = Tolerances()
@@ -541,6 +546,16 @@ def _request(body: str, c: Any) -> CounterweightRequest:
     if isinstance(c, GivenCounterweightSpec):
         return CounterweightRequest(body, None, c.mass, c.radius_of_gyration, _vec(c.position))
     return CounterweightRequest(body, c.radius, c.mass, c.radius_of_gyration)
+
+
+def _references(refs: Any) -> dict[str, float]:
+    """Published values by the name of the design value they compare with, in its unit."""
+    out = {f"counterweight.{b}.mass": v for b, v in refs.counterweights.items()}
+    if refs.alpha_optimum is not None:
+        out["alpha.optimum"] = math.degrees(refs.alpha_optimum % (2 * math.pi))
+    if refs.peak_torque_ratio is not None:
+        out["alpha.peak_torque_ratio"] = refs.peak_torque_ratio
+    return out
 
 
 def _assur(balance: Any) -> AssurGroupConfig | None:

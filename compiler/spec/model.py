@@ -405,6 +405,15 @@ class ReferencesSpec(SpecModel):
     counterweights: dict[Name, PositiveMass] = Field(
         default_factory=dict, description="expected counterweight mass per body"
     )
+    alpha_optimum: Annotated[float | None, Quantity("angle"), NotNull()] = Field(
+        default=None,
+        description="assur-* only: the published alpha of lowest peak input torque",
+    )
+    peak_torque_ratio: Annotated[float | None, Quantity(None, gt=0), NotNull()] = Field(
+        default=None,
+        description="assur-* only: the published ratio of the peak input torque at the worst "
+        "admissible alpha to that at the optimum",
+    )
 
 
 class CounterweightBalance(SpecModel):
