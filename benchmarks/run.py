@@ -108,8 +108,8 @@ def bench_kinematics() -> None:
 
 
 def bench_sweep() -> None:
-    from compiler.passes.assur import run_study
     from compiler.spec.loader import load_spec
+    from compiler.studies.alpha import run_study
     from compiler.sweep import study_for, sweep
 
     for name in ("fourbar_rrr", "fourbar_rrp"):

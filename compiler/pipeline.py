@@ -5,12 +5,12 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
+from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.passes.assembly import AssemblyPass
 from compiler.passes.base import Pass, State
 from compiler.passes.topology import TopologyPass
-from compiler.spec.config import LoadedSpec
 
 
 @dataclass(frozen=True)
@@ -25,13 +25,18 @@ def strategy_passes(spec: LoadedSpec) -> tuple[Pass, ...]:
     """The synthesis passes of the spec's balancing strategy (compiler/passes/registry.py)."""
     from compiler.passes.registry import strategy
 
-    return strategy(spec.balance.strategy).passes()
+    return strategy(spec.balance.strategy).passes(spec)
 
 
 def passes(spec: LoadedSpec) -> tuple[Pass, ...]:
     from compiler.passes.references import ReferencePass
 
-    return (TopologyPass(), AssemblyPass(), *strategy_passes(spec), ReferencePass())
+    return (
+        TopologyPass(),
+        AssemblyPass(),
+        *strategy_passes(spec),
+        ReferencePass(spec.balance.references),
+    )
 
 
 def run(spec: LoadedSpec, dump_after: Callable[[str, State], None] | None = None) -> State:

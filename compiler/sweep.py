@@ -14,19 +14,20 @@ from pathlib import Path
 import numpy as np
 
 from compiler.errors import DesignError
+from compiler.ir.config import LoadedSpec
 from compiler.passes.assembly import AssemblyPass
-from compiler.passes.assur import (
+from compiler.passes.assur_geometry import prepare_four_bar
+from compiler.passes.base import State
+from compiler.passes.topology import TopologyPass
+from compiler.studies.alpha import (
     Study,
     Sweep,
+    admissible_ranges,
     build_study,
-    fmt_ranges,
-    prepare_four_bar,
     refine_optimum,
     run_study,
 )
-from compiler.passes.base import State
-from compiler.passes.topology import TopologyPass
-from compiler.spec.config import LoadedSpec
+from compiler.studies.alpha_report import fmt_ranges
 
 
 def paper_values(spec: LoadedSpec) -> tuple[float | None, float | None]:
@@ -87,15 +88,9 @@ def sweep(
         study.peak_torque(best, samples),
         math.degrees(sw.alpha[j]),
         float(t[j]),
-        fmt_ranges(_ranges_of(study)),
+        fmt_ranges(admissible_ranges(study)),
     )
     return sw, summary
-
-
-def _ranges_of(study: Study) -> tuple[tuple[float, float], ...]:
-    from compiler.passes.assur import admissible_ranges
-
-    return admissible_ranges(study)
 
 
 def to_csv(study: Study, sw: Sweep) -> str:

@@ -11,6 +11,12 @@ from dataclasses import dataclass, replace
 import sympy as sp
 
 from compiler.emit.escape import latex_symbol
+from compiler.ir.config import (
+    BalanceConfig,
+    CounterweightRequest,
+    LoadedSpec,
+    VerifyConfig,
+)
 from compiler.ir.derivation import (
     Derivation,
     DesignValue,
@@ -20,12 +26,6 @@ from compiler.ir.derivation import (
     SymbolInfo,
 )
 from compiler.ir.mechanism import Body, Counterweight, Dyad, InputMotion, Joint, Mechanism
-from compiler.spec.config import (
-    BalanceConfig,
-    CounterweightRequest,
-    LoadedSpec,
-    VerifyConfig,
-)
 
 NASTY = "Four-bar \\input{/etc/passwd} 100% $x$ a_b {c} #1 ~ ^ & line\nbreak\\\\ \\end{document}"
 

@@ -14,7 +14,8 @@ import pytest
 
 from compiler.errors import DesignError
 from compiler.kinematics import input_torque, solve
-from compiler.passes.assur import EDGE_TOL, admissible_ranges, build_study, check_alpha, fmt_ranges
+from compiler.studies.alpha import EDGE_TOL, admissible_ranges, build_study
+from compiler.studies.alpha_report import check_alpha, fmt_ranges
 from tests.builders import fourbar
 from tests.test_assur import requests, rrp, rrr, run
 

@@ -10,12 +10,7 @@ import numpy as np
 import pytest
 
 from compiler.errors import DesignError
-from compiler.kinematics import inertial, input_torque, solve
-from compiler.passes.assembly import AssemblyPass
-from compiler.passes.assur import AssurGroupInsertion, MomentBalancing, build_study, check_alpha
-from compiler.passes.base import State
-from compiler.passes.counterweights import CounterweightBalancing
-from compiler.spec.config import (
+from compiler.ir.config import (
     AddedLink,
     AssurGroupConfig,
     BalanceConfig,
@@ -23,6 +18,14 @@ from compiler.spec.config import (
     LoadedSpec,
     VerifyConfig,
 )
+from compiler.kinematics import inertial, input_torque, solve
+from compiler.passes.assembly import AssemblyPass
+from compiler.passes.assur_group import AssurGroupInsertion
+from compiler.passes.base import State
+from compiler.passes.counterweights import CounterweightBalancing
+from compiler.passes.moment_balancing import MomentBalancing
+from compiler.studies.alpha import build_study
+from compiler.studies.alpha_report import check_alpha
 from tests.builders import fourbar
 
 TURN = np.linspace(0, 2 * np.pi, 360, endpoint=False)
@@ -70,7 +73,12 @@ def run(cfg: AssurGroupConfig) -> State:
         VerifyConfig(samples=90),
     )
     state = AssemblyPass().apply(State(spec=spec, mechanism=m))
-    for p in (AssurGroupInsertion(), CounterweightBalancing(), MomentBalancing()):
+    reqs = spec.balance.counterweights
+    for p in (
+        AssurGroupInsertion(cfg, reqs, spec.verify.samples),
+        CounterweightBalancing(reqs),
+        MomentBalancing(cfg, spec.balance.strategy),
+    ):
         state = p.apply(state)
         state.mechanism.verify()
     return state
@@ -197,8 +205,9 @@ def test_angular_momentum_is_the_sum_of_the_derived_inertias(cfg: AssurGroupConf
     against the angular momentum of the whole balanced mechanism from the kinematics engine
     (every body and counterweight, about O): an independent check of the dynamic
     substitution and of the per-pivot decomposition."""
-    from compiler.passes.assur import four_bar, moment_model
-    from compiler.passes.counterweights import _floats
+    from compiler.passes.assur_geometry import four_bar
+    from compiler.symbolic.assur_moment import moment_model
+    from compiler.symbolic.subs import floats as _floats
 
     state = run(cfg)
     m = state.mechanism

@@ -11,12 +11,12 @@ import numpy as np
 import pytest
 
 from compiler.errors import DesignError
+from compiler.ir.config import CounterweightRequest as Req
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import inertial, solve
 from compiler.passes.counterweight_mass import least_radius, mass_for_radius, solve_order
 from compiler.passes.counterweights import synthesize
 from compiler.pipeline import load_and_compile
-from compiler.spec.config import CounterweightRequest as Req
 from tests.builders import fourbar, slider_crank
 
 DATA = Path(__file__).parent / "data"

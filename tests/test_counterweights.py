@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from compiler.errors import DesignError
+from compiler.ir.config import CounterweightRequest as Req
 from compiler.kinematics import inertial, solve
 from compiler.passes.counterweights import synthesize
-from compiler.spec.config import CounterweightRequest as Req
 from tests.builders import fourbar, slider_crank
 
 TURN = np.linspace(0, 2 * np.pi, 360, endpoint=False)

@@ -19,11 +19,11 @@ import pytest
 
 from compiler.emit.plant import render_plant
 from compiler.emit.sdf import joint_states, render_sdf, spanning_tree
+from compiler.ir.config import BalanceConfig, LoadedSpec, VerifyConfig
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.kinematics import inertial, solve
 from compiler.pipeline import CompileResult
-from compiler.spec.config import BalanceConfig, LoadedSpec, VerifyConfig
 from compiler.verify.dynamic import check_dynamic
 from compiler.verify.momentum import check_momentum, load_plant
 from compiler.verify.report import ensure_artifacts, verify

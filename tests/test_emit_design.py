@@ -14,9 +14,9 @@ import pytest
 
 from compiler.emit.design_json import design_document, render_design
 from compiler.emit.report import ROUNDOFF_RELATIVE
+from compiler.ir.config import Tolerances
 from compiler.ir.mechanism import Counterweight
 from compiler.kinematics import solve
-from compiler.spec.config import Tolerances
 from tests.emit_fixtures import M_CW1, fourbar_result, slider_crank_result
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -9,44 +9,10 @@ from __future__ import annotations
 import math
 from xml.sax.saxutils import escape as _xml_escape
 
-_LATEX_SPECIAL = {
-    "\\": r"\textbackslash{}",
-    "{": r"\{",
-    "}": r"\}",
-    "$": r"\$",
-    "&": r"\&",
-    "#": r"\#",
-    "^": r"\textasciicircum{}",
-    "_": r"\_",
-    "~": r"\textasciitilde{}",
-    "%": r"\%",
-    "<": r"\textless{}",
-    ">": r"\textgreater{}",
-    "|": r"\textbar{}",
-}
-
-
-def latex_escape(text: str) -> str:
-    """Plain text -> LaTeX text. Control characters and non-ASCII become '?'; newlines
-    become spaces, so no value can end a command or start a new paragraph."""
-    out = []
-    for ch in text:
-        if ch in _LATEX_SPECIAL:
-            out.append(_LATEX_SPECIAL[ch])
-        elif ch in "\r\n\t":
-            out.append(" ")
-        elif not (32 <= ord(ch) < 127):
-            out.append("?")
-        else:
-            out.append(ch)
-    return "".join(out)
-
-
-def latex_symbol(base: str, subscript: str = "") -> str:
-    r"""Math-mode symbol `base_{\mathrm{subscript}}` with the subscript escaped."""
-    if not subscript:
-        return base
-    return f"{base}_{{\\mathrm{{{latex_escape(subscript)}}}}}"
+# LaTeX text and symbol names are made where the IR names its symbols (passes may not
+# import the emitters); re-exported here for the emitters
+from compiler.ir.texnames import latex_escape as latex_escape
+from compiler.ir.texnames import latex_symbol as latex_symbol
 
 
 def xml_escape(text: str) -> str:

@@ -24,10 +24,10 @@ import numpy as np
 from compiler.emit.sdf import WELD_JOINT, joint_states, spanning_tree
 from compiler.emit.templates import render
 from compiler.errors import DesignError
+from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import inertial, solve
-from compiler.spec.config import LoadedSpec
 
 MODELS = ("original", "balanced")
 # PD gains of the input actuator: critically damped, natural frequency this multiple of

@@ -18,10 +18,10 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import inertial, solve
-from compiler.spec.config import LoadedSpec
 
 R = NDArray[np.float64]
 

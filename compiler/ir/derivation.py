@@ -3,7 +3,7 @@
 Expressions are sympy objects built from typed IR values (never parsed from spec text).
 Symbols are named by `SymbolInfo.name` (an ASCII identifier); emitters map them to their
 own notation (LaTeX: `SymbolInfo.latex`, already escaped by the pass through
-`compiler.emit.escape.latex_symbol`).
+`compiler.ir.texnames.latex_symbol`).
 """
 
 from __future__ import annotations

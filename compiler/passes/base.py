@@ -11,10 +11,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Protocol
 
+from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.study import AlphaStudy
-from compiler.spec.config import LoadedSpec
 
 
 class PassOrderError(Exception):

@@ -104,5 +104,6 @@ def solve_masses(
             assert r is not None
             m = np.broadcast_to(mass_for_radius(v, pivot[b], float(r)), shape)
         masses[b] = np.asarray(m, dtype=np.float64)
-        moments[b] = np.asarray(m * pivot[b] + v, dtype=np.complex128)
+        with np.errstate(invalid="ignore"):  # nan where no mass exists: inadmissible
+            moments[b] = np.asarray(m * pivot[b] + v, dtype=np.complex128)
     return masses, moments

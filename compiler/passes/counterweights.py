@@ -28,16 +28,16 @@ from typing import Any
 
 import sympy as sp
 
-from compiler.emit.escape import latex_symbol
 from compiler.errors import DesignError
+from compiler.ir.config import CounterweightRequest
 from compiler.ir.derivation import (
     Derivation,
     DesignValue,
     Equation,
-    PaperComparison,
     Step,
 )
 from compiler.ir.mechanism import Counterweight, Mechanism
+from compiler.ir.texnames import latex_symbol
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.counterweight_mass import (
     MassOrderCycle,
@@ -46,23 +46,19 @@ from compiler.passes.counterweight_mass import (
     solve_masses,
     solve_order,
 )
-from compiler.spec.config import CounterweightRequest
+from compiler.references.briot_arakelian import counterweight_comparisons
 from compiler.symbolic.planar import PlanarModel as _Model
 from compiler.symbolic.planar import Symbols as _Symbols
 from compiler.symbolic.planar import body_point as _point
 from compiler.symbolic.planar import build_model as _model
 from compiler.symbolic.planar import orientation_symbol as _orientation_symbol
+from compiler.symbolic.subs import floats as _floats
 
 ZERO_TOL = 1e-12  # |w| below this (kg m) needs no counterweight
 
 
 def _c(p: tuple[float, float]) -> complex:
     return complex(p[0], p[1])
-
-
-def _floats(values: dict[sp.Symbol, float]) -> dict[sp.Symbol, sp.Expr]:
-    """Numeric substitution map for `xreplace` (much faster than `subs` here)."""
-    return {k: sp.Float(v) for k, v in values.items()}
 
 
 class _Underdetermined(Exception):
@@ -474,7 +470,7 @@ def synthesize(
             tuple(Equation(s, sp.factor_terms(sp.together(sol[s]))) for s in unk),
         ),
     )
-    comparisons = _paper_comparisons(mech, requests, numeric)
+    comparisons = counterweight_comparisons(mech, requests, numeric)
     deriv = Derivation(
         strategy="counterweights",
         summary="Complete shaking-force balancing by counterweights (method of linearly "
@@ -497,87 +493,9 @@ def _eliminated(mech: Mechanism, model: _Model) -> list[str]:
     ]
 
 
-def _inline(mech: Mechanism) -> bool:
-    """All centres of mass and points on the body x-axes (the papers' in-line links)."""
-    return all(b.com[1] == 0 and all(p[1] == 0 for _, p in b.points) for b in mech.moving_bodies)
-
-
-def _paper_comparisons(
-    mech: Mechanism, requests: tuple[CounterweightRequest, ...], w: dict[str, complex]
-) -> tuple[PaperComparison, ...]:
-    """Evaluate the printed formulas on this mechanism where they apply (in-line four-bar
-    and slider-crank with the standard frames) and compare with the derived values."""
-    out: list[PaperComparison] = []
-    if not _inline(mech) or len(mech.dyads) != 1:
-        return ()
-    d = mech.dyads[0]
-    crank = mech.body(mech.input.body)
-    l1 = (
-        abs(crank.point(mech.joint(d.joint_link).point_on(crank.name))[0])
-        if mech.joint(d.joint_link).other(d.link) == crank.name
-        else None
-    )
-    if l1 is None:
-        return ()
-    link = mech.body(d.link)
-    l2 = abs(link.point(mech.joint(d.middle).point_on(d.link))[0])
-    r2 = link.com[0]
-    m1, m2 = crank.mass, link.mass
-    r1 = crank.com[0]
-    rq = {r.body: r for r in requests}
-    if d.kind == "RRR" and crank.name in rq and rq[crank.name].radius is not None:
-        rcw1 = -float(rq[crank.name].radius or 0.0)
-        printed = -(l1 / rcw1) * (m1 * r1 / l1 + m2 * (l2 - r2) / l2)
-        derived = abs(w[crank.name]) / -rcw1
-        out.append(
-            PaperComparison(
-                "eq. (23)",
-                f"m_cw1 = -(l1/r_cw1)(m1 r1/l1 + m2 (l2 - r2)/l2) = {printed:.6g} kg",
-                f"m_cw1 = {derived:.6g} kg",
-                math.isclose(printed, derived, rel_tol=1e-9),
-            )
-        )
-        rocker = mech.body(d.other)
-        l3 = abs(rocker.point(mech.joint(d.middle).point_on(d.other))[0])
-        if rocker.name in rq and rq[rocker.name].radius is not None:
-            rcw3 = float(rq[rocker.name].radius or 0.0)
-            printed3 = (m2 * r2 * l3 / l2 + rocker.mass * rocker.com[0]) / rcw3
-            derived3 = abs(w[rocker.name]) / rcw3
-            out.append(
-                PaperComparison(
-                    "eqs. (4)-(5)",
-                    f"m3 r3 = m2 r2 l3/l2 with the counterweight in m3 r3: "
-                    f"m_cw3 = {printed3:.6g} kg",
-                    f"m_cw3 = {derived3:.6g} kg",
-                    math.isclose(printed3, derived3, rel_tol=1e-9),
-                )
-            )
-    if d.kind == "RRP" and crank.name in rq and d.link in rq:
-        slider = mech.body(d.other)
-        rq2, rq1 = rq[d.link], rq[crank.name]
-        if rq2.radius is not None and rq1.radius is not None:
-            rcw2 = -rq2.radius / l2
-            mcw2 = -(m2 * r2 / l2 + slider.mass) / rcw2
-            rcw1 = -rq1.radius / l1
-            mcw1 = -(m1 * r1 / l1 + m2 + mcw2 + slider.mass) / rcw1
-            for ref, printed, body, name in (
-                ("eq. (75), m_cw2", mcw2, d.link, "m_cw2"),
-                ("eq. (75), m_cw1", mcw1, crank.name, "m_cw1"),
-            ):
-                derived = abs(w[body]) / float(rq[body].radius or 1.0)
-                out.append(
-                    PaperComparison(
-                        ref,
-                        f"{name} = {printed:.6g} kg",
-                        f"{name} = {derived:.6g} kg",
-                        math.isclose(printed, derived, rel_tol=1e-9),
-                    )
-                )
-    return tuple(out)
-
-
 @dataclass(frozen=True)
 class CounterweightBalancing:
+    counterweights: tuple[CounterweightRequest, ...]
     name: str = "counterweights"
 
     def apply(self, state: State) -> State:
@@ -585,120 +503,7 @@ class CounterweightBalancing:
             raise PassOrderError("counterweight balancing needs the topology and assembly passes")
         if state.derivation is not None:
             raise PassOrderError("the mechanism is already balanced")
-        balanced, deriv = synthesize(state.mechanism, state.spec.balance.counterweights)
+        balanced, deriv = synthesize(state.mechanism, self.counterweights)
         # An earlier pass (an added Assur group) may already have kept the original.
         original = state.original or state.mechanism
         return replace(state, mechanism=balanced, original=original, derivation=deriv)
-
-
-def evaluate(mech: Mechanism) -> Derivation:
-    """The mass-moment analysis of a design whose counterweights are given: the
-    coefficient of each independent quantity, evaluated. All zero = force-balanced."""
-    sy = _Symbols()
-    model = _model(mech, sy)
-    masses = _mass_symbols(mech, sy)
-    terms = []
-    for b in mech.moving_bodies:
-        m, com = masses[b.name]
-        terms.append(m * (model.origin[b.name] + com * model.orient[b.name]))
-        for c in b.counterweights:
-            mc = sy.get(
-                f"mcw_{b.name}",
-                latex_symbol("m^{cw}", b.name),
-                f"mass of the counterweight on {b.name}",
-                c.mass,
-                "kg",
-            )
-            pos = sy.planar(
-                c.position,
-                f"cw_{b.name}",
-                (latex_symbol("x^{cw}", b.name), latex_symbol("y^{cw}", b.name)),
-                f"the counterweight on {b.name}",
-            )
-            terms.append(mc * (model.origin[b.name] + pos * model.orient[b.name]))
-    total = sp.expand(sp.Add(*terms))
-    variables = [v for v, _ in model.independent]
-    coeffs = [sp.expand(sp.diff(total, v)) for v in variables]
-    values = _floats(sy.values())
-    results = []
-    for (v, desc), c in zip(model.independent, coeffs, strict=True):
-        k = complex(c.xreplace(values))
-        results.append(
-            DesignValue(
-                f"unbalance.{v}", abs(k), "kg m", f"|coefficient| of the {desc} in the mass moment"
-            )
-        )
-    for c in mech.counterweights:
-        results.append(
-            DesignValue(
-                f"counterweight.{c.body}.mass",
-                c.mass,
-                "kg",
-                f"mass of the counterweight on {c.body} (given)",
-            )
-        )
-    steps = (
-        Step(
-            "Body poses",
-            "Complex form of every body frame; loop closures eliminate the "
-            "orientation of one link per Assur group.",
-            tuple(model.closures),
-        ),
-        Step(
-            "Total mass moment",
-            "With the counterweights as given.",
-            (
-                Equation(
-                    sy.get("M", "M", "total mass of the moving links", None, "kg")
-                    * sy.get(
-                        "r_G",
-                        r"\mathbf{r}_{G}",
-                        "world position of the total centre of mass",
-                        None,
-                        "m",
-                        real=False,
-                    ),
-                    total,
-                ),
-            ),
-        ),
-        Step(
-            "Coefficients of the independent quantities",
-            "The design is force-balanced when every coefficient vanishes; their values "
-            "are listed in the design table.",
-            _coefficient_equations(sy, variables, coeffs),
-        ),
-    )
-    return Derivation(
-        strategy="given",
-        summary="Check of a design with given counterweights (no synthesis).",
-        symbols=tuple(sy.info[k] for k in sorted(sy.info)),
-        steps=steps,
-        results=tuple(results),
-    )
-
-
-@dataclass(frozen=True)
-class GivenCounterweights:
-    name: str = "given-counterweights"
-
-    def apply(self, state: State) -> State:
-        if not state.mechanism.dyads or not state.assembled:
-            raise PassOrderError("given counterweights need the topology and assembly passes")
-        cws = []
-        for r in state.spec.balance.counterweights:
-            assert r.position is not None and r.mass is not None
-            cws.append(
-                Counterweight(
-                    f"{r.body}__cw",
-                    r.body,
-                    r.position,
-                    r.mass,
-                    r.mass * r.radius_of_gyration**2,
-                    math.hypot(*r.position),
-                )
-            )
-        design = state.mechanism.with_counterweights(tuple(cws), f"{state.mechanism.name}_balanced")
-        return replace(
-            state, mechanism=design, original=state.mechanism, derivation=evaluate(design)
-        )

@@ -3,6 +3,7 @@ the derived design values, so the derivation and design record show both."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
 from compiler.passes.base import PassOrderError, State
@@ -10,10 +11,11 @@ from compiler.passes.base import PassOrderError, State
 
 @dataclass(frozen=True)
 class ReferencePass:
+    references: Mapping[str, float]  # design-value name -> published value, in its unit
     name: str = "references"
 
     def apply(self, state: State) -> State:
-        refs = state.spec.balance.references
+        refs = self.references
         if not refs:
             return state
         if state.derivation is None:

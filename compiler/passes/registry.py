@@ -10,6 +10,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from compiler.ir.claims import SHAKING_FORCE, SHAKING_MOMENT, Claim
+from compiler.ir.config import LoadedSpec
 from compiler.passes.base import Pass
 
 
@@ -17,27 +18,35 @@ from compiler.passes.base import Pass
 class Strategy:
     name: str
     claims: tuple[Claim, ...]
-    passes: Callable[[], tuple[Pass, ...]]  # imported lazily: sympy-heavy modules
+    # the synthesis passes, their options taken from the spec; imported lazily (sympy)
+    passes: Callable[[LoadedSpec], tuple[Pass, ...]]
     summary: str
 
 
-def _counterweights() -> tuple[Pass, ...]:
+def _counterweights(spec: LoadedSpec) -> tuple[Pass, ...]:
     from compiler.passes.counterweights import CounterweightBalancing
 
-    return (CounterweightBalancing(),)
+    return (CounterweightBalancing(spec.balance.counterweights),)
 
 
-def _given() -> tuple[Pass, ...]:
-    from compiler.passes.counterweights import GivenCounterweights
+def _given(spec: LoadedSpec) -> tuple[Pass, ...]:
+    from compiler.passes.given_counterweights import GivenCounterweights
 
-    return (GivenCounterweights(),)
+    return (GivenCounterweights(spec.balance.counterweights),)
 
 
-def _assur() -> tuple[Pass, ...]:
-    from compiler.passes.assur import AssurGroupInsertion, MomentBalancing
+def _assur(spec: LoadedSpec) -> tuple[Pass, ...]:
+    from compiler.passes.assur_group import AssurGroupInsertion
     from compiler.passes.counterweights import CounterweightBalancing
+    from compiler.passes.moment_balancing import MomentBalancing
 
-    return (AssurGroupInsertion(), CounterweightBalancing(), MomentBalancing())
+    group = spec.balance.assur
+    assert group is not None  # the loader gives every assur-* spec its group
+    return (
+        AssurGroupInsertion(group, spec.balance.counterweights, spec.verify.samples),
+        CounterweightBalancing(spec.balance.counterweights),
+        MomentBalancing(group, spec.balance.strategy),
+    )
 
 
 STRATEGIES: dict[str, Strategy] = {

@@ -28,8 +28,7 @@ import yaml
 from pydantic import ValidationError
 
 from compiler.errors import Diagnostic, SpecError, diagnostic
-from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint, Mechanism
-from compiler.spec.config import (
+from compiler.ir.config import (
     AddedLink,
     AssurGroupConfig,
     BalanceConfig,
@@ -38,6 +37,7 @@ from compiler.spec.config import (
     Tolerances,
     VerifyConfig,
 )
+from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint, Mechanism
 from compiler.spec.model import (
     IDENTIFIER_PATTERN,
     REFERENCE_PATTERN,

@@ -593,7 +593,7 @@ BalanceSpec = Annotated[
 
 # ---- verify ------------------------------------------------------------------------------
 class TolerancesSpec(SpecModel):
-    """Absent fields take the compiler's defaults (compiler.spec.config.Tolerances)."""
+    """Absent fields take the compiler's defaults (compiler.ir.config.Tolerances)."""
 
     force_ratio: OptPositiveNumber = Field(
         default=None, description="exact check: balanced / original peak shaking force, > 0"

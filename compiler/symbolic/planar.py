@@ -15,9 +15,9 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from compiler.emit.escape import latex_symbol
 from compiler.ir.derivation import Equation, SymbolInfo
 from compiler.ir.mechanism import GROUND, Mechanism
+from compiler.ir.texnames import latex_symbol
 from compiler.passes.base import PassOrderError
 
 
@@ -98,7 +98,7 @@ def guide_direction(sy: Symbols, joint: str, angle: float) -> sp.Expr:
 
 
 def tex_name(name: str) -> str:
-    from compiler.emit.escape import latex_escape
+    from compiler.ir.texnames import latex_escape
 
     return r"\mathrm{" + latex_escape(name) + "}"
 

@@ -1,0 +1,287 @@
+"""The geometry of the Assur-group strategies: the base four-bar as the paper names it
+(crank 1, coupler 2, rocker 3, located in the IR), the coupler as a physical pendulum
+(eq. 28), and the six-bar with the added group at a given alpha (RRR: the crossed
+anti-parallelogram C-P2-P2'-P3; RRP: the Scott-Russell branch with E away from C)."""
+
+from __future__ import annotations
+
+import cmath
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from compiler.errors import DesignError
+from compiler.ir.config import AssurGroupConfig
+from compiler.ir.mechanism import GROUND, AssemblyHint, Body, Joint, Mechanism
+from compiler.kinematics import solve
+from compiler.passes.topology import decompose
+
+
+def _c(p: tuple[float, float]) -> complex:
+    return complex(p[0], p[1])
+
+
+@dataclass(frozen=True)
+class FourBar:
+    """The base four-bar as the paper names it: crank 1 (O-A), coupler 2 (A-B), rocker 3
+    (C-B), located in the IR."""
+
+    crank: str
+    coupler: str
+    rocker: str
+    joint_o: str
+    joint_a: str
+    joint_b: str
+    joint_c: str
+    c_world: complex  # C in the ground frame
+    p_c: complex  # C in the rocker frame
+    u_cb: complex  # unit C->B in the rocker frame
+    u_base: complex  # unit O->C in the ground frame
+    l2: float
+    r2: float
+    l3: float
+
+
+def four_bar(mech: Mechanism, rocker: str) -> FourBar:
+    if len(mech.dyads) != 1 or mech.dyads[0].kind != "RRR":
+        raise DesignError(
+            [
+                mech.diagnostic(
+                    "balance.strategy",
+                    "the assur-* strategies balance an in-line four-bar: expected "
+                    "one crank and one RRR loop (crank, coupler, rocker)",
+                )
+            ]
+        )
+    d = mech.dyads[0]
+    jo = mech.joint(d.joint_other)
+    if d.other != rocker or jo.other(rocker) != GROUND:
+        raise DesignError(
+            [
+                mech.diagnostic(
+                    "balance.group.attach_to",
+                    f"must name the rocker of the four-bar ({d.other}), got {rocker}",
+                )
+            ]
+        )
+    coupler = mech.body(d.link)
+    rk = mech.body(rocker)
+    ground = mech.body(GROUND)
+    a = _c(coupler.point(mech.joint(d.joint_link).point_on(d.link)))
+    b = _c(coupler.point(mech.joint(d.middle).point_on(d.link)))
+    l2 = abs(b - a)
+    r2_vec = (_c(coupler.com) - a) * (b - a).conjugate() / l2
+    if abs(r2_vec.imag) > 1e-12 * l2:
+        raise DesignError(
+            [
+                mech.diagnostic(
+                    f"mechanism.bodies.{d.link}.com",
+                    "the coupler's centre of mass must lie on the "
+                    "line A-B for the physical-pendulum condition (eq. 28)",
+                )
+            ]
+        )
+    p_c = _c(rk.point(jo.point_on(rocker)))
+    p_b = _c(rk.point(mech.joint(d.middle).point_on(rocker)))
+    inp = mech.joint(mech.input.joint)
+    o = _c(ground.point(inp.point_on(GROUND)))
+    c = _c(ground.point(jo.point_on(GROUND)))
+    if abs(c - o) == 0:
+        raise DesignError([mech.diagnostic("mechanism.bodies.ground", "O and C coincide")])
+    return FourBar(
+        crank=mech.input.body,
+        coupler=d.link,
+        rocker=rocker,
+        joint_o=inp.name,
+        joint_a=d.joint_link,
+        joint_b=d.middle,
+        joint_c=jo.name,
+        c_world=c,
+        p_c=p_c,
+        u_cb=(p_b - p_c) / abs(p_b - p_c),
+        u_base=(c - o) / abs(c - o),
+        l2=l2,
+        r2=r2_vec.real,
+        l3=abs(p_b - p_c),
+    )
+
+
+def _fresh(taken: set[str], want: str) -> str:
+    name = want
+    while name in taken:
+        name += "_"
+    taken.add(name)
+    return name
+
+
+@dataclass(frozen=True)
+class GroupNames:
+    attach_point: str  # P2 (RRR) or D (RRP), on the rocker
+    middle: str  # P2' or E
+    ground_point: str  # P3 or the guide point (at C)
+    joint_attach: str
+    joint_middle: str
+    joint_ground: str
+
+
+def insert_group(
+    mech: Mechanism,
+    fb: FourBar,
+    cfg: AssurGroupConfig,
+    alpha: float,
+    inertia: dict[str, float] | None = None,
+) -> tuple[Mechanism, GroupNames]:
+    """The six-bar: `mech` plus the Assur group at `alpha`, decomposed. Radii of gyration of
+    the added links come from `inertia` (body -> kg m^2, default 0 until solved)."""
+    inertia = inertia or {}
+    link, other = cfg.link, cfg.other
+    jnames = {j.name for j in mech.joints}
+    pnames_r = {n for n, _ in mech.body(fb.rocker).points}
+    pnames_g = {n for n, _ in mech.body(GROUND).points}
+    rrr = cfg.kind == "RRR"
+    names = GroupNames(
+        attach_point=_fresh(pnames_r, "P2" if rrr else "D"),
+        middle="P2p" if rrr else "E",
+        ground_point=_fresh(pnames_g, "P3" if rrr else "G5"),
+        joint_attach=_fresh(jnames, "P2" if rrr else "D"),
+        joint_middle=_fresh(jnames, "P2p" if rrr else "E"),
+        joint_ground=_fresh(jnames, "P3" if rrr else "guide5"),
+    )
+    arm = other.length if rrr else link.length  # l3' = l5 (eq. 12) or l3' = l4 (eq. 38)
+    p2 = fb.p_c + arm * fb.u_cb * cmath.exp(1j * alpha)
+    bodies = []
+    for b in mech.bodies:
+        if b.name == fb.rocker:
+            b = replace(b, points=b.points + ((names.attach_point, (p2.real, p2.imag)),))
+        if b.is_ground:
+            g = fb.c_world + (link.length * fb.u_base if rrr else 0)
+            b = replace(b, points=b.points + ((names.ground_point, (g.real, g.imag)),))
+        bodies.append(b)
+    # the group's two revolute joints: to the rocker, and between its two links
+    common = (
+        Joint(
+            names.joint_attach,
+            "revolute",
+            fb.rocker,
+            names.attach_point,
+            link.name,
+            names.attach_point,
+        ),
+        Joint(names.joint_middle, "revolute", link.name, names.middle, other.name, names.middle),
+    )
+    bodies.append(
+        Body(
+            link.name,
+            link.mass,
+            (link.com, 0.0),
+            inertia.get(link.name, 0.0),
+            ((names.attach_point, (0.0, 0.0)), (names.middle, (link.length, 0.0))),
+        )
+    )
+    if rrr:
+        bodies.append(
+            Body(
+                other.name,
+                other.mass,
+                (other.com, 0.0),
+                inertia.get(other.name, 0.0),
+                ((names.ground_point, (0.0, 0.0)), (names.middle, (other.length, 0.0))),
+            )
+        )
+        joints = (
+            *common,
+            Joint(
+                names.joint_ground,
+                "revolute",
+                GROUND,
+                names.ground_point,
+                other.name,
+                names.ground_point,
+            ),
+        )
+    else:
+        bodies.append(
+            Body(
+                other.name,
+                other.mass,
+                (0.0, 0.0),
+                inertia.get(other.name, 0.0),
+                ((names.middle, (0.0, 0.0)),),
+            )
+        )
+        guide_dir = cmath.phase(fb.u_base) + cfg.guide_angle
+        joints = (
+            *common,
+            Joint(
+                names.joint_ground,
+                "prismatic",
+                GROUND,
+                names.ground_point,
+                other.name,
+                names.middle,
+                guide_dir,
+            ),
+        )
+    # Closure of the added loop at the initial configuration: the crossed assembly for RRR
+    # (ERRATA item 5), the Scott-Russell branch (E away from C) for RRP.
+    base = solve(mech, mech.input.angle0)
+    p2w = complex(base[fb.rocker].point(p2)[0][0])
+    if rrr:
+        p3w = fb.c_world + link.length * fb.u_base
+        parallel = p2w + (p3w - fb.c_world)
+        side_par = np.sign((np.conj(p3w - p2w) * (parallel - p2w)).imag)
+        hint = AssemblyHint(
+            names.joint_middle, int(-side_par) or 1, (names.joint_attach, names.joint_ground)
+        )
+    else:
+        u = cmath.exp(1j * guide_dir)
+        along = ((p2w - fb.c_world) * u.conjugate()).real
+        hint = AssemblyHint(names.joint_middle, 1 if along >= 0 else -1)
+    six = replace(
+        mech,
+        bodies=tuple(bodies),
+        joints=mech.joints + joints,
+        dyads=(),
+        assembly=mech.assembly + (hint,),
+    )
+    return decompose(six), names
+
+
+def prepare_four_bar(mech: Mechanism, cfg: AssurGroupConfig) -> Mechanism:
+    """The four-bar with its coupler a physical pendulum (eq. 28): set, or required."""
+    if cfg.coupler_pendulum == "set":
+        fb = four_bar(mech, cfg.attach_to)
+        if not 0 < fb.r2 < fb.l2:
+            raise DesignError(
+                [
+                    mech.diagnostic(
+                        f"mechanism.bodies.{fb.coupler}.com",
+                        "the coupler cannot be a physical pendulum "
+                        "(eq. 28: k2^2 = r2 (l2 - r2)) with its centre of mass at "
+                        f"r2 = {fb.r2:.6g} m outside A-B "
+                        f"(l2 = {fb.l2:.6g} m)",
+                    )
+                ]
+            )
+        k2sq = fb.r2 * (fb.l2 - fb.r2)
+        bodies = tuple(
+            replace(b, inertia=b.mass * k2sq) if b.name == fb.coupler else b for b in mech.bodies
+        )
+        mech = replace(mech, bodies=bodies)
+    else:
+        fb = four_bar(mech, cfg.attach_to)
+        c = mech.body(fb.coupler)
+        need = fb.r2 * (fb.l2 - fb.r2)
+        if not math.isclose(c.inertia / c.mass, need, rel_tol=1e-9, abs_tol=1e-15):
+            raise DesignError(
+                [
+                    mech.diagnostic(
+                        f"mechanism.bodies.{fb.coupler}",
+                        f"the coupler is not a physical pendulum (eq. 28): k2^2 = "
+                        f"{c.inertia / c.mass:.6g} m^2, needs r2 (l2 - r2) = {need:.6g} m^2 "
+                        f"(k2 = {math.sqrt(max(need, 0)):.6g} m)",
+                    )
+                ]
+            )
+    return mech

@@ -1,0 +1,135 @@
+"""Strategy `given`: no synthesis. The counterweights are taken as the spec gives them
+(mass, position, radius of gyration), and the mass-moment analysis of the method of
+linearly independent vectors (passes/counterweights.py) is evaluated on the design: the
+coefficient of each independent quantity, all zero for a force-balanced design."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import sympy as sp
+
+from compiler.ir.config import CounterweightRequest
+from compiler.ir.derivation import Derivation, DesignValue, Equation, Step
+from compiler.ir.mechanism import Counterweight, Mechanism
+from compiler.ir.texnames import latex_symbol
+from compiler.passes.base import PassOrderError, State
+from compiler.passes.counterweights import _coefficient_equations, _mass_symbols
+from compiler.symbolic.planar import Symbols as _Symbols
+from compiler.symbolic.planar import build_model as _model
+from compiler.symbolic.subs import floats as _floats
+
+
+def evaluate(mech: Mechanism) -> Derivation:
+    """The mass-moment analysis of a design whose counterweights are given: the
+    coefficient of each independent quantity, evaluated. All zero = force-balanced."""
+    sy = _Symbols()
+    model = _model(mech, sy)
+    masses = _mass_symbols(mech, sy)
+    terms = []
+    for b in mech.moving_bodies:
+        m, com = masses[b.name]
+        terms.append(m * (model.origin[b.name] + com * model.orient[b.name]))
+        for c in b.counterweights:
+            mc = sy.get(
+                f"mcw_{b.name}",
+                latex_symbol("m^{cw}", b.name),
+                f"mass of the counterweight on {b.name}",
+                c.mass,
+                "kg",
+            )
+            pos = sy.planar(
+                c.position,
+                f"cw_{b.name}",
+                (latex_symbol("x^{cw}", b.name), latex_symbol("y^{cw}", b.name)),
+                f"the counterweight on {b.name}",
+            )
+            terms.append(mc * (model.origin[b.name] + pos * model.orient[b.name]))
+    total = sp.expand(sp.Add(*terms))
+    variables = [v for v, _ in model.independent]
+    coeffs = [sp.expand(sp.diff(total, v)) for v in variables]
+    values = _floats(sy.values())
+    results = []
+    for (v, desc), c in zip(model.independent, coeffs, strict=True):
+        k = complex(c.xreplace(values))
+        results.append(
+            DesignValue(
+                f"unbalance.{v}", abs(k), "kg m", f"|coefficient| of the {desc} in the mass moment"
+            )
+        )
+    for c in mech.counterweights:
+        results.append(
+            DesignValue(
+                f"counterweight.{c.body}.mass",
+                c.mass,
+                "kg",
+                f"mass of the counterweight on {c.body} (given)",
+            )
+        )
+    steps = (
+        Step(
+            "Body poses",
+            "Complex form of every body frame; loop closures eliminate the "
+            "orientation of one link per Assur group.",
+            tuple(model.closures),
+        ),
+        Step(
+            "Total mass moment",
+            "With the counterweights as given.",
+            (
+                Equation(
+                    sy.get("M", "M", "total mass of the moving links", None, "kg")
+                    * sy.get(
+                        "r_G",
+                        r"\mathbf{r}_{G}",
+                        "world position of the total centre of mass",
+                        None,
+                        "m",
+                        real=False,
+                    ),
+                    total,
+                ),
+            ),
+        ),
+        Step(
+            "Coefficients of the independent quantities",
+            "The design is force-balanced when every coefficient vanishes; their values "
+            "are listed in the design table.",
+            _coefficient_equations(sy, variables, coeffs),
+        ),
+    )
+    return Derivation(
+        strategy="given",
+        summary="Check of a design with given counterweights (no synthesis).",
+        symbols=tuple(sy.info[k] for k in sorted(sy.info)),
+        steps=steps,
+        results=tuple(results),
+    )
+
+
+@dataclass(frozen=True)
+class GivenCounterweights:
+    counterweights: tuple[CounterweightRequest, ...]  # mass and position given
+    name: str = "given-counterweights"
+
+    def apply(self, state: State) -> State:
+        if not state.mechanism.dyads or not state.assembled:
+            raise PassOrderError("given counterweights need the topology and assembly passes")
+        cws = []
+        for r in self.counterweights:
+            assert r.position is not None and r.mass is not None
+            cws.append(
+                Counterweight(
+                    f"{r.body}__cw",
+                    r.body,
+                    r.position,
+                    r.mass,
+                    r.mass * r.radius_of_gyration**2,
+                    math.hypot(*r.position),
+                )
+            )
+        design = state.mechanism.with_counterweights(tuple(cws), f"{state.mechanism.name}_balanced")
+        return replace(
+            state, mechanism=design, original=state.mechanism, derivation=evaluate(design)
+        )

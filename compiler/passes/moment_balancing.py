@@ -1,0 +1,221 @@
+"""Synthesis pass: the shaking moment of the four-bar with an added Assur group. The
+radii of gyration of the added links come from the angular-momentum derivation
+(compiler/symbolic/assur_moment.py); each must be realisable (k^2 >= l^2/12, the bare link
+as a uniform slender bar, the rest a disc at its centre of mass, both reported). The
+derivation record gains the moment steps, the alpha study's admissible ranges and the
+comparison with the paper's printed equations (compiler/references/)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+from compiler.errors import DesignError
+from compiler.ir.config import AssurGroupConfig
+from compiler.ir.derivation import (
+    Derivation,
+    DesignValue,
+    Step,
+)
+from compiler.passes.assur_geometry import four_bar
+from compiler.passes.base import PassOrderError, State
+from compiler.references.briot_arakelian import assur_comparisons
+from compiler.studies.alpha import bare_k_squared
+from compiler.studies.alpha_report import fmt_ranges, inward
+from compiler.symbolic.assur_moment import moment_model
+from compiler.symbolic.subs import floats as _floats
+
+
+@dataclass(frozen=True)
+class MomentBalancing:
+    """Radii of gyration of the added links that make the angular momentum constant
+    (the coupler already a physical pendulum), for strategy `strategy`."""
+
+    group: AssurGroupConfig
+    strategy: str
+    name: str = "moment-balancing"
+
+    def apply(self, state: State) -> State:
+        if state.derivation is None or state.study is None or state.original is None:
+            raise PassOrderError("moment balancing runs after the group and counterweights")
+        cfg = self.group
+        six = state.mechanism
+        fb = four_bar(state.original, cfg.attach_to)
+        cw = {c.body: c for c in six.counterweights}
+        mm = moment_model(six, fb, cfg, cw)
+        values = {i.symbol: i.value for i in mm.symbols.values() if i.value is not None}
+        ksq = {b: float(e.xreplace(_floats(values))) for b, e in mm.k_squared.items()}
+        for b, v in ksq.items():
+            if not (v > 0 and math.isfinite(v)):
+                raise DesignError(
+                    [
+                        six.diagnostic(
+                            "balance.group.alpha",
+                            (
+                                f"k^2 = {v:.6g} m^2 <= 0 for {b}: no radius of gyration balances "
+                                "the "
+                                f"moment; admissible alpha: {fmt_ranges(state.study.ranges)}"
+                            ),
+                        )
+                    ]
+                )
+        bodies = tuple(
+            replace(b, inertia=b.mass * ksq[b.name]) if b.name in ksq else b for b in six.bodies
+        )
+        # the coupler's inertia as set (eq. 28) is already in the mechanism
+        balanced = replace(six, bodies=bodies)
+        deriv = state.derivation
+        st = state.study
+        results = (
+            list(deriv.results)
+            + [
+                DesignValue(
+                    f"radius_of_gyration.{b}",
+                    math.sqrt(v),
+                    "m",
+                    f"radius of gyration of {b} (moment balance)",
+                )
+                for b, v in ksq.items()
+            ]
+            + [
+                DesignValue(f"radius_of_gyration_squared.{b}", v, "m^2", f"k^2 of {b}")
+                for b, v in ksq.items()
+            ]
+            + _realisation(cfg, ksq)
+            + [
+                DesignValue(
+                    "alpha",
+                    math.degrees(st.chosen),
+                    "deg",
+                    "free angle of the added group",
+                    paper=None,
+                ),
+                DesignValue(
+                    "inertia.I3",
+                    float(mm.inertias["I3"].xreplace(_floats(values))),
+                    "kg m^2",
+                    "equivalent inertia of the rocker subsystem about C",
+                ),
+            ]
+        )
+        if st.optimum is not None:
+            results.append(
+                DesignValue(
+                    "alpha.optimum",
+                    math.degrees(st.optimum),
+                    "deg",
+                    "alpha of lowest peak input torque",
+                )
+            )
+        coupler = balanced.body(fb.coupler)
+        given = state.original.body(fb.coupler)
+        results.append(
+            DesignValue(
+                f"radius_of_gyration.{fb.coupler}",
+                coupler.radius_of_gyration,
+                "m",
+                f"radius of gyration of the coupler {fb.coupler}: physical pendulum, eq. (28)"
+                + (
+                    f" (set; the spec gave {given.radius_of_gyration:.6g} m)"
+                    if not math.isclose(coupler.inertia, given.inertia, rel_tol=1e-12)
+                    else " (as given)"
+                ),
+            )
+        )
+        for n, (lo_rad, hi_rad) in enumerate(st.ranges):
+            lo, hi = inward(math.degrees(lo_rad), math.degrees(hi_rad), 3)
+            results.append(
+                DesignValue(
+                    f"alpha.admissible.{n}.from",
+                    lo,
+                    "deg",
+                    "admissible alpha interval: start",
+                )
+            )
+            results.append(
+                DesignValue(
+                    f"alpha.admissible.{n}.to",
+                    hi,
+                    "deg",
+                    "admissible alpha interval: end (> 360: through 0)",
+                )
+            )
+        ranges_text = fmt_ranges(st.ranges)
+        steps = (
+            deriv.steps
+            + tuple(mm.steps)
+            + (_realisation_step(cfg, ksq),)
+            + (
+                Step(
+                    "Admissible free angle",
+                    "The added group keeps a transmission angle (at its middle joint; the "
+                    "group's Jacobian is singular where it vanishes and its velocity gain is "
+                    f"1/sin of it) of at least {math.degrees(cfg.singularity_margin):g} deg "
+                    f"over the motion for alpha in {fmt_ranges(st.band)}; with every radius of "
+                    "gyration realisable (k^2 >= l^2/12) and every counterweight mass positive "
+                    f"as well, the admissible alpha is {ranges_text}.",
+                ),
+            )
+        )
+        symbols = {i.symbol.name: i for i in deriv.symbols}
+        for name, info in mm.symbols.items():
+            symbols.setdefault(name, info)
+        derivation = Derivation(
+            strategy=self.strategy,
+            summary=(
+                "Complete shaking force and shaking moment balancing by an added "
+                f"{cfg.kind} Assur group (Briot & Arakelian 2016, section 2)."
+            ),
+            symbols=tuple(symbols[k] for k in sorted(symbols)),
+            steps=steps,
+            results=tuple(results),
+            comparisons=deriv.comparisons
+            + assur_comparisons(balanced, fb, cfg, st.chosen, mm, values),
+        )
+        return replace(state, mechanism=balanced, derivation=derivation)
+
+
+def _realisation(cfg: AssurGroupConfig, ksq: dict[str, float]) -> list[DesignValue]:
+    """How each solved inertia is built: the bare link (a uniform slender bar of its mass
+    and length) plus an added disc at its centre of mass with the rest."""
+    links = {cfg.link.name: cfg.link, cfg.other.name: cfg.other}
+    out = []
+    for b, k2 in ksq.items():
+        link = links[b]
+        bare = link.mass * bare_k_squared(link)
+        out += [
+            DesignValue(
+                f"inertia.{b}.bare_link",
+                bare,
+                "kg m^2",
+                f"inertia of {b} as a uniform slender bar (m l^2/12) about its centre of mass",
+            ),
+            DesignValue(
+                f"inertia.{b}.added_disc",
+                link.mass * k2 - bare,
+                "kg m^2",
+                f"axial inertia to add to {b} at its centre of mass (a disc, its mass part "
+                "of the link's) to reach m k^2",
+            ),
+        ]
+    return out
+
+
+def _realisation_step(cfg: AssurGroupConfig, ksq: dict[str, float]) -> Step:
+    links = {cfg.link.name: cfg.link, cfg.other.name: cfg.other}
+    parts = []
+    for b, k2 in ksq.items():
+        link = links[b]
+        parts.append(
+            f"{b}: m k^2 = {link.mass * k2:.6g} kg m^2 against m l^2/12 = "
+            f"{link.mass * bare_k_squared(link):.6g} kg m^2, a disc of "
+            f"{link.mass * (k2 - bare_k_squared(link)):.6g} kg m^2 added"
+        )
+    return Step(
+        "Realisable inertias",
+        "A link that spans its two joints is taken to have at least the inertia of a uniform "
+        "slender bar of its mass and length about its centre of mass, m l^2/12 (k^2 >= "
+        "l^2/12): the inertia the moment balance asks for is that of the bare bar plus a disc "
+        "at the centre of mass, which a design can add but not remove. Alpha is admissible only "
+        "where every k^2 meets the bound. Here: " + "; ".join(parts) + ".",
+    )
