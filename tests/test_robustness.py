@@ -30,7 +30,9 @@ REPO = Path(__file__).resolve().parents[1]
 SPECS = {p.stem: p.read_text(encoding="utf-8") for p in sorted((REPO / "specs").glob("*.yaml"))}
 NUMBER = re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?(?:e-?\d+)?)(?![\w.])")
 SKIP = ("spec_version", "samples", "cycles")  # not design data
-# `make fuzz` raises these (BALANCE_FUZZ_SCALE=20: 2400 compiles, 240 verifications)
+# `make fuzz` raises these (BALANCE_FUZZ_SCALE=20: 2400 compiles, 240 verifications) and
+# draws new examples each run; at scale 1 (CI) the examples are fixed (derandomize), so the
+# share of accepted examples each property asserts is a fixed number, not a coin toss
 SCALE = int(os.environ.get("BALANCE_FUZZ_SCALE", "1"))
 
 
@@ -67,41 +69,86 @@ def perturbed(draw: st.DrawFn, names: tuple[str, ...], wild: bool) -> str:
     return "".join(lines)
 
 
-@settings(max_examples=120 * SCALE, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(perturbed(tuple(SPECS), wild=True))
-def test_perturbed_specs_compile_or_raise_a_compiler_error(text: str) -> None:
-    try:
-        result = compile_spec(load_text(text, "perturbed.yaml"))
-        files = artifacts(result)
-    except CompilerError as e:
-        assert e.diagnostics
-        for d in e.diagnostics:
-            assert d.line >= 1 and d.column >= 1 and d.file == "perturbed.yaml"
-        return
-    for name, body in files.items():
-        assert not re.search(r"\b(nan|inf|NaN|Infinity)\b", body), name
+def _counted(prop, tried: int, least: float, what: str) -> None:  # type: ignore[no-untyped-def]
+    """Run the property `prop` (which returns True for an example the compiler accepted)
+    and require that a share `least` of its examples were accepted: a property that holds
+    because every example is rejected tests nothing."""
+    outcomes: list[bool] = []
+    prop(outcomes)
+    assert len(outcomes) >= tried // 2, f"{what}: only {len(outcomes)} examples ran"
+    accepted = sum(outcomes)
+    print(f"{what}: {accepted} of {len(outcomes)} accepted")
+    assert accepted >= max(1, least * len(outcomes)), (
+        f"{what}: {accepted} of {len(outcomes)} examples accepted (want >= {least:.0%})"
+    )
 
 
-@settings(max_examples=150 * SCALE, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(mutated_specs(tuple(SPECS.values())))
-def test_mutated_specs_compile_or_raise_a_compiler_error(text: str) -> None:
-    try:
-        artifacts(compile_spec(load_text(text, "mutated.yaml")))
-    except CompilerError as e:
-        assert e.diagnostics
-        for d in e.diagnostics:
-            assert d.line >= 1 and d.column >= 1 and d.file == "mutated.yaml"
+def test_perturbed_specs_compile_or_raise_a_compiler_error() -> None:
+    @settings(
+        max_examples=120 * SCALE,
+        deadline=None,
+        suppress_health_check=[HealthCheck.too_slow],
+        derandomize=SCALE == 1,
+    )
+    @given(perturbed(tuple(SPECS), wild=True))
+    def prop(outcomes: list[bool], text: str) -> None:
+        try:
+            result = compile_spec(load_text(text, "perturbed.yaml"))
+            files = artifacts(result)
+        except CompilerError as e:
+            assert e.diagnostics
+            for d in e.diagnostics:
+                assert d.line >= 1 and d.column >= 1 and d.file == "perturbed.yaml"
+            outcomes.append(False)
+            return
+        for name, body in files.items():
+            assert not re.search(r"\b(nan|inf|NaN|Infinity)\b", body), name
+        outcomes.append(True)
+
+    _counted(prop, 120 * SCALE, 0.15, "wild perturbations")
 
 
-@settings(max_examples=12 * SCALE, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(perturbed(tuple(SPECS), wild=False))
-def test_every_accepted_redesign_verifies_in_drake(text: str) -> None:
+def test_mutated_specs_compile_or_raise_a_compiler_error() -> None:
+    @settings(
+        max_examples=150 * SCALE,
+        deadline=None,
+        suppress_health_check=[HealthCheck.too_slow],
+        derandomize=SCALE == 1,
+    )
+    @given(mutated_specs(tuple(SPECS.values())))
+    def prop(outcomes: list[bool], text: str) -> None:
+        try:
+            artifacts(compile_spec(load_text(text, "mutated.yaml")))
+        except CompilerError as e:
+            assert e.diagnostics
+            for d in e.diagnostics:
+                assert d.line >= 1 and d.column >= 1 and d.file == "mutated.yaml"
+            outcomes.append(False)
+            return
+        outcomes.append(True)
+
+    _counted(prop, 150 * SCALE, 0.0, "structural mutations")  # most mutations break a spec
+
+
+def test_every_accepted_redesign_verifies_in_drake() -> None:
     from compiler.verify.report import verify
 
-    try:
-        result = compile_spec(load_text(text, "redesign.yaml"))
-    except CompilerError:
-        return  # infeasible redesigns are rejected; what is accepted must balance
-    with tempfile.TemporaryDirectory() as out:
-        report = verify(result, Path(out), dynamic=False)
-    assert report.passed, report.table()
+    @settings(
+        max_examples=12 * SCALE,
+        deadline=None,
+        suppress_health_check=[HealthCheck.too_slow],
+        derandomize=SCALE == 1,
+    )
+    @given(perturbed(tuple(SPECS), wild=False))
+    def prop(outcomes: list[bool], text: str) -> None:
+        try:
+            result = compile_spec(load_text(text, "redesign.yaml"))
+        except CompilerError:
+            outcomes.append(False)
+            return  # infeasible redesigns are rejected; what is accepted must balance
+        with tempfile.TemporaryDirectory() as out:
+            report = verify(result, Path(out), dynamic=False)
+        assert report.passed, report.table()
+        outcomes.append(True)
+
+    _counted(prop, 12 * SCALE, 0.15, "plausible redesigns")
