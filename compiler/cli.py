@@ -66,6 +66,16 @@ def check(specs: Annotated[list[Path], typer.Argument(help="Spec files.")]) -> N
         )
 
 
+def _compile_files(spec_path: str) -> tuple[str, dict[str, str]]:
+    """(spec name, artifacts): load, compile and render (sympy and the rest imported here,
+    only when the cache has no entry)."""
+    from compiler.emit import artifacts
+    from compiler.pipeline import load_and_compile
+
+    result = load_and_compile(spec_path)
+    return result.spec.name, artifacts(result)
+
+
 @app.command("compile")
 def compile_(
     specs: Annotated[list[Path], typer.Argument(help="Spec files.")],
@@ -76,21 +86,30 @@ def compile_(
     check_only: Annotated[
         bool, typer.Option("--check", help="Compare with the output on disk; exit 1 if stale.")
     ] = False,
+    no_cache: Annotated[
+        bool,
+        typer.Option(
+            "--no-cache",
+            help="Compile afresh, neither reading nor writing the compile cache "
+            "(also BALANCE_CACHE=off).",
+        ),
+    ] = False,
 ) -> None:
     """Compile specs into SDFormat models, a pydrake plant script, a LaTeX derivation and a
-    design record."""
-    from compiler.emit import artifacts
+    design record. Outputs of a spec compiled before by the same compiler come from the
+    compile cache (compiler/cache.py; outside the repository)."""
+    from compiler import cache
     from compiler.output import stale_files, write_atomically
-    from compiler.pipeline import load_and_compile
 
     if out is not None and len(specs) > 1:
         typer.echo("error: -o/--out takes a single spec", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
     rendered = []
     for spec_path in specs:
-        result = _guard(lambda p=spec_path: load_and_compile(str(p)))  # type: ignore[misc]
-        files = _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
-        rendered.append((spec_path, out or _default_out(result.spec.name), files))
+        name, files = _guard(
+            lambda p=spec_path: cache.compiled(str(p), _compile_files, use=not no_cache)  # type: ignore[misc]
+        )
+        rendered.append((spec_path, out or _default_out(name), files))
     stale_any = False
     for spec_path, out_dir, files in rendered:
         if check_only:

@@ -323,7 +323,7 @@ def test_compile_is_deterministic_and_matches_the_committed_output(tmp_path: Pat
         procs[seed] = subprocess.Popen(
             _argv("compile", *SPECS),
             cwd=cwd,
-            env=_env(PYTHONHASHSEED=seed),
+            env=_env(PYTHONHASHSEED=seed, BALANCE_CACHE="off"),  # derive, not recall
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
             text=True,

@@ -42,7 +42,7 @@ class AssurGroupInsertion:
         mech = prepare_four_bar(state.mechanism, cfg)
         study_obj = build_study(mech, cfg, self.counterweights)
         # a fixed alpha needs no torque sweep: only its admissible ranges are reported
-        st = alpha_study(study_obj, self.samples)
+        st = alpha_study(study_obj, self.samples, sweep=cfg.alpha is None)
         if cfg.alpha is None and st.optimum is None:
             raise DesignError(
                 [

@@ -55,6 +55,18 @@ def _sym(
     return store[name].symbol
 
 
+def _solve_each(conditions: dict[sp.Symbol, sp.Expr]) -> dict[sp.Symbol, sp.Expr]:
+    """Each condition `expr = 0` solved for its own unknown, in which it is linear (the
+    unknown k^2 enters its link's inertia as m k^2, and no other condition)."""
+    out = {}
+    for k, expr in conditions.items():
+        a = sp.expand(sp.diff(expr, k))
+        if a == 0 or a.has(k) or any(a.has(o) or expr.has(o) for o in conditions if o != k):
+            raise PassOrderError(f"the moment condition for {k} is not linear in it alone")
+        out[k] = -expr.xreplace({k: sp.Integer(0)}) / a
+    return out
+
+
 def moment_model(
     six: Mechanism, fb: FourBar, cfg: AssurGroupConfig, cw: dict[str, Counterweight]
 ) -> MomentModel:
@@ -217,8 +229,7 @@ def moment_model(
         i3 = m3 * (k3**2 + r3**2) + icw2 + m2 * r2 / l2 * l3**2 + m4 * (l4 - r4) / l4 * l3p**2
         i4 = m4 * (k4s + r4**2 - r4 * l4)
         i5 = m5 * (k5s + r5**2) + icw3 + m4 * r4 / l4 * l5**2
-        conds = [sp.Eq(i4, -i3), sp.Eq(i5, i3)]
-        sol = sp.solve(conds, [k4s, k5s], dict=True, simplify=False, rational=False)[0]
+        sol = _solve_each({k4s: i4 + i3, k5s: i5 - i3})
         text = (
             "Angular momentum about O: H = I1 w1 + I3 w3 + I4 w4 + I5 w5 (subsystems "
             "balanced about O, C and P3; I4 the residual inertia of link 4). The "
@@ -231,8 +242,7 @@ def moment_model(
         mcw3, icw3 = cw_terms(link.name, "3")
         i3 = m3 * (k3**2 + r3**2) + icw2 + m2 * r2 / l2 * l3**2 + (m4 + m5 + mcw3) * l3p**2
         i4 = m4 * (k4s + r4**2) + m5 * l4**2 + icw3
-        conds = [sp.Eq(i4, i3)]
-        sol = sp.solve(conds, [k4s], dict=True, simplify=False, rational=False)[0]
+        sol = _solve_each({k4s: i4 - i3})
         text = (
             "Angular momentum about O: H = I1 w1 + I3 w3 + I4 w4 (link 4, slider and "
             "counterweight 3 balanced about D, whose mass m4 + m5 + m_cw3 rides on the "
