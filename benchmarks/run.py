@@ -1,8 +1,9 @@
 """Benchmarks: prints the figures the README records (run: `make bench`).
 
-- compile: wall time of `balance compile SPEC` as a fresh process (what a user waits for,
-  interpreter start and imports included), and of the in-process work alone (load, passes,
-  emitters), per spec; median of several runs.
+- compile: wall and CPU time of `balance compile SPEC` as a fresh process (what a user
+  waits for, interpreter start and imports included), without and with the compile cache,
+  and of the in-process work alone (load, passes, emitters), per spec; median of several
+  runs.
 - verify (exact): Drake momentum check of original and balanced over one turn, per spec,
   with the one-time pydrake import reported apart.
 - kinematics: configurations per second of the four-bar solve (positions, velocities,
@@ -36,37 +37,64 @@ def median_time(fn, runs: int) -> float:  # type: ignore[no-untyped-def]
     return statistics.median(times)
 
 
+def _process(argv: list[str], env: dict[str, str]) -> tuple[float, float]:
+    """Wall and CPU seconds (user + system of the child) of one fresh process."""
+    before = os.times()
+    t0 = time.perf_counter()
+    subprocess.run(argv, check=True, capture_output=True, cwd=ROOT, env=env)
+    wall = time.perf_counter() - t0
+    after = os.times()
+    cpu = (after.children_user - before.children_user) + (
+        after.children_system - before.children_system
+    )
+    return wall, cpu
+
+
 def bench_compile(runs: int = 5) -> None:
     from compiler.emit import artifacts
     from compiler.pipeline import load_and_compile
 
-    print(f"compile (median of {runs})")
-    print(f"  {'spec':24s} {'process [s]':>12s} {'in-process [s]':>15s}")
-    for spec in SPECS:
-        with tempfile.TemporaryDirectory() as out:
-
-            def cold(spec: Path = spec, out: str = out) -> None:
-                subprocess.run(
-                    [str(BALANCE), "compile", str(spec), "-o", out],
-                    check=True,
-                    capture_output=True,
-                    cwd=ROOT,
-                )
-
-            t_proc = median_time(cold, runs)
-        load_and_compile(str(spec))  # warm the caches once
-        t_warm = median_time(lambda spec=spec: artifacts(load_and_compile(str(spec))), runs)
-        print(f"  {spec.stem:24s} {t_proc:12.3f} {t_warm:15.3f}")
-    with tempfile.TemporaryDirectory() as out:
-        t0 = time.perf_counter()
-        subprocess.run(
-            [str(BALANCE), "compile", *map(str, SPECS)], check=True, capture_output=True, cwd=out
-        )
-        t_all = time.perf_counter() - t0
     print(
-        f"  all {len(SPECS)} specs in one process: {t_all:.3f} s "
+        f"compile: `balance compile SPEC -o DIR` as a fresh process (median of {runs}; wall "
+        "and CPU seconds), without the compile cache (--no-cache: everything derived) and "
+        "with a warm one; and the in-process work alone"
+    )
+    print(
+        f"  {'spec':24s} {'no cache wall':>14s} {'cpu':>6s} {'cached wall':>12s} {'cpu':>6s} "
+        f"{'in-process':>11s}"
+    )
+    with tempfile.TemporaryDirectory() as cache_dir:
+        env = dict(os.environ, BALANCE_CACHE_DIR=cache_dir)
+        for spec in SPECS:
+            with tempfile.TemporaryDirectory() as tmp:
+                out = str(Path(tmp) / "out")
+                argv = [str(BALANCE), "compile", str(spec), "-o", out]
+                cold = [_process([*argv, "--no-cache"], env) for _ in range(runs)]
+                _process(argv, env)  # fills the cache
+                warm = [_process(argv, env) for _ in range(runs)]
+            load_and_compile(str(spec))  # warm the in-process caches once
+            t_work = median_time(lambda spec=spec: artifacts(load_and_compile(str(spec))), runs)
+            print(
+                f"  {spec.stem:24s} {statistics.median(w for w, _ in cold):14.3f} "
+                f"{statistics.median(c for _, c in cold):6.3f} "
+                f"{statistics.median(w for w, _ in warm):12.3f} "
+                f"{statistics.median(c for _, c in warm):6.3f} {t_work:11.3f}"
+            )
+        with tempfile.TemporaryDirectory() as out:
+            t0 = time.perf_counter()
+            subprocess.run(
+                [str(BALANCE), "compile", "--no-cache", *map(str, SPECS)],
+                check=True,
+                capture_output=True,
+                cwd=out,
+                env=env,
+            )
+            t_all = time.perf_counter() - t0
+    print(
+        f"  all {len(SPECS)} specs in one process, no cache: {t_all:.3f} s "
         f"({t_all / len(SPECS):.3f} s per spec)"
     )
+    print(f"  load average now: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
 
 
 def bench_verify(runs: int = 3) -> None:

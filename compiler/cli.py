@@ -249,12 +249,12 @@ def sweep(
     )
     typer.echo(f"admissible alpha: {summary.ranges}")
     typer.echo(
-        f"optimum alpha: {summary.optimum_deg:.1f} deg, peak input torque "
+        f"optimum alpha: {summary.optimum_deg:.2f} deg, peak input torque "
         f"{summary.optimum_torque:.6g} N m"
         + (f" (paper: {paper_alpha:.0f} deg)" if paper_alpha is not None else "")
     )
     typer.echo(
-        f"worst admissible alpha: {summary.worst_deg:.1f} deg, peak input torque "
+        f"worst admissible alpha: {summary.worst_deg:.2f} deg, peak input torque "
         f"{summary.worst_torque:.6g} N m"
     )
     typer.echo(
