@@ -162,6 +162,15 @@ class Study:
         return float(np.max(np.abs(input_torque(m, mo))))
 
 
+def _lambdify(args: Any, expr: sp.Expr) -> Callable[..., Any]:
+    """A numpy function of `expr`: the NumPy printer with `numpy` as its only name (the
+    string "numpy" would run `from numpy import *`, importing numpy's test, f2py, random
+    and polynomial packages: a fifth of a fresh Assur compile's work)."""
+    from sympy.printing.numpy import NumPyPrinter
+
+    return sp.lambdify(args, expr, modules=[{"numpy": np}], printer=NumPyPrinter())
+
+
 def build_study(
     mech: Mechanism, cfg: AssurGroupConfig, requests: tuple[CounterweightRequest, ...]
 ) -> Study:
@@ -179,7 +188,7 @@ def build_study(
     for r in requests:
         wx, wy = fs.unknowns[r.body]
         expr = (fs.sol[wx] + sp.I * fs.sol[wy]).xreplace(_floats(fixed))
-        raw[r.body] = sp.lambdify((sx, sy_, *cw_syms), expr, "numpy")
+        raw[r.body] = _lambdify((sx, sy_, *cw_syms), expr)
     order = [r.body for r in requests]
     order = solve_order(
         {
@@ -220,7 +229,7 @@ def build_study(
         free = sorted(expr.free_symbols, key=lambda s: s.name)
         dyn = [s for s in free if s.name in cw_mass_names]
         consts = {s: float(mm.symbols[s.name].value or 0.0) for s in free if s not in dyn}
-        f = sp.lambdify(dyn, expr.xreplace(_floats(consts)), "numpy")
+        f = _lambdify(dyn, expr.xreplace(_floats(consts)))
 
         def k_of(
             alpha: np.ndarray, masses: dict[str, np.ndarray], f: Any = f, dyn: list[sp.Symbol] = dyn
