@@ -104,7 +104,9 @@ def test_an_unusable_cache_directory_does_not_fail_the_compile(tmp_path: Path) -
     blocker.write_text("a file where the cache directory would go", encoding="utf-8")
     proc = _compile(tmp_path / "a", blocker / "cache")
     assert proc.returncode == 0, proc.stderr
-    assert len(_files(tmp_path / "a")) == 5
+    assert {"original.sdf", "balanced.sdf", "plant.py", "derivation.tex", "design.json"} <= set(
+        _files(tmp_path / "a")
+    )
 
 
 def test_concurrent_compiles_share_one_valid_entry(tmp_path: Path) -> None:

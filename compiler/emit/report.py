@@ -9,10 +9,7 @@ nor care whether the result is the pipeline's own dataclass or a test's stand-in
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
-from importlib import metadata
-from pathlib import Path
 from typing import Protocol
 
 import numpy as np
@@ -21,11 +18,12 @@ from numpy.typing import NDArray
 from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import inertial, solve
+from compiler.kinematics import drive, inertial, solve
 
 R = NDArray[np.float64]
 
-TOOL = "balance-compiler"
+from compiler.version import TOOL as TOOL  # noqa: E402
+from compiler.version import tool_version as tool_version  # noqa: E402
 
 # A balanced figure below this fraction of the original's peak is round-off of the kinematic
 # model (double precision, a handful of terms of size |f|: ~1e-15 relative), not a residual
@@ -90,13 +88,18 @@ class ShakingSweep:
 def one_turn(
     original: Mechanism, balanced: Mechanism, samples: int, endpoint: bool
 ) -> ShakingSweep:
-    """`samples` input angles over one turn from angle0, in the direction of the input speed;
+    """`samples` input angles over one turn from angle0, in the direction of the input speed
+    (several inputs: over their period, `turn` its phase 0..2 pi);
     `endpoint=True` closes the curve (plots), False samples the period uniformly (RMS)."""
     if samples < 2:
         raise ValueError("a sweep needs at least two samples")
     turn = np.linspace(0.0, 2.0 * math.pi, samples, endpoint=endpoint)
-    direction = -1.0 if original.input.speed < 0 else 1.0
-    theta = original.input.angle0 + direction * turn
+    if len(original.inputs) == 1:
+        direction = -1.0 if original.input.speed < 0 else 1.0
+        theta = original.input.angle0 + direction * turn
+    else:  # several inputs: `turn` is the phase of their common period
+        t = turn / (2.0 * math.pi) * drive.period(original).duration
+        theta = drive.times_to_inputs(original, t)
     io = inertial(original, solve(original, theta))
     ib = inertial(balanced, solve(balanced, theta))
     return ShakingSweep(
@@ -122,16 +125,3 @@ def figures(values: R) -> Figures:
 def at_roundoff(value: float, reference: float) -> bool:
     """True when `value` is round-off relative to `reference` (see ROUNDOFF_RELATIVE)."""
     return abs(value) <= ROUNDOFF_RELATIVE * abs(reference)
-
-
-def tool_version() -> str:
-    """The installed distribution's version; from the source tree (PYTHONPATH), the version
-    pyproject.toml declares."""
-    try:
-        return metadata.version(TOOL)
-    except metadata.PackageNotFoundError:
-        pyproject = Path(__file__).resolve().parents[2] / "pyproject.toml"
-        try:
-            return str(tomllib.loads(pyproject.read_text(encoding="utf-8"))["project"]["version"])
-        except (OSError, KeyError, tomllib.TOMLDecodeError):
-            return "unknown"

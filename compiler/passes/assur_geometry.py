@@ -14,7 +14,8 @@ import numpy as np
 from compiler.errors import DesignError
 from compiler.ir.config import AssurGroupConfig
 from compiler.ir.mechanism import GROUND, AssemblyHint, Body, Joint, Mechanism
-from compiler.kinematics import solve
+from compiler.ir.names import fresh
+from compiler.kinematics import drive, solve
 from compiler.passes.topology import decompose
 
 
@@ -107,14 +108,6 @@ def four_bar(mech: Mechanism, rocker: str) -> FourBar:
     )
 
 
-def _fresh(taken: set[str], want: str) -> str:
-    name = want
-    while name in taken:
-        name += "_"
-    taken.add(name)
-    return name
-
-
 @dataclass(frozen=True)
 class GroupNames:
     attach_point: str  # P2 (RRR) or D (RRP), on the rocker
@@ -136,17 +129,18 @@ def insert_group(
     the added links come from `inertia` (body -> kg m^2, default 0 until solved)."""
     inertia = inertia or {}
     link, other = cfg.link, cfg.other
-    jnames = {j.name for j in mech.joints}
+    # links and joints share one SDFormat namespace: the new joints avoid both
+    jnames = {j.name for j in mech.joints} | {b.name for b in mech.bodies} | {link.name, other.name}
     pnames_r = {n for n, _ in mech.body(fb.rocker).points}
     pnames_g = {n for n, _ in mech.body(GROUND).points}
     rrr = cfg.kind == "RRR"
     names = GroupNames(
-        attach_point=_fresh(pnames_r, "P2" if rrr else "D"),
+        attach_point=fresh(pnames_r, "P2" if rrr else "D"),
         middle="P2p" if rrr else "E",
-        ground_point=_fresh(pnames_g, "P3" if rrr else "G5"),
-        joint_attach=_fresh(jnames, "P2" if rrr else "D"),
-        joint_middle=_fresh(jnames, "P2p" if rrr else "E"),
-        joint_ground=_fresh(jnames, "P3" if rrr else "guide5"),
+        ground_point=fresh(pnames_g, "P3" if rrr else "G5"),
+        joint_attach=fresh(jnames, "P2" if rrr else "D"),
+        joint_middle=fresh(jnames, "P2p" if rrr else "E"),
+        joint_ground=fresh(jnames, "P3" if rrr else "guide5"),
     )
     arm = other.length if rrr else link.length  # l3' = l5 (eq. 12) or l3' = l4 (eq. 38)
     p2 = fb.p_c + arm * fb.u_cb * cmath.exp(1j * alpha)
@@ -225,7 +219,7 @@ def insert_group(
         )
     # Closure of the added loop at the initial configuration: the crossed assembly for RRR
     # (ERRATA item 5), the Scott-Russell branch (E away from C) for RRP.
-    base = solve(mech, mech.input.angle0)
+    base = solve(mech, drive.initial(mech))
     p2w = complex(base[fb.rocker].point(p2)[0][0])
     if rrr:
         p3w = fb.c_world + link.length * fb.u_base
@@ -273,7 +267,7 @@ def prepare_four_bar(mech: Mechanism, cfg: AssurGroupConfig) -> Mechanism:
         fb = four_bar(mech, cfg.attach_to)
         c = mech.body(fb.coupler)
         need = fb.r2 * (fb.l2 - fb.r2)
-        if not math.isclose(c.inertia / c.mass, need, rel_tol=1e-9, abs_tol=1e-15):
+        if not math.isclose(c.inertia / c.mass, need, rel_tol=1e-9, abs_tol=1e-15 * fb.l2**2):
             raise DesignError(
                 [
                     mech.diagnostic(

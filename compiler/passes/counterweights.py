@@ -54,7 +54,7 @@ from compiler.symbolic.planar import build_model as _model
 from compiler.symbolic.planar import orientation_symbol as _orientation_symbol
 from compiler.symbolic.subs import floats as _floats
 
-ZERO_TOL = 1e-12  # |w| below this (kg m) needs no counterweight
+ZERO_TOL = 1e-12  # |w| below this times moment_scale (kg m) needs no counterweight
 
 
 def _c(p: tuple[float, float]) -> complex:
@@ -293,9 +293,12 @@ def solve_force(
         values[cw_mass[bn]] = masses_now[bn]
     # The remaining coefficients must vanish identically once the solution is substituted
     # (a check of the linear algebra, exact in sympy).
+    # Their round-off is relative to the mass moments in them (scale invariance): a mass
+    # moment is at most the total mass times the largest distance in the mechanism.
+    scale = moment_scale(mech, masses_now, numeric)
     for c, (_, desc) in zip(coeffs, model.independent, strict=True):
         left = complex(c.xreplace(sol).xreplace(_floats(values)))
-        if abs(left) > 1e-9:
+        if abs(left) > 1e-9 * scale:
             raise DesignError(
                 [
                     mech.diagnostic(
@@ -318,7 +321,9 @@ def _require_reachable(
     """DesignError unless a counterweight at the requested radius from the frame origin
     can have the mass moment `v` about the body's pivot `point` (at `pivot`)."""
     assert r.radius is not None
-    if abs(v) < ZERO_TOL or math.isfinite(float(mass_for_radius(v, pivot, r.radius))):
+    if abs(v) < ZERO_TOL * moment_scale(mech) or math.isfinite(
+        float(mass_for_radius(v, pivot, r.radius))
+    ):
         return
     least = least_radius(v, pivot)
     raise DesignError(
@@ -333,6 +338,24 @@ def _require_reachable(
             )
         ]
     )
+
+
+def moment_scale(
+    mech: Mechanism,
+    masses: dict[str, float] | None = None,
+    moments: dict[str, complex] | None = None,
+) -> float:
+    """Total mass (with the counterweights `masses`, mass moments `moments`) times the largest
+    distance of a point, centre of mass or counterweight from its body's origin: a bound on
+    the size of any mass moment of the mechanism (kg m), the scale its round-off is relative
+    to (a design scaled in mass or length is judged the same)."""
+    masses, moments = masses or {}, moments or {}
+    total = sum(b.mass for b in mech.bodies) + sum(masses.values())
+    reach = max(
+        [abs(complex(*p)) for b in mech.bodies for _, p in (*b.points, ("com", b.com))]
+        + [abs(moments[bn]) / m for bn, m in masses.items() if m > 0 and bn in moments]
+    )
+    return total * reach if total * reach > 0 else 1.0
 
 
 def _require_finite(mech: Mechanism, r: CounterweightRequest, mag: float, derived: float) -> None:
@@ -367,10 +390,11 @@ def synthesize(
     big_m, r_g = sy.info["M"].symbol, sy.info["r_G"].symbol
     counterweights: list[Counterweight] = []
     results: list[DesignValue] = []
+    negligible = ZERO_TOL * moment_scale(mech)
     for r in requests:
         w = numeric[r.body]
         mag = abs(w)
-        if mag < ZERO_TOL:
+        if mag < negligible:
             results.append(
                 DesignValue(
                     f"counterweight.{r.body}.mass", 0.0, "kg", f"{r.body} needs no counterweight"

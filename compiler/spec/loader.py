@@ -38,6 +38,7 @@ from compiler.ir.config import (
     VerifyConfig,
 )
 from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint, Mechanism
+from compiler.ir.names import model_name_problems
 from compiler.spec.model import (
     IDENTIFIER_PATTERN,
     REFERENCE_PATTERN,
@@ -256,7 +257,10 @@ def _parse(text: str, file: str) -> tuple[Any, _Walker]:
         raise SpecError([Diagnostic(file, 1, 1, "", "empty spec: expected a mapping")])
     w = _Walker(file)
     w.smap[""] = (root.start_mark.line + 1, root.start_mark.column + 1)
-    return w.value(root, "", 0), w
+    data = w.value(root, "", 0)
+    if w.too_big:  # one error: what was cut off would only add follow-ups
+        raise SpecError([d for d in w.diags if "document too large" in d.message])
+    return data, w
 
 
 # ---- stage 2: schema ---------------------------------------------------------------------
@@ -405,20 +409,24 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
                     f"{base}.left_of",
                     f"must name two different joints, got {show(hint.left_of[0])} twice",
                 )
-    inp = mech.input
-    driver = joints.get(inp.joint)
-    if driver is None:
-        err("mechanism.input.joint", f"unknown joint {show(inp.joint)} (joints: {_names(joints)})")
-    else:
+    seen: dict[str, str] = {}
+    for fld, inp in mech.drives:
+        driver = joints.get(inp.joint)
+        if driver is None:
+            err(f"{fld}.joint", f"unknown joint {show(inp.joint)} (joints: {_names(joints)})")
+            continue
+        if inp.joint in seen:
+            err(f"{fld}.joint", f"joint {inp.joint} is already driven by {seen[inp.joint]}")
+        seen[inp.joint] = fld
         ends = [r.partition(".")[0] for r in driver.connects]
         if driver.type != "revolute":
             err(
-                "mechanism.input.joint",
+                f"{fld}.joint",
                 f"the input joint must be revolute, {inp.joint} is {driver.type}",
             )
         elif GROUND not in ends:
             err(
-                "mechanism.input.joint",
+                f"{fld}.joint",
                 f"the input joint must connect ground, "
                 f"{inp.joint} connects {ends[0]} and {ends[1]}",
             )
@@ -441,6 +449,26 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
             if name == GROUND or name in bodies or name in added:
                 err(fld, f"{show(name)} is already a body: the added links need new names")
             added[name] = fld
+    links = [(n, f"mechanism.bodies.{n}") for n in bodies]
+    links += [(n, fld) for n, fld in added.items() if n != GROUND and n not in bodies]
+    rails = [
+        (
+            jname,
+            f"mechanism.joints.{jname}",
+            [
+                (b, pn, f"mechanism.bodies.{b}.points.{pn}")
+                for b in {r.partition(".")[0] for r in j.connects}
+                if b in bodies
+                for pn in bodies[b].points
+            ],
+        )
+        for jname, j in joints.items()
+        if isinstance(j, PrismaticJoint)
+    ]
+    cw_bodies = [b for b in balance.counterweights if b != GROUND]
+    joint_names = [(n, f"mechanism.joints.{n}") for n in joints]
+    for fld, message in model_name_problems(links, joint_names, cw_bodies, rails):
+        err(fld, message)
     known = set(bodies) | set(added)
     for bname in balance.counterweights:
         fld = f"balance.counterweights.{bname}"
@@ -497,9 +525,11 @@ def _lower(
             joints.append(Joint(jname, "prismatic", ba, pa, bb, pb, j.axis))
         else:
             joints.append(Joint(jname, "revolute", ba, pa, bb, pb))
-    inp_joint = mech.joints[mech.input.joint]
-    ends = [r.partition(".")[0] for r in inp_joint.connects]
-    driven = ends[1] if ends[0] == GROUND else ends[0]
+    inputs = []
+    for _, inp in mech.drives:
+        ends = [r.partition(".")[0] for r in mech.joints[inp.joint].connects]
+        driven = ends[1] if ends[0] == GROUND else ends[0]
+        inputs.append(InputMotion(inp.joint, driven, inp.angle, inp.speed))
     hints = []
     for mid, h in mech.assembly.items():
         if h.left_of is not None:
@@ -510,7 +540,7 @@ def _lower(
         name=spec.name,
         bodies=tuple(bodies),
         joints=tuple(joints),
-        inputs=(InputMotion(mech.input.joint, driven, mech.input.angle, mech.input.speed),),
+        inputs=tuple(inputs),
         assembly=tuple(hints),
         source_file=file,
         source_map=smap,

@@ -52,6 +52,7 @@ SPEC_VERSION = 1
 IDENTIFIER_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*$"
 REFERENCE_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*$"
 NAME_MAX_LENGTH = 64
+DESCRIPTION_MAX_LENGTH = 200_000  # characters of free text
 # Every number of a spec, in SI units, is at most this in magnitude: products of a few
 # spec values (m k^2, m w^2 l, PD gains) then stay far inside the range of a float.
 MAX_MAGNITUDE = 1e9
@@ -345,7 +346,7 @@ class AssemblySpec(SpecModel):
 
 
 class InputSpec(SpecModel):
-    """The driven joint: revolute, to ground, constant speed."""
+    """A driven joint: revolute, to ground, constant speed."""
 
     joint: Name = Field(description="the driven joint: revolute, between ground and the crank")
     angle: Angle = Field(
@@ -366,7 +367,28 @@ class PlanarLinkage(SpecModel):
         default_factory=dict,
         description="for each loop, by the name of its middle joint: which closure",
     )
-    input: InputSpec = Field(description="the driven joint and its motion")
+    input: Annotated[InputSpec | None, NotNull()] = Field(
+        default=None, description="the driven joint and its motion (or give inputs)"
+    )
+    inputs: Annotated[list[InputSpec] | None, NotNull(), Field(min_length=1)] = Field(
+        default=None,
+        description="several driven joints, one per degree of freedom (or give input)",
+    )
+
+    model_config = ConfigDict(json_schema_extra=_one_of_schema("input", "inputs"))
+
+    @model_validator(mode="after")
+    def _one_input_form(self) -> PlanarLinkage:
+        _exactly_one(self, "input", "inputs")
+        return self
+
+    @property
+    def drives(self) -> list[tuple[str, InputSpec]]:
+        """(field, input) of every driven joint, in order."""
+        if self.inputs is not None:
+            return [(f"mechanism.inputs.{k}", i) for k, i in enumerate(self.inputs)]
+        assert self.input is not None
+        return [("mechanism.input", self.input)]
 
 
 # One member today; later `PlanarLinkage | PlanarParallel | SerialArm`.
@@ -636,7 +658,11 @@ class SpecV1(SpecModel):
 
     spec_version: Annotated[int, SpecVersion()] = Field(description="the format version: 1")
     name: Name = Field(description="design name: an ASCII identifier, names the outputs")
-    description: str = Field(default="", description="free text, echoed in the report")
+    description: str = Field(
+        default="",
+        max_length=DESCRIPTION_MAX_LENGTH,
+        description="free text, echoed in the report (the derivation wraps it into lines)",
+    )
     mechanism: MechanismSpec = Field(description="the mechanism to balance")
     balance: BalanceSpec = Field(description="how to balance it")
     verify: VerifySpec = Field(

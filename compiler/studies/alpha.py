@@ -18,10 +18,10 @@ import sympy as sp
 from compiler.ir.config import AddedLink, AssurGroupConfig, CounterweightRequest
 from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.ir.study import AlphaStudy
-from compiler.kinematics import AssemblyFailure, input_torque, solve
+from compiler.kinematics import AssemblyFailure, drive, input_torque, solve
 from compiler.passes.assur_geometry import FourBar, GroupNames, _c, four_bar, insert_group
 from compiler.passes.counterweight_mass import solve_masses, solve_order
-from compiler.passes.counterweights import solve_force
+from compiler.passes.counterweights import moment_scale, solve_force
 from compiler.symbolic.assur_moment import moment_model
 from compiler.symbolic.subs import floats as _floats
 
@@ -38,7 +38,7 @@ def _band(fb: FourBar, cfg: AssurGroupConfig, mech: Mechanism) -> tuple[tuple[fl
     """Alpha intervals (rad, in [0, 2 pi)) where the added group stays at least the
     spec's singularity margin away from its change point over the motion: RRR: C, P2, P3
     collinear; RRP: C-D perpendicular to the guide."""
-    th = mech.input.angle0 + np.linspace(0, 2 * np.pi, 3600, endpoint=False)
+    th = drive.cycle(mech, 3600)
     mo = solve(mech, th)
     phi = np.unwrap(mo[fb.rocker].angle) + cmath.phase(fb.u_cb)  # world angle of C->B
     lo, hi = float(phi.min()), float(phi.max())
@@ -129,7 +129,7 @@ class Study:
         cws = []
         for r in self.requests:
             wv = complex(moments[r.body][0])
-            if abs(wv) < 1e-12:
+            if abs(wv) <= 1e-12 * moment_scale(self.mech):  # relative: scale invariance
                 continue
             radius = abs(wv) / ms[r.body]
             d = wv / abs(wv)
@@ -147,7 +147,7 @@ class Study:
 
     def peak_torque(self, alpha: float, samples: int) -> float:
         m = self.design(alpha)
-        th = m.input.angle0 + np.linspace(0, 2 * np.pi, samples, endpoint=False)
+        th = drive.cycle(m, samples)
         try:
             mo = solve(m, th)
         except AssemblyFailure:

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
+from compiler.errors import DesignError
 from compiler.ir.derivation import Equation, SymbolInfo
 from compiler.ir.mechanism import GROUND, Mechanism
 from compiler.ir.texnames import latex_symbol
@@ -135,7 +136,8 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
             world(known, j.point_on(known)) - body_point(sy, mech, body, j.point_on(body)) * e
         )
 
-    pivot(mech.input.body, mech.input.joint)
+    for im in mech.inputs:
+        pivot(im.body, im.joint)
     for d in mech.dyads:
         jl, jm, jo = mech.joint(d.joint_link), mech.joint(d.middle), mech.joint(d.joint_other)
         if d.kind == "RRR":
@@ -179,6 +181,18 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
             pivots[drop] = jd.point_on(drop)
             origin[drop] = (
                 outer_world - body_point(sy, mech, drop, jd.point_on(drop)) * orient[drop]
+            )
+        elif d.kind == "RPR":
+            raise DesignError(
+                [
+                    mech.diagnostic(
+                        f"mechanism.joints.{d.middle}",
+                        f"the RPR group closed at the prismatic joint {d.middle} (bodies "
+                        f"{d.link}, {d.other}) is solved by the kinematics, but the "
+                        "balancing model (complex form) has no RPR group yet: the "
+                        "counterweight and Assur strategies take RRR and RRP groups only",
+                    )
+                ]
             )
         else:  # RRP: slider on a ground guide, link pinned to a known body
             u_s = guide_direction(sy, jo.name, jo.axis_angle)

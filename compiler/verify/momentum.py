@@ -1,11 +1,13 @@
-"""Exact check: shaking force and moment of an emitted SDFormat model, from Drake.
+"""The compiler's states on an emitted SDFormat model: shaking force and moment, from Drake.
 
-The model is loaded into a MultibodyPlant and set, for each sampled crank position, to the
-joint positions and velocities the kinematics engine solves (the tree coordinates of
-`compiler.emit.sdf.joint_states`). The shaking force and moment are the time derivative of
-the total momentum `CalcSpatialMomentumInWorldAboutPoint(context, origin)`; the plant is
-converted with `ToAutoDiffXd()` and seeded with (qdot, vdot), so the derivative along the
-motion comes out directly and exactly (to round-off), without any differencing.
+`balance verify` closes every joint state from the file itself (compiler.verify.closure,
+compiler.verify.file_check); this module is the other direction, kept for the tests and
+the benchmarks: the model is loaded into a MultibodyPlant and set, for each sampled crank
+position, to the joint positions and velocities the kinematics engine solves (the tree
+coordinates of `compiler.passes.structure.joint_states`). The shaking force and moment are
+the time derivative of the total momentum `CalcSpatialMomentumInWorldAboutPoint(context,
+origin)`; the plant is converted with `ToAutoDiffXd()` and seeded with (qdot, vdot), so the
+derivative along the motion comes out directly and exactly (to round-off).
 
 The input torque comes from Drake too: the inverse dynamics of the spanning tree
 (`CalcInverseDynamics`, M(q) vdot + C(q, v) v, no gravity or external force) at the same
@@ -24,7 +26,6 @@ pydrake is imported lazily: importing this module costs nothing until a check ru
 from __future__ import annotations
 
 import importlib
-import math
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -32,9 +33,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from compiler.emit.sdf import joint_states, render_sdf
+from compiler.emit.sdf import render_sdf
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import Motion, inertial, solve
+from compiler.kinematics import Motion, drive, inertial, solve
+from compiler.passes.structure import joint_states
+from compiler.verify.file_check import load_plant
 
 R = NDArray[np.float64]
 
@@ -99,23 +102,8 @@ class MomentumCheck:
         }
 
 
-def load_plant(sdf_text: str, time_step: float = 0.0) -> tuple[Any, Any]:
-    """A finalised MultibodyPlant (no SceneGraph) of `sdf_text` under strict parsing, and
-    its model instance. A continuous plant is enough for kinematics and momentum: Drake
-    refuses ball constraints only when it computes dynamics."""
-    from pydrake.multibody.parsing import Parser
-    from pydrake.multibody.plant import MultibodyPlant
-
-    plant = MultibodyPlant(time_step)
-    parser = Parser(plant)
-    parser.SetStrictParsing()
-    (instance,) = parser.AddModelsFromString(sdf_text, "sdf")
-    plant.Finalize()
-    return plant, instance
-
-
 def crank_samples(mech: Mechanism, samples: int) -> R:
-    return mech.input.angle0 + np.linspace(0.0, 2.0 * math.pi, samples, endpoint=False)
+    return drive.cycle(mech, samples)
 
 
 def check_momentum(
@@ -164,7 +152,10 @@ def check_momentum(
             darr[k] = grad[:, 0] if grad.shape[1] else 0.0
 
     pose_diff, loop_gap = _geometry_residuals(plant, instance, mech, motion, q, ctx)
-    torque = _input_torque(plant, ctx, q, v, vdot, float(mech.input.speed))
+    if len(mech.inputs) == 1:
+        torque = _input_torque(plant, ctx, q, v, vdot, float(mech.input.speed))
+    else:
+        torque = _input_torques(plant, ctx, q, v, vdot, _partials(mech, plant, instance, theta))
 
     ref = inertial(mech, motion)
     lin_scale, ang_scale = gross_momentum(mech, motion)
@@ -205,6 +196,39 @@ def _input_torque(plant: Any, ctx: Any, q: R, v: R, vdot: R, speed: float) -> R:
         plant.SetVelocities(ctx, v[k])
         tau = plant.CalcInverseDynamics(ctx, vdot[k], no_forces)
         out[k] = float(np.dot(v[k], tau)) / speed
+    return out
+
+
+def _partials(mech: Mechanism, plant: Any, instance: Any, theta: R) -> list[R]:
+    """Tree velocities with input k at unit speed and the others still, per input: the
+    columns of the map from input speeds to tree velocities (the velocity is linear in
+    them), from the kinematics engine."""
+    out = []
+    m = len(mech.inputs)
+    for k in range(m):
+        unit = np.zeros(m)
+        unit[k] = 1.0
+        states = joint_states(mech, solve(mech, theta, omega=unit))
+        nk = np.zeros((theta.shape[0], plant.num_velocities()))
+        for name, st in states.items():
+            nk[:, plant.GetJointByName(name, instance).velocity_start()] = st.v
+        out.append(nk)
+    return out
+
+
+def _input_torques(plant: Any, ctx: Any, q: R, v: R, vdot: R, partials: list[R]) -> R:
+    """N_k . tau_ID per sample and input, shape (n, m): virtual power with the partial
+    velocities N_k (several inputs; the module docstring's N = v / speed for one)."""
+    from pydrake.multibody.tree import MultibodyForces
+
+    no_forces = MultibodyForces(plant)
+    out = np.zeros((q.shape[0], len(partials)))
+    for k in range(q.shape[0]):
+        plant.SetPositions(ctx, q[k])
+        plant.SetVelocities(ctx, v[k])
+        tau = plant.CalcInverseDynamics(ctx, vdot[k], no_forces)
+        for i, nk in enumerate(partials):
+            out[k, i] = float(np.dot(nk[k], tau))
     return out
 
 
