@@ -19,7 +19,7 @@ from compiler.kinematics import drive, solve
 from compiler.passes.topology import decompose
 
 
-def _c(p: tuple[float, float]) -> complex:
+def as_complex(p: tuple[float, float]) -> complex:
     return complex(p[0], p[1])
 
 
@@ -69,10 +69,10 @@ def four_bar(mech: Mechanism, rocker: str) -> FourBar:
     coupler = mech.body(d.link)
     rk = mech.body(rocker)
     ground = mech.body(GROUND)
-    a = _c(coupler.point(mech.joint(d.joint_link).point_on(d.link)))
-    b = _c(coupler.point(mech.joint(d.middle).point_on(d.link)))
+    a = as_complex(coupler.point(mech.joint(d.joint_link).point_on(d.link)))
+    b = as_complex(coupler.point(mech.joint(d.middle).point_on(d.link)))
     l2 = abs(b - a)
-    r2_vec = (_c(coupler.com) - a) * (b - a).conjugate() / l2
+    r2_vec = (as_complex(coupler.com) - a) * (b - a).conjugate() / l2
     if abs(r2_vec.imag) > 1e-12 * l2:
         raise DesignError(
             [
@@ -83,11 +83,11 @@ def four_bar(mech: Mechanism, rocker: str) -> FourBar:
                 )
             ]
         )
-    p_c = _c(rk.point(jo.point_on(rocker)))
-    p_b = _c(rk.point(mech.joint(d.middle).point_on(rocker)))
+    p_c = as_complex(rk.point(jo.point_on(rocker)))
+    p_b = as_complex(rk.point(mech.joint(d.middle).point_on(rocker)))
     inp = mech.joint(mech.input.joint)
-    o = _c(ground.point(inp.point_on(GROUND)))
-    c = _c(ground.point(jo.point_on(GROUND)))
+    o = as_complex(ground.point(inp.point_on(GROUND)))
+    c = as_complex(ground.point(jo.point_on(GROUND)))
     if abs(c - o) == 0:
         raise DesignError([mech.diagnostic("mechanism.bodies.ground", "O and C coincide")])
     return FourBar(

@@ -16,7 +16,7 @@ from compiler.ir.derivation import (
     PaperComparison,
 )
 from compiler.ir.mechanism import Mechanism
-from compiler.passes.assur_geometry import FourBar, _c
+from compiler.passes.assur_geometry import FourBar, as_complex
 from compiler.symbolic.assur_moment import MomentModel
 from compiler.symbolic.subs import floats as _floats
 
@@ -53,13 +53,13 @@ def assur_comparisons(
     values. A disagreement names the ERRATA item that explains it."""
     crank, coupler, rocker = six.body(fb.crank), six.body(fb.coupler), six.body(fb.rocker)
     cw = {c.body: c for c in six.counterweights}
-    a_pt = _c(crank.point(six.joint(fb.joint_a).point_on(fb.crank)))
-    o_pt = _c(crank.point(six.joint(fb.joint_o).point_on(fb.crank)))
+    a_pt = as_complex(crank.point(six.joint(fb.joint_a).point_on(fb.crank)))
+    o_pt = as_complex(crank.point(six.joint(fb.joint_o).point_on(fb.crank)))
     l1 = abs(a_pt - o_pt)
-    r1 = ((_c(crank.com) - o_pt) * (a_pt - o_pt).conjugate() / l1).real
+    r1 = ((as_complex(crank.com) - o_pt) * (a_pt - o_pt).conjugate() / l1).real
     m1, m2, m3 = crank.mass, coupler.mass, rocker.mass
     l2, r2, l3 = fb.l2, fb.r2, fb.l3
-    s3 = (_c(rocker.com) - fb.p_c) * fb.u_cb.conjugate()
+    s3 = (as_complex(rocker.com) - fb.p_c) * fb.u_cb.conjugate()
     r3, beta = abs(s3), cmath.phase(s3) if abs(s3) > 0 else 0.0
     link, other = cfg.link, cfg.other
     m4, r4, l4, m5 = link.mass, link.com, link.length, other.mass
@@ -74,7 +74,7 @@ def assur_comparisons(
     load = m4 * (1 - r4 / l4) if rrr else m4 + m5  # printed load of link 3 at P2 / D
     if fb.rocker in cw:
         c2 = cw[fb.rocker]
-        pos = (_c(c2.position) - fb.p_c) * fb.u_cb.conjugate()
+        pos = (as_complex(c2.position) - fb.p_c) * fb.u_cb.conjugate()
         gamma = cmath.phase(pos)
         num = m3 * r3 * math.sin(beta) + load * l3p * math.sin(alpha)
         den_printed = m2 * l3 * r2 / l2 + m3 * r3 * math.cos(beta) + load * l3p * math.sin(alpha)

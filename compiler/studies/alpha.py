@@ -19,7 +19,7 @@ from compiler.ir.config import AddedLink, AssurGroupConfig, CounterweightRequest
 from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.ir.study import AlphaStudy
 from compiler.kinematics import AssemblyFailure, drive, input_torque, solve
-from compiler.passes.assur_geometry import FourBar, GroupNames, _c, four_bar, insert_group
+from compiler.passes.assur_geometry import FourBar, GroupNames, as_complex, four_bar, insert_group
 from compiler.passes.counterweight_mass import solve_masses, solve_order
 from compiler.passes.counterweights import moment_scale, solve_force
 from compiler.symbolic.assur_moment import moment_model
@@ -201,7 +201,7 @@ def build_study(
             for b in order
         }
     )
-    pivot = {r.body: _c(six.body(r.body).point(fs.model.pivot[r.body])) for r in requests}
+    pivot = {r.body: as_complex(six.body(r.body).point(fs.model.pivot[r.body])) for r in requests}
 
     def solve_cw(alpha: np.ndarray) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
         """Counterweight masses and mass moments about the frame origins at `alpha`."""

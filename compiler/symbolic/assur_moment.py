@@ -26,7 +26,7 @@ from compiler.ir.derivation import (
 )
 from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.ir.texnames import latex_symbol
-from compiler.passes.assur_geometry import FourBar, _c
+from compiler.passes.assur_geometry import FourBar, as_complex
 from compiler.passes.base import PassOrderError
 
 
@@ -92,7 +92,7 @@ def moment_model(
         "m",
     )
     l3 = _sym(st, f"l_{fb.rocker}", "l", fb.rocker, "length C-B of the rocker", fb.l3, "m")
-    s3 = abs(_c(rocker.com) - fb.p_c)
+    s3 = abs(as_complex(rocker.com) - fb.p_c)
     r3 = _sym(
         st, f"r_{fb.rocker}", "r", fb.rocker, "distance C to the rocker's centre of mass", s3, "m"
     )
