@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from compiler.ir.mechanism import Mechanism
+from compiler.kinematics.discs import disc_motion
 from compiler.kinematics.motion import C, Motion, R, vec
 
 
@@ -33,6 +34,21 @@ def _mass_items(mech: Mechanism) -> list[tuple[str, complex, float, float]]:
     return items
 
 
+def _masses(mech: Mechanism, motion: Motion) -> list[tuple[C, C, C, float, float, R, R]]:
+    """(r, v, a, mass, inertia, omega, alpha) of every mass: links, counterweights and the
+    counter-rotation discs (the disc's mass at its axle on the carrier, its inertia at the
+    disc's own angular velocity)."""
+    out = []
+    for body, p, m, inertia in _mass_items(mech):
+        bm = motion[body]
+        out.append((*bm.point(p), m, inertia, bm.omega, bm.alpha))
+    spins = disc_motion(mech, motion)
+    for d in mech.counter_rotations:
+        r, v, a = motion[d.carrier].point(vec(d.position))
+        out.append((r, v, a, d.mass, d.inertia, spins[d.name].omega, spins[d.name].alpha))
+    return out
+
+
 def inertial(mech: Mechanism, motion: Motion) -> Inertial:
     n = motion.theta.shape[0]
     f = np.zeros(n, dtype=np.complex128)
@@ -40,26 +56,23 @@ def inertial(mech: Mechanism, motion: Motion) -> Inertial:
     mom = np.zeros(n)
     ang = np.zeros(n)
     ke = np.zeros(n)
-    for body, p, m, inertia in _mass_items(mech):
-        bm = motion[body]
-        r, v, a = bm.point(p)
+    for r, v, a, m, inertia, w, al in _masses(mech, motion):
         f += m * a
         lin += m * v
-        mom += m * np.imag(np.conj(r) * a) + inertia * bm.alpha
-        ang += m * np.imag(np.conj(r) * v) + inertia * bm.omega
-        ke += 0.5 * (m * np.abs(v) ** 2 + inertia * bm.omega**2)
+        mom += m * np.imag(np.conj(r) * a) + inertia * al
+        ang += m * np.imag(np.conj(r) * v) + inertia * w
+        ke += 0.5 * (m * np.abs(v) ** 2 + inertia * w**2)
     return Inertial(f, mom, lin, ang, ke)
 
 
 def input_torque(mech: Mechanism, motion: Motion) -> R:
     """Input torque without gravity, from the power balance tau * omega_in = dT/dt
-    (the Lagrange equation (58) of the 1-dof mechanism, exact along the solved motion)."""
+    (the Lagrange equation (58) of the 1-dof mechanism, exact along the solved motion;
+    ideal gears of the discs store and lose nothing)."""
     n = motion.theta.shape[0]
     power = np.zeros(n)
-    for body, p, m, inertia in _mass_items(mech):
-        bm = motion[body]
-        _, v, a = bm.point(p)
-        power += m * np.real(np.conj(v) * a) + inertia * bm.omega * bm.alpha
+    for _, v, a, m, inertia, w, al in _masses(mech, motion):
+        power += m * np.real(np.conj(v) * a) + inertia * w * al
     return power / motion[mech.input.body].omega
 
 
@@ -73,16 +86,14 @@ def input_torques(mech: Mechanism, motion: Motion) -> R:
 
     n, m = motion.samples, len(mech.inputs)
     q = motion.theta.reshape(n, -1)
-    items = _mass_items(mech)
+    actual = _masses(mech, motion)
     out = np.zeros((n, m))
     for k in range(m):
         unit = np.zeros(m)
         unit[k] = 1.0
         partial = solve(mech, q if m > 1 else q[:, 0], omega=unit if m > 1 else 1.0)
-        for body, p, mass, inertia in items:
-            _, _, a = motion[body].point(p)
-            _, vk, _ = partial[body].point(p)
-            out[:, k] += mass * np.real(np.conj(vk) * a) + inertia * partial[body].omega * (
-                motion[body].alpha
-            )
+        for (_, _, a, mass, inertia, _, al), (_, vk, _, _, _, wk, _) in zip(
+            actual, _masses(mech, partial), strict=True
+        ):
+            out[:, k] += mass * np.real(np.conj(vk) * a) + inertia * wk * al
     return out
