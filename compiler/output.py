@@ -45,6 +45,7 @@ from compiler.errors import CompilerError, Diagnostic
 MANIFEST = ".balance-manifest.json"
 TOOL = "balance-compiler"
 _TMP = ".tmp-"  # temporary siblings: .<name>.tmp-XXXXXXXX
+_PART = MANIFEST + ".part"  # the manifest while it is written
 _LEGACY = frozenset({"original.sdf", "balanced.sdf", "plant.py", "derivation.tex", "design.json"})
 
 
@@ -282,10 +283,21 @@ def _remove_leftovers(parent: Path, name: str) -> None:
         for entry in os.scandir(parent):
             if not entry.name.startswith(prefix) or not entry.is_dir(follow_symlinks=False):
                 continue
-            p = Path(entry.path)
-            names = set(os.listdir(p))
-            if not names or _listed(p, names) is not None:
-                shutil.rmtree(p, ignore_errors=True)
+            if _stranded(Path(entry.path)):
+                shutil.rmtree(entry.path, ignore_errors=True)
+
+
+def _stranded(p: Path) -> bool:
+    """A temporary directory of the tool: empty, or holding only the manifest being
+    written, or a manifest (written first, so every later file is the tool's), or (the
+    fallback swap) the old output under `old`."""
+    names = set(os.listdir(p))
+    if names <= {_PART}:
+        return True
+    if names == {"old"} and (p / "old").is_dir() and not (p / "old").is_symlink():
+        inner = set(os.listdir(p / "old"))
+        return not inner or _listed(p / "old", inner) is not None
+    return _listed(p, names) is not None
 
 
 def write_atomically(
@@ -306,8 +318,9 @@ def write_atomically(
         except OSError as e:
             raise write_error(e, out_dir) from None
         try:
-            if manifest is not None:
-                _write_file(tmp / MANIFEST, manifest)
+            if manifest is not None:  # first, and whole: it marks the directory as the tool's
+                _write_file(tmp / _PART, manifest)
+                os.rename(tmp / _PART, tmp / MANIFEST)
             for name, text in files.items():
                 _write_file(tmp / name, text)
             os.chmod(tmp, 0o755)

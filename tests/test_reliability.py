@@ -199,6 +199,9 @@ def test_a_stranded_temporary_directory_is_removed_by_the_next_compile(tmp_path:
     stranded = tmp_path / ".out.tmp-killed"  # what a kill -9 after the swap leaves
     shutil.copytree(out, stranded)
     (tmp_path / ".out.tmp-empty").mkdir()  # ... or before the first file
+    (tmp_path / ".out.tmp-part").mkdir()  # ... or while the manifest was written
+    (tmp_path / ".out.tmp-part" / (MANIFEST + ".part")).write_text('{"to', encoding="utf-8")
+    shutil.copytree(out, tmp_path / ".out.tmp-aside" / "old")  # ... or in the fallback swap
     user = tmp_path / ".out.tmp-mine"  # not the tool's: kept
     user.mkdir()
     (user / "x").write_text("x\n", encoding="utf-8")
