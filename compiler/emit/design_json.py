@@ -4,7 +4,10 @@ Byte-deterministic: dicts are built in a fixed order and dumped without sorting 
 is the document's reading order), every float goes through `_num` (12 significant digits,
 no -0) and figures that are round-off of the kinematic model are written as bounds, so the
 file does not change between runs, hash seeds or machines. Drake's own verification
-figures are written by `balance verify`, not here; only its tolerances are echoed.
+figures are written by `balance verify`, not here; "verification" holds what it needs to
+check a compiled directory on its own (`balance verify DIR`): tolerances, the models, the
+drive of the input joints (exact doubles: the check from the file must reach the same
+ratios) and the random-state parameters.
 """
 
 from __future__ import annotations
@@ -28,13 +31,17 @@ from compiler.emit.report import (
 )
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import solve
+from compiler.kinematics import drive, solve
 
 SCHEMA_VERSION = 1
 SIGNIFICANT = 12
 # Round-off relative to the figure's own scale: digits below it are not printed (a value
 # 1e-8 of the original peak keeps 4 digits, one at 1e-3 keeps 9).
 NOISE_RELATIVE = 1e-12
+# The random-state check of `balance verify` (any-motion claims): seeded draws of input
+# positions within `spread` of the motion's range around a random sample of it, and of
+# input velocities and accelerations; at least `min_accepted` must assemble.
+RANDOM_STATES = {"seed": 20161, "draws": 64, "min_accepted": 32, "spread": 0.25}
 
 Json = dict[str, Any]
 
@@ -133,12 +140,7 @@ def _topology(original: Mechanism, mech: Mechanism, scale: float) -> Json:
     return {
         "bodies": bodies,
         "joints": joints,
-        "input": {
-            "joint": mech.input.joint,
-            "body": mech.input.body,
-            "angle0": _num(mech.input.angle0),
-            "speed": _num(mech.input.speed),
-        },
+        **_inputs(mech),
         "dyads": dyads,
         "cut_joints": list(mech.cut_joints),
         "mobility": mech.mobility,
@@ -148,8 +150,28 @@ def _topology(original: Mechanism, mech: Mechanism, scale: float) -> Json:
     }
 
 
+def _inputs(mech: Mechanism) -> dict[str, Any]:
+    """`input` of a one-input mechanism; `inputs` and the `period` checked for several."""
+    rows = [
+        {
+            "joint": im.joint,
+            "body": im.body,
+            "angle0": _num(im.angle0),
+            "speed": _num(im.speed),
+        }
+        for im in mech.inputs
+    ]
+    if len(rows) == 1:
+        return {"input": rows[0]}
+    p = drive.period(mech)
+    return {
+        "inputs": rows,
+        "period": {"duration": _num(p.duration), "periodic": p.periodic, "statement": p.statement},
+    }
+
+
 def _initial_configuration(mech: Mechanism, scale: float) -> Json:
-    motion = solve(mech, mech.input.angle0)
+    motion = solve(mech, drive.initial(mech))
     poses = []
     for b in mech.bodies:
         bm = motion[b.name]
@@ -166,7 +188,12 @@ def _initial_configuration(mech: Mechanism, scale: float) -> Json:
         p = mech.body(j.body_b).point(j.point_b)
         pos, _, _ = bm.point(complex(p[0], p[1]))
         joints.append({"joint": j.name, "position": _vec(complex(pos[0]), scale)})
-    return {"input_angle": _num(mech.input.angle0), "poses": poses, "joints": joints}
+    angles: dict[str, Any] = (
+        {"input_angle": _num(mech.input.angle0)}
+        if len(mech.inputs) == 1
+        else {"input_angles": [_num(im.angle0) for im in mech.inputs]}
+    )
+    return {**angles, "poses": poses, "joints": joints}
 
 
 def _design(derivation: Derivation, balanced: Mechanism, scale: float) -> Json:
@@ -197,13 +224,43 @@ def _design(derivation: Derivation, balanced: Mechanism, scale: float) -> Json:
         }
         for c in balanced.counterweights
     ]
-    return {
+    out: Json = {
         "strategy": derivation.strategy,
         "claims": list(derivation.claims),
         "summary": derivation.summary,
         "values": values,
         "counterweights": counterweights,
     }
+    if balanced.counter_rotations:
+        out["counter_rotations"] = [
+            {
+                "name": d.name,
+                "carrier": d.carrier,
+                "position": _vec(d.position, scale),
+                "drive_joint": d.drive_joint,
+                "drive_disc": d.drive_disc,
+                "ratio": _num(d.ratio),
+                "inertia": _num(d.inertia),
+                "mass": _num(d.mass),
+                "radius_of_gyration": _num(math.sqrt(d.inertia / d.mass)),
+            }
+            for d in balanced.counter_rotations
+        ]
+    if derivation.solutions:
+        out["solutions"] = [
+            {
+                "label": f.label,
+                "strategy": f.strategy,
+                "added_mass": _num(f.added_mass),
+                "added_inertia": _num(f.added_inertia),
+                "gear_pairs": f.gear_pairs,
+                "peak_input_torque": _num(f.peak_input_torque),
+                "peak_joint_reaction": _num(f.peak_joint_reaction),
+                "peak_reaction_joint": f.peak_reaction_joint,
+            }
+            for f in derivation.solutions
+        ]
+    return out
 
 
 def _measured(value: float, scale: float, relative_to: str) -> float | Json:
@@ -256,6 +313,44 @@ def _shaking(result: CompileResultLike) -> Json:
     }
 
 
+def _exact(value: float) -> float:
+    """A number `balance verify DIR` computes with: the double itself (json writes the
+    shortest repr that reads back to it), no -0."""
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"non-finite number {v!r} cannot be written to JSON")
+    return 0.0 if v == 0 else v
+
+
+def _drive(mech: Mechanism) -> Json:
+    """The inputs as `balance verify DIR` drives the emitted models: each input joint (its
+    name in the SDFormat) at constant speed, as the joint's own coordinate (zero at the
+    emitted configuration; the sign of the tree joint's parent -> child orientation)."""
+    from compiler.passes.structure import spanning_tree
+
+    tree = {tj.name: tj for tj in spanning_tree(mech)}
+    inputs = []
+    for im in mech.inputs:
+        tj = tree[im.joint]
+        sign = 1.0 if tj.child == im.body else -1.0
+        inputs.append(
+            {
+                "joint": im.joint,
+                "kind": tj.kind,
+                "law": "constant_speed",
+                "position0": 0.0,
+                "rate": _exact(sign * im.speed),
+                "angle0": _exact(im.angle0),
+                "speed": _exact(im.speed),
+            }
+        )
+    return {
+        # the period of all inputs (one turn of a single input): kinematics/drive.py
+        "duration": _exact(drive.period(mech).duration),
+        "inputs": inputs,
+    }
+
+
 def _verification(result: CompileResultLike) -> Json:
     v = result.spec.verify
     tol = v.tolerances
@@ -263,6 +358,9 @@ def _verification(result: CompileResultLike) -> Json:
         "cycles": v.cycles,
         "samples": v.samples,
         "tolerances": {f.name: _plain(getattr(tol, f.name)) for f in fields(tol)},
+        "models": {"original": "original.sdf", "balanced": "balanced.sdf"},
+        "drive": _drive(result.balanced),
+        "random_states": dict(RANDOM_STATES),
     }
 
 

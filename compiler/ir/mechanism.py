@@ -8,7 +8,7 @@ Conventions (used by every pass and emitter):
 - A revolute joint pins point `point_a` of `body_a` to point `point_b` of `body_b`.
 - A prismatic joint lets `point_b` of `body_b` slide along the line through `point_a` of
   `body_a` with direction `axis_angle` (in body_a's frame); body_b keeps its orientation
-  relative to body_a (body_b is the slider).
+  relative to body_a (body_b is the slider; its angle is body_a's plus `axis_angle`).
 - The mechanism is solved as an input link followed by class-two Assur groups (dyads),
   in `dyads` order; one joint of each dyad is cut to close its loop in the tree models
   (`Mechanism.cut_joints`: the middle joint unless a gear is driven by it), every other
@@ -126,15 +126,20 @@ class Joint:
 @dataclass(frozen=True)
 class InputMotion:
     """A driven joint: a revolute joint to ground turning at constant speed. A mechanism
-    has one per degree of freedom (`Mechanism.inputs`)."""
+    has one per degree of freedom (`Mechanism.inputs`).
+
+    A prismatic joint may be an input too (the actuated leg of a 3-RPR robot): then
+    `body` is its slider (body_b), `angle0` its coordinate at t = 0 (m) and `speed` in m/s.
+    Such inputs are solved from a prescribed output-body pose (kinematics/inverse.py);
+    the topology pass decomposes only from revolute inputs to ground."""
 
     joint: str
-    body: str  # the input link (the joint's non-ground body)
-    angle0: float  # input link angle at t = 0 (rad, relative to ground)
-    speed: float  # rad/s, constant
+    body: str  # the input link (the joint's non-ground body; the slider if prismatic)
+    angle0: float  # input link angle at t = 0 (rad, relative to ground), or m if prismatic
+    speed: float  # rad/s, constant (m/s if prismatic)
 
 
-DyadKind = Literal["RRR", "RRP"]
+DyadKind = Literal["RRR", "RRP", "RPR"]
 
 
 @dataclass(frozen=True)
@@ -148,6 +153,9 @@ class Dyad:
     `other`, whose prismatic joint `joint_other` guides it along a line of a known body;
     `mode` = +1 puts the middle joint ahead (along the guide direction) of the foot of the
     perpendicular from the link's outer joint, -1 behind.
+    RPR: `link` and `other` are each pinned to a known body and joined by the prismatic
+    joint `middle` (the leg of a 3-RPR robot); `mode` = +1 puts the slider's pin ahead,
+    along the guide, of the foot of the perpendicular from the guide body's pin, -1 behind.
     """
 
     kind: DyadKind
@@ -290,13 +298,19 @@ class Mechanism:
             raise IRError("inputs must be distinct joints, at least one")
         for im in self.inputs:
             inp = self.joint(im.joint)
-            if inp.kind != "revolute" or GROUND not in (inp.body_a, inp.body_b):
-                raise IRError(f"input {im.joint} must be a revolute joint to ground")
+            if inp.kind == "prismatic":
+                if inp.body_b != im.body:
+                    raise IRError(f"input {im.joint}: a prismatic input drives its body_b")
+                continue
+            if GROUND not in (inp.body_a, inp.body_b):
+                raise IRError(f"input {im.joint} must be a revolute joint to ground or prismatic")
             if inp.other(GROUND) != im.body:
                 raise IRError(f"input {im.joint}: input body mismatch")
         self._verify_counter_rotations(names, jnames)
         if not self.dyads:
             return
+        if any(self.joint(i.joint).kind != "revolute" for i in self.inputs):
+            raise IRError("dyads are solved from revolute inputs to ground only")
         # Dyads: each solved from known bodies, together covering every moving body once.
         known = {GROUND, *(i.body for i in self.inputs)}
         used = set(self.input_joints)
@@ -310,7 +324,11 @@ class Mechanism:
                 raise IRError(f"dyad {d.middle}: outer joints must attach to known bodies")
             if {jm.body_a, jm.body_b} != {d.link, d.other}:
                 raise IRError(f"dyad {d.middle}: middle joint must join its two links")
-            want = ("revolute", "revolute", "revolute" if d.kind == "RRR" else "prismatic")
+            want = {
+                "RRR": ("revolute", "revolute", "revolute"),
+                "RRP": ("revolute", "revolute", "prismatic"),
+                "RPR": ("revolute", "prismatic", "revolute"),
+            }[d.kind]
             if (jl.kind, jm.kind, jo.kind) != want:
                 raise IRError(f"dyad {d.middle}: joint kinds do not match {d.kind}")
             if d.kind == "RRP" and jo.body_b != d.other:

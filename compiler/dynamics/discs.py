@@ -1,0 +1,13 @@
+"""Counter-rotation discs along a solved motion: the kinematics engine's inertial
+quantities and input torque include them (compiler.kinematics.discs, .dynamics); the names
+here are the ones the counter-rotation passes and their tests use."""
+
+from __future__ import annotations
+
+from compiler.kinematics import inertial, input_torque
+from compiler.kinematics.discs import DiscMotion, disc_motion
+
+inertial_with_discs = inertial
+input_torque_with_discs = input_torque
+
+__all__ = ["DiscMotion", "disc_motion", "inertial_with_discs", "input_torque_with_discs"]
