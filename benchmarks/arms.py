@@ -26,8 +26,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from compiler.ir.arm import SerialArm  # noqa: E402
+from compiler.ir.arm_config import LoadedArmSpec  # noqa: E402
 from compiler.pipeline import compile_arm  # noqa: E402
-from compiler.spec.arm_config import LoadedArmSpec  # noqa: E402
 from compiler.spec.loader import load_spec  # noqa: E402
 
 ARMS = ("serial_rrr_planar", "serial_rrr_spatial", "scara_rrp")

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, cast, overload
+from typing import TYPE_CHECKING, Any, cast, overload
 
+from compiler.ir.arm_config import LoadedArmSpec
 from compiler.ir.claims import Claim
+from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.multibody import MultibodySystem
@@ -14,8 +16,6 @@ from compiler.passes.arm_state import ArmState
 from compiler.passes.assembly import AssemblyPass
 from compiler.passes.base import Pass, State
 from compiler.passes.topology import TopologyPass
-from compiler.spec.arm_config import LoadedArmSpec
-from compiler.spec.config import LoadedSpec
 
 if TYPE_CHECKING:
     from compiler.passes.arm_state import ArmPass
@@ -48,7 +48,7 @@ def strategy_passes(spec: LoadedSpec) -> tuple[Pass, ...]:
     """The synthesis passes of the spec's balancing strategy (compiler/passes/registry.py)."""
     from compiler.passes.registry import strategy
 
-    return cast(tuple[Pass, ...], strategy(spec.balance.strategy).passes())
+    return cast(tuple[Pass, ...], cast(Any, strategy(spec.balance.strategy).passes)(spec))
 
 
 def compile_arm(spec: LoadedArmSpec) -> ArmCompileResult:
@@ -57,7 +57,7 @@ def compile_arm(spec: LoadedArmSpec) -> ArmCompileResult:
 
     strat = strategy(spec.strategy)
     state = ArmState(spec=spec)
-    for p in cast(tuple["ArmPass", ...], strat.passes()):
+    for p in cast(tuple["ArmPass", ...], cast(Any, strat.passes)(spec)):
         state = p.apply(state)
     assert state.design is not None
     return ArmCompileResult(spec, state, state.design.original, state.design.balanced, strat.claims)
@@ -66,7 +66,12 @@ def compile_arm(spec: LoadedArmSpec) -> ArmCompileResult:
 def passes(spec: LoadedSpec) -> tuple[Pass, ...]:
     from compiler.passes.references import ReferencePass
 
-    return (TopologyPass(), AssemblyPass(), *strategy_passes(spec), ReferencePass())
+    return (
+        TopologyPass(),
+        AssemblyPass(),
+        *strategy_passes(spec),
+        ReferencePass(spec.balance.references),
+    )
 
 
 def run(spec: LoadedSpec, dump_after: Callable[[str, State], None] | None = None) -> State:

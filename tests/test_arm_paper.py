@@ -35,7 +35,7 @@ def derive(name: str, **gravity: object) -> ArmState:
         arm = replace(spec.arm, gravity=gravity["g"], counterweights=cws)  # type: ignore[arg-type]
         spec = replace(spec, arm=arm)
     state = ArmState(spec)
-    for p in strategy(spec.strategy).passes()[:4]:  # symbolic passes
+    for p in strategy(spec.strategy).passes(spec)[:4]:  # symbolic passes
         state = p.apply(state)  # type: ignore[arg-type]
     return state
 

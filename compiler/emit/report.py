@@ -9,23 +9,21 @@ nor care whether the result is the pipeline's own dataclass or a test's stand-in
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
-from importlib import metadata
-from pathlib import Path
 from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
+from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import drive, inertial, solve
-from compiler.spec.config import LoadedSpec
 
 R = NDArray[np.float64]
 
-TOOL = "balance-compiler"
+from compiler.version import TOOL as TOOL  # noqa: E402
+from compiler.version import tool_version as tool_version  # noqa: E402
 
 # A balanced figure below this fraction of the original's peak is round-off of the kinematic
 # model (double precision, a handful of terms of size |f|: ~1e-15 relative), not a residual
@@ -127,16 +125,3 @@ def figures(values: R) -> Figures:
 def at_roundoff(value: float, reference: float) -> bool:
     """True when `value` is round-off relative to `reference` (see ROUNDOFF_RELATIVE)."""
     return abs(value) <= ROUNDOFF_RELATIVE * abs(reference)
-
-
-def tool_version() -> str:
-    """The installed distribution's version; from the source tree (PYTHONPATH), the version
-    pyproject.toml declares."""
-    try:
-        return metadata.version(TOOL)
-    except metadata.PackageNotFoundError:
-        pyproject = Path(__file__).resolve().parents[2] / "pyproject.toml"
-        try:
-            return str(tomllib.loads(pyproject.read_text(encoding="utf-8"))["project"]["version"])
-        except (OSError, KeyError, tomllib.TOMLDecodeError):
-            return "unknown"

@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Protocol
 
+from compiler.ir.arm_config import LoadedArmSpec
 from compiler.ir.arm_design import (
     ArmDesign,
     CoupledModel,
@@ -14,7 +15,6 @@ from compiler.ir.arm_design import (
     SymbolicArm,
 )
 from compiler.passes.base import PassOrderError
-from compiler.spec.arm_config import LoadedArmSpec
 
 
 @dataclass(frozen=True)

@@ -7,10 +7,13 @@ orientation of one link of its Assur group, so that M r_G becomes a constant plu
 linear combination of independent time-varying quantities: the unit vectors e_b of the
 links pivoted to ground and the travels s_j of sliders on ground guides. The shaking force
 f = d^2(M r_G)/dt^2 vanishes for every motion when every coefficient vanishes. Each
-counterweight adds its unknown mass moment w_b = m_cw (position in its body frame) to the
-coefficient of its body's orientation: a linear system in the w_b, solved exactly. The
-designer fixes each counterweight's radius (or mass); its mass (or radius) is |w_b| / r and
-its direction arg(w_b).
+counterweight adds its unknown mass moment w_b about its body's pivot P (the body's point
+at the joint that places it), w_b = m_cw (c - p_P), to the coefficient of its body's
+orientation, and its mass m_cw, riding with P, to the bodies placed before: a linear
+system in the w_b, solved exactly. The designer fixes each counterweight's distance r
+from the body's frame origin (or its mass); the mass solves |p_P + w_b / m_cw| = r in
+closed form (passes/counterweight_mass.py; m_cw = |w_b| / r with the frame origin at P)
+and the direction is that of p_P + w_b / m_cw.
 
 For in-line four-bars this reproduces eqs. (4)-(5) and (23); for slider-cranks eqs.
 (72)-(75). Nothing here reads spec text: symbols are built from IR names (identifiers).
@@ -21,32 +24,41 @@ from __future__ import annotations
 import cmath
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 import sympy as sp
 
-from compiler.emit.escape import latex_symbol
 from compiler.errors import DesignError
+from compiler.ir.config import CounterweightRequest
 from compiler.ir.derivation import (
     Derivation,
     DesignValue,
     Equation,
-    PaperComparison,
     Step,
 )
 from compiler.ir.mechanism import Counterweight, Mechanism
+from compiler.ir.texnames import latex_symbol
 from compiler.passes.base import PassOrderError, State
-from compiler.spec.config import CounterweightRequest
+from compiler.passes.counterweight_mass import (
+    MassOrderCycle,
+    least_radius,
+    mass_for_radius,
+    solve_masses,
+    solve_order,
+)
+from compiler.references.briot_arakelian import counterweight_comparisons
 from compiler.symbolic.planar import PlanarModel as _Model
 from compiler.symbolic.planar import Symbols as _Symbols
+from compiler.symbolic.planar import body_point as _point
 from compiler.symbolic.planar import build_model as _model
 from compiler.symbolic.planar import orientation_symbol as _orientation_symbol
+from compiler.symbolic.subs import floats as _floats
 
 ZERO_TOL = 1e-12  # |w| below this times moment_scale (kg m) needs no counterweight
 
 
-def _floats(values: dict[sp.Symbol, float]) -> dict[sp.Symbol, sp.Expr]:
-    """Numeric substitution map for `xreplace` (much faster than `subs` here)."""
-    return {k: sp.Float(v) for k, v in values.items()}
+def _c(p: tuple[float, float]) -> complex:
+    return complex(p[0], p[1])
 
 
 class _Underdetermined(Exception):
@@ -135,23 +147,25 @@ def solve_force(
     unknowns: dict[str, tuple[sp.Symbol, sp.Symbol]] = {}
     cw_mass: dict[str, sp.Symbol] = {}
     for r in requests:
+        about = f"about its point {model.pivot[r.body]}"
         unknowns[r.body] = (
             sy.get(
                 f"wx_{r.body}",
                 latex_symbol("w^{x}", r.body),
-                f"x of the counterweight mass moment on {r.body} (body frame)",
+                f"x of the counterweight mass moment on {r.body} {about} (body frame)",
                 None,
                 "kg m",
             ),
             sy.get(
                 f"wy_{r.body}",
                 latex_symbol("w^{y}", r.body),
-                f"y of the counterweight mass moment on {r.body} (body frame)",
+                f"y of the counterweight mass moment on {r.body} {about} (body frame)",
                 None,
                 "kg m",
             ),
         )
-        # The counterweight's mass rides with its body's frame origin: m_cw z_b + w_b e_b.
+        # The counterweight's mass rides with its body's pivot P (a point of the bodies
+        # placed before): m_cw (z_b + p_P e_b) + w_b e_b, w_b its mass moment about P.
         cw_mass[r.body] = sy.get(
             f"mcw_{r.body}",
             latex_symbol("m^{cw}", r.body),
@@ -175,7 +189,8 @@ def solve_force(
         terms.append(m * (model.origin[b.name] + com * model.orient[b.name]))
         if b.name in unknowns:
             wx, wy = unknowns[b.name]
-            terms.append(cw_mass[b.name] * model.origin[b.name])
+            p_pivot = _point(sy, mech, b.name, model.pivot[b.name])
+            terms.append(cw_mass[b.name] * (model.origin[b.name] + p_pivot * model.orient[b.name]))
             terms.append((wx + sp.I * wy) * model.orient[b.name])
     total = sp.expand(sp.Add(*terms))
     variables = [v for v, _ in model.independent]
@@ -209,65 +224,71 @@ def solve_force(
             ]
         ) from None
     if len(solution) != 1 or any(s not in solution[0] for s in unk):
+        # Blame the independent quantities that no counterweight acts on, if any.
+        unacted = [
+            desc
+            for c, (_v, desc) in zip(coeffs, model.independent, strict=True)
+            if not (c.free_symbols & set(unk)) and c.xreplace(_floats(sy.values())) != 0
+        ]
+        why = (
+            "no counterweight acts on the " + " or the ".join(unacted) + ", whose coefficient "
+            "in the mass moment must vanish; put a counterweight on the body named there"
+            if unacted
+            else "the coefficients of "
+            + ", ".join(desc for _, desc in model.independent)
+            + " must all vanish; put a counterweight on each body listed"
+            " (or on the links that carry them)"
+        )
         raise DesignError(
             [
                 mech.diagnostic(
                     "balance.counterweights",
                     "the counterweights on "
                     + (", ".join(unknowns) or "no body")
-                    + " cannot cancel the shaking force: the coefficients of "
-                    + ", ".join(desc for _, desc in model.independent)
-                    + " must all vanish; put a counterweight on each body listed"
-                    " (or on the links that carry them)",
+                    + f" cannot cancel the shaking force: {why}",
                 )
             ]
         )
     sol = solution[0]
     values = sy.values()
-    # The solution is linear in the w_b for given counterweight masses, and the masses of
-    # radius-given counterweights are |w_b| / r_b: a fixed point. The dependence is
-    # triangular (a distal counterweight's mass loads the proximal links only), so the
-    # iteration is exact after at most one pass per counterweight; it is run to a fixed point.
+    # The w_b (about each body's pivot) depend only on the masses of counterweights on
+    # bodies placed later: solve body by body, each mass in closed form
+    # (passes/counterweight_mass.py).
     req = {r.body: r for r in requests}
-    masses_now: dict[str, float] = {}
-    for bn in unknowns:
-        given = req[bn].mass
-        masses_now[bn] = given if given is not None else 0.0
-    numeric: dict[str, complex] = {}
-    for _ in range(len(unknowns) + 2):
+    mass_of = {cw_mass[bn]: bn for bn in unknowns}
+    deps = {
+        bn: {mass_of[s] for s in (sol[wx].free_symbols | sol[wy].free_symbols) if s in mass_of}
+        for bn, (wx, wy) in unknowns.items()
+    }
+    try:
+        order = solve_order(deps)
+    except MassOrderCycle as e:
+        raise PassOrderError(f"counterweight masses depend on each other: {e}") from None
+    pivot = {bn: _c(mech.body(bn).point(model.pivot[bn])) for bn in unknowns}
+
+    def v_of(bn: str, known: dict[str, Any]) -> Any:
         subs = dict(values)
-        subs.update({cw_mass[bn]: masses_now[bn] for bn in unknowns})
-        numeric = {
-            bn: complex(
-                float(sol[wx].xreplace(_floats(subs))), float(sol[wy].xreplace(_floats(subs)))
-            )
-            for bn, (wx, wy) in unknowns.items()
-        }
-        new_masses: dict[str, float] = {}
-        for bn in unknowns:
-            given = req[bn].mass
-            new_masses[bn] = (
-                given if given is not None else abs(numeric[bn]) / float(req[bn].radius or 1.0)
-            )
-        for bn in unknowns:
-            _require_finite(mech, req[bn], abs(numeric[bn]), new_masses[bn])
-        done = all(
-            abs(new_masses[bn] - masses_now[bn]) <= 1e-15 * max(new_masses[bn], masses_now[bn])
-            for bn in unknowns
-        )
-        masses_now = new_masses
-        if done:
-            break
-    else:
-        raise DesignError(
-            [
-                mech.diagnostic(
-                    "balance.counterweights",
-                    "the counterweight masses do not converge; give masses "
-                    "instead of radii for the counterweights on the coupling links",
-                )
-            ]
-        )
+        subs.update({cw_mass[k]: float(m) for k, m in known.items()})
+        wx, wy = unknowns[bn]
+        v = complex(float(sol[wx].xreplace(_floats(subs))), float(sol[wy].xreplace(_floats(subs))))
+        if req[bn].radius is not None and pivot[bn] != 0:
+            _require_reachable(mech, req[bn], v, pivot[bn], model.pivot[bn])
+        return v
+
+    solved, moments = solve_masses(
+        order,
+        v_of,
+        pivot,
+        {bn: req[bn].radius for bn in unknowns},
+        {bn: req[bn].mass for bn in unknowns},
+    )
+    masses_now = {bn: float(solved[bn]) for bn in unknowns}
+    numeric = {bn: complex(moments[bn]) for bn in unknowns}
+    for bn in unknowns:
+        mag = abs(numeric[bn])
+        given_mass = req[bn].mass
+        derived = masses_now[bn] if given_mass is None else mag / given_mass
+        _require_finite(mech, req[bn], mag, derived)
     for bn in unknowns:
         values[cw_mass[bn]] = masses_now[bn]
     # The remaining coefficients must vanish identically once the solution is substituted
@@ -291,6 +312,31 @@ def solve_force(
 
     return ForceSolution(
         sy, model, total, variables, coeffs, unknowns, cw_mass, sol, values, numeric
+    )
+
+
+def _require_reachable(
+    mech: Mechanism, r: CounterweightRequest, v: complex, pivot: complex, point: str
+) -> None:
+    """DesignError unless a counterweight at the requested radius from the frame origin
+    can have the mass moment `v` about the body's pivot `point` (at `pivot`)."""
+    assert r.radius is not None
+    if abs(v) < ZERO_TOL * moment_scale(mech) or math.isfinite(
+        float(mass_for_radius(v, pivot, r.radius))
+    ):
+        return
+    least = least_radius(v, pivot)
+    raise DesignError(
+        [
+            mech.diagnostic(
+                f"balance.counterweights.{r.body}.radius",
+                f"the counterweight on {r.body} needs a mass moment of {abs(v):.6g} kg m about "
+                f"{point}, which lies {abs(pivot):.6g} m from the frame origin of {r.body}: no "
+                f"counterweight at {r.radius:.6g} m from the frame origin has it (the line from "
+                f"{point} along it keeps {least:.6g} m away); give a radius above {least:.6g} m, "
+                "or its mass",
+            )
+        ]
     )
 
 
@@ -356,7 +402,7 @@ def synthesize(
             )
             continue
         if r.radius is not None:
-            radius, mass = r.radius, mag / r.radius
+            radius, mass = r.radius, fs.values[fs.cw_mass[r.body]]
         else:
             assert r.mass is not None
             mass, radius = r.mass, mag / r.mass
@@ -448,7 +494,7 @@ def synthesize(
             tuple(Equation(s, sp.factor_terms(sp.together(sol[s]))) for s in unk),
         ),
     )
-    comparisons = _paper_comparisons(mech, requests, numeric)
+    comparisons = counterweight_comparisons(mech, requests, numeric)
     deriv = Derivation(
         strategy="counterweights",
         summary="Complete shaking-force balancing by counterweights (method of linearly "
@@ -471,87 +517,9 @@ def _eliminated(mech: Mechanism, model: _Model) -> list[str]:
     ]
 
 
-def _inline(mech: Mechanism) -> bool:
-    """All centres of mass and points on the body x-axes (the papers' in-line links)."""
-    return all(b.com[1] == 0 and all(p[1] == 0 for _, p in b.points) for b in mech.moving_bodies)
-
-
-def _paper_comparisons(
-    mech: Mechanism, requests: tuple[CounterweightRequest, ...], w: dict[str, complex]
-) -> tuple[PaperComparison, ...]:
-    """Evaluate the printed formulas on this mechanism where they apply (in-line four-bar
-    and slider-crank with the standard frames) and compare with the derived values."""
-    out: list[PaperComparison] = []
-    if not _inline(mech) or len(mech.dyads) != 1 or len(mech.inputs) != 1:
-        return ()
-    d = mech.dyads[0]
-    crank = mech.body(mech.input.body)
-    l1 = (
-        abs(crank.point(mech.joint(d.joint_link).point_on(crank.name))[0])
-        if mech.joint(d.joint_link).other(d.link) == crank.name
-        else None
-    )
-    if l1 is None:
-        return ()
-    link = mech.body(d.link)
-    l2 = abs(link.point(mech.joint(d.middle).point_on(d.link))[0])
-    r2 = link.com[0]
-    m1, m2 = crank.mass, link.mass
-    r1 = crank.com[0]
-    rq = {r.body: r for r in requests}
-    if d.kind == "RRR" and crank.name in rq and rq[crank.name].radius is not None:
-        rcw1 = -float(rq[crank.name].radius or 0.0)
-        printed = -(l1 / rcw1) * (m1 * r1 / l1 + m2 * (l2 - r2) / l2)
-        derived = abs(w[crank.name]) / -rcw1
-        out.append(
-            PaperComparison(
-                "eq. (23)",
-                f"m_cw1 = -(l1/r_cw1)(m1 r1/l1 + m2 (l2 - r2)/l2) = {printed:.6g} kg",
-                f"m_cw1 = {derived:.6g} kg",
-                math.isclose(printed, derived, rel_tol=1e-9),
-            )
-        )
-        rocker = mech.body(d.other)
-        l3 = abs(rocker.point(mech.joint(d.middle).point_on(d.other))[0])
-        if rocker.name in rq and rq[rocker.name].radius is not None:
-            rcw3 = float(rq[rocker.name].radius or 0.0)
-            printed3 = (m2 * r2 * l3 / l2 + rocker.mass * rocker.com[0]) / rcw3
-            derived3 = abs(w[rocker.name]) / rcw3
-            out.append(
-                PaperComparison(
-                    "eqs. (4)-(5)",
-                    f"m3 r3 = m2 r2 l3/l2 with the counterweight in m3 r3: "
-                    f"m_cw3 = {printed3:.6g} kg",
-                    f"m_cw3 = {derived3:.6g} kg",
-                    math.isclose(printed3, derived3, rel_tol=1e-9),
-                )
-            )
-    if d.kind == "RRP" and crank.name in rq and d.link in rq:
-        slider = mech.body(d.other)
-        rq2, rq1 = rq[d.link], rq[crank.name]
-        if rq2.radius is not None and rq1.radius is not None:
-            rcw2 = -rq2.radius / l2
-            mcw2 = -(m2 * r2 / l2 + slider.mass) / rcw2
-            rcw1 = -rq1.radius / l1
-            mcw1 = -(m1 * r1 / l1 + m2 + mcw2 + slider.mass) / rcw1
-            for ref, printed, body, name in (
-                ("eq. (75), m_cw2", mcw2, d.link, "m_cw2"),
-                ("eq. (75), m_cw1", mcw1, crank.name, "m_cw1"),
-            ):
-                derived = abs(w[body]) / float(rq[body].radius or 1.0)
-                out.append(
-                    PaperComparison(
-                        ref,
-                        f"{name} = {printed:.6g} kg",
-                        f"{name} = {derived:.6g} kg",
-                        math.isclose(printed, derived, rel_tol=1e-9),
-                    )
-                )
-    return tuple(out)
-
-
 @dataclass(frozen=True)
 class CounterweightBalancing:
+    counterweights: tuple[CounterweightRequest, ...]
     name: str = "counterweights"
 
     def apply(self, state: State) -> State:
@@ -559,120 +527,7 @@ class CounterweightBalancing:
             raise PassOrderError("counterweight balancing needs the topology and assembly passes")
         if state.derivation is not None:
             raise PassOrderError("the mechanism is already balanced")
-        balanced, deriv = synthesize(state.mechanism, state.spec.balance.counterweights)
+        balanced, deriv = synthesize(state.mechanism, self.counterweights)
         # An earlier pass (an added Assur group) may already have kept the original.
         original = state.original or state.mechanism
         return replace(state, mechanism=balanced, original=original, derivation=deriv)
-
-
-def evaluate(mech: Mechanism) -> Derivation:
-    """The mass-moment analysis of a design whose counterweights are given: the
-    coefficient of each independent quantity, evaluated. All zero = force-balanced."""
-    sy = _Symbols()
-    model = _model(mech, sy)
-    masses = _mass_symbols(mech, sy)
-    terms = []
-    for b in mech.moving_bodies:
-        m, com = masses[b.name]
-        terms.append(m * (model.origin[b.name] + com * model.orient[b.name]))
-        for c in b.counterweights:
-            mc = sy.get(
-                f"mcw_{b.name}",
-                latex_symbol("m^{cw}", b.name),
-                f"mass of the counterweight on {b.name}",
-                c.mass,
-                "kg",
-            )
-            pos = sy.planar(
-                c.position,
-                f"cw_{b.name}",
-                (latex_symbol("x^{cw}", b.name), latex_symbol("y^{cw}", b.name)),
-                f"the counterweight on {b.name}",
-            )
-            terms.append(mc * (model.origin[b.name] + pos * model.orient[b.name]))
-    total = sp.expand(sp.Add(*terms))
-    variables = [v for v, _ in model.independent]
-    coeffs = [sp.expand(sp.diff(total, v)) for v in variables]
-    values = _floats(sy.values())
-    results = []
-    for (v, desc), c in zip(model.independent, coeffs, strict=True):
-        k = complex(c.xreplace(values))
-        results.append(
-            DesignValue(
-                f"unbalance.{v}", abs(k), "kg m", f"|coefficient| of the {desc} in the mass moment"
-            )
-        )
-    for c in mech.counterweights:
-        results.append(
-            DesignValue(
-                f"counterweight.{c.body}.mass",
-                c.mass,
-                "kg",
-                f"mass of the counterweight on {c.body} (given)",
-            )
-        )
-    steps = (
-        Step(
-            "Body poses",
-            "Complex form of every body frame; loop closures eliminate the "
-            "orientation of one link per Assur group.",
-            tuple(model.closures),
-        ),
-        Step(
-            "Total mass moment",
-            "With the counterweights as given.",
-            (
-                Equation(
-                    sy.get("M", "M", "total mass of the moving links", None, "kg")
-                    * sy.get(
-                        "r_G",
-                        r"\mathbf{r}_{G}",
-                        "world position of the total centre of mass",
-                        None,
-                        "m",
-                        real=False,
-                    ),
-                    total,
-                ),
-            ),
-        ),
-        Step(
-            "Coefficients of the independent quantities",
-            "The design is force-balanced when every coefficient vanishes; their values "
-            "are listed in the design table.",
-            _coefficient_equations(sy, variables, coeffs),
-        ),
-    )
-    return Derivation(
-        strategy="given",
-        summary="Check of a design with given counterweights (no synthesis).",
-        symbols=tuple(sy.info[k] for k in sorted(sy.info)),
-        steps=steps,
-        results=tuple(results),
-    )
-
-
-@dataclass(frozen=True)
-class GivenCounterweights:
-    name: str = "given-counterweights"
-
-    def apply(self, state: State) -> State:
-        if not state.mechanism.dyads or not state.assembled:
-            raise PassOrderError("given counterweights need the topology and assembly passes")
-        cws = []
-        for r in state.spec.balance.counterweights:
-            assert r.position is not None and r.mass is not None
-            cws.append(
-                Counterweight(
-                    f"{r.body}__cw",
-                    r.body,
-                    r.position,
-                    r.mass,
-                    r.mass * r.radius_of_gyration**2,
-                    math.hypot(*r.position),
-                )
-            )
-        design = state.mechanism.with_counterweights(tuple(cws), f"{state.mechanism.name}_balanced")
-        return replace(
-            state, mechanism=design, original=state.mechanism, derivation=evaluate(design)
-        )

@@ -17,9 +17,11 @@ from compiler.ir.claims import (
     SHAKING_MOMENT_ANY_MOTION,
     Claim,
 )
+from compiler.ir.config import LoadedSpec
 from compiler.passes.base import Pass
 
 if TYPE_CHECKING:
+    from compiler.ir.arm_config import LoadedArmSpec
     from compiler.passes.arm_state import ArmPass
 
 
@@ -27,38 +29,48 @@ if TYPE_CHECKING:
 class Strategy:
     name: str
     claims: tuple[Claim, ...]
-    # imported lazily (sympy-heavy modules); serial-arm strategies run on the arm state
-    passes: Callable[[], tuple[Pass, ...]] | Callable[[], tuple[ArmPass, ...]]
+    # the synthesis passes, their options taken from the spec; imported lazily (sympy);
+    # serial-arm strategies run on the arm state
+    passes: (
+        Callable[[LoadedSpec], tuple[Pass, ...]] | Callable[[LoadedArmSpec], tuple[ArmPass, ...]]
+    )
     summary: str
 
 
-def _counterweights() -> tuple[Pass, ...]:
+def _counterweights(spec: LoadedSpec) -> tuple[Pass, ...]:
     from compiler.passes.counterweights import CounterweightBalancing
 
-    return (CounterweightBalancing(),)
+    return (CounterweightBalancing(spec.balance.counterweights),)
 
 
-def _given() -> tuple[Pass, ...]:
-    from compiler.passes.counterweights import GivenCounterweights
+def _given(spec: LoadedSpec) -> tuple[Pass, ...]:
+    from compiler.passes.given_counterweights import GivenCounterweights
 
-    return (GivenCounterweights(),)
+    return (GivenCounterweights(spec.balance.counterweights),)
 
 
-def _assur() -> tuple[Pass, ...]:
-    from compiler.passes.assur import AssurGroupInsertion, MomentBalancing
+def _assur(spec: LoadedSpec) -> tuple[Pass, ...]:
+    from compiler.passes.assur_group import AssurGroupInsertion
     from compiler.passes.counterweights import CounterweightBalancing
+    from compiler.passes.moment_balancing import MomentBalancing
 
-    return (AssurGroupInsertion(), CounterweightBalancing(), MomentBalancing())
+    group = spec.balance.assur
+    assert group is not None  # the loader gives every assur-* spec its group
+    return (
+        AssurGroupInsertion(group, spec.balance.counterweights, spec.verify.samples),
+        CounterweightBalancing(spec.balance.counterweights),
+        MomentBalancing(group, spec.balance.strategy),
+    )
 
 
-def _counter_rotations() -> tuple[Pass, ...]:
+def _counter_rotations(spec: LoadedSpec) -> tuple[Pass, ...]:
     from compiler.passes.comparison import SolutionComparison
     from compiler.passes.counter_rotations import CounterRotationBalancing
 
     return (CounterRotationBalancing(), SolutionComparison())
 
 
-def _decoupled() -> tuple[ArmPass, ...]:
+def _decoupled(spec: LoadedArmSpec) -> tuple[ArmPass, ...]:
     from compiler.passes.arm_model import ArmModelPass
     from compiler.passes.arm_realise import ArmRealisationPass
     from compiler.passes.decoupling import DecouplingPass

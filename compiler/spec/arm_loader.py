@@ -15,7 +15,7 @@ from typing import Any
 from compiler.errors import Diagnostic, diagnostic
 from compiler.ir import names
 from compiler.ir.arm import ArmLink, CounterweightSpec, Disc, SerialArm
-from compiler.spec.arm_config import ArmVerifyConfig, LoadedArmSpec
+from compiler.ir.arm_config import ArmVerifyConfig, LoadedArmSpec
 from compiler.spec.arm_model import ArmBeltDrive, DecoupledBalance, SerialArmSpec
 from compiler.spec.model import SpecV1
 from compiler.spec.units import show

@@ -29,9 +29,7 @@ import yaml
 from pydantic import ValidationError
 
 from compiler.errors import Diagnostic, SpecError, diagnostic
-from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint, Mechanism
-from compiler.ir.names import model_name_problems
-from compiler.spec.config import (
+from compiler.ir.config import (
     AddedLink,
     AssurGroupConfig,
     BalanceConfig,
@@ -40,6 +38,8 @@ from compiler.spec.config import (
     Tolerances,
     VerifyConfig,
 )
+from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint, Mechanism
+from compiler.ir.names import model_name_problems
 from compiler.spec.counter_rotation import check_counter_rotations, lower_counter_rotations
 from compiler.spec.model import (
     IDENTIFIER_PATTERN,
@@ -61,7 +61,7 @@ from compiler.spec.model import (
 from compiler.spec.units import show
 
 if TYPE_CHECKING:
-    from compiler.spec.arm_config import LoadedArmSpec
+    from compiler.ir.arm_config import LoadedArmSpec
 
 AnySpec = Union[LoadedSpec, "LoadedArmSpec"]
 
@@ -508,6 +508,13 @@ def _check_balance(
         fld = f"{at}.references.counterweights.{bname}"
         if bname not in balance.counterweights:
             err(fld, f"no counterweight is asked for on {show(bname)}")
+    if not isinstance(balance, AssurRRRBalance | AssurRRPBalance):
+        for key in ("alpha_optimum", "peak_torque_ratio"):
+            if getattr(balance.references, key) is not None:
+                err(
+                    f"{at}.references.{key}",
+                    "only the assur-rrr and assur-rrp strategies have a free angle alpha",
+                )
 
 
 # ---- stage 4: lowering ------------------------------------------------------------------------
@@ -593,7 +600,7 @@ def _balance_config(b: Any) -> BalanceConfig:
         strategy=b.strategy,
         counterweights=tuple(_request(body, c) for body, c in b.counterweights.items()),
         assur=_assur(b),
-        references={f"counterweight.{k}.mass": v for k, v in b.references.counterweights.items()},
+        references=_references(b.references),
         counter_rotation=lower_counter_rotations(b, _balance_config),
     )
 
@@ -602,6 +609,16 @@ def _request(body: str, c: Any) -> CounterweightRequest:
     if isinstance(c, GivenCounterweightSpec):
         return CounterweightRequest(body, None, c.mass, c.radius_of_gyration, _vec(c.position))
     return CounterweightRequest(body, c.radius, c.mass, c.radius_of_gyration)
+
+
+def _references(refs: Any) -> dict[str, float]:
+    """Published values by the name of the design value they compare with, in its unit."""
+    out = {f"counterweight.{b}.mass": v for b, v in refs.counterweights.items()}
+    if refs.alpha_optimum is not None:
+        out["alpha.optimum"] = math.degrees(refs.alpha_optimum % (2 * math.pi))
+    if refs.peak_torque_ratio is not None:
+        out["alpha.peak_torque_ratio"] = refs.peak_torque_ratio
+    return out
 
 
 def _assur(balance: Any) -> AssurGroupConfig | None:
