@@ -31,6 +31,9 @@ from tests.test_loader import mutated_specs
 
 REPO = Path(__file__).resolve().parents[1]
 SPECS = {p.stem: p.read_text(encoding="utf-8") for p in sorted((REPO / "specs").glob("*.yaml"))}
+# the redesigns verified here go through the linkage check; the serial arms' perturbed
+# specs are compiled by the tests above and verified in tests/test_arms_end_to_end.py
+LINKAGES = tuple(n for n, t in SPECS.items() if "kind: planar-linkage" in t)
 NUMBER = re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?(?:e-?\d+)?)(?![\w.])")
 SKIP = ("spec_version", "samples", "cycles")  # not design data
 # `make fuzz` raises these (BALANCE_FUZZ_SCALE=20: 2400 compiles, 240 verifications) and
@@ -142,7 +145,7 @@ def test_every_accepted_redesign_verifies_in_drake() -> None:
         suppress_health_check=[HealthCheck.too_slow],
         derandomize=SCALE == 1,
     )
-    @given(perturbed(tuple(SPECS), wild=False))
+    @given(perturbed(LINKAGES, wild=False))
     def prop(outcomes: list[bool], text: str) -> None:
         try:
             result = compile_spec(load_text(text, "redesign.yaml"))
