@@ -25,6 +25,7 @@ from dataclasses import dataclass, field, replace
 from typing import Literal
 
 from compiler.errors import Diagnostic, SourceMap, locate
+from compiler.ir.drive_law import CONSTANT, DriveLaw
 
 Vec2 = tuple[float, float]
 GROUND = "ground"
@@ -130,13 +131,16 @@ class InputMotion:
 
     A prismatic joint may be an input too (the actuated leg of a 3-RPR robot): then
     `body` is its slider (body_b), `angle0` its coordinate at t = 0 (m) and `speed` in m/s.
+    `law` is the motion the design's users run (constant speed, a servo law, start-up or
+    braking); the constant-speed checks use `speed`, the law's checks the law.
     Such inputs are solved from a prescribed output-body pose (kinematics/inverse.py);
     the topology pass decomposes only from revolute inputs to ground."""
 
     joint: str
     body: str  # the input link (the joint's non-ground body; the slider if prismatic)
     angle0: float  # input link angle at t = 0 (rad, relative to ground), or m if prismatic
-    speed: float  # rad/s, constant (m/s if prismatic)
+    speed: float  # rad/s, constant (m/s if prismatic); the reference speed of `law`
+    law: DriveLaw = CONSTANT  # the spec's motion law (compiler/ir/drive_law.py)
 
 
 DyadKind = Literal["RRR", "RRP", "RPR"]

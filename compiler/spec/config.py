@@ -92,6 +92,19 @@ class CounterRotationConfig:
 
 
 @dataclass(frozen=True)
+class AnyMotionConfig:
+    """The disc that makes a constant-speed moment-balanced design reactionless for any
+    motion: on ground at point `at` (None: the input joint's), geared to the input joint
+    by `ratio` (inertia solved) or of axial `inertia` (ratio solved; neither: ratio -1)."""
+
+    name: str = "any_motion_disc"
+    at: str | None = None
+    ratio: float | None = None
+    inertia: float | None = None
+    mass: float = 1.0
+
+
+@dataclass(frozen=True)
 class BalanceConfig:
     strategy: str  # "counterweights", "assur-rrr", "assur-rrp", "given", "counter-rotations"
     counterweights: tuple[CounterweightRequest, ...]
@@ -99,6 +112,7 @@ class BalanceConfig:
     # published values to compare with: design-value name -> SI value
     references: Mapping[str, float] = field(default_factory=dict)
     counter_rotation: CounterRotationConfig | None = None  # strategy counter-rotations
+    any_motion: AnyMotionConfig | None = None  # assur-*: the disc for the any-motion claim
 
 
 @dataclass(frozen=True)

@@ -32,6 +32,7 @@ from compiler.errors import Diagnostic, SpecError, diagnostic
 from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint, Mechanism
 from compiler.ir.names import model_name_problems
 from compiler.spec.config import (
+    AnyMotionConfig,
     AddedLink,
     AssurGroupConfig,
     BalanceConfig,
@@ -41,6 +42,7 @@ from compiler.spec.config import (
     VerifyConfig,
 )
 from compiler.spec.counter_rotation import check_counter_rotations, lower_counter_rotations
+from compiler.spec.drive_law import check_laws, drive_law
 from compiler.spec.model import (
     IDENTIFIER_PATTERN,
     REFERENCE_PATTERN,
@@ -433,6 +435,7 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
                 f"the input joint must connect ground, "
                 f"{inp.joint} connects {ends[0]} and {ends[1]}",
             )
+    check_laws(mech, err)
     _check_balance(spec.balance, "balance", bodies, joints, err)
     if isinstance(spec.balance, CounterRotationBalance):
         check_counter_rotations(spec.balance, mech, bodies, err)
@@ -467,6 +470,17 @@ def _check_balance(
             if name == GROUND or name in bodies or name in added:
                 err(fld, f"{show(name)} is already a body: the added links need new names")
             added[name] = fld
+        am = balance.any_motion
+        if am is not None:
+            ground_points = bodies[GROUND].points
+            if am.disc.at is not None and am.disc.at not in ground_points:
+                err(
+                    f"{at}.any_motion.disc.at",
+                    f"unknown ground point {show(am.disc.at)} "
+                    f"(ground points: {_names(ground_points)})",
+                )
+            if am.disc.name == GROUND or am.disc.name in bodies or am.disc.name in added:
+                err(f"{at}.any_motion.disc.name", f"{show(am.disc.name)} is already a body")
     links = [(n, f"mechanism.bodies.{n}") for n in bodies]
     links += [(n, fld) for n, fld in added.items() if n != GROUND and n not in bodies]
     rails = [
@@ -539,7 +553,7 @@ def _lower(
     for _, inp in mech.drives:
         ends = [r.partition(".")[0] for r in mech.joints[inp.joint].connects]
         driven = ends[1] if ends[0] == GROUND else ends[0]
-        inputs.append(InputMotion(inp.joint, driven, inp.angle, inp.speed))
+        inputs.append(InputMotion(inp.joint, driven, inp.angle, inp.speed, drive_law(inp)))
     hints = []
     for mid, h in mech.assembly.items():
         if h.left_of is not None:
@@ -584,7 +598,16 @@ def _balance_config(b: Any) -> BalanceConfig:
         assur=_assur(b),
         references={f"counterweight.{k}.mass": v for k, v in b.references.counterweights.items()},
         counter_rotation=lower_counter_rotations(b, _balance_config),
+        any_motion=_any_motion(b),
     )
+
+
+def _any_motion(b: Any) -> AnyMotionConfig | None:
+    am = getattr(b, "any_motion", None)
+    if am is None:
+        return None
+    d = am.disc
+    return AnyMotionConfig(d.name, d.at, d.ratio, d.inertia, d.mass)
 
 
 def _request(body: str, c: Any) -> CounterweightRequest:

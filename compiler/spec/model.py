@@ -345,15 +345,92 @@ class AssemblySpec(SpecModel):
         return self
 
 
+class HarmonicSpec(SpecModel):
+    """One harmonic of a servo law's speed ratio: amplitude cos(order x + phase), x the
+    crank angle travelled from the input's angle at t = 0."""
+
+    order: Annotated[int, Field(ge=1, le=64)] = Field(description="harmonic order, 1 to 64")
+    amplitude: Annotated[float, Quantity(None)] = Field(
+        description="amplitude, a fraction of the speed (0.2: +-20 %)"
+    )
+    phase: Angle = Field(default=0.0, description=describe("phase", "angle"))
+
+
+class ServoLawSpec(SpecModel):
+    """A periodic servo law: the crank speed is `speed` times a ratio that varies with the
+    crank angle, given as harmonics (ratio 1 + sum) or as a table at evenly spaced angles
+    (interpolated smoothly and periodically: its trigonometric interpolant)."""
+
+    model_config = ConfigDict(json_schema_extra=_one_of_schema("harmonics", "table"))
+
+    harmonics: Annotated[list[HarmonicSpec] | None, NotNull(), Field(min_length=1)] = Field(
+        default=None, description="speed ratio 1 + sum of harmonics (or give table)"
+    )
+    table: Annotated[
+        list[Annotated[float, Quantity(None, gt=0)]] | None,
+        NotNull(),
+        Field(min_length=3, max_length=360),
+    ] = Field(
+        default=None,
+        description="speed ratios (> 0) at crank angles 2 pi j / N from the angle at t = 0 "
+        "(or give harmonics)",
+    )
+
+    @model_validator(mode="after")
+    def _one_form(self) -> ServoLawSpec:
+        _exactly_one(self, "harmonics", "table")
+        return self
+
+
+class RampSpec(SpecModel):
+    duration: PositiveTime = Field(description=describe("ramp duration, > 0", "time"))
+
+
+class LawSpec(SpecModel):
+    """The input's motion law (absent: constant speed)."""
+
+    model_config = ConfigDict(
+        json_schema_extra={"oneOf": [{"required": [k]} for k in ("servo", "start_up", "braking")]}
+    )
+
+    servo: Annotated[ServoLawSpec | None, NotNull()] = Field(
+        default=None, description="periodic servo law: speed varying within a turn"
+    )
+    start_up: Annotated[RampSpec | None, NotNull()] = Field(
+        default=None, description="start-up from rest to `speed` (half-cosine ramp)"
+    )
+    braking: Annotated[RampSpec | None, NotNull()] = Field(
+        default=None, description="braking from `speed` to rest (half-cosine ramp)"
+    )
+
+    @model_validator(mode="after")
+    def _one_law(self) -> LawSpec:
+        given = [k for k in ("servo", "start_up", "braking") if getattr(self, k) is not None]
+        if len(given) != 1:
+            raise spec_error(
+                "give exactly one of servo, start_up or braking"
+                + (f", not {' and '.join(given)}" if given else ""),
+                given[-1] if given else None,
+            )
+        return self
+
+
 class InputSpec(SpecModel):
-    """A driven joint: revolute, to ground, constant speed."""
+    """A driven joint: revolute, to ground, at constant speed or under a motion law."""
 
     joint: Name = Field(description="the driven joint: revolute, between ground and the crank")
     angle: Angle = Field(
         default=0.0, description=describe("crank angle relative to ground at t = 0", "angle")
     )
     speed: NonZeroSpeed = Field(
-        description=describe("constant crank speed, nonzero (> 0 is CCW)", "angular_speed")
+        description=describe(
+            "crank speed, nonzero (> 0 is CCW): constant, or the law's reference speed",
+            "angular_speed",
+        )
+    )
+    law: Annotated[LawSpec | None, NotNull()] = Field(
+        default=None,
+        description="the motion law the design's users run (absent: constant speed)",
     )
 
 
@@ -571,7 +648,47 @@ class RRPGroupSpec(_GroupBase):
     )
 
 
+class AnyMotionDiscSpec(SpecModel):
+    """One counter-rotating disc on the ground, geared to the input joint, that cancels the
+    angular momentum c * crank speed the design keeps: give its `ratio` (the inertia is
+    solved, I = -c / ratio) or its `inertia` (the ratio is solved); neither: ratio -1."""
+
+    name: Name = Field(default="any_motion_disc", description="the disc's name")
+    at: Name | None = Field(
+        default=None,
+        description="the ground point on its axle (default: the input joint's ground point)",
+    )
+    ratio: Annotated[float | None, Quantity(None, nonzero=True)] = Field(
+        default=None, description="gear ratio to the input joint, nonzero (or give inertia)"
+    )
+    inertia: Annotated[float | None, Quantity("inertia", gt=0)] = Field(
+        default=None,
+        description=describe("axial inertia, > 0 (or give ratio)", "inertia"),
+    )
+    mass: PositiveMass = Field(
+        default=1.0, description=describe("mass of the disc, > 0 (default 1 kg)", "mass")
+    )
+
+    @model_validator(mode="after")
+    def _not_both(self) -> AnyMotionDiscSpec:
+        if self.ratio is not None and self.inertia is not None:
+            raise spec_error("give ratio or inertia, not both", "inertia")
+        return self
+
+
+class AnyMotionSpec(SpecModel):
+    """Make a design balanced at constant speed (H = c * crank speed) reactionless for any
+    motion (start-up, braking, servo laws): H = 0."""
+
+    disc: AnyMotionDiscSpec = Field(description="the counter-rotating disc geared to the crank")
+
+
 class _AssurBalance(SpecModel):
+    any_motion: Annotated[AnyMotionSpec | None, NotNull()] = Field(
+        default=None,
+        description="also cancel the angular momentum c * crank speed (absent: the design is "
+        "moment-balanced at constant speed only)",
+    )
     counterweights: Annotated[dict[Name, CounterweightSpec], Field(min_length=1)] = Field(
         description="one counterweight per named moving body (added links included)"
     )
