@@ -50,7 +50,9 @@ def compile_spec(spec: LoadedSpec) -> CompileResult:
 
     state = run(spec)
     assert state.original is not None and state.derivation is not None
-    derivation = replace(state.derivation, claims=strategy(spec.balance.strategy).claims)
+    derivation = replace(
+        state.derivation, claims=strategy(spec.balance.strategy).claims_of(spec.balance)
+    )
     return CompileResult(spec, state.original, state.mechanism, derivation)
 
 

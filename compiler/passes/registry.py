@@ -9,7 +9,12 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from compiler.ir.claims import SHAKING_FORCE, SHAKING_MOMENT, SHAKING_MOMENT_ANY_MOTION, Claim
+from compiler.ir.claims import (
+    SHAKING_FORCE,
+    SHAKING_MOMENT_ANY_MOTION,
+    SHAKING_MOMENT_CONSTANT_SPEED,
+    Claim,
+)
 from compiler.passes.base import Pass
 
 
@@ -19,6 +24,14 @@ class Strategy:
     claims: tuple[Claim, ...]
     passes: Callable[[], tuple[Pass, ...]]  # imported lazily: sympy-heavy modules
     summary: str
+    # `balance.any_motion` (a disc geared to the crank) adds shaking_moment_any_motion
+    any_motion_option: bool = False
+
+    def claims_of(self, balance: object) -> tuple[Claim, ...]:
+        """The claims of a design of this strategy with the spec's `balance` settings."""
+        if self.any_motion_option and getattr(balance, "any_motion", None) is not None:
+            return (*self.claims, SHAKING_MOMENT_ANY_MOTION)
+        return self.claims
 
 
 def _counterweights() -> tuple[Pass, ...]:
@@ -34,10 +47,11 @@ def _given() -> tuple[Pass, ...]:
 
 
 def _assur() -> tuple[Pass, ...]:
+    from compiler.passes.any_motion import AnyMotion
     from compiler.passes.assur import AssurGroupInsertion, MomentBalancing
     from compiler.passes.counterweights import CounterweightBalancing
 
-    return (AssurGroupInsertion(), CounterweightBalancing(), MomentBalancing())
+    return (AssurGroupInsertion(), CounterweightBalancing(), MomentBalancing(), AnyMotion())
 
 
 def _counter_rotations() -> tuple[Pass, ...]:
@@ -64,19 +78,23 @@ STRATEGIES: dict[str, Strategy] = {
         ),
         Strategy(
             "assur-rrr",
-            (SHAKING_FORCE, SHAKING_MOMENT),
+            (SHAKING_FORCE, SHAKING_MOMENT_CONSTANT_SPEED),  # H = c * crank speed
             _assur,
-            "shaking force and moment balancing by an added RRR group",
+            "shaking force and moment balancing by an added RRR group (the moment at "
+            "constant speed; for any motion with balance.any_motion)",
+            any_motion_option=True,
         ),
         Strategy(
             "assur-rrp",
-            (SHAKING_FORCE, SHAKING_MOMENT),
+            (SHAKING_FORCE, SHAKING_MOMENT_CONSTANT_SPEED),  # H = c * crank speed
             _assur,
-            "shaking force and moment balancing by an added RRP group",
+            "shaking force and moment balancing by an added RRP group (the moment at "
+            "constant speed; for any motion with balance.any_motion)",
+            any_motion_option=True,
         ),
         Strategy(
             "counter-rotations",
-            (SHAKING_FORCE, SHAKING_MOMENT, SHAKING_MOMENT_ANY_MOTION),  # H = 0, not only const
+            (SHAKING_FORCE, SHAKING_MOMENT_CONSTANT_SPEED, SHAKING_MOMENT_ANY_MOTION),  # H = 0
             _counter_rotations,
             "shaking force and moment balancing by counterweights and geared counter-rotating "
             "discs",
