@@ -31,6 +31,7 @@ from compiler.emit.report import (
 )
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
+from compiler.ir.drive_law import DriveLaw
 from compiler.kinematics import drive, solve
 
 SCHEMA_VERSION = 1
@@ -337,11 +338,12 @@ def _drive(mech: Mechanism) -> Json:
             {
                 "joint": im.joint,
                 "kind": tj.kind,
-                "law": "constant_speed",
+                "law": im.law.kind,
                 "position0": 0.0,
                 "rate": _exact(sign * im.speed),
                 "angle0": _exact(im.angle0),
                 "speed": _exact(im.speed),
+                **({} if im.law.constant else {"motion_law": _law(im.law)}),
             }
         )
     return {
@@ -349,6 +351,24 @@ def _drive(mech: Mechanism) -> Json:
         "duration": _exact(drive.period(mech).duration),
         "inputs": inputs,
     }
+
+
+def _law(law: DriveLaw) -> Json:
+    """The input's motion law, exactly (compiler/ir/drive_law.py): `balance verify DIR`
+    rebuilds it from these numbers alone."""
+    rec = law.record()
+    out: dict[str, Any] = {"kind": rec["kind"]}
+    if "a0" in rec:
+        out["a0"] = _exact(rec["a0"])
+        out["harmonics"] = [
+            {"order": h["order"], "cos": _exact(h["cos"]), "sin": _exact(h["sin"])}
+            for h in rec["harmonics"]
+        ]
+        if "table" in rec:
+            out["table"] = [_exact(x) for x in rec["table"]]
+    if "ramp_time" in rec:
+        out["ramp_time"] = _exact(rec["ramp_time"])
+    return out
 
 
 def _verification(result: CompileResultLike) -> Json:

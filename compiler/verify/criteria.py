@@ -4,9 +4,11 @@ Judged on the files alone (the states closed from each SDFormat's own numbers), 
 the design's claims:
 - `loop_closure`: the file's constraints hold at q = 0 (its assembled configuration) and
   along the drive after Newton (m);
-- `exact_force_ratio` (claim shaking_force), `exact_moment_ratio` (shaking_moment or
-  shaking_moment_any_motion): peak shaking force / moment, balanced / original, along the
-  drive, exact (d/dt of Drake's momentum);
+- `exact_force_ratio` (claim shaking_force), `exact_moment_ratio`
+  (shaking_moment_constant_speed or shaking_moment_any_motion): peak shaking force /
+  moment, balanced / original, along the drive at constant speed, exact (d/dt of Drake's
+  momentum); under the spec's motion law, `law_force_ratio` and `law_moment_ratio`
+  (compiler.verify.law_check);
 - `random_states_accepted`, `random_momentum_ratio`, `random_force_ratio` (shaking_force):
   linear momentum and its rate at random configurations, input velocities and
   accelerations, balanced / original peak; `random_angular_momentum_ratio`,
@@ -30,7 +32,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from compiler.ir.claims import SHAKING_FORCE, SHAKING_MOMENT, SHAKING_MOMENT_ANY_MOTION, Claim
+from compiler.ir.claims import (
+    SHAKING_FORCE,
+    SHAKING_MOMENT_ANY_MOTION,
+    SHAKING_MOMENT_CONSTANT_SPEED,
+    Claim,
+)
 
 if TYPE_CHECKING:
     from compiler.verify.compare import CompilerComparison
@@ -95,7 +102,7 @@ def file_criteria(
     tol: dict[str, float],
 ) -> list[Criterion]:
     o, b = exact["original"], exact["balanced"]
-    moment = SHAKING_MOMENT in claims or SHAKING_MOMENT_ANY_MOTION in claims
+    moment = SHAKING_MOMENT_CONSTANT_SPEED in claims or SHAKING_MOMENT_ANY_MOTION in claims
     out = [
         criterion(
             "loop_closure",

@@ -165,15 +165,23 @@ class FileCheck:
 
 def check_file(fm: FileModel, model: str, drive: Drive) -> FileCheck:
     """The exact check of `fm` along `drive`."""
-    t0 = time.perf_counter()
     q_in, v_in, a_in = drive.states()
+    return check_states(fm, model, drive.times(), drive.input_angles(), q_in, v_in, a_in)
+
+
+def check_states(
+    fm: FileModel, model: str, t: R, angle: R, q_in: R, v_in: R, a_in: R
+) -> FileCheck:
+    """The exact check of `fm` at input states (q_in, v_in, a_in), each (n, inputs), in
+    order along a motion (t, and the first input's spec angle `angle`, for the record)."""
+    t0 = time.perf_counter()
     closed = fm.closure.close(q_in, v_in, a_in)
     lin, ang, dlin, dang = fm.momentum(closed.q, closed.v, closed.vdot)
     torque = fm.input_torques(closed.q, closed.v, closed.vdot, closed.input_map)
     return FileCheck(
         model=model,
-        t=drive.times(),
-        angle=drive.input_angles(),
+        t=t,
+        angle=angle,
         closed=closed,
         momentum=lin,
         angular_momentum=ang,

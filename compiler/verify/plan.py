@@ -21,7 +21,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from compiler.errors import CompilerError, Diagnostic
-from compiler.ir.claims import ALL_CLAIMS, Claim
+from compiler.ir.claims import ALL_CLAIMS, LEGACY_CLAIMS, Claim
+from compiler.ir.drive_law import CONSTANT, LAW_KINDS, DriveLaw
 
 R = NDArray[np.float64]
 DESIGN = "design.json"
@@ -39,11 +40,19 @@ class VerifyInputError(CompilerError):
 class DriveInput:
     joint: str  # the SDFormat joint name
     kind: str  # revolute or prismatic
-    law: str  # constant_speed
+    law: str  # constant_speed, servo, start_up, braking
     position0: float  # joint coordinate at t = 0
-    rate: float  # joint coordinate rate (rad/s or m/s)
+    rate: float  # joint coordinate rate (rad/s or m/s) at the reference speed
     angle0: float  # the spec's input angle at t = 0 (reported)
-    speed: float  # the spec's input speed (reported)
+    speed: float  # the spec's input speed (the law's reference speed)
+    motion: DriveLaw = CONSTANT  # the law, rebuilt from its record
+
+    def law_states(self, n: int) -> tuple[R, R, R, R, R]:
+        """(t, spec angle, joint q, qdot, qddot) at the law's n check samples."""
+        t, theta, omega, alpha = self.motion.samples(self.angle0, self.speed, n)
+        sign = self.rate / self.speed
+        q = self.position0 + sign * (theta - self.angle0)
+        return t, theta, q, sign * omega, sign * alpha
 
 
 @dataclass(frozen=True)
@@ -66,6 +75,20 @@ class Drive:
         q0 = np.array([i.position0 for i in self.inputs])[None, :]
         q = q0 + rate * t
         return q, np.broadcast_to(rate, q.shape).copy(), np.zeros_like(q)
+
+    @property
+    def law(self) -> DriveInput | None:
+        """The input that runs a law other than constant speed (one-input designs)."""
+        laws = [i for i in self.inputs if not i.motion.constant]
+        return laws[0] if laws else None
+
+    def law_run(self) -> tuple[R, R, R, R, R, R]:
+        """(t, spec angle, crank acceleration, q, v, vdot) of the inputs under the law."""
+        inp = self.law
+        assert inp is not None and len(self.inputs) == 1
+        t, theta, q, v, a = inp.law_states(self.samples)
+        alpha = a * (inp.rate / inp.speed)
+        return t, theta, alpha, q[:, None], v[:, None], a[:, None]
 
     def input_angles(self) -> R:
         """The first input's spec angle (rad) at the samples: the report's x axis."""
@@ -121,6 +144,27 @@ def _number(doc: Any, path: str, where: Path, positive: bool = False) -> float:
     return x
 
 
+def _motion(item: Any, path: Path, base: str) -> DriveLaw:
+    """The motion law of `item["x"]` from its record (design_json._law)."""
+    rec = _get(item, "x.motion_law", dict, path)
+    kind = _get(rec, "kind", str, path)
+    if kind not in ("servo", "start_up", "braking"):
+        raise VerifyInputError(path, f"{base}.motion_law.kind", f"unknown law {kind!r}")
+    if kind != "servo":
+        return DriveLaw(kind, ramp_time=_number(rec, "ramp_time", path, positive=True))  # type: ignore[arg-type]
+    harmonics = []
+    for k, h in enumerate(_get(rec, "harmonics", list, path)):
+        h = {"h": h}
+        order = _get(h, "h.order", int, path)
+        if order < 1:
+            raise VerifyInputError(path, f"{base}.motion_law.harmonics[{k}].order", "must be >= 1")
+        harmonics.append((order, _number(h, "h.cos", path), _number(h, "h.sin", path)))
+    law = DriveLaw("servo", _number(rec, "a0", path), tuple(harmonics))
+    if law.ratio_range()[0] <= 0:
+        raise VerifyInputError(path, f"{base}.motion_law", "the speed ratio is not positive")
+    return law
+
+
 def load_plan(directory: Path) -> VerifyPlan:
     """The verification plan of the compiled directory (design.json, read only)."""
     path = directory / DESIGN
@@ -130,7 +174,7 @@ def load_plan(directory: Path) -> VerifyPlan:
         raise VerifyInputError(path, "", "no design.json: not a compiled directory") from None
     except (OSError, UnicodeDecodeError, ValueError) as e:
         raise VerifyInputError(path, "", f"cannot read: {e}") from None
-    claims = _get(doc, "design.claims", list, path)
+    claims = [LEGACY_CLAIMS.get(c, c) for c in _get(doc, "design.claims", list, path)]
     for c in claims:
         if c not in ALL_CLAIMS:
             raise VerifyInputError(path, "design.claims", f"unknown claim {c!r}")
@@ -142,8 +186,11 @@ def load_plan(directory: Path) -> VerifyPlan:
         base = f"verification.drive.inputs[{i}]"
         item = {"x": raw}
         law = _get(item, "x.law", str, path)
-        if law != "constant_speed":
+        if law not in LAW_KINDS:
             raise VerifyInputError(path, f"{base}.law", f"unknown drive law {law!r}")
+        motion = CONSTANT if law == "constant_speed" else _motion(item, path, base)
+        if motion.kind != law:
+            raise VerifyInputError(path, f"{base}.motion_law.kind", f"is not {law!r}")
         inputs.append(
             DriveInput(
                 joint=_get(item, "x.joint", str, path),
@@ -153,8 +200,11 @@ def load_plan(directory: Path) -> VerifyPlan:
                 rate=_number(item, "x.rate", path),
                 angle0=_number(item, "x.angle0", path),
                 speed=_number(item, "x.speed", path),
+                motion=motion,
             )
         )
+    if len(inputs) > 1 and any(not i.motion.constant for i in inputs):
+        raise VerifyInputError(path, "verification.drive.inputs", "a law needs one input")
     if not inputs:
         raise VerifyInputError(path, "verification.drive.inputs", "no input joint")
     drive = Drive(

@@ -131,6 +131,13 @@ def verify_directory(
             raise VerificationError(f"{path}: along the drive: {e}") from None
         exact[m] = _with_seconds(chk, chk.seconds + load_seconds)
 
+    from compiler.verify.law_check import check_law, law_criteria
+
+    try:
+        law = check_law(models, plan.drive)
+    except ClosureError as e:
+        raise VerificationError(f"{directory}: under the drive's law: {e}") from None
+
     note = "the compiled design"
     if compiled is None:
         compiled, note = recompile(plan)
@@ -157,6 +164,7 @@ def verify_directory(
 
     criteria = compiler_criteria(compared, exact, note)
     criteria += file_criteria(plan.claims, exact, random, plan.tolerances)
+    criteria += law_criteria(plan.claims, law, plan.tolerances)
     if dyn is not None:
         criteria += dynamic_criteria(dyn, plan.tolerances, torque_sim)
 
@@ -178,6 +186,7 @@ def verify_directory(
         files=files,
         pydrake_import_seconds=import_seconds,
         seconds=0.0,
+        law=law,
     )
     from compiler.verify.figures import write_csv, write_plot
 

@@ -9,13 +9,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from compiler.ir.claims import SHAKING_MOMENT, SHAKING_MOMENT_ANY_MOTION, Claim
+from compiler.ir.claims import SHAKING_MOMENT_ANY_MOTION, SHAKING_MOMENT_CONSTANT_SPEED, Claim
 from compiler.verify.criteria import MODELS, Criterion, finite, ratio
 
 if TYPE_CHECKING:
     from compiler.verify.compare import CompilerComparison
     from compiler.verify.dynamic import DynamicCheck
     from compiler.verify.file_check import FileCheck
+    from compiler.verify.law_check import LawCheck
     from compiler.verify.random_states import RandomCheck
 
 
@@ -38,6 +39,7 @@ class VerifyReport:
     files: tuple[str, ...]  # written into the report directory
     pydrake_import_seconds: float
     seconds: float
+    law: LawCheck | None = None  # the exact check under the spec's motion law
 
     @property
     def passed(self) -> bool:
@@ -73,7 +75,9 @@ class VerifyReport:
 
     @property
     def moment_claimed(self) -> bool:
-        return SHAKING_MOMENT in self.claims or SHAKING_MOMENT_ANY_MOTION in self.claims
+        return (
+            SHAKING_MOMENT_CONSTANT_SPEED in self.claims or SHAKING_MOMENT_ANY_MOTION in self.claims
+        )
 
     # ---- text -----------------------------------------------------------------------
     def table(self) -> str:
@@ -84,6 +88,12 @@ class VerifyReport:
             f"exact: d/dt of Drake's momentum along the drive, {self.samples} samples, every "
             "joint state closed from the files (Newton on the constraints; autodiff)",
         ]
+        if self.law is not None:
+            lines.append(
+                f"law: the same under the spec's law ({self.law.description}), crank "
+                f"acceleration up to {float(np.max(np.abs(self.law.crank_acceleration))):.4g} "
+                "rad/s^2"
+            )
         if self.dynamic is not None:
             d = self.dynamic
             lines.append(
@@ -122,6 +132,11 @@ class VerifyReport:
                 ("moment", "random states peak |dH/dt| (N m)"),
             ):
                 row(label, peaks["original"][key], peaks["balanced"][key])
+        if self.law is not None:
+            lo, lb = self.law.exact["original"], self.law.exact["balanced"]
+            row("law peak |F| (N)", lo.peak_force, lb.peak_force)
+            row("law peak |M| (N m)", lo.peak_moment, lb.peak_moment)
+            row("law input torque peak, Drake ID (N m)", lo.peak_input_torque, lb.peak_input_torque)
         if self.dynamic is not None:
             d = self.dynamic
             for half, tag in ((False, "dt"), (True, "dt/2")):
@@ -214,6 +229,7 @@ class VerifyReport:
                 "original": None if self.compared is None else self.compared["original"].as_dict(),
                 "balanced": None if self.compared is None else self.compared["balanced"].as_dict(),
             },
+            "law": None if self.law is None else self.law.as_dict(),
             "random_states": None if self.random is None else self.random.as_dict(),
             "dynamic": None if self.dynamic is None else self.dynamic.as_dict(),
             "input_torque": torque,
