@@ -131,6 +131,22 @@ def warmup_angle(mech: Mechanism) -> float:
     return mech.input.angle0 - math.copysign(2.0 * math.pi * WARMUP_TURNS, mech.input.speed)
 
 
+def law_period(mech: Mechanism) -> float:
+    """plant.py's PERIOD: the motion's period, or the ramp of a start-up / braking law."""
+    if len(mech.inputs) == 1 and not mech.input.law.constant:
+        return mech.input.law.duration(mech.input.speed)
+    return drive.period(mech).duration
+
+
+def law_record(mech: Mechanism) -> tuple[object, ...] | None:
+    """plant.py's LAW: (kind, a0, harmonics (order, cos, sin), ramp time); None: constant
+    speed."""
+    if len(mech.inputs) != 1 or mech.input.law.constant:
+        return None
+    law = mech.input.law
+    return (law.kind, law.a0, tuple(law.harmonics), law.ramp_time)
+
+
 def warmup_inputs(mech: Mechanism) -> float | np.ndarray:
     """The inputs at the start of the simulation, WARMUP_TURNS of the period before t = 0
     (for one input: WARMUP_TURNS of a turn before angle0)."""
@@ -146,7 +162,13 @@ def initial_state(mech: Mechanism) -> tuple[tuple[str, float, float], ...]:
     kinematics engine: positions are relative to the model's zero configuration (angle0),
     12 significant digits (the SAP run does not resolve finer; the SDFormat numbers
     themselves are exact doubles)."""
-    states = joint_states(mech, solve(mech, warmup_inputs(mech)))
+    if len(mech.inputs) == 1 and not mech.input.law.constant:
+        im = mech.input
+        th, om, al = im.law.at_times(im.angle0, im.speed, np.array([-WARMUP_TURNS * law_period(mech)]))
+        motion = solve(mech, th, om, al)
+    else:
+        motion = solve(mech, warmup_inputs(mech))
+    states = joint_states(mech, motion)
     return tuple(
         (name, rounded(float(st.q[0]), 12), rounded(float(st.v[0]), 12))
         for name, st in states.items()
@@ -171,7 +193,8 @@ def render_plant(result: CompiledDesign) -> str:
         mechanism=result.spec.name,
         models=MODELS,
         inputs=inputs,
-        period=float(drive.period(orig).duration),
+        period=float(law_period(orig)),
+        law=law_record(orig),
         weld_joint=WELD_JOINT,
         cycles=int(verify.cycles),
         time_step=float(verify.tolerances.dynamic_time_step),

@@ -213,6 +213,13 @@ def _torque_at(
     if len(mech.inputs) > 1:  # plant.py's `torque` is the first input's
         q = np.stack([run[f"angle_{im.joint}"] for im in mech.inputs], axis=1)
         return float(np.max(np.abs(input_torques(mech, solve(mech, q))[:, 0])))
+    im = mech.input
+    if im.law.kind == "servo":  # speed and acceleration are functions of the angle
+        _, th, om, al = im.law.at_angles(im.angle0, im.speed, np.asarray(angles))
+        return float(np.max(np.abs(input_torque(mech, solve(mech, th, om, al)))))
+    if not im.law.constant:  # a ramp: functions of time
+        _, om, al = im.law.at_times(im.angle0, im.speed, np.asarray(run["t"]))
+        return float(np.max(np.abs(input_torque(mech, solve(mech, angles, om, al)))))
     return float(np.max(np.abs(input_torque(mech, solve(mech, angles)))))
 
 
