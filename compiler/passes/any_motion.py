@@ -83,6 +83,13 @@ class AnyMotion:
         values = _floats(sy.values())
         c_expr = am.coefficients[crank]
         c = float(c_expr.xreplace(values))
+        # the crank's own part (its body and counterweight): the other bodies' masses zero
+        others = {
+            sy.info[f"m_{b.name}"].symbol: 0
+            for b in mech.moving_bodies
+            if b.name != crank and f"m_{b.name}" in sy.info
+        }
+        c_own = float(c_expr.xreplace(others).xreplace(values))
         # H - c omega along a constant-speed turn (the engine's momentum, discs included)
         theta = drive.cycle(mech, LAW_SAMPLES)
         h = inertial(mech, solve(mech, theta)).angular_momentum
@@ -114,7 +121,9 @@ class AnyMotion:
                 "added group's kinematic identity: along a constant-speed turn |H - c omega| "
                 f"stays below {rest:.3g} kg m^2/s. So H = c times the crank speed: constant "
                 "only while the crank speed is, and the frame receives c times the crank "
-                f"acceleration. c = {c:.6g} kg m^2. Under the spec's law ({law_text}) the "
+                f"acceleration. c = {c:.6g} kg m^2, of which the crank with its counterweight "
+                f"contributes {c_own:.6g} kg m^2 (the rest: the links it carries, through "
+                f"their masses at its joints). Under the spec's law ({law_text}) the "
                 f"crank acceleration reaches {a_max:.6g} rad/s^2: residual moment c max|alpha| "
                 f"= {c * a_max:.6g} N m (the engine's peak: {b_moment:.6g} N m), against "
                 f"{o_moment:.6g} N m of the original design under the same law.",
@@ -123,6 +132,12 @@ class AnyMotion:
         ]
         results = [
             DesignValue("angular_momentum.c", c, "kg m^2", "H = c * crank speed (before any disc)"),
+            DesignValue(
+                "angular_momentum.c_crank",
+                c_own,
+                "kg m^2",
+                "the part of c of the crank and its counterweight alone",
+            ),
             DesignValue(
                 "law.max_crank_acceleration", a_max, "rad/s^2", f"under the spec's law: {law_text}"
             ),

@@ -4,7 +4,8 @@ do not edit).
 Run `python plant.py [--dt DT] [--cycles N] [--out DIR]` in this directory. Each of
 `original.sdf` and `balanced.sdf` (next to this file) is loaded into a discrete
 MultibodyPlant (SAP solver, gravity off; the loops are closed by ball constraints), every
-input joint is driven at constant speed by its own PD-controlled actuator, and the wrench
+input joint is driven by its own PD-controlled actuator (at constant speed, or under the
+spec's motion law LAW: a servo law, start-up or braking), and the wrench
 the world applies to the welded `ground` link (the shaking force and moment, equal to the
 rate of change of the mechanism's momentum) is recorded with the input torques. Each run
 starts a warm-up (WARMUP_TURNS of the period) before the initial configuration, from the
@@ -48,7 +49,12 @@ INPUTS = (
     ('O1', 12.566370614359172, 0.0, 12300.0, 39.0),
     ('O2', 18.84955592153876, 1.0471975511965976, 7350.0, 15.6),
 )
-PERIOD = 1.0  # s, the motion repeats (one turn of a single input)
+# The first input's motion law (compiler/ir/drive_law.py), None for constant speed:
+# (kind, a0, harmonics (k, a_k, b_k), ramp time): servo: speed = SPEED * (a0 + sum a_k cos k x
+# + b_k sin k x), x the crank angle travelled; start_up / braking: half-cosine ramp of the
+# ramp time from t = 0.
+LAW = None
+PERIOD = 1.0  # s, the motion repeats (one turn) or the law's ramp
 CYCLES = 1  # periods simulated
 TIME_STEP = 0.0001  # s, discrete plant step
 WARMUP_TURNS = 0.25  # periods simulated before t = 0, not recorded
@@ -86,6 +92,49 @@ else:
     )
 
 
+def _ratio(x):
+    r = np.full_like(x, LAW[1])
+    dr = np.zeros_like(x)
+    for k, a, b in LAW[2]:
+        r = r + a * np.cos(k * x) + b * np.sin(k * x)
+        dr = dr + k * (b * np.cos(k * x) - a * np.sin(k * x))
+    return r, dr
+
+
+def _travel(x):
+    """int_0^x dx / r(x), exactly from the Fourier series of 1/r (FFT, 1024 points)."""
+    n = 1024
+    f = np.fft.rfft(1.0 / _ratio(2.0 * math.pi * np.arange(n) / n)[0]) / n
+    p, q = 2.0 * f[1 : n // 2].real, -2.0 * f[1 : n // 2].imag
+    k = np.arange(1, p.shape[0] + 1)
+    xs = np.asarray(x, dtype=float)[..., None]
+    return f[0].real * xs[..., 0] + np.sum((p * np.sin(k * xs) - q * (np.cos(k * xs) - 1)) / k, -1)
+
+
+def law_motion(t):
+    """The first input's angle travelled from ANGLE0 and its speed at times t (s)."""
+    t = np.asarray(t, dtype=float)
+    w = SPEED
+    if LAW is None:
+        return w * t, np.full_like(t, w)
+    if LAW[0] == "servo":
+        x = w * t
+        for _ in range(60):
+            step = (_travel(x) - w * t) * _ratio(x)[0]
+            x = x - step
+            if np.max(np.abs(step), initial=0.0) < 1e-15 * (1.0 + abs(w) * np.max(np.abs(t))):
+                break
+        return x, w * _ratio(x)[0]
+    tr = LAW[3]
+    s = np.clip(t, 0.0, tr)
+    ph = math.pi * s / tr
+    if LAW[0] == "start_up":
+        x = 0.5 * w * (s - tr / math.pi * np.sin(ph)) + w * np.maximum(t - tr, 0.0)
+        return x, 0.5 * w * (1.0 - np.cos(ph))
+    x = 0.5 * w * (s + tr / math.pi * np.sin(ph)) + w * np.minimum(t, 0.0)
+    return x, 0.5 * w * (1.0 + np.cos(ph))
+
+
 def build(sdf_path: Path | str, dt: float, duration: float):
     """Diagram of the plant of `sdf_path` with its desired-state source (every input joint
     from its INITIAL_STATE position at t = 0 on at constant speed, for `duration`);
@@ -115,12 +164,19 @@ def build(sdf_path: Path | str, dt: float, duration: float):
     end = duration + 10.0 * dt
     q0 = np.array([state[j][0] for j in order])
     w = np.array([speed[j] for j in order])
-    desired = PiecewisePolynomial.FirstOrderHold(
-        [0.0, end],
-        np.column_stack(
-            [np.concatenate([q0 + w * dt, w]), np.concatenate([q0 + w * (end + dt), w])]
-        ),
-    )
+    if LAW is None:
+        desired = PiecewisePolynomial.FirstOrderHold(
+            [0.0, end],
+            np.column_stack(
+                [np.concatenate([q0 + w * dt, w]), np.concatenate([q0 + w * (end + dt), w])]
+            ),
+        )
+    else:  # one input under the law, sampled at every step (exact at the step starts)
+        lead = WARMUP_TURNS * PERIOD
+        times = np.arange(round(end / dt) + 1) * dt
+        x, v = law_motion(times + dt - lead)
+        x0, _ = law_motion(np.array([-lead]))
+        desired = PiecewisePolynomial.FirstOrderHold(times, np.vstack([q0[0] + x - x0[0], v]))
     source = builder.AddSystem(TrajectorySource(desired))
     builder.Connect(source.get_output_port(), plant.get_desired_state_input_port(instance))
     return builder.Build(), plant, instance, state
