@@ -207,3 +207,30 @@ def test_inertia_given_solves_the_ratio(tmp_path: Path) -> None:
     assert v["any_motion.disc.ratio"] == pytest.approx(-v["angular_momentum.c"] / 0.013284)
     acc = _peaks_from_sdf(out, 0.0, 1.0)
     assert acc["balanced"][1] / acc["original"][1] < 1e-9
+
+
+def _ramp_spec(tmp_path: Path, law: str, disc: bool) -> Path:
+    text = (REPO / "specs" / "fourbar_rrr_servo.yaml").read_text(encoding="utf-8")
+    text = text.replace(
+        "      servo:\n        harmonics:\n          - {order: 1, amplitude: 0.2}\n",
+        f"      {law}: {{duration: 0.2 s}}\n",
+    )
+    if not disc:
+        text = text.replace("  any_motion:\n", "").replace("    disc: {ratio: -1}", "#")
+    assert f"{law}:" in text
+    spec = tmp_path / f"{law}_{disc}.yaml"
+    spec.write_text(text, encoding="utf-8")
+    return spec
+
+
+@pytest.mark.parametrize("law", ["start_up", "braking"])
+def test_ramps_verify_under_their_law(tmp_path: Path, law: str) -> None:
+    """Start-up from rest and braking to rest (0.2 s half-cosine ramps, up to
+    pi w / (2 T) = 494 rad/s^2): with the disc the claim holds under the ramp; without it
+    verify fails naming the residual c * 494 rad/s^2 = 26.2 N m."""
+    ok = balance("verify", _ramp_spec(tmp_path, law, True), "--no-dynamic", "-o", tmp_path / "a")
+    assert ok.returncode == 0, ok.stdout + ok.stderr
+    assert "PASS  law_moment_ratio" in ok.stdout
+    bad = balance("verify", _ramp_spec(tmp_path, law, False), "--no-dynamic", "-o", tmp_path / "b")
+    assert bad.returncode == 1, bad.stdout + bad.stderr
+    assert "moment balanced at constant speed only: 26.2 N m at 493 rad/s^2" in bad.stdout

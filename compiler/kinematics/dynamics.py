@@ -73,7 +73,18 @@ def input_torque(mech: Mechanism, motion: Motion) -> R:
     power = np.zeros(n)
     for _, v, a, m, inertia, w, al in _masses(mech, motion):
         power += m * np.real(np.conj(v) * a) + inertia * w * al
-    return power / motion[mech.input.body].omega
+    omega = motion[mech.input.body].omega
+    at_rest = omega == 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tau = power / omega
+    if np.any(at_rest):  # a start-up or braking at rest: tau = M(theta) alpha
+        from compiler.kinematics.engine import solve
+
+        unit = solve(mech, motion.theta[at_rest], 1.0, 0.0)
+        m_in = 2.0 * inertial(mech, unit).kinetic_energy
+        tau = np.where(at_rest, 0.0, tau)
+        tau[at_rest] = m_in * motion[mech.input.body].alpha[at_rest]
+    return np.asarray(tau)
 
 
 def input_torques(mech: Mechanism, motion: Motion) -> R:
