@@ -30,8 +30,8 @@ from compiler.emit.report import (
     tool_version,
 )
 from compiler.ir.derivation import Derivation
-from compiler.ir.mechanism import Mechanism
 from compiler.ir.drive_law import DriveLaw
+from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import drive, solve
 
 SCHEMA_VERSION = 1

@@ -164,7 +164,9 @@ def initial_state(mech: Mechanism) -> tuple[tuple[str, float, float], ...]:
     themselves are exact doubles)."""
     if len(mech.inputs) == 1 and not mech.input.law.constant:
         im = mech.input
-        th, om, al = im.law.at_times(im.angle0, im.speed, np.array([-WARMUP_TURNS * law_period(mech)]))
+        th, om, al = im.law.at_times(
+            im.angle0, im.speed, np.array([-WARMUP_TURNS * law_period(mech)])
+        )
         motion = solve(mech, th, om, al)
     else:
         motion = solve(mech, warmup_inputs(mech))

@@ -150,9 +150,7 @@ class AnyMotion:
             DesignValue(
                 "law.original_peak_moment", o_moment, "N m", "original design, under the law"
             ),
-            DesignValue(
-                "law.original_peak_force", o_force, "N", "original design, under the law"
-            ),
+            DesignValue("law.original_peak_force", o_force, "N", "original design, under the law"),
             DesignValue(
                 "law.original_peak_input_torque", o_torque, "N m", "original, under the law"
             ),
@@ -174,7 +172,9 @@ class AnyMotion:
         extra = {s.symbol.name: s for s in symbols if s.symbol.name not in known}
         derivation = replace(
             deriv,
-            symbols=tuple(sorted(deriv.symbols + tuple(extra.values()), key=lambda s: s.symbol.name)),
+            symbols=tuple(
+                sorted(deriv.symbols + tuple(extra.values()), key=lambda s: s.symbol.name)
+            ),
             steps=deriv.steps + tuple(steps),
             results=deriv.results + tuple(results),
         )
@@ -200,8 +200,16 @@ def _add_disc(
     at = cfg.at or joint.point_on(GROUND)
     sign = _drive_sign(mech)
     sy = Symbols()
-    i_sym = sy.get(f"I_{cfg.name}", latex_symbol("I", cfg.name), "axial inertia of the disc", None, "kg m^2")
-    r_sym = sy.get(f"rho_{cfg.name}", latex_symbol(r"\rho", cfg.name), "gear ratio of the disc to the input joint", None, "")
+    i_sym = sy.get(
+        f"I_{cfg.name}", latex_symbol("I", cfg.name), "axial inertia of the disc", None, "kg m^2"
+    )
+    r_sym = sy.get(
+        f"rho_{cfg.name}",
+        latex_symbol(r"\rho", cfg.name),
+        "gear ratio of the disc to the input joint",
+        None,
+        "",
+    )
     c_sym = _c_symbol(sy, c)
     k_expr = c_sym + sign * r_sym * i_sym  # the crank's coefficient with the disc
     field = "balance.any_motion.disc"
@@ -252,7 +260,11 @@ def _add_disc(
         "rad/s",
     )
     k_sym = sy.get(
-        "K_H", "K", "coefficient of the crank speed in H with the disc (must vanish)", None, "kg m^2"
+        "K_H",
+        "K",
+        "coefficient of the crank speed in H with the disc (must vanish)",
+        None,
+        "kg m^2",
     )
     steps = [
         Step(
@@ -260,7 +272,11 @@ def _add_disc(
             f"A disc on the ground at {at}, geared to the input joint {im.joint}: it turns at "
             f"rho times the crank speed and adds I rho to the crank's coefficient. H = 0 for "
             "every motion when the coefficient vanishes"
-            + (" (inertia given, ratio solved)." if cfg.inertia is not None else " (ratio given, inertia solved).")
+            + (
+                " (inertia given, ratio solved)."
+                if cfg.inertia is not None
+                else " (ratio given, inertia solved)."
+            )
             + f" Along the law, with the disc, |H| stays below {h_peak:.3g} kg m^2/s and the "
             f"peak shaking moment below {peak_moment:.3g} N m (the engine).",
             (
@@ -280,9 +296,7 @@ def _add_disc(
             "kg m^2",
             "the disc's inertia reflected to the crank, I rho^2 (added inertia)",
         ),
-        DesignValue(
-            "law.peak_input_torque", torque, "N m", "under the law, with the disc"
-        ),
+        DesignValue("law.peak_input_torque", torque, "N m", "under the law, with the disc"),
         DesignValue(
             "any_motion.torque_increase",
             torque / torque_without - 1.0 if torque_without > 0 else math.inf,

@@ -20,9 +20,7 @@ def drive_law(inp: InputSpec) -> DriveLaw:
         if law.servo.table is not None:
             return from_table(tuple(law.servo.table))
         assert law.servo.harmonics is not None
-        return from_harmonics(
-            tuple((h.order, h.amplitude, h.phase) for h in law.servo.harmonics)
-        )
+        return from_harmonics(tuple((h.order, h.amplitude, h.phase) for h in law.servo.harmonics))
     if law.start_up is not None:
         return DriveLaw("start_up", ramp_time=law.start_up.duration)
     assert law.braking is not None

@@ -32,8 +32,8 @@ from compiler.errors import Diagnostic, SpecError, diagnostic
 from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint, Mechanism
 from compiler.ir.names import model_name_problems
 from compiler.spec.config import (
-    AnyMotionConfig,
     AddedLink,
+    AnyMotionConfig,
     AssurGroupConfig,
     BalanceConfig,
     CounterweightRequest,

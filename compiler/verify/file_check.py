@@ -169,9 +169,7 @@ def check_file(fm: FileModel, model: str, drive: Drive) -> FileCheck:
     return check_states(fm, model, drive.times(), drive.input_angles(), q_in, v_in, a_in)
 
 
-def check_states(
-    fm: FileModel, model: str, t: R, angle: R, q_in: R, v_in: R, a_in: R
-) -> FileCheck:
+def check_states(fm: FileModel, model: str, t: R, angle: R, q_in: R, v_in: R, a_in: R) -> FileCheck:
     """The exact check of `fm` at input states (q_in, v_in, a_in), each (n, inputs), in
     order along a motion (t, and the first input's spec angle `angle`, for the record)."""
     t0 = time.perf_counter()

@@ -98,8 +98,8 @@ class VerifyReport:
             d = self.dynamic
             lines.append(
                 f"dynamic: plant.py, SAP, dt = {d.dt:g} s and {d.dt / 2:g} s, {d.cycles} "
-                f"period(s) of {d.period:g} s (one turn of a single input, or the law's ramp) after a "
-                f"{d.warmup:g}-period warm-up"
+                f"period(s) of {d.period:g} s (one turn of a single input, or the law's "
+                f"ramp) after a {d.warmup:g}-period warm-up"
             )
         head = f"{'':34}{'original':>14}{'balanced':>14}{'ratio':>12}"
         rows = [head, "-" * len(head)]
