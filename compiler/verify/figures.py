@@ -14,6 +14,7 @@ from compiler.output import write_report_file
 if TYPE_CHECKING:
     from compiler.verify.dynamic import DynamicCheck
     from compiler.verify.file_check import FileCheck
+    from compiler.verify.law_check import LawCheck
 
 
 def csv_text(exact: dict[str, FileCheck], torque: dict[str, np.ndarray] | None) -> str:
@@ -49,10 +50,12 @@ def write_plot(
     exact: dict[str, FileCheck],
     dyn: DynamicCheck | None,
     moment_balanced: bool,
+    law: LawCheck | None = None,
 ) -> None:
     """Shaking force, shaking moment and input torque over the drive, original against
     balanced (Fig. 5 layout), and the balanced residuals on a log scale (the moment too
-    where the design claims it)."""
+    where the design claims it); under a motion law also the law itself (crank speed and
+    acceleration) and the shaking moment it produces."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -60,8 +63,9 @@ def write_plot(
 
     o, b = exact["original"], exact["balanced"]
     deg = np.degrees(o.angle - o.angle[0])
-    fig, axes = plt.subplots(2, 2, figsize=(11.0, 7.5), sharex=True)
-    (ax_f, ax_m), (ax_t, ax_r) = axes
+    rows = 2 if law is None else 3
+    fig, axes = plt.subplots(rows, 2, figsize=(11.0, 3.75 * rows), sharex=True)
+    (ax_f, ax_m), (ax_t, ax_r) = axes[0], axes[1]
     style = {"original": dict(color="tab:red", ls="--"), "balanced": dict(color="tab:blue")}
     for m, chk in exact.items():
         ax_f.plot(deg, chk.force_norm, label=m, **style[m])
@@ -70,7 +74,9 @@ def write_plot(
     ax_f.set_ylabel("shaking force |F| (N)")
     ax_m.set_ylabel("shaking moment M_z (N m)")
     ax_t.set_ylabel("input torque (N m)")
-    floor = 1e-300
+    # exact zeros (a sample where the residual vanishes to the last bit) sit at a floor far
+    # below round-off of the original's peak, not at 1e-300
+    floor = 1e-18 * max(o.peak_force, o.peak_moment, 1e-300)
     residuals = [("|F| (N)", "tab:blue", lambda fx, fy, mz: np.hypot(fx, fy))]
     if moment_balanced:
         residuals.append(("|M| (N m)", "tab:purple", lambda fx, fy, mz: np.abs(mz)))
@@ -98,10 +104,24 @@ def write_plot(
                 label=f"{label}, SAP dt = {h:g} s",
             )
     ax_r.set_ylabel("balanced residual")
+    if law is not None:
+        ax_w, ax_l = axes[2]
+        lo = law.exact["original"]
+        x = np.degrees(lo.angle - lo.angle[0])
+        ax_w.plot(x, law.crank_speed, color="tab:green", label="crank speed (rad/s)")
+        ax_a = ax_w.twinx()
+        ax_a.plot(x, law.crank_acceleration, color="tab:orange", ls="--", lw=0.9)
+        ax_a.set_ylabel("crank acceleration (rad/s^2)", color="tab:orange")
+        ax_w.set_ylabel("crank speed (rad/s)", color="tab:green")
+        ax_w.set_title(f"the spec's law: {law.description}", fontsize=8)
+        for m, chk in law.exact.items():
+            ax_l.plot(x, chk.moment[:, 2], label=f"{m}, under the law", **style[m])
+        ax_l.set_ylabel("shaking moment M_z under the law (N m)")
     for ax in axes.flat:
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
-    for ax in axes[1]:
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
+    for ax in axes[-1]:
         ax.set_xlabel("input angle from start (deg)")
     fig.suptitle(f"{name}: shaking force, moment and input torque, original vs balanced")
     fig.tight_layout()

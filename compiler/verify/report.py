@@ -192,7 +192,7 @@ def verify_directory(
 
     torque = None if compared is None else {m: compared[m].kinematic_torque for m in MODELS}
     write_csv(out_dir / files[0], exact, torque)
-    write_plot(out_dir / files[1], plan.name, exact, dyn, report.moment_claimed)
+    write_plot(out_dir / files[1], plan.name, exact, dyn, report.moment_claimed, law)
     report = _finished(report, time.perf_counter() - t0)
     write_report_file(out_dir / files[2], report.to_json())
     return report

@@ -246,7 +246,8 @@ def plot(results: dict, path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(3, 1, figsize=(7.0, 8.0), sharex=True)
+    rows = 3 if LAW is None else 4  # under a motion law: the law's crank speed too
+    fig, axes = plt.subplots(rows, 1, figsize=(7.0, 2.67 * rows), sharex=True)
     styles = {"original": ("tab:red", "--"), "balanced": ("tab:blue", "-")}
     for model, result in results.items():
         colour, line = styles.get(model, ("tab:gray", ":"))
@@ -262,7 +263,10 @@ def plot(results: dict, path: Path) -> None:
         axes[1].plot(x, result["mz"], color=colour, linestyle=line, label=model)
         for name, values in torques:
             axes[2].plot(x, values, color=colour, linestyle=line, label=model + name)
+        if LAW is not None and model == "original":
+            axes[3].plot(x, law_motion(result["t"])[1], color="tab:green")
     labels = ("shaking force |F| (N)", "shaking moment M (N m)", "input torque (N m)")
+    labels += () if LAW is None else (f"crank speed, {LAW[0]} law (rad/s)",)
     for ax, label in zip(axes, labels, strict=True):
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
