@@ -323,8 +323,8 @@ def test_assur_designs_balance_force_and_moment_in_drake(spec: str, tmp_path: Pa
 def test_plant_script_starts_the_warm_up_on_the_motion(spec: str) -> None:
     """plant.py's INITIAL_STATE (a fraction of the period before the initial configuration)
     closes every loop in Drake, with zero relative velocity of the cut joints' points, and
-    puts each input WARMUP_TURNS of the period early (one input: angle0 - WARMUP_TURNS
-    turn)."""
+    puts each input WARMUP_TURNS of the period early (one input at constant speed:
+    angle0 - WARMUP_TURNS turn; under a motion law: where the law is then)."""
     from pydrake.multibody.tree import JacobianWrtVariable
 
     from compiler.pipeline import load_and_compile
@@ -347,7 +347,13 @@ def test_plant_script_starts_the_warm_up_on_the_motion(spec: str) -> None:
         lead = module.WARMUP_TURNS * module.PERIOD  # s before t = 0
         for im in mech.inputs:  # each input WARMUP_TURNS of the period early (mod 2 pi)
             q_input = q[plant.GetJointByName(im.joint, instance).position_start()]
-            assert abs(math.remainder(q_input + im.speed * lead, 2 * math.pi)) < 1e-11
+            # along the input's law (constant speed: speed * lead before angle0)
+            th, _, _ = im.law.at_times(im.angle0, im.speed, np.array([-lead]))
+            early = float(th[0]) - im.angle0
+            assert abs(math.remainder(q_input - early, 2 * math.pi)) < 1e-11
+            if not im.law.constant:  # plant.py's own law agrees with the compiler's
+                x, _ = module.law_motion(np.array([-lead]))
+                assert abs(float(x[0]) - early) < 1e-12
         world = plant.world_frame()
         assert mech.cut_joints
         for cut in (mech.joint(n) for n in mech.cut_joints):

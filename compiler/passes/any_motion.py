@@ -131,7 +131,12 @@ class AnyMotion:
             )
         ]
         results = [
-            DesignValue("angular_momentum.c", c, "kg m^2", "H = c * crank speed (before any disc)"),
+            DesignValue(
+                "angular_momentum.c",
+                c,
+                "kg m^2",
+                f"H = c * crank speed (before any disc), c = {sp.sstr(c_expr)}",
+            ),
             DesignValue(
                 "angular_momentum.c_crank",
                 c_own,
