@@ -111,6 +111,16 @@ def check(specs: Annotated[list[Path], typer.Argument(help="Spec files.")]) -> N
         )
 
 
+def _compile_files(spec_path: str) -> tuple[str, dict[str, str]]:
+    """(spec name, artifacts): load, compile and render (sympy and the rest imported here,
+    only when the cache has no entry)."""
+    from compiler.emit import artifacts
+    from compiler.pipeline import load_and_compile
+
+    result = load_and_compile(spec_path)
+    return result.spec.name, artifacts(result)
+
+
 @app.command("compile")
 def compile_(
     specs: Annotated[list[Path], typer.Argument(help="Spec files.")],
@@ -121,10 +131,19 @@ def compile_(
     check_only: Annotated[
         bool, typer.Option("--check", help="Compare with the output on disk; exit 1 if stale.")
     ] = False,
+    no_cache: Annotated[
+        bool,
+        typer.Option(
+            "--no-cache",
+            help="Compile afresh, neither reading nor writing the compile cache "
+            "(also BALANCE_CACHE=off).",
+        ),
+    ] = False,
 ) -> None:
     """Compile specs into SDFormat models, a pydrake plant script, a LaTeX derivation and a
-    design record."""
-    from compiler.emit import artifacts
+    design record. Outputs of a spec compiled before by the same compiler come from the
+    compile cache (compiler/cache.py; outside the repository)."""
+    from compiler import cache
     from compiler.output import (
         MANIFEST,
         check_replaceable,
@@ -132,23 +151,24 @@ def compile_(
         stale_files,
         write_atomically,
     )
-    from compiler.pipeline import load_and_compile
 
     if out is not None and len(specs) > 1:
         typer.echo("error: -o/--out takes a single spec", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
     rendered = []
-    seen = []
+    names: list[tuple[Path, str]] = []
     for spec_path in specs:
-        result = _guard(lambda p=spec_path: load_and_compile(str(p)))  # type: ignore[misc]
-        files = _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
-        out_dir = out or _default_out(result.spec.name)
+        name, files = _guard(
+            lambda p=spec_path: cache.compiled(str(p), _compile_files, use=not no_cache)  # type: ignore[misc]
+        )
         sha = _guard(lambda p=spec_path: _spec_sha256(p))  # type: ignore[misc]
-        spec_id = {"name": result.spec.name, "sha256": sha}
-        manifest = manifest_text("balance compile", files, spec=spec_id)
-        rendered.append((spec_path, out_dir, {**files, MANIFEST: manifest}))
-        seen.append((spec_path, result.spec))
-        _distinct_names(seen)
+        manifest = manifest_text("balance compile", files, spec={"name": name, "sha256": sha})
+        rendered.append((spec_path, out or _default_out(name), {**files, MANIFEST: manifest}))
+        names.append((spec_path, name))
+        if len({n for _, n in names}) < len(names):  # located at the spec's `name`: load it
+            from compiler.spec.loader import load_spec
+
+            _distinct_names([(p, _guard(lambda p=p: load_spec(str(p)))) for p, _ in names])  # type: ignore[misc]
     stale_any = False
     if not check_only:  # every output is checked before the first is written
         for _, out_dir, _ in rendered:
@@ -310,7 +330,7 @@ def sweep(
 
     from compiler.output import check_replaceable, claim_directory, finish_claim
     from compiler.spec.loader import load_spec
-    from compiler.sweep import PAPER, plot, study_for, to_csv
+    from compiler.sweep import paper_values, plot, study_for, to_csv
     from compiler.sweep import sweep as run_sweep
 
     if parameter != "alpha":
@@ -334,24 +354,29 @@ def sweep(
     try:
         csv_path = out_dir / f"{loaded.name}_alpha_sweep.csv"
         _guard(lambda: csv_path.write_text(to_csv(study, sw), encoding="utf-8"))
-        figures = _guard(lambda: plot(study, sw, summary, out_dir, loaded.name))
+        paper_alpha, paper_ratio = paper_values(loaded)
+        cites = paper_alpha is not None or paper_ratio is not None
+        figures = _guard(lambda: plot(study, sw, summary, out_dir, loaded.name, cites))
     finally:
         finish_claim(out_dir, "balance sweep")
-    paper_alpha, paper_ratio = PAPER[summary.kind]
     typer.echo(
         f"swept {points} alpha values x {loaded.verify.samples} crank positions and refined "
         f"the optimum in {elapsed:.3f} s"
     )
     typer.echo(f"admissible alpha: {summary.ranges}")
     typer.echo(
-        f"optimum alpha: {summary.optimum_deg:.1f} deg, peak input torque "
-        f"{summary.optimum_torque:.6g} N m (paper: {paper_alpha:.0f} deg)"
+        f"optimum alpha: {summary.optimum_deg:.2f} deg, peak input torque "
+        f"{summary.optimum_torque:.6g} N m"
+        + (f" (paper: {paper_alpha:.0f} deg)" if paper_alpha is not None else "")
     )
     typer.echo(
-        f"worst admissible alpha: {summary.worst_deg:.1f} deg, peak input torque "
+        f"worst admissible alpha: {summary.worst_deg:.2f} deg, peak input torque "
         f"{summary.worst_torque:.6g} N m"
     )
-    typer.echo(f"reduction worst/optimum: {summary.ratio:.3g}x (paper: {paper_ratio:.2g}x)")
+    typer.echo(
+        f"reduction worst/optimum: {summary.ratio:.3g}x"
+        + (f" (paper: {paper_ratio:.3g}x)" if paper_ratio is not None else "")
+    )
     for p in (csv_path, *figures):
         typer.echo(f"wrote {p}")
 

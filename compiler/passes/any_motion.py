@@ -21,15 +21,16 @@ I rho^2, the peak input torque under the law) is reported.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 import sympy as sp
 
-from compiler.emit.escape import latex_symbol
 from compiler.errors import DesignError
+from compiler.ir.config import AnyMotionConfig
 from compiler.ir.derivation import DesignValue, Equation, Step, SymbolInfo
 from compiler.ir.mechanism import GROUND, CounterRotation, Mechanism
+from compiler.ir.texnames import latex_symbol
 from compiler.kinematics import drive, inertial, input_torque, solve
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.counterweights import _floats
@@ -67,7 +68,12 @@ def _drive_sign(mech: Mechanism) -> int:
     return 1 if j.body_b == mech.input.body else -1
 
 
+@dataclass(frozen=True)
 class AnyMotion:
+    """The residual under the spec's law, and the disc of `balance.any_motion` (None: the
+    design keeps its constant-speed claim)."""
+
+    disc: AnyMotionConfig | None = None
     name: str = "any-motion"
 
     def apply(self, state: State) -> State:
@@ -164,7 +170,7 @@ class AnyMotion:
             ),
         ]
         symbols: list[SymbolInfo] = [sy.info[k] for k in sorted(sy.info)]
-        cfg = state.spec.balance.any_motion
+        cfg = self.disc
         if cfg is not None:
             mech, more_steps, more_results, more_symbols = _add_disc(
                 mech, cfg, c, c_expr, w_sym, th, om, al, b_torque
@@ -188,7 +194,7 @@ class AnyMotion:
 
 def _add_disc(
     mech: Mechanism,
-    cfg: object,
+    cfg: AnyMotionConfig,
     c: float,
     c_expr: sp.Expr,
     w_sym: sp.Symbol,
@@ -197,9 +203,6 @@ def _add_disc(
     al: np.ndarray,
     torque_without: float,
 ) -> tuple[Mechanism, list[Step], list[DesignValue], list[SymbolInfo]]:
-    from compiler.spec.config import AnyMotionConfig
-
-    assert isinstance(cfg, AnyMotionConfig)
     im = mech.input
     joint = mech.joint(im.joint)
     at = cfg.at or joint.point_on(GROUND)

@@ -15,6 +15,7 @@ from compiler.ir.claims import (
     SHAKING_MOMENT_CONSTANT_SPEED,
     Claim,
 )
+from compiler.ir.config import LoadedSpec
 from compiler.passes.base import Pass
 
 
@@ -22,7 +23,8 @@ from compiler.passes.base import Pass
 class Strategy:
     name: str
     claims: tuple[Claim, ...]
-    passes: Callable[[], tuple[Pass, ...]]  # imported lazily: sympy-heavy modules
+    # the synthesis passes, their options taken from the spec; imported lazily (sympy)
+    passes: Callable[[LoadedSpec], tuple[Pass, ...]]
     summary: str
     # `balance.any_motion` (a disc geared to the crank) adds shaking_moment_any_motion
     any_motion_option: bool = False
@@ -34,27 +36,35 @@ class Strategy:
         return self.claims
 
 
-def _counterweights() -> tuple[Pass, ...]:
+def _counterweights(spec: LoadedSpec) -> tuple[Pass, ...]:
     from compiler.passes.counterweights import CounterweightBalancing
 
-    return (CounterweightBalancing(),)
+    return (CounterweightBalancing(spec.balance.counterweights),)
 
 
-def _given() -> tuple[Pass, ...]:
-    from compiler.passes.counterweights import GivenCounterweights
+def _given(spec: LoadedSpec) -> tuple[Pass, ...]:
+    from compiler.passes.given_counterweights import GivenCounterweights
 
-    return (GivenCounterweights(),)
+    return (GivenCounterweights(spec.balance.counterweights),)
 
 
-def _assur() -> tuple[Pass, ...]:
+def _assur(spec: LoadedSpec) -> tuple[Pass, ...]:
     from compiler.passes.any_motion import AnyMotion
-    from compiler.passes.assur import AssurGroupInsertion, MomentBalancing
+    from compiler.passes.assur_group import AssurGroupInsertion
     from compiler.passes.counterweights import CounterweightBalancing
+    from compiler.passes.moment_balancing import MomentBalancing
 
-    return (AssurGroupInsertion(), CounterweightBalancing(), MomentBalancing(), AnyMotion())
+    group = spec.balance.assur
+    assert group is not None  # the loader gives every assur-* spec its group
+    return (
+        AssurGroupInsertion(group, spec.balance.counterweights, spec.verify.samples),
+        CounterweightBalancing(spec.balance.counterweights),
+        MomentBalancing(group, spec.balance.strategy),
+        AnyMotion(spec.balance.any_motion),
+    )
 
 
-def _counter_rotations() -> tuple[Pass, ...]:
+def _counter_rotations(spec: LoadedSpec) -> tuple[Pass, ...]:
     from compiler.passes.comparison import SolutionComparison
     from compiler.passes.counter_rotations import CounterRotationBalancing
 

@@ -46,7 +46,7 @@ WELD_JOINT = 'ground_weld'  # world -> ground: its reaction is the shaking wrenc
 # Every input joint is actuated: (joint, speed in rad/s, angle at t = 0 in rad (all joint
 # positions zero), PD gains P in N m/rad and D in N m s/rad).
 INPUTS = (
-    ('O', 62.83185307179586, 0.0, 13400000.0, 8510.0),
+    ('O', 62.83185307179586, 0.0, 14100000.0, 8970.0),
 )
 # The first input's motion law (compiler/ir/drive_law.py), None for constant speed:
 # (kind, a0, harmonics (k, a_k, b_k), ramp time): servo: speed = SPEED * (a0 + sum a_k cos k x
@@ -69,7 +69,7 @@ INITIAL_STATE = {
     'balanced': (
         ('O', -1.57079632679, 62.8318530718),
         ('C', 1.32138484075, -10.8505680294),
-        ('guide5', 0.244437362754, 1.34750762194),
+        ('guide5', 0.163720805531, 2.06578688084),
         ('A', 1.74079047082, -17.7871509204),
         ('D', -2.6427696815, 21.7011360587),
     ),
