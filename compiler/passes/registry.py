@@ -13,8 +13,8 @@ from typing import TYPE_CHECKING
 from compiler.ir.claims import (
     DECOUPLED_DYNAMICS,
     SHAKING_FORCE,
-    SHAKING_MOMENT,
     SHAKING_MOMENT_ANY_MOTION,
+    SHAKING_MOMENT_CONSTANT_SPEED,
     Claim,
 )
 from compiler.ir.config import LoadedSpec
@@ -35,6 +35,14 @@ class Strategy:
         Callable[[LoadedSpec], tuple[Pass, ...]] | Callable[[LoadedArmSpec], tuple[ArmPass, ...]]
     )
     summary: str
+    # `balance.any_motion` (a disc geared to the crank) adds shaking_moment_any_motion
+    any_motion_option: bool = False
+
+    def claims_of(self, balance: object) -> tuple[Claim, ...]:
+        """The claims of a design of this strategy with the spec's `balance` settings."""
+        if self.any_motion_option and getattr(balance, "any_motion", None) is not None:
+            return (*self.claims, SHAKING_MOMENT_ANY_MOTION)
+        return self.claims
 
 
 def _counterweights(spec: LoadedSpec) -> tuple[Pass, ...]:
@@ -50,6 +58,7 @@ def _given(spec: LoadedSpec) -> tuple[Pass, ...]:
 
 
 def _assur(spec: LoadedSpec) -> tuple[Pass, ...]:
+    from compiler.passes.any_motion import AnyMotion
     from compiler.passes.assur_group import AssurGroupInsertion
     from compiler.passes.counterweights import CounterweightBalancing
     from compiler.passes.moment_balancing import MomentBalancing
@@ -60,6 +69,7 @@ def _assur(spec: LoadedSpec) -> tuple[Pass, ...]:
         AssurGroupInsertion(group, spec.balance.counterweights, spec.verify.samples),
         CounterweightBalancing(spec.balance.counterweights),
         MomentBalancing(group, spec.balance.strategy),
+        AnyMotion(spec.balance.any_motion),
     )
 
 
@@ -103,19 +113,23 @@ STRATEGIES: dict[str, Strategy] = {
         ),
         Strategy(
             "assur-rrr",
-            (SHAKING_FORCE, SHAKING_MOMENT),
+            (SHAKING_FORCE, SHAKING_MOMENT_CONSTANT_SPEED),  # H = c * crank speed
             _assur,
-            "shaking force and moment balancing by an added RRR group",
+            "shaking force and moment balancing by an added RRR group (the moment at "
+            "constant speed; for any motion with balance.any_motion)",
+            any_motion_option=True,
         ),
         Strategy(
             "assur-rrp",
-            (SHAKING_FORCE, SHAKING_MOMENT),
+            (SHAKING_FORCE, SHAKING_MOMENT_CONSTANT_SPEED),  # H = c * crank speed
             _assur,
-            "shaking force and moment balancing by an added RRP group",
+            "shaking force and moment balancing by an added RRP group (the moment at "
+            "constant speed; for any motion with balance.any_motion)",
+            any_motion_option=True,
         ),
         Strategy(
             "counter-rotations",
-            (SHAKING_FORCE, SHAKING_MOMENT, SHAKING_MOMENT_ANY_MOTION),  # H = 0, not only const
+            (SHAKING_FORCE, SHAKING_MOMENT_CONSTANT_SPEED, SHAKING_MOMENT_ANY_MOTION),  # H = 0
             _counter_rotations,
             "shaking force and moment balancing by counterweights and geared counter-rotating "
             "discs",

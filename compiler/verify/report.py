@@ -148,6 +148,13 @@ def verify_directory(
             raise VerificationError(f"{path}: along the drive: {e}") from None
         exact[m] = _with_seconds(chk, chk.seconds + load_seconds)
 
+    from compiler.verify.law_check import check_law, law_criteria
+
+    try:
+        law = check_law(models, plan.drive)
+    except ClosureError as e:
+        raise VerificationError(f"{directory}: under the drive's law: {e}") from None
+
     note = "the compiled design"
     if compiled is None:
         compiled, note = recompile(plan)
@@ -174,6 +181,7 @@ def verify_directory(
 
     criteria = compiler_criteria(compared, exact, note)
     criteria += file_criteria(plan.claims, exact, random, plan.tolerances)
+    criteria += law_criteria(plan.claims, law, plan.tolerances)
     if dyn is not None:
         criteria += dynamic_criteria(dyn, plan.tolerances, torque_sim)
 
@@ -195,12 +203,13 @@ def verify_directory(
         files=files,
         pydrake_import_seconds=import_seconds,
         seconds=0.0,
+        law=law,
     )
     from compiler.verify.figures import write_csv, write_plot
 
     torque = None if compared is None else {m: compared[m].kinematic_torque for m in MODELS}
     write_csv(out_dir / files[0], exact, torque)
-    write_plot(out_dir / files[1], plan.name, exact, dyn, report.moment_claimed)
+    write_plot(out_dir / files[1], plan.name, exact, dyn, report.moment_claimed, law)
     report = _finished(report, time.perf_counter() - t0)
     write_report_file(out_dir / files[2], report.to_json())
     return report
@@ -221,6 +230,13 @@ def _torque_at(
     if len(mech.inputs) > 1:  # plant.py's `torque` is the first input's
         q = np.stack([run[f"angle_{im.joint}"] for im in mech.inputs], axis=1)
         return float(np.max(np.abs(input_torques(mech, solve(mech, q))[:, 0])))
+    im = mech.input
+    if im.law.kind == "servo":  # speed and acceleration are functions of the angle
+        _, th, om, al = im.law.at_angles(im.angle0, im.speed, np.asarray(angles))
+        return float(np.max(np.abs(input_torque(mech, solve(mech, th, om, al)))))
+    if not im.law.constant:  # a ramp: functions of time
+        _, om, al = im.law.at_times(im.angle0, im.speed, np.asarray(run["t"]))
+        return float(np.max(np.abs(input_torque(mech, solve(mech, angles, om, al)))))
     return float(np.max(np.abs(input_torque(mech, solve(mech, angles)))))
 
 
