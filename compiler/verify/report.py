@@ -47,6 +47,14 @@ def _stem(name: str) -> str:
 
 
 def render_artifacts(result: CompiledDesign) -> dict[str, str]:
+    """The artifacts verify reads, rendered by the emitters of the result's kind (a
+    serial arm's result has its own)."""
+    from compiler.emit import arm_artifacts
+    from compiler.pipeline import ArmCompileResult
+
+    if isinstance(result, ArmCompileResult):
+        texts = arm_artifacts(result)
+        return {name: texts[name] for name in VERIFY_ARTIFACTS}
     from compiler.emit.design_json import render_design
     from compiler.emit.plant import render_plant
     from compiler.emit.sdf import render_sdf
@@ -75,15 +83,13 @@ def verify(
     *,
     dynamic: bool = True,
     model_dir: Path | None = None,
-) -> VerifyReport:
+) -> VerifyReport | ArmVerifyReport:
     """Check a compile result: its artifacts in `model_dir` (default `out_dir/model`,
     written there if missing), then `verify_directory` of that directory."""
     out_dir = Path(out_dir)
     models_at = Path(model_dir) if model_dir is not None else out_dir / "model"
     ensure_artifacts(result, models_at)
-    report = verify_directory(models_at, out_dir, compiled=result, dynamic=dynamic)
-    assert isinstance(report, VerifyReport)  # a linkage's result, a linkage's claims
-    return report
+    return verify_directory(models_at, out_dir, compiled=result, dynamic=dynamic)
 
 
 def recompile(plan: VerifyPlan) -> tuple[CompiledDesign | None, str]:
