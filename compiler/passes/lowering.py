@@ -24,6 +24,7 @@ import math
 
 import numpy as np
 
+from compiler.dynamics.discs import input_torque_with_discs
 from compiler.ir import names as generated
 from compiler.ir.mechanism import GROUND, IRError, Mechanism
 from compiler.ir.multibody import (
@@ -36,7 +37,7 @@ from compiler.ir.multibody import (
     Pose,
     RigidBody,
 )
-from compiler.kinematics import drive, input_torque, input_torques, solve
+from compiler.kinematics import drive, input_torques, solve
 from compiler.passes.structure import (
     counterweight_link_names,
     disc_angles,
@@ -63,7 +64,7 @@ def input_effort_limit(mech: Mechanism) -> float:
     """EFFORT_MARGIN x the peak kinematic input torque over one turn, rounded up to two
     significant digits (a stable number in the emitted file)."""
     th = drive.cycle(mech, EFFORT_SAMPLES)
-    peak = float(np.max(np.abs(input_torque(mech, solve(mech, th)))))
+    peak = float(np.max(np.abs(input_torque_with_discs(mech, solve(mech, th)))))
     limit = EFFORT_MARGIN * peak
     if not (limit > 0 and math.isfinite(limit)):
         return 1.0

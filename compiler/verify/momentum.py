@@ -33,9 +33,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from compiler.dynamics.discs import inertial_with_discs
 from compiler.emit.sdf import render_sdf
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import Motion, drive, inertial, solve
+from compiler.kinematics import Motion, drive, solve
 from compiler.passes.structure import joint_states
 from compiler.verify.file_check import load_plant
 
@@ -157,7 +158,7 @@ def check_momentum(
     else:
         torque = _input_torques(plant, ctx, q, v, vdot, _partials(mech, plant, instance, theta))
 
-    ref = inertial(mech, motion)
+    ref = inertial_with_discs(mech, motion)  # discs included
     lin_scale, ang_scale = gross_momentum(mech, motion)
     f = dlin[:, :2]
     m = dang[:, 2]
