@@ -7,6 +7,7 @@ from dataclasses import dataclass, replace
 
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
+from compiler.ir.stages import Stage, ordered
 from compiler.passes.assembly import AssemblyPass
 from compiler.passes.base import Pass, State
 from compiler.passes.topology import TopologyPass
@@ -19,6 +20,18 @@ class CompileResult:
     original: Mechanism  # decomposed (dyads set), no counterweights
     balanced: Mechanism  # the same plus the balancing elements
     derivation: Derivation
+    intermediate: tuple[Stage, ...] = ()  # stages the strategy's passes added in between
+
+    @property
+    def stages(self) -> tuple[Stage, ...]:
+        """Every design stage in order: original, the intermediate ones, balanced."""
+        return ordered(self.original, self.intermediate, self.balanced)
+
+    def stage(self, name: str) -> Mechanism:
+        for s in self.stages:
+            if s.name == name:
+                return s.mechanism
+        raise KeyError(name)
 
 
 def strategy_passes(spec: LoadedSpec) -> tuple[Pass, ...]:
@@ -40,6 +53,8 @@ def run(spec: LoadedSpec, dump_after: Callable[[str, State], None] | None = None
     for p in passes(spec):
         state = p.apply(state)
         state.mechanism.verify()
+        for s in state.stages:
+            s.mechanism.verify()
         if dump_after is not None:
             dump_after(p.name, state)
     return state
@@ -51,7 +66,9 @@ def compile_spec(spec: LoadedSpec) -> CompileResult:
     state = run(spec)
     assert state.original is not None and state.derivation is not None
     derivation = replace(state.derivation, claims=strategy(spec.balance.strategy).claims)
-    return CompileResult(spec, state.original, state.mechanism, derivation)
+    result = CompileResult(spec, state.original, state.mechanism, derivation, state.stages)
+    ordered(result.original, result.intermediate, result.balanced)  # IRError: a pass bug
+    return result
 
 
 def load_and_compile(path: str) -> CompileResult:

@@ -7,6 +7,8 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from compiler.pipeline import CompileResult
 
+# the artifacts of a two-stage design; a strategy with more design stages emits one
+# SDFormat model per stage (`<stage>.sdf`, compiler/ir/stages.py), original first
 ARTIFACTS = ("original.sdf", "balanced.sdf", "plant.py", "derivation.tex", "design.json")
 
 
@@ -17,9 +19,8 @@ def artifacts(result: CompileResult) -> dict[str, str]:
     from compiler.emit.plant import render_plant
     from compiler.emit.sdf import render_sdf
 
-    return {
-        "original.sdf": render_sdf(result.original, "original"),
-        "balanced.sdf": render_sdf(result.balanced, "balanced"),
+    out = {s.file: render_sdf(s.mechanism, s.name) for s in result.stages}
+    return out | {
         "plant.py": render_plant(result),
         "derivation.tex": render_derivation(result),
         "design.json": render_design(result),

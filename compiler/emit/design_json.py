@@ -358,7 +358,8 @@ def _verification(result: CompileResultLike) -> Json:
         "cycles": v.cycles,
         "samples": v.samples,
         "tolerances": {f.name: _plain(getattr(tol, f.name)) for f in fields(tol)},
-        "models": {"original": "original.sdf", "balanced": "balanced.sdf"},
+        # one SDFormat model per design stage, in order: original first, balanced last
+        "models": {s.name: s.file for s in result.stages},
         "drive": _drive(result.balanced),
         "random_states": dict(RANDOM_STATES),
     }

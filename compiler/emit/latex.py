@@ -659,6 +659,40 @@ def _shaking(result: CompileResultLike) -> dict[str, object]:
     }
 
 
+def _stages(result: CompileResultLike) -> list[dict[str, object]]:
+    """Every design stage's peak shaking force and moment over one turn (the kinematic
+    model, as the shaking table), relative to the original's."""
+    samples = max(result.spec.verify.samples, 2)
+    out = []
+    for st in result.stages:
+        sweep = one_turn(result.original, st.mechanism, samples, endpoint=False)
+        fo, fs = figures(sweep.force_original), figures(sweep.force_balanced)
+        mo, ms = figures(sweep.moment_original), figures(sweep.moment_balanced)
+        out.append(
+            {
+                "title": st.title,
+                "file": st.file,
+                "force": bounded_peak(fs.peak, fo.peak),
+                "force_ratio": _stage_ratio(fs.peak, fo.peak),
+                "moment": bounded_peak(ms.peak, mo.peak),
+                "moment_ratio": _stage_ratio(ms.peak, mo.peak),
+            }
+        )
+    return out
+
+
+def bounded_peak(value: float, reference: float) -> object:
+    if at_roundoff(value, reference):
+        return Tex(f"$<{math_number(ROUNDOFF_RELATIVE * reference)}$")
+    return number(value, 6)
+
+
+def _stage_ratio(value: float, reference: float) -> object:
+    if at_roundoff(value, reference):
+        return Tex(f"$<{math_number(ROUNDOFF_RELATIVE)}$")
+    return number(value / reference, 4) if reference else Tex("--")
+
+
 # ---- the document ---------------------------------------------------------------------
 
 
@@ -745,6 +779,7 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
         ],
         "schematic": _schematic(result.original, result.balanced),
         "shaking": _shaking(result),
+        "stages": _stages(result),
     }
 
 

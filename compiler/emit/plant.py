@@ -27,12 +27,12 @@ from compiler.emit.templates import render
 from compiler.errors import DesignError
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
+from compiler.ir.stages import Stage
 from compiler.kinematics import drive, solve
 from compiler.passes.lowering import WELD_JOINT
 from compiler.passes.structure import joint_states
 from compiler.spec.config import LoadedSpec
 
-MODELS = ("original", "balanced")
 # PD gains of the input actuator: critically damped, natural frequency this multiple of
 # the input speed, on the largest generalised inertia the input sees over a turn.
 PD_BANDWIDTH = 50.0
@@ -58,6 +58,9 @@ class CompiledDesign(Protocol):
 
     @property
     def derivation(self) -> Derivation: ...
+
+    @property
+    def stages(self) -> tuple[Stage, ...]: ...  # original, ..., balanced
 
 
 @dataclass(frozen=True)
@@ -156,12 +159,15 @@ def initial_state(mech: Mechanism) -> tuple[tuple[str, float, float], ...]:
 
 def render_plant(result: CompiledDesign) -> str:
     """The text of `plant.py` for a compile result."""
-    orig, bal = result.original, result.balanced
-    if orig.inputs != bal.inputs:
-        raise ValueError("original and balanced designs must share their input motion")
-    # Per model: a balancing strategy may add bodies and joints (an Assur group).
-    x0 = (("original", initial_state(orig)), ("balanced", initial_state(bal)))
-    gains = pd_gains(orig, bal)
+    stages = result.stages
+    orig = result.original
+    for s in stages:
+        if s.mechanism.inputs != orig.inputs:
+            raise ValueError("every design stage must share the original's input motion")
+    # Per model (one per design stage): a strategy may add bodies and joints (an Assur
+    # group, counter-rotation discs).
+    x0 = tuple((s.name, initial_state(s.mechanism)) for s in stages)
+    gains = pd_gains(*(s.mechanism for s in stages))
     verify = result.spec.verify
     inputs = tuple(
         (im.joint, float(im.speed), float(im.angle0), g.p, g.d)
@@ -170,7 +176,7 @@ def render_plant(result: CompiledDesign) -> str:
     return render(
         "plant.py.j2",
         mechanism=result.spec.name,
-        models=MODELS,
+        models=tuple(s.name for s in stages),
         inputs=inputs,
         period=float(drive.period(orig).duration),
         weld_joint=WELD_JOINT,

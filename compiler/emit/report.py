@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from compiler.dynamics.discs import inertial_with_discs as inertial
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
+from compiler.ir.stages import Stage
 from compiler.kinematics import drive, solve
 from compiler.spec.config import LoadedSpec
 
@@ -48,6 +49,9 @@ class CompileResultLike(Protocol):
 
     @property
     def derivation(self) -> Derivation: ...
+
+    @property
+    def stages(self) -> tuple[Stage, ...]: ...  # original, ..., balanced
 
 
 @dataclass(frozen=True)

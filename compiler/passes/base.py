@@ -13,6 +13,7 @@ from typing import Protocol
 
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
+from compiler.ir.stages import Stage
 from compiler.ir.study import AlphaStudy
 from compiler.spec.config import LoadedSpec
 
@@ -29,6 +30,9 @@ class State:
     derivation: Derivation | None = None
     assembled: bool = False  # the assembly pass has checked the full motion
     study: AlphaStudy | None = None  # the free-angle study of an added Assur group
+    # design stages a strategy's passes add between the original and the final design
+    # (compiler/ir/stages.py), in order; the pipeline adds the first and the last
+    stages: tuple[Stage, ...] = ()
 
 
 class Pass(Protocol):

@@ -35,6 +35,7 @@ from compiler.emit.escape import latex_symbol
 from compiler.errors import DesignError
 from compiler.ir.derivation import Derivation, DesignValue, Equation, Step, SymbolInfo
 from compiler.ir.mechanism import GROUND, Body, CounterRotation, Mechanism
+from compiler.ir.stages import COUNTERWEIGHTS, Stage
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.counterweights import _floats, _solve_linear, _Underdetermined, synthesize
 from compiler.spec.config import DiscRequest
@@ -424,4 +425,17 @@ class CounterRotationBalancing:
             comparisons=cw_deriv.comparisons,
         )
         original = state.original or mech
-        return replace(state, mechanism=ds.design, original=original, derivation=deriv)
+        # the design stage with counterweights only: the disc masses folded into their
+        # carriers (the housings stay), no counter-rotation; force-balanced, not moment
+        cw_only = replace(
+            folded.with_counterweights(forced.counterweights, f"{mech.name}_counterweights"),
+            counter_rotations=(),
+        )
+        stage = Stage(COUNTERWEIGHTS, "with counterweights", cw_only)
+        return replace(
+            state,
+            mechanism=ds.design,
+            original=original,
+            derivation=deriv,
+            stages=state.stages + (stage,),
+        )

@@ -182,14 +182,14 @@ def compiler_criteria(
     if compared is None:
         return [Criterion(n, math.inf, CONSISTENCY, False, f"{m} ({note})") for n, m in specs]
     torque = []
-    for m in MODELS:
+    for m in compared:  # every design stage the compiler's design has
         kin = compared[m].kinematic_torque
         drake = exact[m].input_torque
         drake = drake[:, 0] if drake.ndim == 2 and kin.ndim == 1 else drake
         torque.append(ratio(float(np.max(np.abs(drake - kin))), float(np.max(np.abs(kin)))))
     values = (
-        max(compared[m].momentum_relative for m in MODELS),
-        max(compared[m].points_relative for m in MODELS),
+        max(c.momentum_relative for c in compared.values()),
+        max(c.points_relative for c in compared.values()),
         max(torque),
     )
     return [criterion(n, v, CONSISTENCY, m) for (n, m), v in zip(specs, values, strict=True)]
@@ -215,7 +215,7 @@ def dynamic_criteria(
     ]
     # The input torque (the criterion that picks alpha) along the motion against the
     # simulated actuator effort at the same input angles.
-    diffs = [ratio(abs(dyn.run(m).peak_torque - torque_sim[m]), torque_sim[m]) for m in MODELS]
+    diffs = [ratio(abs(dyn.run(m).peak_torque - t), t) for m, t in torque_sim.items()]
     out.append(
         criterion(
             "input_torque_matches_simulation",

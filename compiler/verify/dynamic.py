@@ -167,9 +167,11 @@ def check_dynamic(
     model_dir: Path,
     dt: float | None = None,
     cycles: int | None = None,
+    models: tuple[str, ...] = MODELS,
 ) -> DynamicCheck:
-    """Simulate original and balanced with the plant.py in `model_dir` at dt and dt / 2
-    (dt, cycles default to the script's TIME_STEP and CYCLES, i.e. the spec's)."""
+    """Simulate every design stage in `models` (original first, balanced last) with the
+    plant.py in `model_dir` at dt and dt / 2 (dt, cycles default to the script's
+    TIME_STEP and CYCLES, i.e. the spec's)."""
     t_all = time.perf_counter()
     module = load_plant_module(model_dir / "plant.py")
     step = float(module.TIME_STEP if dt is None else dt)
@@ -178,7 +180,7 @@ def check_dynamic(
     series: dict[str, dict[str, R]] = {}
     series_half: dict[str, dict[str, R]] = {}
     for label, h, store in (("dt", step, series), ("dt/2", step / 2, series_half)):
-        for model in MODELS:
+        for model in models:
             t0 = time.perf_counter()
             result = module.simulate(model_dir / f"{model}.sdf", h, turns)
             seconds = time.perf_counter() - t0

@@ -63,10 +63,11 @@ def write_plot(
     fig, axes = plt.subplots(2, 2, figsize=(11.0, 7.5), sharex=True)
     (ax_f, ax_m), (ax_t, ax_r) = axes
     style = {"original": dict(color="tab:red", ls="--"), "balanced": dict(color="tab:blue")}
-    for m, chk in exact.items():
-        ax_f.plot(deg, chk.force_norm, label=m, **style[m])
-        ax_m.plot(deg, chk.moment[:, 2], label=m, **style[m])
-        ax_t.plot(deg, chk.input_torque[:, 0], label=m, **style[m])
+    for m, chk in exact.items():  # every design stage (Figs. 12 and 16: before, ..., after)
+        st = style.get(m, dict(color="tab:orange", ls="-."))
+        ax_f.plot(deg, chk.force_norm, label=m, **st)
+        ax_m.plot(deg, chk.moment[:, 2], label=m, **st)
+        ax_t.plot(deg, chk.input_torque[:, 0], label=m, **st)
     ax_f.set_ylabel("shaking force |F| (N)")
     ax_m.set_ylabel("shaking moment M_z (N m)")
     ax_t.set_ylabel("input torque (N m)")
@@ -103,7 +104,7 @@ def write_plot(
         ax.legend(fontsize=8)
     for ax in axes[1]:
         ax.set_xlabel("input angle from start (deg)")
-    fig.suptitle(f"{name}: shaking force, moment and input torque, original vs balanced")
+    fig.suptitle(f"{name}: shaking force, moment and input torque, {' vs '.join(exact)}")
     fig.tight_layout()
     buf = io.BytesIO()
     fig.savefig(buf, dpi=110, format="png")

@@ -91,7 +91,7 @@ class VerifyPlan:
     cycles: int
     tolerances: dict[str, float]
     random: RandomStates
-    models: dict[str, str]  # model -> file name in the directory
+    models: dict[str, str]  # design stage -> file name in the directory, in stage order
     spec_inputs: dict[str, Any]  # the spec as recorded (to recompile for the comparison)
 
     def sdf_text(self, model: str) -> str:
@@ -164,6 +164,13 @@ def load_plan(directory: Path) -> VerifyPlan:
     tol = _get(doc, "verification.tolerances", dict, path)
     models = _get(doc, "verification.models", dict, path)
     for m in MODELS:
+        _get(models, m, str, path)
+    stages = list(models)
+    if stages[0] != MODELS[0] or stages[-1] != MODELS[-1]:
+        raise VerifyInputError(
+            path, "verification.models", f"design stages {stages}: original first, balanced last"
+        )
+    for m in stages:
         name = _get(models, m, str, path)
         if Path(name).name != name or not (directory / name).is_file():
             raise VerifyInputError(path, f"verification.models.{m}", f"no file {name!r} here")
@@ -181,6 +188,6 @@ def load_plan(directory: Path) -> VerifyPlan:
             min_accepted=int(_number(rnd, "min_accepted", path, positive=True)),
             spread=_number(rnd, "spread", path, positive=True),
         ),
-        models={m: models[m] for m in MODELS},
+        models={m: models[m] for m in stages},
         spec_inputs=_get(doc, "spec.inputs", dict, path),
     )

@@ -74,7 +74,7 @@ def check_random(
     span = np.where(span > 0, span, DEFAULT_SPAN)
     rate = np.array([abs(i.rate) or 1.0 for i in drive.inputs])
     n, k = q_in.shape
-    peaks = {m: {"momentum": 0.0, "force": 0.0, "angular": 0.0, "moment": 0.0} for m in MODELS}
+    peaks = {m: {"momentum": 0.0, "force": 0.0, "angular": 0.0, "moment": 0.0} for m in models}
     accepted = 0
     for _ in range(params.draws):
         # every random number of a draw is taken, accepted or not: the sequence is fixed
@@ -84,7 +84,7 @@ def check_random(
         a_in = rate**2 * rng.standard_normal(k)
         states = {}
         try:
-            for m in MODELS:
+            for m in models:  # every design stage
                 lc = models[m].closure
                 q = lc.walk(along[m].closed.q[sample], target)
                 qs, v, vd, *_ = lc.state(q, target, v_in, a_in)

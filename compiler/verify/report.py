@@ -26,14 +26,15 @@ from compiler.errors import CompilerError
 from compiler.ir.claims import SHAKING_FORCE, SHAKING_MOMENT_ANY_MOTION
 from compiler.output import write_report_file
 from compiler.verify.criteria import compiler_criteria, dynamic_criteria, file_criteria
-from compiler.verify.plan import MODELS, VerifyInputError, VerifyPlan, load_plan
+from compiler.verify.plan import VerifyInputError, VerifyPlan, load_plan
 from compiler.verify.summary import VerifyReport
 
 if TYPE_CHECKING:
     from compiler.verify.compare import CompilerComparison
 
-# what `verify` writes for a compile result; derivation.tex is not needed to verify
-VERIFY_ARTIFACTS = ("original.sdf", "balanced.sdf", "plant.py", "design.json")
+# what `verify` writes for a compile result besides one SDFormat model per design stage;
+# derivation.tex is not needed to verify
+VERIFY_ARTIFACTS = ("plant.py", "design.json")
 
 
 class VerificationError(Exception):
@@ -50,9 +51,8 @@ def render_artifacts(result: CompiledDesign) -> dict[str, str]:
     from compiler.emit.plant import render_plant
     from compiler.emit.sdf import render_sdf
 
-    return {
-        "original.sdf": render_sdf(result.original, "original"),
-        "balanced.sdf": render_sdf(result.balanced, "balanced"),
+    out = {s.file: render_sdf(s.mechanism, s.name) for s in result.stages}
+    return out | {
         "plant.py": render_plant(result),
         "design.json": render_design(result),  # type: ignore[arg-type]
     }
@@ -62,7 +62,7 @@ def ensure_artifacts(result: CompiledDesign, model_dir: Path) -> None:
     """Write the artifacts verify reads into `model_dir` where missing (existing files
     are what gets verified)."""
     texts = render_artifacts(result)
-    for name in VERIFY_ARTIFACTS:
+    for name in texts:
         path = Path(model_dir) / name
         if not path.is_file():
             write_report_file(path, texts[name])
@@ -117,7 +117,7 @@ def verify_directory(
     import_seconds = import_pydrake()
     models = {}
     exact = {}
-    for m in MODELS:
+    for m in plan.models:  # every design stage, in order
         path = directory / plan.models[m]
         try:
             t_model = time.perf_counter()
@@ -138,8 +138,11 @@ def verify_directory(
     if compiled is not None:
         from compiler.verify.compare import compare
 
-        mechs = {"original": compiled.original, "balanced": compiled.balanced}
-        compared = {m: compare(models[m], exact[m], mechs[m]) for m in MODELS}
+        mechs = {s.name: s.mechanism for s in compiled.stages}
+        compared = {m: compare(models[m], exact[m], mechs[m]) for m in plan.models if m in mechs}
+        if set(compared) != set(plan.models):
+            compared = None  # the files' stages are not the compiler's: no comparison
+            note = "the design stages of the files differ from the compiler's"
 
     random = None
     if SHAKING_FORCE in plan.claims or SHAKING_MOMENT_ANY_MOTION in plan.claims:
@@ -150,8 +153,10 @@ def verify_directory(
     if dynamic:
         from compiler.verify.dynamic import check_dynamic
 
-        dyn = check_dynamic(directory, plan.tolerances.get("dynamic_time_step"), plan.cycles)
-        for m in MODELS:
+        dyn = check_dynamic(
+            directory, plan.tolerances.get("dynamic_time_step"), plan.cycles, tuple(plan.models)
+        )
+        for m in plan.models:
             run = dyn.series[m]
             torque_sim[m] = _torque_at(compiled, m, run["crank_angle"], exact[m], run)
 
@@ -181,7 +186,7 @@ def verify_directory(
     )
     from compiler.verify.figures import write_csv, write_plot
 
-    torque = None if compared is None else {m: compared[m].kinematic_torque for m in MODELS}
+    torque = None if compared is None else {m: compared[m].kinematic_torque for m in compared}
     write_csv(out_dir / files[0], exact, torque)
     write_plot(out_dir / files[1], plan.name, exact, dyn, report.moment_claimed)
     report = _finished(report, time.perf_counter() - t0)
@@ -196,11 +201,13 @@ def _torque_at(
     (no compiled design) the file's own peak along the drive."""
     import numpy as np
 
-    if compiled is None:
+    mechs = {} if compiled is None else {s.name: s.mechanism for s in compiled.stages}
+    if model not in mechs:
         return float(chk.peak_input_torque)
-    from compiler.kinematics import input_torque, input_torques, solve
+    from compiler.dynamics.discs import input_torque_with_discs as input_torque
+    from compiler.kinematics import input_torques, solve
 
-    mech = compiled.original if model == "original" else compiled.balanced
+    mech = mechs[model]
     if len(mech.inputs) > 1:  # plant.py's `torque` is the first input's
         q = np.stack([run[f"angle_{im.joint}"] for im in mech.inputs], axis=1)
         return float(np.max(np.abs(input_torques(mech, solve(mech, q))[:, 0])))

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from compiler.ir.claims import SHAKING_MOMENT, SHAKING_MOMENT_ANY_MOTION, Claim
-from compiler.verify.criteria import MODELS, Criterion, finite, ratio
+from compiler.verify.criteria import Criterion, finite, ratio
 
 if TYPE_CHECKING:
     from compiler.verify.compare import CompilerComparison
@@ -76,8 +76,12 @@ class VerifyReport:
         return SHAKING_MOMENT in self.claims or SHAKING_MOMENT_ANY_MOTION in self.claims
 
     # ---- text -----------------------------------------------------------------------
+    @property
+    def stages(self) -> tuple[str, ...]:
+        """The design stages checked, in order (original first, balanced last)."""
+        return tuple(self.exact)
+
     def table(self) -> str:
-        o, b = self.exact["original"], self.exact["balanced"]
         lines = [
             f"{self.name}: Drake verification ({self.strategy}; claims {', '.join(self.claims)})",
             f"files: {self.directory}",
@@ -91,27 +95,26 @@ class VerifyReport:
                 f"period(s) of {d.period:g} s (one turn of a single input) after a "
                 f"{d.warmup:g}-period warm-up"
             )
-        head = f"{'':34}{'original':>14}{'balanced':>14}{'ratio':>12}"
+        stages = self.stages
+        w = max(14, *(len(m) + 2 for m in stages))
+        head = f"{'':34}" + "".join(f"{m:>{w}}" for m in stages) + f"{'ratio':>12}"
         rows = [head, "-" * len(head)]
 
-        def row(label: str, a: float, c: float) -> None:
-            rows.append(f"{label:34}{a:14.6g}{c:14.6g}{ratio(c, a):12.3e}")
+        def row(label: str, values: dict[str, float]) -> None:
+            cells = "".join(f"{values[m]:{w}.6g}" for m in stages)
+            rows.append(f"{label:34}{cells}{ratio(values['balanced'], values['original']):12.3e}")
 
-        row("exact peak |F| (N)", o.peak_force, b.peak_force)
-        row("exact RMS |F| (N)", o.rms_force, b.rms_force)
-        row("exact peak |M| (N m)", o.peak_moment, b.peak_moment)
-        row("exact RMS |M| (N m)", o.rms_moment, b.rms_moment)
-        row(
-            "input torque peak, Drake ID (N m)",
-            self.torque_peak("original"),
-            self.torque_peak("balanced"),
-        )
+        ex = self.exact
+        row("exact peak |F| (N)", {m: ex[m].peak_force for m in stages})
+        row("exact RMS |F| (N)", {m: ex[m].rms_force for m in stages})
+        row("exact peak |M| (N m)", {m: ex[m].peak_moment for m in stages})
+        row("exact RMS |M| (N m)", {m: ex[m].rms_moment for m in stages})
+        row("input torque peak, Drake ID (N m)", {m: self.torque_peak(m) for m in stages})
         if self.compared is not None:
-            co, cb = self.compared["original"], self.compared["balanced"]
+            c = self.compared
             row(
                 "input torque peak, kinematic (N m)",
-                float(np.max(np.abs(co.kinematic_torque))),
-                float(np.max(np.abs(cb.kinematic_torque))),
+                {m: float(np.max(np.abs(c[m].kinematic_torque))) for m in stages},
             )
         if self.random is not None:
             peaks = self.random.peaks
@@ -121,36 +124,36 @@ class VerifyReport:
                 ("angular", "random states peak |H| (kg m^2/s)"),
                 ("moment", "random states peak |dH/dt| (N m)"),
             ):
-                row(label, peaks["original"][key], peaks["balanced"][key])
+                row(label, {m: peaks[m][key] for m in stages})
         if self.dynamic is not None:
             d = self.dynamic
             for half, tag in ((False, "dt"), (True, "dt/2")):
-                do, db = d.run("original", half), d.run("balanced", half)
-                row(f"dynamic peak |F| @{tag} (N)", do.peak_force, db.peak_force)
-                row(f"dynamic RMS |F| @{tag} (N)", do.rms_force, db.rms_force)
-                row(f"dynamic peak |M| @{tag} (N m)", do.peak_moment, db.peak_moment)
-                row(f"dynamic RMS |M| @{tag} (N m)", do.rms_moment, db.rms_moment)
-            do, db = d.run("original"), d.run("balanced")
-            row("input torque peak, simulated (N m)", do.peak_torque, db.peak_torque)
+                runs = {m: d.run(m, half) for m in stages}
+                row(f"dynamic peak |F| @{tag} (N)", {m: r.peak_force for m, r in runs.items()})
+                row(f"dynamic RMS |F| @{tag} (N)", {m: r.rms_force for m, r in runs.items()})
+                row(f"dynamic peak |M| @{tag} (N m)", {m: r.peak_moment for m, r in runs.items()})
+                row(f"dynamic RMS |M| @{tag} (N m)", {m: r.rms_moment for m, r in runs.items()})
+            row("input torque peak, simulated (N m)", {m: d.run(m).peak_torque for m in stages})
         lines += rows
         lines.append("")
         lines += [c.line() for c in self.criteria]
         lines.append("")
         lines.append(
             "closure from the files: max residual "
-            f"{max(self.exact[m].closed.residual for m in MODELS):.2e} m "
-            f"(at q = 0: {max(self.exact[m].assembly_residual for m in MODELS):.2e} m), "
-            f"<= {max(self.exact[m].closed.iterations for m in MODELS)} Newton steps a "
-            f"sample, conditioning >= {min(self.exact[m].closed.conditioning for m in MODELS):.2e}"
+            f"{max(self.exact[m].closed.residual for m in self.stages):.2e} m "
+            f"(at q = 0: {max(self.exact[m].assembly_residual for m in self.stages):.2e} m), "
+            f"<= {max(self.exact[m].closed.iterations for m in self.stages)} Newton steps a "
+            "sample, conditioning >= "
+            f"{min(self.exact[m].closed.conditioning for m in self.stages):.2e}"
         )
         if self.compared is not None:
             c = self.compared
             lines.append(
                 f"files vs kinematics engine ({self.compiler_note}): max |L| difference "
-                f"{max(c[m].momentum_difference for m in MODELS):.2e} kg m/s, max |H| "
-                f"{max(c[m].angular_momentum_difference for m in MODELS):.2e} kg m^2/s, "
-                f"body points {max(c[m].point_difference for m in MODELS):.2e} m, joint "
-                f"coordinates {max(c[m].joint_difference for m in MODELS):.2e}"
+                f"{max(c[m].momentum_difference for m in self.stages):.2e} kg m/s, max |H| "
+                f"{max(c[m].angular_momentum_difference for m in self.stages):.2e} kg m^2/s, "
+                f"body points {max(c[m].point_difference for m in self.stages):.2e} m, joint "
+                f"coordinates {max(c[m].joint_difference for m in self.stages):.2e}"
             )
         else:
             lines.append(f"files vs kinematics engine: not compared ({self.compiler_note})")
@@ -168,9 +171,9 @@ class VerifyReport:
             )
             lines.append(
                 "simulated vs kinematic input torque peak (same input angles): "
-                + ", ".join(f"{m} {self.torque_difference(m):.2%}" for m in MODELS)
+                + ", ".join(f"{m} {self.torque_difference(m):.2%}" for m in self.stages)
             )
-        timing = ", ".join(f"exact {m} {self.exact[m].seconds:.2f} s" for m in MODELS)
+        timing = ", ".join(f"exact {m} {self.exact[m].seconds:.2f} s" for m in self.stages)
         if self.random is not None:
             timing += f", random states {self.random.seconds:.2f} s"
         if self.dynamic is not None:
@@ -185,7 +188,7 @@ class VerifyReport:
 
     def as_dict(self) -> dict[str, Any]:
         torque: dict[str, Any] = {}
-        for m in MODELS:
+        for m in self.stages:
             torque[m] = {
                 "drake_peak": self.torque_peak(m),
                 "kinematic_peak": None
@@ -206,13 +209,14 @@ class VerifyReport:
                 "samples": self.samples,
                 "force_ratio": finite(self.force_ratio),
                 "moment_ratio": finite(self.moment_ratio),
-                "original": self.exact["original"].as_dict(),
-                "balanced": self.exact["balanced"].as_dict(),
+                **{m: self.exact[m].as_dict() for m in self.stages},
             },
             "compiler": {
                 "note": self.compiler_note,
-                "original": None if self.compared is None else self.compared["original"].as_dict(),
-                "balanced": None if self.compared is None else self.compared["balanced"].as_dict(),
+                **{
+                    m: None if self.compared is None else self.compared[m].as_dict()
+                    for m in self.stages
+                },
             },
             "random_states": None if self.random is None else self.random.as_dict(),
             "dynamic": None if self.dynamic is None else self.dynamic.as_dict(),

@@ -40,7 +40,7 @@ from pydrake.all import (
 # Constants of the compiled design, emitted by the compiler (Python literals, SI units).
 # fmt: off
 MECHANISM = 'fourbar_counter_rotation'
-MODELS = ('original', 'balanced')
+MODELS = ('original', 'counterweights', 'balanced')
 WELD_JOINT = 'ground_weld'  # world -> ground: its reaction is the shaking wrench
 # Every input joint is actuated: (joint, speed in rad/s, angle at t = 0 in rad (all joint
 # positions zero), PD gains P in N m/rad and D in N m s/rad).
@@ -56,6 +56,11 @@ WARMUP_TURNS = 0.25  # periods simulated before t = 0, not recorded
 # position in rad or m from the all-zero configuration, velocity in rad/s or m/s).
 INITIAL_STATE = {
     'original': (
+        ('O', -1.57079632679, 62.8318530718),
+        ('C', 1.32138484075, -10.8505680294),
+        ('A', 1.74079047082, -17.7871509204),
+    ),
+    'counterweights': (
         ('O', -1.57079632679, 62.8318530718),
         ('C', 1.32138484075, -10.8505680294),
         ('A', 1.74079047082, -17.7871509204),
