@@ -20,6 +20,7 @@ from compiler.ir.derivation import (
     SymbolInfo,
 )
 from compiler.ir.mechanism import Body, Counterweight, Dyad, InputMotion, Joint, Mechanism
+from compiler.ir.stages import Stage, ordered
 from compiler.spec.config import (
     BalanceConfig,
     CounterweightRequest,
@@ -46,6 +47,10 @@ class FakeResult:
     original: Mechanism
     balanced: Mechanism
     derivation: Derivation
+
+    @property
+    def stages(self) -> tuple[Stage, ...]:
+        return ordered(self.original, (), self.balanced)
 
 
 def fourbar_mechanism() -> Mechanism:

@@ -337,7 +337,11 @@ def test_compile_is_deterministic_and_matches_the_committed_output(tmp_path: Pat
     problems = []
     for spec in SPECS:
         a, b = (tmp_path / f"seed{s}" / "generated" / spec.stem for s in seeds)
-        assert len(list(a.iterdir())) == 6, sorted(a.iterdir())  # 5 artifacts + manifest
+        # one model per design stage, plant.py, derivation.tex, design.json, the manifest
+        stages = json.loads((a / "design.json").read_text())["verification"]["models"]
+        expected = {*stages.values(), "plant.py", "derivation.tex", "design.json"}
+        expected.add(".balance-manifest.json")
+        assert {q.name for q in a.iterdir()} == expected, sorted(a.iterdir())
         problems += [f"hash seeds 0 vs 12345: {d}" for d in differing(a, b)]
         problems += [
             f"committed generated/{spec.stem} (run `balance compile specs/*.yaml`): {d}"
