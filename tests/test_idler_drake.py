@@ -5,6 +5,8 @@ stage cancels the linear momentum only."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -14,9 +16,9 @@ from compiler.robots.idler_model import STAGES, build_system, slide_joints
 
 pytest.importorskip("pydrake")
 
-# mid-trajectory (x = 0.125 m, phi = 15 deg): at phi = 0 the legs of this robot (base and
-# platform similar triangles, parallel sides) meet at one point: a singular configuration
-P0, PHI0 = 0.125 + 0j, 0.2618
+# at phi = 0 the legs of this robot (base and platform similar triangles, parallel sides)
+# meet at one point: a singular configuration; the checks start at 15 deg
+P0, PHI0 = 0.05 + 0j, math.radians(15)  # the trajectory below starts here
 DISC_MASS = 0.1
 
 
@@ -58,3 +60,38 @@ def test_momentum_from_the_files_at_random_states() -> None:
     lb, hb = peaks["balanced"]
     assert lb < 1e-9 * lo
     assert hb < 1e-9 * ho
+
+
+def test_shaking_along_the_trajectory_from_the_files() -> None:
+    """Figs. 12's three curves, from the files: the paper's line (x 0.05 -> 0.2 m in
+    0.25 s) with the rotation shifted to 15 -> 45 deg (at 0 deg the legs are singular)."""
+    import math
+
+    from compiler.robots.trajectory import leg_accelerations, line_with_rotation
+    from compiler.verify.file_check import FileModel
+
+    files, robot = _files()
+    models = {s: FileModel(t, slide_joints()) for s, t in files.items()}
+    tr = line_with_rotation(0.05 + 0j, 0.2 + 0j, math.radians(15), math.radians(45), 0.25)
+    t = np.linspace(0.0, 0.25, 60)
+    st, pdd, phidd = tr.sample(t)
+    k = inverse(robot, st)
+    acc = leg_accelerations(robot, st, pdd, phidd)
+    k0 = inverse(robot, random_states(P0, PHI0, 1, 0, spread=0.0, twist=0.0))
+    peaks = {}
+    for s, fm in models.items():
+        q = np.zeros(fm.plant.num_positions())
+        f_peak = m_peak = 0.0
+        for n in range(t.size):
+            target = k.rho[n] - k0.rho[0]
+            q = fm.closure.walk(q, target)
+            qs, v, vd, *_ = fm.closure.state(q, target, k.rhod[n], acc[n])
+            _, _, dlin, dang = fm.momentum(qs[None], v[None], vd[None])
+            f_peak = max(f_peak, float(np.linalg.norm(dlin[0])))
+            m_peak = max(m_peak, float(abs(dang[0, 2])))
+            q = qs
+        peaks[s] = (f_peak, m_peak)
+    fo, mo = peaks["original"]
+    assert fo > 1.0 and mo > 0.1
+    assert peaks["counterweights"][0] < 1e-9 * fo and peaks["counterweights"][1] > mo
+    assert peaks["balanced"][0] < 1e-9 * fo and peaks["balanced"][1] < 1e-9 * mo
