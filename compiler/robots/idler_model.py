@@ -4,9 +4,11 @@ Tree: ground (welded to the world: its weld reaction is the shaking wrench) -> f
 the cylinder (revolute A_i) -> the rod (prismatic slide_i, actuated); ground -> link 5
 (revolute E) -> link 6 (revolute F) -> platform (revolute P). The legs are cut at C_i (ball
 constraints platform - rod), so every joint a counter-rotation is geared to (A_i, E, F,
-P) is a tree coordinate. Counterweights are welded bodies; counter-rotations are disc
-bodies on an axle to their carrier with a `drake:mimic` coupling (multiplier -1) to the
-joint they are geared to. Posed at the initial platform pose (all coordinates zero).
+P) is a tree coordinate. The original robot has no idler loop (the paper adds it with
+the counterweights): its platform hangs from leg 1 at C_1, legs 2 and 3 are cut.
+Counterweights are welded bodies; counter-rotations are disc bodies on an axle to their
+carrier with a `drake:mimic` coupling (multiplier -1) to the joint they are geared to.
+Posed at the initial platform pose (all coordinates zero).
 """
 
 from __future__ import annotations
@@ -121,12 +123,20 @@ def build_system(
     e, f = robot.pivot_e, complex(k.f[0])
     l5, l6 = robot.link5, robot.link6
     u5, u6 = complex(np.exp(1j * t5)), complex(np.exp(1j * t6))
-    body("link5", e, t5, l5.mass, l5.com * l5.length, l5.inertia)
-    joints.append(MbJoint("E", "revolute", GROUND, "link5"))
-    body("link6", f, t6, l6.mass, l6.com * l6.length, l6.inertia)
-    joints.append(MbJoint("F", "revolute", "link5", "link6"))
+    idler = stage != "original"  # the original robot has no idler loop (section 3.1.2)
+    if idler:
+        body("link5", e, t5, l5.mass, l5.com * l5.length, l5.inertia)
+        joints.append(MbJoint("E", "revolute", GROUND, "link5"))
+        body("link6", f, t6, l6.mass, l6.com * l6.length, l6.inertia)
+        joints.append(MbJoint("F", "revolute", "link5", "link6"))
     body("platform", p0, phi0, robot.platform_mass, 0.0, robot.platform_inertia)
-    joints.append(MbJoint("P", "revolute", "link6", "platform"))
+    if idler:
+        joints.append(MbJoint("P", "revolute", "link6", "platform"))
+    else:  # the platform hangs from leg 1 at C_1; legs 2 and 3 are cut
+        c1 = robot.platform[0]
+        joints.append(
+            MbJoint("C1", "revolute", "leg1_rod", "platform", origin=(c1.real, c1.imag, 0.0))
+        )
     if cw:
         counterweight("link5", e + l5.cw * l5.length * u5, t5, values["m_cw5"])
         counterweight("link6", f + l6.cw * l6.length * u6, t6, values["m_cw6"])
@@ -139,7 +149,7 @@ def build_system(
         counterweight("link5", f, t5, housing, "housing")
     if discs and abs(disc_mass - robot.disc_mass) > 1e-12 * max(disc_mass, 1.0):
         raise ValueError("the discs' mass must be the one the derivation counted")
-    for i in range(3):
+    for i in range(0 if idler else 1, 3):
         pc = robot.platform[i]
         closures.append(
             LoopClosure(

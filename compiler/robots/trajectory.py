@@ -26,6 +26,15 @@ R = NDArray[np.float64]
 SINGULAR_MARGIN = 1e-3  # |det| of the normalised leg wrench matrix below this: singular
 
 
+class TrajectoryError(RobotDesignError):
+    """A pose of the trajectory the robot cannot take: `kind` is 'reach', 'stroke' or
+    'singular'; `segment` the index of the waypoint the segment starts at."""
+
+    def __init__(self, message: str, kind: str, segment: int, t: float):
+        super().__init__(message)
+        self.kind, self.segment, self.t = kind, segment, t
+
+
 @dataclass(frozen=True)
 class Waypoint:
     t: float  # s
@@ -115,26 +124,31 @@ def check_legs(
     where a pose is unreachable, a leg leaves `stroke` (min, max length, m) or the
     configuration is singular."""
     t = np.linspace(*traj.duration, samples)
-    for n, tn in enumerate(t):
+    for tn in t:
         st, _, _ = traj.sample(np.array([tn]))
         k_seg = int(traj.segment(np.array([tn]))[0])
         at = f"{where}: segment from waypoint {k_seg} to {k_seg + 1}, t = {tn:.6g} s"
         try:
             k = inverse(robot, st)
         except RobotDesignError as e:
-            raise RobotDesignError(f"{at}: unreachable pose: {e}") from None
+            raise TrajectoryError(f"{at}: unreachable pose: {e}", "reach", k_seg, tn) from None
         for i in range(3):
             rho = float(k.rho[0, i])
             if not stroke[0] <= rho <= stroke[1]:
-                raise RobotDesignError(
+                raise TrajectoryError(
                     f"{at}: leg {i + 1} would be {rho:.6g} m long, outside its stroke "
-                    f"{stroke[0]:.6g} .. {stroke[1]:.6g} m"
+                    f"{stroke[0]:.6g} .. {stroke[1]:.6g} m",
+                    "stroke",
+                    k_seg,
+                    tn,
                 )
         d = float(singularity(robot, st)[0])
         if d < SINGULAR_MARGIN:
-            raise RobotDesignError(
+            raise TrajectoryError(
                 f"{at}: singular configuration (the leg lines meet at one point: wrench "
                 f"determinant {d:.3g} < {SINGULAR_MARGIN:g}); at phi = "
-                f"{math.degrees(float(st.phi[0])):.6g} deg"
+                f"{math.degrees(float(st.phi[0])):.6g} deg",
+                "singular",
+                k_seg,
+                tn,
             )
-        del n

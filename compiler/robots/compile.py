@@ -1,0 +1,128 @@
+"""Compile a robot spec: the robot, the trajectory checked pose by pose, the balancing
+derived from the momentum, the design stages and the tabulated drive of the legs."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from compiler.ir.multibody import MultibodySystem
+from compiler.robots.idler_loop import (
+    IdlerLink,
+    IdlerRobot,
+    LegLink,
+    RobotDesignError,
+    State,
+    balance,
+    inverse,
+)
+from compiler.robots.idler_model import STAGES, build_system
+from compiler.robots.trajectory import (
+    Trajectory,
+    TrajectoryError,
+    Waypoint,
+    check_legs,
+    leg_accelerations,
+)
+from compiler.spec.robot import LoadedRobot, triangle
+
+R = np.ndarray
+
+
+@dataclass(frozen=True)
+class TabulatedLegs:
+    t: R  # (n,)
+    travel: R  # (n, 3) slide coordinates (leg length - initial length)
+    rate: R
+    accel: R
+    rho0: R  # (3,) initial leg lengths
+
+
+@dataclass(frozen=True)
+class CompiledRobot:
+    loaded: LoadedRobot
+    robot: IdlerRobot
+    trajectory: Trajectory
+    values: dict[str, float]
+    residual: float
+    systems: dict[str, MultibodySystem]  # by stage, in order
+    drive: TabulatedLegs
+
+
+def robot_of(lr: LoadedRobot) -> IdlerRobot:
+    r, b = lr.spec.robot, lr.spec.balance
+    cw = b.counterweights
+    return IdlerRobot(
+        base=triangle(r.base),
+        platform=triangle(r.platform),
+        link1=LegLink(r.leg.cylinder.mass, r.leg.cylinder.inertia, r.leg.cylinder.com, cw.cylinder),
+        link2=LegLink(r.leg.rod.mass, r.leg.rod.inertia, r.leg.rod.com, cw.rod),
+        platform_mass=r.platform.mass,
+        platform_inertia=r.platform.inertia,
+        pivot_e=complex(*r.idler.pivot),
+        link5=IdlerLink(
+            r.idler.link5.length,
+            r.idler.link5.mass,
+            r.idler.link5.inertia,
+            r.idler.link5.com,
+            cw.link5,
+        ),
+        link6=IdlerLink(
+            r.idler.link6.length,
+            r.idler.link6.mass,
+            r.idler.link6.inertia,
+            r.idler.link6.com,
+            cw.link6,
+        ),
+        elbow=float(r.idler.elbow),
+        disc_mass=b.disc_mass,
+    )
+
+
+def _trajectory(lr: LoadedRobot) -> Trajectory:
+    return Trajectory(
+        tuple(Waypoint(w.t, w.x, w.y, w.phi) for w in lr.spec.robot.trajectory.waypoints)
+    )
+
+
+def compile_robot(lr: LoadedRobot) -> CompiledRobot:
+    robot, tr = robot_of(lr), _trajectory(lr)
+    stroke = (lr.spec.robot.leg.stroke[0], lr.spec.robot.leg.stroke[1])
+    n = lr.spec.robot.trajectory.samples
+    try:
+        check_legs(robot, tr, stroke, samples=max(n, 400))
+    except TrajectoryError as e:
+        fld = {
+            "reach": f"robot.trajectory.waypoints[{e.segment + 1}]",
+            "stroke": "robot.leg.stroke",
+            "singular": f"robot.trajectory.waypoints[{e.segment}].phi",
+        }[e.kind]
+        raise lr.error(fld, str(e)) from None
+    w0 = tr.waypoints[0]
+    p0, phi0 = complex(w0.x, w0.y), w0.phi
+    try:
+        bal = balance(robot, p0, phi0, n=64, seed=7)
+    except RobotDesignError as e:
+        name = str(e).split(" ", 1)[0]
+        fld = {
+            "m_cw1": "balance.counterweights.cylinder",
+            "m_cw2": "balance.counterweights.rod",
+            "m_cw5": "balance.counterweights.link5",
+            "m_cw6": "balance.counterweights.link6",
+        }.get(name, "balance.strategy")
+        raise lr.error(fld, str(e)) from None
+    systems = {
+        s: build_system(robot, p0, phi0, s, bal.values, lr.spec.balance.disc_mass) for s in STAGES
+    }
+    t = np.linspace(*tr.duration, n)
+    st, pdd, phidd = tr.sample(t)
+    k = inverse(robot, st)
+    k0 = inverse(
+        robot,
+        State(np.array([p0]), np.array([phi0]), np.zeros(1, np.complex128), np.zeros(1)),
+    )
+    drive = TabulatedLegs(
+        t, k.rho - k0.rho[0], k.rhod, leg_accelerations(robot, st, pdd, phidd), k0.rho[0]
+    )
+    return CompiledRobot(lr, robot, tr, bal.values, bal.residual, systems, drive)

@@ -1,0 +1,175 @@
+"""Spec format of planar parallel robots with prismatic legs (3-RPR), and its loader.
+
+A robot spec has `robot:` instead of `mechanism:` (docs/robots.md). It is parsed with the
+linkage loader's YAML stage (positions of every field, units) and validated by the pydantic
+models below; every problem is a located error `file:line:col: field: message`. Design
+problems found later (an unreachable pose, a leg beyond its stroke, a singular
+configuration on the trajectory, a negative counterweight) are located at the field the
+designer changes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from compiler.errors import DesignError, SourceMap, SpecError, diagnostic
+from compiler.spec.model import (
+    Angle,
+    Length,
+    NonNegativeInertia,
+    PositiveLength,
+    PositiveMass,
+    Quantity,
+)
+
+Time = Annotated[float, Quantity("time", ge=0)]
+Number = Annotated[float, Quantity(None)]
+Fraction = Annotated[float, Quantity(None)]
+
+
+class _M(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Triangle(_M):
+    radius: PositiveLength = Field(description="distance of the three joints from the centre")
+    angles: list[Angle] = Field(min_length=3, max_length=3, description="their directions")
+
+
+class PlatformSpec(Triangle):
+    mass: PositiveMass
+    inertia: NonNegativeInertia = Field(description="about its centre of mass P")
+
+
+class LegLinkSpec(_M):
+    mass: PositiveMass
+    inertia: NonNegativeInertia
+    com: Length = Field(description="along the leg (A_i -> C_i) from the link's joint")
+
+
+class LegSpec(_M):
+    cylinder: LegLinkSpec = Field(description="pivoted at A_i; com from A_i")
+    rod: LegLinkSpec = Field(description="pinned to the platform at C_i; com from C_i")
+    stroke: list[PositiveLength] = Field(min_length=2, max_length=2)
+
+
+class IdlerLinkSpec(_M):
+    length: PositiveLength
+    mass: PositiveMass
+    inertia: NonNegativeInertia
+    com: Fraction = Field(description="fraction of the length from the first joint")
+
+
+class IdlerSpec(_M):
+    pivot: list[Length] = Field(min_length=2, max_length=2, description="E on the base")
+    elbow: Literal[1, -1] = 1
+    link5: IdlerLinkSpec
+    link6: IdlerLinkSpec
+
+
+class WaypointSpec(_M):
+    t: Time
+    x: Length
+    y: Length
+    phi: Angle
+
+
+class TrajectorySpec(_M):
+    waypoints: list[WaypointSpec] = Field(min_length=2)
+    samples: int = Field(default=101, ge=3, le=100000)
+
+
+class RobotSpecModel(_M):
+    kind: Literal["3-RPR"]
+    base: Triangle
+    platform: PlatformSpec
+    leg: LegSpec
+    idler: IdlerSpec
+    trajectory: TrajectorySpec
+
+
+class CounterweightPositions(_M):
+    cylinder: Length = Field(description="from A_i along the leg")
+    rod: Length = Field(description="from C_i along the leg")
+    link5: Fraction
+    link6: Fraction
+
+
+class RobotBalance(_M):
+    strategy: Literal["idler-loop"]
+    counterweights: CounterweightPositions
+    disc_mass: PositiveMass = 0.1
+
+
+class RobotVerify(_M):
+    random_states: int = Field(default=64, ge=8, le=100000)
+    spread: PositiveLength = 0.01
+    seed: int = 1
+    tolerance: Annotated[float, Quantity(None, gt=0)] = 1e-9
+
+
+class RobotSpecV1(_M):
+    spec_version: Literal[1]
+    name: Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")]
+    description: str = Field(default="", max_length=200000)
+    robot: RobotSpecModel
+    balance: RobotBalance
+    verify: RobotVerify = RobotVerify()
+
+
+@dataclass(frozen=True)
+class LoadedRobot:
+    spec: RobotSpecV1
+    raw: dict[str, Any]  # the spec as parsed (recorded in design.json)
+    file: str
+    source_map: SourceMap
+
+    def error(self, fld: str, message: str) -> DesignError:
+        return DesignError([diagnostic(self.file, self.source_map, fld, message)])
+
+
+def is_robot_text(data: Any) -> bool:
+    return isinstance(data, dict) and "robot" in data
+
+
+def load_robot_text(text: str, path: str) -> LoadedRobot:
+    from compiler.spec.loader import _parse, _translate, field_path
+
+    data, walker = _parse(text, path)
+    if walker.diags:
+        raise SpecError(walker.diags)
+    try:
+        spec = RobotSpecV1.model_validate(data)
+    except ValidationError as e:
+        diags = []
+        for err in e.errors(include_url=False):
+            p, message = _translate(err)
+            diags.append(diagnostic(path, walker.smap, field_path(p), message))
+        raise SpecError(sorted(diags, key=lambda d: (d.line, d.column))) from None
+    ts = [w.t for w in spec.robot.trajectory.waypoints]
+    for k in range(1, len(ts)):
+        if not ts[k] > ts[k - 1]:
+            raise SpecError(
+                [
+                    diagnostic(
+                        path,
+                        walker.smap,
+                        f"robot.trajectory.waypoints[{k}].t",
+                        f"must be after waypoint {k - 1}'s time ({ts[k - 1]:g} s)",
+                    )
+                ]
+            )
+    lo, hi = spec.robot.leg.stroke
+    if not lo < hi:
+        raise SpecError(
+            [diagnostic(path, walker.smap, "robot.leg.stroke", "expected [shortest, longest]")]
+        )
+    return LoadedRobot(spec, data, path, walker.smap)
+
+
+def triangle(t: Triangle) -> tuple[complex, complex, complex]:
+    return tuple(t.radius * complex(math.cos(a), math.sin(a)) for a in t.angles)  # type: ignore[return-value]
