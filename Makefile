@@ -4,6 +4,7 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 SPECS  := $(sort $(wildcard specs/*.yaml))
+ROBOTS := $(sort $(wildcard specs/robots/*.yaml))
 STAMP  := $(VENV)/.installed
 
 .PHONY: setup demo test lint generated check-generated bench fuzz clean
@@ -19,6 +20,8 @@ $(STAMP): pyproject.toml
 demo: setup
 	$(BIN)/balance compile $(SPECS)
 	$(BIN)/balance verify $(SPECS)
+	$(BIN)/balance robot compile $(ROBOTS)
+	$(BIN)/balance robot verify $(patsubst specs/robots/%.yaml,generated/%,$(ROBOTS))
 
 lint: setup
 	$(BIN)/ruff check compiler tests benchmarks
@@ -29,16 +32,19 @@ lint: setup
 
 check-generated: setup
 	$(BIN)/balance compile --check $(SPECS)
+	$(BIN)/balance robot compile --check $(ROBOTS)
 
 test: lint check-generated
 	$(BIN)/python -m pytest -q
 
 generated: setup
 	$(BIN)/balance compile $(SPECS)
+	$(BIN)/balance robot compile $(ROBOTS)
 
 bench: setup
 	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/spatial.py
+	$(BIN)/python benchmarks/robots.py $(ROBOTS)
 
 # The robustness property tests at 20x their CI size (about 4 minutes here).
 fuzz: setup

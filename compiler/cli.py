@@ -19,6 +19,15 @@ app = typer.Typer(
     help="Compile YAML mechanism specs into dynamically balanced designs and verify them in Drake.",
 )
 
+
+def _register_robot() -> None:
+    from compiler.cli_robot import robot_app
+
+    app.add_typer(robot_app, name="robot")
+
+
+_register_robot()
+
 T = TypeVar("T")
 EXIT_BAD_INPUT = 2
 EXIT_FAILED = 1

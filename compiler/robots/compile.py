@@ -3,7 +3,7 @@ derived from the momentum, the design stages and the tabulated drive of the legs
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -25,7 +25,7 @@ from compiler.robots.trajectory import (
     check_legs,
     leg_accelerations,
 )
-from compiler.spec.robot import LoadedRobot, triangle
+from compiler.spec.robot import IdlerLinkSpec, LoadedRobot, triangle
 
 R = np.ndarray
 
@@ -44,10 +44,15 @@ class CompiledRobot:
     loaded: LoadedRobot
     robot: IdlerRobot
     trajectory: Trajectory
-    values: dict[str, float]
+    values: dict[str, float]  # 12 significant digits
     residual: float
+    values_massless_discs: dict[str, float]  # the same robot with massless discs (the paper's)
     systems: dict[str, MultibodySystem]  # by stage, in order
     drive: TabulatedLegs
+
+
+def _idler_link(x: IdlerLinkSpec, cw: float) -> IdlerLink:
+    return IdlerLink(mass=x.mass, inertia=x.inertia, length=x.length, com=x.com, cw=cw)
 
 
 def robot_of(lr: LoadedRobot) -> IdlerRobot:
@@ -61,20 +66,8 @@ def robot_of(lr: LoadedRobot) -> IdlerRobot:
         platform_mass=r.platform.mass,
         platform_inertia=r.platform.inertia,
         pivot_e=complex(*r.idler.pivot),
-        link5=IdlerLink(
-            r.idler.link5.length,
-            r.idler.link5.mass,
-            r.idler.link5.inertia,
-            r.idler.link5.com,
-            cw.link5,
-        ),
-        link6=IdlerLink(
-            r.idler.link6.length,
-            r.idler.link6.mass,
-            r.idler.link6.inertia,
-            r.idler.link6.com,
-            cw.link6,
-        ),
+        link5=_idler_link(r.idler.link5, cw.link5),
+        link6=_idler_link(r.idler.link6, cw.link6),
         elbow=float(r.idler.elbow),
         disc_mass=b.disc_mass,
     )
@@ -93,8 +86,9 @@ def compile_robot(lr: LoadedRobot) -> CompiledRobot:
     try:
         check_legs(robot, tr, stroke, samples=max(n, 400))
     except TrajectoryError as e:
+        at_start = e.t <= tr.waypoints[e.segment].t
         fld = {
-            "reach": f"robot.trajectory.waypoints[{e.segment + 1}]",
+            "reach": f"robot.trajectory.waypoints[{e.segment + (0 if at_start else 1)}]",
             "stroke": "robot.leg.stroke",
             "singular": f"robot.trajectory.waypoints[{e.segment}].phi",
         }[e.kind]
@@ -112,8 +106,10 @@ def compile_robot(lr: LoadedRobot) -> CompiledRobot:
             "m_cw6": "balance.counterweights.link6",
         }.get(name, "balance.strategy")
         raise lr.error(fld, str(e)) from None
+    values = {k: _rounded(v) for k, v in bal.values.items()}
+    massless = balance(replace(robot, disc_mass=0.0), p0, phi0, n=64, seed=7).values
     systems = {
-        s: build_system(robot, p0, phi0, s, bal.values, lr.spec.balance.disc_mass) for s in STAGES
+        s: build_system(robot, p0, phi0, s, values, lr.spec.balance.disc_mass) for s in STAGES
     }
     t = np.linspace(*tr.duration, n)
     st, pdd, phidd = tr.sample(t)
@@ -122,7 +118,31 @@ def compile_robot(lr: LoadedRobot) -> CompiledRobot:
         robot,
         State(np.array([p0]), np.array([phi0]), np.zeros(1, np.complex128), np.zeros(1)),
     )
+    acc = leg_accelerations(robot, st, pdd, phidd)
     drive = TabulatedLegs(
-        t, k.rho - k0.rho[0], k.rhod, leg_accelerations(robot, st, pdd, phidd), k0.rho[0]
+        _rounded_array(t),
+        _rounded_array(k.rho - k0.rho[0]),
+        _rounded_array(k.rhod),
+        _rounded_array(acc),
+        k0.rho[0],
     )
-    return CompiledRobot(lr, robot, tr, bal.values, bal.residual, systems, drive)
+    return CompiledRobot(
+        lr,
+        robot,
+        tr,
+        values,
+        bal.residual,
+        {k: _rounded(v) for k, v in massless.items()},
+        systems,
+        drive,
+    )
+
+
+def _rounded(x: float, digits: int = 12) -> float:
+    """12 significant digits: the solve is exact to ~1e-15, so the emitted numbers do not
+    change between machines; a magnitude below 1e-12 of the unknowns' scale is 0."""
+    return 0.0 if abs(x) < 1e-13 else float(f"{x:.{digits}g}")
+
+
+def _rounded_array(a: np.ndarray) -> np.ndarray:
+    return np.vectorize(lambda v: float(f"{v:.12g}") if abs(v) > 1e-15 else 0.0)(a)

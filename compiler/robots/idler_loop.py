@@ -245,7 +245,7 @@ def balance(robot: IdlerRobot, p0: complex, phi0: float, n: int = 64, seed: int 
     scale_h = float(np.max(np.abs(H0)))
     a = np.vstack([np.real(dL) / scale_l, np.imag(dL) / scale_l, dH / scale_h])
     b = -np.concatenate([np.real(L0) / scale_l, np.imag(L0) / scale_l, H0 / scale_h])
-    x, *_ = np.linalg.lstsq(a, b, rcond=None)
+    x = solve_scaled(a, b)
     rank = np.linalg.matrix_rank(a)
     if rank < len(UNKNOWNS):
         raise RobotDesignError(f"the unknowns are not determined (rank {rank} of 8)")
@@ -260,6 +260,17 @@ def balance(robot: IdlerRobot, p0: complex, phi0: float, n: int = 64, seed: int 
                 else f"{name} would be negative ({v:.6g}): reverse its gear ratio"
             )
     return Balance(values, residual, n)
+
+
+def solve_scaled(a: R, b: R) -> R:
+    """Least squares with the columns scaled to unit norm and one step of iterative
+    refinement (the unknowns span masses of kilograms and inertias of 1e-3 kg m^2)."""
+    norms = np.linalg.norm(a, axis=0)
+    norms = np.where(norms > 0, norms, 1.0)
+    an = a / norms
+    y, *_ = np.linalg.lstsq(an, b, rcond=None)
+    dy, *_ = np.linalg.lstsq(an, b - an @ y, rcond=None)
+    return (y + dy) / norms
 
 
 def paper_robot(r1: float = 2.0, rcw2: float = -0.5) -> IdlerRobot:

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from compiler.robots.idler_loop import C, R, RobotDesignError, State, random_states
+from compiler.robots.idler_loop import C, R, RobotDesignError, State, random_states, solve_scaled
 
 UNKNOWNS = ("m_cw1", "m_cw2", "m_cw3", "m_cw4", "I_S2", "I_cr")
 
@@ -137,7 +137,7 @@ def balance(robot: ScottRusselRobot, p0: complex, phi0: float, n: int = 64) -> B
     sl, sh = float(np.max(np.abs(L0))), float(np.max(np.abs(H0)))
     a = np.vstack([np.real(dL) / sl, np.imag(dL) / sl, dH / sh])
     b = -np.concatenate([np.real(L0) / sl, np.imag(L0) / sl, H0 / sh])
-    x, *_ = np.linalg.lstsq(a, b, rcond=None)
+    x = solve_scaled(a, b)
     rank = np.linalg.matrix_rank(a)
     if rank < len(UNKNOWNS):
         raise RobotDesignError(f"the unknowns are not determined (rank {rank} of 6)")

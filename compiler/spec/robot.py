@@ -103,6 +103,9 @@ class RobotBalance(_M):
     strategy: Literal["idler-loop"]
     counterweights: CounterweightPositions
     disc_mass: PositiveMass = 0.1
+    reference: Literal["none", "section-3.1.2"] = Field(
+        default="none", description="compare the derived values with the paper's printed ones"
+    )
 
 
 class RobotVerify(_M):

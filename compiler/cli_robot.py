@@ -1,0 +1,90 @@
+"""`balance robot compile|verify`: planar parallel robots (docs/robots.md). Thin, as
+compiler/cli.py: exit 2 for a bad spec or an infeasible design (located), 1 for a stale
+output or a failed verification."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+robot_app = typer.Typer(
+    no_args_is_help=True, help="Planar parallel robots with prismatic legs (3-RPR)."
+)
+
+
+def _load(path: Path):  # type: ignore[no-untyped-def]
+    from compiler.errors import Diagnostic, SpecError
+    from compiler.spec.robot import load_robot_text
+
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise SpecError([Diagnostic(str(path), 1, 1, "", f"cannot read the spec: {e}")]) from None
+    return load_robot_text(text, str(path))
+
+
+@robot_app.command("compile")
+def compile_robot_cmd(
+    specs: Annotated[list[Path], typer.Argument(help="Robot spec files.")],
+    out: Annotated[
+        Path | None, typer.Option("-o", "--out", help="Output directory (one spec).")
+    ] = None,
+    check_only: Annotated[
+        bool, typer.Option("--check", help="Compare with the output on disk; exit 1 if stale.")
+    ] = False,
+) -> None:
+    """Compile robot specs: one SDFormat model per design stage, design.json, derivation.tex."""
+    import time
+
+    from compiler.cli import EXIT_BAD_INPUT, EXIT_FAILED, _guard, _p, _spec_sha256
+    from compiler.emit.robot_design import robot_artifacts
+    from compiler.output import MANIFEST, manifest_text, stale_files, write_atomically
+    from compiler.robots.compile import compile_robot
+
+    if out is not None and len(specs) > 1:
+        typer.echo("error: -o/--out takes a single spec", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    stale_any = False
+    for spec_path in specs:
+        t0 = time.perf_counter()
+        lr = _guard(lambda p=spec_path: _load(p))  # type: ignore[misc]
+        compiled = _guard(lambda x=lr: compile_robot(x))  # type: ignore[misc]
+        files = robot_artifacts(compiled)
+        seconds = time.perf_counter() - t0
+        out_dir = out or Path("generated") / lr.spec.name
+        sha = _guard(lambda p=spec_path: _spec_sha256(p))  # type: ignore[misc]
+        manifest = manifest_text(
+            "balance robot compile", files, spec={"name": lr.spec.name, "sha256": sha}
+        )
+        if check_only:
+            stale = stale_files(out_dir, {**files, MANIFEST: manifest})
+            if stale:
+                stale_any = True
+                typer.echo(f"{_p(spec_path)}: {_p(out_dir)} is stale: {', '.join(stale)}", err=True)
+            else:
+                typer.echo(f"{_p(spec_path)}: {_p(out_dir)} is up to date")
+            continue
+        _guard(lambda d=out_dir, f=files, m=manifest: write_atomically(d, f, m))  # type: ignore[misc]
+        typer.echo(f"{_p(spec_path)}: wrote {_p(out_dir)}/ ({', '.join(files)}) in {seconds:.2f} s")
+    if stale_any:
+        raise typer.Exit(EXIT_FAILED)
+
+
+@robot_app.command("verify")
+def verify_robot_cmd(
+    directories: Annotated[list[Path], typer.Argument(help="Compiled robot directories.")],
+) -> None:
+    """Check compiled robots in Drake from their files alone: the shaking force and moment
+    along the trajectory and the momentum at random states, balanced against original."""
+    from compiler.cli import EXIT_FAILED, _guard
+    from compiler.verify.robot import verify_robot_directory
+
+    failed = False
+    for d in directories:
+        report = _guard(lambda x=d: verify_robot_directory(x))  # type: ignore[misc]
+        typer.echo(report.table())
+        failed |= not report.passed
+    if failed:
+        raise typer.Exit(EXIT_FAILED)

@@ -1,0 +1,208 @@
+"""Emitters of a compiled robot: one SDFormat model per design stage, design.json (the
+design record and what `balance robot verify` reads: the legs' drive as exact doubles)
+and derivation.tex (the conditions, the values next to the paper's, the discs)."""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+from compiler.emit.escape import fmt_exact, latex_escape
+from compiler.emit.sdf import render_system
+from compiler.robots.compile import CompiledRobot
+from compiler.robots.idler_loop import UNKNOWNS
+from compiler.robots.references import CONVENTIONAL_COUNTER_ROTATIONS, REFERENCES
+
+UNITS = {"m": "kg", "I": "kg m^2"}
+MEANING = {
+    "m_cw1": "counterweight on each leg cylinder",
+    "m_cw2": "counterweight on each leg rod",
+    "m_cw5": "counterweight on idler link 5",
+    "m_cw6": "counterweight on idler link 6",
+    "I_cr1": "disc on the base at each A_i, geared to joint A_i",
+    "I_cr2": "disc on link 6 at P, geared to joint P",
+    "I_cr3": "disc on link 5 at F, geared to joint F",
+    "I_cr4": "disc on the base at E, geared to joint E",
+}
+
+
+def _x(v: float) -> float:
+    return float(fmt_exact(v))
+
+
+def discs(c: CompiledRobot) -> list[dict[str, Any]]:
+    """Every counter-rotation of the balanced model: carrier, driver joint, ratio, inertia."""
+    sysb = c.systems["balanced"]
+    out = []
+    for cp in sysb.couplings:
+        disc = cp.follower.removesuffix("_axle")
+        j = sysb.joint(cp.follower)
+        out.append(
+            {
+                "disc": disc,
+                "carrier": j.parent,
+                "driver_joint": cp.leader,
+                "ratio": cp.multiplier,
+                "axial_inertia": _x(sysb.body(disc).inertia.izz),
+                "mass": _x(sysb.body(disc).mass),
+            }
+        )
+    return out
+
+
+def _comparison(c: CompiledRobot) -> list[dict[str, Any]]:
+    ref = c.loaded.spec.balance.reference
+    if ref == "none":
+        return []
+    return [
+        {
+            "quantity": q,
+            "derived": _x(c.values[q]),
+            "derived_massless_discs": _x(c.values_massless_discs[q]),
+            "paper": printed,
+            "unit": unit,
+            "relative_difference": _x((c.values_massless_discs[q] - printed) / printed),
+            "reason": reason,
+        }
+        for q, printed, unit, reason in REFERENCES[ref]
+    ]
+
+
+def design_document(c: CompiledRobot) -> dict[str, Any]:
+    d = c.drive
+    spec = c.loaded.spec
+    return {
+        "tool": "balance-compiler",
+        "kind": "planar-parallel-robot",
+        "spec": {"name": spec.name, "description": spec.description, "inputs": c.loaded.raw},
+        "design": {
+            "strategy": spec.balance.strategy,
+            "claims": ["shaking_force", "shaking_moment_any_motion"],
+            "values": {k: _x(c.values[k]) for k in UNKNOWNS},
+            "residual_below": 1e-12 if c.residual < 1e-12 else float(f"{c.residual:.1e}"),
+            "counter_rotations": discs(c),
+            "counter_rotation_count": len(discs(c)),
+            "conventional_counter_rotation_count": CONVENTIONAL_COUNTER_ROTATIONS,
+        },
+        "comparisons": _comparison(c),
+        "verification": {
+            "models": {s: f"{s}.sdf" for s in c.systems},
+            "inputs": [f"slide{i + 1}" for i in range(3)],
+            "drive": {
+                "law": "tabulated",
+                "t": [_x(v) for v in d.t],
+                "position": [[_x(v) for v in row] for row in d.travel],
+                "rate": [[_x(v) for v in row] for row in d.rate],
+                "acceleration": [[_x(v) for v in row] for row in d.accel],
+            },
+            "random_states": {
+                "draws": spec.verify.random_states,
+                "spread": spec.verify.spread,
+                "seed": spec.verify.seed,
+            },
+            "tolerance": spec.verify.tolerance,
+        },
+    }
+
+
+def render_design(c: CompiledRobot) -> str:
+    return json.dumps(design_document(c), indent=2, ensure_ascii=True) + "\n"
+
+
+def _num(v: float, digits: int = 6) -> str:
+    if v == 0:
+        return "0"
+    return f"{v:.{digits}g}"
+
+
+def _symbol(name: str) -> str:
+    """m_cw1 -> m_{cw1} (the unknowns' names are fixed identifiers)."""
+    base, sub = name.split("_", 1)
+    return base + "_{" + sub + "}"
+
+
+def render_derivation(c: CompiledRobot) -> str:
+    spec = c.loaded.spec
+    rows = "\n".join(
+        f"${_symbol(k)}$ & {latex_escape(MEANING[k])} & "
+        f"{_num(c.values[k])} & {UNITS[k[0]].replace('^2', '$^2$')} \\\\"
+        for k in UNKNOWNS
+    )
+    disc_rows = "\n".join(
+        f"{latex_escape(x['disc'])} & {latex_escape(x['carrier'])} & "
+        f"{latex_escape(x['driver_joint'])} & {x['ratio']:g} & {_num(x['axial_inertia'])} \\\\"
+        for x in discs(c)
+    )
+    comp = _comparison(c)
+    comp_rows = "\n".join(
+        f"{latex_escape(x['quantity'])} & {_num(x['derived'])} & "
+        f"{_num(x['derived_massless_discs'])} & {_num(x['paper'])} & "
+        f"{x['relative_difference']:+.2%} & {latex_escape(x['reason'])} \\\\".replace("%", "\\%")
+        for x in comp
+    )
+    comparison = (
+        "\\section{Comparison with the paper}\n"
+        "Derived with the discs' housings (their mass at P and F), and with massless discs "
+        "as the paper assumes; the difference and the reason are of the latter.\n\n"
+        "\\begin{tabular}{@{}l r r r r p{6cm}@{}}\n\\toprule\n"
+        "quantity & derived & massless discs & paper & difference & reason \\\\\n"
+        "\\midrule\n"
+        f"{comp_rows}\n\\bottomrule\n\\end{{tabular}}\n"
+        if comp
+        else "The spec names no paper reference to compare with.\n"
+    )
+    w0, wf = c.trajectory.waypoints[0], c.trajectory.waypoints[-1]
+    return f"""\\documentclass{{article}}
+\\usepackage{{booktabs}}
+\\begin{{document}}
+\\section*{{{latex_escape(spec.name)}: reactionless 3-RPR with an idler loop}}
+{latex_escape(spec.description)}
+
+\\section{{Derivation}}
+The linear momentum $\\mathbf{{L}}$ and the angular momentum $H_O$ of every mass of the
+robot (legs, platform, idler links 5 and 6, counterweights, counter-rotation discs and
+their housings) are linear in the unknown counterweight masses and disc inertias at any
+state. The robot transmits no force and no moment to its base for every motion iff
+$\\mathbf{{L}} = 0$ and $H_O = 0$ at every state: the unknowns solve these equations at
+{64} random states (platform poses near the initial one, random platform twists, inverse
+kinematics of the legs and the idler), and the residual must vanish
+(relative residual {"below 1e-12" if c.residual < 1e-12 else f"{c.residual:.1e}"}).
+
+\\begin{{tabular}}{{@{{}}l l r l@{{}}}}
+\\toprule
+unknown & element & value & unit \\\\
+\\midrule
+{rows}
+\\bottomrule
+\\end{{tabular}}
+
+\\section{{Counter-rotations}}
+{len(discs(c))} counter-rotations (a conventional reactionless 3-RPR:
+{CONVENTIONAL_COUNTER_ROTATIONS}); each is a disc geared to the relative angle of its
+driver joint (ratio $-1$: on a moving carrier it turns at $2\\omega_c - \\omega_d$).
+
+\\begin{{tabular}}{{@{{}}l l l r r@{{}}}}
+\\toprule
+disc & carrier & driver joint & ratio & axial inertia (kg m$^2$) \\\\
+\\midrule
+{disc_rows}
+\\bottomrule
+\\end{{tabular}}
+
+{comparison}
+\\section{{Trajectory}}
+From $(x, y, \\varphi) = ({_num(w0.x)}\\,\\mathrm{{m}}, {_num(w0.y)}\\,\\mathrm{{m}},
+{_num(math.degrees(w0.phi))}^\\circ)$ to $({_num(wf.x)}, {_num(wf.y)},
+{_num(math.degrees(wf.phi))}^\\circ)$ in {_num(wf.t - w0.t)} s through
+{len(c.trajectory.waypoints)} waypoints, fifth-order law between them (eqs. 70--71);
+every pose checked for reach, stroke and singularity.
+\\end{{document}}
+"""
+
+
+def robot_artifacts(c: CompiledRobot) -> dict[str, str]:
+    out = {f"{s}.sdf": render_system(sysm, s) for s, sysm in c.systems.items()}
+    out["design.json"] = render_design(c)
+    out["derivation.tex"] = render_derivation(c)
+    return out

@@ -1,0 +1,192 @@
+"""`balance robot verify DIR`: a compiled robot checked in Drake from its files alone.
+
+design.json's verification block names the models (one per design stage, original first,
+balanced last), the actuated slides and their tabulated drive (positions, rates and
+accelerations as exact doubles). Every state is closed from each SDFormat's own numbers
+(compiler.verify.closure); the shaking force and moment are the time derivatives of
+Drake's momentum (autodiff) along the drive, and the linear and angular momentum are
+checked at random configurations near the drive and random slide velocities (a
+reactionless robot is reactionless for every motion). Criteria: balanced / original below
+the design's tolerance (1e-9 by default).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from compiler.verify.plan import RandomStates, VerifyInputError
+
+R = np.ndarray
+
+
+@dataclass(frozen=True)
+class _Input:
+    joint: str
+    rate: float  # the scale of random velocities: the largest |rate| along the drive
+
+
+@dataclass(frozen=True)
+class TabulatedDrive:
+    """The `Drive` interface (compiler.verify.plan) for tabulated input states."""
+
+    inputs: tuple[_Input, ...]
+    t: R
+    q: R
+    v: R
+    a: R
+
+    @property
+    def joints(self) -> tuple[str, ...]:
+        return tuple(i.joint for i in self.inputs)
+
+    @property
+    def samples(self) -> int:
+        return int(self.t.size)
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1] - self.t[0])
+
+    def times(self) -> R:
+        return self.t
+
+    def states(self) -> tuple[R, R, R]:
+        return self.q, self.v, self.a
+
+    def input_angles(self) -> R:
+        return self.t  # the report's x axis: time
+
+
+@dataclass(frozen=True)
+class RobotReport:
+    name: str
+    stages: tuple[str, ...]
+    peaks: dict[str, dict[str, float]]  # stage -> force, moment, momentum, angular
+    criteria: tuple[tuple[str, float, float, bool], ...]  # name, value, limit, passed
+    accepted: int
+    draws: int
+    seconds: dict[str, float]
+
+    @property
+    def passed(self) -> bool:
+        return all(c[3] for c in self.criteria)
+
+    def table(self) -> str:
+        w = max(14, *(len(s) + 2 for s in self.stages))
+        head = f"{'':36}" + "".join(f"{s:>{w}}" for s in self.stages) + f"{'ratio':>12}"
+        lines = [f"{self.name}: Drake verification from the files (robot)", head]
+        lines.append("-" * len(head))
+        labels = {
+            "force": "trajectory peak |F| (N)",
+            "moment": "trajectory peak |M| (N m)",
+            "momentum": "random states peak |L| (kg m/s)",
+            "angular": "random states peak |H| (kg m^2/s)",
+        }
+        for key, label in labels.items():
+            cells = "".join(f"{self.peaks[s][key]:{w}.6g}" for s in self.stages)
+            ratio = self.peaks["balanced"][key] / self.peaks["original"][key]
+            lines.append(f"{label:36}{cells}{ratio:12.3e}")
+        lines.append("")
+        for name, value, limit, ok in self.criteria:
+            lines.append(f"{'PASS' if ok else 'FAIL'}  {name}: {value:.3e} (limit {limit:.1e})")
+        lines.append(f"random states: {self.accepted} of {self.draws} assembled in every model")
+        lines.append(", ".join(f"{k} {v:.2f} s" for k, v in self.seconds.items()))
+        lines.append(f"verdict: {'PASS' if self.passed else 'FAIL'}")
+        return "\n".join(lines) + "\n"
+
+
+def _doc(directory: Path) -> dict[str, Any]:
+    path = directory / "design.json"
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise VerifyInputError(path, "", "no design.json: not a compiled directory") from None
+    except (OSError, UnicodeDecodeError, ValueError) as e:
+        raise VerifyInputError(path, "", f"cannot read: {e}") from None
+    if doc.get("kind") != "planar-parallel-robot":
+        raise VerifyInputError(path, "kind", "not a compiled robot")
+    return doc
+
+
+def verify_robot_directory(directory: Path) -> RobotReport:
+    from compiler.verify.closure import ClosureError
+    from compiler.verify.file_check import FileModel, check_file
+    from compiler.verify.random_states import check_random
+
+    t0 = time.perf_counter()
+    directory = Path(directory)
+    doc = _doc(directory)
+    ver = doc["verification"]
+    d = ver["drive"]
+    q, v, a = (np.array(d[k], dtype=float) for k in ("position", "rate", "acceleration"))
+    joints = tuple(ver["inputs"])
+    drive = TabulatedDrive(
+        tuple(_Input(j, float(np.max(np.abs(v[:, i]))) or 1.0) for i, j in enumerate(joints)),
+        np.array(d["t"], dtype=float),
+        q,
+        v,
+        a,
+    )
+    models, exact = {}, {}
+    t_load = time.perf_counter()
+    for stage, name in ver["models"].items():
+        path = directory / name
+        try:
+            models[stage] = FileModel(path.read_text(encoding="utf-8"), joints)
+        except (OSError, RuntimeError, ValueError) as e:
+            raise VerifyInputError(path, "", f"cannot load the model: {e}") from None
+    load = time.perf_counter() - t_load
+    t_exact = time.perf_counter()
+    for stage, fm in models.items():
+        try:
+            exact[stage] = check_file(fm, stage, drive)  # type: ignore[arg-type]
+        except ClosureError as e:
+            raise VerifyInputError(directory / ver["models"][stage], "", str(e)) from None
+    exact_s = time.perf_counter() - t_exact
+    rs = ver["random_states"]
+    span = float(np.max(np.ptp(q, axis=0))) or 1.0
+    t_rand = time.perf_counter()
+    rnd = check_random(
+        models,
+        exact,
+        drive,  # type: ignore[arg-type]
+        RandomStates(int(rs["seed"]), int(rs["draws"]), int(rs["draws"]) // 2, rs["spread"] / span),
+    )
+    rand_s = time.perf_counter() - t_rand
+    peaks = {
+        s: {
+            "force": float(exact[s].peak_force),
+            "moment": float(exact[s].peak_moment),
+            "momentum": rnd.peaks[s]["momentum"],
+            "angular": rnd.peaks[s]["angular"],
+        }
+        for s in models
+    }
+    tol = float(ver["tolerance"])
+    o, b = peaks["original"], peaks["balanced"]
+    crit = [
+        (f"{k}_ratio", b[k] / o[k], tol, bool(b[k] / o[k] < tol))
+        for k in ("force", "moment", "momentum", "angular")
+    ]
+    crit.append(("random_states_accepted", float(rnd.accepted), rnd.min_accepted, True))
+    crit[-1] = (crit[-1][0], crit[-1][1], crit[-1][2], rnd.accepted >= rnd.min_accepted)
+    return RobotReport(
+        doc["spec"]["name"],
+        tuple(models),
+        peaks,
+        tuple(crit),
+        rnd.accepted,
+        rnd.draws,
+        {
+            "load": load,
+            "exact along the trajectory": exact_s,
+            "random states": rand_s,
+            "total": time.perf_counter() - t0,
+        },
+    )
