@@ -11,8 +11,9 @@ from typing import Any
 from compiler.emit.escape import fmt_exact, latex_escape
 from compiler.emit.sdf import render_system
 from compiler.robots.compile import CompiledRobot
-from compiler.robots.idler_loop import UNKNOWNS
+from compiler.robots.idler_loop import UNKNOWNS as IDLER_UNKNOWNS
 from compiler.robots.references import CONVENTIONAL_COUNTER_ROTATIONS, REFERENCES
+from compiler.robots.scott_russell_legs import UNKNOWNS as SR_UNKNOWNS
 
 UNITS = {"m": "kg", "I": "kg m^2"}
 MEANING = {
@@ -24,7 +25,32 @@ MEANING = {
     "I_cr2": "disc on link 6 at P, geared to joint P",
     "I_cr3": "disc on link 5 at F, geared to joint F",
     "I_cr4": "disc on the base at E, geared to joint E",
+    "sr:m_cw1": "counterweight on each Scott-Russell link 1 (A-B)",
+    "sr:m_cw2": "counterweight on each Scott-Russell link 2 (B-C)",
+    "sr:m_cw3": "counterweight on each piston",
+    "sr:m_cw4": "counterweight on each cylinder",
+    "sr:I_S2": "axial inertia of each link 2 (the inertia condition)",
+    "sr:I_cr": "disc on the base at each A_i, geared to joint A_i",
 }
+HOUSINGS = {
+    "idler-loop": "Derived with the discs' housings (their mass at P and F), and with "
+    "massless discs as the paper assumes; the difference and the reason are of the latter.",
+    "scott-russell-legs": "The discs sit on the base: their masses do not move, and both "
+    "derived columns agree.",
+}
+TITLE = {
+    "idler-loop": "reactionless 3-RPR with an idler loop",
+    "scott-russell-legs": "reactionless 3-RPR with Scott-Russell legs",
+}
+
+
+def _unknowns(c: CompiledRobot) -> tuple[str, ...]:
+    return SR_UNKNOWNS if c.loaded.spec.balance.strategy == "scott-russell-legs" else IDLER_UNKNOWNS
+
+
+def _meaning(c: CompiledRobot, k: str) -> str:
+    sr = c.loaded.spec.balance.strategy == "scott-russell-legs"
+    return MEANING[f"sr:{k}" if sr else k]
 
 
 def _x(v: float) -> float:
@@ -79,7 +105,7 @@ def design_document(c: CompiledRobot) -> dict[str, Any]:
         "design": {
             "strategy": spec.balance.strategy,
             "claims": ["shaking_force", "shaking_moment_any_motion"],
-            "values": {k: _x(c.values[k]) for k in UNKNOWNS},
+            "values": {k: _x(c.values[k]) for k in _unknowns(c)},
             "residual_below": 1e-12 if c.residual < 1e-12 else float(f"{c.residual:.1e}"),
             "counter_rotations": discs(c),
             "counter_rotation_count": len(discs(c)),
@@ -125,9 +151,9 @@ def _symbol(name: str) -> str:
 def render_derivation(c: CompiledRobot) -> str:
     spec = c.loaded.spec
     rows = "\n".join(
-        f"${_symbol(k)}$ & {latex_escape(MEANING[k])} & "
+        f"${_symbol(k)}$ & {latex_escape(_meaning(c, k))} & "
         f"{_num(c.values[k])} & {UNITS[k[0]].replace('^2', '$^2$')} \\\\"
-        for k in UNKNOWNS
+        for k in _unknowns(c)
     )
     disc_rows = "\n".join(
         f"{latex_escape(x['disc'])} & {latex_escape(x['carrier'])} & "
@@ -143,8 +169,7 @@ def render_derivation(c: CompiledRobot) -> str:
     )
     comparison = (
         "\\section{Comparison with the paper}\n"
-        "Derived with the discs' housings (their mass at P and F), and with massless discs "
-        "as the paper assumes; the difference and the reason are of the latter.\n\n"
+        f"{HOUSINGS[spec.balance.strategy]}\n\n"
         "\\begin{tabular}{@{}l r r r r p{6cm}@{}}\n\\toprule\n"
         "quantity & derived & massless discs & paper & difference & reason \\\\\n"
         "\\midrule\n"
@@ -156,12 +181,12 @@ def render_derivation(c: CompiledRobot) -> str:
     return f"""\\documentclass{{article}}
 \\usepackage{{booktabs}}
 \\begin{{document}}
-\\section*{{{latex_escape(spec.name)}: reactionless 3-RPR with an idler loop}}
+\\section*{{{latex_escape(spec.name)}: {TITLE[spec.balance.strategy]}}}
 {latex_escape(spec.description)}
 
 \\section{{Derivation}}
 The linear momentum $\\mathbf{{L}}$ and the angular momentum $H_O$ of every mass of the
-robot (legs, platform, idler links 5 and 6, counterweights, counter-rotation discs and
+robot (legs, platform, the added links, counterweights, counter-rotation discs and
 their housings) are linear in the unknown counterweight masses and disc inertias at any
 state. The robot transmits no force and no moment to its base for every motion iff
 $\\mathbf{{L}} = 0$ and $H_O = 0$ at every state: the unknowns solve these equations at

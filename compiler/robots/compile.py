@@ -15,15 +15,18 @@ from compiler.robots.idler_loop import (
     RobotDesignError,
     State,
     balance,
-    inverse,
 )
 from compiler.robots.idler_model import STAGES, build_system
+from compiler.robots.scott_russell_legs import ScottRusselRobot
+from compiler.robots.scott_russell_legs import balance as sr_balance
+from compiler.robots.scott_russell_model import build_sr_system
 from compiler.robots.trajectory import (
     Trajectory,
     TrajectoryError,
     Waypoint,
     check_legs,
     leg_accelerations,
+    leg_states,
 )
 from compiler.spec.robot import IdlerLinkSpec, LoadedRobot, triangle
 
@@ -42,7 +45,7 @@ class TabulatedLegs:
 @dataclass(frozen=True)
 class CompiledRobot:
     loaded: LoadedRobot
-    robot: IdlerRobot
+    robot: IdlerRobot | ScottRusselRobot
     trajectory: Trajectory
     values: dict[str, float]  # 12 significant digits
     residual: float
@@ -55,9 +58,32 @@ def _idler_link(x: IdlerLinkSpec, cw: float) -> IdlerLink:
     return IdlerLink(mass=x.mass, inertia=x.inertia, length=x.length, com=x.com, cw=cw)
 
 
-def robot_of(lr: LoadedRobot) -> IdlerRobot:
+def sr_robot_of(lr: LoadedRobot) -> ScottRusselRobot:
+    r, b = lr.spec.robot, lr.spec.balance
+    cw, sr = b.counterweights, r.scott_russell
+    assert sr is not None and cw.link1 is not None and cw.link2 is not None  # the loader
+    l3 = 1.0  # the leg's positions are given in metres: r3, r4 are metres / l3 with l3 = 1
+    return ScottRusselRobot(
+        base=triangle(r.base),
+        platform=triangle(r.platform),
+        link=sr.length,
+        l3=l3,
+        m=(sr.link1.mass, sr.link2.mass, r.leg.rod.mass, r.leg.cylinder.mass),
+        inertia=(sr.link1.inertia or 0.0, r.leg.rod.inertia, r.leg.cylinder.inertia),
+        r=(sr.link1.com, sr.link2.com, r.leg.rod.com / l3, r.leg.cylinder.com / l3),
+        rcw=(cw.link1, cw.link2, cw.rod / l3, cw.cylinder / l3),
+        platform_mass=r.platform.mass,
+        platform_inertia=r.platform.inertia,
+        elbow=float(sr.elbow),
+    )
+
+
+def robot_of(lr: LoadedRobot) -> IdlerRobot | ScottRusselRobot:
+    if lr.spec.balance.strategy == "scott-russell-legs":
+        return sr_robot_of(lr)
     r, b = lr.spec.robot, lr.spec.balance
     cw = b.counterweights
+    assert r.idler is not None and cw.link5 is not None and cw.link6 is not None
     return IdlerRobot(
         base=triangle(r.base),
         platform=triangle(r.platform),
@@ -95,26 +121,45 @@ def compile_robot(lr: LoadedRobot) -> CompiledRobot:
         raise lr.error(fld, str(e)) from None
     w0 = tr.waypoints[0]
     p0, phi0 = complex(w0.x, w0.y), w0.phi
+    sr = isinstance(robot, ScottRusselRobot)
+    fields = (
+        {
+            "m_cw1": "link1",
+            "m_cw2": "link2",
+            "m_cw3": "rod",
+            "m_cw4": "cylinder",
+            "I_S2": "link1",
+        }
+        if sr
+        else {"m_cw1": "cylinder", "m_cw2": "rod", "m_cw5": "link5", "m_cw6": "link6"}
+    )
     try:
-        bal = balance(robot, p0, phi0, n=64, seed=7)
+        if isinstance(robot, ScottRusselRobot):
+            b_sr = sr_balance(robot, p0, phi0, n=64)
+            raw, residual = b_sr.values, b_sr.residual
+            massless = raw  # its discs sit on the base: their mass does not move
+        else:
+            b_il = balance(robot, p0, phi0, n=64, seed=7)
+            raw, residual = b_il.values, b_il.residual
+            massless = balance(replace(robot, disc_mass=0.0), p0, phi0, n=64, seed=7).values
     except RobotDesignError as e:
         name = str(e).split(" ", 1)[0]
-        fld = {
-            "m_cw1": "balance.counterweights.cylinder",
-            "m_cw2": "balance.counterweights.rod",
-            "m_cw5": "balance.counterweights.link5",
-            "m_cw6": "balance.counterweights.link6",
-        }.get(name, "balance.strategy")
+        fld = f"balance.counterweights.{fields[name]}" if name in fields else "balance.strategy"
         raise lr.error(fld, str(e)) from None
-    values = {k: _rounded(v) for k, v in bal.values.items()}
-    massless = balance(replace(robot, disc_mass=0.0), p0, phi0, n=64, seed=7).values
+    values = {k: _rounded(v) for k, v in raw.items()}
+    dm = lr.spec.balance.disc_mass
     systems = {
-        s: build_system(robot, p0, phi0, s, values, lr.spec.balance.disc_mass) for s in STAGES
+        s: (
+            build_sr_system(robot, p0, phi0, s, values, dm)
+            if isinstance(robot, ScottRusselRobot)
+            else build_system(robot, p0, phi0, s, values, dm)
+        )
+        for s in STAGES
     }
     t = np.linspace(*tr.duration, n)
     st, pdd, phidd = tr.sample(t)
-    k = inverse(robot, st)
-    k0 = inverse(
+    k = leg_states(robot, st)
+    k0 = leg_states(
         robot,
         State(np.array([p0]), np.array([phi0]), np.zeros(1, np.complex128), np.zeros(1)),
     )
@@ -131,7 +176,7 @@ def compile_robot(lr: LoadedRobot) -> CompiledRobot:
         robot,
         tr,
         values,
-        bal.residual,
+        residual,
         {k: _rounded(v) for k, v in massless.items()},
         systems,
         drive,

@@ -16,11 +16,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from compiler.robots.idler_loop import IdlerRobot, RobotDesignError, State, inverse
+from compiler.robots.idler_loop import RobotDesignError, State, inverse
 
 R = NDArray[np.float64]
 SINGULAR_MARGIN = 1e-3  # |det| of the normalised leg wrench matrix below this: singular
@@ -91,9 +92,33 @@ def line_with_rotation(p0: complex, pf: complex, phi0: float, phif: float, tf: f
     return Trajectory((Waypoint(0.0, p0.real, p0.imag, phi0), Waypoint(tf, pf.real, pf.imag, phif)))
 
 
-def leg_accelerations(robot: IdlerRobot, st: State, pdd: np.ndarray, phidd: R) -> R:
+@dataclass(frozen=True)
+class Legs:
+    rho: R  # (n, 3)
+    rhod: R
+    theta: R
+    thetad: R
+    c: np.ndarray  # (n, 3) complex
+
+
+def leg_states(robot: Any, st: State) -> Legs:
+    """Leg lengths, angles and rates of either robot kind (RobotDesignError when a pose is
+    out of reach: the idler loop's reach, or the Scott-Russell legs' 0 < |AC| < 2 l)."""
+    from compiler.robots.scott_russell_legs import ScottRusselRobot, legs
+
+    if isinstance(robot, ScottRusselRobot):
+        k = legs(robot, st)
+        d = k.c - k.a[None, :]
+        rho = np.abs(d)
+        u = d / rho
+        return Legs(rho, np.real(np.conj(u) * k.cd), k.theta, k.thetad, k.c)
+    ki = inverse(robot, st)
+    return Legs(ki.rho, ki.rhod, ki.theta, ki.thetad, ki.c)
+
+
+def leg_accelerations(robot: Any, st: State, pdd: np.ndarray, phidd: R) -> R:
     """The legs' length accelerations rho-ddot (n, 3) along the motion."""
-    k = inverse(robot, st)
+    k = leg_states(robot, st)
     c = np.array(robot.platform)[None, :]
     rot = np.exp(1j * st.phi)[:, None]
     cdd = pdd[:, None] + (1j * phidd[:, None] - st.phid[:, None] ** 2) * rot * c
@@ -101,11 +126,11 @@ def leg_accelerations(robot: IdlerRobot, st: State, pdd: np.ndarray, phidd: R) -
     return np.real(np.conj(u) * cdd) + k.rho * k.thetad**2
 
 
-def singularity(robot: IdlerRobot, st: State) -> R:
+def singularity(robot: Any, st: State) -> R:
     """|det| of the 3x3 matrix of the legs' unit wrenches on the platform (force along
     u_i through C_i: (u_x, u_y, (C_i - P) x u_i / L)), L the platform's size: 0 where the
     leg lines meet at one point or are parallel."""
-    k = inverse(robot, st)
+    k = leg_states(robot, st)
     u = np.exp(1j * k.theta)
     arm = k.c - st.p[:, None]
     size = max(abs(c) for c in robot.platform)
@@ -114,7 +139,7 @@ def singularity(robot: IdlerRobot, st: State) -> R:
 
 
 def check_legs(
-    robot: IdlerRobot,
+    robot: Any,
     traj: Trajectory,
     stroke: tuple[float, float],
     samples: int = 400,
@@ -129,7 +154,7 @@ def check_legs(
         k_seg = int(traj.segment(np.array([tn]))[0])
         at = f"{where}: segment from waypoint {k_seg} to {k_seg + 1}, t = {tn:.6g} s"
         try:
-            k = inverse(robot, st)
+            k = leg_states(robot, st)
         except RobotDesignError as e:
             raise TrajectoryError(f"{at}: unreachable pose: {e}", "reach", k_seg, tn) from None
         for i in range(3):

@@ -71,6 +71,21 @@ class IdlerSpec(_M):
     link6: IdlerLinkSpec
 
 
+class SRLinkSpec(_M):
+    mass: PositiveMass
+    inertia: NonNegativeInertia | None = Field(
+        default=None, description="link 1: given; link 2: solved (the inertia condition)"
+    )
+    com: Fraction = Field(description="fraction of the length from the first joint")
+
+
+class ScottRussellSpec(_M):
+    length: PositiveLength = Field(description="|A_iB_i| = |B_iC_i|")
+    elbow: Literal[1, -1] = 1
+    link1: SRLinkSpec
+    link2: SRLinkSpec
+
+
 class WaypointSpec(_M):
     t: Time
     x: Length
@@ -88,22 +103,31 @@ class RobotSpecModel(_M):
     base: Triangle
     platform: PlatformSpec
     leg: LegSpec
-    idler: IdlerSpec
+    idler: IdlerSpec | None = None  # strategy idler-loop
+    scott_russell: ScottRussellSpec | None = None  # strategy scott-russell-legs
     trajectory: TrajectorySpec
 
 
 class CounterweightPositions(_M):
     cylinder: Length = Field(description="from A_i along the leg")
     rod: Length = Field(description="from C_i along the leg")
-    link5: Fraction
-    link6: Fraction
+    link5: Fraction | None = None  # idler-loop: fraction of E -> F
+    link6: Fraction | None = None  # idler-loop: fraction of F -> P
+    link1: Fraction | None = None  # scott-russell-legs: fraction of A -> B
+    link2: Fraction | None = None  # scott-russell-legs: fraction of B -> C
+
+
+NEEDS = {
+    "idler-loop": ("robot.idler", ("link5", "link6")),
+    "scott-russell-legs": ("robot.scott_russell", ("link1", "link2")),
+}
 
 
 class RobotBalance(_M):
-    strategy: Literal["idler-loop"]
+    strategy: Literal["idler-loop", "scott-russell-legs"]
     counterweights: CounterweightPositions
     disc_mass: PositiveMass = 0.1
-    reference: Literal["none", "section-3.1.2"] = Field(
+    reference: Literal["none", "section-3.1.2", "section-3.2.4"] = Field(
         default="none", description="compare the derived values with the paper's printed ones"
     )
 
@@ -166,6 +190,18 @@ def load_robot_text(text: str, path: str) -> LoadedRobot:
                     )
                 ]
             )
+    section, cws = NEEDS[spec.balance.strategy]
+    part = section.split(".")[1]
+    missing = []
+    if getattr(spec.robot, part) is None:
+        missing.append(("robot", f"{part}: required by strategy {spec.balance.strategy}"))
+    for cw in cws:
+        if getattr(spec.balance.counterweights, cw) is None:
+            missing.append(
+                ("balance.counterweights", f"{cw}: required by strategy {spec.balance.strategy}")
+            )
+    if missing:
+        raise SpecError([diagnostic(path, walker.smap, f, m) for f, m in missing])
     lo, hi = spec.robot.leg.stroke
     if not lo < hi:
         raise SpecError(
