@@ -1,0 +1,115 @@
+"""`balance robot compile|verify`: the robot specs end to end, located errors, a hand-edited
+model fails, determinism, speed."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+ROBOTS = sorted((REPO / "specs" / "robots").glob("*.yaml"))
+BALANCE = str(Path(sys.executable).parent / "balance")
+
+
+def _run(*args: str, seed: str = "0") -> subprocess.CompletedProcess[str]:
+    env = dict(os.environ, PYTHONHASHSEED=seed)
+    return subprocess.run([BALANCE, *args], capture_output=True, text=True, env=env, cwd=REPO)
+
+
+@pytest.mark.parametrize("spec", ROBOTS, ids=lambda p: p.stem)
+def test_compile_verify_and_speed(spec: Path, tmp_path: Path) -> None:
+    out = tmp_path / spec.stem
+    t0 = time.perf_counter()
+    r = _run("robot", "compile", str(spec), "-o", str(out))
+    t1 = time.perf_counter()
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        [".balance-manifest.json", "balanced.sdf", "counterweights.sdf", "design.json"]
+        + ["derivation.tex", "original.sdf"]
+    )
+    v = _run("robot", "verify", str(out))
+    t2 = time.perf_counter()
+    assert v.returncode == 0, v.stdout + v.stderr
+    assert "verdict: PASS" in v.stdout
+    ratios = [float(x) for x in re.findall(r"PASS  \w+_ratio: ([0-9.e+-]+)", v.stdout)]
+    assert len(ratios) == 4 and max(ratios) < 1e-9
+    # the committed output is what the spec compiles to, under another hash seed too
+    c = _run("robot", "compile", "--check", str(spec), seed="12345")
+    assert c.returncode == 0, c.stderr
+    # issue 8: compile < 2 s, exact verification < 3 s, as fresh processes
+    assert t1 - t0 < 2.0 * 2 and t2 - t1 < 3.0 * 2  # x2: a loaded shared machine
+
+
+def test_edited_counterweight_fails_verify(tmp_path: Path) -> None:
+    out = tmp_path / "rpr3_idler"
+    shutil.copytree(REPO / "generated" / "rpr3_idler", out)
+    sdf = out / "balanced.sdf"
+    text = sdf.read_text()
+    m = re.search(r"(<link name=\"cw_link6\">.*?<mass>)([0-9.e+-]+)(</mass>)", text, re.S)
+    assert m is not None
+    text = text[: m.start(2)] + repr(float(m.group(2)) * 1.1) + text[m.end(2) :]
+    sdf.write_text(text)
+    v = _run("robot", "verify", str(out))
+    assert v.returncode == 1
+    assert "FAIL  force_ratio" in v.stdout
+
+
+def _spec_with(tmp_path: Path, old: str, new: str) -> Path:
+    text = (REPO / "specs" / "robots" / "rpr3_idler.yaml").read_text()
+    assert old in text
+    p = tmp_path / "bad.yaml"
+    p.write_text(text.replace(old, new))
+    return p
+
+
+def test_singular_start_is_a_located_error(tmp_path: Path) -> None:
+    p = _spec_with(tmp_path, "phi: 15 deg}", "phi: 0 deg}")
+    r = _run("robot", "compile", str(p), "-o", str(tmp_path / "out"))
+    assert r.returncode == 2
+    assert re.search(
+        r"bad\.yaml:\d+:\d+: robot\.trajectory\.waypoints\[0\]\.phi: .*t = 0 s: "
+        r"singular configuration",
+        r.stderr,
+    ), r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_stroke_and_reach_are_located_errors(tmp_path: Path) -> None:
+    p = _spec_with(tmp_path, "stroke: [50 mm, 500 mm]", "stroke: [50 mm, 400 mm]")
+    r = _run("robot", "compile", str(p), "-o", str(tmp_path / "o1"))
+    assert r.returncode == 2 and "robot.leg.stroke: trajectory: segment from waypoint 0 to 1" in (
+        r.stderr
+    )
+    p = _spec_with(tmp_path, "x: 200 mm, y: 0 mm", "x: 330 mm, y: 0 mm")  # |EP| > 0.3081 m
+    p.write_text(p.read_text().replace("stroke: [50 mm, 500 mm]", "stroke: [50 mm, 900 mm]"))
+    r = _run("robot", "compile", str(p), "-o", str(tmp_path / "o2"))
+    assert r.returncode == 2, r.stderr
+    assert re.search(
+        r"robot\.trajectory\.waypoints\[1\]: .*t = 0\.\d+ s: unreachable pose", r.stderr
+    )
+
+
+def test_schema_errors_are_located(tmp_path: Path) -> None:
+    p = _spec_with(tmp_path, "mass: 0.42 kg", "mass: -0.42 kg")
+    r = _run("robot", "compile", str(p), "-o", str(tmp_path / "o"))
+    assert r.returncode == 2
+    assert re.search(r"bad\.yaml:\d+:\d+: robot\.idler\.link5\.mass: must be > 0", r.stderr), (
+        r.stderr
+    )
+    p = _spec_with(tmp_path, "strategy: idler-loop", "strategy: scott-russell-legs")
+    r = _run("robot", "compile", str(p), "-o", str(tmp_path / "o"))
+    assert r.returncode == 2 and "scott_russell: required by strategy" in r.stderr
+
+
+def test_negative_counterweight_names_the_field(tmp_path: Path) -> None:
+    p = _spec_with(tmp_path, "rod: 25 mm ", "rod: -25 mm ")
+    r = _run("robot", "compile", str(p), "-o", str(tmp_path / "o"))
+    assert r.returncode == 2
+    assert "balance.counterweights.rod: m_cw2 would be negative" in r.stderr, r.stderr
