@@ -22,7 +22,40 @@ def _load(path: Path):  # type: ignore[no-untyped-def]
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as e:
         raise SpecError([Diagnostic(str(path), 1, 1, "", f"cannot read the spec: {e}")]) from None
+    if _top_key(text) == "block":
+        from compiler.spec.block import load_block_text
+
+        return load_block_text(text, str(path))
     return load_robot_text(text, str(path))
+
+
+def _top_key(text: str) -> str | None:
+    """`block` for a Scott-Russell block spec (its kind's top-level key), else None."""
+    import yaml
+
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError:
+        return None  # the loader reports it, located
+    if isinstance(root, yaml.MappingNode):
+        keys = {k.value for k, _ in root.value if isinstance(k, yaml.ScalarNode)}
+        if "block" in keys:
+            return "block"
+    return None
+
+
+def _compile(lr):  # type: ignore[no-untyped-def]
+    from compiler.spec.block import BlockSpecV1
+
+    if isinstance(lr.spec, BlockSpecV1):
+        from compiler.emit.block_design import block_artifacts
+        from compiler.robots.block_compile import compile_block
+
+        return block_artifacts(compile_block(lr))
+    from compiler.emit.robot_design import robot_artifacts
+    from compiler.robots.compile import compile_robot
+
+    return robot_artifacts(compile_robot(lr))
 
 
 @robot_app.command("compile")
@@ -39,9 +72,7 @@ def compile_robot_cmd(
     import time
 
     from compiler.cli import EXIT_BAD_INPUT, EXIT_FAILED, _guard, _p, _spec_sha256
-    from compiler.emit.robot_design import robot_artifacts
     from compiler.output import MANIFEST, manifest_text, stale_files, write_atomically
-    from compiler.robots.compile import compile_robot
 
     if out is not None and len(specs) > 1:
         typer.echo("error: -o/--out takes a single spec", err=True)
@@ -50,8 +81,7 @@ def compile_robot_cmd(
     for spec_path in specs:
         t0 = time.perf_counter()
         lr = _guard(lambda p=spec_path: _load(p))  # type: ignore[misc]
-        compiled = _guard(lambda x=lr: compile_robot(x))  # type: ignore[misc]
-        files = robot_artifacts(compiled)
+        files = _guard(lambda x=lr: _compile(x))  # type: ignore[misc]
         seconds = time.perf_counter() - t0
         out_dir = out or Path("generated") / lr.spec.name
         sha = _guard(lambda p=spec_path: _spec_sha256(p))  # type: ignore[misc]

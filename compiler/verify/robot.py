@@ -109,7 +109,7 @@ def _doc(directory: Path) -> dict[str, Any]:
         raise VerifyInputError(path, "", "no design.json: not a compiled directory") from None
     except (OSError, UnicodeDecodeError, ValueError) as e:
         raise VerifyInputError(path, "", f"cannot read: {e}") from None
-    if doc.get("kind") != "planar-parallel-robot":
+    if doc.get("kind") not in ("planar-parallel-robot", "scott-russell-block"):
         raise VerifyInputError(path, "kind", "not a compiled robot")
     return doc
 

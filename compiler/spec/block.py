@@ -1,0 +1,105 @@
+"""Spec format of the Scott-Russell building block (a 1-dof slider-crank with a = 0 and
+l_AB = l_BC, driven by its crank), and its loader (located errors as compiler/spec/robot)."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from compiler.errors import SpecError, diagnostic
+from compiler.spec.model import (
+    Angle,
+    NonNegativeInertia,
+    NonZeroSpeed,
+    PositiveLength,
+    PositiveMass,
+    Quantity,
+)
+from compiler.spec.robot import LoadedRobot
+
+Fraction = Annotated[float, Quantity(None)]
+
+
+class _M(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Link(_M):
+    mass: PositiveMass
+    inertia: NonNegativeInertia | None = None
+    com: Fraction = Field(description="fraction of the length from the first joint")
+
+
+class Slider(_M):
+    mass: PositiveMass
+    inertia: NonNegativeInertia
+
+
+class InputSpec(_M):
+    angle: Angle = 0.0
+    speed: NonZeroSpeed
+
+
+class BlockModel(_M):
+    kind: Literal["scott-russell"]
+    length: PositiveLength = Field(description="l_AB = l_BC")
+    crank: Link
+    rod: Link = Field(description="its inertia is solved (the inertia condition)")
+    slider: Slider
+    input: InputSpec
+
+
+class BlockCounterweights(_M):
+    crank: Fraction = Field(description="r_cw1: A M1 = r_cw1 AB")
+    rod: Fraction = Field(description="r_cw2: B M2 = r_cw2 BC")
+
+
+class Compare(_M):
+    """The conventional solution it is compared with: the same crank and masses, the
+    guide offset by `offset`, a rod of `rod_length` (strategy counter-rotations)."""
+
+    offset: PositiveLength
+    rod_length: PositiveLength
+    rod_inertia: NonNegativeInertia
+    disc_mass: PositiveMass = 0.1
+
+
+class BlockBalance(_M):
+    strategy: Literal["scott-russell"]
+    counterweights: BlockCounterweights
+    compare: Compare | None = None
+
+
+class BlockVerify(_M):
+    samples: int = Field(default=360, ge=8, le=100000)
+    random_states: int = Field(default=64, ge=8, le=100000)
+    spread: Annotated[float, Quantity("angle", gt=0)] = 0.5
+    seed: int = 1
+    tolerance: Annotated[float, Quantity(None, gt=0)] = 1e-9
+
+
+class BlockSpecV1(_M):
+    spec_version: Literal[1]
+    name: Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")]
+    description: str = Field(default="", max_length=200000)
+    block: BlockModel
+    balance: BlockBalance
+    verify: BlockVerify = BlockVerify()
+
+
+def load_block_text(text: str, path: str) -> LoadedRobot:
+    from compiler.spec.loader import _parse, _translate, field_path
+
+    data, walker = _parse(text, path)
+    if walker.diags:
+        raise SpecError(walker.diags)
+    try:
+        spec = BlockSpecV1.model_validate(data)
+    except ValidationError as e:
+        diags = []
+        for err in e.errors(include_url=False):
+            p, message = _translate(err)
+            diags.append(diagnostic(path, walker.smap, field_path(p), message))
+        raise SpecError(sorted(diags, key=lambda d: (d.line, d.column))) from None
+    return LoadedRobot(spec, data, path, walker.smap)  # type: ignore[arg-type]
