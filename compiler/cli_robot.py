@@ -105,6 +105,12 @@ def compile_robot_cmd(
 @robot_app.command("verify")
 def verify_robot_cmd(
     directories: Annotated[list[Path], typer.Argument(help="Compiled robot directories.")],
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "-o", "--out", help="Where the CSV and the plot go (default build/verify/<dir>/)."
+        ),
+    ] = None,
 ) -> None:
     """Check compiled robots in Drake from their files alone: the shaking force and moment
     along the trajectory and the momentum at random states, balanced against original."""
@@ -113,7 +119,8 @@ def verify_robot_cmd(
 
     failed = False
     for d in directories:
-        report = _guard(lambda x=d: verify_robot_directory(x))  # type: ignore[misc]
+        where = out if out is not None else Path("build") / "verify" / Path(d).name
+        report = _guard(lambda x=d, o=where: verify_robot_directory(x, o))  # type: ignore[misc]
         typer.echo(report.table())
         failed |= not report.passed
     if failed:

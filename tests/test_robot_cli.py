@@ -38,8 +38,12 @@ def test_compile_verify_and_speed(spec: Path, tmp_path: Path) -> None:
     assert sorted(p.name for p in out.iterdir()) == sorted(
         [".balance-manifest.json", "design.json", "derivation.tex"] + [f"{s}.sdf" for s in stages]
     )
-    v = _run("robot", "verify", str(out))
+    v = _run("robot", "verify", str(out), "-o", str(tmp_path / "report"))
     t2 = time.perf_counter()
+    assert sorted(p.name for p in (tmp_path / "report").iterdir()) == [
+        f"verify_{spec.stem}.csv",
+        f"verify_{spec.stem}.png",
+    ]
     assert v.returncode == 0, v.stdout + v.stderr
     assert "verdict: PASS" in v.stdout
     ratios = [float(x) for x in re.findall(r"PASS  \w+_ratio: ([0-9.e+-]+)", v.stdout)]
@@ -62,7 +66,7 @@ def test_edited_counterweight_fails_verify(tmp_path: Path) -> None:
     assert m is not None
     text = text[: m.start(2)] + repr(float(m.group(2)) * 1.1) + text[m.end(2) :]
     sdf.write_text(text)
-    v = _run("robot", "verify", str(out))
+    v = _run("robot", "verify", str(out), "-o", str(tmp_path / "report"))
     assert v.returncode == 1
     assert "FAIL  force_ratio" in v.stdout
 

@@ -72,6 +72,7 @@ class RobotReport:
     accepted: int
     draws: int
     seconds: dict[str, float]
+    files: tuple[str, ...] = ()
 
     @property
     def passed(self) -> bool:
@@ -97,6 +98,8 @@ class RobotReport:
             lines.append(f"{'PASS' if ok else 'FAIL'}  {name}: {value:.3e} (limit {limit:.1e})")
         lines.append(f"random states: {self.accepted} of {self.draws} assembled in every model")
         lines.append(", ".join(f"{k} {v:.2f} s" for k, v in self.seconds.items()))
+        if self.files:
+            lines.append(f"report: {', '.join(self.files)}")
         lines.append(f"verdict: {'PASS' if self.passed else 'FAIL'}")
         return "\n".join(lines) + "\n"
 
@@ -114,7 +117,9 @@ def _doc(directory: Path) -> dict[str, Any]:
     return doc
 
 
-def verify_robot_directory(directory: Path) -> RobotReport:
+def verify_robot_directory(directory: Path, out_dir: Path | None = None) -> RobotReport:
+    """Check the compiled robot in `directory` (read only); the CSV and the figure of every
+    stage go to `out_dir` when given."""
     from compiler.verify.closure import ClosureError
     from compiler.verify.file_check import FileModel, check_file
     from compiler.verify.random_states import check_random
@@ -176,6 +181,11 @@ def verify_robot_directory(directory: Path) -> RobotReport:
     ]
     crit.append(("random_states_accepted", float(rnd.accepted), rnd.min_accepted, True))
     crit[-1] = (crit[-1][0], crit[-1][1], crit[-1][2], rnd.accepted >= rnd.min_accepted)
+    files: tuple[str, ...] = ()
+    if out_dir is not None:
+        from compiler.verify.robot_figures import write_robot_report
+
+        files = write_robot_report(Path(out_dir), doc["spec"]["name"], exact)
     return RobotReport(
         doc["spec"]["name"],
         tuple(models),
@@ -189,4 +199,5 @@ def verify_robot_directory(directory: Path) -> RobotReport:
             "random states": rand_s,
             "total": time.perf_counter() - t0,
         },
+        files,
     )
