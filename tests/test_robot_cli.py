@@ -36,7 +36,8 @@ def test_compile_verify_and_speed(spec: Path, tmp_path: Path) -> None:
     stages = list(doc["verification"]["models"])
     assert stages[0] == "original" and stages[-1] == "balanced"
     assert sorted(p.name for p in out.iterdir()) == sorted(
-        [".balance-manifest.json", "design.json", "derivation.tex"] + [f"{s}.sdf" for s in stages]
+        [".balance-manifest.json", "design.json", "derivation.tex", "plant.py"]
+        + [f"{s}.sdf" for s in stages]
     )
     v = _run("robot", "verify", str(out), "-o", str(tmp_path / "report"))
     t2 = time.perf_counter()
@@ -134,3 +135,31 @@ def test_negative_counterweight_names_the_field(tmp_path: Path) -> None:
     r = _run("robot", "compile", str(p), "-o", str(tmp_path / "o"))
     assert r.returncode == 2
     assert "balance.counterweights.rod: m_cw2 would be negative" in r.stderr, r.stderr
+
+
+def test_plant_script_drives_the_legs_along_the_trajectory() -> None:
+    """generated/rpr3_idler/plant.py (SAP, the slides PD-driven along the tabulated drive):
+    the balanced robot's residual shaking wrench is small and first order in dt."""
+    import importlib.util
+
+    pytest.importorskip("pydrake")
+    path = REPO / "generated" / "rpr3_idler" / "plant.py"
+    spec = importlib.util.spec_from_file_location("rpr3_idler_plant", path)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    import numpy as np
+
+    peaks = {}
+    for dt in (2e-4, 1e-4):
+        for model in ("original", "balanced"):
+            run = mod.simulate(path.parent / f"{model}.sdf", dt)
+            peaks[model, dt] = (
+                float(np.max(np.hypot(run["fx"], run["fy"]))),
+                float(np.max(np.abs(run["mz"]))),
+            )
+    fo, mo = peaks["original", 1e-4]
+    fb, mb = peaks["balanced", 1e-4]
+    assert fb < 3e-3 * fo and mb < 3e-2 * mo
+    fb2, mb2 = peaks["balanced", 2e-4]
+    assert 1.5 < fb2 / fb < 2.5  # first order in the time step

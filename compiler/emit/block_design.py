@@ -126,7 +126,10 @@ angular momentum (the inertia condition).
 
 
 def block_artifacts(c: CompiledBlock) -> dict[str, str]:
+    from compiler.emit.robot_design import render_robot_plant
+
     out = {f"{s}.sdf": render_system(m, s) for s, m in c.systems.items()}
+    out["plant.py"] = render_robot_plant(c.loaded.spec.name, c.systems, ["O"])
     out["design.json"] = json.dumps(design_document(c), indent=2, ensure_ascii=True) + "\n"
     out["derivation.tex"] = render_derivation(c)
     return out

@@ -226,8 +226,29 @@ every pose checked for reach, stroke and singularity.
 """
 
 
+def render_robot_plant(name: str, systems: dict[str, Any], inputs: list[str]) -> str:
+    """plant.py: SAP runs of every stage along the tabulated drive (design.json)."""
+    from compiler.emit.templates import render
+
+    mass = max(sum(b.mass for b in m.bodies) for m in systems.values())
+    wn = 2 * math.pi * 30.0  # rad/s: the slides track well above the motion's bandwidth
+    p = mass * wn**2
+    d = 2 * 0.7 * math.sqrt(p * mass)
+    return render(
+        "robot_plant.py.j2",
+        name=name,
+        models=tuple(systems),
+        inputs=list(inputs),
+        gains=(float(f"{p:.3g}"), float(f"{d:.3g}")),
+        time_step=1e-4,
+    )
+
+
 def robot_artifacts(c: CompiledRobot) -> dict[str, str]:
     out = {f"{s}.sdf": render_system(sysm, s) for s, sysm in c.systems.items()}
+    out["plant.py"] = render_robot_plant(
+        c.loaded.spec.name, c.systems, [f"slide{i + 1}" for i in range(3)]
+    )
     out["design.json"] = render_design(c)
     out["derivation.tex"] = render_derivation(c)
     return out
