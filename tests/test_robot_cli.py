@@ -163,3 +163,14 @@ def test_plant_script_drives_the_legs_along_the_trajectory() -> None:
     assert fb < 3e-3 * fo and mb < 3e-2 * mo
     fb2, mb2 = peaks["balanced", 2e-4]
     assert 1.5 < fb2 / fb < 2.5  # first order in the time step
+
+
+def test_other_dimensions_from_the_spec_alone(tmp_path: Path) -> None:
+    spec = REPO / "tests" / "data" / "rpr3_other.yaml"
+    out = tmp_path / "other"
+    r = _run("robot", "compile", str(spec), "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    v = _run("robot", "verify", str(out), "-o", str(tmp_path / "report"))
+    assert v.returncode == 0 and "verdict: PASS" in v.stdout, v.stdout
+    ratios = [float(x) for x in re.findall(r"PASS  \w+_ratio: ([0-9.e+-]+)", v.stdout)]
+    assert len(ratios) == 4 and max(ratios) < 1e-9
