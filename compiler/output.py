@@ -31,6 +31,7 @@ import errno
 import hashlib
 import json
 import os
+import re
 import shutil
 import stat
 import sys
@@ -44,6 +45,7 @@ from compiler.errors import CompilerError, Diagnostic
 MANIFEST = ".balance-manifest.json"
 TOOL = "balance-compiler"
 _TMP = ".tmp-"  # temporary siblings: .<name>.tmp-XXXXXXXX
+_PART = MANIFEST + ".part"  # the manifest while it is written
 _LEGACY = frozenset({"original.sdf", "balanced.sdf", "plant.py", "derivation.tex", "design.json"})
 
 
@@ -78,7 +80,7 @@ def manifest_text(
 ) -> str:
     """The manifest's bytes (deterministic): `files` (name -> text) are listed with their
     SHA-256, `entries` (directories, files written by others of the tool) by name."""
-    from compiler.emit.report import tool_version
+    from compiler.version import tool_version
 
     listed: dict[str, str | None] = {n: None for n in entries or ()}
     for name, text in (files or {}).items():
@@ -122,8 +124,28 @@ _KINDS = (
 )
 
 
-def check_replaceable(path: Path | str) -> bool:
-    """Raise `OutputError` unless the tool may replace `path`; True if it exists."""
+# What `verify` and `sweep` wrote before manifests existed (recognised by `claim_directory`
+# only, which adds files and never removes any): their result files, and `model/`.
+_LEGACY_RESULTS = re.compile(
+    r"verify_\w+\.(?:csv|png|json)|\w+_alpha_sweep\.csv|\w+_fig\d+_(?:parameters|torque)\.png"
+)
+
+
+def _legacy_results(target: Path, names: set[str]) -> bool:
+    for n in names:
+        if n == "model" and (target / n).is_dir() and not (target / n).is_symlink():
+            inner = set(os.listdir(target / n))
+            if inner and _listed(target / n, inner) is None:
+                return False
+        elif not _LEGACY_RESULTS.fullmatch(n):
+            return False
+    return True
+
+
+def check_replaceable(path: Path | str, results: bool = False) -> bool:
+    """Raise `OutputError` unless the tool may replace `path` (with `results`: write into
+    it, where outputs of verify and sweep from before manifests count as the tool's); True
+    if it exists."""
     target = _abs(path)
     if target.name in ("", ".", ".."):
         raise OutputError(path, "cannot be an output directory (the file system root)")
@@ -151,6 +173,8 @@ def check_replaceable(path: Path | str) -> bool:
     if not names:
         return True
     listed = _listed(target, names)
+    if listed is None and results and _legacy_results(target, names):
+        listed = names
     if listed is None:
         raise OutputError(
             path,
@@ -259,10 +283,21 @@ def _remove_leftovers(parent: Path, name: str) -> None:
         for entry in os.scandir(parent):
             if not entry.name.startswith(prefix) or not entry.is_dir(follow_symlinks=False):
                 continue
-            p = Path(entry.path)
-            names = set(os.listdir(p))
-            if not names or _listed(p, names) is not None:
-                shutil.rmtree(p, ignore_errors=True)
+            if _stranded(Path(entry.path)):
+                shutil.rmtree(entry.path, ignore_errors=True)
+
+
+def _stranded(p: Path) -> bool:
+    """A temporary directory of the tool: empty, or holding only the manifest being
+    written, or a manifest (written first, so every later file is the tool's), or (the
+    fallback swap) the old output under `old`."""
+    names = set(os.listdir(p))
+    if names <= {_PART}:
+        return True
+    if names == {"old"} and (p / "old").is_dir() and not (p / "old").is_symlink():
+        inner = set(os.listdir(p / "old"))
+        return not inner or _listed(p / "old", inner) is not None
+    return _listed(p, names) is not None
 
 
 def write_atomically(
@@ -283,8 +318,9 @@ def write_atomically(
         except OSError as e:
             raise write_error(e, out_dir) from None
         try:
-            if manifest is not None:
-                _write_file(tmp / MANIFEST, manifest)
+            if manifest is not None:  # first, and whole: it marks the directory as the tool's
+                _write_file(tmp / _PART, manifest)
+                os.rename(tmp / _PART, tmp / MANIFEST)
             for name, text in files.items():
                 _write_file(tmp / name, text)
             os.chmod(tmp, 0o755)
@@ -311,10 +347,10 @@ def claim_directory(out_dir: Path | str, writer: str) -> None:
     checked replaceable, created, and claimed by a manifest before anything else is
     written; `finish_claim` lists every entry in it when done."""
     target = _abs(out_dir)
-    check_replaceable(out_dir)
+    check_replaceable(out_dir, results=True)
     _make_parent(target.parent, out_dir)
     with _locked(target.parent):
-        check_replaceable(out_dir)
+        check_replaceable(out_dir, results=True)
         try:
             target.mkdir(exist_ok=True)
             _claim(target, writer)

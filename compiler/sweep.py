@@ -14,22 +14,27 @@ from pathlib import Path
 import numpy as np
 
 from compiler.errors import DesignError
+from compiler.ir.config import LoadedSpec
 from compiler.passes.assembly import AssemblyPass
-from compiler.passes.assur import (
+from compiler.passes.assur_geometry import prepare_four_bar
+from compiler.passes.base import State
+from compiler.passes.topology import TopologyPass
+from compiler.studies.alpha import (
     Study,
     Sweep,
+    admissible_ranges,
     build_study,
-    fmt_ranges,
-    prepare_four_bar,
     refine_optimum,
     run_study,
 )
-from compiler.passes.base import State
-from compiler.passes.topology import TopologyPass
-from compiler.spec.config import LoadedSpec
+from compiler.studies.alpha_report import fmt_ranges
 
-# The paper's figures (section 2.3): optimum alpha and peak torque ratio worst/optimum.
-PAPER = {"RRR": (164.0, 2140.0 / 1010.0), "RRP": (205.0, 2300.0 / 1380.0)}
+
+def paper_values(spec: LoadedSpec) -> tuple[float | None, float | None]:
+    """The published optimum alpha (deg) and worst/optimum peak-torque ratio that the spec
+    cites (balance.references), each None where it cites none."""
+    refs = spec.balance.references
+    return refs.get("alpha.optimum"), refs.get("alpha.peak_torque_ratio")
 
 
 @dataclass(frozen=True)
@@ -83,15 +88,9 @@ def sweep(
         study.peak_torque(best, samples),
         math.degrees(sw.alpha[j]),
         float(t[j]),
-        fmt_ranges(_ranges_of(study)),
+        fmt_ranges(admissible_ranges(study)),
     )
     return sw, summary
-
-
-def _ranges_of(study: Study) -> tuple[tuple[float, float], ...]:
-    from compiler.passes.assur import admissible_ranges
-
-    return admissible_ranges(study)
 
 
 def to_csv(study: Study, sw: Sweep) -> str:
@@ -124,7 +123,16 @@ def to_csv(study: Study, sw: Sweep) -> str:
     return buf.getvalue()
 
 
-def plot(study: Study, sw: Sweep, summary: SweepSummary, out: Path, name: str) -> list[Path]:
+def plot(
+    study: Study,
+    sw: Sweep,
+    summary: SweepSummary,
+    out: Path,
+    name: str,
+    cites_paper: bool = False,
+) -> list[Path]:
+    """The two figures; their titles point at the paper's Figs. 6-9 only for a spec that
+    cites the paper's values."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -145,10 +153,8 @@ def plot(study: Study, sw: Sweep, summary: SweepSummary, out: Path, name: str) -
     ax[1].set_xlabel("alpha (deg)")
     ax[1].set_ylabel("counterweight mass (kg)")
     ax[1].legend()
-    fig.suptitle(
-        f"{name}: design parameters against alpha (cf. paper Fig. {fig_no[0]}); "
-        "admissible alpha only"
-    )
+    cf = f" (cf. paper Fig. {fig_no[0]})" if cites_paper else ""
+    fig.suptitle(f"{name}: design parameters against alpha{cf}; admissible alpha only")
     fig.tight_layout()
     p = out / f"{name}_fig{fig_no[0]}_parameters.png"
     fig.savefig(p, dpi=110)
@@ -161,7 +167,8 @@ def plot(study: Study, sw: Sweep, summary: SweepSummary, out: Path, name: str) -
     )
     ax1.set_xlabel("alpha (deg)")
     ax1.set_ylabel("max |input torque| (N m)")
-    ax1.set_title(f"{name}: peak input torque (cf. paper Fig. {fig_no[1]})")
+    cf = f" (cf. paper Fig. {fig_no[1]})" if cites_paper else ""
+    ax1.set_title(f"{name}: peak input torque{cf}")
     ax1.legend()
     fig.tight_layout()
     p = out / f"{name}_fig{fig_no[1]}_torque.png"

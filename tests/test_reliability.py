@@ -5,6 +5,7 @@ on the code before the issue was fixed (noted per test)."""
 from __future__ import annotations
 
 import errno
+import hashlib
 import json
 import os
 import shutil
@@ -140,6 +141,24 @@ def test_verify_and_sweep_refuse_a_directory_they_did_not_write(tmp_path: Path) 
     assert tree(tmp_path) == before
 
 
+def test_verify_and_sweep_outputs_from_before_manifests_are_the_tools(tmp_path: Path) -> None:
+    old = tmp_path / "old"
+    shutil.copytree(GENERATED / "fourbar_force", old / "model")
+    (old / "model" / MANIFEST).unlink()
+    for name in ("verify_fourbar_force.png", "verify_fourbar_force.json"):
+        (old / name).write_bytes(b"old")
+    code, _, err = run("verify", FOURBAR, "--no-dynamic", "-o", old)
+    assert code == 0, err
+    doc = json.loads((old / MANIFEST).read_text(encoding="utf-8"))
+    assert "model" in doc["entries"] and "verify_fourbar_force.csv" in doc["entries"]
+    # compile replaces whole directories: there the old result files are not the tool's
+    code, _, err = run("compile", FOURBAR, "-o", tmp_path / "res")
+    (tmp_path / "res2").mkdir()
+    (tmp_path / "res2" / "verify_x.png").write_bytes(b"?")
+    code, _, err = run("compile", FOURBAR, "-o", tmp_path / "res2")
+    assert code == 2 and (tmp_path / "res2" / "verify_x.png").read_bytes() == b"?"
+
+
 # ---- 2. atomic replacement, concurrency ------------------------------------------------------
 def test_concurrent_compiles_into_one_directory_serialise(tmp_path: Path) -> None:
     # before: the second compile's rename failed while the first had the old output aside
@@ -157,10 +176,37 @@ def test_concurrent_compiles_into_one_directory_serialise(tmp_path: Path) -> Non
         assert p.returncode == 0, err
     doc = json.loads((out / MANIFEST).read_text(encoding="utf-8"))
     for name, sha in doc["entries"].items():  # one compile's complete output, not a mix
-        import hashlib
-
         assert hashlib.sha256((out / name).read_bytes()).hexdigest() == sha, name
     assert sorted(p.name for p in tmp_path.iterdir()) == ["other.yaml", "out"]
+
+
+def test_without_rename_exchange_the_fallback_still_replaces_whole(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    out = tmp_path / "out"
+    assert run("compile", FOURBAR, "-o", out)[0] == 0
+    other = _spec(tmp_path, "other", FOURBAR_TEXT.replace("mass: 1 kg", "mass: 1.25 kg", 1))
+    monkeypatch.setattr(compiler.output, "_exchange", lambda a, b: False)
+    assert run("compile", other, "-o", out)[0] == 0
+    doc = json.loads((out / MANIFEST).read_text(encoding="utf-8"))
+    assert doc["spec"]["sha256"] == hashlib.sha256(other.read_bytes()).hexdigest()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["other.yaml", "out"]
+
+
+def test_a_stranded_temporary_directory_is_removed_by_the_next_compile(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    assert run("compile", FOURBAR, "-o", out)[0] == 0
+    stranded = tmp_path / ".out.tmp-killed"  # what a kill -9 after the swap leaves
+    shutil.copytree(out, stranded)
+    (tmp_path / ".out.tmp-empty").mkdir()  # ... or before the first file
+    (tmp_path / ".out.tmp-part").mkdir()  # ... or while the manifest was written
+    (tmp_path / ".out.tmp-part" / (MANIFEST + ".part")).write_text('{"to', encoding="utf-8")
+    shutil.copytree(out, tmp_path / ".out.tmp-aside" / "old")  # ... or in the fallback swap
+    user = tmp_path / ".out.tmp-mine"  # not the tool's: kept
+    user.mkdir()
+    (user / "x").write_text("x\n", encoding="utf-8")
+    assert run("compile", FOURBAR, "-o", out)[0] == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".out.tmp-mine", "out"]
 
 
 # ---- 3. write failures are the user's: exit 2, one line, old output intact -------------------
@@ -320,6 +366,24 @@ def test_a_long_description_is_wrapped_in_the_derivation(tmp_path: Path) -> None
     code, _, err = run("check", too_long)
     assert code == 2
     one_error(err, "description: must be at most 200000 characters")
+
+
+def test_a_description_of_the_largest_accepted_length_compiles_in_tex(tmp_path: Path) -> None:
+    """200,000 characters on one line (the limit) and a word longer than a line."""
+    if shutil.which("latexmk") is None:
+        pytest.skip("latexmk is not on PATH")
+    from tests.test_emit_latex import _latexmk
+
+    words = "x" * 5_000 + " " + " ".join(["balance"] * 24_370)
+    words += " " + "y" * (200_000 - len(words) - 1)
+    assert len(words) == 200_000
+    text = FOURBAR_TEXT.replace(
+        "description: In-line four-bar", f"description: {json.dumps(words)}\n# four-bar", 1
+    )
+    out = tmp_path / "out"
+    code, _, err = run("compile", _spec(tmp_path, "longest", text), "-o", out)
+    assert code == 0, err
+    _latexmk(tmp_path, "longest", (out / "derivation.tex").read_text(encoding="utf-8"))
 
 
 def test_a_document_too_large_is_one_error(tmp_path: Path) -> None:

@@ -25,9 +25,9 @@ from typing import Any
 
 import numpy as np
 
-from compiler.dynamics.discs import disc_motion
 from compiler.ir.mechanism import GROUND, Mechanism
 from compiler.kinematics import C, Motion, R
+from compiler.kinematics.discs import disc_motion
 
 
 @dataclass(frozen=True)

@@ -22,16 +22,15 @@ from typing import Protocol
 
 import numpy as np
 
-from compiler.dynamics.discs import inertial_with_discs
 from compiler.emit.templates import render
 from compiler.errors import DesignError
+from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.stages import Stage
-from compiler.kinematics import drive, solve
+from compiler.kinematics import drive, inertial, solve
 from compiler.passes.lowering import WELD_JOINT
 from compiler.passes.structure import joint_states
-from compiler.spec.config import LoadedSpec
 
 # PD gains of the input actuator: critically damped, natural frequency this multiple of
 # the input speed, on the largest generalised inertia the input sees over a turn.
@@ -72,7 +71,7 @@ class PdGains:
 def input_inertia(mech: Mechanism, samples: int = GAIN_SAMPLES) -> float:
     """Largest generalised inertia about the input over a turn: max 2 T / omega^2."""
     th = drive.cycle(mech, samples)
-    ke = inertial_with_discs(mech, solve(mech, th)).kinetic_energy
+    ke = inertial(mech, solve(mech, th)).kinetic_energy
     return float(np.max(2.0 * ke / mech.input.speed**2))
 
 
@@ -86,7 +85,7 @@ def input_inertias(mech: Mechanism, samples: int = GAIN_SAMPLES) -> list[float]:
     for k in range(len(mech.inputs)):
         unit = np.zeros(len(mech.inputs))
         unit[k] = 1.0
-        ke = inertial_with_discs(mech, solve(mech, q, omega=unit)).kinetic_energy
+        ke = inertial(mech, solve(mech, q, omega=unit)).kinetic_energy
         out.append(float(np.max(2.0 * ke)))
     return out
 

@@ -7,7 +7,7 @@ from collections.abc import Callable
 from typing import Any
 
 from compiler.ir import names
-from compiler.spec.config import BalanceConfig, CounterRotationConfig, DiscRequest
+from compiler.ir.config import BalanceConfig, CounterRotationConfig, DiscRequest
 from compiler.spec.model import CounterRotationBalance
 from compiler.spec.units import show
 

@@ -427,6 +427,15 @@ class ReferencesSpec(SpecModel):
     counterweights: dict[Name, PositiveMass] = Field(
         default_factory=dict, description="expected counterweight mass per body"
     )
+    alpha_optimum: Annotated[float | None, Quantity("angle"), NotNull()] = Field(
+        default=None,
+        description="assur-* only: the published alpha of lowest peak input torque",
+    )
+    peak_torque_ratio: Annotated[float | None, Quantity(None, gt=0), NotNull()] = Field(
+        default=None,
+        description="assur-* only: the published ratio of the peak input torque at the worst "
+        "admissible alpha to that at the optimum",
+    )
 
 
 class CounterweightBalance(SpecModel):
@@ -538,9 +547,10 @@ class _GroupBase(SpecModel):
         "counter-clockwise (e.g. '164 deg'), or {optimize: peak-input-torque}"
     )
     singularity_margin: Annotated[float, Quantity("angle", ge=0)] = Field(
-        default=0.03490658503988659,
-        description="least angle kept between the group's arm on the rocker and its singular "
-        "direction during the motion (default 2 deg); it narrows the admissible alpha",
+        default=0.17453292519943295,
+        description="least transmission angle of the added group during the motion (default "
+        "10 deg): the angle at its middle joint, equal to the angle between the group's arm "
+        "on the rocker and its singular direction; it narrows the admissible alpha",
     )
     coupler_pendulum: Literal["set", "require"] = Field(
         default="set",
@@ -672,7 +682,7 @@ BalanceSpec = Annotated[
 
 # ---- verify ------------------------------------------------------------------------------
 class TolerancesSpec(SpecModel):
-    """Absent fields take the compiler's defaults (compiler.spec.config.Tolerances)."""
+    """Absent fields take the compiler's defaults (compiler.ir.config.Tolerances)."""
 
     force_ratio: OptPositiveNumber = Field(
         default=None, description="exact check: balanced / original peak shaking force, > 0"

@@ -11,14 +11,14 @@ from spec text.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import sympy as sp
 
-from compiler.emit.escape import latex_symbol
 from compiler.errors import DesignError
 from compiler.ir.derivation import Equation, SymbolInfo
 from compiler.ir.mechanism import GROUND, Mechanism
+from compiler.ir.texnames import latex_symbol
 from compiler.passes.base import PassOrderError
 
 
@@ -64,6 +64,9 @@ class PlanarModel:
     orient: dict[str, sp.Expr]
     independent: list[tuple[sp.Symbol, str]]  # (variable, plain-text description)
     closures: list[Equation]
+    # body -> its point at the joint that places it (on ground, or on a body placed before
+    # it): a mass there loads only the bodies placed before, never the body's own terms
+    pivot: dict[str, str] = field(default_factory=dict)
 
 
 def body_point(sy: Symbols, mech: Mechanism, body: str, point: str) -> sp.Expr:
@@ -96,7 +99,7 @@ def guide_direction(sy: Symbols, joint: str, angle: float) -> sp.Expr:
 
 
 def tex_name(name: str) -> str:
-    from compiler.emit.escape import latex_escape
+    from compiler.ir.texnames import latex_escape
 
     return r"\mathrm{" + latex_escape(name) + "}"
 
@@ -106,6 +109,7 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
     orient: dict[str, sp.Expr] = {GROUND: sp.Integer(1)}
     independent: list[tuple[sp.Symbol, str]] = []
     closures: list[Equation] = []
+    pivots: dict[str, str] = {}
 
     def world(body: str, point: str) -> sp.Expr:
         return origin[body] + body_point(sy, mech, body, point) * orient[body]
@@ -127,6 +131,7 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
             raise PassOrderError("pivot() is for ground-pivoted bodies")
         independent.append((e, f"orientation of {body} (pivoted to ground at {joint})"))
         orient[body] = e
+        pivots[body] = j.point_on(body)
         origin[body] = (
             world(known, j.point_on(known)) - body_point(sy, mech, body, j.point_on(body)) * e
         )
@@ -156,6 +161,7 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
                 independent.append((e, f"orientation of {keep}"))
                 orient[keep] = e
                 kb = jk.other(keep)
+                pivots[keep] = jk.point_on(keep)
                 origin[keep] = (
                     world(kb, jk.point_on(kb)) - body_point(sy, mech, keep, jk.point_on(keep)) * e
                 )
@@ -172,6 +178,7 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
                 )
             )
             orient[drop] = (middle_world - outer_world) / rel
+            pivots[drop] = jd.point_on(drop)
             origin[drop] = (
                 outer_world - body_point(sy, mech, drop, jd.point_on(drop)) * orient[drop]
             )
@@ -198,6 +205,7 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
             )
             independent.append((s, f"travel of slider {d.other} along {jo.name}"))
             orient[d.other] = u_s
+            pivots[d.other] = jo.point_b
             p_g = world(GROUND, jo.point_a)
             origin[d.other] = p_g + (s - body_point(sy, mech, d.other, jo.point_b)) * u_s
             middle_world = world(d.other, jm.point_on(d.other))
@@ -214,10 +222,11 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
                 )
             )
             orient[d.link] = (middle_world - outer_world) / rel
+            pivots[d.link] = jl.point_on(d.link)
             origin[d.link] = (
                 outer_world - body_point(sy, mech, d.link, jl.point_on(d.link)) * orient[d.link]
             )
-    return PlanarModel(origin, orient, independent, closures)
+    return PlanarModel(origin, orient, independent, closures, pivots)
 
 
 def orientation_symbol(sy: Symbols, body: str) -> sp.Symbol:

@@ -14,9 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from compiler.dynamics.discs import inertial_with_discs, input_torque_with_discs
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import drive, input_torques, solve
+from compiler.kinematics import drive, inertial, input_torque, input_torques, solve
 from compiler.passes.structure import joint_states
 from compiler.verify.file_check import FileCheck, FileModel
 from compiler.verify.momentum import gross_momentum
@@ -97,7 +96,7 @@ def compare(fm: FileModel, fc: FileCheck, mech: Mechanism) -> CompilerComparison
     engine = np.concatenate(ref, axis=1)
     point_diff = float(np.max(np.abs(drake_pts[:, :, 0] + 1j * drake_pts[:, :, 1] - engine)))
     point_diff = max(point_diff, float(np.max(np.abs(drake_pts[:, :, 2]))))
-    kin = inertial_with_discs(mech, motion)  # counter-rotation discs included
+    kin = inertial(mech, motion)
     lin = fc.momentum
     dl = float(np.max(np.abs(lin[:, 0] + 1j * lin[:, 1] - kin.momentum)))
     dl = max(dl, float(np.max(np.abs(lin[:, 2]))))
@@ -114,6 +113,6 @@ def compare(fm: FileModel, fc: FileCheck, mech: Mechanism) -> CompilerComparison
         angular_momentum_scale=ang_scale,
         length_scale=fc.size,
         kinematic_torque=np.asarray(
-            (input_torques if several else input_torque_with_discs)(mech, motion), dtype=float
+            (input_torques if several else input_torque)(mech, motion), dtype=float
         ),
     )

@@ -33,10 +33,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from compiler.dynamics.discs import inertial_with_discs
 from compiler.emit.sdf import render_sdf
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import Motion, drive, solve
+from compiler.kinematics import Motion, drive, inertial, solve
 from compiler.passes.structure import joint_states
 from compiler.verify.file_check import load_plant
 
@@ -158,7 +157,7 @@ def check_momentum(
     else:
         torque = _input_torques(plant, ctx, q, v, vdot, _partials(mech, plant, instance, theta))
 
-    ref = inertial_with_discs(mech, motion)  # discs included
+    ref = inertial(mech, motion)
     lin_scale, ang_scale = gross_momentum(mech, motion)
     f = dlin[:, :2]
     m = dang[:, 2]

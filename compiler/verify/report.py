@@ -204,8 +204,7 @@ def _torque_at(
     mechs = {} if compiled is None else {s.name: s.mechanism for s in compiled.stages}
     if model not in mechs:
         return float(chk.peak_input_torque)
-    from compiler.dynamics.discs import input_torque_with_discs as input_torque
-    from compiler.kinematics import input_torques, solve
+    from compiler.kinematics import input_torque, input_torques, solve
 
     mech = mechs[model]
     if len(mech.inputs) > 1:  # plant.py's `torque` is the first input's

@@ -45,7 +45,7 @@ WELD_JOINT = 'ground_weld'  # world -> ground: its reaction is the shaking wrenc
 # Every input joint is actuated: (joint, speed in rad/s, angle at t = 0 in rad (all joint
 # positions zero), PD gains P in N m/rad and D in N m s/rad).
 INPUTS = (
-    ('O', 62.83185307179586, 0.0, 13400000.0, 8510.0),
+    ('O', 62.83185307179586, 0.0, 14100000.0, 8970.0),
 )
 PERIOD = 0.1  # s, the motion repeats (one turn of a single input)
 CYCLES = 1  # periods simulated
@@ -63,7 +63,7 @@ INITIAL_STATE = {
     'balanced': (
         ('O', -1.57079632679, 62.8318530718),
         ('C', 1.32138484075, -10.8505680294),
-        ('guide5', 0.244437362754, 1.34750762194),
+        ('guide5', 0.163720805531, 2.06578688084),
         ('A', 1.74079047082, -17.7871509204),
         ('D', -2.6427696815, 21.7011360587),
     ),
