@@ -63,7 +63,10 @@ def test_edited_counterweight_fails_verify(tmp_path: Path) -> None:
     shutil.copytree(REPO / "generated" / "rpr3_idler", out)
     sdf = out / "balanced.sdf"
     text = sdf.read_text()
-    m = re.search(r"(<link name=\"cw_link6\">.*?<mass>)([0-9.e+-]+)(</mass>)", text, re.S)
+    from compiler.ir import names
+
+    link = names.counterweight_link("link6", 0)
+    m = re.search(rf"(<link name=\"{link}\">.*?<mass>)([0-9.e+-]+)(</mass>)", text, re.S)
     assert m is not None
     text = text[: m.start(2)] + repr(float(m.group(2)) * 1.1) + text[m.end(2) :]
     sdf.write_text(text)
@@ -174,3 +177,22 @@ def test_other_dimensions_from_the_spec_alone(tmp_path: Path) -> None:
     assert v.returncode == 0 and "verdict: PASS" in v.stdout, v.stdout
     ratios = [float(x) for x in re.findall(r"PASS  \w+_ratio: ([0-9.e+-]+)", v.stdout)]
     assert len(ratios) == 4 and max(ratios) < 1e-9
+
+
+def test_robot_model_names_come_from_the_names_module() -> None:
+    """Counterweight links and welds, disc axles and the ground weld of the committed robot
+    models are named by compiler.ir.names, as the linkages' are."""
+    from compiler.ir import names
+
+    for spec in ROBOTS:
+        for sdf in (REPO / "generated" / spec.stem).glob("*.sdf"):
+            text = sdf.read_text()
+            links = set(re.findall(r'<link name="([^"]+)"', text))
+            joints = set(re.findall(r'<joint name="([^"]+)"', text))
+            assert names.WELD_JOINT in joints
+            for ln in links:
+                if ln.endswith("__cw") or "__cw" in ln:
+                    assert names.counterweight_weld(ln) in joints, (sdf, ln)
+            for j in joints:
+                if j.endswith("_axle") or "axle" in j:
+                    assert any(names.disc_axle(d) == j for d in links), (sdf, j)

@@ -62,8 +62,8 @@ def discs(c: CompiledRobot) -> list[dict[str, Any]]:
     sysb = c.systems["balanced"]
     out = []
     for cp in sysb.couplings:
-        disc = cp.follower.removesuffix("_axle")
         j = sysb.joint(cp.follower)
+        disc = j.child
         out.append(
             {
                 "disc": disc,

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from compiler.ir import names
 from compiler.ir.multibody import (
     Coupling,
     Inertia,
@@ -61,7 +62,7 @@ def _system(
     ll = sr.length
     a = ll * complex(math.cos(theta0), math.sin(theta0))
     bodies = [RigidBody("ground", "ground", Pose(), 0.0, (0.0, 0.0, 0.0), Inertia.planar(0.0))]
-    joints = [MbJoint("ground_weld", "weld", "world", "ground")]
+    joints = [MbJoint(names.WELD_JOINT, "weld", "world", "ground")]
     (m1, m2, m3), (r1, r2) = sr.m, sr.r
     bodies.append(
         RigidBody(
@@ -100,9 +101,10 @@ def _system(
                 cws["m_cw2"],
             ),
         ):
+            link = names.counterweight_link(carrier, 0)
             bodies.append(
                 RigidBody(
-                    f"cw_{carrier}",
+                    link,
                     "counterweight",
                     Pose.planar(pos.real, pos.imag, yaw),
                     mass,
@@ -110,7 +112,7 @@ def _system(
                     Inertia.planar(0.0),
                 )
             )
-            joints.append(MbJoint(f"cw_{carrier}_weld", "weld", carrier, f"cw_{carrier}"))
+            joints.append(MbJoint(names.counterweight_weld(link), "weld", carrier, link))
     system = MultibodySystem(
         name,
         tuple(bodies),

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from compiler.ir import names
 from compiler.ir.multibody import (
     Coupling,
     Inertia,
@@ -56,7 +57,7 @@ def build_system(
     )
     k = inverse(robot, st)
     bodies = [RigidBody(GROUND, "ground", Pose(), 0.0, (0.0, 0.0, 0.0), Inertia.planar(0.0))]
-    joints = [MbJoint("ground_weld", "weld", WORLD, GROUND)]
+    joints = [MbJoint(names.WELD_JOINT, "weld", WORLD, GROUND)]
     couplings: list[Coupling] = []
     closures: list[LoopClosure] = []
 
@@ -72,8 +73,8 @@ def build_system(
             )
         )
 
-    def counterweight(carrier: str, z: complex, yaw: float, mass: float, tag: str = "cw") -> None:
-        name = f"{tag}_{carrier}"
+    def counterweight(carrier: str, z: complex, yaw: float, mass: float, index: int = 0) -> None:
+        name = names.counterweight_link(carrier, index)
         bodies.append(
             RigidBody(
                 name,
@@ -84,7 +85,7 @@ def build_system(
                 Inertia.planar(0.0),
             )
         )
-        joints.append(MbJoint(f"{name}_weld", "weld", carrier, name))
+        joints.append(MbJoint(names.counterweight_weld(name), "weld", carrier, name))
 
     def disc(name: str, carrier: str, z: complex, yaw: float, leader: str, axial: float) -> None:
         bodies.append(
@@ -97,8 +98,8 @@ def build_system(
                 Inertia.disc(axial),
             )
         )
-        joints.append(MbJoint(f"{name}_axle", "revolute", carrier, name))
-        couplings.append(Coupling(f"{name}_axle", leader, -1.0))
+        joints.append(MbJoint(names.disc_axle(name), "revolute", carrier, name))
+        couplings.append(Coupling(names.disc_axle(name), leader, -1.0))
 
     housing = robot.disc_mass if cw else 0.0  # the moving discs' housings (counted if cw)
     for i in range(3):
@@ -145,8 +146,8 @@ def build_system(
         disc("cr3", "link5", f, t5, "F", values["I_cr3"])
         disc("cr4", GROUND, e, t5, "E", values["I_cr4"])
     elif housing > 0:  # the counterweight stage keeps the housings' masses, no discs
-        counterweight("link6", p0, t6, housing, "housing")
-        counterweight("link5", f, t5, housing, "housing")
+        counterweight("link6", p0, t6, housing, 1)
+        counterweight("link5", f, t5, housing, 1)
     if discs and abs(disc_mass - robot.disc_mass) > 1e-12 * max(disc_mass, 1.0):
         raise ValueError("the discs' mass must be the one the derivation counted")
     for i in range(0 if idler else 1, 3):

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from compiler.ir import names
 from compiler.ir.multibody import (
     Coupling,
     Inertia,
@@ -47,7 +48,7 @@ def build_sr_system(
     )
     k = legs(robot, st)
     bodies = [RigidBody(GROUND, "ground", Pose(), 0.0, (0.0, 0.0, 0.0), Inertia.planar(0.0))]
-    joints = [MbJoint("ground_weld", "weld", "world", GROUND)]
+    joints = [MbJoint(names.WELD_JOINT, "weld", "world", GROUND)]
     couplings: list[Coupling] = []
     closures: list[LoopClosure] = []
 
@@ -66,7 +67,7 @@ def build_sr_system(
     def counterweight(carrier: str, z: complex, yaw: float, mass: float) -> None:
         if mass == 0.0:
             return
-        name = f"cw_{carrier}"
+        name = names.counterweight_link(carrier, 0)
         bodies.append(
             RigidBody(
                 name,
@@ -77,7 +78,7 @@ def build_sr_system(
                 Inertia.planar(0.0),
             )
         )
-        joints.append(MbJoint(f"{name}_weld", "weld", carrier, name))
+        joints.append(MbJoint(names.counterweight_weld(name), "weld", carrier, name))
 
     m1, m2, m3, m4 = robot.m
     i1, i3, i4 = robot.inertia
@@ -123,8 +124,8 @@ def build_sr_system(
                     Inertia.disc(values["I_cr"]),
                 )
             )
-            joints.append(MbJoint(f"{name}_axle", "revolute", GROUND, name))
-            couplings.append(Coupling(f"{name}_axle", f"A{n}", -1.0))
+            joints.append(MbJoint(names.disc_axle(name), "revolute", GROUND, name))
+            couplings.append(Coupling(names.disc_axle(name), f"A{n}", -1.0))
     body("platform", p0, phi0, robot.platform_mass, 0.0, robot.platform_inertia)
     cp1 = robot.platform[0]
     joints.append(
