@@ -103,7 +103,7 @@ def check(specs: Annotated[list[Path], typer.Argument(help="Spec files.")]) -> N
     """Load, type-check and analyse specs (topology, assembly, synthesis, and rendering
     the outputs in memory) without writing anything."""
     from compiler.emit import artifacts
-    from compiler.pipeline import compile_spec
+    from compiler.pipeline import ArmCompileResult, compile_spec
     from compiler.spec.loader import load_spec
 
     seen = []
@@ -112,6 +112,14 @@ def check(specs: Annotated[list[Path], typer.Argument(help="Spec files.")]) -> N
         _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
         seen.append((spec_path, result.spec))
         _distinct_names(seen)
+        if isinstance(result, ArmCompileResult):  # a serial arm
+            arm = result.spec.arm
+            typer.echo(
+                f"{_p(spec_path)}: ok: serial arm, {len(arm.links)} links, "
+                f"{len(arm.discs)} discs, {len(result.balanced.bodies)} bodies balanced, "
+                f"strategy {result.spec.strategy}"
+            )
+            continue
         m = result.balanced
         typer.echo(
             f"{_p(spec_path)}: ok: {len(m.bodies)} bodies, {len(m.joints)} joints, "
@@ -242,10 +250,10 @@ def verify(
     compiled_specs: list[tuple[Path, Any]] = []
     for target in targets:  # every spec is compiled (and its errors reported) first
         if target.is_dir():
-            from compiler.verify.plan import load_plan
+            from compiler.verify.plan import design_name
 
-            plan = _guard(lambda t=target: load_plan(t))  # type: ignore[misc]
-            report_dir = out or Path("build") / "verify" / plan.name
+            name = _guard(lambda t=target: design_name(t))  # type: ignore[misc]
+            report_dir = out or Path("build") / "verify" / name
             if report_dir.resolve().is_relative_to(target.resolve()):
                 typer.echo(
                     f"error: {_p(report_dir)}: inside the verified directory {_p(target)}, "
@@ -308,6 +316,9 @@ def summary_table(reports: list[Any]) -> str:
         "-" * len(head),
     ]
     for r in reports:
+        if hasattr(r, "summary_row"):  # a serial arm: its own figures
+            lines.append(r.summary_row())
+            continue
         if r.dynamic is not None:
             dyn = f"{r.dynamic.force_ratio:11.2e} {r.dynamic.extrapolated_force_ratio:9.2e}"
         else:
@@ -348,7 +359,13 @@ def sweep(
     if points is not None and points < 3:
         typer.echo("error: --points must be >= 3", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
-    loaded = _guard(lambda: load_spec(str(spec)))
+    loaded_any = _guard(lambda: load_spec(str(spec)))
+    from compiler.ir.config import LoadedSpec
+
+    if not isinstance(loaded_any, LoadedSpec):
+        typer.echo(f"error: {_p(spec)}: a serial arm has no free angle alpha to sweep", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    loaded = loaded_any
     out_dir = out or Path("build") / "sweep" / loaded.name
     _guard(
         lambda: check_replaceable(out_dir, results=True)

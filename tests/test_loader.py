@@ -176,7 +176,7 @@ def test_negative_mass() -> None:
 def test_unknown_key() -> None:
     assert error(edit(FOURBAR_TEXT, "  samples: 360", "  samples: 360\n  foo: 2")) == (
         "specs/x.yaml:55:3: verify.foo: unknown key 'foo' "
-        "(expected one of: cycles, samples, tolerances)"
+        "(expected one of: cycles, samples, tolerances, seed, step)"
     )
     assert error(edit(FOURBAR_TEXT, "spec_version: 1", "spec_version: 1\nversion: 2")) == (
         "specs/x.yaml:6:1: version: unknown key 'version' (expected one of: spec_version, "
@@ -226,14 +226,14 @@ def test_duplicate_key() -> None:
         ("name: fourbar_force", "name: 12", "6:1: name: expected a string, got 12"),
         (
             "kind: planar-linkage",
-            "kind: serial-arm",
-            "9:3: mechanism.kind: must be one of: planar-linkage, got 'serial-arm'",
+            "kind: parallel-arm",
+            "9:3: mechanism.kind: must be one of: planar-linkage, serial-arm, got 'parallel-arm'",
         ),
         (
             "strategy: counterweights",
             "strategy: assur-rrx",
             "48:3: balance.strategy: must be one of: counterweights, assur-rrr, assur-rrp, "
-            "given, counter-rotations, got 'assur-rrx'",
+            "given, counter-rotations, decoupled-dynamics, got 'assur-rrx'",
         ),
         (
             "{type: revolute, connects: [crank.A",
@@ -469,7 +469,7 @@ def test_several_problems_give_several_diagnostics_in_file_order() -> None:
         "specs/x.yaml:16:7: mechanism.bodies.crank.mass: must be > 0, got -1",
         "specs/x.yaml:54:3: verify.cycles: duplicate key 'cycles' (first given on line 53)",
         "specs/x.yaml:56:3: verify.bogus: unknown key 'bogus' "
-        "(expected one of: cycles, samples, tolerances)",
+        "(expected one of: cycles, samples, tolerances, seed, step)",
     ]
 
 

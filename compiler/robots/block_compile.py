@@ -129,7 +129,7 @@ def _conventional(lr: LoadedRobot) -> dict[str, Any] | None:
     cmp = spec.balance.compare
     if cmp is None:
         return None
-    from compiler.pipeline import compile_spec
+    from compiler.pipeline import CompileResult, compile_spec
     from compiler.spec.loader import load_text
 
     b = spec.block
@@ -173,6 +173,7 @@ balance:
     rod: {{radius: {abs(spec.balance.counterweights.rod) * cmp.rod_length!r}}}
 """
     r = compile_spec(load_text(text, f"{lr.file} (balance.compare)"))
+    assert isinstance(r, CompileResult)  # a planar-linkage spec
     m = r.balanced
     return {
         "offset": cmp.offset,

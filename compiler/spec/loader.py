@@ -23,7 +23,7 @@ import json
 import math
 import re
 from collections.abc import Callable
-from typing import Any, Final, Literal, get_args, get_origin
+from typing import TYPE_CHECKING, Any, Final, Literal, Union, get_args, get_origin
 
 import yaml
 from pydantic import ValidationError
@@ -31,6 +31,7 @@ from pydantic import ValidationError
 from compiler.errors import Diagnostic, SpecError, diagnostic
 from compiler.ir.config import (
     AddedLink,
+    AnyMotionConfig,
     AssurGroupConfig,
     BalanceConfig,
     CounterweightRequest,
@@ -41,6 +42,7 @@ from compiler.ir.config import (
 from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint, Mechanism
 from compiler.ir.names import model_name_problems
 from compiler.spec.counter_rotation import check_counter_rotations, lower_counter_rotations
+from compiler.spec.drive_law import check_laws, drive_law
 from compiler.spec.model import (
     IDENTIFIER_PATTERN,
     REFERENCE_PATTERN,
@@ -48,14 +50,22 @@ from compiler.spec.model import (
     AssurRRRBalance,
     BodySpec,
     CounterRotationBalance,
+    DecoupledBalance,
     GivenCounterweightSpec,
+    PlanarLinkage,
     PrismaticJoint,
     RRRGroupSpec,
+    SerialArmSpec,
     SpecV1,
     allowed_keys,
     walk_loc,
 )
 from compiler.spec.units import show
+
+if TYPE_CHECKING:
+    from compiler.ir.arm_config import LoadedArmSpec
+
+AnySpec = Union[LoadedSpec, "LoadedArmSpec"]
 
 __all__ = ["load_spec", "load_text", "field_path"]
 
@@ -297,7 +307,8 @@ def _translate(err: Any) -> tuple[tuple[int | str, ...], str]:
     path, tp = walk_loc(loc)
     if kind == "spec":
         sub = ctx.get("field")
-        return (path + (sub,) if sub else path), str(ctx.get("message", "invalid value"))
+        extra: tuple[int | str, ...] = tuple(str(sub).split(".")) if sub else ()
+        return path + extra, str(ctx.get("message", "invalid value"))
     if kind == "missing":
         return path, "required field missing"
     if kind == "extra_forbidden":
@@ -375,6 +386,7 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
         diags.append(diagnostic(file, smap, fld, message))
 
     mech = spec.mechanism
+    assert isinstance(mech, PlanarLinkage) and not isinstance(spec.balance, DecoupledBalance)
     bodies: dict[str, Any] = {GROUND: mech.bodies.ground, **mech.bodies.moving()}
     for jname, joint in mech.joints.items():
         base = f"mechanism.joints.{jname}.connects"
@@ -433,6 +445,7 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
                 f"the input joint must connect ground, "
                 f"{inp.joint} connects {ends[0]} and {ends[1]}",
             )
+    check_laws(mech, err)
     _check_balance(spec.balance, "balance", bodies, joints, err)
     if isinstance(spec.balance, CounterRotationBalance):
         check_counter_rotations(spec.balance, mech, bodies, err)
@@ -467,6 +480,17 @@ def _check_balance(
             if name == GROUND or name in bodies or name in added:
                 err(fld, f"{show(name)} is already a body: the added links need new names")
             added[name] = fld
+        am = balance.any_motion
+        if am is not None:
+            ground_points = bodies[GROUND].points
+            if am.disc.at is not None and am.disc.at not in ground_points:
+                err(
+                    f"{at}.any_motion.disc.at",
+                    f"unknown ground point {show(am.disc.at)} "
+                    f"(ground points: {_names(ground_points)})",
+                )
+            if am.disc.name == GROUND or am.disc.name in bodies or am.disc.name in added:
+                err(f"{at}.any_motion.disc.name", f"{show(am.disc.name)} is already a body")
     links = [(n, f"mechanism.bodies.{n}") for n in bodies]
     links += [(n, fld) for n, fld in added.items() if n != GROUND and n not in bodies]
     rails = [
@@ -526,6 +550,7 @@ def _lower(
     spec: SpecV1, raw: dict[str, Any], file: str, smap: dict[str, tuple[int, int]]
 ) -> LoadedSpec:
     mech = spec.mechanism
+    assert isinstance(mech, PlanarLinkage) and not isinstance(spec.balance, DecoupledBalance)
     moving = mech.bodies.moving()
     ground = Body(
         GROUND,
@@ -546,7 +571,7 @@ def _lower(
     for _, inp in mech.drives:
         ends = [r.partition(".")[0] for r in mech.joints[inp.joint].connects]
         driven = ends[1] if ends[0] == GROUND else ends[0]
-        inputs.append(InputMotion(inp.joint, driven, inp.angle, inp.speed))
+        inputs.append(InputMotion(inp.joint, driven, inp.angle, inp.speed, drive_law(inp)))
     hints = []
     for mid, h in mech.assembly.items():
         if h.left_of is not None:
@@ -591,7 +616,16 @@ def _balance_config(b: Any) -> BalanceConfig:
         assur=_assur(b),
         references=_references(b.references),
         counter_rotation=lower_counter_rotations(b, _balance_config),
+        any_motion=_any_motion(b),
     )
+
+
+def _any_motion(b: Any) -> AnyMotionConfig | None:
+    am = getattr(b, "any_motion", None)
+    if am is None:
+        return None
+    d = am.disc
+    return AnyMotionConfig(d.name, d.at, d.ratio, d.inertia, d.mass)
 
 
 def _request(body: str, c: Any) -> CounterweightRequest:
@@ -668,7 +702,7 @@ def _sorted(diags: list[Diagnostic]) -> list[Diagnostic]:
     return sorted(diags, key=lambda d: (d.line, d.column))
 
 
-def load_text(text: str, path: str) -> LoadedSpec:
+def load_text(text: str, path: str) -> AnySpec:
     """Load a spec from its text; `path` names it in diagnostics. Raises `SpecError`
     (all problems found, one diagnostic each) and nothing else on a bad spec."""
     data, walker = _parse(text, path)
@@ -676,13 +710,20 @@ def load_text(text: str, path: str) -> LoadedSpec:
     diags = walker.diags + diags
     if diags or spec is None:
         raise SpecError(_sorted(diags) or [Diagnostic(path, 1, 1, "", "invalid spec")])
+    if isinstance(spec.mechanism, SerialArmSpec):
+        from compiler.spec.arm_loader import check_arm, lower_arm
+
+        problems = check_arm(spec, path, walker.smap)
+        if problems:
+            raise SpecError(_sorted(problems))
+        return lower_arm(spec, data, path, walker.smap)
     problems = _check(spec, path, walker.smap)
     if problems:
         raise SpecError(_sorted(problems))
     return _lower(spec, data, path, walker.smap)
 
 
-def load_spec(path: str) -> LoadedSpec:
+def load_spec(path: str) -> AnySpec:
     """Load the spec file at `path` (UTF-8)."""
     try:
         with open(path, encoding="utf-8") as f:

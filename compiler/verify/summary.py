@@ -9,13 +9,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from compiler.ir.claims import SHAKING_MOMENT, SHAKING_MOMENT_ANY_MOTION, Claim
+from compiler.ir.claims import SHAKING_MOMENT_ANY_MOTION, SHAKING_MOMENT_CONSTANT_SPEED, Claim
 from compiler.verify.criteria import Criterion, finite, ratio
 
 if TYPE_CHECKING:
     from compiler.verify.compare import CompilerComparison
     from compiler.verify.dynamic import DynamicCheck
     from compiler.verify.file_check import FileCheck
+    from compiler.verify.law_check import LawCheck
     from compiler.verify.random_states import RandomCheck
 
 
@@ -38,6 +39,7 @@ class VerifyReport:
     files: tuple[str, ...]  # written into the report directory
     pydrake_import_seconds: float
     seconds: float
+    law: LawCheck | None = None  # the exact check under the spec's motion law
 
     @property
     def passed(self) -> bool:
@@ -73,7 +75,9 @@ class VerifyReport:
 
     @property
     def moment_claimed(self) -> bool:
-        return SHAKING_MOMENT in self.claims or SHAKING_MOMENT_ANY_MOTION in self.claims
+        return (
+            SHAKING_MOMENT_CONSTANT_SPEED in self.claims or SHAKING_MOMENT_ANY_MOTION in self.claims
+        )
 
     # ---- text -----------------------------------------------------------------------
     @property
@@ -88,12 +92,18 @@ class VerifyReport:
             f"exact: d/dt of Drake's momentum along the drive, {self.samples} samples, every "
             "joint state closed from the files (Newton on the constraints; autodiff)",
         ]
+        if self.law is not None:
+            lines.append(
+                f"law: the same under the spec's law ({self.law.description}), crank "
+                f"acceleration up to {float(np.max(np.abs(self.law.crank_acceleration))):.4g} "
+                "rad/s^2"
+            )
         if self.dynamic is not None:
             d = self.dynamic
             lines.append(
                 f"dynamic: plant.py, SAP, dt = {d.dt:g} s and {d.dt / 2:g} s, {d.cycles} "
-                f"period(s) of {d.period:g} s (one turn of a single input) after a "
-                f"{d.warmup:g}-period warm-up"
+                f"period(s) of {d.period:g} s (one turn of a single input, or the law's "
+                f"ramp) after a {d.warmup:g}-period warm-up"
             )
         stages = self.stages
         w = max(14, *(len(m) + 2 for m in stages))
@@ -101,7 +111,7 @@ class VerifyReport:
         rows = [head, "-" * len(head)]
 
         def row(label: str, values: dict[str, float]) -> None:
-            cells = "".join(f"{values[m]:{w}.6g}" for m in stages)
+            cells = "".join(f"{values[m]:{w}.6g}" if m in values else f"{'-':>{w}}" for m in stages)
             rows.append(f"{label:34}{cells}{ratio(values['balanced'], values['original']):12.3e}")
 
         ex = self.exact
@@ -125,6 +135,14 @@ class VerifyReport:
                 ("moment", "random states peak |dH/dt| (N m)"),
             ):
                 row(label, {m: peaks[m][key] for m in stages})
+        if self.law is not None:
+            lx = self.law.exact
+            row("law peak |F| (N)", {m: lx[m].peak_force for m in lx})
+            row("law peak |M| (N m)", {m: lx[m].peak_moment for m in lx})
+            row(
+                "law input torque peak, Drake ID (N m)",
+                {m: lx[m].peak_input_torque for m in lx},
+            )
         if self.dynamic is not None:
             d = self.dynamic
             for half, tag in ((False, "dt"), (True, "dt/2")):
@@ -218,6 +236,7 @@ class VerifyReport:
                     for m in self.stages
                 },
             },
+            "law": None if self.law is None else self.law.as_dict(),
             "random_states": None if self.random is None else self.random.as_dict(),
             "dynamic": None if self.dynamic is None else self.dynamic.as_dict(),
             "input_torque": torque,
