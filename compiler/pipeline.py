@@ -12,6 +12,7 @@ from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.multibody import MultibodySystem
+from compiler.ir.stages import Stage, ordered
 from compiler.passes.arm_state import ArmState
 from compiler.passes.assembly import AssemblyPass
 from compiler.passes.base import Pass, State
@@ -27,6 +28,18 @@ class CompileResult:
     original: Mechanism  # decomposed (dyads set), no counterweights
     balanced: Mechanism  # the same plus the balancing elements
     derivation: Derivation
+    intermediate: tuple[Stage, ...] = ()  # stages the strategy's passes added in between
+
+    @property
+    def stages(self) -> tuple[Stage, ...]:
+        """Every design stage in order: original, the intermediate ones, balanced."""
+        return ordered(self.original, self.intermediate, self.balanced)
+
+    def stage(self, name: str) -> Mechanism:
+        for s in self.stages:
+            if s.name == name:
+                return s.mechanism
+        raise KeyError(name)
 
 
 @dataclass(frozen=True)
@@ -80,6 +93,8 @@ def run(spec: LoadedSpec, dump_after: Callable[[str, State], None] | None = None
     for p in passes(spec):
         state = p.apply(state)
         state.mechanism.verify()
+        for s in state.stages:
+            s.mechanism.verify()
         if dump_after is not None:
             dump_after(p.name, state)
     return state
@@ -103,7 +118,9 @@ def compile_spec(spec: LoadedSpec | LoadedArmSpec) -> AnyResult:
     derivation = replace(
         state.derivation, claims=strategy(spec.balance.strategy).claims_of(spec.balance)
     )
-    return CompileResult(spec, state.original, state.mechanism, derivation)
+    result = CompileResult(spec, state.original, state.mechanism, derivation, state.stages)
+    ordered(result.original, result.intermediate, result.balanced)  # IRError: a pass bug
+    return result
 
 
 def load_and_compile(path: str) -> AnyResult:

@@ -26,6 +26,7 @@ from compiler.ir.derivation import (
     SymbolInfo,
 )
 from compiler.ir.mechanism import Body, Counterweight, Dyad, InputMotion, Joint, Mechanism
+from compiler.ir.stages import Stage, ordered
 
 NASTY = "Four-bar \\input{/etc/passwd} 100% $x$ a_b {c} #1 ~ ^ & line\nbreak\\\\ \\end{document}"
 
@@ -46,6 +47,10 @@ class FakeResult:
     original: Mechanism
     balanced: Mechanism
     derivation: Derivation
+
+    @property
+    def stages(self) -> tuple[Stage, ...]:
+        return ordered(self.original, (), self.balanced)
 
 
 def fourbar_mechanism() -> Mechanism:
