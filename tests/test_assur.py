@@ -203,17 +203,17 @@ def test_alpha_is_normalised_to_one_turn() -> None:
 def test_angular_momentum_is_the_sum_of_the_derived_inertias(cfg: AssurGroupConfig) -> None:
     """The derivation's H = I1 w1 + I3 w3 + I4 w4 (+ I5 w5), evaluated with its own I_k,
     against the angular momentum of the whole balanced mechanism from the kinematics engine
-    (every body and counterweight, about O): an independent check of the dynamic
-    substitution and of the per-pivot decomposition."""
+    (every body and counterweight, about O): an independent check of the builder's
+    coefficients and of the group's kinematic identity."""
     from compiler.passes.assur_geometry import four_bar
-    from compiler.symbolic.assur_moment import moment_model
+    from compiler.symbolic.group_moment import moment_model
     from compiler.symbolic.subs import floats as _floats
 
     state = run(cfg)
     m = state.mechanism
     assert state.original is not None
     fb = four_bar(state.original, cfg.attach_to)
-    mm = moment_model(m, fb, cfg, {c.body: c for c in m.counterweights})
+    mm = moment_model(m, fb, cfg)
     values = {i.symbol: i.value for i in mm.symbols.values() if i.value is not None}
     ks = {
         s.symbol: float(m.body(b).inertia / m.body(b).mass)

@@ -1,9 +1,10 @@
 """Synthesis pass: the shaking moment of the four-bar with an added Assur group. The
-radii of gyration of the added links come from the angular-momentum derivation
-(compiler/symbolic/assur_moment.py); each must be realisable (k^2 >= l^2/12, the bare link
-as a uniform slender bar, the rest a disc at its centre of mass, both reported). The
-derivation record gains the moment steps, the alpha study's admissible ranges and the
-comparison with the paper's printed equations (compiler/references/)."""
+radii of gyration of the added links come from the angular momentum built from the IR
+(compiler/symbolic/group_moment.py on compiler/symbolic/planar_momentum.py); each must be
+realisable (k^2 >= l^2/12, the bare link as a uniform slender bar, the rest a disc at its
+centre of mass, both reported). The derivation record gains the moment steps, the alpha
+study's admissible ranges and the comparison with the paper's printed equations
+(compiler/references/)."""
 
 from __future__ import annotations
 
@@ -22,7 +23,7 @@ from compiler.passes.base import PassOrderError, State
 from compiler.references.briot_arakelian import assur_comparisons
 from compiler.studies.alpha import bare_k_squared
 from compiler.studies.alpha_report import fmt_ranges, inward
-from compiler.symbolic.assur_moment import moment_model
+from compiler.symbolic.group_moment import moment_model
 from compiler.symbolic.subs import floats as _floats
 
 
@@ -41,8 +42,7 @@ class MomentBalancing:
         cfg = self.group
         six = state.mechanism
         fb = four_bar(state.original, cfg.attach_to)
-        cw = {c.body: c for c in six.counterweights}
-        mm = moment_model(six, fb, cfg, cw)
+        mm = moment_model(six, fb, cfg)
         values = {i.symbol: i.value for i in mm.symbols.values() if i.value is not None}
         ksq = {b: float(e.xreplace(_floats(values))) for b, e in mm.k_squared.items()}
         for b, v in ksq.items():

@@ -17,7 +17,7 @@ from compiler.ir.derivation import (
 )
 from compiler.ir.mechanism import Mechanism
 from compiler.passes.assur_geometry import FourBar, as_complex
-from compiler.symbolic.assur_moment import MomentModel
+from compiler.symbolic.group_moment import MomentModel
 from compiler.symbolic.subs import floats as _floats
 
 

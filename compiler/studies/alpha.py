@@ -9,7 +9,7 @@ from __future__ import annotations
 import cmath
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -22,7 +22,7 @@ from compiler.kinematics import AssemblyFailure, drive, input_torque, solve
 from compiler.passes.assur_geometry import FourBar, GroupNames, as_complex, four_bar, insert_group
 from compiler.passes.counterweight_mass import solve_masses, solve_order
 from compiler.passes.counterweights import moment_scale, solve_force
-from compiler.symbolic.assur_moment import moment_model
+from compiler.symbolic.group_moment import moment_model
 from compiler.symbolic.subs import floats as _floats
 
 STUDY_GRID = 20001  # fine alpha grid for the admissible ranges (vectorised, cheap)
@@ -221,11 +221,26 @@ def build_study(
             np.shape(alpha),
         )
 
-    cw_probe = {c.body: c for c in _probe_cws(fs, requests)}
-    mm = moment_model(six, fb, cfg, cw_probe)
+    cw_probe = _probe_cws(six, fs, requests)
+    probe = replace(
+        six,
+        bodies=tuple(
+            replace(b, counterweights=tuple(c for c in cw_probe if c.body == b.name))
+            for b in six.bodies
+        ),
+    )
+    mm = moment_model(probe, fb, cfg, check=False)
     ksq_fn: dict[str, Callable[..., Any]] = {}
     cw_mass_names = {f"mcw_{r.body}": r.body for r in requests}
+    # a counterweight's inertia scales with its mass (its radius of gyration is given)
+    scaled = {
+        mm.symbols[f"Icw_{c.body}"].symbol: mm.symbols[f"mcw_{c.body}"].symbol
+        * (c.inertia / c.mass)
+        for c in cw_probe
+        if f"Icw_{c.body}" in mm.symbols
+    }
     for body, expr in mm.k_squared.items():
+        expr = expr.xreplace(scaled)
         free = sorted(expr.free_symbols, key=lambda s: s.name)
         dyn = [s for s in free if s.name in cw_mass_names]
         consts = {s: float(mm.symbols[s.name].value or 0.0) for s in free if s not in dyn}
@@ -241,7 +256,10 @@ def build_study(
     return Study(mech, fb, cfg, requests, names, solve_cw, ksq_fn, band)
 
 
-def _probe_cws(fs: Any, requests: tuple[CounterweightRequest, ...]) -> list[Counterweight]:
+def _probe_cws(
+    six: Mechanism, fs: Any, requests: tuple[CounterweightRequest, ...]
+) -> list[Counterweight]:
+    """Counterweights of the probe design, each at its radius from its body's pivot."""
     out = []
     for r in requests:
         w = fs.numeric[r.body]
@@ -249,9 +267,15 @@ def _probe_cws(fs: Any, requests: tuple[CounterweightRequest, ...]) -> list[Coun
         if mass <= 0:
             continue
         radius = abs(w) / mass
+        px, py = six.body(r.body).point(fs.model.pivot[r.body])
         out.append(
             Counterweight(
-                f"{r.body}__cw", r.body, (radius, 0.0), mass, mass * r.radius_of_gyration**2, radius
+                f"{r.body}__cw",
+                r.body,
+                (px + radius, py),
+                mass,
+                mass * r.radius_of_gyration**2,
+                radius,
             )
         )
     return out

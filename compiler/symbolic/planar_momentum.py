@@ -122,24 +122,25 @@ def _conj(expr: sp.Expr, evars: list[sp.Symbol]) -> sp.Expr:
 def im_conj_mul(z: sp.Expr, zd: sp.Expr, evars: list[sp.Symbol]) -> sp.Expr:
     """Im(conj(z) zd), expanded."""
     w = sp.expand(_conj(z, evars) * zd)
-    return sp.expand((w - _conj(w, evars)) / (2 * sp.I))
+    # a sum of monomials: Im term by term (sympy's Add collects the like terms)
+    half = sp.I / 2
+    return sp.Add(
+        *(t * -half for t in sp.Add.make_args(w)),
+        *(_conj(t, evars) * half for t in sp.Add.make_args(w)),
+    )
 
 
 def split_identity_residual() -> sp.Expr:
     """The split-link identity with generic symbols (0 when it holds): z = A + lambda (B -
-    A) with B - A = l exp(i theta) rigid, lambda real."""
-    ax, ay, vx, vy, lam, ln, th, w = sp.symbols("ax ay vx vy lam l theta w", real=True)
+    A) with B - A = l e rigid (e = exp(i theta), conj e = 1/e), lambda real."""
+    ax, ay, vx, vy, lam, ln, w = sp.symbols("ax ay vx vy lam l w", real=True)
+    e = sp.Symbol("e")
     a, va = ax + sp.I * ay, vx + sp.I * vy
-    b = a + ln * sp.exp(sp.I * th)
-    vb = va + sp.I * w * ln * sp.exp(sp.I * th)
+    b, vb = a + ln * e, va + sp.I * w * ln * e
     z, zd = a + lam * (b - a), va + lam * (vb - va)
-
-    def im_cm(p: sp.Expr, q: sp.Expr) -> sp.Expr:
-        return sp.im(sp.expand_complex(sp.conjugate(p) * q))
-
-    lhs = im_cm(z, zd)
-    rhs = (1 - lam) * im_cm(a, va) + lam * im_cm(b, vb) - lam * (1 - lam) * ln**2 * w
-    return sp.simplify(sp.expand_trig(sp.expand(lhs - rhs)))
+    lhs = im_conj_mul(z, zd, [e])
+    rhs = (1 - lam) * im_conj_mul(a, va, [e]) + lam * im_conj_mul(b, vb, [e])
+    return sp.expand(lhs - rhs + lam * (1 - lam) * ln**2 * w)
 
 
 @dataclass
@@ -340,15 +341,23 @@ def angular_momentum(
     total = sp.expand(sp.Add(*(bld.item_momentum(it) for it in items)))
     coefficients: dict[str, sp.Expr] = {}
     varying: dict[str, sp.Expr] = {}
-    leftover = total
-    for b, w in bld.omegas.items():
-        c = sp.expand(sp.diff(total, w))
-        leftover = sp.expand(leftover - c * w)
-        const = [t for t in sp.Add.make_args(c) if not t.has(*bld.evars)]
-        coefficients[b] = sp.Add(*const)
-        varying[b] = sp.expand(c - coefficients[b])
-    if leftover != 0:
-        raise AssertionError("angular momentum is not linear in the angular velocities")
+    # the expanded total is a sum of monomials, each linear in exactly one omega
+    which = {w: b for b, w in bld.omegas.items()}
+    const_terms: dict[str, list[sp.Expr]] = {b: [] for b in bld.omegas}
+    vary_terms: dict[str, list[sp.Expr]] = {b: [] for b in bld.omegas}
+    evars = set(bld.evars)
+    for t in sp.Add.make_args(total):
+        if t == 0:
+            continue
+        ws = [w for w in t.free_symbols if w in which]
+        if len(ws) != 1 or t.as_powers_dict().get(ws[0]) != 1:
+            raise AssertionError("angular momentum is not linear in the angular velocities")
+        c = t.xreplace({ws[0]: sp.Integer(1)})
+        b = which[ws[0]]
+        (vary_terms if c.free_symbols & evars else const_terms)[b].append(c)
+    for b in bld.omegas:
+        coefficients[b] = sp.Add(*const_terms[b])
+        varying[b] = sp.Add(*vary_terms[b])
     spins = {
         it.label: it.spin for it in items if it.label in {d.name for d in mech.counter_rotations}
     }
