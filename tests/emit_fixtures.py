@@ -179,7 +179,7 @@ def fourbar_derivation(text: str = "") -> Derivation:
             "sin(alpha) in the denominator",
             "cos(alpha)",
             False,
-            "ERRATA item 1 " + text,
+            "misprint M1 " + text,
         ),
     )
     return Derivation(

@@ -1,5 +1,5 @@
 """Assur-group balancing (Briot & Arakelian 2016, section 2) on the paper's data: the
-printed counterweights, the ERRATA reference values, exact force and moment cancellation
+printed counterweights, the reference values of docs/papers.md R1, exact force and moment cancellation
 along the motion (kinematics engine), and the feasibility errors."""
 
 from __future__ import annotations
@@ -99,7 +99,7 @@ def test_rrr_paper_values_and_exact_balance() -> None:
     cw = {c.body: c.mass for c in state.mechanism.counterweights}
     assert cw["crank"] == pytest.approx(2.0, rel=1e-9)  # paper: m_cw1 = 2 kg
     assert cw["link5"] == pytest.approx(2.5, rel=1e-9)  # paper: m_cw3 = 2.5 kg
-    assert cw["rocker"] == pytest.approx(0.34729, abs=5e-6)  # ERRATA item 5 reference
+    assert cw["rocker"] == pytest.approx(0.34729, abs=5e-6)  # docs/papers.md R1 reference
     m = state.mechanism
     assert m.body("link4").inertia / 1.5 == pytest.approx(0.07810, abs=5e-6)
     assert m.body("link5").inertia / 1.0 == pytest.approx(0.02129, abs=5e-6)
@@ -125,7 +125,7 @@ def test_rrp_paper_values_and_exact_balance() -> None:
 
 
 def test_rrp_reference_values_at_210_deg() -> None:
-    # ERRATA item 1b reference values (independent of the base length)
+    # docs/papers.md R1 reference values (independent of the base length)
     study = build_study(fourbar(), rrp(210.0), requests("link4"))
     a = np.radians([210.0])
     assert study.masses(a)["rocker"][0] == pytest.approx(0.51764, abs=5e-6)

@@ -218,7 +218,7 @@ def insert_group(
             ),
         )
     # Closure of the added loop at the initial configuration: the crossed assembly for RRR
-    # (ERRATA item 5), the Scott-Russell branch (E away from C) for RRP.
+    # (docs/papers.md, R1), the Scott-Russell branch (E away from C) for RRP.
     base = solve(mech, drive.initial(mech))
     p2w = complex(base[fb.rocker].point(p2)[0][0])
     if rrr:

@@ -50,7 +50,7 @@ def assur_comparisons(
     values: dict[sp.Symbol, float],
 ) -> tuple[PaperComparison, ...]:
     """The printed equations of section 2, evaluated on this design, against the derived
-    values. A disagreement names the ERRATA item that explains it."""
+    values. A disagreement names the finding of docs/papers.md that explains it."""
     crank, coupler, rocker = six.body(fb.crank), six.body(fb.coupler), six.body(fb.rocker)
     cw = {c.body: c for c in six.counterweights}
     a_pt = as_complex(crank.point(six.joint(fb.joint_a).point_on(fb.crank)))
@@ -78,9 +78,9 @@ def assur_comparisons(
         gamma = cmath.phase(pos)
         num = m3 * r3 * math.sin(beta) + load * l3p * math.sin(alpha)
         den_printed = m2 * l3 * r2 / l2 + m3 * r3 * math.cos(beta) + load * l3p * math.sin(alpha)
-        note = "ERRATA item 1: the denominator's last term has cos(alpha), not sin(alpha)"
+        note = "misprint M1: the denominator's last term has cos(alpha), not sin(alpha)"
         if not rrr:
-            note += "; item 1b: the load at D is m4 + m5 + m_cw3"
+            note += "; misprint M2: the load at D is m4 + m5 + m_cw3"
         out.append(_cmp(f"eq. {eq[1]}", "tan(gamma)", num / den_printed, math.tan(gamma), "", note))
         v = complex(
             m2 * l3 * r2 / l2 + m3 * r3 * math.cos(beta) + load * l3p * math.cos(alpha), num
@@ -92,7 +92,7 @@ def assur_comparisons(
                 abs(v) / c2.radius,
                 c2.mass,
                 "kg",
-                "" if rrr else "ERRATA item 1b: the load at D is m4 + m5 + m_cw3",
+                "" if rrr else "misprint M2: the load at D is m4 + m5 + m_cw3",
             )
         )
     third = other.name if rrr else link.name
@@ -117,7 +117,7 @@ def assur_comparisons(
                 printed_i3,
                 i3,
                 "kg m^2",
-                "ERRATA item 3: the last term has l3'^2 (P2 lies at l3' from C)",
+                "misprint M4: the last term has l3'^2 (P2 lies at l3' from C)",
             )
         )
         k4 = float(mm.k_squared[link.name].xreplace(_floats(values)))
@@ -128,7 +128,7 @@ def assur_comparisons(
                 (-i3 - r4**2 + r4 * l4) / m4,
                 k4,
                 "m^2",
-                "ERRATA item 2: I3 is divided by m4",
+                "misprint M3: I3 is divided by m4",
                 "(-I3 - r4^2 + r4 l4)/m4",
                 "-I3/m4 - r4^2 + r4 l4",
             )
@@ -145,7 +145,7 @@ def assur_comparisons(
                     printed,
                     k5,
                     "m^2",
-                    "not in ERRATA.md: from I5 = I3 with eq. (32), the terms other than I3 "
+                    "misprint M6: from I5 = I3 with eq. (32), the terms other than I3 "
                     "enter with a minus sign: k5^2 = (I3 - m5 (r5^2 - r_cw3 r5) - m4 (r4/l4) "
                     "l5 (l5 - r_cw3))/m5",
                 )
@@ -162,7 +162,7 @@ def assur_comparisons(
                 printed_i3,
                 i3,
                 "kg m^2",
-                "ERRATA item 4: m2 (r2/l2) l3^2, not m2 r2^2/l2 l3^2",
+                "misprint M5: m2 (r2/l2) l3^2, not m2 r2^2/l2 l3^2",
             )
         )
         k4 = float(mm.k_squared[link.name].xreplace(_floats(values)))
