@@ -11,12 +11,14 @@ discs included, and the inverse dynamics of `compiler.dynamics.reactions`).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from compiler.dynamics.discs import input_torque_with_discs
 from compiler.dynamics.reactions import reactions
+from compiler.ir.config import BalanceConfig
 from compiler.ir.derivation import SolutionFigures
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import solve
@@ -62,28 +64,26 @@ def figures(label: str, strategy: str, original: Mechanism, design: Mechanism) -
 
 @dataclass(frozen=True)
 class SolutionComparison:
+    """The design of strategy `strategy` against the original and each alternative
+    (label, balance settings), which `compile_alternative` synthesises from the same
+    mechanism (the registry gives it the whole pipeline)."""
+
+    strategy: str
+    alternatives: tuple[tuple[str, BalanceConfig], ...]
+    compile_alternative: Callable[[BalanceConfig], State]
     name: str = "comparison"
 
     def apply(self, state: State) -> State:
         if state.derivation is None or state.original is None:
             raise PassOrderError("the comparison needs a balanced design")
-        cfg = state.spec.balance.counter_rotation
-        alternatives = cfg.compare if cfg is not None else ()
-        if not alternatives:
+        if not self.alternatives:
             return state
-        from compiler.pipeline import run  # the alternatives run the whole pipeline
-
         rows = [
             figures("original", "none", state.original, state.original),
-            figures(
-                state.spec.balance.strategy,
-                state.spec.balance.strategy,
-                state.original,
-                state.mechanism,
-            ),
+            figures(self.strategy, self.strategy, state.original, state.mechanism),
         ]
-        for label, balance in alternatives:
-            alt = run(replace(state.spec, balance=balance))
+        for label, balance in self.alternatives:
+            alt = self.compile_alternative(balance)
             assert alt.original is not None
             rows.append(figures(label, balance.strategy, alt.original, alt.mechanism))
         deriv = replace(state.derivation, solutions=tuple(rows))

@@ -32,7 +32,7 @@ from dataclasses import dataclass, replace
 import sympy as sp
 
 from compiler.errors import DesignError
-from compiler.ir.config import DiscRequest
+from compiler.ir.config import CounterRotationConfig, CounterweightRequest, DiscRequest
 from compiler.ir.derivation import Derivation, DesignValue, Equation, Step, SymbolInfo
 from compiler.ir.mechanism import GROUND, Body, CounterRotation, Mechanism
 from compiler.ir.texnames import latex_symbol
@@ -385,6 +385,11 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
 
 @dataclass(frozen=True)
 class CounterRotationBalancing:
+    """Counterweights for the shaking force, then discs (`settings.discs`, or the default
+    arrangement with discs of `settings.disc_mass`) for the shaking moment."""
+
+    settings: CounterRotationConfig
+    counterweights: tuple[CounterweightRequest, ...]
     name: str = "counter-rotations"
 
     def apply(self, state: State) -> State:
@@ -392,11 +397,9 @@ class CounterRotationBalancing:
             raise PassOrderError("counter-rotations need the topology and assembly passes")
         if state.derivation is not None:
             raise PassOrderError("the mechanism is already balanced")
-        cfg = state.spec.balance.counter_rotation
-        if cfg is None:
-            raise PassOrderError("counter-rotations without their settings")
+        cfg = self.settings
         mech = state.mechanism
-        requests = state.spec.balance.counterweights
+        requests = self.counterweights
         if cfg.discs:
             discs = tuple(_placed(mech, r) for r in cfg.discs)
         else:  # placed from the coefficients of the force-balanced mechanism

@@ -7,11 +7,11 @@ and `verify` read the claims from here, never the strategy's name.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from compiler.ir.claims import SHAKING_FORCE, SHAKING_MOMENT, SHAKING_MOMENT_ANY_MOTION, Claim
-from compiler.ir.config import LoadedSpec
-from compiler.passes.base import Pass
+from compiler.ir.config import BalanceConfig, LoadedSpec
+from compiler.passes.base import Pass, State
 
 
 @dataclass(frozen=True)
@@ -53,7 +53,18 @@ def _counter_rotations(spec: LoadedSpec) -> tuple[Pass, ...]:
     from compiler.passes.comparison import SolutionComparison
     from compiler.passes.counter_rotations import CounterRotationBalancing
 
-    return (CounterRotationBalancing(), SolutionComparison())
+    cfg = spec.balance.counter_rotation
+    assert cfg is not None  # the loader gives every counter-rotations spec its settings
+
+    def compile_alternative(balance: BalanceConfig) -> State:
+        from compiler.pipeline import run  # the alternatives run the whole pipeline
+
+        return run(replace(spec, balance=balance))
+
+    return (
+        CounterRotationBalancing(cfg, spec.balance.counterweights),
+        SolutionComparison(spec.balance.strategy, cfg.compare, compile_alternative),
+    )
 
 
 STRATEGIES: dict[str, Strategy] = {
