@@ -23,13 +23,14 @@ from typing import TYPE_CHECKING, Any
 
 from compiler.emit.plant import CompiledDesign
 from compiler.errors import CompilerError
-from compiler.ir.claims import SHAKING_FORCE, SHAKING_MOMENT_ANY_MOTION
+from compiler.ir.claims import DECOUPLED_DYNAMICS, SHAKING_FORCE, SHAKING_MOMENT_ANY_MOTION
 from compiler.output import write_report_file
 from compiler.verify.criteria import compiler_criteria, dynamic_criteria, file_criteria
 from compiler.verify.plan import MODELS, VerifyInputError, VerifyPlan, load_plan
 from compiler.verify.summary import VerifyReport
 
 if TYPE_CHECKING:
+    from compiler.verify.arm_report import ArmVerifyReport
     from compiler.verify.compare import CompilerComparison
 
 # what `verify` writes for a compile result; derivation.tex is not needed to verify
@@ -80,20 +81,25 @@ def verify(
     out_dir = Path(out_dir)
     models_at = Path(model_dir) if model_dir is not None else out_dir / "model"
     ensure_artifacts(result, models_at)
-    return verify_directory(models_at, out_dir, compiled=result, dynamic=dynamic)
+    report = verify_directory(models_at, out_dir, compiled=result, dynamic=dynamic)
+    assert isinstance(report, VerifyReport)  # a linkage's result, a linkage's claims
+    return report
 
 
 def recompile(plan: VerifyPlan) -> tuple[CompiledDesign | None, str]:
     """The compiler's design of the spec design.json records, in memory; or None and why."""
     import yaml
 
-    from compiler.pipeline import compile_spec
+    from compiler.pipeline import CompileResult, compile_spec
     from compiler.spec.loader import load_text
 
     where = f"{plan.directory / 'design.json'} (spec.inputs)"
     try:
         text = yaml.safe_dump(plan.spec_inputs, sort_keys=False)
-        return compile_spec(load_text(text, where)), "recompiled from design.json's spec"
+        design = compile_spec(load_text(text, where))
+        if not isinstance(design, CompileResult):
+            return None, "design.json's spec is not a linkage"
+        return design, "recompiled from design.json's spec"
     except CompilerError as e:
         return None, f"the spec design.json records does not compile: {e.diagnostics[0]}"
 
@@ -104,8 +110,19 @@ def verify_directory(
     *,
     compiled: CompiledDesign | None = None,
     dynamic: bool = True,
-) -> VerifyReport:
-    """Check the compiled directory `directory` as it is; the report goes to `out_dir`."""
+) -> VerifyReport | ArmVerifyReport:
+    """Check the compiled directory `directory` as it is; the report goes to `out_dir`.
+    The criteria follow the claims: a design claiming decoupled_dynamics (a serial arm)
+    is checked by that claim's criterion set (compiler.verify.arm_report)."""
+    from compiler.verify.arm_check import read_design
+
+    doc = read_design(Path(directory))
+    design = doc.get("design") if doc is not None else None
+    if isinstance(design, dict) and DECOUPLED_DYNAMICS in (design.get("claims") or ()):
+        from compiler.verify.arm_report import verify_arm_directory
+
+        assert doc is not None
+        return verify_arm_directory(Path(directory), Path(out_dir), doc, dynamic=dynamic)
     from compiler.verify.closure import ClosureError
     from compiler.verify.file_check import FileModel, check_file
     from compiler.verify.momentum import import_pydrake
@@ -130,6 +147,13 @@ def verify_directory(
         except ClosureError as e:
             raise VerificationError(f"{path}: along the drive: {e}") from None
         exact[m] = _with_seconds(chk, chk.seconds + load_seconds)
+
+    from compiler.verify.law_check import check_law, law_criteria
+
+    try:
+        law = check_law(models, plan.drive)
+    except ClosureError as e:
+        raise VerificationError(f"{directory}: under the drive's law: {e}") from None
 
     note = "the compiled design"
     if compiled is None:
@@ -157,6 +181,7 @@ def verify_directory(
 
     criteria = compiler_criteria(compared, exact, note)
     criteria += file_criteria(plan.claims, exact, random, plan.tolerances)
+    criteria += law_criteria(plan.claims, law, plan.tolerances)
     if dyn is not None:
         criteria += dynamic_criteria(dyn, plan.tolerances, torque_sim)
 
@@ -178,12 +203,13 @@ def verify_directory(
         files=files,
         pydrake_import_seconds=import_seconds,
         seconds=0.0,
+        law=law,
     )
     from compiler.verify.figures import write_csv, write_plot
 
     torque = None if compared is None else {m: compared[m].kinematic_torque for m in MODELS}
     write_csv(out_dir / files[0], exact, torque)
-    write_plot(out_dir / files[1], plan.name, exact, dyn, report.moment_claimed)
+    write_plot(out_dir / files[1], plan.name, exact, dyn, report.moment_claimed, law)
     report = _finished(report, time.perf_counter() - t0)
     write_report_file(out_dir / files[2], report.to_json())
     return report
@@ -204,6 +230,13 @@ def _torque_at(
     if len(mech.inputs) > 1:  # plant.py's `torque` is the first input's
         q = np.stack([run[f"angle_{im.joint}"] for im in mech.inputs], axis=1)
         return float(np.max(np.abs(input_torques(mech, solve(mech, q))[:, 0])))
+    im = mech.input
+    if im.law.kind == "servo":  # speed and acceleration are functions of the angle
+        _, th, om, al = im.law.at_angles(im.angle0, im.speed, np.asarray(angles))
+        return float(np.max(np.abs(input_torque(mech, solve(mech, th, om, al)))))
+    if not im.law.constant:  # a ramp: functions of time
+        _, om, al = im.law.at_times(im.angle0, im.speed, np.asarray(run["t"]))
+        return float(np.max(np.abs(input_torque(mech, solve(mech, angles, om, al)))))
     return float(np.max(np.abs(input_torque(mech, solve(mech, angles)))))
 
 

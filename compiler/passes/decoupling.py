@@ -1,0 +1,327 @@
+"""Pass: the decoupling conditions (eqs. 26, 37, 48) and the constants k_i (28, 39, 50).
+
+M' must be diagonal and constant: every coefficient of an off-diagonal entry, and every
+non-constant coefficient of a diagonal one, must vanish (then v' = C^T v, the Christoffel
+form of M', vanishes too). The constant off-diagonal coefficients are linear in the gear
+ratios the spec leaves open: they are solved for them (the ratios that make M' diagonal).
+What remains is a set of conditions on the inertias (e.g. J_x = J_y of a link), linear in
+them; each is solved for one principal inertia, J_x before J_y before J_z (the paper's
+choice: the longitudinal DH x axis is the one a designer can thicken), and reported as a
+design requirement with a practicality judgement. The required values are applied to the
+design (the link's or disc's tensor), after checking that a mass distribution has them
+(the triangle inequality of principal moments). Then tau_i = k_i q_i'' with k_i the
+constant diagonal of M'.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+import sympy as sp
+
+from compiler.errors import DesignError, diagnostic
+from compiler.ir.arm_design import Decoupling, Practicality, Requirement, SymbolicArm
+from compiler.ir.multibody import Inertia
+from compiler.passes.arm_state import ArmState
+from compiler.passes.static_balancing import place_counterweights
+from compiler.symbolic.coefficients import clean, exact, is_constant_key
+
+_MET = 1e-9  # relative: a requirement the design already meets
+_PRACTICAL = 2.0  # a required inertia within this factor of the design's is practical
+# a link is slender when the radius of a solid cylinder with its J_x is at most this
+# fraction of its length (a bar 4x longer than wide)
+_SLENDER = 0.125
+_ORDER = ("inertia.ixx", "inertia.iyy", "inertia.izz")
+
+
+def _numer(e: sp.Expr) -> sp.Expr:
+    return sp.expand(sp.numer(clean(e)))
+
+
+def _error(state: ArmState, field: str, message: str) -> DesignError:
+    return DesignError([diagnostic(state.spec.path, state.spec.source_map, field, message)])
+
+
+def _pick_unknowns(
+    eqs: list[sp.Expr], candidates: list[sp.Symbol], values: dict[sp.Symbol, float]
+) -> list[sp.Symbol]:
+    """Candidates (in preference order) whose columns of the conditions' Jacobian are
+    independent at the design's numbers: as many as the conditions' rank."""
+    present = [c for c in candidates if any(e.has(c) for e in eqs)]
+    if not present:
+        return []
+    jac = sp.Matrix(eqs).jacobian(present)
+    num = np.array(jac.xreplace(values).evalf(), dtype=float)
+    # conditions and unknowns have different units: rank of the matrix with every column,
+    # then every row, scaled to unit length (so the test does not depend on the scale)
+    cols = np.linalg.norm(num, axis=0)
+    num = num / np.where(cols > 0, cols, 1.0)
+    rows = np.linalg.norm(num, axis=1)
+    num = num / np.where(rows > 0, rows, 1.0)[:, None]
+    top = 1.0
+    full = np.linalg.matrix_rank(num, tol=1e-9 * top)
+    chosen: list[int] = []
+    for i in range(len(present)):
+        trial = chosen + [i]
+        sub = num[:, trial]
+        if np.linalg.matrix_rank(sub, tol=1e-9 * top) == len(trial):
+            chosen = trial
+        if len(chosen) == full:
+            break
+    return [present[i] for i in chosen]
+
+
+def _judge(
+    model: SymbolicArm,
+    sym: sp.Symbol,
+    given: float,
+    required: float,
+    sizes: dict[str, tuple[float, float]],
+) -> tuple[Practicality, str]:
+    info = model.info(sym)
+    axis = info.field[-1]
+    if abs(required - given) <= _MET * max(abs(given), abs(required), 1e-300):
+        return "met", f"{info.body}: J_{axis} as designed already meets it"
+    factor = required / given if given > 0 else float("inf")
+    is_disc = info.body in {d for d in _disc_names(model)}
+    if is_disc and axis in "xy":
+        return (
+            "practical",
+            f"{info.body}: a disc symmetric about its axle has equal transverse inertias "
+            f"(J_{axis} {given:.6g} -> {required:.6g} kg m^2)",
+        )
+    link = sizes.get(info.body)
+    if axis == "x" and link is not None and link[1] > 0:
+        mass, length = link
+        radius = (2 * required / mass) ** 0.5
+        if radius > _SLENDER * length:
+            return (
+                "impractical",
+                f"{info.body}: J_x about its longitudinal DH x axis must be {required:.6g} "
+                f"kg m^2 (designed {given:.6g}): a solid cylinder of the lumped link's mass "
+                f"would need a radius of {radius:.3g} m on a link {length:.3g} m long, an "
+                "extremely large cross-section, not practical for an industrial arm",
+            )
+        return (
+            "practical",
+            f"{info.body}: J_x {given:.6g} -> {required:.6g} kg m^2 (a cross-section of "
+            f"radius {radius:.3g} m on a {length:.3g} m link)",
+        )
+    if 1 / _PRACTICAL <= factor <= _PRACTICAL:
+        return (
+            "practical",
+            f"{info.body}: J_{axis} {given:.6g} -> {required:.6g} kg m^2 ({factor:.3g}x)",
+        )
+    longitudinal = " about its longitudinal DH x axis (a bar is thin about it)" * (axis == "x")
+    return (
+        "impractical",
+        f"{info.body}: J_{axis}{longitudinal} must become {factor:.3g}x its value "
+        f"({given:.6g} -> {required:.6g} kg m^2): a cross-section comparable to the link's "
+        "length, not practical for an industrial arm",
+    )
+
+
+def _own_values(state: ArmState, model: SymbolicArm) -> dict[sp.Symbol, float]:
+    """The spec's own centres of mass and principal inertias of the links."""
+    out: dict[sp.Symbol, float] = {}
+    for lk in state.spec.arm.links:
+        for c, v in zip("xyz", lk.com, strict=True):
+            out[model.symbol(lk.name, f"com.{c}")] = v
+        for f, v in zip(_ORDER, lk.moments, strict=True):
+            out[model.symbol(lk.name, f)] = v
+    return out
+
+
+def _closest(
+    sols: list[dict[sp.Symbol, sp.Expr]], at: dict[sp.Symbol, float]
+) -> dict[sp.Symbol, sp.Expr]:
+    """Of several solutions, the real one nearest the design's numbers."""
+    best, dist = sols[0], float("inf")
+    for sol in sols:
+        try:
+            d = sum((complex(v.xreplace(at)) - at.get(k, 0.0)) ** 2 for k, v in sol.items())
+        except TypeError:
+            continue
+        if abs(d.imag) < 1e-12 and d.real < dist:
+            best, dist = sol, d.real
+    return best
+
+
+def _disc_names(model: SymbolicArm) -> list[str]:
+    return [
+        s.body for s in model.symbols if s.field == "inertia.izz" and s.meaning.startswith("axial")
+    ]
+
+
+@dataclass(frozen=True)
+class DecouplingPass:
+    name: str = "decoupling"
+
+    def apply(self, state: ArmState) -> ArmState:
+        t0 = time.perf_counter()
+        model = state.need_model()
+        statics = state.need_statics()
+        coupled = state.need_coupled()
+        arm = state.spec.arm
+        n = len(arm.links)
+        eqs: list[sp.Expr] = []
+        for a in range(n):
+            for b in range(a, n):
+                for key, e in coupled.mass[a][b].items():
+                    if a != b or not is_constant_key(key):
+                        eqs.append(_numer(e))
+        eqs = [e for e in eqs if e != 0]
+        rsyms = set(coupled.ratios.values())
+        ratio_eqs = [e for e in eqs if e.free_symbols & rsyms]
+        ratio_sol: dict[sp.Symbol, sp.Expr] = {}
+        if rsyms:
+            sols = sp.solve(ratio_eqs, sorted(rsyms, key=str), dict=True) if ratio_eqs else []
+            if not sols:
+                disc = next(iter(coupled.ratios))
+                raise _error(
+                    state,
+                    f"mechanism.discs.{disc}.drive.ratio",
+                    "no gear ratio makes the coupled mass matrix M' = C^T M C diagonal "
+                    "(the discs cannot cancel the inertia coupling); give the ratio or "
+                    "change the discs' inertias",
+                )
+            ratio_sol = {k: clean(v) for k, v in sols[0].items()}
+            for disc, s in coupled.ratios.items():
+                if s not in ratio_sol:
+                    raise _error(
+                        state,
+                        f"mechanism.discs.{disc}.drive.ratio",
+                        "the decoupling conditions do not fix this ratio: give it",
+                    )
+        rest = [_numer(e.xreplace(ratio_sol)) for e in eqs]
+        rest = [e for e in rest if e != 0]
+        values = dict(statics.values)
+        own = _own_values(state, model)
+        provisional = {**values, **own}
+        candidates = list(statics.free)
+        candidates += [s.symbol for f in _ORDER for s in model.symbols if s.field == f]
+        chosen = _pick_unknowns(rest, candidates, provisional)
+        req_sol: dict[sp.Symbol, sp.Expr] = {}
+        if rest:
+            sols = sp.solve(rest, chosen, dict=True) if chosen else []
+            sols = [x for x in sols if len(x) == len(chosen)]
+            if not sols:
+                raise _error(
+                    state,
+                    "mechanism.discs",
+                    "the conditions for v' = 0 cannot be met by the links' centres of mass "
+                    "and the links' and discs' inertias: "
+                    + "; ".join(f"{sp.sstr(e)} = 0" for e in rest[:3]),
+                )
+            req_sol = {k: clean(v) for k, v in _closest(sols, provisional).items()}
+        com_req = {k: v for k, v in req_sol.items() if k in statics.free}
+        fixed_com = {u: exact(own[u]) for u in statics.free if u not in com_req}
+        com_expr = {**statics.solution, **com_req, **fixed_com}
+        com: dict[str, tuple[float, float, float]] = {}
+        for lk in arm.links:
+            xyz = []
+            for c in "xyz":
+                u = model.symbol(lk.name, f"com.{c}")
+                v = float(com_expr[u].xreplace(com_req).xreplace(fixed_com).xreplace(values))
+                values[u] = v
+                xyz.append(v)
+            com[lk.name] = (xyz[0], xyz[1], xyz[2])
+        placed, lumped = place_counterweights(state, com)
+        for lk in arm.links:
+            t = lumped[lk.name]
+            for fld, v in zip(_ORDER, (t.ixx, t.iyy, t.izz), strict=True):
+                values[model.symbol(lk.name, fld)] = v
+        sizes = {
+            lk.name: (values[model.symbol(lk.name, "mass")], float(np.hypot(lk.a, lk.d)))
+            for lk in arm.links
+        }
+        requirements = []
+        for sym in chosen:
+            if sym in com_req:
+                continue
+            value = clean(req_sol[sym].xreplace(fixed_com))
+            given = values[sym]
+            required = float(value.xreplace(values))
+            practicality, judgement = _judge(model, sym, given, required, sizes)
+            requirements.append(
+                Requirement(sym - value, sym, value, given, required, practicality, judgement)
+            )
+        for r in requirements:
+            values[r.symbol] = r.required
+        self._check_physical(state, model, values, lumped)
+        ratios = {
+            d: clean(ratio_sol[s].xreplace(req_sol).xreplace(fixed_com))
+            for d, s in coupled.ratios.items()
+        }
+        ratio_values = {d: float(e.xreplace(values)) for d, e in ratios.items()}
+        for d, s in coupled.ratios.items():
+            values[s] = ratio_values[d]
+        zero = (0,) * len(model.kin)
+        k = tuple(
+            clean(
+                coupled.mass[i][i]
+                .get(zero, sp.Integer(0))
+                .xreplace(ratio_sol)
+                .xreplace(req_sol)
+                .xreplace(fixed_com)
+            )
+            for i in range(n)
+        )
+        k_values = tuple(float(e.xreplace(values)) for e in k)
+        loads = tuple(
+            float(coupled.gravity[i].get(zero, sp.Integer(0)).xreplace(values)) for i in range(n)
+        )
+        dec = Decoupling(
+            ratio_equations=tuple(ratio_eqs),
+            ratios=ratios,
+            ratio_values=ratio_values,
+            requirements=tuple(requirements),
+            com_requirements=com_req,
+            com=com,
+            counterweights=placed,
+            lumped_inertia=lumped,
+            k=k,
+            k_values=k_values,
+            loads=loads,
+            values=values,
+        )
+        seconds = {**state.seconds, self.name: time.perf_counter() - t0}
+        return replace(state, decoupling=dec, seconds=seconds)
+
+    def _check_physical(
+        self,
+        state: ArmState,
+        model: SymbolicArm,
+        values: dict[sp.Symbol, float],
+        lumped: dict[str, Inertia],
+    ) -> None:
+        """Every body as built has principal inertias some mass distribution has: a link
+        carries the requirement's change of its lumped inertia (its counterweights'
+        parallel-axis terms stay), a disc the required value itself."""
+        arm = state.spec.arm
+        built: list[tuple[str, str, list[float]]] = []
+        for lk in arm.links:
+            t = lumped[lk.name]
+            now = [values[model.symbol(lk.name, f)] for f in _ORDER]
+            own = [
+                m + a - b for m, a, b in zip(lk.moments, now, (t.ixx, t.iyy, t.izz), strict=True)
+            ]
+            built.append((lk.name, "links", own))
+        for d in arm.discs:
+            built.append((d.name, "discs", [values[model.symbol(d.name, f)] for f in _ORDER]))
+        for body, where, j in built:
+            for i, axis in enumerate("xyz"):
+                others = sum(j) - j[i]
+                if j[i] <= 0 or j[i] > others * (1 + 1e-12):
+                    raise _error(
+                        state,
+                        f"mechanism.{where}.{body}.inertia",
+                        f"the decoupling requires {body}'s own J_{axis} = {j[i]:.6g} kg m^2 "
+                        f"(its J as built would be {', '.join(f'{v:.6g}' for v in j)}): no "
+                        "mass distribution has it (each principal inertia must be positive "
+                        "and at most the sum of the other two); raise the other inertias of "
+                        f"{body} (by at least {j[i] - others:.6g} kg m^2) or change the "
+                        "masses and lengths",
+                    )
