@@ -1,6 +1,6 @@
 """Assur-group balancing (Briot & Arakelian 2016, section 2) on the paper's data: the
-printed counterweights, the reference values of docs/papers.md R1, exact force and moment cancellation
-along the motion (kinematics engine), and the feasibility errors."""
+printed counterweights, the reference values of docs/papers.md R1, exact force and moment
+cancellation along the motion (kinematics engine), and the feasibility errors."""
 
 from __future__ import annotations
 

@@ -2,7 +2,7 @@
 gravity term g(q) vanish, realised by counterweights on the links.
 
 Every coefficient of g_i by kinematic monomial must vanish (a prismatic joint's constant
-coefficient is a constant load, allowed: it does not couple the joints, finding 6 of
+coefficient is a constant load, allowed: it does not couple the joints, finding 6
 in docs/papers.md). The coefficients are linear in the lumped centres of mass (x_i, y_i,
 z_i), so the conditions are one linear solve with the masses symbolic (eqs. 20, 30, 42);
 coordinates that g does not fix keep the link's own value. A prismatic joint neither
