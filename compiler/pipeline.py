@@ -12,6 +12,7 @@ from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.multibody import MultibodySystem
+from compiler.ir.simulation import SimulationChoices
 from compiler.passes.arm_state import ArmState
 from compiler.passes.assembly import AssemblyPass
 from compiler.passes.base import Pass, State
@@ -27,6 +28,7 @@ class CompileResult:
     original: Mechanism  # decomposed (dyads set), no counterweights
     balanced: Mechanism  # the same plus the balancing elements
     derivation: Derivation
+    simulation: SimulationChoices  # the simulation pass's choices (compiler/passes/simulation)
 
 
 @dataclass(frozen=True)
@@ -85,6 +87,15 @@ def run(spec: LoadedSpec, dump_after: Callable[[str, State], None] | None = None
     return state
 
 
+def simulate(spec: LoadedSpec, state: State) -> State:
+    """The simulation pass on a synthesised design (not run for the alternatives a
+    comparison synthesises: they are not simulated)."""
+    from compiler.passes.simulation import SimulationPass
+
+    sim = SimulationPass(spec.verify.tolerances.dynamic_time_step, spec.verify.cycles)
+    return sim.apply(state)
+
+
 @overload
 def compile_spec(spec: LoadedSpec) -> CompileResult: ...
 @overload
@@ -98,12 +109,13 @@ def compile_spec(spec: LoadedSpec | LoadedArmSpec) -> AnyResult:
 
     if isinstance(spec, LoadedArmSpec):
         return compile_arm(spec)
-    state = run(spec)
+    state = simulate(spec, run(spec))
     assert state.original is not None and state.derivation is not None
+    assert state.simulation is not None
     derivation = replace(
         state.derivation, claims=strategy(spec.balance.strategy).claims_of(spec.balance)
     )
-    return CompileResult(spec, state.original, state.mechanism, derivation)
+    return CompileResult(spec, state.original, state.mechanism, derivation, state.simulation)
 
 
 def load_and_compile(path: str) -> AnyResult:

@@ -89,11 +89,18 @@ def compile_result(original: Mechanism, balanced: Mechanism) -> CompileResult:
         balance=BalanceConfig("counterweights", ()),
         verify=VerifyConfig(),
     )
+    from compiler.passes.simulation import choose
+
     return CompileResult(
         spec,
         original,
         balanced,
         Derivation("counterweights", "", (), (), (), claims=("shaking_force",)),
+        choose(
+            {"original": original, "balanced": balanced},
+            spec.verify.tolerances.dynamic_time_step,
+            spec.verify.cycles,
+        ),
     )
 
 
@@ -446,8 +453,8 @@ def test_a_mechanism_far_from_the_origin_verifies_as_tightly(spec: str, tmp_path
 
 def test_pd_gains_that_would_overflow_are_a_design_error() -> None:
     """A design too heavy to simulate is a located error, not a non-finite plant.py."""
-    from compiler.emit.plant import pd_gains
     from compiler.errors import DesignError
+    from compiler.passes.simulation import pd_gains
 
     original, balanced = balanced_fourbar()
     heavy = replace(

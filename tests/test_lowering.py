@@ -226,7 +226,8 @@ def _set(plant, ctx, instance, joint, value: float, position: bool):  # type: ig
 def test_plant_script_starts_discs_on_their_gears(tmp_path) -> None:  # type: ignore[no-untyped-def]
     """plant.py sets every moving joint, disc axles included, from the kinematics, so the
     couplings hold from the first step; the script runs a whole turn of the geared model."""
-    from compiler.emit.plant import initial_state, render_plant
+    from compiler.emit.plant import render_plant
+    from compiler.passes.simulation import initial_state
     from compiler.verify.dynamic import load_plant_module
     from tests.test_drake import compile_result
 

@@ -22,8 +22,12 @@ def artifacts(result: AnyResult) -> dict[str, str]:
     from compiler.emit.sdf import render_sdf
 
     return {
-        "original.sdf": render_sdf(result.original, "original"),
-        "balanced.sdf": render_sdf(result.balanced, "balanced"),
+        "original.sdf": render_sdf(
+            result.original, "original", result.simulation.model("original").efforts()
+        ),
+        "balanced.sdf": render_sdf(
+            result.balanced, "balanced", result.simulation.model("balanced").efforts()
+        ),
         "plant.py": render_plant(result),
         "derivation.tex": render_derivation(result),
         "design.json": render_design(result),

@@ -12,6 +12,8 @@ joint whose effort is absent or negative).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 from compiler.emit.templates import render
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.multibody import MultibodySystem
@@ -31,8 +33,9 @@ def render_system(system: MultibodySystem, model_name: str) -> str:
     )
 
 
-def render_sdf(mech: Mechanism, model_name: str) -> str:
-    """SDFormat 1.9 text of the planar mechanism `mech` (lowered first)."""
+def render_sdf(mech: Mechanism, model_name: str, efforts: Mapping[str, float] | None = None) -> str:
+    """SDFormat 1.9 text of the planar mechanism `mech` (lowered first, its actuators'
+    effort limits `efforts` as the simulation pass chose them)."""
     from compiler.passes.lowering import lower
 
-    return render_system(lower(mech), model_name)
+    return render_system(lower(mech, efforts), model_name)

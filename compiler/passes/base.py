@@ -14,6 +14,7 @@ from typing import Protocol
 from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
+from compiler.ir.simulation import SimulationChoices
 from compiler.ir.study import AlphaStudy
 
 
@@ -29,6 +30,7 @@ class State:
     derivation: Derivation | None = None
     assembled: bool = False  # the assembly pass has checked the full motion
     study: AlphaStudy | None = None  # the free-angle study of an added Assur group
+    simulation: SimulationChoices | None = None  # the simulation pass's choices
 
 
 class Pass(Protocol):

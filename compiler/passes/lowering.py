@@ -15,12 +15,13 @@ coupling makes the axle's coordinate `multiplier * leader`: the leader is the dr
 joint's tree coordinate, with multiplier = ratio when the tree runs through the joint from
 body_a to body_b and -ratio when it runs from body_b to body_a (the planar drive is
 body_b minus body_a, the tree coordinate child minus parent); a disc driven by a disc
-follows that disc's axle with multiplier = ratio. Every input joint is actuated.
+follows that disc's axle with multiplier = ratio. Every input joint is actuated, with the
+effort limit the simulation pass chose (`compiler.passes.simulation`).
 """
 
 from __future__ import annotations
 
-import math
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -36,7 +37,6 @@ from compiler.ir.multibody import (
     Pose,
     RigidBody,
 )
-from compiler.kinematics import drive, input_torque, input_torques, solve
 from compiler.passes.structure import (
     counterweight_link_names,
     disc_angles,
@@ -49,49 +49,15 @@ from compiler.passes.structure import (
 from compiler.passes.visuals import body_visuals, counter_rotation_visual, counterweight_visual
 
 WELD_JOINT = generated.WELD_JOINT
-# The input actuator's effort limit: this multiple of the peak kinematic input torque over
-# one turn (SAP enforces effort limits on PD-controlled actuators).
-EFFORT_MARGIN = 10.0
-EFFORT_SAMPLES = 360
 
 
 def _c(p: tuple[float, float]) -> complex:
     return complex(p[0], p[1])
 
 
-def input_effort_limit(mech: Mechanism) -> float:
-    """EFFORT_MARGIN x the peak kinematic input torque over one turn, rounded up to two
-    significant digits (a stable number in the emitted file)."""
-    th = drive.cycle(mech, EFFORT_SAMPLES)
-    peak = float(np.max(np.abs(input_torque(mech, solve(mech, th)))))
-    limit = EFFORT_MARGIN * peak
-    if not (limit > 0 and math.isfinite(limit)):
-        return 1.0
-    scale = 10.0 ** (math.floor(math.log10(limit)) - 1)
-    return math.ceil(limit / scale - 1e-9) * scale
-
-
-def effort_limits(mech: Mechanism) -> dict[str, float]:
-    """Effort limit of every input joint's actuator: EFFORT_MARGIN x its peak kinematic
-    torque (virtual power, kinematics.input_torques) over the period of all inputs."""
-    if len(mech.inputs) == 1:
-        return {mech.input.joint: input_effort_limit(mech)}
-    tau = input_torques(mech, solve(mech, drive.cycle(mech, EFFORT_SAMPLES)))
-    return {
-        im.joint: _round_up(EFFORT_MARGIN * float(np.max(np.abs(tau[:, k]))))
-        for k, im in enumerate(mech.inputs)
-    }
-
-
-def _round_up(limit: float) -> float:
-    if not (limit > 0 and math.isfinite(limit)):
-        return 1.0
-    scale = 10.0 ** (math.floor(math.log10(limit)) - 1)
-    return math.ceil(limit / scale - 1e-9) * scale
-
-
-def lower(mech: Mechanism) -> MultibodySystem:
-    """The multibody model of `mech` (verified)."""
+def lower(mech: Mechanism, efforts: Mapping[str, float] | None = None) -> MultibodySystem:
+    """The multibody model of `mech` (verified); `efforts`: the input actuators' effort
+    limits chosen by the simulation pass (default: its rule applied to `mech`)."""
     tree = spanning_tree(mech)
     motion0 = reference_motion(mech)
     visuals = body_visuals(mech)
@@ -129,7 +95,10 @@ def lower(mech: Mechanism) -> MultibodySystem:
                 )
             )
             joints.append(MbJoint(generated.counterweight_weld(ln), "weld", b.name, ln))
-    efforts = effort_limits(mech)
+    if efforts is None:
+        from compiler.passes.simulation import effort_limits
+
+        efforts = effort_limits(mech)
     for tj in tree:
         p = _c(mech.body(tj.child).point(tj.joint.point_on(tj.child)))
         if tj.kind == "revolute":

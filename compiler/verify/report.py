@@ -52,8 +52,12 @@ def render_artifacts(result: CompiledDesign) -> dict[str, str]:
     from compiler.emit.sdf import render_sdf
 
     return {
-        "original.sdf": render_sdf(result.original, "original"),
-        "balanced.sdf": render_sdf(result.balanced, "balanced"),
+        "original.sdf": render_sdf(
+            result.original, "original", result.simulation.model("original").efforts()
+        ),
+        "balanced.sdf": render_sdf(
+            result.balanced, "balanced", result.simulation.model("balanced").efforts()
+        ),
         "plant.py": render_plant(result),
         "design.json": render_design(result),  # type: ignore[arg-type]
     }
