@@ -12,7 +12,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from compiler.spec.model import (
+from compiler.spec.model_base import (
     Angle,
     Length,
     Name,

@@ -22,217 +22,64 @@ from __future__ import annotations
 
 import types
 import typing
-from dataclasses import dataclass
 from typing import Annotated, Any, Literal, get_args, get_origin
 
 from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
-    GetCoreSchemaHandler,
-    GetJsonSchemaHandler,
-    StringConstraints,
     model_validator,
 )
-from pydantic.json_schema import JsonSchemaValue
-from pydantic_core import PydanticCustomError, core_schema
 
-from compiler.spec.units import (
-    EXAMPLES,
-    SI_UNITS,
-    UNITS,
-    Dimension,
-    QuantityError,
-    parse_number,
-    parse_quantity,
-    quantity_pattern,
-    show,
+from compiler.spec.arm_model import DecoupledBalance, SerialArmSpec
+from compiler.spec.balance_model import (
+    AssurRRPBalance,
+    AssurRRRBalance,
+    BalanceSpec,
+    CounterRotationBalance,
+    GivenCounterweightSpec,
+    RRRGroupSpec,
+)
+from compiler.spec.model_base import (
+    _POINTS,
+    DESCRIPTION_MAX_LENGTH,
+    IDENTIFIER_PATTERN,
+    NAME_MAX_LENGTH,
+    REFERENCE_PATTERN,
+    SPEC_VERSION,
+    Angle,
+    Name,
+    NonZeroSpeed,
+    NotNull,
+    OptNonNegativeInertia,
+    OptNonNegativeLength,
+    OptPositiveNumber,
+    OptPositiveTime,
+    Point,
+    PositiveMass,
+    PositiveTime,
+    Quantity,
+    Reference,
+    SpecModel,
+    SpecVersion,
+    _exactly_one,
+    _one_of_schema,
+    describe,
+    spec_error,
 )
 
-SPEC_VERSION = 1
-IDENTIFIER_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*$"
-REFERENCE_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*$"
-NAME_MAX_LENGTH = 64
-DESCRIPTION_MAX_LENGTH = 200_000  # characters of free text
-# Every number of a spec, in SI units, is at most this in magnitude: products of a few
-# spec values (m k^2, m w^2 l, PD gains) then stay far inside the range of a float.
-MAX_MAGNITUDE = 1e9
-# ... and a nonzero one at least this (subnormal floats are not even read back by
-# SDFormat; 1e-30 still admits the inertias of micromechanisms, ~1e-20 kg m^2)
-MIN_MAGNITUDE = 1e-30
-
-
-def spec_error(message: str, field: str | None = None) -> PydanticCustomError:
-    ctx: dict[str, Any] = {"message": message}
-    if field is not None:
-        ctx["field"] = field
-    return PydanticCustomError("spec", "{message}", ctx)
-
-
-def _fmt(bound: float) -> str:
-    return f"{bound:g}"
-
-
-@dataclass(frozen=True)
-class Quantity:
-    """`Annotated[float, Quantity("length", gt=0)]`: a number in SI or "<number> <unit>".
-    `dimension=None` is a plain dimensionless number (no string form)."""
-
-    dimension: Dimension | None
-    gt: float | None = None
-    ge: float | None = None
-    nonzero: bool = False
-
-    def validate(self, value: object) -> float:
-        try:
-            if self.dimension is None:
-                x = parse_number(value)
-            else:
-                x = parse_quantity(value, self.dimension)
-        except QuantityError as e:
-            raise spec_error(str(e)) from None
-        unit = f" {SI_UNITS[self.dimension]}" if self.dimension is not None else ""
-        if abs(x) > MAX_MAGNITUDE:
-            raise spec_error(
-                f"out of range: the magnitude must be <= {_fmt(MAX_MAGNITUDE)}{unit}, "
-                f"got {show(value)}"
-            )
-        if x != 0 and abs(x) < MIN_MAGNITUDE:
-            raise spec_error(
-                f"out of range: a nonzero magnitude must be >= {_fmt(MIN_MAGNITUDE)}{unit} "
-                f"(or exactly 0 where 0 is allowed), got {show(value)}"
-            )
-        if self.gt is not None and not x > self.gt:
-            raise spec_error(f"must be > {_fmt(self.gt)}, got {show(value)}")
-        if self.ge is not None and not x >= self.ge:
-            raise spec_error(f"must be >= {_fmt(self.ge)}, got {show(value)}")
-        if self.nonzero and x == 0:
-            raise spec_error(f"must be nonzero, got {show(value)}")
-        return x
-
-    def __get_pydantic_core_schema__(
-        self, source: Any, handler: GetCoreSchemaHandler
-    ) -> core_schema.CoreSchema:
-        return core_schema.no_info_plain_validator_function(self.validate)
-
-    def __get_pydantic_json_schema__(
-        self, schema: core_schema.CoreSchema, handler: GetJsonSchemaHandler
-    ) -> JsonSchemaValue:
-        number: dict[str, Any] = {"type": "number", "maximum": MAX_MAGNITUDE}
-        if self.gt is None and self.ge is None:
-            number["minimum"] = -MAX_MAGNITUDE
-        if self.gt is not None:
-            number["exclusiveMinimum"] = self.gt
-        if self.ge is not None:
-            number["minimum"] = self.ge
-        if self.nonzero:
-            number["not"] = {"const": 0}
-        if self.dimension is None:
-            return number
-        dim = self.dimension
-        signed = self.gt is None and self.ge is None
-        return {
-            "anyOf": [number, {"type": "string", "pattern": quantity_pattern(dim, signed)}],
-            "description": (
-                f"{dim.replace('_', ' ')}: a number in {SI_UNITS[dim]}, or a string such as "
-                f"'{EXAMPLES[dim]}' (units: {', '.join(UNITS[dim])})"
-            ),
-        }
-
-
-@dataclass(frozen=True)
-class SpecVersion:
-    """The integer 1 (not `true`, not 1.0)."""
-
-    def validate(self, value: object) -> int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise spec_error(f"expected an integer, got {show(value)}")
-        if value != SPEC_VERSION:
-            raise spec_error(
-                f"unsupported spec_version {show(value)} (this compiler reads "
-                f"spec_version: {SPEC_VERSION})"
-            )
-        return value
-
-    def __get_pydantic_core_schema__(
-        self, source: Any, handler: GetCoreSchemaHandler
-    ) -> core_schema.CoreSchema:
-        return core_schema.no_info_plain_validator_function(self.validate)
-
-    def __get_pydantic_json_schema__(
-        self, schema: core_schema.CoreSchema, handler: GetJsonSchemaHandler
-    ) -> JsonSchemaValue:
-        return {"const": SPEC_VERSION, "type": "integer"}
-
-
-@dataclass(frozen=True)
-class NotNull:
-    """`Annotated[X | None, NotNull()] = None`: the field may be absent (None), but an
-    explicit YAML `null` is an error, as for every other field."""
-
-    def __get_pydantic_core_schema__(
-        self, source: Any, handler: GetCoreSchemaHandler
-    ) -> core_schema.CoreSchema:
-        schema = handler(source)
-        while schema.get("type") == "nullable":
-            schema = schema["schema"]  # type: ignore[typeddict-item]
-        return schema
-
-
-def describe(text: str, dimension: Dimension) -> str:
-    """A field description with the accepted forms of its quantity."""
-    return (
-        f"{text}: a number in {SI_UNITS[dimension]} or a string such as "
-        f"'{EXAMPLES[dimension]}' (units: {', '.join(UNITS[dimension])})"
-    )
-
-
-Name = Annotated[str, StringConstraints(pattern=IDENTIFIER_PATTERN, max_length=NAME_MAX_LENGTH)]
-Reference = Annotated[str, StringConstraints(pattern=REFERENCE_PATTERN)]
-
-Length = Annotated[float, Quantity("length")]
-Angle = Annotated[float, Quantity("angle")]
-PositiveMass = Annotated[float, Quantity("mass", gt=0)]
-PositiveLength = Annotated[float, Quantity("length", gt=0)]
-NonNegativeLength = Annotated[float, Quantity("length", ge=0)]
-NonNegativeInertia = Annotated[float, Quantity("inertia", ge=0)]
-NonZeroSpeed = Annotated[float, Quantity("angular_speed", nonzero=True)]
-PositiveNumber = Annotated[float, Quantity(None, gt=0)]
-PositiveTime = Annotated[float, Quantity("time", gt=0)]
-# Optional fields: absent means None; an explicit YAML `null` is rejected by Quantity.
-OptPositiveMass = Annotated[float | None, Quantity("mass", gt=0)]
-OptPositiveLength = Annotated[float | None, Quantity("length", gt=0)]
-OptNonNegativeLength = Annotated[float | None, Quantity("length", ge=0)]
-OptNonNegativeInertia = Annotated[float | None, Quantity("inertia", ge=0)]
-OptPositiveNumber = Annotated[float | None, Quantity(None, gt=0)]
-OptPositiveTime = Annotated[float | None, Quantity("time", gt=0)]
-
-Point = Annotated[
-    list[Length],
-    Field(min_length=2, max_length=2, description="[x, y] in the body's frame"),
+__all__ = [  # re-exported from the split modules (the loader and others import them here)
+    "IDENTIFIER_PATTERN",
+    "REFERENCE_PATTERN",
+    "SPEC_VERSION",
+    "AssurRRPBalance",
+    "AssurRRRBalance",
+    "CounterRotationBalance",
+    "DecoupledBalance",
+    "GivenCounterweightSpec",
+    "RRRGroupSpec",
+    "SerialArmSpec",
 ]
-
-
-_POINTS = "named points [x, y] in the body's frame (at least one)"
-
-
-class SpecModel(BaseModel):
-    model_config = ConfigDict(strict=True, extra="forbid", frozen=True)
-
-    # Extra words for the "unknown key" message, by key (see RevoluteJoint).
-    key_hints: typing.ClassVar[dict[str, str]] = {}
-
-
-def _exactly_one(model: BaseModel, a: str, b: str) -> None:
-    has_a, has_b = getattr(model, a) is not None, getattr(model, b) is not None
-    if has_a and has_b:
-        raise spec_error(f"give exactly one of {a} or {b}, not both", b)
-    if not has_a and not has_b:
-        raise spec_error(f"give exactly one of {a} or {b}")
-
-
-def _one_of_schema(*keys: str) -> dict[str, Any]:
-    return {"oneOf": [{"required": [k]} for k in keys]}
 
 
 # ---- mechanism ---------------------------------------------------------------------------
@@ -469,337 +316,7 @@ class PlanarLinkage(SpecModel):
         return [("mechanism.input", self.input)]
 
 
-# The serial-arm members live in their own module (it imports this one's building blocks,
-# so it is imported here, after them; import it through this module).
-from compiler.spec.arm_model import DecoupledBalance, SerialArmSpec  # noqa: E402
-
 MechanismSpec = Annotated[PlanarLinkage | SerialArmSpec, Field(discriminator="kind")]
-
-
-# ---- balance -----------------------------------------------------------------------------
-class CounterweightSpec(SpecModel):
-    """Give `radius` (the compiler solves mass and direction) or `mass` (it solves radius
-    and direction)."""
-
-    model_config = ConfigDict(json_schema_extra=_one_of_schema("radius", "mass"))
-
-    radius: OptPositiveLength = Field(
-        default=None,
-        description=describe("distance from the body's frame origin, > 0 (or give mass)", "length"),
-    )
-    mass: OptPositiveMass = Field(
-        default=None, description=describe("counterweight mass, > 0 (or give radius)", "mass")
-    )
-    radius_of_gyration: NonNegativeLength = Field(
-        default=0.0,
-        description=describe("of the counterweight about its own centre, >= 0", "length"),
-    )
-
-    @model_validator(mode="after")
-    def _one_given(self) -> CounterweightSpec:
-        _exactly_one(self, "radius", "mass")
-        return self
-
-
-class ReferencesSpec(SpecModel):
-    """Published values to compare the design with (e.g. a paper's printed results): the
-    derivation lists each next to the derived value and their relative difference."""
-
-    counterweights: dict[Name, PositiveMass] = Field(
-        default_factory=dict, description="expected counterweight mass per body"
-    )
-    alpha_optimum: Annotated[float | None, Quantity("angle"), NotNull()] = Field(
-        default=None,
-        description="assur-* only: the published alpha of lowest peak input torque",
-    )
-    peak_torque_ratio: Annotated[float | None, Quantity(None, gt=0), NotNull()] = Field(
-        default=None,
-        description="assur-* only: the published ratio of the peak input torque at the worst "
-        "admissible alpha to that at the optimum",
-    )
-
-
-class CounterweightBalance(SpecModel):
-    strategy: Literal["counterweights"] = Field(
-        description="complete shaking-force balancing by counterweights"
-    )
-    counterweights: Annotated[dict[Name, CounterweightSpec], Field(min_length=1)] = Field(
-        description="one counterweight per named moving body"
-    )
-    references: ReferencesSpec = Field(
-        default_factory=ReferencesSpec, description="published values to compare with"
-    )
-
-
-class GivenCounterweightSpec(SpecModel):
-    """A counterweight as built: the compiler places it as given and checks the design."""
-
-    position: Point = Field(description="[x, y] in the body's frame")
-    mass: PositiveMass = Field(description=describe("counterweight mass, > 0", "mass"))
-    radius_of_gyration: NonNegativeLength = Field(
-        default=0.0,
-        description=describe("of the counterweight about its own centre, >= 0", "length"),
-    )
-
-
-class GivenBalance(SpecModel):
-    strategy: Literal["given"] = Field(
-        description="no synthesis: place the counterweights as given and check whether the "
-        "design is force-balanced (for existing or hand-tuned designs)"
-    )
-    counterweights: dict[Name, GivenCounterweightSpec] = Field(
-        default_factory=dict, description="the counterweights as built, by body"
-    )
-    references: ReferencesSpec = Field(
-        default_factory=ReferencesSpec, description="published values to compare with"
-    )
-
-
-class AddedLinkSpec(SpecModel):
-    """An in-line link of the added Assur group: centre of mass on the line of its joints."""
-
-    name: Name = Field(description="name of the new body")
-    length: PositiveLength = Field(description=describe("distance between its joints", "length"))
-    com: Length = Field(
-        description=describe("centre of mass from its proximal joint, along the link", "length")
-    )
-    mass: PositiveMass = Field(description=describe("mass of the link, > 0", "mass"))
-
-
-class SliderSpec(SpecModel):
-    name: Name = Field(description="name of the new body (the slider)")
-    mass: PositiveMass = Field(description=describe("mass of the slider, > 0", "mass"))
-
-
-class OptimizeSpec(SpecModel):
-    optimize: Literal["peak-input-torque"] = Field(
-        description="choose alpha in its admissible range to minimise this criterion"
-    )
-
-
-OPTIMIZE_CRITERIA = ("peak-input-torque",)
-
-
-@dataclass(frozen=True)
-class AlphaValue:
-    """An angle, or `{optimize: <criterion>}`: one validator, so that a wrong value gets
-    one message in the spec's words (not one per member of a union)."""
-
-    def validate(self, value: object) -> float | OptimizeSpec:
-        expected = "expected an angle (e.g. 164 deg) or {optimize: peak-input-torque}"
-        if isinstance(value, dict):
-            if set(value) != {"optimize"}:
-                keys = ", ".join(map(str, value)) or "none"
-                raise spec_error(f"{expected}, got a mapping with keys: {keys}")
-            crit = value["optimize"]
-            if crit not in OPTIMIZE_CRITERIA:
-                raise spec_error(
-                    f"optimize: must be one of: {', '.join(OPTIMIZE_CRITERIA)}, got {show(crit)}",
-                    "optimize",
-                )
-            return OptimizeSpec(optimize=crit)
-        try:
-            return parse_quantity(value, "angle")
-        except QuantityError:
-            raise spec_error(f"{expected}, got {show(value)}") from None
-
-    def __get_pydantic_core_schema__(
-        self, source: Any, handler: GetCoreSchemaHandler
-    ) -> core_schema.CoreSchema:
-        return core_schema.no_info_plain_validator_function(self.validate)
-
-    def __get_pydantic_json_schema__(
-        self, schema: core_schema.CoreSchema, handler: GetJsonSchemaHandler
-    ) -> JsonSchemaValue:
-        angle = Quantity("angle").__get_pydantic_json_schema__(schema, handler)
-        optimize = {
-            "type": "object",
-            "properties": {"optimize": {"enum": list(OPTIMIZE_CRITERIA)}},
-            "required": ["optimize"],
-            "additionalProperties": False,
-        }
-        return {"anyOf": [angle, optimize]}
-
-
-class _GroupBase(SpecModel):
-    attach_to: Name = Field(description="the rocker of the four-bar the group is attached to")
-    alpha: Annotated[float | OptimizeSpec, AlphaValue()] = Field(
-        description="free angle from C->B to the group's joint on the rocker, "
-        "counter-clockwise (e.g. '164 deg'), or {optimize: peak-input-torque}"
-    )
-    singularity_margin: Annotated[float, Quantity("angle", ge=0)] = Field(
-        default=0.17453292519943295,
-        description="least transmission angle of the added group during the motion (default "
-        "10 deg): the angle at its middle joint, equal to the angle between the group's arm "
-        "on the rocker and its singular direction; it narrows the admissible alpha",
-    )
-    coupler_pendulum: Literal["set", "require"] = Field(
-        default="set",
-        description="eq. (28): set the coupler's radius of gyration to sqrt(r2 (l2 - r2)), "
-        "or require it of the spec's coupler",
-    )
-
-
-class RRRGroupSpec(_GroupBase):
-    """The RRR group C-P2-P2'-P3: `coupler` joins P2 (on the rocker, at l3' = its `rocker`
-    length from C) to P2'; `rocker` joins P3 (on ground at e = coupler length from C along
-    O->C) to P2'. Assembled crossed (anti-parallelogram)."""
-
-    coupler: AddedLinkSpec = Field(description="link 4 of the paper: P2-P2'")
-    rocker: AddedLinkSpec = Field(description="link 5 of the paper: P3-P2'")
-
-
-class RRPGroupSpec(_GroupBase):
-    """The RRP group: `link` joins D (on the rocker, at l3' = its length from C) to the
-    slider at E, which runs on a straight guide through C (a Scott-Russell mechanism)."""
-
-    link: AddedLinkSpec = Field(description="link 4 of the paper: D-E")
-    slider: SliderSpec = Field(description="the slider 5 at E")
-    guide_angle: Annotated[float, Quantity("angle")] = Field(
-        default=0.0,
-        description="direction of the slider guide through C, from the base direction O->C "
-        "(default 0 deg: along it)",
-    )
-
-
-class AnyMotionDiscSpec(SpecModel):
-    """One counter-rotating disc on the ground, geared to the input joint, that cancels the
-    angular momentum c * crank speed the design keeps: give its `ratio` (the inertia is
-    solved, I = -c / ratio) or its `inertia` (the ratio is solved); neither: ratio -1."""
-
-    name: Name = Field(default="any_motion_disc", description="the disc's name")
-    at: Name | None = Field(
-        default=None,
-        description="the ground point on its axle (default: the input joint's ground point)",
-    )
-    ratio: Annotated[float | None, Quantity(None, nonzero=True)] = Field(
-        default=None, description="gear ratio to the input joint, nonzero (or give inertia)"
-    )
-    inertia: Annotated[float | None, Quantity("inertia", gt=0)] = Field(
-        default=None,
-        description=describe("axial inertia, > 0 (or give ratio)", "inertia"),
-    )
-    mass: PositiveMass = Field(
-        default=1.0, description=describe("mass of the disc, > 0 (default 1 kg)", "mass")
-    )
-
-    @model_validator(mode="after")
-    def _not_both(self) -> AnyMotionDiscSpec:
-        if self.ratio is not None and self.inertia is not None:
-            raise spec_error("give ratio or inertia, not both", "inertia")
-        return self
-
-
-class AnyMotionSpec(SpecModel):
-    """Make a design balanced at constant speed (H = c * crank speed) reactionless for any
-    motion (start-up, braking, servo laws): H = 0."""
-
-    disc: AnyMotionDiscSpec = Field(description="the counter-rotating disc geared to the crank")
-
-
-class _AssurBalance(SpecModel):
-    any_motion: Annotated[AnyMotionSpec | None, NotNull()] = Field(
-        default=None,
-        description="also cancel the angular momentum c * crank speed (absent: the design is "
-        "moment-balanced at constant speed only)",
-    )
-    counterweights: Annotated[dict[Name, CounterweightSpec], Field(min_length=1)] = Field(
-        description="one counterweight per named moving body (added links included)"
-    )
-    references: ReferencesSpec = Field(
-        default_factory=ReferencesSpec, description="published values to compare with"
-    )
-    sweep_points: Annotated[int, Field(ge=3, le=10001)] = Field(
-        default=181, description="alpha values of the study that picks or checks alpha"
-    )
-
-
-class AssurRRRBalance(_AssurBalance):
-    strategy: Literal["assur-rrr"] = Field(
-        description="complete shaking force and moment balancing by an added RRR Assur group"
-    )
-    group: RRRGroupSpec = Field(description="the added RRR group")
-
-
-class AssurRRPBalance(_AssurBalance):
-    strategy: Literal["assur-rrp"] = Field(
-        description="complete shaking force and moment balancing by an added RRP Assur group"
-    )
-    group: RRPGroupSpec = Field(description="the added RRP group")
-
-
-class DiscDriveSpec(SpecModel):
-    """What turns a disc relative to its carrier: `ratio` times the relative angle of a
-    joint (its second body minus its first) or of another disc to its carrier."""
-
-    model_config = ConfigDict(json_schema_extra=_one_of_schema("joint", "disc"))
-
-    joint: Name | None = Field(default=None, description="the driving joint (or give disc)")
-    disc: Name | None = Field(default=None, description="the driving disc (or give joint)")
-    ratio: Annotated[float, Quantity(None, nonzero=True)] = Field(
-        description="gear ratio, nonzero: -1 counter-rotates at the drive's rate"
-    )
-
-    @model_validator(mode="after")
-    def _one_given(self) -> DiscDriveSpec:
-        _exactly_one(self, "joint", "disc")
-        return self
-
-
-class DiscSpec(SpecModel):
-    """A counter-rotating disc on `carrier` (ground or a moving body), its axle at the
-    carrier's point `at`; the compiler solves its axial inertia."""
-
-    carrier: Name = Field(description="the body that carries the disc's axle")
-    at: Name = Field(description="the carrier's point on the disc's axle")
-    drive: DiscDriveSpec = Field(description="the joint or disc that drives it, and the ratio")
-    mass: OptPositiveMass = Field(
-        default=None,
-        description=describe(
-            "mass of the disc, > 0 (default: balance.disc_mass); on a moving carrier it "
-            "enters the force balance",
-            "mass",
-        ),
-    )
-
-
-class CounterRotationBalance(SpecModel):
-    strategy: Literal["counter-rotations"] = Field(
-        description="complete shaking force and moment balancing the conventional way: "
-        "counterweights, then counter-rotating discs geared to the links"
-    )
-    counterweights: Annotated[dict[Name, CounterweightSpec], Field(min_length=1)] = Field(
-        description="one counterweight per named moving body"
-    )
-    discs: dict[Name, DiscSpec] = Field(
-        default_factory=dict,
-        description="the discs, by name (none: the compiler's default arrangement)",
-    )
-    disc_mass: PositiveMass = Field(
-        default=1.0,
-        description=describe("mass of each disc that gives none, > 0 (default 1 kg)", "mass"),
-    )
-    compare: dict[
-        Name, Annotated[AssurRRRBalance | AssurRRPBalance, Field(discriminator="strategy")]
-    ] = Field(
-        default_factory=dict,
-        description="other complete solutions of the same mechanism to compile and compare "
-        "with (assur-rrr, assur-rrp balance sections), by label",
-    )
-    references: ReferencesSpec = Field(
-        default_factory=ReferencesSpec, description="published values to compare with"
-    )
-
-
-BalanceSpec = Annotated[
-    CounterweightBalance
-    | AssurRRRBalance
-    | AssurRRPBalance
-    | GivenBalance
-    | CounterRotationBalance
-    | DecoupledBalance,
-    Field(discriminator="strategy"),
-]
 
 
 # ---- verify ------------------------------------------------------------------------------
