@@ -33,9 +33,9 @@ from compiler.ir.mechanism import GROUND, CounterRotation, Mechanism
 from compiler.ir.texnames import latex_symbol
 from compiler.kinematics import drive, inertial, input_torque, solve
 from compiler.passes.base import PassOrderError, State
-from compiler.passes.counterweights import _floats
 from compiler.symbolic.planar import Symbols
 from compiler.symbolic.planar_momentum import angular_momentum
+from compiler.symbolic.subs import floats as _floats
 
 REST_REL = 1e-9  # |H - c omega| allowed, relative to |c omega|
 LAW_SAMPLES = 720

@@ -37,7 +37,8 @@ from compiler.ir.derivation import Derivation, DesignValue, Equation, Step, Symb
 from compiler.ir.mechanism import GROUND, Body, CounterRotation, Mechanism
 from compiler.ir.texnames import latex_symbol
 from compiler.passes.base import PassOrderError, State
-from compiler.passes.counterweights import _floats, _solve_linear, _Underdetermined, synthesize
+from compiler.passes.counterweights import synthesize
+from compiler.passes.force_system import _floats, _solve_linear, _Underdetermined
 from compiler.symbolic.planar import Symbols
 from compiler.symbolic.planar_momentum import (
     angular_momentum,

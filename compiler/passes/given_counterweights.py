@@ -15,7 +15,7 @@ from compiler.ir.derivation import Derivation, DesignValue, Equation, Step
 from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.ir.texnames import latex_symbol
 from compiler.passes.base import PassOrderError, State
-from compiler.passes.counterweights import _coefficient_equations, _mass_symbols
+from compiler.passes.force_system import _coefficient_equations, _mass_symbols
 from compiler.symbolic.planar import Symbols as _Symbols
 from compiler.symbolic.planar import build_model as _model
 from compiler.symbolic.subs import floats as _floats

@@ -21,7 +21,7 @@ from compiler.ir.study import AlphaStudy
 from compiler.kinematics import AssemblyFailure, drive, input_torque, solve
 from compiler.passes.assur_geometry import FourBar, GroupNames, as_complex, four_bar, insert_group
 from compiler.passes.counterweight_mass import solve_masses, solve_order
-from compiler.passes.counterweights import moment_scale, solve_force
+from compiler.passes.force_system import moment_scale, solve_force
 from compiler.symbolic.group_moment import moment_model
 from compiler.symbolic.subs import floats as _floats
 
