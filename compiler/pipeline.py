@@ -12,6 +12,7 @@ from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.multibody import MultibodySystem
+from compiler.ir.simulation import SimulationChoices
 from compiler.ir.stages import Stage, ordered
 from compiler.passes.arm_state import ArmState
 from compiler.passes.assembly import AssemblyPass
@@ -28,6 +29,7 @@ class CompileResult:
     original: Mechanism  # decomposed (dyads set), no counterweights
     balanced: Mechanism  # the same plus the balancing elements
     derivation: Derivation
+    simulation: SimulationChoices  # the simulation pass's choices (compiler/passes/simulation)
     intermediate: tuple[Stage, ...] = ()  # stages the strategy's passes added in between
 
     @property
@@ -100,6 +102,15 @@ def run(spec: LoadedSpec, dump_after: Callable[[str, State], None] | None = None
     return state
 
 
+def simulate(spec: LoadedSpec, state: State) -> State:
+    """The simulation pass on a synthesised design (not run for the alternatives a
+    comparison synthesises: they are not simulated)."""
+    from compiler.passes.simulation import SimulationPass
+
+    sim = SimulationPass(spec.verify.tolerances.dynamic_time_step, spec.verify.cycles)
+    return sim.apply(state)
+
+
 @overload
 def compile_spec(spec: LoadedSpec) -> CompileResult: ...
 @overload
@@ -113,12 +124,15 @@ def compile_spec(spec: LoadedSpec | LoadedArmSpec) -> AnyResult:
 
     if isinstance(spec, LoadedArmSpec):
         return compile_arm(spec)
-    state = run(spec)
+    state = simulate(spec, run(spec))
     assert state.original is not None and state.derivation is not None
+    assert state.simulation is not None
     derivation = replace(
         state.derivation, claims=strategy(spec.balance.strategy).claims_of(spec.balance)
     )
-    result = CompileResult(spec, state.original, state.mechanism, derivation, state.stages)
+    result = CompileResult(
+        spec, state.original, state.mechanism, derivation, state.simulation, state.stages
+    )
     ordered(result.original, result.intermediate, result.balanced)  # IRError: a pass bug
     return result
 

@@ -192,7 +192,7 @@ def test_spatial_eq31_ratio_eq37_k_eq39(spatial: ArmState, seed: int) -> None:
     assert close(ev(dec.ratios["disc5"], vals), -(Jz3 + Jz4) / Jz5)  # (37)
     k = [ev(x, vals) for x in dec.k]
     D22 = Jz2 + Jz3 + m3 * l2**2 + l2**2 * m3**2 / m2  # (31) prints m_2 l_2^2: misprint
-    assert close(k[1], D22 + Jz4 + Jz5)  # (39) with l2 (ERRATA-type misprint: l1)
+    assert close(k[1], D22 + Jz4 + Jz5)  # (39) with l2 (docs/papers.md finding 2: printed l1)
     # (39) as printed: k2 = Jz2 + Jz3 + Jz4 + Jz5 + m3 l2^2 + l1^2 m3^2 / m2 (l1 for l2):
     # not what the derivation gives
     printed = Jz2 + Jz3 + Jz4 + Jz5 + m3 * l2**2 + 0.3**2 * m3**2 / m2

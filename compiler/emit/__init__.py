@@ -23,7 +23,10 @@ def artifacts(result: AnyResult) -> dict[str, str]:
     from compiler.emit.plant import render_plant
     from compiler.emit.sdf import render_sdf
 
-    out = {s.file: render_sdf(s.mechanism, s.name) for s in result.stages}
+    out = {
+        s.file: render_sdf(s.mechanism, s.name, result.simulation.model(s.name).efforts())
+        for s in result.stages
+    }
     return out | {
         "plant.py": render_plant(result),
         "derivation.tex": render_derivation(result),

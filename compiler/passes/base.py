@@ -14,6 +14,7 @@ from typing import Protocol
 from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
+from compiler.ir.simulation import SimulationChoices
 from compiler.ir.stages import Stage
 from compiler.ir.study import AlphaStudy
 
@@ -33,6 +34,7 @@ class State:
     # design stages a strategy's passes add between the original and the final design
     # (compiler/ir/stages.py), in order; the pipeline adds the first and the last
     stages: tuple[Stage, ...] = ()
+    simulation: SimulationChoices | None = None  # the simulation pass's choices
 
 
 class Pass(Protocol):

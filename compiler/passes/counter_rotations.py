@@ -32,13 +32,14 @@ from dataclasses import dataclass, replace
 import sympy as sp
 
 from compiler.errors import DesignError
-from compiler.ir.config import DiscRequest
+from compiler.ir.config import CounterRotationConfig, CounterweightRequest, DiscRequest
 from compiler.ir.derivation import Derivation, DesignValue, Equation, Step, SymbolInfo
 from compiler.ir.mechanism import GROUND, Body, CounterRotation, Mechanism
 from compiler.ir.stages import COUNTERWEIGHTS, Stage
 from compiler.ir.texnames import latex_symbol
 from compiler.passes.base import PassOrderError, State
-from compiler.passes.counterweights import _floats, _solve_linear, _Underdetermined, synthesize
+from compiler.passes.counterweights import synthesize
+from compiler.passes.force_system import _floats, _solve_linear, _Underdetermined
 from compiler.symbolic.planar import Symbols
 from compiler.symbolic.planar_momentum import (
     angular_momentum,
@@ -386,6 +387,11 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
 
 @dataclass(frozen=True)
 class CounterRotationBalancing:
+    """Counterweights for the shaking force, then discs (`settings.discs`, or the default
+    arrangement with discs of `settings.disc_mass`) for the shaking moment."""
+
+    settings: CounterRotationConfig
+    counterweights: tuple[CounterweightRequest, ...]
     name: str = "counter-rotations"
 
     def apply(self, state: State) -> State:
@@ -393,11 +399,9 @@ class CounterRotationBalancing:
             raise PassOrderError("counter-rotations need the topology and assembly passes")
         if state.derivation is not None:
             raise PassOrderError("the mechanism is already balanced")
-        cfg = state.spec.balance.counter_rotation
-        if cfg is None:
-            raise PassOrderError("counter-rotations without their settings")
+        cfg = self.settings
         mech = state.mechanism
-        requests = state.spec.balance.counterweights
+        requests = self.counterweights
         if cfg.discs:
             discs = tuple(_placed(mech, r) for r in cfg.discs)
         else:  # placed from the coefficients of the force-balanced mechanism

@@ -8,7 +8,7 @@ from typing import Annotated, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from compiler.errors import SpecError, diagnostic
-from compiler.spec.model import (
+from compiler.spec.model_base import (
     Angle,
     NonNegativeInertia,
     NonZeroSpeed,

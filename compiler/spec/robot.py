@@ -17,7 +17,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from compiler.errors import DesignError, SourceMap, SpecError, diagnostic
-from compiler.spec.model import (
+from compiler.spec.model_base import (
     Angle,
     Length,
     NonNegativeInertia,

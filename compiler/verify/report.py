@@ -60,7 +60,10 @@ def render_artifacts(result: CompiledDesign) -> dict[str, str]:
     from compiler.emit.plant import render_plant
     from compiler.emit.sdf import render_sdf
 
-    out = {s.file: render_sdf(s.mechanism, s.name) for s in result.stages}
+    out = {
+        s.file: render_sdf(s.mechanism, s.name, result.simulation.model(s.name).efforts())
+        for s in result.stages
+    }
     return out | {
         "plant.py": render_plant(result),
         "design.json": render_design(result),  # type: ignore[arg-type]
