@@ -57,7 +57,7 @@ from compiler.spec.model import (
 )
 from compiler.spec.units import show
 
-__all__ = ["load_spec", "load_text", "field_path"]
+__all__ = ["load_spec", "load_text", "load_data", "parse_document", "field_path"]
 
 _IDENT_RE: Final = re.compile(IDENTIFIER_PATTERN)
 _MAX_DEPTH: Final = 64
@@ -663,6 +663,27 @@ def load_text(text: str, path: str) -> LoadedSpec:
     if problems:
         raise SpecError(_sorted(problems))
     return _lower(spec, data, path, walker.smap)
+
+
+def parse_document(text: str, path: str) -> tuple[Any, dict[str, tuple[int, int]]]:
+    """Stage 1 alone: YAML text -> plain data and its source map (`SpecError` on bad YAML).
+    Used by the study files (compiler/studies/), which share the spec's YAML rules."""
+    data, walker = _parse(text, path)
+    if walker.diags:
+        raise SpecError(_sorted(walker.diags))
+    return data, walker.smap
+
+
+def load_data(data: Any, path: str, smap: dict[str, tuple[int, int]]) -> LoadedSpec:
+    """Stages 2-4 on plain data (a parsed spec with some values replaced by a study):
+    the same checks and diagnostics as `load_text`, located with `smap`."""
+    spec, diags = _validate(data, path, smap, [])
+    if diags or spec is None:
+        raise SpecError(_sorted(diags) or [Diagnostic(path, 1, 1, "", "invalid spec")])
+    problems = _check(spec, path, smap)
+    if problems:
+        raise SpecError(_sorted(problems))
+    return _lower(spec, data, path, smap)
 
 
 def load_spec(path: str) -> LoadedSpec:
