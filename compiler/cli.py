@@ -356,6 +356,81 @@ def sweep(
         typer.echo(f"wrote {p}")
 
 
+WorkersOpt = Annotated[
+    int | None,
+    typer.Option(
+        "--workers", min=1, help="Run on a local Dask cluster of N worker processes."
+    ),
+]
+SchedulerOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--scheduler",
+        help="Address of an existing Dask scheduler (default: $DASK_SCHEDULER_ADDRESS).",
+    ),
+]
+
+
+def _scheduler(scheduler: str | None, workers: int | None) -> str | None:
+    import os
+
+    if scheduler is None and workers is None:
+        scheduler = os.environ.get("DASK_SCHEDULER_ADDRESS") or None
+    if scheduler is not None and workers is not None:
+        typer.echo("error: give --workers or --scheduler, not both", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    return scheduler
+
+
+@app.command()
+def study(
+    spec: SpecArg,
+    study_file: Annotated[Path, typer.Argument(help="Study file (YAML, specs/studies/).")],
+    out: Annotated[
+        Path | None,
+        typer.Option("-o", "--out", help="Output directory (default build/study/<name>/)."),
+    ] = None,
+    workers: WorkersOpt = None,
+    scheduler: SchedulerOpt = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+) -> None:
+    """Run a design-space study: every point of the study file compiled and checked
+    exactly; one table (CSV, units in table.columns.json) and plots. A killed study is
+    resumed by running the same command again."""
+    import json
+
+    from compiler.output import check_replaceable
+    from compiler.spec.loader import parse_document
+    from compiler.studies.model import load_study
+    from compiler.studies.runner import run_study, summary
+
+    addr = _scheduler(scheduler, workers)
+    spec_text = _guard(lambda: spec.read_text(encoding="utf-8"))
+    _guard(lambda: __import__("compiler.spec.loader").spec.loader.load_spec(str(spec)))
+    data, _ = _guard(lambda: parse_document(spec_text, str(spec)))
+    st = _guard(lambda: load_study(str(study_file), data))
+    out_dir = out or Path("build") / "study" / st.name
+    _guard(lambda: check_replaceable(out_dir, results=True))
+    bar_ctx = None
+    if sys.stderr.isatty() and not as_json:
+        bar_ctx = typer.progressbar(length=st.points, label=f"study {st.name}", file=sys.stderr)
+    if bar_ctx is not None:
+        with bar_ctx as bar:
+            run = _guard(lambda: run_study(st, spec_text, str(spec), out_dir, workers, addr, bar.update))
+    else:
+        run = _guard(lambda: run_study(st, spec_text, str(spec), out_dir, workers, addr))
+    if as_json:
+        typer.echo(json.dumps(summary(run), indent=2))
+        return
+    typer.echo(
+        f"{run.points} points ({run.feasible} feasible, {run.balanced} balanced) in "
+        f"{run.batches} batches, {run.resumed_batches} resumed from disk; "
+        f"{run.seconds:.2f} s, {run.rate:.1f} points/s ({run.where})"
+    )
+    for p in (run.table, *run.figures):
+        typer.echo(f"wrote {_p(p)}")
+
+
 def main() -> None:
     """The console entry point: `app`, with a last line of defence. A compiler error is
     reported (and exits) inside the commands; anything else reaching here is a bug."""

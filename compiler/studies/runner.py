@@ -1,0 +1,171 @@
+"""`balance study`: the points of a study in batches, streamed to disk, resumable.
+
+Layout of the output directory (claimed with compiler.output, manifest-listed):
+
+    study.json           what is being run: the spec's and the study file's SHA-256, the
+                         number of points and the batch size (a resumed run must match it)
+    parts/batch-N.csv    the rows of batch N, each written whole (temporary file + rename)
+                         as soon as its task finishes
+    table.csv            every row in point order, when all batches are done
+    table.columns.json   units and meaning of every column
+    *.png                the plots (compiler/studies/plots.py)
+
+A study killed at any point is resumed by the same command: the batches already on disk
+(whole, of the same study) are kept and only the others run, so the final table is the
+uninterrupted run's, byte for byte. A different spec or study file in the same directory
+starts over.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from compiler.output import claim_directory, finish_claim, write_report_file
+from compiler.studies import backend
+from compiler.studies.evaluate import PointResult, evaluate_batch
+from compiler.studies.model import Study
+from compiler.studies.sampling import design_matrix
+from compiler.studies.table import COLUMNS, TABLE, column_metadata, header_text, parse_part, rows_text
+
+WRITER = "balance study"
+PARTS = "parts"
+RUN = "study.json"
+
+
+@dataclass(frozen=True)
+class StudyRun:
+    points: int
+    batches: int
+    resumed_batches: int
+    feasible: int
+    balanced: int
+    seconds: float
+    where: str
+    table: Path
+    figures: tuple[Path, ...]
+
+    @property
+    def rate(self) -> float:
+        done = self.points * (self.batches - self.resumed_batches) / max(self.batches, 1)
+        return done / self.seconds if self.seconds > 0 else float("inf")
+
+
+def _sha(text: str) -> str:
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def identity(study: Study, spec_text: str) -> str:
+    doc = {
+        "tool": "balance-compiler",
+        "spec_sha256": _sha(spec_text),
+        "study_sha256": _sha(study.text),
+        "points": study.points,
+        "batch_size": study.batch_size,
+    }
+    return json.dumps(doc, indent=2) + "\n"
+
+
+def batches(study: Study) -> list[tuple[int, list[int]]]:
+    b = study.batch_size
+    return [(k, list(range(s, min(s + b, study.points)))) for k, s in enumerate(range(0, study.points, b))]
+
+
+def _part(out: Path, k: int) -> Path:
+    return out / PARTS / f"batch-{k:06d}.csv"
+
+
+def _done(study: Study, out: Path, batch: list[tuple[int, list[int]]]) -> set[int]:
+    """Batches whose part is on disk, whole, with exactly its points."""
+    done = set()
+    for k, idx in batch:
+        p = _part(out, k)
+        try:
+            rows = parse_part(study, p.read_text(encoding="utf-8"))
+        except (OSError, ValueError, UnicodeDecodeError):
+            continue
+        if [r[0] for r in rows] == [str(i) for i in idx]:
+            done.add(k)
+    return done
+
+
+def run_study(
+    study: Study,
+    spec_text: str,
+    spec_path: str,
+    out: Path,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> StudyRun:
+    """Run (or resume) `study` on the spec into `out` (checked replaceable by the caller)."""
+    ident = identity(study, spec_text)
+    claim_directory(out, WRITER)
+    try:
+        run_file = out / RUN
+        same = run_file.is_file() and run_file.read_text(encoding="utf-8") == ident
+        if not same and (out / PARTS).exists():
+            shutil.rmtree(out / PARTS)
+        (out / PARTS).mkdir(exist_ok=True)
+        if not same:
+            write_report_file(run_file, ident)
+        finish_claim(out, WRITER)
+        batch = batches(study)
+        done = _done(study, out, batch) if same else set()
+        X = design_matrix(study)
+        names = tuple(p.name for p in study.parameters)
+        paths = tuple(p.path for p in study.parameters)
+        tasks = [
+            (spec_text, spec_path, names, paths, idx, [tuple(map(float, X[i])) for i in idx])
+            for k, idx in batch
+            if k not in done
+        ]
+        if progress is not None and done:
+            progress(sum(len(idx) for k, idx in batch if k in done))
+
+        def on_done(results: list[PointResult]) -> None:
+            k = results[0].index // study.batch_size
+            write_report_file(_part(out, k), rows_text(study, results))
+            if progress is not None:
+                progress(len(results))
+
+        t0 = time.perf_counter()
+        where = backend.run(evaluate_batch, tasks, on_done, workers, scheduler)
+        seconds = time.perf_counter() - t0
+        parts = [_part(out, k).read_text(encoding="utf-8") for k, _ in batch]
+        table = header_text(study) + "".join(parts)
+        write_report_file(out / TABLE, table)
+        write_report_file(out / COLUMNS, column_metadata(study))
+        from compiler.studies.plots import plot_study
+
+        figures = tuple(plot_study(study, table, out))
+        rows = [r for p in parts for r in parse_part(study, p)]
+        feasible = sum(r[len(study.parameters) + 1] == "1" for r in rows)
+        balanced = sum(r[len(study.parameters) + 2] == "1" for r in rows)
+    finally:
+        finish_claim(out, WRITER)
+    return StudyRun(
+        study.points, len(batch), len(done), feasible, balanced, seconds, where,
+        out / TABLE, figures,
+    )  # fmt: skip
+
+
+def summary(run: StudyRun) -> dict[str, Any]:
+    return {
+        "points": run.points,
+        "feasible": run.feasible,
+        "balanced": run.balanced,
+        "batches": run.batches,
+        "resumed_batches": run.resumed_batches,
+        "seconds": run.seconds,
+        "points_per_second": run.rate,
+        "ran": run.where,
+        "table": str(run.table),
+        "figures": [str(f) for f in run.figures],
+    }
