@@ -431,6 +431,76 @@ def study(
         typer.echo(f"wrote {_p(p)}")
 
 
+@app.command()
+def tolerance(
+    spec: SpecArg,
+    out: Annotated[
+        Path | None,
+        typer.Option("-o", "--out", help="Output directory (default build/tolerance/<name>/)."),
+    ] = None,
+    study_file: Annotated[
+        Path | None,
+        typer.Option("--study", help="Take the tolerances from this study file's tolerance:."),
+    ] = None,
+    samples: Annotated[
+        int | None, typer.Option(min=10, help="Monte Carlo samples (default 10000).")
+    ] = None,
+    seed: Annotated[int | None, typer.Option(min=0, help="Seed (default 0).")] = None,
+    workers: WorkersOpt = None,
+    scheduler: SchedulerOpt = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
+) -> None:
+    """Monte Carlo over manufacturing tolerances of the built design (lengths +-0.05 mm,
+    masses +-1 %, counterweight positions +-0.1 mm unless a study file says otherwise):
+    the residual shaking force and moment relative to the original's peaks, the largest
+    contributors, and the first-order estimate with its stated error, checked."""
+    import json
+    from dataclasses import replace
+
+    from compiler.output import check_replaceable
+    from compiler.pipeline import compile_spec
+    from compiler.spec.loader import load_spec, parse_document
+    from compiler.studies.model import default_tolerance, load_study
+    from compiler.studies.tolerance_run import run_tolerance
+
+    addr = _scheduler(scheduler, workers)
+    loaded = _guard(lambda: load_spec(str(spec)))
+    tol = default_tolerance()
+    if study_file is not None:
+        text = _guard(lambda: spec.read_text(encoding="utf-8"))
+        data, _ = _guard(lambda: parse_document(text, str(spec)))
+        tol = _guard(lambda: load_study(str(study_file), data)).tolerance
+    if samples is not None:
+        tol = replace(tol, samples=samples)
+    if seed is not None:
+        tol = replace(tol, seed=seed)
+    out_dir = out or Path("build") / "tolerance" / loaded.name
+    _guard(lambda: check_replaceable(out_dir, results=True))
+    result = _guard(lambda: compile_spec(loaded))
+    doc = _guard(lambda: run_tolerance(result, tol, out_dir, workers, addr))
+    if as_json:
+        typer.echo(json.dumps(doc, indent=2))
+    else:
+        typer.echo(
+            f"{doc['samples']} samples, {doc['parameters']} parameters, "
+            f"{doc['seconds']:.2f} s ({doc['ran']})"
+        )
+        for q in ("force", "moment"):
+            d, x = doc[q]["residual_ratio"], doc[q]["cross_check"]
+            typer.echo(
+                f"residual shaking {q} / original peak: median {d['median']:.3g}, "
+                f"95% {d['p95']:.3g}, 99% {d['p99']:.3g}; largest contributor "
+                f"{doc[q]['largest_contributor']['item']} "
+                f"({doc[q]['largest_contributor']['variance_share']:.0%} of the variance); "
+                f"first order within {x['largest_percentile_difference_ratio']:.2g} "
+                f"(stated error {x['stated_error_ratio']:.2g}: "
+                f"{'holds' if x['holds'] else 'DOES NOT HOLD'})"
+            )
+        typer.echo(f"wrote {_p(out_dir)}/ (tolerance.json, samples.csv, tolerance.png)")
+    if not all(doc[q]["cross_check"]["holds"] for q in ("force", "moment")):
+        raise typer.Exit(EXIT_FAILED)
+
+
 def main() -> None:
     """The console entry point: `app`, with a last line of defence. A compiler error is
     reported (and exits) inside the commands; anything else reaching here is a bug."""

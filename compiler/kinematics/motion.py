@@ -69,7 +69,13 @@ class AssemblyFailure(Exception):
 
 
 def vec(p: tuple[float, float]) -> complex:
-    return complex(p[0], p[1])
+    """A body point as a complex number. A batch of geometries (the tolerance Monte Carlo,
+    compiler/studies/batched.py, stores coordinates as arrays of shape (S, 1)) gives an
+    array, which the group solves broadcast against the samples: shape (S, n)."""
+    x, y = p
+    if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
+        return np.asarray(x) + 1j * np.asarray(y)  # type: ignore[return-value]
+    return complex(x, y)
 
 
 def solve2(a: C, b: C, r: C) -> tuple[R, R]:
