@@ -195,8 +195,13 @@ def study_from(
         if isinstance(target, str):
             diags.append(diagnostic(path, smap, f"{where}.path", target))
             continue
-        dim = _dimension(p.range[0]) or _dimension(p.range[1]) or _dimension(target[1])
-        dim = dim or ("length" if target[0] == "point" else "number")
+        # the spec's own value says what the field is; a plain number there (SI) leaves it
+        # to the range's units
+        if target[0] == "point":
+            dim = "length"
+        else:
+            dim = _dimension(target[1]) or _dimension(p.range[0]) or _dimension(p.range[1])
+            dim = dim or "number"
         try:
             low, high = (_quantity(v, dim) for v in p.range)
         except (QuantityError, ValueError) as e:
