@@ -358,9 +358,7 @@ def sweep(
 
 WorkersOpt = Annotated[
     int | None,
-    typer.Option(
-        "--workers", min=1, help="Run on a local Dask cluster of N worker processes."
-    ),
+    typer.Option("--workers", min=1, help="Run on a local Dask cluster of N worker processes."),
 ]
 SchedulerOpt = Annotated[
     str | None,
@@ -416,7 +414,9 @@ def study(
         bar_ctx = typer.progressbar(length=st.points, label=f"study {st.name}", file=sys.stderr)
     if bar_ctx is not None:
         with bar_ctx as bar:
-            run = _guard(lambda: run_study(st, spec_text, str(spec), out_dir, workers, addr, bar.update))
+            run = _guard(
+                lambda: run_study(st, spec_text, str(spec), out_dir, workers, addr, bar.update)
+            )
     else:
         run = _guard(lambda: run_study(st, spec_text, str(spec), out_dir, workers, addr))
     if as_json:

@@ -398,7 +398,8 @@ def test_compile_imports_neither_pydrake_nor_matplotlib(tmp_path: Path) -> None:
         f"app(['compile', {str(FOURBAR)!r}, '-o', {str(out)!r}], standalone_mode=False)\n"
         f"assert open({str(out / 'design.json')!r}).read(), 'compile wrote nothing'\n"
         "heavy = sorted(m for m in sys.modules\n"
-        "               if m.split('.')[0] in ('pydrake', 'matplotlib'))\n"
+        "               if m.split('.')[0] in ('pydrake', 'matplotlib', 'dask', 'distributed',\n"
+        "                                      'scipy'))\n"
         "assert not heavy, heavy\n"
     )
     proc = subprocess.run(

@@ -100,8 +100,11 @@ def test_bad_study_file_exits_2_and_writes_nothing(tmp_path: Path) -> None:
     out = tmp_path / "out"
     proc = subprocess.run(
         [sys.executable, "-m", "compiler.cli", "study", str(FOURBAR), str(f), "-o", str(out)],
-        env=_env(), capture_output=True, text=True, timeout=120,
-    )  # fmt: skip
+        env=_env(),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 2, proc.stderr
     assert "s.yaml:3:" in proc.stderr and "parameters.a.path" in proc.stderr
     assert not out.exists()
@@ -111,19 +114,23 @@ def test_samplers_are_seeded_and_inside_the_box() -> None:
     _, data = _spec(RRR)
     for method in ("random", "latin-hypercube", "sobol"):
         doc = {
-            "study_version": 1, "name": "s", "sampling": {"method": method, "points": 16, "seed": 5},
-            "parameters": {"a": {"path": "balance.group.alpha", "range": ["150 deg", "170 deg"]},
-                           "l": {"path": "mechanism.bodies.coupler.points.B",
-                                 "range": ["260 mm", "280 mm"]}},
-        }  # fmt: skip
+            "study_version": 1,
+            "name": "s",
+            "sampling": {"method": method, "points": 16, "seed": 5},
+            "parameters": {
+                "a": {"path": "balance.group.alpha", "range": ["150 deg", "170 deg"]},
+                "l": {"path": "mechanism.bodies.coupler.points.B", "range": ["260 mm", "280 mm"]},
+            },
+        }
         st = study_from(doc, {}, "s.yaml", method, data)
         x = design_matrix(st)
         assert x.shape == (16, 2)
         assert np.array_equal(x, design_matrix(st))  # seeded
         assert (x[:, 1] >= 0.26).all() and (x[:, 1] <= 0.28).all()
         assert len(np.unique(x[:, 0])) == 16
-    other = study_from({**doc, "sampling": {"method": "sobol", "points": 16, "seed": 6}}, {}, "s",
-                       "", data)  # fmt: skip
+    other = study_from(
+        {**doc, "sampling": {"method": "sobol", "points": 16, "seed": 6}}, {}, "s", "", data
+    )
     assert not np.array_equal(design_matrix(other), x)
 
 
@@ -162,8 +169,10 @@ def test_a_killed_study_resumes_to_the_uninterrupted_table(tmp_path: Path) -> No
     out = tmp_path / "killed"
     proc = subprocess.Popen(
         [sys.executable, "-m", "compiler.cli", "study", str(RRR), str(RESUME), "-o", str(out)],
-        env=_env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-    )  # fmt: skip
+        env=_env(),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
         if len(list((out / "parts").glob("batch-*.csv"))) >= 2:
@@ -188,10 +197,12 @@ def test_study_points_agree_with_drakes_check_from_the_files(tmp_path: Path) -> 
     from compiler.verify.report import verify_directory
 
     text, data = _spec(FOURBAR)
-    for k, values in enumerate(({"mechanism.bodies.coupler.points.B": 0.262,
-                                 "mechanism.bodies.crank.mass": 1.7},
-                                {"mechanism.bodies.coupler.points.B": 0.291,
-                                 "mechanism.bodies.crank.mass": 0.6})):  # fmt: skip
+    for k, values in enumerate(
+        (
+            {"mechanism.bodies.coupler.points.B": 0.262, "mechanism.bodies.crank.mass": 1.7},
+            {"mechanism.bodies.coupler.points.B": 0.291, "mechanism.bodies.crank.mass": 0.6},
+        )
+    ):
         figs, feasible, balanced, _ = evaluate_point(data, str(FOURBAR), {}, values)
         assert feasible and balanced
         result = compile_spec(load_data(apply(data, values), str(FOURBAR), {}))
@@ -200,8 +211,10 @@ def test_study_points_agree_with_drakes_check_from_the_files(tmp_path: Path) -> 
         write_atomically(d / "model", files, manifest_text("test", files))
         rep = verify_directory(d / "model", d / "report", compiled=result, dynamic=False)
         assert rep.passed
-        for model, key in (("balanced", "peak_input_torque"),
-                           ("original", "peak_input_torque_original")):  # fmt: skip
+        for model, key in (
+            ("balanced", "peak_input_torque"),
+            ("original", "peak_input_torque_original"),
+        ):
             assert math.isclose(rep.torque_peak(model), figs[key], rel_tol=1e-6)
         assert rep.force_ratio < 1e-9 and figs["force_ratio"] < 1e-9
 
@@ -221,14 +234,26 @@ def test_batched_copies_are_the_engine_on_each_copy() -> None:
         bodies = []
         for b in one.bodies:  # the same copy as a plain Mechanism of floats
             cws = tuple(
-                replace(c, mass=float(np.ravel(c.mass)[0]), inertia=float(np.ravel(c.inertia)[0]),
-                        position=(float(np.ravel(c.position[0])[0]),
-                                  float(np.ravel(c.position[1])[0])))
+                replace(
+                    c,
+                    mass=float(np.ravel(c.mass)[0]),
+                    inertia=float(np.ravel(c.inertia)[0]),
+                    position=(float(np.ravel(c.position[0])[0]), float(np.ravel(c.position[1])[0])),
+                )
                 for c in b.counterweights
-            )  # fmt: skip
-            pts = tuple((n, (float(np.ravel(p[0])[0]), float(np.ravel(p[1])[0]))) for n, p in b.points)
-            bodies.append(replace(b, points=pts, mass=float(np.ravel(b.mass)[0]),
-                                  inertia=float(np.ravel(b.inertia)[0]), counterweights=cws))  # fmt: skip
+            )
+            pts = tuple(
+                (n, (float(np.ravel(p[0])[0]), float(np.ravel(p[1])[0]))) for n, p in b.points
+            )
+            bodies.append(
+                replace(
+                    b,
+                    points=pts,
+                    mass=float(np.ravel(b.mass)[0]),
+                    inertia=float(np.ravel(b.inertia)[0]),
+                    counterweights=cws,
+                )
+            )
         plain = replace(mech, bodies=tuple(bodies))
         ref = inertial(plain, solve(plain, th))
         assert np.max(np.abs(f[s] - ref.force)) < 1e-9 * np.max(np.abs(ref.force))
@@ -244,10 +269,14 @@ def test_tolerance_first_order_agrees_within_its_stated_error(tmp_path: Path) ->
     doc = run_tolerance(result, tol, tmp_path / "t")
     half = run_tolerance(
         result,
-        replace(tol, lengths=tol.lengths / 2, masses=tol.masses / 2,
-                counterweight_positions=tol.counterweight_positions / 2),
+        replace(
+            tol,
+            lengths=tol.lengths / 2,
+            masses=tol.masses / 2,
+            counterweight_positions=tol.counterweight_positions / 2,
+        ),
         tmp_path / "h",
-    )  # fmt: skip
+    )
     for q in ("force", "moment"):
         x = doc[q]["cross_check"]
         assert x["holds"] and x["samples_within_stated_error"] == 1000
@@ -268,10 +297,23 @@ def test_tolerance_first_order_agrees_within_its_stated_error(tmp_path: Path) ->
 def test_tolerance_cli_prints_the_distribution_as_json(tmp_path: Path) -> None:
     out = tmp_path / "t"
     proc = subprocess.run(
-        [sys.executable, "-m", "compiler.cli", "tolerance", str(FOURBAR), "-o", str(out),
-         "--json", "--samples", "500"],
-        env=_env(), capture_output=True, text=True, timeout=120,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-m",
+            "compiler.cli",
+            "tolerance",
+            str(FOURBAR),
+            "-o",
+            str(out),
+            "--json",
+            "--samples",
+            "500",
+        ],
+        env=_env(),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr
     doc = json.loads(proc.stdout)
     assert doc["samples"] == 500

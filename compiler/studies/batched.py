@@ -75,7 +75,7 @@ def batch_mechanism(mech: Mechanism, its: list[Item], delta: Array) -> Mechanism
     col = {(i.kind, i.body, i.what, i.coord): delta[:, k : k + 1] for k, i in enumerate(its)}
     zero = np.zeros((S, 1))
 
-    def d(*key: Any) -> Array:
+    def d(*key: Any) -> Any:  # an (S, 1) array, typed loosely: it stands in for floats
         return col.get(key, zero)
 
     bodies = []
@@ -127,8 +127,10 @@ def shaking(mech: Mechanism, theta: Array) -> tuple[Array, Array]:
         # as point by point, fewer operations on (S, n) arrays).
         bm = motion[b.name]
         ms = [b.mass, *(cw.mass for cw in b.counterweights)]
-        ps = [complex(b.com[0], b.com[1])]
-        ps += [np.asarray(cw.position[0]) + 1j * np.asarray(cw.position[1]) for cw in b.counterweights]
+        ps: list[Any] = [complex(b.com[0], b.com[1])]
+        ps += [
+            np.asarray(cw.position[0]) + 1j * np.asarray(cw.position[1]) for cw in b.counterweights
+        ]
         M = sum(ms)
         S = sum(m * p for m, p in zip(ms, ps, strict=True))
         J = sum(m * np.abs(p) ** 2 for m, p in zip(ms, ps, strict=True))

@@ -70,7 +70,9 @@ def evaluate_point(spec_data: Any, spec_path: str, smap: dict[str, Any], values:
         spec = load_data(apply(spec_data, values), spec_path, smap)
         result = compile_spec(spec)
     except CompilerError as e:
-        reason = "; ".join(f"{d.field}: {d.message}" if d.field else d.message for d in e.diagnostics)
+        reason = "; ".join(
+            f"{d.field}: {d.message}" if d.field else d.message for d in e.diagnostics
+        )
         return {}, False, False, reason
     orig, bal = result.original, result.balanced
     per_turn = spec.verify.samples
@@ -109,9 +111,13 @@ def evaluate_point(spec_data: Any, spec_path: str, smap: dict[str, Any], values:
 
 
 def evaluate_batch(
-    spec_text: str, spec_path: str, names: tuple[str, ...], paths: tuple[str, ...],
-    indices: list[int], values: list[tuple[float, ...]],
-) -> list[PointResult]:  # fmt: skip
+    spec_text: str,
+    spec_path: str,
+    names: tuple[str, ...],
+    paths: tuple[str, ...],
+    indices: list[int],
+    values: list[tuple[float, ...]],
+) -> list[PointResult]:
     """The points `indices` (their values, one tuple per point, in `paths` order). Runs on a
     Dask worker: everything it needs is in its arguments (the spec's text, not a path)."""
     from compiler.spec.loader import parse_document

@@ -182,8 +182,8 @@ def study_from(
     try:
         model = StudyV1.model_validate(data)
     except ValidationError as e:
-        diags = [diagnostic(path, smap, *_message(err)) for err in e.errors()]
-        raise SpecError(sorted(diags, key=lambda d: (d.line, d.column))) from None
+        found = [diagnostic(path, smap, *_message(err)) for err in e.errors()]
+        raise SpecError(sorted(found, key=lambda d: (d.line, d.column))) from None
     diags: list[Diagnostic] = []
     params = []
     for name, p in model.parameters.items():
@@ -197,11 +197,10 @@ def study_from(
             continue
         # the spec's own value says what the field is; a plain number there (SI) leaves it
         # to the range's units
-        if target[0] == "point":
-            dim = "length"
-        else:
-            dim = _dimension(target[1]) or _dimension(p.range[0]) or _dimension(p.range[1])
-            dim = dim or "number"
+        dim = "length"
+        if target[0] != "point":
+            seen = _dimension(target[1]) or _dimension(p.range[0]) or _dimension(p.range[1])
+            dim = seen or "number"
         try:
             low, high = (_quantity(v, dim) for v in p.range)
         except (QuantityError, ValueError) as e:

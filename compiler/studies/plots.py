@@ -56,7 +56,9 @@ def plot_study(study: Study, table: str, out: Path) -> list[Path]:
         fig, ax = plt.subplots(figsize=(6.5, 4.5))
         ax.plot(x[good], y[good], ".", ms=4, color="0.6", label=f"balanced points ({good.sum()})")
         o = np.argsort(x[front])
-        ax.plot(x[front][o], y[front][o], "o-", ms=4, color="C3", label=f"Pareto front ({front.sum()})")
+        ax.plot(
+            x[front][o], y[front][o], "o-", ms=4, color="C3", label=f"Pareto front ({front.sum()})"
+        )
         ax.set_xlabel("added mass (kg)")
         ax.set_ylabel("peak input torque (N m)")
         ax.set_title(f"{study.name}: added mass vs peak input torque")

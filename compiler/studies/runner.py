@@ -32,7 +32,14 @@ from compiler.studies import backend
 from compiler.studies.evaluate import PointResult, evaluate_batch
 from compiler.studies.model import Study
 from compiler.studies.sampling import design_matrix
-from compiler.studies.table import COLUMNS, TABLE, column_metadata, header_text, parse_part, rows_text
+from compiler.studies.table import (
+    COLUMNS,
+    TABLE,
+    column_metadata,
+    header_text,
+    parse_part,
+    rows_text,
+)
 
 WRITER = "balance study"
 PARTS = "parts"
@@ -74,7 +81,10 @@ def identity(study: Study, spec_text: str) -> str:
 
 def batches(study: Study) -> list[tuple[int, list[int]]]:
     b = study.batch_size
-    return [(k, list(range(s, min(s + b, study.points)))) for k, s in enumerate(range(0, study.points, b))]
+    return [
+        (k, list(range(s, min(s + b, study.points))))
+        for k, s in enumerate(range(0, study.points, b))
+    ]
 
 
 def _part(out: Path, k: int) -> Path:
@@ -151,9 +161,16 @@ def run_study(
     finally:
         finish_claim(out, WRITER)
     return StudyRun(
-        study.points, len(batch), len(done), feasible, balanced, seconds, where,
-        out / TABLE, figures,
-    )  # fmt: skip
+        study.points,
+        len(batch),
+        len(done),
+        feasible,
+        balanced,
+        seconds,
+        where,
+        out / TABLE,
+        figures,
+    )
 
 
 def summary(run: StudyRun) -> dict[str, Any]:

@@ -78,15 +78,28 @@ def setup(result: Any, tol: Tolerance) -> Setup:
         jm = np.where(live[:, None], (m[:P] - m[P:]) / (2 * h[:, None]), 0.0)
     fb, mb = _second_order_bounds(mech, its, theta, h, (f0, m0), (f, m))
     return Setup(
-        mech, its, theta, f0, m0, jf, jm, float(np.max(np.abs(fo))), float(np.max(np.abs(mo))),
-        fb + float(np.abs(f0).max()), mb + float(np.abs(m0).max()),
-    )  # fmt: skip
+        mech,
+        its,
+        theta,
+        f0,
+        m0,
+        jf,
+        jm,
+        float(np.max(np.abs(fo))),
+        float(np.max(np.abs(mo))),
+        fb + float(np.abs(f0).max()),
+        mb + float(np.abs(m0).max()),
+    )
 
 
 def _second_order_bounds(
-    mech: Any, its: list[Item], theta: Array, h: Array, nominal: tuple[Array, Array],
+    mech: Any,
+    its: list[Item],
+    theta: Array,
+    h: Array,
+    nominal: tuple[Array, Array],
     single: tuple[Array, Array],
-) -> tuple[float, float]:  # fmt: skip
+) -> tuple[float, float]:
     """max_t 1/2 sum_kl |H_kl(t)| h_k h_l for force and moment: the diagonal from
     f(+h_k) + f(-h_k) - 2 f0, each pair k < l from f(h_k + h_l) - f(h_k) - f(h_l) + f0."""
     P = len(its)
@@ -157,7 +170,9 @@ def _dist(x: Array, ref: float) -> dict[str, float]:
     return {"median": float(p[0]), "p95": float(p[1]), "p99": float(p[2]), "max": float(r.max())}
 
 
-def report(s: Setup, tol: Tolerance, res: dict[str, Array], seconds: float, where: str) -> dict[str, Any]:  # fmt: skip
+def report(
+    s: Setup, tol: Tolerance, res: dict[str, Array], seconds: float, where: str
+) -> dict[str, Any]:
     out: dict[str, Any] = {
         "samples": int(res["force"].shape[0]),
         "seconds": seconds,

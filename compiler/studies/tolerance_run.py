@@ -58,14 +58,19 @@ def _plot(s: Any, res: dict[str, Any], out: Path, name: str) -> Path:
         x = res[q] / ref
         bins = np.linspace(0.0, float(x.max()) * 1.05, 60)
         ax.hist(x, bins=bins, color="C0", alpha=0.7, label="Monte Carlo (exact)")
-        ax.hist(res[f"{q}_linear"] / ref, bins=bins, histtype="step", color="C3", label="first order")
+        ax.hist(
+            res[f"{q}_linear"] / ref, bins=bins, histtype="step", color="C3", label="first order"
+        )
         for p in (50, 95, 99):
             ax.axvline(float(np.percentile(x, p)), color="k", lw=0.7, ls=":")
         ax.set_xlabel(f"peak residual shaking {unit} / original's peak")
         ax.set_ylabel("samples")
         ax.legend(fontsize=8)
-    fig.suptitle(f"{name}: residual shaking after manufacturing ({len(res['force'])} samples; "
-                 "dotted: median, 95th, 99th percentile)", fontsize=9)  # fmt: skip
+    fig.suptitle(
+        f"{name}: residual shaking after manufacturing ({len(res['force'])} samples; "
+        "dotted: median, 95th, 99th percentile)",
+        fontsize=9,
+    )
     fig.tight_layout()
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
