@@ -39,6 +39,7 @@ generated: setup
 bench: setup
 	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/spatial.py
+	$(BIN)/python benchmarks/studies.py
 
 # The robustness property tests at 20x their CI size: 5,640 in-process compiles and
 # verifications, 10,000 command-line runs (counted in the output), 300 scaled designs.

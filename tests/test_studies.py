@@ -147,9 +147,15 @@ def test_two_local_workers_give_the_in_process_table(tmp_path: Path) -> None:
     st = load_study(str(LHS), data)
     a = run_study(st, text, str(FOURBAR), tmp_path / "a")
     b = run_study(st, text, str(FOURBAR), tmp_path / "b", workers=2)
-    assert a.where == "in-process" and "2 workers" in b.where
+    from distributed import LocalCluster
+
+    with LocalCluster(
+        n_workers=1, threads_per_worker=1, host="127.0.0.1", dashboard_address=None
+    ) as cluster:  # an existing cluster, reached by its (loopback) address
+        c = run_study(st, text, str(FOURBAR), tmp_path / "c", scheduler=cluster.scheduler_address)
+    assert a.where == "in-process" and "2 workers" in b.where and "scheduler" in c.where
     ta, tb = a.table.read_bytes(), b.table.read_bytes()
-    assert ta == tb
+    assert ta == tb == c.table.read_bytes()
     rows = read_rows(ta.decode())
     assert len(rows) == 24
     bad = [r for r in rows if r["feasible"] == "0"]

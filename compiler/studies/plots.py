@@ -84,15 +84,19 @@ def plot_study(study: Study, table: str, out: Path) -> list[Path]:
                 if bad.any():
                     lo = np.nanmin(y[good]) if good.any() else 0.0
                     ax.plot(xs[bad] * scale, np.full(bad.sum(), lo), "x", ms=2.5, color="C3")
-                if f.endswith("_ratio"):
-                    ax.set_yscale("symlog", linthresh=1e-16)
+                if f.endswith("_ratio") and (y[good] > 0).all() and good.any():
+                    ax.set_yscale("log")
                 if i == len(figs) - 1:
                     ax.set_xlabel(f"{p.name} ({shown})")
                 if j == 0:
                     ax.set_ylabel(f"{f}\n({unit})", fontsize=8)
                 ax.tick_params(labelsize=7)
-        fig.suptitle(f"{study.name}: figures vs parameters (x: not balanced/infeasible)")
-        fig.tight_layout()
+        fig.suptitle(
+            f"{study.name}: figures vs parameters (x: infeasible or not balanced, drawn at "
+            "the axis floor)",
+            fontsize=9,
+        )
+        fig.tight_layout(rect=(0, 0, 1, 0.98))
         paths.append(_save(fig, out / FIGURES))
         plt.close(fig)
     return paths
