@@ -398,13 +398,13 @@ def study(
     import json
 
     from compiler.output import check_replaceable
-    from compiler.spec.loader import parse_document
+    from compiler.spec.loader import load_text, parse_document
     from compiler.studies.model import load_study
     from compiler.studies.runner import run_study, summary
 
     addr = _scheduler(scheduler, workers)
     spec_text = _guard(lambda: spec.read_text(encoding="utf-8"))
-    _guard(lambda: __import__("compiler.spec.loader").spec.loader.load_spec(str(spec)))
+    _guard(lambda: load_text(spec_text, str(spec)))  # the spec itself must be valid
     data, _ = _guard(lambda: parse_document(spec_text, str(spec)))
     st = _guard(lambda: load_study(str(study_file), data))
     out_dir = out or Path("build") / "study" / st.name
@@ -422,11 +422,7 @@ def study(
     if as_json:
         typer.echo(json.dumps(summary(run), indent=2))
         return
-    typer.echo(
-        f"{run.points} points ({run.feasible} feasible, {run.balanced} balanced) in "
-        f"{run.batches} batches, {run.resumed_batches} resumed from disk; "
-        f"{run.seconds:.2f} s, {run.rate:.1f} points/s ({run.where})"
-    )
+    typer.echo(run.line())
     for p in (run.table, *run.figures):
         typer.echo(f"wrote {_p(p)}")
 
@@ -461,7 +457,7 @@ def tolerance(
     from compiler.pipeline import compile_spec
     from compiler.spec.loader import load_spec, parse_document
     from compiler.studies.model import default_tolerance, load_study
-    from compiler.studies.tolerance_run import run_tolerance
+    from compiler.studies.tolerance_run import run_tolerance, text_summary
 
     addr = _scheduler(scheduler, workers)
     loaded = _guard(lambda: load_spec(str(spec)))
@@ -481,21 +477,7 @@ def tolerance(
     if as_json:
         typer.echo(json.dumps(doc, indent=2))
     else:
-        typer.echo(
-            f"{doc['samples']} samples, {doc['parameters']} parameters, "
-            f"{doc['seconds']:.2f} s ({doc['ran']})"
-        )
-        for q in ("force", "moment"):
-            d, x = doc[q]["residual_ratio"], doc[q]["cross_check"]
-            typer.echo(
-                f"residual shaking {q} / original peak: median {d['median']:.3g}, "
-                f"95% {d['p95']:.3g}, 99% {d['p99']:.3g}; largest contributor "
-                f"{doc[q]['largest_contributor']['item']} "
-                f"({doc[q]['largest_contributor']['variance_share']:.0%} of the variance); "
-                f"first order within {x['largest_percentile_difference_ratio']:.2g} "
-                f"(stated error {x['stated_error_ratio']:.2g}: "
-                f"{'holds' if x['holds'] else 'DOES NOT HOLD'})"
-            )
+        typer.echo("\n".join(text_summary(doc)))
         typer.echo(f"wrote {_p(out_dir)}/ (tolerance.json, samples.csv, tolerance.png)")
     if not all(doc[q]["cross_check"]["holds"] for q in ("force", "moment")):
         raise typer.Exit(EXIT_FAILED)

@@ -188,7 +188,7 @@ def test_a_killed_study_resumes_to_the_uninterrupted_table(tmp_path: Path) -> No
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     done = len(list((out / "parts").glob("batch-*.csv")))
-    assert 2 <= done < 6 and not (out / "table.csv").exists()
+    assert 2 <= done < 4 and not (out / "table.csv").exists()
     resumed = run_study(st, text, str(RRR), out)
     assert resumed.resumed_batches == done
     assert resumed.table.read_bytes() == whole.table.read_bytes()
@@ -326,3 +326,19 @@ def test_tolerance_cli_prints_the_distribution_as_json(tmp_path: Path) -> None:
     assert set(doc["force"]["residual_ratio"]) == {"median", "p95", "p99", "max"}
     assert doc["force"]["cross_check"]["holds"]
     assert json.loads((out / "tolerance.json").read_text())["samples"] == 500
+
+
+def test_a_design_near_its_band_edge_is_not_first_order_and_copies_fail_to_assemble() -> None:
+    """fourbar_rrp sits near the edge of its alpha band: some copies do not close the loop
+    at E (counted, left out), and the moment's first-order estimate misses its stated error,
+    which the report says instead of claiming agreement."""
+    from compiler.studies.tolerance import report
+    from compiler.studies.tolerance_run import monte_carlo
+
+    result = load_and_compile(str(REPO / "specs" / "fourbar_rrp.yaml"))
+    tol = replace(default_tolerance(), samples=1000)
+    s, res, sec, where = monte_carlo(result, tol)
+    doc = report(s, tol, res, sec, where)
+    assert 0 < doc["not_assembled"] < 100
+    assert doc["force"]["cross_check"]["holds"]
+    assert not doc["moment"]["cross_check"]["holds"]

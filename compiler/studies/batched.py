@@ -106,7 +106,32 @@ def batch_mechanism(mech: Mechanism, its: list[Item], delta: Array) -> Mechanism
     return replace(mech, bodies=tuple(bodies))
 
 
-def shaking(mech: Mechanism, theta: Array) -> tuple[Array, Array]:
+def copies(
+    mech: Mechanism, its: list[Item], delta: Array, theta: Array
+) -> tuple[Array, Array, Array, str]:
+    """Shaking force and moment of the copies `delta` (rows), NaN for a copy that does not
+    assemble somewhere along the motion; also the mask of assembled copies and the group
+    that failed ("" if none)."""
+    ok = np.ones(delta.shape[0], dtype=bool)
+    n = np.asarray(theta).shape[0]
+    f = np.full((delta.shape[0], n), np.nan, dtype=np.complex128)
+    m = np.full((delta.shape[0], n), np.nan)
+    failed = ""
+    while ok.any():
+        rows = np.flatnonzero(ok)
+        try:
+            fr, mr = shaking(batch_mechanism(mech, its, delta[rows]), theta, raw=True)
+        except AssemblyFailure as e:
+            failed = e.dyad.middle
+            bad = np.asarray(e.bad)
+            ok[rows[bad.any(axis=1) if bad.ndim == 2 else slice(None)]] = False
+            continue
+        f[rows], m[rows] = fr, mr
+        break
+    return f, m, ok, failed
+
+
+def shaking(mech: Mechanism, theta: Array, raw: bool = False) -> tuple[Array, Array]:
     """Shaking force (complex) and moment about the world origin of a (batched) mechanism
     along the input values `theta`: each of shape (S, n), or (n,) for a plain one."""
     from compiler.kinematics import solve
@@ -114,6 +139,8 @@ def shaking(mech: Mechanism, theta: Array) -> tuple[Array, Array]:
     try:
         motion: Motion = solve(mech, theta)
     except AssemblyFailure as e:
+        if raw:
+            raise
         raise DesignError(
             [mech.diagnostic("mechanism", f"a manufactured copy does not assemble: {e}")]
         ) from None

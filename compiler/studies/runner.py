@@ -58,6 +58,13 @@ class StudyRun:
     table: Path
     figures: tuple[Path, ...]
 
+    def line(self) -> str:
+        return (
+            f"{self.points} points ({self.feasible} feasible, {self.balanced} balanced) in "
+            f"{self.batches} batches, {self.resumed_batches} resumed from disk; "
+            f"{self.seconds:.2f} s, {self.rate:.1f} points/s ({self.where})"
+        )
+
     @property
     def rate(self) -> float:
         done = self.points * (self.batches - self.resumed_batches) / max(self.batches, 1)
@@ -69,8 +76,11 @@ def _sha(text: str) -> str:
 
 
 def identity(study: Study, spec_text: str) -> str:
+    from compiler.emit.report import tool_version
+
     doc = {
         "tool": "balance-compiler",
+        "version": tool_version(),
         "spec_sha256": _sha(spec_text),
         "study_sha256": _sha(study.text),
         "points": study.points,

@@ -19,12 +19,11 @@ Stated error of the first-order estimate, from derivatives, before any sample is
 for any errors within the tolerances, |f(delta) - f0 - J delta| <= 1/2 sum_kl |H_kl| h_k h_l
 + O(h^3) (the Taylor remainder of second order, each |delta_k| <= h_k), with the second
 derivatives H_kl(t) from differences of copies perturbed by one and two tolerance steps
-(P + P(P-1)/2 copies, one batch). Adding the nominal residual max_t |f0| (the first-order
-peak counts f0 as well, and the exact check leaves ~1e-15 of it), the stated error is
-e = max_t (1/2 sum_kl |H_kl(t)| h_k h_l) + max_t |f0|: every sample's first-order peak is
-within e of its exact peak, and so is every percentile (a percentile moves no more than
-the largest per-sample change). The report gives e, the differences actually seen, and
-whether every one is within it.
+(P + P(P-1)/2 copies, one batch). So the stated error is
+e = max_t 1/2 sum_kl |H_kl(t)| h_k h_l: the first-order peak of every sample is within e of
+its exact peak (|max|a| - max|b|| <= max|a - b|, here a - b is that remainder), and so is
+every percentile (a percentile moves no more than the largest per-sample change). The
+report gives e, the differences actually seen, and whether every one is within it.
 """
 
 from __future__ import annotations
@@ -36,7 +35,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from compiler.studies.batched import Item, batch_mechanism, items, shaking
+from compiler.errors import DesignError
+from compiler.studies.batched import Item, batch_mechanism, copies, items, shaking
 from compiler.studies.model import Tolerance
 
 Array = NDArray[Any]
@@ -72,7 +72,20 @@ def setup(result: Any, tol: Tolerance) -> Setup:
     P = len(its)
     steps = np.concatenate([np.diag(h), -np.diag(h)])  # (2P, P)
     live = h > 0
-    f, m = shaking(batch_mechanism(mech, its, steps), theta)
+    f, m, ok, group = copies(mech, its, steps, theta)
+    if not ok.all():
+        k = int(np.flatnonzero(~ok)[0]) % P
+        raise DesignError(
+            [
+                mech.diagnostic(
+                    "mechanism",
+                    f"the built design is at the limit of assembly: with {its[k].label} off "
+                    f"by its tolerance the loop closed at joint {group} cannot close; no "
+                    "manufactured copy is sure to assemble (move the design away from the "
+                    "limit, e.g. change the lengths of that group)",
+                )
+            ]
+        )
     with np.errstate(invalid="ignore", divide="ignore"):
         jf = np.where(live[:, None], (f[:P] - f[P:]) / (2 * h[:, None]), 0.0)
         jm = np.where(live[:, None], (m[:P] - m[P:]) / (2 * h[:, None]), 0.0)
@@ -87,8 +100,8 @@ def setup(result: Any, tol: Tolerance) -> Setup:
         jm,
         float(np.max(np.abs(fo))),
         float(np.max(np.abs(mo))),
-        fb + float(np.abs(f0).max()),
-        mb + float(np.abs(m0).max()),
+        fb,
+        mb,
     )
 
 
@@ -132,7 +145,7 @@ def evaluate_chunk(s: Setup, seed: int, chunk: int, n: int) -> dict[str, Array]:
     """Per sample: exact and first-order peaks of force (N) and moment (N m). Runs on a
     worker."""
     d = chunk_deltas(s, seed, chunk, n)
-    f, m = shaking(batch_mechanism(s.mech, s.items, d), s.theta)
+    f, m, _, _ = copies(s.mech, s.items, d, s.theta)  # NaN: the copy does not assemble
     fl = s.f0 + d @ s.jf
     ml = s.m0 + d @ s.jm
     return {
@@ -173,8 +186,15 @@ def _dist(x: Array, ref: float) -> dict[str, float]:
 def report(
     s: Setup, tol: Tolerance, res: dict[str, Array], seconds: float, where: str
 ) -> dict[str, Any]:
+    ok = np.isfinite(res["force"])
+    if not ok.any():
+        raise DesignError(
+            [s.mech.diagnostic("mechanism", "no manufactured copy assembles along the motion")]
+        )
     out: dict[str, Any] = {
         "samples": int(res["force"].shape[0]),
+        # copies that do not close a loop somewhere along the motion: left out below
+        "not_assembled": int((~ok).sum()),
         "seconds": seconds,
         "samples_per_second": res["force"].shape[0] / seconds if seconds > 0 else math.inf,
         "ran": where,
@@ -193,7 +213,7 @@ def report(
         "original_peaks": {"force_N": s.force_ref, "moment_Nm": s.moment_ref},
     }
     for q, ref, j in (("force", s.force_ref, s.jf), ("moment", s.moment_ref, s.jm)):
-        exact, lin = res[q], res[f"{q}_linear"]
+        exact, lin = res[q][ok], res[f"{q}_linear"][ok]
         de, dl = _dist(exact, ref), _dist(lin, ref)
         diff = np.abs(exact - lin)
         bound = s.force_bound if q == "force" else s.moment_bound
@@ -212,6 +232,7 @@ def report(
                 "stated_error_ratio": bound / ref,
                 "largest_sample_difference_ratio": float(diff.max() / ref),
                 "samples_within_stated_error": int((diff <= bound).sum()),
+                "samples_compared": int(ok.sum()),
                 "largest_percentile_difference_ratio": pct_diff / ref,
                 "holds": bool(pct_diff <= bound and (diff <= bound).all()),
             },

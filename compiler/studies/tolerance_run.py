@@ -93,3 +93,20 @@ def run_tolerance(
     finally:
         finish_claim(out, WRITER)
     return doc
+
+
+def text_summary(doc: dict[str, Any]) -> list[str]:
+    lines = [
+        f"{doc['samples']} samples, {doc['parameters']} parameters, "
+        f"{doc['seconds']:.2f} s ({doc['ran']})"
+    ]
+    for q in ("force", "moment"):
+        d, x, top = doc[q]["residual_ratio"], doc[q]["cross_check"], doc[q]["largest_contributor"]
+        lines.append(
+            f"residual shaking {q} / original peak: median {d['median']:.3g}, "
+            f"95% {d['p95']:.3g}, 99% {d['p99']:.3g}; largest contributor {top['item']} "
+            f"({top['variance_share']:.0%} of the variance); first order within "
+            f"{x['largest_percentile_difference_ratio']:.2g} (stated error "
+            f"{x['stated_error_ratio']:.2g}: {'holds' if x['holds'] else 'DOES NOT HOLD'})"
+        )
+    return lines
