@@ -65,9 +65,12 @@ def study_rates(points: int = 40, batch: int = 4) -> tuple[float, float]:
     one = points / (time.perf_counter() - t0)
     from distributed import Client, LocalCluster, wait
 
-    with LocalCluster(
-        n_workers=2, threads_per_worker=1, host="127.0.0.1", dashboard_address=None
-    ) as cluster, Client(cluster) as client:
+    with (
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, host="127.0.0.1", dashboard_address=None
+        ) as cluster,
+        Client(cluster) as client,
+    ):
         warm = [client.submit(evaluate_batch, *tasks[k], pure=False) for k in range(2)]
         wait(warm)
         t0 = time.perf_counter()
@@ -76,7 +79,7 @@ def study_rates(points: int = 40, batch: int = 4) -> tuple[float, float]:
     return one, two
 
 
-def tolerance_time(samples: int = 10_000) -> tuple[float, float, bool]:
+def tolerance_time(samples: int = 10_000) -> tuple[float, float, float, bool]:
     from dataclasses import replace
 
     from compiler.pipeline import load_and_compile
@@ -89,20 +92,21 @@ def tolerance_time(samples: int = 10_000) -> tuple[float, float, bool]:
     t0 = time.perf_counter()
     setup(result, tol)
     setup_s = time.perf_counter() - t0
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     s, res, mc_s, where = monte_carlo(result, tol)
-    total = time.perf_counter() - t0
+    total, cpu = time.perf_counter() - t0, time.process_time() - c0
     doc = report(s, tol, res, mc_s, where)
     holds = all(doc[q]["cross_check"]["holds"] for q in ("force", "moment"))
-    return setup_s, total, holds
+    return setup_s, total, cpu, holds
 
 
 def main() -> None:
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
-    setup_s, total, holds = tolerance_time()
+    setup_s, total, cpu, holds = tolerance_time()
     print(
-        f"tolerance Monte Carlo, fourbar_rrr, 10,000 samples: {total:.2f} s in-process "
-        f"(of which setup {setup_s:.2f} s); first order within its stated error: {holds}"
+        f"tolerance Monte Carlo, fourbar_rrr, 10,000 samples: {total:.2f} s wall, {cpu:.2f} s "
+        f"CPU in-process (setup {setup_s:.2f} s of it); first order within its stated error: "
+        f"{holds}"
     )
     one, two = study_rates()
     print(

@@ -377,6 +377,11 @@ def _scheduler(scheduler: str | None, workers: int | None) -> str | None:
     if scheduler is not None and workers is not None:
         typer.echo("error: give --workers or --scheduler, not both", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
+    if scheduler is not None or workers is not None:  # before anything is written
+        from compiler.studies.backend import BackendError, dask_available
+
+        if not dask_available():
+            _guard(lambda: _raise(BackendError("")))
     return scheduler
 
 

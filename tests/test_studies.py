@@ -301,7 +301,39 @@ def test_tolerance_first_order_agrees_within_its_stated_error(tmp_path: Path) ->
 
 
 def test_tolerance_cli_prints_the_distribution_as_json(tmp_path: Path) -> None:
+    """In-process, with dask and distributed made unimportable: the same command runs
+    without them (and --workers says what it needs)."""
+    blocked = tmp_path / "blocked"
+    for mod in ("dask", "distributed"):
+        (blocked / mod).mkdir(parents=True)
+        (blocked / mod / "__init__.py").write_text("raise ImportError('blocked by the test')\n")
+    env = _env()
+    env["PYTHONPATH"] = os.pathsep.join([str(blocked), env["PYTHONPATH"]])
     out = tmp_path / "t"
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "compiler.cli",
+            "tolerance",
+            str(FOURBAR),
+            "-o",
+            str(tmp_path / "w"),
+            "--workers",
+            "2",
+        ],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 2 and "need dask and distributed" in proc.stderr, proc.stderr
+    cmd = ["study", str(FOURBAR), str(LHS), "-o", str(tmp_path / "s"), "--workers", "2"]
+    proc = subprocess.run(
+        [sys.executable, "-m", "compiler.cli", *cmd], env=env, capture_output=True, text=True
+    )
+    assert proc.returncode == 2 and "need dask and distributed" in proc.stderr, proc.stderr
+    assert not (tmp_path / "s").exists() and not (tmp_path / "w").exists()
     proc = subprocess.run(
         [
             sys.executable,
@@ -315,7 +347,7 @@ def test_tolerance_cli_prints_the_distribution_as_json(tmp_path: Path) -> None:
             "--samples",
             "500",
         ],
-        env=_env(),
+        env=env,
         capture_output=True,
         text=True,
         timeout=120,

@@ -24,9 +24,15 @@ from compiler.errors import CompilerError, Diagnostic
 Task = tuple[Any, ...]  # the arguments of `fn`
 
 
+NEEDS_DASK = (
+    "--workers/--scheduler need dask and distributed (pip install dask distributed; "
+    "`make demo` installs them); without them run without these options"
+)
+
+
 class BackendError(CompilerError):
-    def __init__(self, message: str):
-        super().__init__([Diagnostic("dask", 0, 0, "", message)])
+    def __init__(self, message: str = ""):
+        super().__init__([Diagnostic("dask", 0, 0, "", message or NEEDS_DASK)])
 
 
 def dask_available() -> bool:
@@ -41,10 +47,7 @@ def dask_available() -> bool:
 @contextlib.contextmanager
 def _client(workers: int | None, scheduler: str | None) -> Iterator[Any]:
     if not dask_available():
-        raise BackendError(
-            "--workers/--scheduler need dask and distributed (pip install dask distributed; "
-            "`make demo` installs them); without them run without these options"
-        )
+        raise BackendError()
     from distributed import Client, LocalCluster
 
     if scheduler:
