@@ -83,6 +83,8 @@ def run(
     scheduler: str | None = None,
 ) -> str:
     """Run `fn(*task)` for every task; returns a description of where it ran."""
+    if not tasks:
+        return "nothing to run"
     if not workers and not scheduler:
         for t in tasks:
             on_done(fn(*t))
