@@ -90,7 +90,7 @@ def plot_study(study: Study, table: str, out: Path) -> list[Path]:
                     ax.set_xlabel(f"{p.name} ({shown})")
                 if j == 0:
                     ax.set_ylabel(f"{f}\n({unit})", fontsize=8)
-                ax.tick_params(labelsize=7)
+                ax.tick_params(which="both", labelsize=7)
         fig.suptitle(
             f"{study.name}: figures vs parameters (x: infeasible or not balanced, drawn at "
             "the axis floor)",
