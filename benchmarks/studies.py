@@ -23,10 +23,10 @@ RRR = ROOT / "specs" / "fourbar_rrr.yaml"
 
 
 def _study_tasks(points: int, batch: int) -> tuple[list[tuple[object, ...]], object]:
+    from compiler.design_space.model import study_from
+    from compiler.design_space.runner import batches
+    from compiler.design_space.sampling import design_matrix
     from compiler.spec.loader import parse_document
-    from compiler.studies.model import study_from
-    from compiler.studies.runner import batches
-    from compiler.studies.sampling import design_matrix
 
     text = RRR.read_text(encoding="utf-8")
     data, _ = parse_document(text, str(RRR))
@@ -55,7 +55,7 @@ def _study_tasks(points: int, batch: int) -> tuple[list[tuple[object, ...]], obj
 
 
 def study_rates(points: int = 40, batch: int = 4) -> tuple[float, float]:
-    from compiler.studies.evaluate import evaluate_batch
+    from compiler.design_space.evaluate import evaluate_batch
 
     tasks, _ = _study_tasks(points, batch)
     evaluate_batch(*tasks[0])  # warm: imports, caches
@@ -82,10 +82,10 @@ def study_rates(points: int = 40, batch: int = 4) -> tuple[float, float]:
 def tolerance_time(samples: int = 10_000) -> tuple[float, float, float, bool]:
     from dataclasses import replace
 
+    from compiler.design_space.model import default_tolerance
+    from compiler.design_space.tolerance import report, setup
+    from compiler.design_space.tolerance_run import monte_carlo
     from compiler.pipeline import load_and_compile
-    from compiler.studies.model import default_tolerance
-    from compiler.studies.tolerance import report, setup
-    from compiler.studies.tolerance_run import monte_carlo
 
     result = load_and_compile(str(RRR))
     tol = replace(default_tolerance(), samples=samples)

@@ -1,4 +1,4 @@
-"""Design-space studies and the tolerance Monte Carlo (compiler/studies/).
+"""Design-space studies and the tolerance Monte Carlo (compiler/design_space/).
 
 Small on purpose (the machine is shared): 24 cheap points for the cluster comparison, 12
 points of the RRR four-bar for the kill-and-resume run, a few thousand tolerance samples.
@@ -19,14 +19,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from compiler.errors import SpecError
+from compiler.design_space.model import default_tolerance, load_study, study_from
+from compiler.design_space.overrides import apply
+from compiler.design_space.runner import run_study
+from compiler.design_space.sampling import design_matrix
+from compiler.design_space.table import read_rows
+from compiler.errors import CompilerError, SpecError
 from compiler.pipeline import compile_spec, load_and_compile
 from compiler.spec.loader import load_data, parse_document
-from compiler.studies.model import default_tolerance, load_study, study_from
-from compiler.studies.overrides import apply
-from compiler.studies.runner import run_study
-from compiler.studies.sampling import design_matrix
-from compiler.studies.table import read_rows
 
 REPO = Path(__file__).resolve().parents[1]
 FOURBAR = REPO / "specs" / "fourbar_force.yaml"
@@ -197,9 +197,9 @@ def test_a_killed_study_resumes_to_the_uninterrupted_table(tmp_path: Path) -> No
 def test_study_points_agree_with_drakes_check_from_the_files(tmp_path: Path) -> None:
     """The study's exact check is the kinematics engine's: for two points, Drake's check of
     the emitted files (verify) gives the same peak input torques and passes the claims."""
+    from compiler.design_space.evaluate import evaluate_point
     from compiler.emit import artifacts
     from compiler.output import manifest_text, write_atomically
-    from compiler.studies.evaluate import evaluate_point
     from compiler.verify.report import verify_directory
 
     text, data = _spec(FOURBAR)
@@ -227,8 +227,8 @@ def test_study_points_agree_with_drakes_check_from_the_files(tmp_path: Path) -> 
 
 # ---- tolerance -----------------------------------------------------------------------------
 def test_batched_copies_are_the_engine_on_each_copy() -> None:
+    from compiler.design_space.batched import batch_mechanism, items, shaking
     from compiler.kinematics import inertial, solve
-    from compiler.studies.batched import batch_mechanism, items, shaking
 
     mech = load_and_compile(str(RRR)).balanced
     its = items(mech, 5e-5, 0.01, 1e-4)
@@ -268,7 +268,7 @@ def test_batched_copies_are_the_engine_on_each_copy() -> None:
 
 
 def test_tolerance_first_order_agrees_within_its_stated_error(tmp_path: Path) -> None:
-    from compiler.studies.tolerance_run import run_tolerance
+    from compiler.design_space.tolerance_run import run_tolerance
 
     result = load_and_compile(str(RRR))
     tol = replace(default_tolerance(), samples=1000)
@@ -360,17 +360,19 @@ def test_tolerance_cli_prints_the_distribution_as_json(tmp_path: Path) -> None:
     assert json.loads((out / "tolerance.json").read_text())["samples"] == 500
 
 
-def test_a_design_near_its_band_edge_is_not_first_order_and_copies_fail_to_assemble() -> None:
-    """fourbar_rrp sits near the edge of its alpha band: some copies do not close the loop
-    at E (counted, left out), and the moment's first-order estimate misses its stated error,
-    which the report says instead of claiming agreement."""
-    from compiler.studies.tolerance import report
-    from compiler.studies.tolerance_run import monte_carlo
+def test_copies_that_do_not_assemble_are_counted_and_a_design_at_its_limit_is_an_error() -> None:
+    """fourbar_force passes Grashof by 20 mm: with lengths +-5 mm some copies cannot turn
+    their crank (counted, left out of the distribution); at +-20 mm a copy one tolerance
+    step off does not assemble, which is a located design error, not a traceback."""
+    from compiler.design_space.tolerance import report
+    from compiler.design_space.tolerance_run import monte_carlo
 
-    result = load_and_compile(str(REPO / "specs" / "fourbar_rrp.yaml"))
-    tol = replace(default_tolerance(), samples=1000)
+    result = load_and_compile(str(FOURBAR))
+    tol = replace(default_tolerance(), samples=500, lengths=5e-3)
     s, res, sec, where = monte_carlo(result, tol)
     doc = report(s, tol, res, sec, where)
-    assert 0 < doc["not_assembled"] < 100
-    assert doc["force"]["cross_check"]["holds"]
-    assert not doc["moment"]["cross_check"]["holds"]
+    assert 0 < doc["not_assembled"] < 50
+    assert doc["force"]["cross_check"]["samples_compared"] == 500 - doc["not_assembled"]
+    with pytest.raises(CompilerError) as e:
+        monte_carlo(result, replace(tol, lengths=2e-2))
+    assert "limit of assembly" in str(e.value) and "fourbar_force.yaml:" in str(e.value)

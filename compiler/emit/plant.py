@@ -24,12 +24,12 @@ import numpy as np
 
 from compiler.emit.templates import render
 from compiler.errors import DesignError
+from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import drive, inertial, solve
 from compiler.passes.lowering import WELD_JOINT
 from compiler.passes.structure import joint_states
-from compiler.spec.config import LoadedSpec
 
 MODELS = ("original", "balanced")
 # PD gains of the input actuator: critically damped, natural frequency this multiple of

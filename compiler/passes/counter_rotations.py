@@ -31,13 +31,13 @@ from dataclasses import dataclass, replace
 
 import sympy as sp
 
-from compiler.emit.escape import latex_symbol
 from compiler.errors import DesignError
+from compiler.ir.config import DiscRequest
 from compiler.ir.derivation import Derivation, DesignValue, Equation, Step, SymbolInfo
 from compiler.ir.mechanism import GROUND, Body, CounterRotation, Mechanism
+from compiler.ir.texnames import latex_symbol
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.counterweights import _floats, _solve_linear, _Underdetermined, synthesize
-from compiler.spec.config import DiscRequest
 from compiler.symbolic.planar import Symbols
 from compiler.symbolic.planar_momentum import (
     angular_momentum,

@@ -37,9 +37,9 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from compiler.emit.escape import latex_symbol
 from compiler.errors import DesignError
 from compiler.ir.mechanism import GROUND, CounterRotation, Mechanism
+from compiler.ir.texnames import latex_symbol
 from compiler.symbolic.planar import (
     PlanarModel,
     Symbols,

@@ -1,6 +1,6 @@
 """`balance tolerance`: how much shaking a built design keeps once manufactured.
 
-Model. Every manufacturing parameter of the built design (compiler/studies/batched.py:
+Model. Every manufacturing parameter of the built design (compiler/design_space/batched.py:
 joint point coordinates, masses, counterweight positions) is off by an independent
 uniform error within its tolerance (+-0.05 mm, +-1 %, +-0.1 mm by default). The design is
 not re-synthesised: the counterweights are the built ones.
@@ -35,9 +35,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from compiler.design_space.batched import Item, copies, items, shaking
+from compiler.design_space.model import Tolerance
 from compiler.errors import DesignError
-from compiler.studies.batched import Item, batch_mechanism, copies, items, shaking
-from compiler.studies.model import Tolerance
 
 Array = NDArray[Any]
 CHUNK = 500  # samples per task
@@ -72,20 +72,7 @@ def setup(result: Any, tol: Tolerance) -> Setup:
     P = len(its)
     steps = np.concatenate([np.diag(h), -np.diag(h)])  # (2P, P)
     live = h > 0
-    f, m, ok, group = copies(mech, its, steps, theta)
-    if not ok.all():
-        k = int(np.flatnonzero(~ok)[0]) % P
-        raise DesignError(
-            [
-                mech.diagnostic(
-                    "mechanism",
-                    f"the built design is at the limit of assembly: with {its[k].label} off "
-                    f"by its tolerance the loop closed at joint {group} cannot close; no "
-                    "manufactured copy is sure to assemble (move the design away from the "
-                    "limit, e.g. change the lengths of that group)",
-                )
-            ]
-        )
+    f, m = _assembled(mech, its, steps, theta)
     with np.errstate(invalid="ignore", divide="ignore"):
         jf = np.where(live[:, None], (f[:P] - f[P:]) / (2 * h[:, None]), 0.0)
         jm = np.where(live[:, None], (m[:P] - m[P:]) / (2 * h[:, None]), 0.0)
@@ -105,6 +92,26 @@ def setup(result: Any, tol: Tolerance) -> Setup:
     )
 
 
+def _assembled(mech: Any, its: list[Item], steps: Array, theta: Array) -> tuple[Array, Array]:
+    """The copies `steps` (one or two tolerance steps off), which must all assemble."""
+    f, m, ok, group = copies(mech, its, steps, theta)
+    if not ok.all():
+        row = steps[int(np.flatnonzero(~ok)[0])]
+        off = ", ".join(its[k].label for k in np.flatnonzero(row))
+        raise DesignError(
+            [
+                mech.diagnostic(
+                    "mechanism",
+                    f"the built design is at the limit of assembly for these tolerances: with "
+                    f"{off} off by its tolerance the loop closed at joint {group} cannot "
+                    "close; tighten the tolerances or move the design away from the limit "
+                    "(the lengths of that loop)",
+                )
+            ]
+        )
+    return f, m
+
+
 def _second_order_bounds(
     mech: Any,
     its: list[Item],
@@ -122,7 +129,7 @@ def _second_order_bounds(
     for r, (a, b) in enumerate(pairs):
         steps[r, a], steps[r, b] = h[a], h[b]
     out = []
-    f2 = shaking(batch_mechanism(mech, its, steps), theta) if pairs else (None, None)
+    f2 = _assembled(mech, its, steps, theta) if pairs else (None, None)
     for q in (0, 1):
         n0, plus, minus = nominal[q], single[q][:P], single[q][P:]
         acc = np.abs(plus + minus - 2 * n0).sum(axis=0) / 2  # 1/2 |H_kk| h_k^2 summed

@@ -17,8 +17,8 @@ import json
 import math
 from typing import Any
 
-from compiler.studies.evaluate import FIGURE_COLUMNS, PointResult
-from compiler.studies.model import Study
+from compiler.design_space.evaluate import FIGURE_COLUMNS, PointResult
+from compiler.design_space.model import Study
 
 TABLE = "table.csv"
 COLUMNS = "table.columns.json"

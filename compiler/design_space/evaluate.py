@@ -60,11 +60,11 @@ def _ratio(a: float, b: float) -> float:
 
 def evaluate_point(spec_data: Any, spec_path: str, smap: dict[str, Any], values: dict[str, float]):  # type: ignore[no-untyped-def]
     """(figures, feasible, balanced, reason) of one point."""
+    from compiler.design_space.overrides import apply
     from compiler.ir.claims import SHAKING_FORCE, SHAKING_MOMENT
     from compiler.passes.comparison import figures
     from compiler.pipeline import compile_spec
     from compiler.spec.loader import load_data
-    from compiler.studies.overrides import apply
 
     try:
         spec = load_data(apply(spec_data, values), spec_path, smap)

@@ -177,7 +177,7 @@ def load_study(path: str, spec_data: Any) -> Study:
 def study_from(
     data: Any, smap: dict[str, tuple[int, int]], path: str, text: str, spec_data: Any
 ) -> Study:
-    from compiler.studies.overrides import resolve
+    from compiler.design_space.overrides import resolve
 
     try:
         model = StudyV1.model_validate(data)

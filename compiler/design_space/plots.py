@@ -11,10 +11,10 @@ from typing import Any
 
 import numpy as np
 
+from compiler.design_space.evaluate import FIGURE_COLUMNS
+from compiler.design_space.model import Study
+from compiler.design_space.table import numeric_columns
 from compiler.output import write_report_file
-from compiler.studies.evaluate import FIGURE_COLUMNS
-from compiler.studies.model import Study
-from compiler.studies.table import numeric_columns
 
 PARETO = "pareto_added_mass_vs_peak_input_torque.png"
 FIGURES = "figures_vs_parameters.png"

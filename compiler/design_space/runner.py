@@ -8,7 +8,7 @@ Layout of the output directory (claimed with compiler.output, manifest-listed):
                          as soon as its task finishes
     table.csv            every row in point order, when all batches are done
     table.columns.json   units and meaning of every column
-    *.png                the plots (compiler/studies/plots.py)
+    *.png                the plots (compiler/design_space/plots.py)
 
 A study killed at any point is resumed by the same command: the batches already on disk
 (whole, of the same study) are kept and only the others run, so the final table is the
@@ -27,12 +27,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from compiler.output import claim_directory, finish_claim, write_report_file
-from compiler.studies import backend
-from compiler.studies.evaluate import PointResult, evaluate_batch
-from compiler.studies.model import Study
-from compiler.studies.sampling import design_matrix
-from compiler.studies.table import (
+from compiler.design_space import backend
+from compiler.design_space.evaluate import PointResult, evaluate_batch
+from compiler.design_space.model import Study
+from compiler.design_space.sampling import design_matrix
+from compiler.design_space.table import (
     COLUMNS,
     TABLE,
     column_metadata,
@@ -40,6 +39,7 @@ from compiler.studies.table import (
     parse_part,
     rows_text,
 )
+from compiler.output import claim_directory, finish_claim, write_report_file
 
 WRITER = "balance study"
 PARTS = "parts"
@@ -76,7 +76,7 @@ def _sha(text: str) -> str:
 
 
 def identity(study: Study, spec_text: str) -> str:
-    from compiler.emit.report import tool_version
+    from compiler.version import tool_version
 
     doc = {
         "tool": "balance-compiler",
@@ -162,7 +162,7 @@ def run_study(
         table = header_text(study) + "".join(parts)
         write_report_file(out / TABLE, table)
         write_report_file(out / COLUMNS, column_metadata(study))
-        from compiler.studies.plots import plot_study
+        from compiler.design_space.plots import plot_study
 
         figures = tuple(plot_study(study, table, out))
         rows = [r for p in parts for r in parse_part(study, p)]

@@ -1,4 +1,4 @@
-"""Running the tolerance Monte Carlo (compiler/studies/tolerance.py) in chunks, on the same
+"""Running the tolerance Monte Carlo (compiler/design_space/tolerance.py) in chunks, on the same
 backends as a study, and writing its report directory:
 
     tolerance.json        the report (`balance tolerance --json` prints it)
@@ -16,10 +16,10 @@ from typing import Any
 
 import numpy as np
 
+from compiler.design_space import backend
+from compiler.design_space.model import Tolerance
+from compiler.design_space.tolerance import CHUNK, evaluate_chunk, report, setup, table
 from compiler.output import claim_directory, finish_claim, write_report_file
-from compiler.studies import backend
-from compiler.studies.model import Tolerance
-from compiler.studies.tolerance import CHUNK, evaluate_chunk, report, setup, table
 
 WRITER = "balance tolerance"
 

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from compiler.studies.model import Study
+from compiler.design_space.model import Study
 
 
 def unit_points(study: Study) -> NDArray[Any]:
