@@ -121,7 +121,7 @@ def copies(
         rows = np.flatnonzero(ok)
         try:
             with np.errstate(invalid="ignore", over="ignore"):  # a copy at a singular pose
-            fr, mr = shaking(batch_mechanism(mech, its, delta[rows]), theta, raw=True)
+                fr, mr = shaking(batch_mechanism(mech, its, delta[rows]), theta, raw=True)
         except AssemblyFailure as e:
             failed = e.dyad.middle
             bad = np.asarray(e.bad)
