@@ -46,6 +46,7 @@ bench: setup
 	$(BIN)/python benchmarks/spatial.py
 	$(BIN)/python benchmarks/robots.py $(ROBOTS)
 	$(BIN)/python benchmarks/arms.py
+	$(BIN)/python benchmarks/studies.py
 
 # The robustness property tests at 20x their CI size: 5,640 in-process compiles and
 # verifications, 10,000 command-line runs (counted in the output), 300 scaled designs.

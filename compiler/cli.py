@@ -407,6 +407,150 @@ def sweep(
         typer.echo(f"wrote {p}")
 
 
+WorkersOpt = Annotated[
+    int | None,
+    typer.Option("--workers", min=1, help="Run on a local Dask cluster of N worker processes."),
+]
+SchedulerOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--scheduler",
+        help="Address of an existing Dask scheduler (default: $DASK_SCHEDULER_ADDRESS).",
+    ),
+]
+
+
+def _scheduler(scheduler: str | None, workers: int | None) -> str | None:
+    import os
+
+    if scheduler is None and workers is None:
+        scheduler = os.environ.get("DASK_SCHEDULER_ADDRESS") or None
+    if scheduler is not None and workers is not None:
+        typer.echo("error: give --workers or --scheduler, not both", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    if scheduler is not None or workers is not None:  # before anything is written
+        from compiler.design_space.backend import BackendError, dask_available
+
+        if not dask_available():
+            _guard(lambda: _raise(BackendError("")))
+    return scheduler
+
+
+def _linkage(loaded: Any, path: Path) -> None:
+    """Studies and tolerances take planar linkages (exit 2, located, for a serial arm)."""
+    from compiler.errors import SpecError, diagnostic
+    from compiler.ir.config import LoadedSpec
+
+    if not isinstance(loaded, LoadedSpec):
+        msg = "study and tolerance take a planar-linkage spec, not a serial arm"
+        d = diagnostic(str(path), loaded.source_map, "mechanism.kind", msg)
+        _guard(lambda: _raise(SpecError([d])))
+
+
+@app.command()
+def study(
+    spec: SpecArg,
+    study_file: Annotated[Path, typer.Argument(help="Study file (YAML, specs/studies/).")],
+    out: Annotated[
+        Path | None,
+        typer.Option("-o", "--out", help="Output directory (default build/study/<name>/)."),
+    ] = None,
+    workers: WorkersOpt = None,
+    scheduler: SchedulerOpt = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+) -> None:
+    """Run a design-space study: every point of the study file compiled and checked
+    exactly; one table (CSV, units in table.columns.json) and plots. A killed study is
+    resumed by running the same command again."""
+    import json
+
+    from compiler.design_space.model import load_study
+    from compiler.design_space.runner import run_study, summary
+    from compiler.output import check_replaceable
+    from compiler.spec.loader import load_text, parse_document
+
+    addr = _scheduler(scheduler, workers)
+    spec_text = _guard(lambda: spec.read_text(encoding="utf-8"))
+    _linkage(_guard(lambda: load_text(spec_text, str(spec))), spec)  # valid, a linkage
+    data, _ = _guard(lambda: parse_document(spec_text, str(spec)))
+    st = _guard(lambda: load_study(str(study_file), data))
+    out_dir = out or Path("build") / "study" / st.name
+    _guard(lambda: check_replaceable(out_dir, results=True))
+    bar_ctx = None
+    if sys.stderr.isatty() and not as_json:
+        bar_ctx = typer.progressbar(length=st.points, label=f"study {st.name}", file=sys.stderr)
+    if bar_ctx is not None:
+        with bar_ctx as bar:
+            run = _guard(
+                lambda: run_study(st, spec_text, str(spec), out_dir, workers, addr, bar.update)
+            )
+    else:
+        run = _guard(lambda: run_study(st, spec_text, str(spec), out_dir, workers, addr))
+    if as_json:
+        typer.echo(json.dumps(summary(run), indent=2))
+        return
+    typer.echo(run.line())
+    for p in (run.table, *run.figures):
+        typer.echo(f"wrote {_p(p)}")
+
+
+@app.command()
+def tolerance(
+    spec: SpecArg,
+    out: Annotated[
+        Path | None,
+        typer.Option("-o", "--out", help="Output directory (default build/tolerance/<name>/)."),
+    ] = None,
+    study_file: Annotated[
+        Path | None,
+        typer.Option("--study", help="Take the tolerances from this study file's tolerance:."),
+    ] = None,
+    samples: Annotated[
+        int | None, typer.Option(min=10, help="Monte Carlo samples (default 10000).")
+    ] = None,
+    seed: Annotated[int | None, typer.Option(min=0, help="Seed (default 0).")] = None,
+    workers: WorkersOpt = None,
+    scheduler: SchedulerOpt = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
+) -> None:
+    """Monte Carlo over manufacturing tolerances of the built design (lengths +-0.05 mm,
+    masses +-1 %, counterweight positions +-0.1 mm unless a study file says otherwise):
+    the residual shaking force and moment relative to the original's peaks, the largest
+    contributors, and the first-order estimate with its stated error, checked."""
+    import json
+    from dataclasses import replace
+
+    from compiler.design_space.model import default_tolerance, load_study
+    from compiler.design_space.tolerance_run import run_tolerance, text_summary
+    from compiler.output import check_replaceable
+    from compiler.pipeline import compile_spec
+    from compiler.spec.loader import load_spec, parse_document
+
+    addr = _scheduler(scheduler, workers)
+    loaded = _guard(lambda: load_spec(str(spec)))
+    _linkage(loaded, spec)
+    tol = default_tolerance()
+    if study_file is not None:
+        text = _guard(lambda: spec.read_text(encoding="utf-8"))
+        data, _ = _guard(lambda: parse_document(text, str(spec)))
+        tol = _guard(lambda: load_study(str(study_file), data)).tolerance
+    if samples is not None:
+        tol = replace(tol, samples=samples)
+    if seed is not None:
+        tol = replace(tol, seed=seed)
+    out_dir = out or Path("build") / "tolerance" / loaded.name
+    _guard(lambda: check_replaceable(out_dir, results=True))
+    result = _guard(lambda: compile_spec(loaded))
+    doc = _guard(lambda: run_tolerance(result, tol, out_dir, workers, addr))
+    if as_json:
+        typer.echo(json.dumps(doc, indent=2))
+    else:
+        typer.echo("\n".join(text_summary(doc)))
+        typer.echo(f"wrote {_p(out_dir)}/ (tolerance.json, samples.csv, tolerance.png)")
+    if not all(doc[q]["cross_check"]["holds"] for q in ("force", "moment")):
+        raise typer.Exit(EXIT_FAILED)
+
+
 def main() -> None:
     """The console entry point: `app`, with a last line of defence. A compiler error is
     reported (and exits) inside the commands; anything else reaching here is a bug."""
