@@ -26,6 +26,7 @@ from compiler.ir.derivation import (
     SymbolInfo,
 )
 from compiler.ir.mechanism import Body, Counterweight, Dyad, InputMotion, Joint, Mechanism
+from compiler.ir.stages import Stage, ordered
 
 NASTY = "Four-bar \\input{/etc/passwd} 100% $x$ a_b {c} #1 ~ ^ & line\nbreak\\\\ \\end{document}"
 
@@ -46,6 +47,10 @@ class FakeResult:
     original: Mechanism
     balanced: Mechanism
     derivation: Derivation
+
+    @property
+    def stages(self) -> tuple[Stage, ...]:
+        return ordered(self.original, (), self.balanced)
 
 
 def fourbar_mechanism() -> Mechanism:
@@ -179,7 +184,7 @@ def fourbar_derivation(text: str = "") -> Derivation:
             "sin(alpha) in the denominator",
             "cos(alpha)",
             False,
-            "ERRATA item 1 " + text,
+            "misprint M1 " + text,
         ),
     )
     return Derivation(

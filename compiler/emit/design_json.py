@@ -30,6 +30,7 @@ from compiler.emit.report import (
     tool_version,
 )
 from compiler.ir.derivation import Derivation
+from compiler.ir.drive_law import DriveLaw
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import drive, solve
 
@@ -337,11 +338,12 @@ def _drive(mech: Mechanism) -> Json:
             {
                 "joint": im.joint,
                 "kind": tj.kind,
-                "law": "constant_speed",
+                "law": im.law.kind,
                 "position0": 0.0,
                 "rate": _exact(sign * im.speed),
                 "angle0": _exact(im.angle0),
                 "speed": _exact(im.speed),
+                **({} if im.law.constant else {"motion_law": _law(im.law)}),
             }
         )
     return {
@@ -351,6 +353,24 @@ def _drive(mech: Mechanism) -> Json:
     }
 
 
+def _law(law: DriveLaw) -> Json:
+    """The input's motion law, exactly (compiler/ir/drive_law.py): `balance verify DIR`
+    rebuilds it from these numbers alone."""
+    rec = law.record()
+    out: dict[str, Any] = {"kind": rec["kind"]}
+    if "a0" in rec:
+        out["a0"] = _exact(rec["a0"])
+        out["harmonics"] = [
+            {"order": h["order"], "cos": _exact(h["cos"]), "sin": _exact(h["sin"])}
+            for h in rec["harmonics"]
+        ]
+        if "table" in rec:
+            out["table"] = [_exact(x) for x in rec["table"]]
+    if "ramp_time" in rec:
+        out["ramp_time"] = _exact(rec["ramp_time"])
+    return out
+
+
 def _verification(result: CompileResultLike) -> Json:
     v = result.spec.verify
     tol = v.tolerances
@@ -358,7 +378,8 @@ def _verification(result: CompileResultLike) -> Json:
         "cycles": v.cycles,
         "samples": v.samples,
         "tolerances": {f.name: _plain(getattr(tol, f.name)) for f in fields(tol)},
-        "models": {"original": "original.sdf", "balanced": "balanced.sdf"},
+        # one SDFormat model per design stage, in order: original first, balanced last
+        "models": {s.name: s.file for s in result.stages},
         "drive": _drive(result.balanced),
         "random_states": dict(RANDOM_STATES),
     }

@@ -31,6 +31,7 @@ from pydantic import ValidationError
 from compiler.errors import Diagnostic, SpecError, diagnostic
 from compiler.ir.config import (
     AddedLink,
+    AnyMotionConfig,
     AssurGroupConfig,
     BalanceConfig,
     CounterweightRequest,
@@ -41,6 +42,7 @@ from compiler.ir.config import (
 from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint, Mechanism
 from compiler.ir.names import model_name_problems
 from compiler.spec.counter_rotation import check_counter_rotations, lower_counter_rotations
+from compiler.spec.drive_law import check_laws, drive_law
 from compiler.spec.model import (
     IDENTIFIER_PATTERN,
     REFERENCE_PATTERN,
@@ -65,7 +67,7 @@ if TYPE_CHECKING:
 
 AnySpec = Union[LoadedSpec, "LoadedArmSpec"]
 
-__all__ = ["load_spec", "load_text", "field_path"]
+__all__ = ["load_spec", "load_text", "load_data", "parse_document", "field_path"]
 
 _IDENT_RE: Final = re.compile(IDENTIFIER_PATTERN)
 _MAX_DEPTH: Final = 64
@@ -443,6 +445,7 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
                 f"the input joint must connect ground, "
                 f"{inp.joint} connects {ends[0]} and {ends[1]}",
             )
+    check_laws(mech, err)
     _check_balance(spec.balance, "balance", bodies, joints, err)
     if isinstance(spec.balance, CounterRotationBalance):
         check_counter_rotations(spec.balance, mech, bodies, err)
@@ -477,6 +480,17 @@ def _check_balance(
             if name == GROUND or name in bodies or name in added:
                 err(fld, f"{show(name)} is already a body: the added links need new names")
             added[name] = fld
+        am = balance.any_motion
+        if am is not None:
+            ground_points = bodies[GROUND].points
+            if am.disc.at is not None and am.disc.at not in ground_points:
+                err(
+                    f"{at}.any_motion.disc.at",
+                    f"unknown ground point {show(am.disc.at)} "
+                    f"(ground points: {_names(ground_points)})",
+                )
+            if am.disc.name == GROUND or am.disc.name in bodies or am.disc.name in added:
+                err(f"{at}.any_motion.disc.name", f"{show(am.disc.name)} is already a body")
     links = [(n, f"mechanism.bodies.{n}") for n in bodies]
     links += [(n, fld) for n, fld in added.items() if n != GROUND and n not in bodies]
     rails = [
@@ -557,7 +571,7 @@ def _lower(
     for _, inp in mech.drives:
         ends = [r.partition(".")[0] for r in mech.joints[inp.joint].connects]
         driven = ends[1] if ends[0] == GROUND else ends[0]
-        inputs.append(InputMotion(inp.joint, driven, inp.angle, inp.speed))
+        inputs.append(InputMotion(inp.joint, driven, inp.angle, inp.speed, drive_law(inp)))
     hints = []
     for mid, h in mech.assembly.items():
         if h.left_of is not None:
@@ -602,7 +616,16 @@ def _balance_config(b: Any) -> BalanceConfig:
         assur=_assur(b),
         references=_references(b.references),
         counter_rotation=lower_counter_rotations(b, _balance_config),
+        any_motion=_any_motion(b),
     )
+
+
+def _any_motion(b: Any) -> AnyMotionConfig | None:
+    am = getattr(b, "any_motion", None)
+    if am is None:
+        return None
+    d = am.disc
+    return AnyMotionConfig(d.name, d.at, d.ratio, d.inertia, d.mass)
 
 
 def _request(body: str, c: Any) -> CounterweightRequest:
@@ -698,6 +721,31 @@ def load_text(text: str, path: str) -> AnySpec:
     if problems:
         raise SpecError(_sorted(problems))
     return _lower(spec, data, path, walker.smap)
+
+
+def parse_document(text: str, path: str) -> tuple[Any, dict[str, tuple[int, int]]]:
+    """Stage 1 alone: YAML text -> plain data and its source map (`SpecError` on bad YAML).
+    Used by the study files (compiler/design_space/), which share the spec's YAML rules."""
+    data, walker = _parse(text, path)
+    if walker.diags:
+        raise SpecError(_sorted(walker.diags))
+    return data, walker.smap
+
+
+def load_data(data: Any, path: str, smap: dict[str, tuple[int, int]]) -> LoadedSpec:
+    """Stages 2-4 on plain data (a parsed planar-linkage spec with some values replaced by
+    a study): the same checks and diagnostics as `load_text`, located with `smap`."""
+    spec, diags = _validate(data, path, smap, [])
+    if diags or spec is None:
+        raise SpecError(_sorted(diags) or [Diagnostic(path, 1, 1, "", "invalid spec")])
+    if isinstance(spec.mechanism, SerialArmSpec):
+        raise SpecError(
+            [diagnostic(path, smap, "mechanism.kind", "studies take a planar-linkage spec")]
+        )
+    problems = _check(spec, path, smap)
+    if problems:
+        raise SpecError(_sorted(problems))
+    return _lower(spec, data, path, smap)
 
 
 def load_spec(path: str) -> AnySpec:

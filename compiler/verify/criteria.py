@@ -4,9 +4,11 @@ Judged on the files alone (the states closed from each SDFormat's own numbers), 
 the design's claims:
 - `loop_closure`: the file's constraints hold at q = 0 (its assembled configuration) and
   along the drive after Newton (m);
-- `exact_force_ratio` (claim shaking_force), `exact_moment_ratio` (shaking_moment or
-  shaking_moment_any_motion): peak shaking force / moment, balanced / original, along the
-  drive, exact (d/dt of Drake's momentum);
+- `exact_force_ratio` (claim shaking_force), `exact_moment_ratio`
+  (shaking_moment_constant_speed or shaking_moment_any_motion): peak shaking force /
+  moment, balanced / original, along the drive at constant speed, exact (d/dt of Drake's
+  momentum); under the spec's motion law, `law_force_ratio` and `law_moment_ratio`
+  (compiler.verify.law_check);
 - `random_states_accepted`, `random_momentum_ratio`, `random_force_ratio` (shaking_force):
   linear momentum and its rate at random configurations, input velocities and
   accelerations, balanced / original peak; `random_angular_momentum_ratio`,
@@ -30,7 +32,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from compiler.ir.claims import SHAKING_FORCE, SHAKING_MOMENT, SHAKING_MOMENT_ANY_MOTION, Claim
+from compiler.ir.claims import (
+    SHAKING_FORCE,
+    SHAKING_MOMENT_ANY_MOTION,
+    SHAKING_MOMENT_CONSTANT_SPEED,
+    Claim,
+)
 
 if TYPE_CHECKING:
     from compiler.verify.compare import CompilerComparison
@@ -95,7 +102,7 @@ def file_criteria(
     tol: dict[str, float],
 ) -> list[Criterion]:
     o, b = exact["original"], exact["balanced"]
-    moment = SHAKING_MOMENT in claims or SHAKING_MOMENT_ANY_MOTION in claims
+    moment = SHAKING_MOMENT_CONSTANT_SPEED in claims or SHAKING_MOMENT_ANY_MOTION in claims
     out = [
         criterion(
             "loop_closure",
@@ -182,14 +189,14 @@ def compiler_criteria(
     if compared is None:
         return [Criterion(n, math.inf, CONSISTENCY, False, f"{m} ({note})") for n, m in specs]
     torque = []
-    for m in MODELS:
+    for m in compared:  # every design stage the compiler's design has
         kin = compared[m].kinematic_torque
         drake = exact[m].input_torque
         drake = drake[:, 0] if drake.ndim == 2 and kin.ndim == 1 else drake
         torque.append(ratio(float(np.max(np.abs(drake - kin))), float(np.max(np.abs(kin)))))
     values = (
-        max(compared[m].momentum_relative for m in MODELS),
-        max(compared[m].points_relative for m in MODELS),
+        max(c.momentum_relative for c in compared.values()),
+        max(c.points_relative for c in compared.values()),
         max(torque),
     )
     return [criterion(n, v, CONSISTENCY, m) for (n, m), v in zip(specs, values, strict=True)]
@@ -215,7 +222,7 @@ def dynamic_criteria(
     ]
     # The input torque (the criterion that picks alpha) along the motion against the
     # simulated actuator effort at the same input angles.
-    diffs = [ratio(abs(dyn.run(m).peak_torque - torque_sim[m]), torque_sim[m]) for m in MODELS]
+    diffs = [ratio(abs(dyn.run(m).peak_torque - t), t) for m, t in torque_sim.items()]
     out.append(
         criterion(
             "input_torque_matches_simulation",
