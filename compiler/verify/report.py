@@ -55,7 +55,8 @@ def render_artifacts(result: CompiledDesign) -> dict[str, str]:
 
     if isinstance(result, ArmCompileResult):
         texts = arm_artifacts(result)
-        return {name: texts[name] for name in VERIFY_ARTIFACTS}
+        # every model file (one per design stage) and what VERIFY_ARTIFACTS names
+        return {n: t for n, t in texts.items() if n.endswith(".sdf") or n in VERIFY_ARTIFACTS}
     from compiler.emit.design_json import render_design
     from compiler.emit.plant import render_plant
     from compiler.emit.sdf import render_sdf
