@@ -334,6 +334,9 @@ def test_every_generated_sdf_name_comes_from_the_names_module() -> None:
     from compiler.pipeline import ArmCompileResult, load_and_compile
 
     for d in sorted(p for p in GENERATED.iterdir() if p.is_dir()):
+        if not (REPO / "specs" / f"{d.name}.yaml").exists():  # a robot (balance robot)
+            assert (REPO / "specs" / "robots" / f"{d.name}.yaml").exists(), d
+            continue
         result = load_and_compile(str(REPO / "specs" / f"{d.name}.yaml"))
         sdf = (d / "balanced.sdf").read_text(encoding="utf-8")
         found = set(re.findall(r'<(?:link|joint) name="([^"]+)"', sdf))
