@@ -5,9 +5,8 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field
 
-from compiler.errors import SpecError, diagnostic
 from compiler.spec.model_base import (
     Angle,
     NonNegativeInertia,
@@ -89,17 +88,7 @@ class BlockSpecV1(_M):
 
 
 def load_block_text(text: str, path: str) -> LoadedRobot:
-    from compiler.spec.loader import _parse, _translate, field_path
+    from compiler.spec.loader import validate_document
 
-    data, walker = _parse(text, path)
-    if walker.diags:
-        raise SpecError(walker.diags)
-    try:
-        spec = BlockSpecV1.model_validate(data)
-    except ValidationError as e:
-        diags = []
-        for err in e.errors(include_url=False):
-            p, message = _translate(err)
-            diags.append(diagnostic(path, walker.smap, field_path(p), message))
-        raise SpecError(sorted(diags, key=lambda d: (d.line, d.column))) from None
-    return LoadedRobot(spec, data, path, walker.smap)  # type: ignore[arg-type]
+    spec, data, smap = validate_document(text, path, BlockSpecV1)
+    return LoadedRobot(spec, data, path, smap)  # type: ignore[arg-type]

@@ -22,9 +22,9 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any, Final, Literal, Union, get_args, get_origin
+from typing import TYPE_CHECKING, Any, Final, Literal, TypeVar, Union, get_args, get_origin
 
-from pydantic import ValidationError
+from pydantic import BaseModel, ValidationError
 
 from compiler.errors import Diagnostic, SpecError, diagnostic
 from compiler.ir.config import (
@@ -65,6 +65,7 @@ if TYPE_CHECKING:
     from compiler.ir.arm_config import LoadedArmSpec
 
 AnySpec = Union[LoadedSpec, "LoadedArmSpec"]
+M = TypeVar("M", bound=BaseModel)
 
 __all__ = ["load_spec", "load_text", "load_data", "parse_document", "field_path"]
 
@@ -165,6 +166,24 @@ def _validate(
             continue  # already reported by the YAML stage
         diags.append(diagnostic(file, smap, fld, message))
     return None, diags
+
+
+def validate_document(
+    text: str, path: str, model: type[M]
+) -> tuple[M, Any, dict[str, tuple[int, int]]]:
+    """Stages 1 and 2 for a format of its own (the robot and block specs): the YAML stage,
+    then `model`'s validation; every problem a located error, raised as one SpecError."""
+    data, walker = _parse(text, path)
+    if walker.diags:
+        raise SpecError(walker.diags)
+    try:
+        return model.model_validate(data), data, walker.smap
+    except ValidationError as e:
+        diags = []
+        for err in e.errors(include_url=False):
+            p, message = _translate(err)
+            diags.append(diagnostic(path, walker.smap, field_path(p), message))
+        raise SpecError(sorted(diags, key=lambda d: (d.line, d.column))) from None
 
 
 # ---- stage 3: references ------------------------------------------------------------------

@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field
 
 from compiler.errors import DesignError, SourceMap, SpecError, diagnostic
 from compiler.spec.model_base import (
@@ -164,19 +164,9 @@ def is_robot_text(data: Any) -> bool:
 
 
 def load_robot_text(text: str, path: str) -> LoadedRobot:
-    from compiler.spec.loader import _parse, _translate, field_path
+    from compiler.spec.loader import validate_document
 
-    data, walker = _parse(text, path)
-    if walker.diags:
-        raise SpecError(walker.diags)
-    try:
-        spec = RobotSpecV1.model_validate(data)
-    except ValidationError as e:
-        diags = []
-        for err in e.errors(include_url=False):
-            p, message = _translate(err)
-            diags.append(diagnostic(path, walker.smap, field_path(p), message))
-        raise SpecError(sorted(diags, key=lambda d: (d.line, d.column))) from None
+    spec, data, smap = validate_document(text, path, RobotSpecV1)
     ts = [w.t for w in spec.robot.trajectory.waypoints]
     for k in range(1, len(ts)):
         if not ts[k] > ts[k - 1]:
@@ -184,7 +174,7 @@ def load_robot_text(text: str, path: str) -> LoadedRobot:
                 [
                     diagnostic(
                         path,
-                        walker.smap,
+                        smap,
                         f"robot.trajectory.waypoints[{k}].t",
                         f"must be after waypoint {k - 1}'s time ({ts[k - 1]:g} s)",
                     )
@@ -201,13 +191,13 @@ def load_robot_text(text: str, path: str) -> LoadedRobot:
                 ("balance.counterweights", f"{cw}: required by strategy {spec.balance.strategy}")
             )
     if missing:
-        raise SpecError([diagnostic(path, walker.smap, f, m) for f, m in missing])
+        raise SpecError([diagnostic(path, smap, f, m) for f, m in missing])
     lo, hi = spec.robot.leg.stroke
     if not lo < hi:
         raise SpecError(
-            [diagnostic(path, walker.smap, "robot.leg.stroke", "expected [shortest, longest]")]
+            [diagnostic(path, smap, "robot.leg.stroke", "expected [shortest, longest]")]
         )
-    return LoadedRobot(spec, data, path, walker.smap)
+    return LoadedRobot(spec, data, path, smap)
 
 
 def triangle(t: Triangle) -> tuple[complex, complex, complex]:
