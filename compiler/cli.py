@@ -381,8 +381,7 @@ def sweep(
         csv_path = out_dir / f"{loaded.name}_alpha_sweep.csv"
         _guard(lambda: csv_path.write_text(to_csv(study, sw), encoding="utf-8"))
         paper_alpha, paper_ratio = paper_values(loaded)
-        cites = paper_alpha is not None or paper_ratio is not None
-        figures = _guard(lambda: plot(study, sw, summary, out_dir, loaded.name, cites))
+        figures = _guard(lambda: plot(study, sw, summary, out_dir, loaded))
     finally:
         finish_claim(out_dir, "balance sweep")
     typer.echo(

@@ -45,6 +45,7 @@ class SweepSummary:
     worst_deg: float
     worst_torque: float
     ranges: str
+    bands: tuple[tuple[float, float], ...] = ()  # the admissible ranges (rad), refined
 
     @property
     def ratio(self) -> float:
@@ -82,13 +83,15 @@ def sweep(
     j = int(np.nanargmax(t))
     best = refine_optimum(study, sw, samples)  # the grid's best, refined (as compile does)
     assert best is not None
+    bands = admissible_ranges(study)
     summary = SweepSummary(
         study.cfg.kind,
         math.degrees(best),
         study.peak_torque(best, samples),
         math.degrees(sw.alpha[j]),
         float(t[j]),
-        fmt_ranges(admissible_ranges(study)),
+        fmt_ranges(bands),
+        bands,
     )
     return sw, summary
 
@@ -128,51 +131,14 @@ def plot(
     sw: Sweep,
     summary: SweepSummary,
     out: Path,
-    name: str,
-    cites_paper: bool = False,
+    spec: LoadedSpec,
 ) -> list[Path]:
-    """The two figures; their titles point at the paper's Figs. 6-9 only for a spec that
-    cites the paper's values."""
-    import matplotlib
+    """The two figures (compiler.sweep_plot): the spec's alpha marked where it fixes one,
+    the paper's values and figure numbers only where the spec cites them."""
+    from compiler.sweep_plot import Marks
+    from compiler.sweep_plot import plot as draw
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    deg = np.degrees(sw.alpha)
-    ok = sw.admissible
-    fig_no = ("6", "7") if study.cfg.kind == "RRR" else ("8", "9")
-    paths = []
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-    for b, v in sorted(sw.k_squared.items()):
-        ax[0].plot(deg[ok], np.sqrt(np.where(ok, v, np.nan))[ok], ".", ms=3, label=f"k ({b})")
-    ax[0].set_xlabel("alpha (deg)")
-    ax[0].set_ylabel("radius of gyration (m)")
-    ax[0].legend()
-    rocker = study.fb.rocker
-    ax[1].plot(deg[ok], sw.masses[rocker][ok], ".", ms=3, label=f"m_cw ({rocker})")
-    ax[1].set_xlabel("alpha (deg)")
-    ax[1].set_ylabel("counterweight mass (kg)")
-    ax[1].legend()
-    cf = f" (cf. paper Fig. {fig_no[0]})" if cites_paper else ""
-    fig.suptitle(f"{name}: design parameters against alpha{cf}; admissible alpha only")
-    fig.tight_layout()
-    p = out / f"{name}_fig{fig_no[0]}_parameters.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    paths.append(p)
-    fig, ax1 = plt.subplots(figsize=(6, 4))
-    ax1.plot(deg[ok], sw.peak_torque[ok], ".", ms=3)
-    ax1.axvline(
-        summary.optimum_deg, color="g", lw=0.8, label=f"optimum {summary.optimum_deg:.1f} deg"
-    )
-    ax1.set_xlabel("alpha (deg)")
-    ax1.set_ylabel("max |input torque| (N m)")
-    cf = f" (cf. paper Fig. {fig_no[1]})" if cites_paper else ""
-    ax1.set_title(f"{name}: peak input torque{cf}")
-    ax1.legend()
-    fig.tight_layout()
-    p = out / f"{name}_fig{fig_no[1]}_torque.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    paths.append(p)
-    return paths
+    paper_alpha, paper_ratio = paper_values(spec)
+    alpha = study.cfg.alpha
+    marks = Marks(None if alpha is None else math.degrees(alpha), paper_alpha, paper_ratio)
+    return draw(study, sw, summary, out, spec.name, marks)
