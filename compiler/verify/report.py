@@ -223,8 +223,9 @@ def verify_directory(
     from compiler.verify.figures import write_csv, write_plot
 
     torque = None if compared is None else {m: compared[m].kinematic_torque for m in compared}
-    write_csv(out_dir / files[0], exact, torque)
-    write_plot(out_dir / files[1], plan.name, exact, dyn, report.moment_claimed, law)
+    kinds = tuple(i.kind for i in plan.drive.inputs)
+    write_csv(out_dir / files[0], exact, torque, kinds)
+    write_plot(out_dir / files[1], plan.name, exact, dyn, report.moment_claimed, law, kinds)
     report = _finished(report, time.perf_counter() - t0)
     write_report_file(out_dir / files[2], report.to_json())
     return report
