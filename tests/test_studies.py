@@ -162,8 +162,14 @@ def test_two_local_workers_give_the_in_process_table(tmp_path: Path) -> None:
     assert bad and all("Grashof" in r["reason"] for r in bad)  # recorded, with the reason
     assert all(float(r["force_ratio"]) < 1e-9 for r in rows if r["feasible"] == "1")
     meta = json.loads((tmp_path / "a" / "table.columns.json").read_text())
-    assert meta["columns"]["coupler_length"]["unit"] == "m"
-    assert meta["columns"]["peak_input_torque"]["unit"] == "N m"
+    # the column names carry the unit, and the metadata lists exactly the table's columns
+    assert meta["columns"]["coupler_length_m"] == {
+        "unit": "m",
+        "quantity": "coupler_length",
+        "description": meta["columns"]["coupler_length_m"]["description"],
+    }
+    assert meta["columns"]["peak_input_torque_Nm"]["unit"] == "N m"
+    assert list(meta["columns"]) == ta.decode().splitlines()[0].split(",")
     for png in a.figures:
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 

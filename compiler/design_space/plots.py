@@ -15,6 +15,7 @@ from compiler.design_space.evaluate import FIGURE_COLUMNS
 from compiler.design_space.model import Study
 from compiler.design_space.table import numeric_columns
 from compiler.output import write_report_file
+from compiler.plot_files import DPI
 
 PARETO = "pareto_added_mass_vs_peak_input_torque.png"
 FIGURES = "figures_vs_parameters.png"
@@ -35,7 +36,7 @@ def pareto_mask(x: np.ndarray[Any, Any], y: np.ndarray[Any, Any]) -> np.ndarray[
 
 def _save(fig: Any, path: Path) -> Path:
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
+    fig.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
     write_report_file(path, buf.getvalue())
     return path
 
@@ -74,6 +75,7 @@ def plot_study(study: Study, table: str, out: Path) -> list[Path]:
         )
         for i, f in enumerate(figs):
             unit = FIGURE_COLUMNS[f][0]
+            unit = "balanced / original" if f.endswith("_ratio") else unit
             for j, p in enumerate(params):
                 ax = axes[i][j]
                 xs = cols[p.name]
@@ -89,7 +91,7 @@ def plot_study(study: Study, table: str, out: Path) -> list[Path]:
                 if i == len(figs) - 1:
                     ax.set_xlabel(f"{p.name} ({shown})")
                 if j == 0:
-                    ax.set_ylabel(f"{f}\n({unit})", fontsize=8)
+                    ax.set_ylabel(f"{f.replace('_', ' ')}\n({unit})", fontsize=8)
                 ax.tick_params(which="both", labelsize=7)
         fig.suptitle(
             f"{study.name}: figures vs parameters (x: infeasible or not balanced, drawn at "

@@ -1,5 +1,6 @@
 """The results table of a study: CSV, one row per point in index order, with a sidecar
-`table.columns.json` giving every column's unit and meaning (the column metadata).
+`table.columns.json` giving every column's unit and meaning (the column metadata). Column
+names carry their unit (`coupler_length_m`, `peak_input_torque_Nm`: compiler.csv_columns).
 
 Why CSV rather than Parquet: the table must be byte-identical whatever the number of
 workers and whether the run was resumed (the tests compare bytes), which a text format with
@@ -17,6 +18,7 @@ import json
 import math
 from typing import Any
 
+from compiler.csv_columns import column
 from compiler.design_space.evaluate import FIGURE_COLUMNS, PointResult
 from compiler.design_space.model import Study
 
@@ -24,22 +26,33 @@ TABLE = "table.csv"
 COLUMNS = "table.columns.json"
 
 
+def columns(study: Study) -> dict[str, str]:
+    """Quantity (a parameter's or figure's name, or a fixed column) -> its column name in
+    the table, which carries the unit (compiler.csv_columns: `coupler_length_m`,
+    `peak_input_torque_Nm`; flags, ratios, the index and the reason have none)."""
+    return {
+        "index": "index",
+        **{p.name: column(p.name, p.unit) for p in study.parameters},
+        "feasible": "feasible",
+        "balanced": "balanced",
+        **{f: column(f, FIGURE_COLUMNS[f][0]) for f in study.figures},
+        "reason": "reason",
+    }
+
+
 def header(study: Study) -> list[str]:
-    return [
-        "index",
-        *[p.name for p in study.parameters],
-        "feasible",
-        "balanced",
-        *study.figures,
-        "reason",
-    ]
+    return list(columns(study).values())
 
 
 def column_metadata(study: Study) -> str:
+    """table.columns.json: every column of table.csv by its name, with its unit, the
+    quantity (the study file's parameter or figure name) and its meaning."""
+    name = columns(study)
     cols: dict[str, Any] = {"index": {"unit": "1", "description": "point number (0-based)"}}
     for p in study.parameters:
-        cols[p.name] = {
+        cols[name[p.name]] = {
             "unit": p.unit,
+            "quantity": p.name,
             "description": f"spec path {p.path}, sampled in [{p.low!r}, {p.high!r}] {p.unit}",
         }
     cols["feasible"] = {"unit": "bool", "description": "the spec compiled (1) or not (0)"}
@@ -50,7 +63,7 @@ def column_metadata(study: Study) -> str:
     }
     for f in study.figures:
         unit, what = FIGURE_COLUMNS[f]
-        cols[f] = {"unit": unit, "description": what}
+        cols[name[f]] = {"unit": unit, "quantity": f, "description": what}
     cols["reason"] = {
         "unit": "text",
         "description": "why the point is infeasible or not balanced (the compiler's diagnostic)",
@@ -100,7 +113,9 @@ def parse_part(study: Study, text: str) -> list[list[str]]:
 
 
 def numeric_columns(study: Study, text: str) -> dict[str, list[float]]:
-    """The table's numeric columns (NaN for empty cells)."""
+    """The table's numeric columns by quantity (parameter or figure name; NaN for empty
+    cells)."""
     rows = read_rows(text)
+    name = columns(study)
     names = [p.name for p in study.parameters] + ["feasible", "balanced", *study.figures]
-    return {c: [float(r[c]) if r[c] != "" else math.nan for r in rows] for c in names}
+    return {c: [float(r[name[c]]) if r[name[c]] != "" else math.nan for r in rows] for c in names}

@@ -248,8 +248,17 @@ def report(
 
 
 def table(res: dict[str, Array]) -> str:
-    cols = ["force", "moment", "force_linear", "moment_linear"]
-    lines = ["sample," + ",".join(c + ("_N" if c.startswith("force") else "_Nm") for c in cols)]
+    """samples.csv: per sample the peak residual shaking force (N) and moment (N m), exact
+    and first order; column names carry the unit (compiler.csv_columns)."""
+    from compiler.csv_columns import column
+
+    cols = {
+        "force": column("peak_force", "N"),
+        "moment": column("peak_moment", "N m"),
+        "force_linear": column("peak_force_first_order", "N"),
+        "moment_linear": column("peak_moment_first_order", "N m"),
+    }
+    lines = ["sample," + ",".join(cols.values())]
     n = res["force"].shape[0]
     for i in range(n):
         lines.append(f"{i}," + ",".join(repr(float(res[c][i])) for c in cols))

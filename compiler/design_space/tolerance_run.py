@@ -52,8 +52,8 @@ def _plot(s: Any, res: dict[str, Any], out: Path, name: str) -> Path:
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     for ax, q, ref, unit in (
-        (axes[0], "force", s.force_ref, "force"),
-        (axes[1], "moment", s.moment_ref, "moment"),
+        (axes[0], "force", s.force_ref, "N"),
+        (axes[1], "moment", s.moment_ref, "N m"),
     ):
         x = res[q] / ref
         bins = np.linspace(0.0, float(x.max()) * 1.05, 60)
@@ -63,8 +63,10 @@ def _plot(s: Any, res: dict[str, Any], out: Path, name: str) -> Path:
         )
         for p in (50, 95, 99):
             ax.axvline(float(np.percentile(x, p)), color="k", lw=0.7, ls=":")
-        ax.set_xlabel(f"peak residual shaking {unit} / original's peak")
-        ax.set_ylabel("samples")
+        ax.set_xlabel(f"peak residual shaking {q} / the original's peak ({ref:.4g} {unit})")
+        ax.set_ylabel("samples (count per bin)")
+        top = ax.secondary_xaxis("top", functions=(lambda r, k=ref: r * k, lambda v, k=ref: v / k))
+        top.set_xlabel(f"peak residual shaking {q} ({unit})", fontsize=9)
         ax.legend(fontsize=8)
     fig.suptitle(
         f"{name}: residual shaking after manufacturing ({len(res['force'])} samples; "
