@@ -255,7 +255,7 @@ def test_plant_script_runs_standalone(tmp_path: Path) -> None:
     for name in ("shaking_original.csv", "shaking_balanced.csv", "shaking.png"):
         assert (tmp_path / "sim" / name).is_file()
     header = (tmp_path / "sim" / "shaking_balanced.csv").read_text().splitlines()[0]
-    assert header == "t,crank_angle,fx,fy,mz,torque"
+    assert header == "t_s,crank_angle_rad,fx_N,fy_N,mz_Nm,torque_Nm"
 
 
 @pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())

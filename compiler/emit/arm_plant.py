@@ -22,6 +22,7 @@ def render_arm_plant(result: ArmCompileResult) -> str:
         "arm_plant.py.j2",
         arm=arm.name,
         joints=arm.joints,
+        units=tuple("m" if lk.kind == "prismatic" else "rad" for lk in arm.links),
         gravity=tuple(float(g) for g in arm.gravity),
         k=tuple(float(fmt(k)) for k in dec.k_values),
         loads=tuple(float(fmt(x)) if x else 0.0 for x in dec.loads),

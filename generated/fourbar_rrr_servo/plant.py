@@ -232,9 +232,18 @@ def simulate(sdf_path: Path | str, dt: float = TIME_STEP, cycles: int = CYCLES) 
     return result
 
 
+def with_unit(name: str) -> str:
+    """A CSV column's name with its unit: t_s, crank_angle_rad, fx_N, mz_Nm, torque_Nm."""
+    unit = {"t": "s", "fx": "N", "fy": "N", "mz": "Nm"}.get(name)
+    if unit is None:
+        unit = "Nm" if name.startswith("torque") else "rad"
+    return f"{name}_{unit}"
+
+
 def write_csv(path: Path, result: dict) -> None:
     table = np.column_stack([result[name] for name in COLUMNS])
-    np.savetxt(path, table, fmt="%.10g", delimiter=",", header=",".join(COLUMNS), comments="")
+    header = ",".join(with_unit(name) for name in COLUMNS)
+    np.savetxt(path, table, fmt="%.10g", delimiter=",", header=header, comments="")
 
 
 def plot(results: dict, path: Path) -> None:
@@ -276,7 +285,7 @@ def plot(results: dict, path: Path) -> None:
     axes[0].set_title(f"{MECHANISM}: Drake SAP simulation")
     axes[-1].set_xlabel("crank angle from start (deg)" if len(INPUTS) == 1 else "time (s)")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, metadata={"Software": None})
     plt.close(fig)
 
 

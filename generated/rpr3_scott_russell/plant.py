@@ -106,7 +106,7 @@ def main() -> None:
             table,
             fmt="%.10g",
             delimiter=",",
-            header="t,fx,fy,mz",
+            header="t_s,fx_N,fy_N,mz_Nm",
             comments="",
         )
         force = np.hypot(run["fx"], run["fy"])
@@ -120,15 +120,15 @@ def main() -> None:
     for model, run in results.items():
         axes[0].plot(run["t"], np.hypot(run["fx"], run["fy"]), label=model)
         axes[1].plot(run["t"], run["mz"], label=model)
-    axes[0].set_ylabel("|F| (N)")
-    axes[1].set_ylabel("M_z (N m)")
+    axes[0].set_ylabel("shaking force |F| (N)")
+    axes[1].set_ylabel("shaking moment M_z (N m)")
     axes[1].set_xlabel("t (s)")
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle(f"{NAME}: SAP simulation, dt = {args.dt:g} s")
     fig.tight_layout()
-    fig.savefig(args.out / "shaking.png", dpi=110)
+    fig.savefig(args.out / "shaking.png", dpi=110, metadata={"Software": None})
 
 
 if __name__ == "__main__":

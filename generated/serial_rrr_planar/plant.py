@@ -40,6 +40,7 @@ from pydrake.all import (
 ARM = 'serial_rrr_planar'
 MODELS = ("original", "balanced")
 JOINTS = ('joint1', 'joint2', 'joint3')  # the arm's actuated joints, in order
+UNITS = ('rad', 'rad', 'rad')  # each joint's coordinate: rad (revolute) or m (prismatic)
 GRAVITY = (0.0, -9.81, 0.0)  # m/s^2, in the base (world) frame
 # decoupled constants k_i of the balanced arm (kg m^2 or kg) and its constant gravity
 # load per joint (N m or N)
@@ -117,7 +118,8 @@ def excursions(result: dict) -> dict:
 def write_csv(path: Path, result: dict) -> None:
     cols = ("t", *JOINTS)
     table = np.column_stack([result[c] for c in cols])
-    np.savetxt(path, table, fmt="%.10g", delimiter=",", header=",".join(cols), comments="")
+    header = ",".join(["t_s", *(f"{j}_{u}" for j, u in zip(JOINTS, UNITS, strict=True))])
+    np.savetxt(path, table, fmt="%.10g", delimiter=",", header=header, comments="")
 
 
 def plot(results: dict, path: Path) -> None:
@@ -127,17 +129,17 @@ def plot(results: dict, path: Path) -> None:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(len(JOINTS), 1, figsize=(8, 2.2 * len(JOINTS)), sharex=True)
-    for ax, name in zip(np.atleast_1d(axes), JOINTS, strict=True):
+    for ax, name, unit in zip(np.atleast_1d(axes), JOINTS, UNITS, strict=True):
         for model, style in (("original", "-"), ("balanced", "--")):
             run = results[model]
             ax.plot(run["t"], run[name], style, label=model)
-        ax.set_ylabel(name)
+        ax.set_ylabel(f"{name} ({unit})")
         ax.grid(True)
     np.atleast_1d(axes)[0].legend()
     np.atleast_1d(axes)[0].set_title(f"{ARM}: step of {STEP:g} in {STEP_JOINT}, PD per joint")
     np.atleast_1d(axes)[-1].set_xlabel("t (s)")
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    fig.savefig(path, dpi=100, metadata={"Software": None})
     plt.close(fig)
 
 
