@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from compiler.csv_columns import column
 from compiler.errors import DesignError
 from compiler.ir.config import LoadedSpec
 from compiler.passes.assembly import AssemblyPass
@@ -101,14 +102,14 @@ def to_csv(study: Study, sw: Sweep) -> str:
     w = csv.writer(buf, lineterminator="\n")
     ks = sorted(sw.k_squared)
     ms = sorted(sw.masses)
-    w.writerow(
+    w.writerow(  # the column names carry their unit (compiler.csv_columns)
         [
-            "alpha_deg",
+            column("alpha", "deg"),
             "geometric",
             "admissible",
-            *[f"k_{b}_m" for b in ks],
-            *[f"m_cw_{b}_kg" for b in ms],
-            "peak_input_torque_Nm",
+            *[column(f"k_{b}", "m") for b in ks],
+            *[column(f"m_cw_{b}", "kg") for b in ms],
+            column("peak_input_torque", "N m"),
         ]
     )
     for n in range(len(sw.alpha)):

@@ -205,6 +205,8 @@ def test_plant_step_shows_decoupling(tmp_path: Path) -> None:
     assert others("balanced") < 1e-3 * 0.5
     assert others("original") > 10 * others("balanced")
     assert (tmp_path / "sim" / "step.png").is_file()
+    header = (tmp_path / "sim" / "step_balanced.csv").read_text().splitlines()[0]
+    assert header == "t_s,joint1_rad,joint2_rad,joint3_rad"  # every column with its unit
 
 
 @pytest.mark.parametrize("name", ("serial_rrr_planar", "serial_rrr_spatial", "scara_rrp"))
