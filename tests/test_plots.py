@@ -194,6 +194,11 @@ def test_verify_figure_force_and_moment_on_their_own_axes_with_units() -> None:
     assert _labels(fig) == ["original", "counterweights", "balanced"]
     assert "demo_spec" in fig.get_suptitle()
     plt.close(fig)
+    from compiler.plot_files import png_bytes
+
+    once, again = (png_bytes(figure("demo_spec", exact, None, True)) for _ in range(2))
+    assert once == again  # the same data, the same bytes
+    plt.close("all")
     header = csv_text(exact, None).splitlines()[0].split(",")
     assert_units(header)
     assert header[:6] == [
