@@ -141,5 +141,6 @@ def plot(
 
     paper_alpha, paper_ratio = paper_values(spec)
     alpha = study.cfg.alpha
-    marks = Marks(None if alpha is None else math.degrees(alpha), paper_alpha, paper_ratio)
+    spec_alpha = None if alpha is None else math.degrees(alpha)
+    marks = Marks(spec_alpha, paper_alpha, paper_ratio, optimised=alpha is None)
     return draw(study, sw, summary, out, spec.name, marks)

@@ -35,6 +35,7 @@ class Marks:
     spec_alpha: float | None = None  # the spec's fixed alpha (None: it optimises alpha)
     paper_alpha: float | None = None  # the published optimum, where the spec cites it
     paper_ratio: float | None = None  # published worst/optimum peak torque, where cited
+    optimised: bool = False  # the spec lets the compiler choose alpha (the optimum)
 
 
 def window_start(ranges_deg: list[tuple[float, float]]) -> float:
@@ -71,18 +72,25 @@ def inadmissible_bands(
     return bands
 
 
+def tick_angle(v: float) -> float:
+    """A tick's label: the angle itself within [-180, 360) deg, else less (or plus) whole
+    turns (an axis from 37.2 deg reads ..., 270, 315, 0)."""
+    return v if -180.0 <= v < TURN else v % TURN
+
+
 def _in_window(deg: float, start: float) -> float:
     return (deg - start) % TURN + start
 
 
 def _axis(ax: Any, start: float, bands: list[tuple[float, float]], labels: bool) -> None:
-    from matplotlib.ticker import MultipleLocator
+    from matplotlib.ticker import FuncFormatter, MultipleLocator
 
     for k, (a, b) in enumerate(bands):
         label = "inadmissible alpha (shaded)" if k == 0 and labels else None
         ax.axvspan(a, b, label=label, gid="inadmissible", **SHADE)
     ax.set_xlim(start, start + TURN)
     ax.xaxis.set_major_locator(MultipleLocator(45))
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{tick_angle(v):g}"))
     ax.set_xlabel("alpha (deg)")
     ax.grid(True, alpha=0.3)
 
@@ -93,7 +101,12 @@ def _vlines(ax: Any, start: float, summary: SweepSummary, marks: Marks, labels: 
         opt,
         color="tab:green",
         lw=1.2,
-        label=f"optimum {summary.optimum_deg:.1f} deg" if labels else None,
+        label=(
+            f"optimum {summary.optimum_deg:.1f} deg"
+            + (" (the spec's alpha: optimised)" if marks.optimised else "")
+            if labels
+            else None
+        ),
     )
     if marks.spec_alpha is not None:
         ax.axvline(

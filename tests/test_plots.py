@@ -18,7 +18,7 @@ import pytest
 from compiler.csv_columns import SUFFIX, column
 from compiler.spec.loader import load_spec
 from compiler.sweep import study_for, sweep, to_csv
-from compiler.sweep_plot import Marks, figures, inadmissible_bands, window_start
+from compiler.sweep_plot import Marks, figures, inadmissible_bands, tick_angle, window_start
 from tests.test_sweep import _uncited
 
 REPO = Path(__file__).resolve().parents[1]
@@ -69,6 +69,7 @@ def test_window_starts_at_an_edge_so_no_band_is_cut() -> None:
     bands = inadmissible_bands(ranges, start)
     assert len(bands) == 2
     assert any(a < 0.0 < b and math.isclose(b - a, 80.0) for a, b in bands)
+    assert [tick_angle(v) for v in (-135.0, 315.0, 360.0, 405.0)] == [-135.0, 315.0, 0.0, 45.0]
     assert window_start([(0.0, 360.0)]) == 0.0  # all admissible: the plain turn
     assert inadmissible_bands([(0.0, 360.0)], 0.0) == []
     through_zero = [(300.0, 400.0)]  # one admissible range through 0
@@ -210,6 +211,10 @@ def test_verify_figure_force_and_moment_on_their_own_axes_with_units() -> None:
         "torque_drake_original_Nm",
     ]
     two = {m: _check(20, 1.0, inputs=2) for m in ("original", "balanced")}
+    fig = figure("two_inputs", two, None, moment_balanced=False)  # several inputs: time
+    assert fig.axes_by_label["T"].get_xlabel() == "t (s)"
+    assert fig.axes_by_label["F"].get_xlim()[1] == pytest.approx(2 * np.pi / 10.0)
+    plt.close(fig)
     torque = {m: np.ones((20, 2)) for m in two}
     header = csv_text(two, torque, ("revolute", "prismatic")).splitlines()[0].split(",")
     assert_units(header)

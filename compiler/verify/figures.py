@@ -106,6 +106,32 @@ def write_plot(
     save_png(fig, path)
 
 
+def _drive_axis(o: Any) -> tuple[np.ndarray, tuple[float, float], str, Any]:
+    """The x axis of the drive: the input angle from its start (deg) over one turn for one
+    input; the time (s) over the sampled period for several inputs, or a drive longer than
+    one turn of its input. Returns the exact samples' x, the limits, the label, and how a
+    SAP run's records fold onto that period."""
+    deg = np.degrees(o.angle - o.angle[0])
+    n = len(deg)
+    step = float(deg[1] - deg[0]) if n > 1 else 0.0
+    span = float(deg[-1] - deg[0]) + step
+    if o.input_torque.shape[1] == 1 and abs(span) <= 360.0 + 1e-6 * (1 + abs(step)):
+        sign = 1.0 if span >= 0 else -1.0
+        lim = (0.0, 360.0) if sign > 0 else (-360.0, 0.0)
+
+        def fold_angle(run: Any) -> np.ndarray:
+            x = np.degrees(run["crank_angle"] - o.angle[0])
+            return np.asarray(sign * ((sign * x) % 360.0))
+
+        return deg, lim, "input angle from start (deg)", fold_angle
+    period = float(o.t[-1] + (o.t[1] - o.t[0])) if n > 1 else float(o.t[-1])
+
+    def fold_time(run: Any) -> np.ndarray:
+        return np.asarray(run["t"] % period)
+
+    return np.asarray(o.t), (0.0, period), "t (s)", fold_time
+
+
 def figure(
     name: str,
     exact: dict[str, FileCheck],
@@ -121,7 +147,7 @@ def figure(
     in `fig.axes_by_label`)."""
     plt = pyplot()
     o = exact["original"]
-    deg = np.degrees(o.angle - o.angle[0])
+    deg, xlim, xlabel, fold = _drive_axis(o)
     mosaic = [["F", "M"], ["F_log", "M_log"], ["T", "T" if law is None else "W"]]
     if law is not None:
         mosaic.append(["L", "L"])
@@ -148,7 +174,7 @@ def figure(
                 run = series.get(m)
                 if run is None:
                     continue
-                ang = np.degrees(run["crank_angle"] - o.angle[0]) % 360.0
+                ang = fold(run)
                 order = np.argsort(ang, kind="stable")
                 kw = {"color": style[m]["color"], "alpha": 0.5, "ls": ls, "lw": 0.8}
                 label = f"{m}, SAP simulation dt = {h:g} s"
@@ -192,10 +218,11 @@ def figure(
         if k in ("W", "L"):  # the law's own span (a turn, or a ramp)
             a.set_xlabel("crank angle from start under the law (deg)")
             continue
-        a.set_xlim(0.0, 360.0)
-        a.xaxis.set_major_locator(MultipleLocator(45))
+        a.set_xlim(*xlim)
+        if xlabel.endswith("(deg)"):
+            a.xaxis.set_major_locator(MultipleLocator(45))
         if k == "T":
-            a.set_xlabel("input angle from start (deg)")
+            a.set_xlabel(xlabel)
         else:
             a.tick_params(labelbottom=False)
     if law is not None:
