@@ -12,10 +12,26 @@ from typing import Annotated, Any, TypeVar
 
 import typer
 
+from compiler.cli_output import (
+    Progress,
+    conventional_help,
+    document,
+    error,
+    paint,
+    progress,
+    summary_table,
+    sweep_document,
+    verify_line,
+)
+
+conventional_help()
+
 app = typer.Typer(
-    add_completion=False,
+    add_completion=True,  # --install-completion / --show-completion (bash, zsh, fish)
     no_args_is_help=True,
     pretty_exceptions_enable=False,
+    rich_markup_mode=None,  # click's plain help: paragraphs rewrapped, no colour, no type labels
+    context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100},
     help="Compile YAML mechanism specs into dynamically balanced designs and verify them in Drake.",
 )
 
@@ -23,6 +39,32 @@ T = TypeVar("T")
 EXIT_BAD_INPUT = 2
 EXIT_FAILED = 1
 EXIT_INTERNAL = 3
+
+
+def _version(value: bool) -> None:
+    if value:
+        from compiler.version import TOOL, tool_version
+
+        typer.echo(f"{TOOL} {tool_version()}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version",
+            "-V",
+            callback=_version,
+            is_eager=True,
+            help="Print the version and exit.",
+        ),
+    ] = False,
+) -> None:
+    """Compile YAML mechanism specs into dynamically balanced designs and verify them in
+    Drake. Exit codes: 0 done, 1 verification failed or output stale, 2 bad spec or command
+    line, 3 internal error."""
 
 
 def _guard(fn: Callable[[], T]) -> T:
@@ -33,12 +75,12 @@ def _guard(fn: Callable[[], T]) -> T:
         return fn()
     except CompilerError as e:
         for d in e.diagnostics:
-            typer.echo(f"error: {d}", err=True)
+            error(str(d))
         raise typer.Exit(EXIT_BAD_INPUT) from None
     except OSError as e:  # a file the user named cannot be read or written
         from compiler.errors import printable
 
-        typer.echo(f"error: {printable(e.filename or '')}: {printable(e.strerror)}", err=True)
+        error(f"{printable(e.filename or '')}: {printable(e.strerror)}")
         raise typer.Exit(EXIT_BAD_INPUT) from None
 
 
@@ -86,29 +128,63 @@ def _default_out(spec_name: str) -> Path:
     return Path("generated") / spec_name
 
 
-SpecArg = Annotated[Path, typer.Argument(help="Spec file (YAML).", show_default=False)]
+SpecArg = Annotated[
+    Path, typer.Argument(help="Spec file (YAML).", show_default=False, metavar="SPEC")
+]
+SpecsArg = Annotated[list[Path], typer.Argument(help="Spec files (YAML).", metavar="SPEC")]
+JsonOpt = Annotated[
+    bool,
+    typer.Option("--json", help="Print one JSON document on stdout (schema: docs/cli-json.md)."),
+]
 
 
-@app.command()
-def check(specs: Annotated[list[Path], typer.Argument(help="Spec files.")]) -> None:
-    """Load, type-check and analyse specs (topology, assembly, synthesis, and rendering
-    the outputs in memory) without writing anything."""
+def _steps(label: str, n: int) -> Progress:
+    """Progress over several specs (a terminal only, and only when there are several)."""
+    bar = Progress(label, n)
+    bar.on = bar.on and n > 1
+    return bar
+
+
+@app.command(short_help="Check specs without writing anything.")
+def check(specs: SpecsArg, as_json: JsonOpt = False) -> None:
+    """Load, type-check and analyse specs (topology, assembly, synthesis, and rendering the
+    outputs in memory) without writing anything."""
     from compiler.emit import artifacts
     from compiler.pipeline import compile_spec
     from compiler.spec.loader import load_spec
 
     seen = []
+    docs = []
+    bar = _steps("check", len(specs))
     for spec_path in specs:
+        bar.show(_p(spec_path))
         result = _guard(lambda p=spec_path: compile_spec(load_spec(str(p))))  # type: ignore[misc]
         _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
+        bar.step()
         seen.append((spec_path, result.spec))
         _distinct_names(seen)
         m = result.balanced
-        typer.echo(
-            f"{_p(spec_path)}: ok: {len(m.bodies)} bodies, {len(m.joints)} joints, "
-            f"mobility {m.mobility}, loops closed at {', '.join(m.cut_joints) or '-'}, "
-            f"strategy {result.spec.balance.strategy}"
+        docs.append(
+            {
+                "spec": str(spec_path),
+                "name": result.spec.name,
+                "ok": True,
+                "strategy": result.spec.balance.strategy,
+                "bodies": len(m.bodies),
+                "joints": len(m.joints),
+                "mobility": m.mobility,
+                "cut_joints": list(m.cut_joints),
+            }
         )
+        if not as_json:
+            typer.echo(
+                f"{_p(spec_path)}: {paint('ok', 'green')}: {len(m.bodies)} bodies, "
+                f"{len(m.joints)} joints, mobility {m.mobility}, loops closed at "
+                f"{', '.join(m.cut_joints) or '-'}, strategy {result.spec.balance.strategy}"
+            )
+    bar.close() if bar.on else None
+    if as_json:
+        typer.echo(document("check", specs=docs))
 
 
 def _compile_files(spec_path: str) -> tuple[str, dict[str, str]]:
@@ -121,12 +197,14 @@ def _compile_files(spec_path: str) -> tuple[str, dict[str, str]]:
     return result.spec.name, artifacts(result)
 
 
-@app.command("compile")
+@app.command("compile", short_help="Compile specs into models, a plant script, a derivation.")
 def compile_(
-    specs: Annotated[list[Path], typer.Argument(help="Spec files.")],
+    specs: SpecsArg,
     out: Annotated[
         Path | None,
-        typer.Option("-o", "--out", help="Output directory (default generated/<spec name>/)."),
+        typer.Option(
+            "-o", "--out", metavar="DIR", help="Output directory (default generated/<spec name>/)."
+        ),
     ] = None,
     check_only: Annotated[
         bool, typer.Option("--check", help="Compare with the output on disk; exit 1 if stale.")
@@ -139,6 +217,7 @@ def compile_(
             "(also BALANCE_CACHE=off).",
         ),
     ] = False,
+    as_json: JsonOpt = False,
 ) -> None:
     """Compile specs into SDFormat models, a pydrake plant script, a LaTeX derivation and a
     design record. Outputs of a spec compiled before by the same compiler come from the
@@ -153,11 +232,13 @@ def compile_(
     )
 
     if out is not None and len(specs) > 1:
-        typer.echo("error: -o/--out takes a single spec", err=True)
+        error("-o/--out takes a single spec")
         raise typer.Exit(EXIT_BAD_INPUT)
     rendered = []
     names: list[tuple[Path, str]] = []
+    bar = _steps("compile", len(specs))
     for spec_path in specs:
+        bar.show(_p(spec_path))
         name, files = _guard(
             lambda p=spec_path: cache.compiled(str(p), _compile_files, use=not no_cache)  # type: ignore[misc]
         )
@@ -165,55 +246,84 @@ def compile_(
         manifest = manifest_text("balance compile", files, spec={"name": name, "sha256": sha})
         rendered.append((spec_path, out or _default_out(name), {**files, MANIFEST: manifest}))
         names.append((spec_path, name))
+        bar.step()
         if len({n for _, n in names}) < len(names):  # located at the spec's `name`: load it
             from compiler.spec.loader import load_spec
 
             _distinct_names([(p, _guard(lambda p=p: load_spec(str(p)))) for p, _ in names])  # type: ignore[misc]
+    if bar.on:
+        bar.close()
     stale_any = False
+    docs = []
     if not check_only:  # every output is checked before the first is written
         for _, out_dir, _ in rendered:
             _guard(lambda d=out_dir: check_replaceable(d))  # type: ignore[misc]
     for spec_path, out_dir, files in rendered:
+        name = dict(names)[spec_path]
+        entry: dict[str, Any] = {"spec": str(spec_path), "name": name, "out": str(out_dir)}
         if check_only:
             stale = stale_files(out_dir, files)
+            entry |= {"status": "stale" if stale else "up_to_date", "stale": stale}
             if stale:
                 stale_any = True
                 typer.echo(f"{_p(spec_path)}: {_p(out_dir)} is stale: {', '.join(stale)}", err=True)
-            else:
+            elif not as_json:
                 typer.echo(f"{_p(spec_path)}: {_p(out_dir)} is up to date")
         else:
             manifest = files.pop(MANIFEST)
             _guard(lambda d=out_dir, f=files, m=manifest: write_atomically(d, f, m))  # type: ignore[misc]
-            typer.echo(f"{_p(spec_path)}: wrote {_p(out_dir)}/ ({', '.join(files)})")
+            entry |= {"status": "written", "files": sorted(files)}
+            if not as_json:
+                typer.echo(f"{_p(spec_path)}: wrote {_p(out_dir)}/ ({', '.join(files)})")
+        docs.append(entry)
+    if as_json:
+        typer.echo(document("compile", check=check_only, up_to_date=not stale_any, specs=docs))
     if stale_any:
         typer.echo("run `balance compile` on these specs and commit the result", err=True)
         raise typer.Exit(EXIT_FAILED)
 
 
-@app.command()
+@app.command(short_help="Verify designs in Drake (exact and dynamic).")
 def verify(
     targets: Annotated[
-        list[Path], typer.Argument(help="Spec files, or compiled directories (compile's output).")
+        list[Path],
+        typer.Argument(
+            help="Spec files, or compiled directories (compile's output).", metavar="TARGET"
+        ),
     ],
     out: Annotated[
         Path | None,
         typer.Option(
             "-o",
             "--out",
+            metavar="DIR",
             help="Where plots, CSV and JSON go (default build/verify/<name>/; for a spec also "
             "its models, in model/).",
         ),
     ] = None,
-    as_json: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
+    as_json: JsonOpt = False,
     dynamic: Annotated[
         bool, typer.Option("--dynamic/--no-dynamic", help="Also run the SAP simulation check.")
     ] = True,
+    quiet: Annotated[
+        bool, typer.Option("-q", "--quiet", help="Print nothing but errors; the exit code tells.")
+    ] = False,
+    detail: Annotated[
+        bool,
+        typer.Option(
+            "-d",
+            "--detail",
+            help="Print every check, criterion and figure (the full table) of each spec, "
+            "not one line.",
+        ),
+    ] = False,
 ) -> None:
     """Check designs in Drake from their files: exact (momentum along the drive and at random
     states, every joint state closed from the SDFormat's own numbers) and dynamic (SAP
     simulation of the emitted plant.py). A spec is compiled and its artifacts written to
     <out>/model/ first; a compiled directory is checked as it is on disk (nothing in it is
-    written). Exit 1 if any check fails."""
+    written). One line per spec (--detail: the full report; --quiet: none). Exit 1 if any
+    check fails."""
     import json
 
     from compiler.emit import artifacts
@@ -227,7 +337,7 @@ def verify(
     from compiler.pipeline import load_and_compile
 
     if out is not None and len(targets) > 1:
-        typer.echo("error: -o/--out takes a single spec or directory", err=True)
+        error("-o/--out takes a single spec or directory")
         raise typer.Exit(EXIT_BAD_INPUT)
     jobs: list[tuple[Path, Any, Path]] = []  # (models directory, compile result, report dir)
     compiled_specs: list[tuple[Path, Any]] = []
@@ -238,10 +348,9 @@ def verify(
             plan = _guard(lambda t=target: load_plan(t))  # type: ignore[misc]
             report_dir = out or Path("build") / "verify" / plan.name
             if report_dir.resolve().is_relative_to(target.resolve()):
-                typer.echo(
-                    f"error: {_p(report_dir)}: inside the verified directory {_p(target)}, "
-                    "which verify never writes into; choose another -o",
-                    err=True,
+                error(
+                    f"{_p(report_dir)}: inside the verified directory {_p(target)}, "
+                    "which verify never writes into; choose another -o"
                 )
                 raise typer.Exit(EXIT_BAD_INPUT)
             jobs.append((target, None, report_dir))
@@ -257,7 +366,9 @@ def verify(
     from compiler.verify.report import VerificationError, verify_directory
 
     reports = []
-    for models_at, compiled, out_dir in jobs:
+    bar = _steps("verify", len(jobs))
+    for (models_at, compiled, out_dir), target in zip(jobs, targets, strict=True):
+        bar.show(_p(target))
         _guard(lambda d=out_dir: claim_directory(d, "balance verify"))  # type: ignore[misc]
         try:
             if compiled is not None:
@@ -269,60 +380,57 @@ def verify(
                 )
             )
         except VerificationError as e:
-            typer.echo(f"FAIL: {_p(e)}", err=True)
+            typer.echo(f"{paint('FAIL', 'red', err=True)}: {_p(e)}", err=True)
             raise typer.Exit(EXIT_FAILED) from None
         finally:
             finish_claim(out_dir, "balance verify")
-        reports.append(report)
-        if not as_json:
+        bar.step()
+        reports.append((target, out_dir, report))
+        if as_json or quiet:
+            continue
+        if detail:
             typer.echo(report.table())
             typer.echo(f"plots and CSV: {_p(out_dir)}/")
             typer.echo("")
+        else:
+            typer.echo(verify_line(_p(target), report, _p(out_dir)))
+    if bar.on:
+        bar.close()
     if as_json:
-        docs = [json.loads(r.to_json()) for r in reports]
-        typer.echo(json.dumps(docs[0] if len(docs) == 1 else docs, indent=2))
-    elif len(reports) > 1:
-        typer.echo(summary_table(reports))
-    if not all(r.passed for r in reports):
+        docs = [
+            {"target": str(t), "out": str(o), "report": json.loads(r.to_json())}
+            for t, o, r in reports
+        ]
+        passed = all(r.passed for _, _, r in reports)
+        typer.echo(document("verify", passed=passed, specs=docs))
+    elif detail and len(reports) > 1:
+        typer.echo(summary_table([r for _, _, r in reports]))
+    if not all(r.passed for _, _, r in reports):
         raise typer.Exit(EXIT_FAILED)
 
 
-def summary_table(reports: list[Any]) -> str:
-    head = (
-        f"{'spec':22s} {'strategy':15s} {'force ratio':>12s} {'moment ratio':>13s} "
-        f"{'dyn. force':>11s} {'dt->0':>9s} {'torque orig':>12s} {'torque bal':>11s}  verdict"
-    )
-    lines = [
-        "summary (exact ratios: Drake momentum, balanced / original; dyn. force: SAP at dt, "
-        "dt->0: extrapolated from dt and dt/2; torques: peak, N m)",
-        head,
-        "-" * len(head),
-    ]
-    for r in reports:
-        if r.dynamic is not None:
-            dyn = f"{r.dynamic.force_ratio:11.2e} {r.dynamic.extrapolated_force_ratio:9.2e}"
-        else:
-            dyn = f"{'-':>11s} {'-':>9s}"
-        lines.append(
-            f"{r.name:22s} {r.strategy:15s} {r.force_ratio:12.2e} {r.moment_ratio:13.2e} "
-            f"{dyn} {r.torque_peak('original'):12.1f} {r.torque_peak('balanced'):11.1f}  "
-            f"{'PASS' if r.passed else 'FAIL'}"
-        )
-    return "\n".join(lines)
-
-
-@app.command()
+@app.command(short_help="Sweep the free angle alpha: CSV and plots.")
 def sweep(
     spec: SpecArg,
-    parameter: Annotated[str, typer.Argument(help="The free parameter: alpha.")],
+    parameter: Annotated[
+        str, typer.Argument(help="The free parameter: alpha.", metavar="PARAMETER")
+    ],
     out: Annotated[
         Path | None,
-        typer.Option("-o", "--out", help="Where CSV and plots go (default build/sweep/<name>/)."),
+        typer.Option(
+            "-o",
+            "--out",
+            metavar="DIR",
+            help="Where CSV and plots go (default build/sweep/<name>/).",
+        ),
     ] = None,
     points: Annotated[
         int | None,
-        typer.Option(help="Alpha values over a full turn (default: the spec's sweep_points)."),
+        typer.Option(
+            metavar="N", help="Alpha values over a full turn (default: the spec's sweep_points)."
+        ),
     ] = None,
+    as_json: JsonOpt = False,
 ) -> None:
     """Sweep the free angle alpha of an added Assur group: admissible range, radii of
     gyration, counterweight mass and peak input torque (the paper's Figs. 6-9)."""
@@ -334,10 +442,10 @@ def sweep(
     from compiler.sweep import sweep as run_sweep
 
     if parameter != "alpha":
-        typer.echo(f"error: cannot sweep {parameter!r}: the sweepable parameter is alpha", err=True)
+        error(f"cannot sweep {parameter!r}: the sweepable parameter is alpha")
         raise typer.Exit(EXIT_BAD_INPUT)
     if points is not None and points < 3:
-        typer.echo("error: --points must be >= 3", err=True)
+        error("--points must be >= 3")
         raise typer.Exit(EXIT_BAD_INPUT)
     loaded = _guard(lambda: load_spec(str(spec)))
     out_dir = out or Path("build") / "sweep" / loaded.name
@@ -347,18 +455,29 @@ def sweep(
     study = _guard(lambda: study_for(loaded))
     points = points or study.cfg.sweep_points
     t0 = time.perf_counter()
-    with typer.progressbar(length=points, label="alpha sweep", file=sys.stderr) as bar:
-        sw, summary = _guard(lambda: run_sweep(study, loaded.verify.samples, points, bar.update))
-    elapsed = time.perf_counter() - t0
-    _guard(lambda: claim_directory(out_dir, "balance sweep"))
-    try:
-        csv_path = out_dir / f"{loaded.name}_alpha_sweep.csv"
-        _guard(lambda: csv_path.write_text(to_csv(study, sw), encoding="utf-8"))
-        paper_alpha, paper_ratio = paper_values(loaded)
-        cites = paper_alpha is not None or paper_ratio is not None
-        figures = _guard(lambda: plot(study, sw, summary, out_dir, loaded.name, cites))
-    finally:
-        finish_claim(out_dir, "balance sweep")
+    with progress("alpha sweep", points + 1) as bar:
+        sw, summary = _guard(
+            lambda: run_sweep(study, loaded.verify.samples, points, lambda n: bar.step(n=n))
+        )
+        elapsed = time.perf_counter() - t0
+        bar.show("plotting")
+        _guard(lambda: claim_directory(out_dir, "balance sweep"))
+        try:
+            csv_path = out_dir / f"{loaded.name}_alpha_sweep.csv"
+            _guard(lambda: csv_path.write_text(to_csv(study, sw), encoding="utf-8"))
+            paper_alpha, paper_ratio = paper_values(loaded)
+            cites = paper_alpha is not None or paper_ratio is not None
+            figures = _guard(lambda: plot(study, sw, summary, out_dir, loaded.name, cites))
+        finally:
+            finish_claim(out_dir, "balance sweep")
+        bar.step("plotted")
+    if as_json:
+        typer.echo(
+            sweep_document(
+                spec, loaded, points, elapsed, summary, paper_values(loaded), (csv_path, *figures)
+            )
+        )
+        return
     typer.echo(
         f"swept {points} alpha values x {loaded.verify.samples} crank positions and refined "
         f"the optimum in {elapsed:.3f} s"
@@ -387,7 +506,7 @@ def main() -> None:
     import os
 
     try:
-        app()
+        app(prog_name="balance")
     except KeyboardInterrupt:
         typer.echo("interrupted", err=True)
         sys.exit(130)

@@ -45,6 +45,7 @@ class SweepSummary:
     worst_deg: float
     worst_torque: float
     ranges: str
+    intervals: tuple[tuple[float, float], ...] = ()  # admissible (rad); through 0: hi > 2 pi
 
     @property
     def ratio(self) -> float:
@@ -88,7 +89,8 @@ def sweep(
         study.peak_torque(best, samples),
         math.degrees(sw.alpha[j]),
         float(t[j]),
-        fmt_ranges(admissible_ranges(study)),
+        fmt_ranges(intervals := admissible_ranges(study)),
+        intervals,
     )
     return sw, summary
 

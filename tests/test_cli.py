@@ -416,7 +416,7 @@ def test_compile_imports_neither_pydrake_nor_matplotlib(tmp_path: Path) -> None:
 # ---- 6. verify ---------------------------------------------------------------------------------
 def test_verify_passes_on_the_four_bar(tmp_path: Path) -> None:
     out = tmp_path / "verify"
-    proc = balance("verify", FOURBAR, "--no-dynamic", "-o", out)
+    proc = balance("verify", FOURBAR, "--no-dynamic", "--detail", "-o", out)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert re.search(r"^PASS\s+exact_force_ratio", proc.stdout, re.M), proc.stdout
     assert "verdict: PASS" in proc.stdout
@@ -426,7 +426,7 @@ def test_verify_passes_on_the_four_bar(tmp_path: Path) -> None:
 
 
 def test_verify_fails_on_a_wrong_design(tmp_path: Path) -> None:
-    proc = balance("verify", WRONG_CW, "--no-dynamic", "-o", tmp_path / "verify")
+    proc = balance("verify", WRONG_CW, "--no-dynamic", "-d", "-o", tmp_path / "verify")
     assert proc.returncode == 1, proc.stdout + proc.stderr
     no_traceback(proc)
     assert re.search(r"^FAIL\s+exact_force_ratio", proc.stdout, re.M), proc.stdout
@@ -440,7 +440,7 @@ def test_the_dynamic_check_alone_catches_the_wrong_design(tmp_path: Path) -> Non
     out = tmp_path / "verify"
     proc = balance("verify", WRONG_CW, "--json", "-o", out)
     assert proc.returncode == 1, proc.stdout + proc.stderr
-    crit = {c["name"]: c for c in json.loads(proc.stdout)["criteria"]}
+    crit = {c["name"]: c for c in json.loads(proc.stdout)["specs"][0]["report"]["criteria"]}
     assert crit["dynamic_force_ratio"]["passed"] is True
     assert crit["extrapolated_force_ratio"]["passed"] is False
     # it lands on the exact check's figure: the design error, not the time step
@@ -454,7 +454,7 @@ def test_the_dynamic_check_alone_catches_the_wrong_design(tmp_path: Path) -> Non
 def test_verify_json_is_parseable_and_carries_the_verdict(tmp_path: Path) -> None:
     proc = balance("verify", WRONG_CW, "--no-dynamic", "--json", "-o", tmp_path / "verify")
     assert proc.returncode == 1, proc.stdout + proc.stderr
-    doc = json.loads(proc.stdout)  # stdout is the JSON document and nothing else
+    doc = json.loads(proc.stdout)["specs"][0]["report"]  # stdout: the JSON document alone
     assert doc["name"] == "fourbar_wrong_cw"
     assert doc["passed"] is False
     crit = {c["name"]: c for c in doc["criteria"]}
@@ -465,7 +465,7 @@ def test_verify_json_is_parseable_and_carries_the_verdict(tmp_path: Path) -> Non
 
 def test_verify_with_the_dynamic_check_on_the_slider_crank(tmp_path: Path) -> None:
     out = tmp_path / "verify"
-    proc = balance("verify", SLIDER, "-o", out)
+    proc = balance("verify", SLIDER, "--detail", "-o", out)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert re.search(r"^PASS\s+dynamic_force_ratio", proc.stdout, re.M), proc.stdout
     assert re.search(r"^PASS\s+extrapolated_force_ratio", proc.stdout, re.M), proc.stdout

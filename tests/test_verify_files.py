@@ -57,7 +57,7 @@ def test_a_counterweight_edited_by_ten_percent_fails_verify_dir(tmp_path: Path) 
     proc = balance("verify", model, "--no-dynamic", "--json", "-o", out)
     assert proc.returncode == 1, proc.stdout + proc.stderr
     no_traceback(proc)
-    crit = {c["name"]: c for c in json.loads(proc.stdout)["criteria"]}
+    crit = {c["name"]: c for c in json.loads(proc.stdout)["specs"][0]["report"]["criteria"]}
     # judged on the file as it is: the force is no longer balanced ...
     assert crit["exact_force_ratio"]["passed"] is False
     assert crit["exact_force_ratio"]["value"] > 1e-3
@@ -66,7 +66,7 @@ def test_a_counterweight_edited_by_ten_percent_fails_verify_dir(tmp_path: Path) 
     assert crit["closure_matches_kinematics"]["passed"] is True
     assert crit["drake_matches_kinematics"]["passed"] is False
     assert crit["loop_closure"]["passed"] is True
-    text = balance("verify", model, "--no-dynamic", "-o", out)
+    text = balance("verify", model, "--no-dynamic", "--detail", "-o", out)
     assert text.returncode == 1
     assert re.search(r"^FAIL\s+exact_force_ratio", text.stdout, re.M), text.stdout
     assert "verdict: FAIL (" in text.stdout and "exact_force_ratio" in text.stdout
@@ -76,7 +76,7 @@ def test_an_unedited_directory_passes_verify_dir(tmp_path: Path) -> None:
     model = _compiled(tmp_path, "fourbar_force")
     proc = balance("verify", model, "--no-dynamic", "--json", "-o", tmp_path / "report")
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    doc = json.loads(proc.stdout)
+    doc = json.loads(proc.stdout)["specs"][0]["report"]
     assert doc["passed"] is True
     assert doc["compiler"]["note"] == "recompiled from design.json's spec"
     assert (tmp_path / "report" / "verify_fourbar_force.json").is_file()
@@ -103,7 +103,7 @@ def test_verify_dir_does_not_modify_the_directory(tmp_path: Path) -> None:
     """With the dynamic check too: plant.py is compiled in memory (no __pycache__)."""
     model = _compiled(tmp_path, "slider_crank_force")
     before = _tree_digest(model)
-    proc = balance("verify", model, "-o", tmp_path / "report")
+    proc = balance("verify", model, "-d", "-o", tmp_path / "report")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert re.search(r"^PASS\s+extrapolated_force_ratio", proc.stdout, re.M), proc.stdout
     assert _tree_digest(model) == before
@@ -146,7 +146,8 @@ def test_verify_spec_passes_every_shipped_spec(tmp_path: Path) -> None:
         assert (model / "balanced.sdf").read_bytes() == (
             GENERATED / name / "balanced.sdf"
         ).read_bytes()
-    assert proc.stdout.count("verdict: PASS") == len(SHIPPED)
+    lines = proc.stdout.splitlines()  # one line per spec
+    assert len(lines) == len(SHIPPED) and all(": PASS " in line for line in lines), proc.stdout
 
 
 # ---- claims --------------------------------------------------------------------------------
@@ -156,7 +157,7 @@ def test_the_any_motion_moment_claim_is_checked_at_random_states(tmp_path: Path)
     model = _compiled(tmp_path, "fourbar_rrr")
     shipped = balance("verify", model, "--no-dynamic", "--json", "-o", tmp_path / "a")
     assert shipped.returncode == 0, shipped.stdout + shipped.stderr
-    names = {c["name"] for c in json.loads(shipped.stdout)["criteria"]}
+    names = {c["name"] for c in json.loads(shipped.stdout)["specs"][0]["report"]["criteria"]}
     assert {"exact_moment_ratio", "random_force_ratio"} <= names
     assert "random_angular_momentum_ratio" not in names
     doc = json.loads((model / "design.json").read_text(encoding="utf-8"))
@@ -164,7 +165,7 @@ def test_the_any_motion_moment_claim_is_checked_at_random_states(tmp_path: Path)
     (model / "design.json").write_text(json.dumps(doc), encoding="utf-8")
     proc = balance("verify", model, "--no-dynamic", "--json", "-o", tmp_path / "b")
     assert proc.returncode == 1, proc.stdout + proc.stderr
-    crit = {c["name"]: c for c in json.loads(proc.stdout)["criteria"]}
+    crit = {c["name"]: c for c in json.loads(proc.stdout)["specs"][0]["report"]["criteria"]}
     assert crit["random_angular_momentum_ratio"]["passed"] is False
     assert crit["random_angular_momentum_ratio"]["value"] > 0.1
     assert crit["exact_moment_ratio"]["passed"] is True  # at constant speed it holds
@@ -371,7 +372,7 @@ def test_a_recorded_spec_that_does_not_compile_fails_the_compiler_criteria(
     (model / "design.json").write_text(json.dumps(doc), encoding="utf-8")
     proc = balance("verify", model, "--no-dynamic", "--json", "-o", tmp_path / "report")
     assert proc.returncode == 1, proc.stdout + proc.stderr
-    crit = {c["name"]: c for c in json.loads(proc.stdout)["criteria"]}
+    crit = {c["name"]: c for c in json.loads(proc.stdout)["specs"][0]["report"]["criteria"]}
     for name in ("drake_matches_kinematics", "closure_matches_kinematics"):
         assert crit[name]["passed"] is False
         assert "does not compile" in crit[name]["meaning"]
