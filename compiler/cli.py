@@ -150,7 +150,7 @@ def check(specs: SpecsArg, as_json: JsonOpt = False) -> None:
     """Load, type-check and analyse specs (topology, assembly, synthesis, and rendering the
     outputs in memory) without writing anything."""
     from compiler.emit import artifacts
-    from compiler.pipeline import compile_spec
+    from compiler.pipeline import ArmCompileResult, compile_spec
     from compiler.spec.loader import load_spec
 
     seen = []
@@ -163,12 +163,34 @@ def check(specs: SpecsArg, as_json: JsonOpt = False) -> None:
         bar.step()
         seen.append((spec_path, result.spec))
         _distinct_names(seen)
+        if isinstance(result, ArmCompileResult):  # a serial arm
+            arm = result.spec.arm
+            docs.append(
+                {
+                    "spec": str(spec_path),
+                    "name": result.spec.name,
+                    "ok": True,
+                    "kind": "serial-arm",
+                    "strategy": result.spec.strategy,
+                    "bodies": len(result.balanced.bodies),
+                    "links": len(arm.links),
+                    "discs": len(arm.discs),
+                }
+            )
+            if not as_json:
+                typer.echo(
+                    f"{_p(spec_path)}: {paint('ok', 'green')}: serial arm, {len(arm.links)} "
+                    f"links, {len(arm.discs)} discs, {len(result.balanced.bodies)} bodies "
+                    f"balanced, strategy {result.spec.strategy}"
+                )
+            continue
         m = result.balanced
         docs.append(
             {
                 "spec": str(spec_path),
                 "name": result.spec.name,
                 "ok": True,
+                "kind": "planar-linkage",
                 "strategy": result.spec.balance.strategy,
                 "bodies": len(m.bodies),
                 "joints": len(m.joints),
@@ -343,10 +365,10 @@ def verify(
     compiled_specs: list[tuple[Path, Any]] = []
     for target in targets:  # every spec is compiled (and its errors reported) first
         if target.is_dir():
-            from compiler.verify.plan import load_plan
+            from compiler.verify.plan import design_name
 
-            plan = _guard(lambda t=target: load_plan(t))  # type: ignore[misc]
-            report_dir = out or Path("build") / "verify" / plan.name
+            name = _guard(lambda t=target: design_name(t))  # type: ignore[misc]
+            report_dir = out or Path("build") / "verify" / name
             if report_dir.resolve().is_relative_to(target.resolve()):
                 error(
                     f"{_p(report_dir)}: inside the verified directory {_p(target)}, "
@@ -447,7 +469,13 @@ def sweep(
     if points is not None and points < 3:
         error("--points must be >= 3")
         raise typer.Exit(EXIT_BAD_INPUT)
-    loaded = _guard(lambda: load_spec(str(spec)))
+    loaded_any = _guard(lambda: load_spec(str(spec)))
+    from compiler.ir.config import LoadedSpec
+
+    if not isinstance(loaded_any, LoadedSpec):
+        typer.echo(f"error: {_p(spec)}: a serial arm has no free angle alpha to sweep", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    loaded = loaded_any
     out_dir = out or Path("build") / "sweep" / loaded.name
     _guard(
         lambda: check_replaceable(out_dir, results=True)

@@ -88,6 +88,15 @@ def verify_line(target: str, report: Any, out_dir: str) -> str:
     the plots went, and the failed criteria."""
     import math
 
+    if hasattr(report, "summary_row"):  # a serial arm: its decoupling figures
+        failed = "" if report.passed else f"; failed: {', '.join(report.failed)}"
+        b, o = report.figures["balanced"], report.figures["original"]
+        worst = max(b.off_diagonal, b.variation, b.bias, b.gravity_variation)
+        coupled = max(o.off_diagonal, o.variation, o.bias)
+        return (
+            f"{target}: {verdict(report.passed)} {report.name} ({report.strategy}): "
+            f"decoupling {worst:.2e} (original coupling {coupled:.2e}); {out_dir}/{failed}"
+        )
     moment = (
         f", moment ratio {report.moment_ratio:.2e}" if math.isfinite(report.moment_ratio) else ""
     )
@@ -143,6 +152,9 @@ def summary_table(reports: list[Any]) -> str:
         "-" * len(head),
     ]
     for r in reports:
+        if hasattr(r, "summary_row"):  # a serial arm: its own figures
+            lines.append(r.summary_row())
+            continue
         if r.dynamic is not None:
             dyn = f"{r.dynamic.force_ratio:11.2e} {r.dynamic.extrapolated_force_ratio:9.2e}"
         else:

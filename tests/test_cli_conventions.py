@@ -18,6 +18,7 @@ from compiler.version import tool_version
 from tests.test_cli import FOURBAR, REPO, RRR, SLIDER, WRONG_CW, _argv, _env, balance
 
 DOC = REPO / "docs" / "cli-json.md"
+ARM = REPO / "specs" / "serial_rrr_planar.yaml"
 COMMANDS = ("check", "compile", "verify", "sweep")
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
@@ -111,10 +112,15 @@ def test_progress_only_on_a_terminal() -> None:
 
 
 def test_check_json() -> None:
-    proc = balance("check", "--json", FOURBAR, SLIDER)
+    proc = balance("check", "--json", FOURBAR, SLIDER, ARM)
     assert proc.returncode == 0, proc.stderr
     doc = valid("check", proc.stdout)
-    assert [s["name"] for s in doc["specs"]] == ["fourbar_force", "slider_crank_force"]  # type: ignore[attr-defined]
+    kinds = [(s["name"], s["kind"]) for s in doc["specs"]]  # type: ignore[attr-defined]
+    assert kinds == [
+        ("fourbar_force", "planar-linkage"),
+        ("slider_crank_force", "planar-linkage"),
+        ("serial_rrr_planar", "serial-arm"),
+    ]
 
 
 def test_compile_json(tmp_path: Path) -> None:
@@ -138,6 +144,8 @@ def test_verify_json_one_line_and_quiet(tmp_path: Path) -> None:
     assert line.returncode == 1
     (text,) = line.stdout.splitlines()  # one line for the spec
     assert "FAIL fourbar_wrong_cw" in text and "failed: exact_force_ratio" in text, text
+    arm = balance("verify", "--no-dynamic", "--json", ARM, "-o", tmp_path / "a")
+    assert arm.returncode == 0 and valid("verify", arm.stdout)["passed"] is True
     quiet = balance("verify", "--no-dynamic", "-q", FOURBAR, "-o", tmp_path / "q")
     assert quiet.returncode == 0 and quiet.stdout == "", quiet.stdout
 

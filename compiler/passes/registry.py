@@ -8,19 +8,41 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from compiler.ir.claims import SHAKING_FORCE, SHAKING_MOMENT, SHAKING_MOMENT_ANY_MOTION, Claim
+from compiler.ir.claims import (
+    DECOUPLED_DYNAMICS,
+    SHAKING_FORCE,
+    SHAKING_MOMENT_ANY_MOTION,
+    SHAKING_MOMENT_CONSTANT_SPEED,
+    Claim,
+)
 from compiler.ir.config import LoadedSpec
 from compiler.passes.base import Pass
+
+if TYPE_CHECKING:
+    from compiler.ir.arm_config import LoadedArmSpec
+    from compiler.passes.arm_state import ArmPass
 
 
 @dataclass(frozen=True)
 class Strategy:
     name: str
     claims: tuple[Claim, ...]
-    # the synthesis passes, their options taken from the spec; imported lazily (sympy)
-    passes: Callable[[LoadedSpec], tuple[Pass, ...]]
+    # the synthesis passes, their options taken from the spec; imported lazily (sympy);
+    # serial-arm strategies run on the arm state
+    passes: (
+        Callable[[LoadedSpec], tuple[Pass, ...]] | Callable[[LoadedArmSpec], tuple[ArmPass, ...]]
+    )
     summary: str
+    # `balance.any_motion` (a disc geared to the crank) adds shaking_moment_any_motion
+    any_motion_option: bool = False
+
+    def claims_of(self, balance: object) -> tuple[Claim, ...]:
+        """The claims of a design of this strategy with the spec's `balance` settings."""
+        if self.any_motion_option and getattr(balance, "any_motion", None) is not None:
+            return (*self.claims, SHAKING_MOMENT_ANY_MOTION)
+        return self.claims
 
 
 def _counterweights(spec: LoadedSpec) -> tuple[Pass, ...]:
@@ -36,6 +58,7 @@ def _given(spec: LoadedSpec) -> tuple[Pass, ...]:
 
 
 def _assur(spec: LoadedSpec) -> tuple[Pass, ...]:
+    from compiler.passes.any_motion import AnyMotion
     from compiler.passes.assur_group import AssurGroupInsertion
     from compiler.passes.counterweights import CounterweightBalancing
     from compiler.passes.moment_balancing import MomentBalancing
@@ -46,6 +69,7 @@ def _assur(spec: LoadedSpec) -> tuple[Pass, ...]:
         AssurGroupInsertion(group, spec.balance.counterweights, spec.verify.samples),
         CounterweightBalancing(spec.balance.counterweights),
         MomentBalancing(group, spec.balance.strategy),
+        AnyMotion(spec.balance.any_motion),
     )
 
 
@@ -54,6 +78,22 @@ def _counter_rotations(spec: LoadedSpec) -> tuple[Pass, ...]:
     from compiler.passes.counter_rotations import CounterRotationBalancing
 
     return (CounterRotationBalancing(), SolutionComparison())
+
+
+def _decoupled(spec: LoadedArmSpec) -> tuple[ArmPass, ...]:
+    from compiler.passes.arm_model import ArmModelPass
+    from compiler.passes.arm_realise import ArmRealisationPass
+    from compiler.passes.decoupling import DecouplingPass
+    from compiler.passes.disc_coupling import DiscCouplingPass
+    from compiler.passes.static_balancing import StaticBalancingPass
+
+    return (
+        ArmModelPass(),
+        StaticBalancingPass(),
+        DiscCouplingPass(),
+        DecouplingPass(),
+        ArmRealisationPass(),
+    )
 
 
 STRATEGIES: dict[str, Strategy] = {
@@ -73,22 +113,32 @@ STRATEGIES: dict[str, Strategy] = {
         ),
         Strategy(
             "assur-rrr",
-            (SHAKING_FORCE, SHAKING_MOMENT),
+            (SHAKING_FORCE, SHAKING_MOMENT_CONSTANT_SPEED),  # H = c * crank speed
             _assur,
-            "shaking force and moment balancing by an added RRR group",
+            "shaking force and moment balancing by an added RRR group (the moment at "
+            "constant speed; for any motion with balance.any_motion)",
+            any_motion_option=True,
         ),
         Strategy(
             "assur-rrp",
-            (SHAKING_FORCE, SHAKING_MOMENT),
+            (SHAKING_FORCE, SHAKING_MOMENT_CONSTANT_SPEED),  # H = c * crank speed
             _assur,
-            "shaking force and moment balancing by an added RRP group",
+            "shaking force and moment balancing by an added RRP group (the moment at "
+            "constant speed; for any motion with balance.any_motion)",
+            any_motion_option=True,
         ),
         Strategy(
             "counter-rotations",
-            (SHAKING_FORCE, SHAKING_MOMENT, SHAKING_MOMENT_ANY_MOTION),  # H = 0, not only const
+            (SHAKING_FORCE, SHAKING_MOMENT_CONSTANT_SPEED, SHAKING_MOMENT_ANY_MOTION),  # H = 0
             _counter_rotations,
             "shaking force and moment balancing by counterweights and geared counter-rotating "
             "discs",
+        ),
+        Strategy(
+            "decoupled-dynamics",
+            (DECOUPLED_DYNAMICS,),
+            _decoupled,
+            "serial arm: counterweights and counter-rotating discs make tau_i = k_i q_i''",
         ),
     )
 }
