@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema.json
 # Complete shaking-force balancing of a planar five-bar driven by two cranks at different
 # speeds (2 rev/s and 3 rev/s: the motion repeats every second), by counterweights on the
 # two cranks and the two couplers (method of linearly independent vectors, one loop).

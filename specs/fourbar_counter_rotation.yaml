@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema.json
 # Complete shaking force AND shaking moment balancing of the in-line four-bar of
 # Briot & Arakelian (2016), section 2.3.1, the conventional way: counterweights on the
 # crank and the rocker, then counter-rotating discs geared to the links (the method the

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema.json
 # Complete shaking-force balancing of an in-line four-bar by two counterweights.
 # Link data of Briot & Arakelian (2016), section 2.3.1 (links 1-3 only). The paper does
 # not print the base length OC nor the input speed: we choose OC = 300 mm (a Grashof

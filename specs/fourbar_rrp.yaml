@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema.json
 # Complete shaking force AND shaking moment balancing of the in-line four-bar of
 # Briot & Arakelian (2016), section 2.3.2, by an added RRP Assur group forming a
 # Scott-Russell mechanism with the rocker (section 2.2). Base length OC = 300 mm and

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema.json
 # Complete shaking force AND shaking moment balancing of the in-line four-bar of
 # Briot & Arakelian (2016), section 2.3.1, by an added RRR Assur group (section 2.1),
 # without counter-rotations. The paper prints neither the base length OC nor the input

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema.json
 # The shipped RRR-balanced four-bar (fourbar_rrr.yaml) under a servo law: the crank speed
 # varies by +-20 % within a turn (speed ratio 1 + 0.2 cos x, x the crank angle travelled).
 # Balanced by its added RRR group it keeps H = c * crank speed (c = 0.0531 kg m^2), so the

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema.json
 spec_version: 1
 name: serial_rrr_spatial
 description: >
@@ -15,30 +16,30 @@ mechanism:
       joint: {name: joint1, type: revolute, effort_limit: 2000}
       dh: {a: 0.3 m, alpha: 90 deg, d: 0.5 m}
       mass: 4 kg
-      com: [-0.15, 0, 0]
+      com: [-150 mm, 0, 0]
       inertia: {Jx: 0.01 kg m^2, Jy: 0.04 kg m^2, Jz: 0.04 kg m^2}
     link2:
       joint: {name: joint2, type: revolute, effort_limit: 2000}
       dh: {a: 0.4 m}
       mass: 2 kg
-      com: [-0.2, 0, 0]
+      com: [-200 mm, 0, 0]
       inertia: {Jx: 2.3 kg m^2, Jy: 0.2 kg m^2, Jz: 2.4 kg m^2}
     link3:
       joint: {name: joint3, type: revolute, effort_limit: 2000}
       dh: {a: 0.3 m}
       mass: 1 kg
-      com: [-0.15, 0, 0]
+      com: [-150 mm, 0, 0]
       inertia: {Jx: 0.002 kg m^2, Jy: 0.45 kg m^2, Jz: 0.45 kg m^2}
   discs:
     disc4:   # rigid body 4: on link 2, coaxial with joint 3, turns with joint 3 (belt)
       carrier: link2
-      position: [0, 0, 0.06]
+      position: [0, 0, 60 mm]
       mass: 0.5 kg
       inertia: {Jz: 0.004 kg m^2}
       drive: {belt: joint3}
     disc5:   # rigid body 5: geared to disc 4, ratio beta solved
       carrier: link2
-      position: [0, 0, -0.03]   # m4 * 0.06 = m5 * 0.03: the discs' centre in link 2's plane
+      position: [0, 0, -30 mm]   # m4 * 0.06 = m5 * 0.03: the discs' centre in link 2's plane
       mass: 1 kg
       inertia: {Jz: 0.2 kg m^2}
       drive: {gear: disc4, ratio: solve}

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema.json
 spec_version: 1
 name: serial_rrrr_planar
 description: >
@@ -12,38 +13,38 @@ mechanism:
       joint: {name: shoulder, type: revolute, effort_limit: 3000}
       dh: {a: 0.45 m}
       mass: 4 kg
-      com: [-0.2, 0, 0]
+      com: [-200 mm, 0, 0]
       inertia: {Jx: 0.006 kg m^2, Jy: 0.08 kg m^2, Jz: 0.08 kg m^2}
     fore:
       joint: {name: elbow, type: revolute, effort_limit: 3000}
       dh: {a: 0.35 m}
       mass: 2.5 kg
-      com: [-0.15, 0, 0]
+      com: [-150 mm, 0, 0]
       inertia: {Jx: 0.004 kg m^2, Jy: 0.03 kg m^2, Jz: 0.03 kg m^2}
     hand:
       joint: {name: wrist, type: revolute, effort_limit: 3000}
       dh: {a: 0.25 m}
       mass: 1.2 kg
-      com: [-0.1, 0, 0]
+      com: [-100 mm, 0, 0]
       inertia: {Jx: 0.002 kg m^2, Jy: 0.008 kg m^2, Jz: 0.008 kg m^2}
     finger:
       joint: {name: knuckle, type: revolute, effort_limit: 3000}
       dh: {a: 0.12 m}
       mass: 0.4 kg
-      com: [-0.06, 0, 0]
+      com: [-60 mm, 0, 0]
       inertia: {Jx: 0.0004 kg m^2, Jy: 0.001 kg m^2, Jz: 0.001 kg m^2}
   discs:
-    elbow_belt: {carrier: upper, position: [0, 0, 0.05], mass: 0.5 kg,
+    elbow_belt: {carrier: upper, position: [0, 0, 50 mm], mass: 0.5 kg,
                  inertia: {Jz: 0.004 kg m^2}, drive: {belt: elbow}}
-    elbow_gear: {carrier: upper, position: [0, 0, -0.05], mass: 2 kg,
+    elbow_gear: {carrier: upper, position: [0, 0, -50 mm], mass: 2 kg,
                  inertia: {Jz: 0.3 kg m^2}, drive: {gear: elbow_belt, ratio: solve}}
-    wrist_belt: {carrier: fore, position: [0, 0, 0.04], mass: 0.3 kg,
+    wrist_belt: {carrier: fore, position: [0, 0, 40 mm], mass: 0.3 kg,
                  inertia: {Jz: 0.002 kg m^2}, drive: {belt: wrist}}
-    wrist_gear: {carrier: fore, position: [0, 0, -0.04], mass: 1 kg,
+    wrist_gear: {carrier: fore, position: [0, 0, -40 mm], mass: 1 kg,
                  inertia: {Jz: 0.05 kg m^2}, drive: {gear: wrist_belt, ratio: solve}}
-    knuckle_belt: {carrier: hand, position: [0, 0, 0.03], mass: 0.1 kg,
+    knuckle_belt: {carrier: hand, position: [0, 0, 30 mm], mass: 0.1 kg,
                    inertia: {Jz: 0.0005 kg m^2}, drive: {belt: knuckle}}
-    knuckle_gear: {carrier: hand, position: [0, 0, -0.03], mass: 0.3 kg,
+    knuckle_gear: {carrier: hand, position: [0, 0, -30 mm], mass: 0.3 kg,
                    inertia: {Jz: 0.004 kg m^2}, drive: {gear: knuckle_belt, ratio: solve}}
 balance:
   strategy: decoupled-dynamics

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema.json
 # Complete shaking-force balancing of an in-line slider-crank by two counterweights
 # (Briot & Arakelian 2016, eqs. 72-75): one on the crank, one on the connecting rod.
 spec_version: 1

@@ -22,8 +22,19 @@ from compiler.spec.units import QuantityError, parse_quantity
 ROOT = Path(__file__).resolve().parents[1]
 FOURBAR = ROOT / "specs" / "fourbar_force.yaml"
 SLIDER = ROOT / "specs" / "slider_crank_force.yaml"
-FOURBAR_TEXT = FOURBAR.read_text(encoding="utf-8")
-SLIDER_TEXT = SLIDER.read_text(encoding="utf-8")
+SCHEMA_LINE = "# yaml-language-server: $schema=schema.json\n"
+
+
+def _body(path: Path) -> str:
+    """A shipped spec without its first line (the editor's schema comment), so that the
+    line numbers the location tests expect stay those of the spec's content."""
+    text = path.read_text(encoding="utf-8")
+    assert text.startswith(SCHEMA_LINE), path
+    return text[len(SCHEMA_LINE) :]
+
+
+FOURBAR_TEXT = _body(FOURBAR)
+SLIDER_TEXT = _body(SLIDER)
 F = "specs/x.yaml"
 
 
@@ -106,12 +117,12 @@ def test_slider_crank_loads_into_the_ir() -> None:
 
 
 def test_source_map_locates_keys_and_list_items() -> None:
-    smap = load_spec(str(FOURBAR)).source_map
-    assert smap["mechanism.bodies.crank"] == (15, 5)
-    assert smap["mechanism.bodies.crank.mass"] == (16, 7)
-    assert smap["mechanism.bodies.crank.com.0"] == (17, 13)
-    assert smap["mechanism.bodies.crank.com.1"] == (17, 21)
-    assert smap["mechanism.joints.A.connects.1"] == (38, 45)
+    smap = load_spec(str(FOURBAR)).source_map  # the file: one line for the schema comment
+    assert smap["mechanism.bodies.crank"] == (16, 5)
+    assert smap["mechanism.bodies.crank.mass"] == (17, 7)
+    assert smap["mechanism.bodies.crank.com.0"] == (18, 13)
+    assert smap["mechanism.bodies.crank.com.1"] == (18, 21)
+    assert smap["mechanism.joints.A.connects.1"] == (39, 45)
 
 
 def test_inputs_are_plain_si_data_in_file_order() -> None:
@@ -169,8 +180,10 @@ def test_diagnostic_format() -> None:
 
 def test_negative_mass() -> None:
     assert error(
-        edit(FOURBAR_TEXT, "      mass: 1 kg\n      com: [100", "      mass: -1\n      com: [100")
-    ) == ("specs/x.yaml:16:7: mechanism.bodies.crank.mass: must be > 0, got -1")
+        edit(
+            FOURBAR_TEXT, "      mass: 1 kg\n      com: [100", "      mass: -1 kg\n      com: [100"
+        )
+    ) == ("specs/x.yaml:16:7: mechanism.bodies.crank.mass: must be > 0, got '-1 kg'")
 
 
 def test_unknown_key() -> None:
@@ -434,13 +447,15 @@ def test_exactly_one_of() -> None:
         "give exactly one of radius_of_gyration or inertia"
     )
     text = edit(
-        FOURBAR_TEXT, "radius_of_gyration: 56 mm\n", "radius_of_gyration: 56 mm\n      inertia: 1\n"
+        FOURBAR_TEXT,
+        "radius_of_gyration: 56 mm\n",
+        "radius_of_gyration: 56 mm\n      inertia: 1 kg m^2\n",
     )
     assert error(text) == (
         "specs/x.yaml:19:7: mechanism.bodies.crank.inertia: "
         "give exactly one of radius_of_gyration or inertia, not both"
     )
-    text = edit(FOURBAR_TEXT, "crank: {radius: 100 mm}", "crank: {radius: 100 mm, mass: 1}")
+    text = edit(FOURBAR_TEXT, "crank: {radius: 100 mm}", "crank: {radius: 100 mm, mass: 1 kg}")
     assert error(text) == (
         "specs/x.yaml:50:29: balance.counterweights.crank.mass: "
         "give exactly one of radius or mass, not both"
@@ -457,7 +472,7 @@ def test_exactly_one_of() -> None:
 
 def test_several_problems_give_several_diagnostics_in_file_order() -> None:
     text = edit(
-        FOURBAR_TEXT, "      mass: 1 kg\n      com: [100", "      mass: -1\n      com: [100"
+        FOURBAR_TEXT, "      mass: 1 kg\n      com: [100", "      mass: -1 kg\n      com: [100"
     )
     text = edit(text, "C: [300 mm, 0]", "C: [300 mm, .nan]")
     text = edit(text, "  samples: 360", "  samples: 360\n  bogus: 1")
@@ -466,7 +481,7 @@ def test_several_problems_give_several_diagnostics_in_file_order() -> None:
     assert errors(text) == [
         "specs/x.yaml:6:1: name: must be an ASCII identifier, got 'four bar'",
         "specs/x.yaml:14:21: mechanism.bodies.ground.points.C.1: must be a finite number, got .nan",
-        "specs/x.yaml:16:7: mechanism.bodies.crank.mass: must be > 0, got -1",
+        "specs/x.yaml:16:7: mechanism.bodies.crank.mass: must be > 0, got '-1 kg'",
         "specs/x.yaml:54:3: verify.cycles: duplicate key 'cycles' (first given on line 53)",
         "specs/x.yaml:56:3: verify.bogus: unknown key 'bogus' "
         "(expected one of: cycles, samples, tolerances, seed, step)",
@@ -610,8 +625,8 @@ def test_missing_file() -> None:
         ("250 mm", "length", 0.25),
         ("25 cm", "length", 0.25),
         ("1 m", "length", 1.0),
-        (0.3, "length", 0.3),
-        (3, "length", 3.0),
+        (0, "length", 0.0),  # a bare number only for 0 (tests/test_units_rule.py)
+        (0.0, "angle", 0.0),
         ("164 deg", "angle", math.radians(164)),
         ("10 rev/s", "angular_speed", 20 * math.pi),
         ("600 rpm", "angular_speed", 20 * math.pi),

@@ -75,7 +75,7 @@ def _fmt(bound: float) -> str:
 
 @dataclass(frozen=True)
 class Quantity:
-    """`Annotated[float, Quantity("length", gt=0)]`: a number in SI or "<number> <unit>".
+    """`Annotated[float, Quantity("length", gt=0)]`: "<number> <unit>" (a bare 0 too).
     `dimension=None` is a plain dimensionless number (no string form)."""
 
     dimension: Dimension | None
@@ -131,11 +131,12 @@ class Quantity:
             return number
         dim = self.dimension
         signed = self.gt is None and self.ge is None
+        zero: list[dict[str, Any]] = [] if self.nonzero or self.gt is not None else [{"const": 0}]
         return {
-            "anyOf": [number, {"type": "string", "pattern": quantity_pattern(dim, signed)}],
+            "anyOf": [*zero, {"type": "string", "pattern": quantity_pattern(dim, signed)}],
             "description": (
-                f"{dim.replace('_', ' ')}: a number in {SI_UNITS[dim]}, or a string such as "
-                f"'{EXAMPLES[dim]}' (units: {', '.join(UNITS[dim])})"
+                f"{dim.replace('_', ' ')}: a string such as '{EXAMPLES[dim]}' (units: "
+                f"{', '.join(UNITS[dim])}); a bare number only for 0"
             ),
         }
 

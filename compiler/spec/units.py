@@ -1,6 +1,11 @@
-"""Physical quantities in specs: a plain number (already SI) or a string "<number> <unit>".
+"""Physical quantities in specs: a string "<number> <unit>", or a bare 0.
 
     250 mm    164 deg    10 rev/s    600 rpm    0.0004 kg m^2    5 g    2 ms
+
+A bare nonzero number in a dimensional field is an error with a hint naming two units
+(`C: [300, 0]` used to be read as 300 m without a word): the unit is what a reader of the
+spec cannot guess. Zero is zero in every unit and may stay bare. Dimensionless fields
+(ratios, counts) take plain numbers.
 
 The parser is a hand-written table lookup behind one strict regular expression: no
 `eval`, no `sympify`, no unit-registry library (pint and friends). `balance compile`
@@ -68,6 +73,16 @@ _SCALES: Final[dict[Dimension, dict[str, tuple[float, float]]]] = {
 # dimension -> unit spelling -> factor to SI
 UNITS: Final[dict[Dimension, dict[str, float]]] = {
     dim: {u: mul / div for u, (mul, div) in table.items()} for dim, table in _SCALES.items()
+}
+
+# The second unit a bare-number hint suggests, besides the SI one.
+_OTHER_UNIT: Final[dict[Dimension, str]] = {
+    "length": "mm",
+    "mass": "g",
+    "inertia": "kg mm^2",
+    "angle": "deg",
+    "angular_speed": "rev/s",
+    "time": "ms",
 }
 
 # Used in messages ("expected a length (e.g. 250 mm), got '3 kg'").
@@ -171,7 +186,7 @@ def expected(dimension: Dimension) -> str:
 
 
 def parse_quantity(value: object, dimension: Dimension) -> float:
-    """`value` (a number in SI, or "<number> <unit>") -> float in SI, or QuantityError."""
+    """`value` ("<number> <unit>", or a bare 0) -> float in SI, or QuantityError."""
     if isinstance(value, bool) or not isinstance(value, int | float | str):
         raise QuantityError(f"{expected(dimension)}, got {show(value)}")
     if isinstance(value, str):
@@ -195,6 +210,13 @@ def parse_quantity(value: object, dimension: Dimension) -> float:
             result = float(value)
         except OverflowError:
             result = math.inf
+        if result != 0 and math.isfinite(result):
+            text = show(value)
+            raise QuantityError(
+                f"{text} has no unit: write {NOUNS[dimension]} with one, e.g. "
+                f"'{text} {SI_UNITS[dimension]}' or '{text} {_OTHER_UNIT[dimension]}' "
+                "(only 0 may be written without a unit)"
+            )
     if not math.isfinite(result):
         raise QuantityError(f"must be a finite number, got {show(value)}")
     return result
