@@ -528,6 +528,11 @@ def sweep(
         typer.echo(f"wrote {p}")
 
 
+from compiler.cli_new import new  # noqa: E402 (after the app it registers on)
+
+app.command(short_help="Write a commented starter spec (fourbar, slider-crank, fivebar).")(new)
+
+
 def main() -> None:
     """The console entry point: `app`, with a last line of defence. A compiler error is
     reported (and exits) inside the commands; anything else reaching here is a bug."""
