@@ -13,7 +13,6 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-STARTERS = Path(__file__).resolve().parents[1] / "templates" / "starters"
 SCHEMA = Path(__file__).resolve().parents[1] / "specs" / "schema.json"
 NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
@@ -23,9 +22,12 @@ class Kind:
     name: str
     summary: str
 
-    @property
-    def template(self) -> Path:
-        return STARTERS / f"{self.name}.yaml"
+    def template(self) -> str:
+        """templates/starters/<kind>.yaml (shipped as compiler.templates)."""
+        from importlib import resources
+
+        path = resources.files("compiler.templates").joinpath("starters", f"{self.name}.yaml")
+        return path.read_text(encoding="utf-8")
 
 
 KINDS: dict[str, Kind] = {
@@ -52,7 +54,7 @@ def starter_text(kind: str, name: str, target: Path) -> str:
         raise _bad(f"unknown kind {kind!r} (kinds: {', '.join(KINDS)})")
     if not NAME.fullmatch(name):
         raise _bad(f"the name must be an ASCII identifier (letters, digits, _), got {name!r}")
-    text = KINDS[kind].template.read_text(encoding="utf-8")
+    text = KINDS[kind].template()
     schema = ""
     if SCHEMA.is_file():  # a checkout: point the editor at the schema, relative to the spec
         rel = os.path.relpath(SCHEMA, target.resolve().parent)
