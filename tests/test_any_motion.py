@@ -179,7 +179,7 @@ def test_without_the_disc_the_unit_acceleration_leaves_c(tmp_path: Path) -> None
 def test_verify_passes_the_servo_design_under_its_law(tmp_path: Path) -> None:
     proc = balance("verify", SERVO, "--no-dynamic", "--json", "-o", tmp_path / "r")
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    rep = json.loads(proc.stdout)
+    rep = json.loads(proc.stdout)["specs"][0]["report"]
     crit = {c["name"]: c for c in rep["criteria"]}
     for name in ("law_force_ratio", "law_moment_ratio", "random_moment_ratio"):
         assert crit[name]["passed"] and crit[name]["value"] < 1e-9, crit[name]
@@ -187,7 +187,7 @@ def test_verify_passes_the_servo_design_under_its_law(tmp_path: Path) -> None:
 
 
 def test_verify_of_the_design_without_the_disc_names_the_residual(tmp_path: Path) -> None:
-    proc = balance("verify", NO_DISC, "--no-dynamic", "-o", tmp_path / "r")
+    proc = balance("verify", NO_DISC, "--no-dynamic", "--detail", "-o", tmp_path / "r")
     assert proc.returncode == 1, proc.stdout + proc.stderr
     no_traceback(proc)
     line = next(x for x in proc.stdout.splitlines() if "law_moment_ratio" in x)
@@ -228,9 +228,13 @@ def test_ramps_verify_under_their_law(tmp_path: Path, law: str) -> None:
     """Start-up from rest and braking to rest (0.2 s half-cosine ramps, up to
     pi w / (2 T) = 494 rad/s^2): with the disc the claim holds under the ramp; without it
     verify fails naming the residual c * 494 rad/s^2 = 26.2 N m."""
-    ok = balance("verify", _ramp_spec(tmp_path, law, True), "--no-dynamic", "-o", tmp_path / "a")
+    ok = balance(
+        "verify", _ramp_spec(tmp_path, law, True), "--no-dynamic", "-d", "-o", tmp_path / "a"
+    )
     assert ok.returncode == 0, ok.stdout + ok.stderr
     assert "PASS  law_moment_ratio" in ok.stdout
-    bad = balance("verify", _ramp_spec(tmp_path, law, False), "--no-dynamic", "-o", tmp_path / "b")
+    bad = balance(
+        "verify", _ramp_spec(tmp_path, law, False), "--no-dynamic", "-d", "-o", tmp_path / "b"
+    )
     assert bad.returncode == 1, bad.stdout + bad.stderr
     assert "moment balanced at constant speed only: 26.2 N m at 493 rad/s^2" in bad.stdout

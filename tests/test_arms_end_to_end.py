@@ -45,8 +45,8 @@ def write_spec(tmp_path: Path, name: str, edit: tuple[str, str]) -> Path:
         (
             "serial_rrr_planar",
             (
-                "carrier: link1\n      position: [0, 0, 0.05]",
-                "carrier: link9\n      position: [0, 0, 0.05]",
+                "carrier: link1\n      position: [0, 0, 50 mm]",
+                "carrier: link9\n      position: [0, 0, 50 mm]",
             ),
             "mechanism.discs.disc4.carrier",
             "unknown link",
@@ -65,7 +65,10 @@ def write_spec(tmp_path: Path, name: str, edit: tuple[str, str]) -> Path:
         ),
         (
             "serial_rrr_spatial",
-            ("Jx: 0.002 kg m^2, Jy: 0.45 kg m^2, Jz: 0.45 kg m^2", "Jx: 0.002, Jy: 0.45, Jz: 0.9"),
+            (
+                "Jx: 0.002 kg m^2, Jy: 0.45 kg m^2, Jz: 0.45 kg m^2",
+                "Jx: 0.002 kg m^2, Jy: 0.45 kg m^2, Jz: 0.9 kg m^2",
+            ),
             "mechanism.links.link3.inertia",
             "exceeds the sum",
         ),
@@ -151,7 +154,7 @@ def test_tampered_gear_ratio_fails_verification(tmp_path: Path) -> None:
     m = re.search(r'multiplier="(-[0-9.]+)"', text)
     assert m is not None
     sdf.write_text(text.replace(m.group(0), f'multiplier="{float(m.group(1)) * 1.01!r}"'))
-    proc = balance("verify", d, "--no-dynamic", "-o", tmp_path / "report")
+    proc = balance("verify", d, "--no-dynamic", "--detail", "-o", tmp_path / "report")
     assert proc.returncode == 1, proc.stdout + proc.stderr
     assert "FAIL  reduced_mass_off_diagonal" in proc.stdout
 

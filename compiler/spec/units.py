@@ -20,6 +20,9 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 from typing import Final, Literal
 
 Dimension = Literal["length", "mass", "inertia", "angle", "angular_speed", "time"]
@@ -122,6 +125,21 @@ _BLANKS_RE: Final = re.compile(r"[ \t]+")
 _MAX_SHOWN: Final = 60
 
 
+# True while reading numbers the compiler itself wrote in SI (design.json's spec.inputs,
+# recompiled by `verify DIR`): there a bare number is SI by construction.
+_SI_RECORD: ContextVar[bool] = ContextVar("si_record", default=False)
+
+
+@contextmanager
+def si_record() -> Iterator[None]:
+    """Read bare numbers as SI: only for the compiler's own records (design.json)."""
+    token = _SI_RECORD.set(True)
+    try:
+        yield
+    finally:
+        _SI_RECORD.reset(token)
+
+
 class QuantityError(ValueError):
     """A value is not a valid quantity; the message is in the spec's wording."""
 
@@ -210,7 +228,7 @@ def parse_quantity(value: object, dimension: Dimension) -> float:
             result = float(value)
         except OverflowError:
             result = math.inf
-        if result != 0 and math.isfinite(result):
+        if result != 0 and math.isfinite(result) and not _SI_RECORD.get():
             text = show(value)
             raise QuantityError(
                 f"{text} has no unit: write {NOUNS[dimension]} with one, e.g. "

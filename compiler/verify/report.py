@@ -98,11 +98,14 @@ def recompile(plan: VerifyPlan) -> tuple[CompiledDesign | None, str]:
 
     from compiler.pipeline import CompileResult, compile_spec
     from compiler.spec.loader import load_text
+    from compiler.spec.units import si_record
 
     where = f"{plan.directory / 'design.json'} (spec.inputs)"
     try:
         text = yaml.safe_dump(plan.spec_inputs, sort_keys=False)
-        design = compile_spec(load_text(text, where))
+        with si_record():  # design.json records every value in SI, without units
+            spec = load_text(text, where)
+        design = compile_spec(spec)
         if not isinstance(design, CompileResult):
             return None, "design.json's spec is not a linkage"
         return design, "recompiled from design.json's spec"
