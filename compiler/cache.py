@@ -146,7 +146,14 @@ def compiled(
     hit = load(k)
     if hit is not None:
         return hit
-    name, files = compile_fn(spec_path)
+    from compiler.errors import collecting_warnings, warn
+
+    with collecting_warnings() as warned:
+        name, files = compile_fn(spec_path)
+    for w in warned:
+        warn(w)
+    if warned:  # not cached: a spec with warnings shows them on every compile
+        return name, files
     # the spec may have changed while it compiled: keep the entry only for the bytes read
     try:
         unchanged = Path(spec_path).read_bytes() == data

@@ -6,14 +6,26 @@ BALANCE_TRACEBACK=1)."""
 from __future__ import annotations
 
 import sys
-from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated, Any, TypeVar
+from typing import Annotated, Any
 
 import typer
 
+from compiler.cli_common import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILED,
+    EXIT_INTERNAL,
+    JsonOpt,
+    SpecArg,
+    SpecsArg,
+    _default_out,
+    _distinct_names,
+    _guard,
+    _p,
+    _spec_sha256,
+    _steps,
+)
 from compiler.cli_output import (
-    Progress,
     conventional_help,
     document,
     error,
@@ -22,6 +34,7 @@ from compiler.cli_output import (
     summary_table,
     sweep_document,
     verify_line,
+    warning_printer,
 )
 
 conventional_help()
@@ -35,10 +48,14 @@ app = typer.Typer(
     help="Compile YAML mechanism specs into dynamically balanced designs and verify them in Drake.",
 )
 
-T = TypeVar("T")
-EXIT_BAD_INPUT = 2
-EXIT_FAILED = 1
-EXIT_INTERNAL = 3
+
+def _register_robot() -> None:
+    from compiler.cli_robot import robot_app
+
+    app.add_typer(robot_app, name="robot")
+
+
+_register_robot()
 
 
 def _version(value: bool) -> None:
@@ -65,84 +82,9 @@ def _root(
     """Compile YAML mechanism specs into dynamically balanced designs and verify them in
     Drake. Exit codes: 0 done, 1 verification failed or output stale, 2 bad spec or command
     line, 3 internal error."""
+    from compiler.errors import set_warning_sink
 
-
-def _guard(fn: Callable[[], T]) -> T:
-    """Run `fn`, turning compiler errors into located messages and exit code 2."""
-    from compiler.errors import CompilerError
-
-    try:
-        return fn()
-    except CompilerError as e:
-        for d in e.diagnostics:
-            error(str(d))
-        raise typer.Exit(EXIT_BAD_INPUT) from None
-    except OSError as e:  # a file the user named cannot be read or written
-        from compiler.errors import printable
-
-        error(f"{printable(e.filename or '')}: {printable(e.strerror)}")
-        raise typer.Exit(EXIT_BAD_INPUT) from None
-
-
-def _p(path: object) -> str:
-    """A path or name for one terminal line (control characters escaped)."""
-    from compiler.errors import printable
-
-    return printable(path)
-
-
-def _distinct_names(loaded: list[tuple[Path, Any]]) -> None:
-    """Two specs of one command with the same `name` would write the same outputs: exit 2,
-    located at the second one's `name`."""
-    from compiler.errors import SpecError, diagnostic
-
-    first: dict[str, Path] = {}
-    diags = []
-    for path, spec in loaded:
-        if spec.name in first:
-            diags.append(
-                diagnostic(
-                    str(path),
-                    spec.source_map,
-                    "name",
-                    f"{spec.name!r} is also the name of {_p(first[spec.name])} in this command: "
-                    "their outputs would collide (give each design its own name)",
-                )
-            )
-        first.setdefault(spec.name, path)
-    if diags:
-        _guard(lambda: _raise(SpecError(diags)))
-
-
-def _raise(e: Exception) -> None:
-    raise e
-
-
-def _spec_sha256(path: Path) -> str:
-    import hashlib
-
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
-def _default_out(spec_name: str) -> Path:
-    return Path("generated") / spec_name
-
-
-SpecArg = Annotated[
-    Path, typer.Argument(help="Spec file (YAML).", show_default=False, metavar="SPEC")
-]
-SpecsArg = Annotated[list[Path], typer.Argument(help="Spec files (YAML).", metavar="SPEC")]
-JsonOpt = Annotated[
-    bool,
-    typer.Option("--json", help="Print one JSON document on stdout (schema: docs/cli-json.md)."),
-]
-
-
-def _steps(label: str, n: int) -> Progress:
-    """Progress over several specs (a terminal only, and only when there are several)."""
-    bar = Progress(label, n)
-    bar.on = bar.on and n > 1
-    return bar
+    set_warning_sink(warning_printer())
 
 
 @app.command(short_help="Check specs without writing anything.")
@@ -529,8 +471,11 @@ def sweep(
 
 
 from compiler.cli_new import new  # noqa: E402 (after the app it registers on)
+from compiler.cli_study import study, tolerance  # noqa: E402
 
 app.command(short_help="Write a commented starter spec (fourbar, slider-crank, fivebar).")(new)
+app.command(short_help="Run a design-space study: CSV table and plots.")(study)
+app.command(short_help="Monte Carlo over manufacturing tolerances.")(tolerance)
 
 
 def main() -> None:

@@ -8,11 +8,14 @@ import json
 import os
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 import typer
+
+if TYPE_CHECKING:
+    from compiler.errors import Diagnostic
 
 JSON_SCHEMA_VERSION = 1
 
@@ -38,6 +41,19 @@ def verdict(passed: bool) -> str:
 def error(message: str) -> None:
     """One located error line on stderr."""
     typer.echo(f"{paint('error:', 'red', err=True)} {message}", err=True)
+
+
+def warning_printer() -> Callable[[Diagnostic], None]:
+    """A warning sink: each located warning once, on stderr."""
+    seen: set[str] = set()
+
+    def emit(d: Diagnostic) -> None:
+        line = str(d)
+        if line not in seen:
+            seen.add(line)
+            typer.echo(f"{paint('warning:', 'yellow', err=True)} {line}", err=True)
+
+    return emit
 
 
 def interactive() -> bool:

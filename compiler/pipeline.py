@@ -12,6 +12,8 @@ from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.multibody import MultibodySystem
+from compiler.ir.simulation import SimulationChoices
+from compiler.ir.stages import Stage, ordered
 from compiler.passes.arm_state import ArmState
 from compiler.passes.assembly import AssemblyPass
 from compiler.passes.base import Pass, State
@@ -27,6 +29,19 @@ class CompileResult:
     original: Mechanism  # decomposed (dyads set), no counterweights
     balanced: Mechanism  # the same plus the balancing elements
     derivation: Derivation
+    simulation: SimulationChoices  # the simulation pass's choices (compiler/passes/simulation)
+    intermediate: tuple[Stage, ...] = ()  # stages the strategy's passes added in between
+
+    @property
+    def stages(self) -> tuple[Stage, ...]:
+        """Every design stage in order: original, the intermediate ones, balanced."""
+        return ordered(self.original, self.intermediate, self.balanced)
+
+    def stage(self, name: str) -> Mechanism:
+        for s in self.stages:
+            if s.name == name:
+                return s.mechanism
+        raise KeyError(name)
 
 
 @dataclass(frozen=True)
@@ -80,9 +95,20 @@ def run(spec: LoadedSpec, dump_after: Callable[[str, State], None] | None = None
     for p in passes(spec):
         state = p.apply(state)
         state.mechanism.verify()
+        for s in state.stages:
+            s.mechanism.verify()
         if dump_after is not None:
             dump_after(p.name, state)
     return state
+
+
+def simulate(spec: LoadedSpec, state: State) -> State:
+    """The simulation pass on a synthesised design (not run for the alternatives a
+    comparison synthesises: they are not simulated)."""
+    from compiler.passes.simulation import SimulationPass
+
+    sim = SimulationPass(spec.verify.tolerances.dynamic_time_step, spec.verify.cycles)
+    return sim.apply(state)
 
 
 @overload
@@ -98,12 +124,17 @@ def compile_spec(spec: LoadedSpec | LoadedArmSpec) -> AnyResult:
 
     if isinstance(spec, LoadedArmSpec):
         return compile_arm(spec)
-    state = run(spec)
+    state = simulate(spec, run(spec))
     assert state.original is not None and state.derivation is not None
+    assert state.simulation is not None
     derivation = replace(
         state.derivation, claims=strategy(spec.balance.strategy).claims_of(spec.balance)
     )
-    return CompileResult(spec, state.original, state.mechanism, derivation)
+    result = CompileResult(
+        spec, state.original, state.mechanism, derivation, state.simulation, state.stages
+    )
+    ordered(result.original, result.intermediate, result.balanced)  # IRError: a pass bug
+    return result
 
 
 def load_and_compile(path: str) -> AnyResult:

@@ -1,6 +1,6 @@
 """Assur-group balancing (Briot & Arakelian 2016, section 2) on the paper's data: the
-printed counterweights, the ERRATA reference values, exact force and moment cancellation
-along the motion (kinematics engine), and the feasibility errors."""
+printed counterweights, the reference values of docs/papers.md R1, exact force and moment
+cancellation along the motion (kinematics engine), and the feasibility errors."""
 
 from __future__ import annotations
 
@@ -99,7 +99,7 @@ def test_rrr_paper_values_and_exact_balance() -> None:
     cw = {c.body: c.mass for c in state.mechanism.counterweights}
     assert cw["crank"] == pytest.approx(2.0, rel=1e-9)  # paper: m_cw1 = 2 kg
     assert cw["link5"] == pytest.approx(2.5, rel=1e-9)  # paper: m_cw3 = 2.5 kg
-    assert cw["rocker"] == pytest.approx(0.34729, abs=5e-6)  # ERRATA item 5 reference
+    assert cw["rocker"] == pytest.approx(0.34729, abs=5e-6)  # docs/papers.md R1 reference
     m = state.mechanism
     assert m.body("link4").inertia / 1.5 == pytest.approx(0.07810, abs=5e-6)
     assert m.body("link5").inertia / 1.0 == pytest.approx(0.02129, abs=5e-6)
@@ -125,7 +125,7 @@ def test_rrp_paper_values_and_exact_balance() -> None:
 
 
 def test_rrp_reference_values_at_210_deg() -> None:
-    # ERRATA item 1b reference values (independent of the base length)
+    # docs/papers.md R1 reference values (independent of the base length)
     study = build_study(fourbar(), rrp(210.0), requests("link4"))
     a = np.radians([210.0])
     assert study.masses(a)["rocker"][0] == pytest.approx(0.51764, abs=5e-6)
@@ -203,17 +203,17 @@ def test_alpha_is_normalised_to_one_turn() -> None:
 def test_angular_momentum_is_the_sum_of_the_derived_inertias(cfg: AssurGroupConfig) -> None:
     """The derivation's H = I1 w1 + I3 w3 + I4 w4 (+ I5 w5), evaluated with its own I_k,
     against the angular momentum of the whole balanced mechanism from the kinematics engine
-    (every body and counterweight, about O): an independent check of the dynamic
-    substitution and of the per-pivot decomposition."""
+    (every body and counterweight, about O): an independent check of the builder's
+    coefficients and of the group's kinematic identity."""
     from compiler.passes.assur_geometry import four_bar
-    from compiler.symbolic.assur_moment import moment_model
+    from compiler.symbolic.group_moment import moment_model
     from compiler.symbolic.subs import floats as _floats
 
     state = run(cfg)
     m = state.mechanism
     assert state.original is not None
     fb = four_bar(state.original, cfg.attach_to)
-    mm = moment_model(m, fb, cfg, {c.body: c for c in m.counterweights})
+    mm = moment_model(m, fb, cfg)
     values = {i.symbol: i.value for i in mm.symbols.values() if i.value is not None}
     ks = {
         s.symbol: float(m.body(b).inertia / m.body(b).mass)

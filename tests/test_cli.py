@@ -337,7 +337,11 @@ def test_compile_is_deterministic_and_matches_the_committed_output(tmp_path: Pat
     problems = []
     for spec in SPECS:
         a, b = (tmp_path / f"seed{s}" / "generated" / spec.stem for s in seeds)
-        assert len(list(a.iterdir())) == 6, sorted(a.iterdir())  # 5 artifacts + manifest
+        # one model per design stage, plant.py, derivation.tex, design.json, the manifest
+        stages = json.loads((a / "design.json").read_text())["verification"]["models"]
+        expected = {*stages.values(), "plant.py", "derivation.tex", "design.json"}
+        expected.add(".balance-manifest.json")
+        assert {q.name for q in a.iterdir()} == expected, sorted(a.iterdir())
         problems += [f"hash seeds 0 vs 12345: {d}" for d in differing(a, b)]
         problems += [
             f"committed generated/{spec.stem} (run `balance compile specs/*.yaml`): {d}"
@@ -398,7 +402,8 @@ def test_compile_imports_neither_pydrake_nor_matplotlib(tmp_path: Path) -> None:
         f"app(['compile', {str(FOURBAR)!r}, '-o', {str(out)!r}], standalone_mode=False)\n"
         f"assert open({str(out / 'design.json')!r}).read(), 'compile wrote nothing'\n"
         "heavy = sorted(m for m in sys.modules\n"
-        "               if m.split('.')[0] in ('pydrake', 'matplotlib'))\n"
+        "               if m.split('.')[0] in ('pydrake', 'matplotlib', 'dask', 'distributed',\n"
+        "                                      'scipy'))\n"
         "assert not heavy, heavy\n"
     )
     proc = subprocess.run(

@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
+from compiler.ir.stages import Stage
 from compiler.kinematics import drive, inertial, solve
 
 R = NDArray[np.float64]
@@ -45,6 +46,9 @@ class CompileResultLike(Protocol):
 
     @property
     def derivation(self) -> Derivation: ...
+
+    @property
+    def stages(self) -> tuple[Stage, ...]: ...  # original, ..., balanced
 
 
 @dataclass(frozen=True)

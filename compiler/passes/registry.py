@@ -7,7 +7,7 @@ and `verify` read the claims from here, never the strategy's name.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 from compiler.ir.claims import (
@@ -17,8 +17,8 @@ from compiler.ir.claims import (
     SHAKING_MOMENT_CONSTANT_SPEED,
     Claim,
 )
-from compiler.ir.config import LoadedSpec
-from compiler.passes.base import Pass
+from compiler.ir.config import BalanceConfig, LoadedSpec
+from compiler.passes.base import Pass, State
 
 if TYPE_CHECKING:
     from compiler.ir.arm_config import LoadedArmSpec
@@ -77,7 +77,18 @@ def _counter_rotations(spec: LoadedSpec) -> tuple[Pass, ...]:
     from compiler.passes.comparison import SolutionComparison
     from compiler.passes.counter_rotations import CounterRotationBalancing
 
-    return (CounterRotationBalancing(), SolutionComparison())
+    cfg = spec.balance.counter_rotation
+    assert cfg is not None  # the loader gives every counter-rotations spec its settings
+
+    def compile_alternative(balance: BalanceConfig) -> State:
+        from compiler.pipeline import run  # the alternatives run the whole pipeline
+
+        return run(replace(spec, balance=balance))
+
+    return (
+        CounterRotationBalancing(cfg, spec.balance.counterweights),
+        SolutionComparison(spec.balance.strategy, cfg.compare, compile_alternative),
+    )
 
 
 def _decoupled(spec: LoadedArmSpec) -> tuple[ArmPass, ...]:

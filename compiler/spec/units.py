@@ -144,6 +144,11 @@ class QuantityError(ValueError):
     """A value is not a valid quantity; the message is in the spec's wording."""
 
 
+class BareNumber(QuantityError):
+    """A nonzero number without a unit in a dimensional field: the loader reports it as a
+    located warning and reads the number in SI."""
+
+
 def show(value: object) -> str:
     """A value as the user wrote it, for messages: YAML spellings, strings quoted and
     escaped onto one line, long strings cut."""
@@ -230,10 +235,10 @@ def parse_quantity(value: object, dimension: Dimension) -> float:
             result = math.inf
         if result != 0 and math.isfinite(result) and not _SI_RECORD.get():
             text = show(value)
-            raise QuantityError(
-                f"{text} has no unit: write {NOUNS[dimension]} with one, e.g. "
-                f"'{text} {SI_UNITS[dimension]}' or '{text} {_OTHER_UNIT[dimension]}' "
-                "(only 0 may be written without a unit)"
+            raise BareNumber(
+                f"{text} has no unit, read as {text} {SI_UNITS[dimension]} (SI): write "
+                f"'{text} {SI_UNITS[dimension]}', or e.g. '{text} {_OTHER_UNIT[dimension]}' "
+                "if that was meant"
             )
     if not math.isfinite(result):
         raise QuantityError(f"must be a finite number, got {show(value)}")
