@@ -142,7 +142,7 @@ def conventional_help() -> None:
     """Help in the form of the usual Unix tools: typer (0.2x) labels every argument with its
     Python annotation (`<list[Path]>`) and writes a required one as `{NAME}...`; here an
     argument is shown by its metavar alone (`SPEC...`), options by theirs (`-o DIR`)."""
-    from typer.core import TyperArgument
+    from typer.core import TyperArgument, TyperOption
 
     def usage_name(self: TyperArgument) -> str:
         name = self.display_name_raw
@@ -154,6 +154,8 @@ def conventional_help() -> None:
 
     TyperArgument._usage_display_name = usage_name  # type: ignore[method-assign]
     TyperArgument.display_type_rich = no_type  # type: ignore[method-assign,assignment]
+    # click's "[x>=1]" after a bounded option: the help text states the bound in words
+    TyperOption._get_number_range_help_str = lambda self: None  # type: ignore[method-assign,assignment,return-value]
 
 
 def summary_table(reports: list[Any]) -> str:

@@ -20,12 +20,18 @@ from compiler.cli_common import (
 
 WorkersOpt = Annotated[
     int | None,
-    typer.Option("--workers", min=1, help="Run on a local Dask cluster of N worker processes."),
+    typer.Option(
+        "--workers",
+        min=1,
+        metavar="N",
+        help="Run on N >= 1 local Dask worker processes.",
+    ),
 ]
 SchedulerOpt = Annotated[
     str | None,
     typer.Option(
         "--scheduler",
+        metavar="ADDRESS",
         help="Address of an existing Dask scheduler (default: $DASK_SCHEDULER_ADDRESS).",
     ),
 ]
@@ -60,10 +66,14 @@ def _linkage(loaded: Any, path: Path) -> None:
 
 def study(
     spec: SpecArg,
-    study_file: Annotated[Path, typer.Argument(help="Study file (YAML, specs/studies/).")],
+    study_file: Annotated[
+        Path, typer.Argument(help="Study file (YAML, specs/studies/).", metavar="STUDY")
+    ],
     out: Annotated[
         Path | None,
-        typer.Option("-o", "--out", help="Output directory (default build/study/<name>/)."),
+        typer.Option(
+            "-o", "--out", metavar="DIR", help="Output directory (default build/study/<name>/)."
+        ),
     ] = None,
     workers: WorkersOpt = None,
     scheduler: SchedulerOpt = None,
@@ -108,16 +118,28 @@ def tolerance(
     spec: SpecArg,
     out: Annotated[
         Path | None,
-        typer.Option("-o", "--out", help="Output directory (default build/tolerance/<name>/)."),
+        typer.Option(
+            "-o",
+            "--out",
+            metavar="DIR",
+            help="Output directory (default build/tolerance/<name>/).",
+        ),
     ] = None,
     study_file: Annotated[
         Path | None,
-        typer.Option("--study", help="Take the tolerances from this study file's tolerance:."),
+        typer.Option(
+            "--study",
+            metavar="STUDY",
+            help="Take the tolerances from the tolerance section of this study file.",
+        ),
     ] = None,
     samples: Annotated[
-        int | None, typer.Option(min=10, help="Monte Carlo samples (default 10000).")
+        int | None,
+        typer.Option(min=10, metavar="N", help="Monte Carlo samples, N >= 10 (default 10000)."),
     ] = None,
-    seed: Annotated[int | None, typer.Option(min=0, help="Seed (default 0).")] = None,
+    seed: Annotated[
+        int | None, typer.Option(min=0, metavar="N", help="Random seed, N >= 0 (default 0).")
+    ] = None,
     workers: WorkersOpt = None,
     scheduler: SchedulerOpt = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
