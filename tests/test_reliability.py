@@ -321,7 +321,8 @@ def test_two_specs_with_one_name_in_one_command(tmp_path: Path) -> None:
     for cmd in ("check", "compile"):
         code, _, err = run(cmd, a, b)
         assert code == 2
-        assert f"error: {b}:6:1: name:" in err and "a.yaml" in err, err
+        line = FOURBAR_TEXT.splitlines().index("name: fourbar_force") + 1
+        assert f"error: {b}:{line}:1: name:" in err and "a.yaml" in err, err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.yaml", "b.yaml"]
 
 
