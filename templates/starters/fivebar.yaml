@@ -3,8 +3,9 @@ __SCHEMA__# A starter spec written by `balance new fivebar NAME`: it compiles an
 #   balance check NAME.yaml      # located errors, nothing written
 #   balance compile NAME.yaml    # models, plant.py, derivation, design.json
 #   balance verify NAME.yaml     # Drake: is the shaking force gone?
-# Every value with a dimension needs its unit (250 mm, 1 kg, 10 rev/s; only 0 may stay
-# bare). The spec format: docs/spec.md of balance-compiler.
+# Write every value with a dimension with its unit (250 mm, 1 kg, 10 rev/s): a bare number
+# is read in SI (m, kg, rad, s) with a warning; 0 may stay bare. The spec format:
+# docs/spec.md of balance-compiler.
 #
 # Sections: mechanism.bodies (each body's points in its own frame, mass, centre of mass,
 # radius of gyration about it), mechanism.joints (which points coincide), mechanism.assembly
