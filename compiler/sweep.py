@@ -46,7 +46,7 @@ class SweepSummary:
     worst_deg: float
     worst_torque: float
     ranges: str
-    bands: tuple[tuple[float, float], ...] = ()  # the admissible ranges (rad), refined
+    intervals: tuple[tuple[float, float], ...] = ()  # admissible (rad); through 0: hi > 2 pi
 
     @property
     def ratio(self) -> float:
@@ -84,15 +84,14 @@ def sweep(
     j = int(np.nanargmax(t))
     best = refine_optimum(study, sw, samples)  # the grid's best, refined (as compile does)
     assert best is not None
-    bands = admissible_ranges(study)
     summary = SweepSummary(
         study.cfg.kind,
         math.degrees(best),
         study.peak_torque(best, samples),
         math.degrees(sw.alpha[j]),
         float(t[j]),
-        fmt_ranges(bands),
-        bands,
+        fmt_ranges(intervals := admissible_ranges(study)),
+        intervals,
     )
     return sw, summary
 

@@ -145,7 +145,7 @@ def figures(
 ) -> tuple[Any, Any]:
     """The parameters figure and the torque figure (matplotlib Figures, not saved)."""
     plt = pyplot()
-    ranges = [(math.degrees(a), math.degrees(b)) for a, b in summary.bands]
+    ranges = [(math.degrees(a), math.degrees(b)) for a, b in summary.intervals]
     start = window_start(ranges)
     bands = inadmissible_bands(ranges, start)
     fig_no = ("6", "7") if study.cfg.kind == "RRR" else ("8", "9")

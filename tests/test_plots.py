@@ -79,7 +79,7 @@ def test_window_starts_at_an_edge_so_no_band_is_cut() -> None:
 
 def test_the_rrp_sweeps_band_through_0_deg_is_one_patch() -> None:
     spec, study, sw, summary = _sweep(RRP)
-    ranges = [(math.degrees(a), math.degrees(b)) for a, b in summary.bands]
+    ranges = [(math.degrees(a), math.degrees(b)) for a, b in summary.intervals]
     assert len(ranges) == 2  # admissible 37.2..90.2 and 217.2..270.2 deg
     params, torque = figures(study, sw, summary, spec.name, Marks())
     for ax in [*params.axes, *torque.axes]:

@@ -131,6 +131,7 @@ def _conventional(lr: LoadedRobot) -> dict[str, Any] | None:
         return None
     from compiler.pipeline import CompileResult, compile_spec
     from compiler.spec.loader import load_text
+    from compiler.spec.units import si_record
 
     b = spec.block
     ll = b.length
@@ -172,7 +173,8 @@ balance:
     crank: {{radius: {abs(spec.balance.counterweights.crank) * ll!r}}}
     rod: {{radius: {abs(spec.balance.counterweights.rod) * cmp.rod_length!r}}}
 """
-    r = compile_spec(load_text(text, f"{lr.file} (balance.compare)"))
+    with si_record():  # the text above is the compiler's own, in SI
+        r = compile_spec(load_text(text, f"{lr.file} (balance.compare)"))
     assert isinstance(r, CompileResult)  # a planar-linkage spec
     m = r.balanced
     return {

@@ -23,6 +23,7 @@ from compiler.spec.units import (
     EXAMPLES,
     SI_UNITS,
     UNITS,
+    BareNumber,
     Dimension,
     QuantityError,
     parse_number,
@@ -57,7 +58,8 @@ def _fmt(bound: float) -> str:
 
 @dataclass(frozen=True)
 class Quantity:
-    """`Annotated[float, Quantity("length", gt=0)]`: a number in SI or "<number> <unit>".
+    """`Annotated[float, Quantity("length", gt=0)]`: a number in SI or "<number> <unit>"
+    (a bare nonzero number: SI, with a located warning).
     `dimension=None` is a plain dimensionless number (no string form)."""
 
     dimension: Dimension | None
@@ -71,6 +73,8 @@ class Quantity:
                 x = parse_number(value)
             else:
                 x = parse_quantity(value, self.dimension)
+        except BareNumber as e:
+            raise PydanticCustomError("bare_number", "{message}", {"message": str(e)}) from None
         except QuantityError as e:
             raise spec_error(str(e)) from None
         unit = f" {SI_UNITS[self.dimension]}" if self.dimension is not None else ""
@@ -116,8 +120,9 @@ class Quantity:
         return {
             "anyOf": [number, {"type": "string", "pattern": quantity_pattern(dim, signed)}],
             "description": (
-                f"{dim.replace('_', ' ')}: a number in {SI_UNITS[dim]}, or a string such as "
-                f"'{EXAMPLES[dim]}' (units: {', '.join(UNITS[dim])})"
+                f"{dim.replace('_', ' ')}: a string such as '{EXAMPLES[dim]}' (units: "
+                f"{', '.join(UNITS[dim])}); a bare number is read in {SI_UNITS[dim]}, with a "
+                "warning unless it is 0"
             ),
         }
 
