@@ -90,7 +90,10 @@ def _axis(ax: Any, start: float, bands: list[tuple[float, float]], labels: bool)
         ax.axvspan(a, b, label=label, gid="inadmissible", **SHADE)
     ax.set_xlim(start, start + TURN)
     ax.xaxis.set_major_locator(MultipleLocator(45))
-    ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{tick_angle(v):g}"))
+    minus = "\u2212"  # as matplotlib writes negative ticks
+    ax.xaxis.set_major_formatter(
+        FuncFormatter(lambda v, _: f"{tick_angle(v):g}".replace("-", minus))
+    )
     ax.set_xlabel("alpha (deg)")
     ax.grid(True, alpha=0.3)
 
