@@ -4,7 +4,6 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 SPECS  := $(sort $(wildcard specs/*.yaml))
-ROBOTS := $(sort $(wildcard specs/robots/*.yaml))
 STAMP  := $(VENV)/.installed
 
 .PHONY: setup demo test lint generated check-generated bench fuzz clean
@@ -20,8 +19,6 @@ $(STAMP): pyproject.toml
 demo: setup
 	$(BIN)/balance compile $(SPECS)
 	$(BIN)/balance verify $(SPECS)
-	$(BIN)/balance robot compile $(ROBOTS)
-	$(BIN)/balance robot verify $(patsubst specs/robots/%.yaml,generated/%,$(ROBOTS))
 
 lint: setup
 	$(BIN)/ruff check compiler tests benchmarks
@@ -32,19 +29,17 @@ lint: setup
 
 check-generated: setup
 	$(BIN)/balance compile --check $(SPECS)
-	$(BIN)/balance robot compile --check $(ROBOTS)
 
 test: lint check-generated
 	$(BIN)/python -m pytest -q
 
 generated: setup
 	$(BIN)/balance compile $(SPECS)
-	$(BIN)/balance robot compile $(ROBOTS)
 
 bench: setup
 	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/spatial.py
-	$(BIN)/python benchmarks/robots.py $(ROBOTS)
+	$(BIN)/python benchmarks/robots.py specs/rpr3_idler.yaml specs/rpr3_scott_russell.yaml specs/scott_russell.yaml
 	$(BIN)/python benchmarks/arms.py
 	$(BIN)/python benchmarks/studies.py
 

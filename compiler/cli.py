@@ -20,14 +20,6 @@ app = typer.Typer(
 )
 
 
-def _register_robot() -> None:
-    from compiler.cli_robot import robot_app
-
-    app.add_typer(robot_app, name="robot")
-
-
-_register_robot()
-
 T = TypeVar("T")
 EXIT_BAD_INPUT = 2
 EXIT_FAILED = 1
@@ -102,40 +94,15 @@ SpecArg = Annotated[Path, typer.Argument(help="Spec file (YAML).", show_default=
 def check(specs: Annotated[list[Path], typer.Argument(help="Spec files.")]) -> None:
     """Load, type-check and analyse specs (topology, assembly, synthesis, and rendering
     the outputs in memory) without writing anything."""
-    from compiler.emit import artifacts
-    from compiler.pipeline import ArmCompileResult, compile_spec
-    from compiler.spec.loader import load_spec
+    from compiler import documents
 
     seen = []
     for spec_path in specs:
-        result = _guard(lambda p=spec_path: compile_spec(load_spec(str(p))))  # type: ignore[misc]
-        _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
-        seen.append((spec_path, result.spec))
+        doc = _guard(lambda p=spec_path: documents.load(str(p)))  # type: ignore[misc]
+        compiled = _guard(lambda d=doc: documents.compile_document(d))  # type: ignore[misc]
+        seen.append((spec_path, doc))
         _distinct_names(seen)
-        if isinstance(result, ArmCompileResult):  # a serial arm
-            arm = result.spec.arm
-            typer.echo(
-                f"{_p(spec_path)}: ok: serial arm, {len(arm.links)} links, "
-                f"{len(arm.discs)} discs, {len(result.balanced.bodies)} bodies balanced, "
-                f"strategy {result.spec.strategy}"
-            )
-            continue
-        m = result.balanced
-        typer.echo(
-            f"{_p(spec_path)}: ok: {len(m.bodies)} bodies, {len(m.joints)} joints, "
-            f"mobility {m.mobility}, loops closed at {', '.join(m.cut_joints) or '-'}, "
-            f"strategy {result.spec.balance.strategy}"
-        )
-
-
-def _compile_files(spec_path: str) -> tuple[str, dict[str, str]]:
-    """(spec name, artifacts): load, compile and render (sympy and the rest imported here,
-    only when the cache has no entry)."""
-    from compiler.emit import artifacts
-    from compiler.pipeline import load_and_compile
-
-    result = load_and_compile(spec_path)
-    return result.spec.name, artifacts(result)
+        typer.echo(f"{_p(spec_path)}: ok: {doc.format.describe(compiled.result)}")
 
 
 @app.command("compile")
@@ -160,7 +127,7 @@ def compile_(
     """Compile specs into SDFormat models, a pydrake plant script, a LaTeX derivation and a
     design record. Outputs of a spec compiled before by the same compiler come from the
     compile cache (compiler/cache.py; outside the repository)."""
-    from compiler import cache
+    from compiler import cache, documents
     from compiler.output import (
         MANIFEST,
         check_replaceable,
@@ -176,16 +143,14 @@ def compile_(
     names: list[tuple[Path, str]] = []
     for spec_path in specs:
         name, files = _guard(
-            lambda p=spec_path: cache.compiled(str(p), _compile_files, use=not no_cache)  # type: ignore[misc]
+            lambda p=spec_path: cache.compiled(str(p), documents.compile_files, use=not no_cache)  # type: ignore[misc]
         )
         sha = _guard(lambda p=spec_path: _spec_sha256(p))  # type: ignore[misc]
         manifest = manifest_text("balance compile", files, spec={"name": name, "sha256": sha})
         rendered.append((spec_path, out or _default_out(name), {**files, MANIFEST: manifest}))
         names.append((spec_path, name))
         if len({n for _, n in names}) < len(names):  # located at the spec's `name`: load it
-            from compiler.spec.loader import load_spec
-
-            _distinct_names([(p, _guard(lambda p=p: load_spec(str(p)))) for p, _ in names])  # type: ignore[misc]
+            _distinct_names([(p, _guard(lambda p=p: documents.load(str(p)))) for p, _ in names])  # type: ignore[misc]
     stale_any = False
     if not check_only:  # every output is checked before the first is written
         for _, out_dir, _ in rendered:
@@ -233,7 +198,7 @@ def verify(
     written). Exit 1 if any check fails."""
     import json
 
-    from compiler.emit import artifacts
+    from compiler import documents
     from compiler.output import (
         check_replaceable,
         claim_directory,
@@ -241,7 +206,6 @@ def verify(
         manifest_text,
         write_atomically,
     )
-    from compiler.pipeline import load_and_compile
 
     if out is not None and len(targets) > 1:
         typer.echo("error: -o/--out takes a single spec or directory", err=True)
@@ -250,9 +214,7 @@ def verify(
     compiled_specs: list[tuple[Path, Any]] = []
     for target in targets:  # every spec is compiled (and its errors reported) first
         if target.is_dir():
-            from compiler.verify.plan import design_name
-
-            name = _guard(lambda t=target: design_name(t))  # type: ignore[misc]
+            name = _guard(lambda t=target: documents.design_name(t))  # type: ignore[misc]
             report_dir = out or Path("build") / "verify" / name
             if report_dir.resolve().is_relative_to(target.resolve()):
                 typer.echo(
@@ -263,27 +225,24 @@ def verify(
                 raise typer.Exit(EXIT_BAD_INPUT)
             jobs.append((target, None, report_dir))
             continue
-        result = _guard(lambda p=target: load_and_compile(str(p)))  # type: ignore[misc]
-        files = _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
-        out_dir = out or Path("build") / "verify" / result.spec.name
-        jobs.append((out_dir / "model", (result, files), out_dir))
-        compiled_specs.append((target, result.spec))
+        compiled = _guard(lambda p=target: documents.compile_path(str(p)))  # type: ignore[misc]
+        out_dir = out or Path("build") / "verify" / compiled.name
+        jobs.append((out_dir / "model", compiled, out_dir))
+        compiled_specs.append((target, compiled.document))
         _distinct_names(compiled_specs)
     for _, _, out_dir in jobs:  # every output is checked before the first is written
         _guard(lambda d=out_dir: check_replaceable(d, results=True))  # type: ignore[misc]
-    from compiler.verify.report import VerificationError, verify_directory
+    from compiler.verify.report import VerificationError
 
     reports = []
     for models_at, compiled, out_dir in jobs:
         _guard(lambda d=out_dir: claim_directory(d, "balance verify"))  # type: ignore[misc]
         try:
             if compiled is not None:
-                model = manifest_text("balance verify", compiled[1])
-                _guard(lambda d=models_at, f=compiled[1], m=model: write_atomically(d, f, m))  # type: ignore[misc]
+                model = manifest_text("balance verify", compiled.files)
+                _guard(lambda d=models_at, f=compiled.files, m=model: write_atomically(d, f, m))  # type: ignore[misc]
             report = _guard(
-                lambda d=models_at, o=out_dir, c=compiled: verify_directory(  # type: ignore[misc]
-                    d, o, compiled=None if c is None else c[0], dynamic=dynamic
-                )
+                lambda d=models_at, o=out_dir, c=compiled: documents.verify(d, o, c, dynamic)  # type: ignore[misc]
             )
         except VerificationError as e:
             typer.echo(f"FAIL: {_p(e)}", err=True)

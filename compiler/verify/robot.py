@@ -1,4 +1,4 @@
-"""`balance robot verify DIR`: a compiled robot checked in Drake from its files alone.
+"""`balance verify DIR` of a compiled robot or block: checked in Drake from its files alone.
 
 design.json's verification block names the models (one per design stage, original first,
 balanced last), the actuated slides and their tabulated drive (positions, rates and
@@ -7,7 +7,8 @@ accelerations as exact doubles). Every state is closed from each SDFormat's own 
 Drake's momentum (autodiff) along the drive, and the linear and angular momentum are
 checked at random configurations near the drive and random slide velocities (a
 reactionless robot is reactionless for every motion). Criteria: balanced / original below
-the design's tolerance (1e-9 by default).
+the design's tolerance (1e-9 by default). The dynamic check (compiler.verify.robot_dynamic)
+simulates the emitted plant.py, as the linkages' does; `--no-dynamic` skips it.
 """
 
 from __future__ import annotations
@@ -73,10 +74,49 @@ class RobotReport:
     draws: int
     seconds: dict[str, float]
     files: tuple[str, ...] = ()
+    strategy: str = ""
+    dynamic: dict[str, Any] | None = None  # RobotDynamic.as_dict()
 
     @property
     def passed(self) -> bool:
         return all(c[3] for c in self.criteria)
+
+    def ratio(self, key: str) -> float:
+        return self.peaks["balanced"][key] / self.peaks["original"][key]
+
+    def summary_row(self) -> str:
+        """One row of `balance verify`'s summary of several designs."""
+        if self.dynamic is not None:
+            dyn = (
+                f"{self.dynamic['force_ratio']:11.2e} "
+                f"{self.dynamic['extrapolated_force_ratio']:9.2e}"
+            )
+        else:
+            dyn = f"{'-':>11s} {'-':>9s}"
+        return (
+            f"{self.name:22s} {self.strategy:15s} {self.ratio('force'):12.2e} "
+            f"{self.ratio('moment'):13.2e} {dyn} {'-':>12s} {'-':>11s}  "
+            f"{'PASS' if self.passed else 'FAIL'}"
+        )
+
+    def to_json(self) -> str:
+        doc = {
+            "name": self.name,
+            "kind": "robot",
+            "strategy": self.strategy,
+            "stages": list(self.stages),
+            "peaks": self.peaks,
+            "criteria": [
+                {"name": n, "value": v, "limit": lim, "passed": ok}
+                for n, v, lim, ok in self.criteria
+            ],
+            "random_states": {"accepted": self.accepted, "draws": self.draws},
+            "dynamic": self.dynamic,
+            "seconds": self.seconds,
+            "files": list(self.files),
+            "passed": self.passed,
+        }
+        return json.dumps(doc, indent=2, sort_keys=True) + "\n"
 
     def table(self) -> str:
         w = max(14, *(len(s) + 2 for s in self.stages))
@@ -117,9 +157,11 @@ def _doc(directory: Path) -> dict[str, Any]:
     return doc
 
 
-def verify_robot_directory(directory: Path, out_dir: Path | None = None) -> RobotReport:
-    """Check the compiled robot in `directory` (read only); the CSV and the figure of every
-    stage go to `out_dir` when given."""
+def verify_robot_directory(
+    directory: Path, out_dir: Path | None = None, *, dynamic: bool = True
+) -> RobotReport:
+    """Check the compiled robot in `directory` (read only); the CSV, the figure of every
+    stage and the JSON report go to `out_dir` when given."""
     from compiler.verify.closure import ClosureError
     from compiler.verify.file_check import FileModel, check_file
     from compiler.verify.random_states import check_random
@@ -181,23 +223,39 @@ def verify_robot_directory(directory: Path, out_dir: Path | None = None) -> Robo
     ]
     crit.append(("random_states_accepted", float(rnd.accepted), rnd.min_accepted, True))
     crit[-1] = (crit[-1][0], crit[-1][1], crit[-1][2], rnd.accepted >= rnd.min_accepted)
+    seconds = {"load": load, "exact along the trajectory": exact_s, "random states": rand_s}
+    seconds["exact total"] = time.perf_counter() - t0
+    dyn = None
+    if dynamic:
+        from compiler.verify.robot_dynamic import check_robot_dynamic
+
+        try:
+            dyn = check_robot_dynamic(directory)
+        except (OSError, RuntimeError, ValueError, KeyError) as e:
+            raise VerifyInputError(directory / "plant.py", "", f"cannot simulate: {e}") from None
+        crit += dyn.criteria()
+        seconds["dynamic (SAP)"] = dyn.seconds
     files: tuple[str, ...] = ()
+    name = doc["spec"]["name"]
     if out_dir is not None:
+        from compiler.output import write_report_file
         from compiler.verify.robot_figures import write_robot_report
 
-        files = write_robot_report(Path(out_dir), doc["spec"]["name"], exact)
-    return RobotReport(
-        doc["spec"]["name"],
+        files = (*write_robot_report(Path(out_dir), name, exact), f"verify_{name}.json")
+    seconds["total"] = time.perf_counter() - t0
+    report = RobotReport(
+        name,
         tuple(models),
         peaks,
         tuple(crit),
         rnd.accepted,
         rnd.draws,
-        {
-            "load": load,
-            "exact along the trajectory": exact_s,
-            "random states": rand_s,
-            "total": time.perf_counter() - t0,
-        },
+        seconds,
         files,
+        str(doc.get("design", {}).get("strategy", doc.get("kind", ""))),
+        None if dyn is None else dyn.as_dict(),
     )
+    if out_dir is not None:
+        write_report_file(Path(out_dir) / files[-1], report.to_json())
+    return report
+

@@ -1,0 +1,283 @@
+"""The registry of document formats: which spec a YAML file is, which compiled design a
+directory holds, and the load, compile, render, describe and verify functions of each.
+
+Three formats share the command line (`balance check|compile|verify`):
+
+- `mechanism`: a planar linkage or a serial arm (docs/spec.md; compiler.spec.loader,
+  compiler.pipeline, compiler.emit, compiler.verify.report);
+- `robot`: a planar parallel robot with prismatic legs (docs/robots.md; compiler.spec.robot,
+  compiler.robots.compile, compiler.emit.robot_design, compiler.verify.robot);
+- `block`: the Scott-Russell building block (compiler.spec.block, compiler.robots.block_compile,
+  compiler.emit.block_design, compiler.verify.robot).
+
+A spec is recognised by its top-level key (`mechanism:`, `robot:`, `block:`); a document with
+none of them is read as a `mechanism` spec, whose loader reports what is missing, located. A
+compiled directory is recognised by its design.json's `kind` (the robots and the block write
+one; a linkage's or an arm's record has none). This is the only place that dispatches on the
+kind of a document: the command line calls the functions below. Every function imports its
+format's modules when called: compile never imports pydrake, a cache hit imports nothing heavy.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from compiler.errors import Diagnostic, SourceMap, SpecError
+
+
+@dataclass(frozen=True)
+class DocumentFormat:
+    name: str
+    key: str  # the top-level key of its specs
+    records: tuple[str, ...]  # design.json `kind` of its compiled directories
+    load_text: Callable[[str, str], Any]  # (text, path) -> the loaded spec
+    compile: Callable[[Any], Any]  # loaded -> compiled design
+    artifacts: Callable[[Any], dict[str, str]]  # compiled -> files
+    describe: Callable[[Any], str]  # compiled -> the `check` line
+    verify: Callable[[Path, Path, Any, bool], Any]  # (models, report dir, compiled, dynamic)
+
+
+@dataclass(frozen=True)
+class Document:
+    """A loaded spec of any format: what the command line needs of it."""
+
+    format: DocumentFormat
+    loaded: Any
+    name: str
+    file: str
+    source_map: SourceMap
+
+
+# ---- mechanism: planar linkages and serial arms ----------------------------------------------
+def _mechanism_load(text: str, path: str) -> Any:
+    from compiler.spec.loader import load_text
+
+    return load_text(text, path)
+
+
+def _mechanism_compile(loaded: Any) -> Any:
+    from compiler.pipeline import compile_spec
+
+    return compile_spec(loaded)
+
+
+def _mechanism_artifacts(result: Any) -> dict[str, str]:
+    from compiler.emit import artifacts
+
+    return artifacts(result)
+
+
+def _mechanism_describe(result: Any) -> str:
+    from compiler.pipeline import ArmCompileResult
+
+    if isinstance(result, ArmCompileResult):
+        arm = result.spec.arm
+        return (
+            f"serial arm, {len(arm.links)} links, {len(arm.discs)} discs, "
+            f"{len(result.balanced.bodies)} bodies balanced, strategy {result.spec.strategy}"
+        )
+    m = result.balanced
+    return (
+        f"{len(m.bodies)} bodies, {len(m.joints)} joints, mobility {m.mobility}, loops closed "
+        f"at {', '.join(m.cut_joints) or '-'}, strategy {result.spec.balance.strategy}"
+    )
+
+
+def _mechanism_verify(models: Path, out: Path, compiled: Any, dynamic: bool) -> Any:
+    from compiler.verify.report import verify_directory
+
+    return verify_directory(models, out, compiled=compiled, dynamic=dynamic)
+
+
+# ---- robot and block -------------------------------------------------------------------------
+def _robot_load(text: str, path: str) -> Any:
+    from compiler.spec.robot import load_robot_text
+
+    return load_robot_text(text, path)
+
+
+def _robot_compile(loaded: Any) -> Any:
+    from compiler.robots.compile import compile_robot
+
+    return compile_robot(loaded)
+
+
+def _robot_artifacts(compiled: Any) -> dict[str, str]:
+    from compiler.emit.robot_design import robot_artifacts
+
+    return robot_artifacts(compiled)
+
+
+def _robot_describe(c: Any) -> str:
+    stages = ", ".join(c.systems)
+    return f"3-RPR robot, stages {stages}, strategy {c.loaded.spec.balance.strategy}"
+
+
+def _robot_verify(models: Path, out: Path, compiled: Any, dynamic: bool) -> Any:
+    from compiler.verify.robot import verify_robot_directory
+
+    return verify_robot_directory(models, out, dynamic=dynamic)
+
+
+def _block_load(text: str, path: str) -> Any:
+    from compiler.spec.block import load_block_text
+
+    return load_block_text(text, path)
+
+
+def _block_compile(loaded: Any) -> Any:
+    from compiler.robots.block_compile import compile_block
+
+    return compile_block(loaded)
+
+
+def _block_artifacts(compiled: Any) -> dict[str, str]:
+    from compiler.emit.block_design import block_artifacts
+
+    return block_artifacts(compiled)
+
+
+def _block_describe(c: Any) -> str:
+    return f"Scott-Russell block, stages {', '.join(c.systems)}, strategy scott-russell"
+
+
+MECHANISM = DocumentFormat(
+    "mechanism",
+    "mechanism",
+    (),
+    _mechanism_load,
+    _mechanism_compile,
+    _mechanism_artifacts,
+    _mechanism_describe,
+    _mechanism_verify,
+)
+ROBOT = DocumentFormat(
+    "robot",
+    "robot",
+    ("planar-parallel-robot",),
+    _robot_load,
+    _robot_compile,
+    _robot_artifacts,
+    _robot_describe,
+    _robot_verify,
+)
+BLOCK = DocumentFormat(
+    "block",
+    "block",
+    ("scott-russell-block",),
+    _block_load,
+    _block_compile,
+    _block_artifacts,
+    _block_describe,
+    _robot_verify,
+)
+FORMATS = (MECHANISM, ROBOT, BLOCK)
+
+
+def _top_keys(text: str) -> set[str]:
+    import yaml
+
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError:
+        return set()  # the mechanism loader reports it, located
+    if not isinstance(root, yaml.MappingNode):
+        return set()
+    return {k.value for k, _ in root.value if isinstance(k, yaml.ScalarNode)}
+
+
+def format_of_text(text: str) -> DocumentFormat:
+    keys = _top_keys(text)
+    for fmt in FORMATS[1:]:
+        if fmt.key in keys and MECHANISM.key not in keys:
+            return fmt
+    return MECHANISM
+
+
+def read_spec(path: str) -> str:
+    try:
+        with open(path, encoding="utf-8") as f:
+            return f.read()
+    except UnicodeDecodeError as e:
+        raise SpecError([Diagnostic(path, 1, 1, "", f"not UTF-8 text: {e.reason}")]) from None
+    except OSError as e:
+        raise SpecError(
+            [Diagnostic(path, 1, 1, "", f"cannot read the spec: {e.strerror}")]
+        ) from None
+
+
+def load_text(text: str, path: str) -> Document:
+    fmt = format_of_text(text)
+    loaded = fmt.load_text(text, path)
+    name = loaded.spec.name if fmt is not MECHANISM else loaded.name
+    return Document(fmt, loaded, name, path, loaded.source_map)
+
+
+def load(path: str) -> Document:
+    """The spec file at `path`, of whichever format (SpecError, located, on a bad spec)."""
+    return load_text(read_spec(path), path)
+
+
+@dataclass(frozen=True)
+class Compiled:
+    document: Document
+    result: Any
+    files: dict[str, str]
+
+    @property
+    def name(self) -> str:
+        return self.document.name
+
+
+def compile_document(doc: Document) -> Compiled:
+    result = doc.format.compile(doc.loaded)
+    return Compiled(doc, result, doc.format.artifacts(result))
+
+
+def compile_path(path: str) -> Compiled:
+    return compile_document(load(path))
+
+
+def compile_files(path: str) -> tuple[str, dict[str, str]]:
+    """(spec name, artifacts) of the spec at `path`: what the compile cache keeps."""
+    c = compile_path(path)
+    return c.name, c.files
+
+
+def format_of_directory(directory: Path) -> DocumentFormat:
+    """The format of the compiled design in `directory`, from its design.json's `kind`
+    (an unreadable record is the mechanism verifier's to report, located)."""
+    try:
+        doc = json.loads((Path(directory) / "design.json").read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError):
+        return MECHANISM
+    kind = doc.get("kind") if isinstance(doc, dict) else None
+    for fmt in FORMATS:
+        if kind in fmt.records:
+            return fmt
+    return MECHANISM
+
+
+def design_name(directory: Path) -> str:
+    """The name of the compiled design in `directory` (VerifyInputError if unreadable)."""
+    fmt = format_of_directory(directory)
+    if fmt is MECHANISM:
+        from compiler.verify.plan import design_name as mechanism_name
+
+        return mechanism_name(directory)
+    doc = json.loads((Path(directory) / "design.json").read_text(encoding="utf-8"))
+    return str(doc["spec"]["name"])
+
+
+def verify(directory: Path, out_dir: Path, compiled: Compiled | None, dynamic: bool) -> Any:
+    """Check the compiled design in `directory` (as it is on disk) in Drake; the report
+    goes to `out_dir`. `compiled`: the design the files were just written from, if any."""
+    if compiled is not None:
+        fmt, result = compiled.document.format, compiled.result
+    else:
+        fmt, result = format_of_directory(directory), None
+    return fmt.verify(Path(directory), Path(out_dir), result, dynamic)
