@@ -1,5 +1,5 @@
-"""`balance robot compile|verify`: the robot specs end to end, located errors, a hand-edited
-model fails, determinism, speed."""
+"""`balance compile|verify` of the robot and block specs: end to end, located errors, a
+hand-edited model fails, determinism, speed."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parent.parent
-ROBOTS = sorted((REPO / "specs" / "robots").glob("*.yaml"))
+ROBOTS = [REPO / "specs" / f"{n}.yaml" for n in ("rpr3_idler", "rpr3_scott_russell", "scott_russell")]
 BALANCE = str(Path(sys.executable).parent / "balance")
 
 
@@ -27,7 +27,7 @@ def _run(*args: str, seed: str = "0") -> subprocess.CompletedProcess[str]:
 def test_compile_verify_and_speed(spec: Path, tmp_path: Path) -> None:
     out = tmp_path / spec.stem
     t0 = time.perf_counter()
-    r = _run("robot", "compile", str(spec), "-o", str(out))
+    r = _run("compile", str(spec), "-o", str(out))
     t1 = time.perf_counter()
     assert r.returncode == 0, r.stderr
     import json
@@ -39,10 +39,12 @@ def test_compile_verify_and_speed(spec: Path, tmp_path: Path) -> None:
         [".balance-manifest.json", "design.json", "derivation.tex", "plant.py"]
         + [f"{s}.sdf" for s in stages]
     )
-    v = _run("robot", "verify", str(out), "-o", str(tmp_path / "report"))
+    v = _run("verify", "--no-dynamic", str(out), "-o", str(tmp_path / "report"))
     t2 = time.perf_counter()
-    assert sorted(p.name for p in (tmp_path / "report").iterdir()) == [
+    report = (tmp_path / "report").iterdir()
+    assert sorted(p.name for p in report if not p.name.startswith(".")) == [
         f"verify_{spec.stem}.csv",
+        f"verify_{spec.stem}.json",
         f"verify_{spec.stem}.png",
     ]
     assert v.returncode == 0, v.stdout + v.stderr
@@ -50,7 +52,7 @@ def test_compile_verify_and_speed(spec: Path, tmp_path: Path) -> None:
     ratios = [float(x) for x in re.findall(r"PASS  \w+_ratio: ([0-9.e+-]+)", v.stdout)]
     assert len(ratios) == 4 and max(ratios) < 1e-9
     # the committed output is what the spec compiles to, under another hash seed too
-    c = _run("robot", "compile", "--check", str(spec), seed="12345")
+    c = _run("compile", "--check", str(spec), seed="12345")
     assert c.returncode == 0, c.stderr
     # issue 8: compile < 2 s, exact verification < 3 s, as fresh processes (x2 here: a
     # loaded shared machine; scott_russell also compiles its conventional comparison)
@@ -70,13 +72,13 @@ def test_edited_counterweight_fails_verify(tmp_path: Path) -> None:
     assert m is not None
     text = text[: m.start(2)] + repr(float(m.group(2)) * 1.1) + text[m.end(2) :]
     sdf.write_text(text)
-    v = _run("robot", "verify", str(out), "-o", str(tmp_path / "report"))
+    v = _run("verify", "--no-dynamic", str(out), "-o", str(tmp_path / "report"))
     assert v.returncode == 1
     assert "FAIL  force_ratio" in v.stdout
 
 
 def _spec_with(tmp_path: Path, old: str, new: str) -> Path:
-    text = (REPO / "specs" / "robots" / "rpr3_idler.yaml").read_text()
+    text = (REPO / "specs" / "rpr3_idler.yaml").read_text()
     assert old in text
     p = tmp_path / "bad.yaml"
     p.write_text(text.replace(old, new))
@@ -85,7 +87,7 @@ def _spec_with(tmp_path: Path, old: str, new: str) -> Path:
 
 def test_singular_start_is_a_located_error(tmp_path: Path) -> None:
     p = _spec_with(tmp_path, "phi: 15 deg}", "phi: 0 deg}")
-    r = _run("robot", "compile", str(p), "-o", str(tmp_path / "out"))
+    r = _run("compile", str(p), "-o", str(tmp_path / "out"))
     assert r.returncode == 2
     assert re.search(
         r"bad\.yaml:\d+:\d+: robot\.trajectory\.waypoints\[0\]\.phi: .*t = 0 s: "
@@ -97,13 +99,13 @@ def test_singular_start_is_a_located_error(tmp_path: Path) -> None:
 
 def test_stroke_and_reach_are_located_errors(tmp_path: Path) -> None:
     p = _spec_with(tmp_path, "stroke: [50 mm, 500 mm]", "stroke: [50 mm, 400 mm]")
-    r = _run("robot", "compile", str(p), "-o", str(tmp_path / "o1"))
+    r = _run("compile", str(p), "-o", str(tmp_path / "o1"))
     assert r.returncode == 2 and "robot.leg.stroke: trajectory: segment from waypoint 0 to 1" in (
         r.stderr
     )
     p = _spec_with(tmp_path, "x: 200 mm, y: 0 mm", "x: 330 mm, y: 0 mm")  # |EP| > 0.3081 m
     p.write_text(p.read_text().replace("stroke: [50 mm, 500 mm]", "stroke: [50 mm, 900 mm]"))
-    r = _run("robot", "compile", str(p), "-o", str(tmp_path / "o2"))
+    r = _run("compile", str(p), "-o", str(tmp_path / "o2"))
     assert r.returncode == 2, r.stderr
     assert re.search(
         r"robot\.trajectory\.waypoints\[1\]: .*t = 0\.\d+ s: unreachable pose", r.stderr
@@ -112,13 +114,13 @@ def test_stroke_and_reach_are_located_errors(tmp_path: Path) -> None:
 
 def test_schema_errors_are_located(tmp_path: Path) -> None:
     p = _spec_with(tmp_path, "mass: 0.42 kg", "mass: -0.42 kg")
-    r = _run("robot", "compile", str(p), "-o", str(tmp_path / "o"))
+    r = _run("compile", str(p), "-o", str(tmp_path / "o"))
     assert r.returncode == 2
     assert re.search(r"bad\.yaml:\d+:\d+: robot\.idler\.link5\.mass: must be > 0", r.stderr), (
         r.stderr
     )
     p = _spec_with(tmp_path, "strategy: idler-loop", "strategy: scott-russell-legs")
-    r = _run("robot", "compile", str(p), "-o", str(tmp_path / "o"))
+    r = _run("compile", str(p), "-o", str(tmp_path / "o"))
     assert r.returncode == 2 and "scott_russell: required by strategy" in r.stderr
 
 
@@ -135,7 +137,7 @@ def test_scott_russell_block_record() -> None:
 
 def test_negative_counterweight_names_the_field(tmp_path: Path) -> None:
     p = _spec_with(tmp_path, "rod: 25 mm ", "rod: -25 mm ")
-    r = _run("robot", "compile", str(p), "-o", str(tmp_path / "o"))
+    r = _run("compile", str(p), "-o", str(tmp_path / "o"))
     assert r.returncode == 2
     assert "balance.counterweights.rod: m_cw2 would be negative" in r.stderr, r.stderr
 
@@ -171,9 +173,9 @@ def test_plant_script_drives_the_legs_along_the_trajectory() -> None:
 def test_other_dimensions_from_the_spec_alone(tmp_path: Path) -> None:
     spec = REPO / "tests" / "data" / "rpr3_other.yaml"
     out = tmp_path / "other"
-    r = _run("robot", "compile", str(spec), "-o", str(out))
+    r = _run("compile", str(spec), "-o", str(out))
     assert r.returncode == 0, r.stderr
-    v = _run("robot", "verify", str(out), "-o", str(tmp_path / "report"))
+    v = _run("verify", "--no-dynamic", str(out), "-o", str(tmp_path / "report"))
     assert v.returncode == 0 and "verdict: PASS" in v.stdout, v.stdout
     ratios = [float(x) for x in re.findall(r"PASS  \w+_ratio: ([0-9.e+-]+)", v.stdout)]
     assert len(ratios) == 4 and max(ratios) < 1e-9
@@ -196,3 +198,46 @@ def test_robot_model_names_come_from_the_names_module() -> None:
             for j in joints:
                 if j.endswith("_axle") or "axle" in j:
                     assert any(names.disc_axle(d) == j for d in links), (sdf, j)
+
+
+def test_verify_a_robot_spec_with_a_linkage_and_the_dynamic_check(tmp_path: Path) -> None:
+    """One `balance verify` takes a block spec and a linkage spec (one registry of document
+    formats, compiler/documents.py); the block's plant.py is simulated (SAP, dt and dt/2)
+    as the linkage's is, and the JSON report carries both ratios."""
+    import json
+
+    v = _run(
+        "verify",
+        "specs/scott_russell.yaml",
+        "specs/slider_crank_force.yaml",
+        "--json",
+        seed="7",
+    )
+    assert v.returncode == 0, v.stdout + v.stderr
+    docs = json.loads(v.stdout)
+    assert [d["name"] for d in docs] == ["scott_russell", "slider_crank_force"]
+    crit = {c["name"]: c for c in docs[0]["criteria"]}
+    for name in ("dynamic_force_ratio", "extrapolated_force_ratio", "dynamic_moment_ratio"):
+        assert crit[name]["passed"] and crit[name]["value"] < crit[name]["limit"], crit[name]
+    dyn = docs[0]["dynamic"]
+    assert 1.5 < dyn["force_ratio"] / dyn["force_ratio_half_dt"] < 2.5  # first order in dt
+    assert crit["force_ratio"]["value"] < 1e-9 and crit["moment_ratio"]["value"] < 1e-9
+
+
+def test_the_schema_takes_every_document_format() -> None:
+    jsonschema = pytest.importorskip("jsonschema")
+    import copy
+    import json
+
+    import yaml
+
+    schema = json.loads((REPO / "specs" / "schema.json").read_text())
+    validator = jsonschema.Draft202012Validator(schema)
+    for spec in ROBOTS:
+        data = yaml.safe_load(spec.read_text())
+        assert list(validator.iter_errors(data)) == [], spec
+        bad = copy.deepcopy(data)
+        bad["verify"] = {**(bad.get("verify") or {}), "seed": "one"}
+        assert list(validator.iter_errors(bad)), spec
+        both = {**data, "mechanism": {"kind": "planar-linkage"}}
+        assert list(validator.iter_errors(both)), spec

@@ -35,7 +35,7 @@ class Slider(_M):
     inertia: NonNegativeInertia
 
 
-class InputSpec(_M):
+class BlockInput(_M):
     angle: Angle = 0.0
     speed: NonZeroSpeed
 
@@ -46,7 +46,7 @@ class BlockModel(_M):
     crank: Link
     rod: Link = Field(description="its inertia is solved (the inertia condition)")
     slider: Slider
-    input: InputSpec
+    input: BlockInput
 
 
 class BlockCounterweights(_M):

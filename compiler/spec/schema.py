@@ -8,7 +8,10 @@ committed file equal to the generated one. Regenerate it with
     python -m compiler.spec.schema --check    # exit 1 if the committed file is stale
 
 The schema checks the shape of a spec (keys, types, units, bounds). References between
-sections (a joint naming a body's point, ...) are checked only by the compiler.
+sections (a joint naming a body's point, ...) are checked only by the compiler. It covers
+every document format (compiler.documents): a spec is one of a mechanism spec (`mechanism:`),
+a robot spec (`robot:`) or a Scott-Russell block spec (`block:`), each closed (no other
+top-level key), so exactly one alternative of the `oneOf` matches a valid document.
 """
 
 from __future__ import annotations
@@ -57,8 +60,15 @@ def _name_keyed_maps(node: Any) -> Any:
 
 
 def json_schema() -> dict[str, Any]:
-    """The JSON Schema (draft 2020-12) of spec format v1; deterministic."""
-    body = _name_keyed_maps(_drop_null_defaults(SpecV1.model_json_schema(mode="validation")))
+    """The JSON Schema (draft 2020-12) of spec format v1, every document format; deterministic."""
+    from pydantic import TypeAdapter
+
+    from compiler.spec.block import BlockSpecV1
+    from compiler.spec.robot import RobotSpecV1
+
+    union = TypeAdapter(SpecV1 | RobotSpecV1 | BlockSpecV1).json_schema(mode="validation")
+    union["oneOf"] = union.pop("anyOf")
+    body = _name_keyed_maps(_drop_null_defaults(union))
     head = {
         "$schema": SCHEMA_DIALECT,
         "$id": SCHEMA_ID,
