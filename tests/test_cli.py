@@ -591,13 +591,12 @@ def test_an_internal_error_is_one_line_and_exit_3(
 ) -> None:
     """The last line of defence: a bug (here: a pass that raises) is reported in one line
     with exit code 3, not as a traceback; BALANCE_TRACEBACK=1 lets it through."""
-    import compiler.pipeline
-    from compiler import cli
+    from compiler import cli, documents
 
     def broken(path: str) -> None:
         raise RuntimeError("simulated bug")
 
-    monkeypatch.setattr(compiler.pipeline, "load_and_compile", broken)
+    monkeypatch.setattr(documents, "compile_path", broken)
     monkeypatch.setattr(sys, "argv", ["balance", "verify", str(FOURBAR), "--no-dynamic"])
     monkeypatch.delenv("BALANCE_TRACEBACK", raising=False)
     with pytest.raises(SystemExit) as exit_info:
