@@ -241,3 +241,45 @@ def test_the_schema_takes_every_document_format() -> None:
         assert list(validator.iter_errors(bad)), spec
         both = {**data, "mechanism": {"kind": "planar-linkage"}}
         assert list(validator.iter_errors(both)), spec
+
+
+def test_scott_russell_leg_out_of_reach_is_located(tmp_path: Path) -> None:
+    """Links of 150 mm cannot span the legs (|AC| < 2 l fails): the earliest sample of any
+    group is reported, at a waypoint, naming the group's joint; exit 2, nothing written."""
+    text = (REPO / "specs" / "rpr3_scott_russell.yaml").read_text()
+    p = tmp_path / "short.yaml"
+    p.write_text(text.replace("length: 250 mm ", "length: 150 mm "))
+    r = _run("compile", str(p), "-o", str(tmp_path / "o"))
+    assert r.returncode == 2, r.stderr
+    assert re.search(
+        r"short\.yaml:\d+:\d+: robot\.trajectory\.waypoints\[\d\]: .*t = [0-9.]+ s: "
+        r"unreachable pose: .*the RRR group closed at joint B\d",
+        r.stderr,
+    ), r.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_robot_inverse_kinematics_is_the_engines() -> None:
+    """The robots' legs, idler and Scott-Russell links are solved by compiler.kinematics'
+    inverse (closed form: RPR and RRR groups from the ground and the platform), and agree
+    with the legs' closed form |A_i C_i|, angle(C_i - A_i)."""
+    import numpy as np
+
+    from compiler import documents
+    from compiler.kinematics.inverse import Target, inverse
+    from compiler.robots.compile import robot_of
+    from compiler.robots.idler_loop import random_states
+    from compiler.robots.leg_kinematics import robot_mechanism
+    from compiler.robots.trajectory import leg_states
+
+    for name in ("rpr3_idler", "rpr3_scott_russell"):
+        robot = robot_of(documents.load(str(REPO / "specs" / f"{name}.yaml")).loaded)
+        st = random_states(0.05 + 0j, 0.3, 32, 3)
+        mech = robot_mechanism(robot)
+        sol = inverse(mech, Target("platform", np.arange(32.0), st.p, st.phi))
+        assert sol.route == "closed form"
+        k = leg_states(robot, st)
+        c = st.p[:, None] + np.exp(1j * st.phi)[:, None] * np.array(robot.platform)[None, :]
+        d = c - np.array(robot.base)[None, :]
+        assert np.max(np.abs(k.rho - np.abs(d))) < 1e-14
+        assert np.max(np.abs(np.exp(1j * k.theta) - d / np.abs(d))) < 1e-14

@@ -96,45 +96,38 @@ class Kinematics:
 
 def inverse(robot: IdlerRobot, s: State) -> Kinematics:
     """Leg angles and lengths, idler angles and all rates from the platform pose and
-    twist; RobotDesignError if a pose is out of the idler's reach or singular."""
-    rot = np.exp(1j * s.phi)
-    c = s.p[:, None] + rot[:, None] * np.array(robot.platform)[None, :]
-    cd = s.pd[:, None] + 1j * s.phid[:, None] * rot[:, None] * np.array(robot.platform)[None, :]
-    d = c - np.array(robot.base)[None, :]
-    rho = np.abs(d)
-    if np.any(rho < 1e-12):
-        raise RobotDesignError("a leg of zero length: C_i at A_i (singular)")
-    u = d / rho
-    theta = np.angle(u)
-    rhod = np.real(np.conj(u) * cd)
-    thetad = np.imag(np.conj(u) * cd) / rho
-    l5, l6 = robot.link5.length, robot.link6.length
-    w = s.p - robot.pivot_e
-    r = np.abs(w)
-    cos6 = (r**2 - l5**2 - l6**2) / (2 * l5 * l6)
-    if np.any(np.abs(cos6) > 1 - 1e-9):
-        raise RobotDesignError(
-            f"the platform point is out of the idler loop's reach (|EP| from {r.min():.6g} "
-            f"to {r.max():.6g} m, links {l5:.6g} and {l6:.6g} m) or at its singularity"
-        )
-    rel = robot.elbow * np.arccos(cos6)  # theta6 - theta5
-    t5 = np.angle(w) - np.angle(l5 + l6 * np.exp(1j * rel))
-    t6 = t5 + rel
-    u5, u6 = np.exp(1j * t5), np.exp(1j * t6)
-    # pd = i l5 t5d u5 + i l6 t6d u6: a 2x2 real system per state
-    a = np.stack(
-        [
-            np.stack([np.real(1j * l5 * u5), np.real(1j * l6 * u6)], axis=-1),
-            np.stack([np.imag(1j * l5 * u5), np.imag(1j * l6 * u6)], axis=-1),
-        ],
-        axis=-2,
+    twist, by the shared engine (compiler.robots.leg_kinematics); RobotDesignError if a
+    pose is out of reach or singular."""
+    from compiler.robots.leg_kinematics import InverseFailure, platform_motion
+
+    try:
+        mo = platform_motion(robot, s.p, s.phi, s.pd, s.phid)
+    except InverseFailure as e:
+        raise RobotDesignError(str(e)) from None
+    legs = [mo[f"cylinder{i}"] for i in (1, 2, 3)]
+    slides = [mo.slider[f"slide{i}"] for i in (1, 2, 3)]
+    cs = [mo[f"rod{i}"].point(0j) for i in (1, 2, 3)]
+    l5, l6 = mo["link5"], mo["link6"]
+    f, fd, _ = l5.point(complex(robot.link5.length))
+    t5 = _wrapped(l5.angle)  # in (-pi, pi]; theta6 - theta5 too (the elbow's angle)
+    return Kinematics(
+        theta=np.stack([_wrapped(b.angle) for b in legs], axis=1),
+        thetad=np.stack([b.omega for b in legs], axis=1),
+        rho=np.stack([x[0] for x in slides], axis=1),
+        rhod=np.stack([x[1] for x in slides], axis=1),
+        c=np.stack([c[0] for c in cs], axis=1),
+        cd=np.stack([c[1] for c in cs], axis=1),
+        t5=t5,
+        t5d=l5.omega,
+        t6=t5 + _wrapped(l6.angle - l5.angle),
+        t6d=l6.omega,
+        f=f,
+        fd=fd,
     )
-    rhs = np.stack([np.real(s.pd), np.imag(s.pd)], axis=-1)[..., None]
-    rates = np.linalg.solve(a, rhs)[..., 0]
-    t5d, t6d = rates[:, 0], rates[:, 1]
-    f = robot.pivot_e + l5 * u5
-    fd = 1j * l5 * t5d * u5
-    return Kinematics(theta, thetad, rho, rhod, c, cd, t5, t5d, t6, t6d, f, fd)
+
+
+def _wrapped(a: R) -> R:
+    return np.angle(np.exp(1j * a))
 
 
 UNKNOWNS = ("m_cw1", "m_cw2", "m_cw5", "m_cw6", "I_cr1", "I_cr2", "I_cr3", "I_cr4")

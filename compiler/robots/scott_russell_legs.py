@@ -54,26 +54,36 @@ class LegMotion:
 
 
 def legs(robot: ScottRusselRobot, s: State) -> LegMotion:
-    rot = np.exp(1j * s.phi)[:, None]
-    cp = np.array(robot.platform)[None, :]
-    c = s.p[:, None] + rot * cp
-    cd = s.pd[:, None] + 1j * s.phid[:, None] * rot * cp
-    a = np.array(robot.base)
-    d = c - a[None, :]
-    rho = np.abs(d)
-    ratio = rho / (2 * robot.link)
-    if np.any(ratio >= 1 - 1e-9) or np.any(ratio <= 1e-9):
+    """The legs' motion from the platform pose and twist, by the shared engine
+    (compiler.robots.leg_kinematics); RobotDesignError where a Scott-Russell linkage cannot
+    close (|AC| >= 2 l, or 0) or is singular there (|AC| -> 2 l)."""
+    from compiler.robots.leg_kinematics import InverseFailure, platform_motion
+
+    try:
+        mo = platform_motion(robot, s.p, s.phi, s.pd, s.phid)
+    except InverseFailure as e:
         raise RobotDesignError(
-            f"a leg length {rho.min():.6g} .. {rho.max():.6g} m reaches the Scott-Russell "
-            f"linkage's limit (0 < |AC| < 2 l = {2 * robot.link:.6g} m, singular there)"
-        )
-    u = d / rho
-    theta = np.angle(u)
-    thetad = np.imag(np.conj(u) * cd) / rho
-    rhod = np.real(np.conj(u) * cd)
-    beta = robot.elbow * np.arccos(ratio)
-    betad = -rhod / (2 * robot.link * np.sin(beta))
-    return LegMotion(a, c, cd, theta, thetad, beta, betad)
+            f"{e} (a Scott-Russell leg needs 0 < |AC| < 2 l = {2 * robot.link:.6g} m)"
+        ) from None
+    cyl = [mo[f"cylinder{i}"] for i in (1, 2, 3)]
+    link1 = [mo[f"link1_{i}"] for i in (1, 2, 3)]
+    cs = [mo[f"rod{i}"].point(0j) for i in (1, 2, 3)]
+    theta = np.stack([np.angle(np.exp(1j * b.angle)) for b in cyl], axis=1)
+    thetad = np.stack([b.omega for b in cyl], axis=1)
+    beta = np.stack(
+        [np.angle(np.exp(1j * (b.angle - c.angle))) for b, c in zip(link1, cyl, strict=True)],
+        axis=1,
+    )
+    betad = np.stack([b.omega for b in link1], axis=1) - thetad
+    return LegMotion(
+        np.array(robot.base),
+        np.stack([c[0] for c in cs], axis=1),
+        np.stack([c[1] for c in cs], axis=1),
+        theta,
+        thetad,
+        beta,
+        betad,
+    )
 
 
 def momentum_terms(robot: ScottRusselRobot, s: State) -> tuple[C, R, C, R]:

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from compiler.robots.idler_loop import RobotDesignError, State, inverse
+from compiler.robots.idler_loop import RobotDesignError, State
 
 R = NDArray[np.float64]
 SINGULAR_MARGIN = 1e-3  # |det| of the normalised leg wrench matrix below this: singular
@@ -101,36 +101,57 @@ class Legs:
     c: np.ndarray  # (n, 3) complex
 
 
-def leg_states(robot: Any, st: State) -> Legs:
-    """Leg lengths, angles and rates of either robot kind (RobotDesignError when a pose is
-    out of reach: the idler loop's reach, or the Scott-Russell legs' 0 < |AC| < 2 l)."""
-    from compiler.robots.scott_russell_legs import ScottRusselRobot, legs
+def _motion(
+    robot: Any,
+    st: State,
+    pdd: np.ndarray | None = None,
+    phidd: R | None = None,
+    t: R | None = None,
+) -> Any:
+    from compiler.robots.leg_kinematics import InverseFailure, platform_motion
 
-    if isinstance(robot, ScottRusselRobot):
-        k = legs(robot, st)
-        d = k.c - k.a[None, :]
-        rho = np.abs(d)
-        u = d / rho
-        return Legs(rho, np.real(np.conj(u) * k.cd), k.theta, k.thetad, k.c)
-    ki = inverse(robot, st)
-    return Legs(ki.rho, ki.rhod, ki.theta, ki.thetad, ki.c)
+    try:
+        return platform_motion(robot, st.p, st.phi, st.pd, st.phid, pdd, phidd, t)
+    except InverseFailure as e:
+        raise _Unreachable(str(e), e.sample) from None
+
+
+class _Unreachable(RobotDesignError):
+    def __init__(self, message: str, sample: int):
+        super().__init__(message)
+        self.sample = sample
+
+
+def _legs(mo: Any) -> Legs:
+    slides = [mo.slider[f"slide{i}"] for i in (1, 2, 3)]
+    cyl = [mo[f"cylinder{i}"] for i in (1, 2, 3)]
+    return Legs(
+        np.stack([x[0] for x in slides], axis=1),
+        np.stack([x[1] for x in slides], axis=1),
+        np.stack([np.angle(np.exp(1j * b.angle)) for b in cyl], axis=1),
+        np.stack([b.omega for b in cyl], axis=1),
+        np.stack([mo[f"rod{i}"].point(0j)[0] for i in (1, 2, 3)], axis=1),
+    )
+
+
+def leg_states(robot: Any, st: State, t: R | None = None) -> Legs:
+    """Leg lengths, angles and rates of either robot kind, by the shared engine
+    (compiler.robots.leg_kinematics): RobotDesignError when a pose is out of reach (the idler
+    loop's, or the Scott-Russell legs' 0 < |AC| < 2 l) or a group is singular there."""
+    return _legs(_motion(robot, st, t=t))
 
 
 def leg_accelerations(robot: Any, st: State, pdd: np.ndarray, phidd: R) -> R:
     """The legs' length accelerations rho-ddot (n, 3) along the motion."""
-    k = leg_states(robot, st)
-    c = np.array(robot.platform)[None, :]
-    rot = np.exp(1j * st.phi)[:, None]
-    cdd = pdd[:, None] + (1j * phidd[:, None] - st.phid[:, None] ** 2) * rot * c
-    u = np.exp(1j * k.theta)
-    return np.real(np.conj(u) * cdd) + k.rho * k.thetad**2
+    mo = _motion(robot, st, pdd, phidd)
+    return np.stack([mo.slider[f"slide{i}"][2] for i in (1, 2, 3)], axis=1)
 
 
-def singularity(robot: Any, st: State) -> R:
+def singularity(robot: Any, st: State, legs: Legs | None = None) -> R:
     """|det| of the 3x3 matrix of the legs' unit wrenches on the platform (force along
     u_i through C_i: (u_x, u_y, (C_i - P) x u_i / L)), L the platform's size: 0 where the
     leg lines meet at one point or are parallel."""
-    k = leg_states(robot, st)
+    k = leg_states(robot, st) if legs is None else legs
     u = np.exp(1j * k.theta)
     arm = k.c - st.p[:, None]
     size = max(abs(c) for c in robot.platform)
@@ -147,33 +168,56 @@ def check_legs(
 ) -> None:
     """RobotDesignError naming the waypoint segment and the time of the first sample
     where a pose is unreachable, a leg leaves `stroke` (min, max length, m) or the
-    configuration is singular."""
+    configuration is singular (all samples solved at once; the first failure reported)."""
     t = np.linspace(*traj.duration, samples)
-    for tn in t:
-        st, _, _ = traj.sample(np.array([tn]))
-        k_seg = int(traj.segment(np.array([tn]))[0])
-        at = f"{where}: segment from waypoint {k_seg} to {k_seg + 1}, t = {tn:.6g} s"
+    st, _, _ = traj.sample(t)
+    seg = traj.segment(t)
+
+    def at(i: int) -> str:
+        k = int(seg[i])
+        return f"{where}: segment from waypoint {k} to {k + 1}, t = {t[i]:.6g} s"
+
+    reach: tuple[int, str] | None = None
+    n = samples
+    k: Legs | None
+    k = None
+    while n > 0 and k is None:  # each group reports its first bad sample: the earliest of all
         try:
-            k = leg_states(robot, st)
-        except RobotDesignError as e:
-            raise TrajectoryError(f"{at}: unreachable pose: {e}", "reach", k_seg, tn) from None
-        for i in range(3):
-            rho = float(k.rho[0, i])
-            if not stroke[0] <= rho <= stroke[1]:
+            k = leg_states(robot, _first(st, n), t[:n])
+        except _Unreachable as e:
+            reach, n = (e.sample, str(e)), e.sample
+    if k is not None and n > 0:
+        out = (k.rho < stroke[0]) | (k.rho > stroke[1])
+        det = singularity(robot, _first(st, n), k)
+        bad_stroke = np.flatnonzero(out.any(axis=1))
+        bad_det = np.flatnonzero(~(det >= SINGULAR_MARGIN))
+        first = min([*bad_stroke[:1], *bad_det[:1]], default=None)
+        if first is not None:
+            i = int(first)
+            if out[i].any():
+                leg = int(np.argmax(out[i]))
+                rho = float(k.rho[i, leg])
                 raise TrajectoryError(
-                    f"{at}: leg {i + 1} would be {rho:.6g} m long, outside its stroke "
+                    f"{at(i)}: leg {leg + 1} would be {rho:.6g} m long, outside its stroke "
                     f"{stroke[0]:.6g} .. {stroke[1]:.6g} m",
                     "stroke",
-                    k_seg,
-                    tn,
+                    int(seg[i]),
+                    float(t[i]),
                 )
-        d = float(singularity(robot, st)[0])
-        if d < SINGULAR_MARGIN:
             raise TrajectoryError(
-                f"{at}: singular configuration (the leg lines meet at one point: wrench "
-                f"determinant {d:.3g} < {SINGULAR_MARGIN:g}); at phi = "
-                f"{math.degrees(float(st.phi[0])):.6g} deg",
+                f"{at(i)}: singular configuration (the leg lines meet at one point: wrench "
+                f"determinant {det[i]:.3g} < {SINGULAR_MARGIN:g}); at phi = "
+                f"{math.degrees(float(st.phi[i])):.6g} deg",
                 "singular",
-                k_seg,
-                tn,
+                int(seg[i]),
+                float(t[i]),
             )
+    if reach is not None:
+        i, why = reach
+        raise TrajectoryError(
+            f"{at(i)}: unreachable pose: {why}", "reach", int(seg[i]), float(t[i])
+        )
+
+
+def _first(st: State, n: int) -> State:
+    return State(st.p[:n], st.phi[:n], st.pd[:n], st.phid[:n])
