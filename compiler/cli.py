@@ -232,7 +232,7 @@ def verify(
         _distinct_names(compiled_specs)
     for _, _, out_dir in jobs:  # every output is checked before the first is written
         _guard(lambda d=out_dir: check_replaceable(d, results=True))  # type: ignore[misc]
-    from compiler.verify.report import VerificationError
+    from compiler.verify.plan import VerificationError
 
     reports = []
     for models_at, compiled, out_dir in jobs:

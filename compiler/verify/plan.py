@@ -29,6 +29,11 @@ DESIGN = "design.json"
 MODELS = ("original", "balanced")
 
 
+class VerificationError(Exception):
+    """The files cannot be checked along their drive (a loop that does not close): the
+    verification fails (exit code 1), with the file and the sample named."""
+
+
 class VerifyInputError(CompilerError):
     """A directory `balance verify` cannot read as a compiled design (exit code 2)."""
 

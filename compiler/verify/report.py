@@ -26,7 +26,7 @@ from compiler.errors import CompilerError
 from compiler.ir.claims import DECOUPLED_DYNAMICS, SHAKING_FORCE, SHAKING_MOMENT_ANY_MOTION
 from compiler.output import write_report_file
 from compiler.verify.criteria import compiler_criteria, dynamic_criteria, file_criteria
-from compiler.verify.plan import VerifyInputError, VerifyPlan, load_plan
+from compiler.verify.plan import VerificationError, VerifyInputError, VerifyPlan, load_plan
 from compiler.verify.summary import VerifyReport
 
 if TYPE_CHECKING:
@@ -36,11 +36,6 @@ if TYPE_CHECKING:
 # what `verify` writes for a compile result besides one SDFormat model per design stage;
 # derivation.tex is not needed to verify
 VERIFY_ARTIFACTS = ("plant.py", "design.json")
-
-
-class VerificationError(Exception):
-    """The files cannot be checked along their drive (a loop that does not close): the
-    verification fails (exit code 1), with the file and the sample named."""
 
 
 def _stem(name: str) -> str:

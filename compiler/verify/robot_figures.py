@@ -33,12 +33,13 @@ def write_robot_report(out_dir: Path, name: str, exact: dict[str, Any]) -> tuple
     csv_name, png_name = f"verify_{name}.csv", f"verify_{name}.png"
     write_report_file(out_dir / csv_name, buf.getvalue())
 
-    import matplotlib
+    # the object-oriented API without pyplot (its import is a third of the figure's cost)
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(3, 1, figsize=(7.0, 8.5), sharex=True)
+    fig = Figure(figsize=(7.0, 8.5))
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(3, 1, sharex=True)
     style: dict[str, dict[str, Any]] = {
         "original": dict(color="black", ls="-"),
         "counterweights": dict(color="tab:blue", ls="--"),
@@ -60,6 +61,5 @@ def write_robot_report(out_dir: Path, name: str, exact: dict[str, Any]) -> tuple
     fig.tight_layout()
     png = io.BytesIO()
     fig.savefig(png, dpi=110, format="png")
-    plt.close(fig)
     write_report_file(out_dir / png_name, png.getvalue())
     return csv_name, png_name
