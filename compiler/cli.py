@@ -318,6 +318,9 @@ def sweep(
     if points is not None and points < 3:
         typer.echo("error: --points must be >= 3", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
+    from compiler.documents import require_mechanism
+
+    _guard(lambda: require_mechanism(str(spec), "sweep"))
     loaded_any = _guard(lambda: load_spec(str(spec)))
     from compiler.ir.config import LoadedSpec
 
@@ -425,10 +428,12 @@ def study(
 
     from compiler.design_space.model import load_study
     from compiler.design_space.runner import run_study, summary
+    from compiler.documents import require_mechanism
     from compiler.output import check_replaceable
     from compiler.spec.loader import load_text, parse_document
 
     addr = _scheduler(scheduler, workers)
+    _guard(lambda: require_mechanism(str(spec), "study"))
     spec_text = _guard(lambda: spec.read_text(encoding="utf-8"))
     _linkage(_guard(lambda: load_text(spec_text, str(spec))), spec)  # valid, a linkage
     data, _ = _guard(lambda: parse_document(spec_text, str(spec)))
@@ -481,11 +486,13 @@ def tolerance(
 
     from compiler.design_space.model import default_tolerance, load_study
     from compiler.design_space.tolerance_run import run_tolerance, text_summary
+    from compiler.documents import require_mechanism
     from compiler.output import check_replaceable
     from compiler.pipeline import compile_spec
     from compiler.spec.loader import load_spec, parse_document
 
     addr = _scheduler(scheduler, workers)
+    _guard(lambda: require_mechanism(str(spec), "tolerance"))
     loaded = _guard(lambda: load_spec(str(spec)))
     _linkage(loaded, spec)
     tol = default_tolerance()

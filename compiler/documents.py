@@ -281,3 +281,23 @@ def verify(directory: Path, out_dir: Path, compiled: Compiled | None, dynamic: b
     else:
         fmt, result = format_of_directory(directory), None
     return fmt.verify(Path(directory), Path(out_dir), result, dynamic)
+
+
+def require_mechanism(path: str, command: str) -> None:
+    """`command` takes a planar-linkage spec: a robot or block spec is a located error
+    (exit 2) at its top-level key, not a list of missing linkage fields."""
+    text = read_spec(path)
+    fmt = format_of_text(text)
+    if fmt is MECHANISM:
+        return
+    from compiler.errors import diagnostic
+    from compiler.spec.loader import parse_document
+
+    _, smap = parse_document(text, path)
+    raise SpecError(
+        [
+            diagnostic(
+                path, smap, fmt.key, f"{command} takes a planar-linkage spec, not a {fmt.name} spec"
+            )
+        ]
+    )

@@ -14,7 +14,9 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parent.parent
-ROBOTS = [REPO / "specs" / f"{n}.yaml" for n in ("rpr3_idler", "rpr3_scott_russell", "scott_russell")]
+ROBOTS = [
+    REPO / "specs" / f"{n}.yaml" for n in ("rpr3_idler", "rpr3_scott_russell", "scott_russell")
+]
 BALANCE = str(Path(sys.executable).parent / "balance")
 
 
@@ -283,3 +285,18 @@ def test_robot_inverse_kinematics_is_the_engines() -> None:
         d = c - np.array(robot.base)[None, :]
         assert np.max(np.abs(k.rho - np.abs(d))) < 1e-14
         assert np.max(np.abs(np.exp(1j * k.theta) - d / np.abs(d))) < 1e-14
+
+
+def test_linkage_only_commands_name_the_robot_spec() -> None:
+    for args in (
+        ("sweep", "specs/rpr3_idler.yaml", "alpha"),
+        ("tolerance", "specs/scott_russell.yaml"),
+    ):
+        r = _run(*args)
+        assert r.returncode == 2, r.stderr
+        assert re.search(
+            rf"^error: {re.escape(args[1])}:\d+:1: (robot|block): {args[0]} takes a "
+            r"planar-linkage spec, not a (robot|block) spec$",
+            r.stderr,
+            re.M,
+        ), r.stderr

@@ -258,4 +258,3 @@ def verify_robot_directory(
     if out_dir is not None:
         write_report_file(Path(out_dir) / files[-1], report.to_json())
     return report
-

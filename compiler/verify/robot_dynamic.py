@@ -39,11 +39,12 @@ class RobotDynamic:
         from compiler.ir.config import Tolerances
 
         tol = Tolerances()
+        at_dt, to_zero = tol.dynamic_force_ratio, tol.extrapolated_force_ratio
         out = []
         for i, q in enumerate(("force", "moment")):
             for name, value, limit in (
-                (f"dynamic_{q}_ratio", self.ratio(i), tol.dynamic_force_ratio),
-                (f"extrapolated_{q}_ratio", self.extrapolated_ratio(i), tol.extrapolated_force_ratio),
+                (f"dynamic_{q}_ratio", self.ratio(i), at_dt),
+                (f"extrapolated_{q}_ratio", self.extrapolated_ratio(i), to_zero),
             ):
                 out.append((name, value, limit, bool(value < limit)))
         return out
