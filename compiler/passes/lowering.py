@@ -26,17 +26,9 @@ from collections.abc import Mapping
 import numpy as np
 
 from compiler.ir import names as generated
-from compiler.ir.mechanism import GROUND, IRError, Mechanism
-from compiler.ir.multibody import (
-    WORLD,
-    Coupling,
-    Inertia,
-    LoopClosure,
-    MbJoint,
-    MultibodySystem,
-    Pose,
-    RigidBody,
-)
+from compiler.ir.mechanism import IRError, Mechanism
+from compiler.ir.multibody import MbJoint, MultibodySystem, Role
+from compiler.ir.multibody_builder import SystemBuilder
 from compiler.passes.structure import (
     counterweight_link_names,
     disc_angles,
@@ -62,39 +54,20 @@ def lower(mech: Mechanism, efforts: Mapping[str, float] | None = None) -> Multib
     motion0 = reference_motion(mech)
     visuals = body_visuals(mech)
     cw_names = counterweight_link_names(mech)
-    bodies: list[RigidBody] = []
-    joints: list[MbJoint] = [MbJoint(WELD_JOINT, "weld", WORLD, GROUND)]
+    model = SystemBuilder(mech.name, ground=False)
     pose_of: dict[str, tuple[complex, float]] = {}
     for b in mech.bodies:
         bm = motion0[b.name]
         z0, phi0 = complex(bm.origin[0]), float(bm.angle[0])
         pose_of[b.name] = (z0, phi0)
-        bodies.append(
-            RigidBody(
-                b.name,
-                "ground" if b.is_ground else "link",
-                Pose.planar(z0.real, z0.imag, phi0),
-                b.mass,
-                (b.com[0], b.com[1], 0.0),
-                Inertia.planar(b.inertia),
-                visuals[b.name],
-            )
-        )
+        role: Role = "ground" if b.is_ground else "link"
+        model.link(b.name, z0, phi0, b.mass, b.com, b.inertia, visuals[b.name], role)
         for cw in b.counterweights:
             ln = cw_names[cw.name]
             zc = z0 + _c(cw.position) * complex(np.exp(1j * phi0))
-            bodies.append(
-                RigidBody(
-                    ln,
-                    "counterweight",
-                    Pose.planar(zc.real, zc.imag, phi0),
-                    cw.mass,
-                    (0.0, 0.0, 0.0),
-                    Inertia.planar(cw.inertia),
-                    (counterweight_visual(ln, cw),),
-                )
+            model.counterweight(
+                ln, b.name, zc, phi0, cw.mass, cw.inertia, (counterweight_visual(ln, cw),)
             )
-            joints.append(MbJoint(generated.counterweight_weld(ln), "weld", b.name, ln))
     if efforts is None:
         from compiler.passes.simulation import effort_limits
 
@@ -108,7 +81,7 @@ def lower(mech: Mechanism, efforts: Mapping[str, float] | None = None) -> Multib
             rel = float(motion0[tj.parent].angle[0] - motion0[tj.child].angle[0])
             a = a_par * complex(np.exp(1j * rel))  # parent frame -> child frame
             axis = (a.real, a.imag, 0.0)
-        joints.append(
+        model.joint(
             MbJoint(
                 tj.name,
                 "revolute" if tj.kind == "revolute" else "prismatic",
@@ -119,7 +92,6 @@ def lower(mech: Mechanism, efforts: Mapping[str, float] | None = None) -> Multib
                 efforts.get(tj.name, 0.0),
             )
         )
-    couplings: list[Coupling] = []
     angles0 = disc_angles(mech, motion0)
     for disc in mech.counter_rotations:
         if not disc.mass > 0:
@@ -130,32 +102,23 @@ def lower(mech: Mechanism, efforts: Mapping[str, float] | None = None) -> Multib
         zc, phic = pose_of[disc.carrier]
         zd = zc + _c(disc.position) * complex(np.exp(1j * phic))
         yaw = phic + float(angles0[disc.name][0])
-        bodies.append(
-            RigidBody(
-                disc.name,
-                "disc",
-                Pose.planar(zd.real, zd.imag, yaw),
-                disc.mass,
-                (0.0, 0.0, 0.0),
-                Inertia.disc(disc.inertia),
-                (counter_rotation_visual(disc),),
-            )
-        )
-        axle = disc_joint_name(disc)
-        joints.append(MbJoint(axle, "revolute", disc.carrier, disc.name))
         leader, multiplier = disc_leader(mech, disc)
-        couplings.append(Coupling(axle, leader, multiplier))
-    closures = []
+        model.disc(
+            disc.name,
+            disc.carrier,
+            zd,
+            yaw,
+            disc.mass,
+            disc.inertia,
+            leader,
+            multiplier,
+            (counter_rotation_visual(disc),),
+            disc_joint_name(disc),
+        )
     for name in mech.cut_joints:
         j = mech.joint(name)
         if j.kind != "revolute":
             raise IRError(f"cut joint {name} must be revolute (a ball constraint closes it)")
         pa, pb = mech.body(j.body_a).point(j.point_a), mech.body(j.body_b).point(j.point_b)
-        closures.append(
-            LoopClosure(name, j.body_a, (pa[0], pa[1], 0.0), j.body_b, (pb[0], pb[1], 0.0))
-        )
-    system = MultibodySystem(
-        mech.name, tuple(bodies), tuple(joints), tuple(couplings), tuple(closures)
-    )
-    system.verify()
-    return system
+        model.closure(name, j.body_a, _c(pa), j.body_b, _c(pb))
+    return model.build()

@@ -21,15 +21,8 @@ from typing import Any
 import numpy as np
 
 from compiler.ir import names
-from compiler.ir.multibody import (
-    Coupling,
-    Inertia,
-    LoopClosure,
-    MbJoint,
-    MultibodySystem,
-    Pose,
-    RigidBody,
-)
+from compiler.ir.multibody import MbJoint, MultibodySystem
+from compiler.ir.multibody_builder import SystemBuilder
 from compiler.robots.idler_loop import RobotDesignError
 from compiler.robots.scott_russell_block import ScottRussell, balance
 from compiler.spec.block import BlockSpecV1
@@ -61,31 +54,15 @@ def _system(
 ) -> MultibodySystem:
     ll = sr.length
     a = ll * complex(math.cos(theta0), math.sin(theta0))
-    bodies = [RigidBody("ground", "ground", Pose(), 0.0, (0.0, 0.0, 0.0), Inertia.planar(0.0))]
-    joints = [MbJoint(names.WELD_JOINT, "weld", "world", "ground")]
+    model = SystemBuilder(name)
     (m1, m2, m3), (r1, r2) = sr.m, sr.r
-    bodies.append(
-        RigidBody(
-            "crank", "link", Pose.planar(0, 0, theta0), m1, (r1 * ll, 0, 0), Inertia.planar(sr.i_s1)
-        )
-    )
-    joints.append(MbJoint("O", "revolute", "ground", "crank", effort_limit=1000.0))
-    bodies.append(
-        RigidBody(
-            "rod",
-            "link",
-            Pose.planar(a.real, a.imag, -theta0),
-            m2,
-            (r2 * ll, 0, 0),
-            Inertia.planar(rod_inertia),
-        )
-    )
-    joints.append(MbJoint("A", "revolute", "crank", "rod"))
+    model.link("crank", 0j, theta0, m1, (r1 * ll, 0.0), sr.i_s1)
+    model.joint(MbJoint("O", "revolute", "ground", "crank", effort_limit=1000.0))
+    model.link("rod", a, -theta0, m2, (r2 * ll, 0.0), rod_inertia)
+    model.joint(MbJoint("A", "revolute", "crank", "rod"))
     x_b = 2 * ll * math.cos(theta0)
-    bodies.append(
-        RigidBody("slider", "link", Pose.planar(x_b, 0, 0), m3, (0, 0, 0), Inertia.planar(0.0))
-    )
-    joints.append(MbJoint("guide", "prismatic", "ground", "slider", axis=(1.0, 0.0, 0.0)))
+    model.link("slider", complex(x_b), 0.0, m3, (0.0, 0.0), 0.0)
+    model.joint(MbJoint("guide", "prismatic", "ground", "slider", axis=(1.0, 0.0, 0.0)))
     if cws is not None:
         for carrier, pos, yaw, mass in (
             (
@@ -101,27 +78,10 @@ def _system(
                 cws["m_cw2"],
             ),
         ):
-            link = names.counterweight_link(carrier, 0)
-            bodies.append(
-                RigidBody(
-                    link,
-                    "counterweight",
-                    Pose.planar(pos.real, pos.imag, yaw),
-                    mass,
-                    (0, 0, 0),
-                    Inertia.planar(0.0),
-                )
-            )
-            joints.append(MbJoint(names.counterweight_weld(link), "weld", carrier, link))
-    system = MultibodySystem(
-        name,
-        tuple(bodies),
-        tuple(joints),
-        (Coupling("A", "O", -2.0),),
-        (LoopClosure("B", "rod", (ll, 0.0, 0.0), "slider", (0.0, 0.0, 0.0)),),
-    )
-    system.verify()
-    return system
+            model.counterweight(names.counterweight_link(carrier, 0), carrier, pos, yaw, mass)
+    model.coupling("A", "O", -2.0)
+    model.closure("B", "rod", complex(ll), "slider", 0j)
+    return model.build()
 
 
 def _conventional(lr: LoadedRobot) -> dict[str, Any] | None:

@@ -16,19 +16,11 @@ from __future__ import annotations
 import numpy as np
 
 from compiler.ir import names
-from compiler.ir.multibody import (
-    Coupling,
-    Inertia,
-    LoopClosure,
-    MbJoint,
-    MultibodySystem,
-    Pose,
-    RigidBody,
-)
+from compiler.ir.multibody import MbJoint, MultibodySystem
+from compiler.ir.multibody_builder import SystemBuilder
 from compiler.robots.idler_loop import IdlerRobot, State, inverse
 
 GROUND = "ground"
-WORLD = "world"
 STAGES = ("original", "counterweights", "balanced")
 EFFORT = 1000.0  # N, the legs' actuators (an effort limit only; the checks are kinematic)
 
@@ -56,50 +48,16 @@ def build_system(
         np.array([p0], np.complex128), np.array([phi0]), np.zeros(1, np.complex128), np.zeros(1)
     )
     k = inverse(robot, st)
-    bodies = [RigidBody(GROUND, "ground", Pose(), 0.0, (0.0, 0.0, 0.0), Inertia.planar(0.0))]
-    joints = [MbJoint(names.WELD_JOINT, "weld", WORLD, GROUND)]
-    couplings: list[Coupling] = []
-    closures: list[LoopClosure] = []
+    model = SystemBuilder(f"rpr3_idler_{stage}")
 
     def body(name: str, z: complex, yaw: float, mass: float, com: float, inertia: float) -> None:
-        bodies.append(
-            RigidBody(
-                name,
-                "link",
-                Pose.planar(z.real, z.imag, yaw),
-                mass,
-                (com, 0.0, 0.0),
-                Inertia.planar(inertia),
-            )
-        )
+        model.link(name, z, yaw, mass, (com, 0.0), inertia)
 
     def counterweight(carrier: str, z: complex, yaw: float, mass: float, index: int = 0) -> None:
-        name = names.counterweight_link(carrier, index)
-        bodies.append(
-            RigidBody(
-                name,
-                "counterweight",
-                Pose.planar(z.real, z.imag, yaw),
-                mass,
-                (0.0, 0.0, 0.0),
-                Inertia.planar(0.0),
-            )
-        )
-        joints.append(MbJoint(names.counterweight_weld(name), "weld", carrier, name))
+        model.counterweight(names.counterweight_link(carrier, index), carrier, z, yaw, mass)
 
     def disc(name: str, carrier: str, z: complex, yaw: float, leader: str, axial: float) -> None:
-        bodies.append(
-            RigidBody(
-                name,
-                "disc",
-                Pose.planar(z.real, z.imag, yaw),
-                disc_mass,
-                (0.0, 0.0, 0.0),
-                Inertia.disc(axial),
-            )
-        )
-        joints.append(MbJoint(names.disc_axle(name), "revolute", carrier, name))
-        couplings.append(Coupling(names.disc_axle(name), leader, -1.0))
+        model.disc(name, carrier, z, yaw, disc_mass, axial, leader, -1.0)
 
     housing = robot.disc_mass if cw else 0.0  # the moving discs' housings (counted if cw)
     for i in range(3):
@@ -108,9 +66,9 @@ def build_system(
         a, c = robot.base[i], complex(k.c[0, i])
         cyl, rod = f"leg{i + 1}_cylinder", f"leg{i + 1}_rod"
         body(cyl, a, th, robot.link1.mass, robot.link1.com, robot.link1.inertia)
-        joints.append(MbJoint(f"A{i + 1}", "revolute", GROUND, cyl))
+        model.joint(MbJoint(f"A{i + 1}", "revolute", GROUND, cyl))
         body(rod, c, th, robot.link2.mass, robot.link2.com, robot.link2.inertia)
-        joints.append(
+        model.joint(
             MbJoint(
                 f"slide{i + 1}", "prismatic", cyl, rod, axis=(1.0, 0.0, 0.0), effort_limit=EFFORT
             )
@@ -127,15 +85,15 @@ def build_system(
     idler = stage != "original"  # the original robot has no idler loop (section 3.1.2)
     if idler:
         body("link5", e, t5, l5.mass, l5.com * l5.length, l5.inertia)
-        joints.append(MbJoint("E", "revolute", GROUND, "link5"))
+        model.joint(MbJoint("E", "revolute", GROUND, "link5"))
         body("link6", f, t6, l6.mass, l6.com * l6.length, l6.inertia)
-        joints.append(MbJoint("F", "revolute", "link5", "link6"))
+        model.joint(MbJoint("F", "revolute", "link5", "link6"))
     body("platform", p0, phi0, robot.platform_mass, 0.0, robot.platform_inertia)
     if idler:
-        joints.append(MbJoint("P", "revolute", "link6", "platform"))
+        model.joint(MbJoint("P", "revolute", "link6", "platform"))
     else:  # the platform hangs from leg 1 at C_1; legs 2 and 3 are cut
         c1 = robot.platform[0]
-        joints.append(
+        model.joint(
             MbJoint("C1", "revolute", "leg1_rod", "platform", origin=(c1.real, c1.imag, 0.0))
         )
     if cw:
@@ -151,14 +109,5 @@ def build_system(
     if discs and abs(disc_mass - robot.disc_mass) > 1e-12 * max(disc_mass, 1.0):
         raise ValueError("the discs' mass must be the one the derivation counted")
     for i in range(0 if idler else 1, 3):
-        pc = robot.platform[i]
-        closures.append(
-            LoopClosure(
-                f"C{i + 1}", "platform", (pc.real, pc.imag, 0.0), f"leg{i + 1}_rod", (0.0, 0.0, 0.0)
-            )
-        )
-    system = MultibodySystem(
-        f"rpr3_idler_{stage}", tuple(bodies), tuple(joints), tuple(couplings), tuple(closures)
-    )
-    system.verify()
-    return system
+        model.closure(f"C{i + 1}", "platform", robot.platform[i], f"leg{i + 1}_rod", 0j)
+    return model.build()

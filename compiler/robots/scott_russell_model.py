@@ -14,15 +14,8 @@ from __future__ import annotations
 import numpy as np
 
 from compiler.ir import names
-from compiler.ir.multibody import (
-    Coupling,
-    Inertia,
-    LoopClosure,
-    MbJoint,
-    MultibodySystem,
-    Pose,
-    RigidBody,
-)
+from compiler.ir.multibody import MbJoint, MultibodySystem
+from compiler.ir.multibody_builder import SystemBuilder
 from compiler.robots.idler_loop import State
 from compiler.robots.scott_russell_legs import ScottRusselRobot, legs
 
@@ -47,38 +40,14 @@ def build_sr_system(
         np.array([p0], np.complex128), np.array([phi0]), np.zeros(1, np.complex128), np.zeros(1)
     )
     k = legs(robot, st)
-    bodies = [RigidBody(GROUND, "ground", Pose(), 0.0, (0.0, 0.0, 0.0), Inertia.planar(0.0))]
-    joints = [MbJoint(names.WELD_JOINT, "weld", "world", GROUND)]
-    couplings: list[Coupling] = []
-    closures: list[LoopClosure] = []
+    model = SystemBuilder(f"rpr3_scott_russell_{stage}")
 
     def body(name: str, z: complex, yaw: float, mass: float, com: float, inertia: float) -> None:
-        bodies.append(
-            RigidBody(
-                name,
-                "link",
-                Pose.planar(z.real, z.imag, yaw),
-                mass,
-                (com, 0.0, 0.0),
-                Inertia.planar(inertia),
-            )
-        )
+        model.link(name, z, yaw, mass, (com, 0.0), inertia)
 
     def counterweight(carrier: str, z: complex, yaw: float, mass: float) -> None:
-        if mass == 0.0:
-            return
-        name = names.counterweight_link(carrier, 0)
-        bodies.append(
-            RigidBody(
-                name,
-                "counterweight",
-                Pose.planar(z.real, z.imag, yaw),
-                mass,
-                (0.0, 0.0, 0.0),
-                Inertia.planar(0.0),
-            )
-        )
-        joints.append(MbJoint(names.counterweight_weld(name), "weld", carrier, name))
+        if mass != 0.0:
+            model.counterweight(names.counterweight_link(carrier, 0), carrier, z, yaw, mass)
 
     m1, m2, m3, m4 = robot.m
     i1, i3, i4 = robot.inertia
@@ -91,9 +60,9 @@ def build_sr_system(
         u = complex(np.exp(1j * th))
         cyl, pis = f"leg{n}_cylinder", f"leg{n}_piston"
         body(cyl, a, th, m4, r4 * robot.l3, i4)
-        joints.append(MbJoint(f"A{n}", "revolute", GROUND, cyl))
+        model.joint(MbJoint(f"A{n}", "revolute", GROUND, cyl))
         body(pis, c, th, m3, r3 * robot.l3, i3)
-        joints.append(
+        model.joint(
             MbJoint(f"slide{n}", "prismatic", cyl, pis, axis=(1.0, 0.0, 0.0), effort_limit=EFFORT)
         )
         if modified:
@@ -104,46 +73,19 @@ def build_sr_system(
             b = a + e1
             l1, l2 = f"leg{n}_sr1", f"leg{n}_sr2"
             body(l1, a, t1, m1, r1 * robot.link, i1)
-            joints.append(MbJoint(f"SR_A{n}", "revolute", GROUND, l1))
+            model.joint(MbJoint(f"SR_A{n}", "revolute", GROUND, l1))
             body(l2, b, t2, m2, r2 * robot.link, values["I_S2"])
-            joints.append(MbJoint(f"B{n}", "revolute", l1, l2, origin=(0.0, 0.0, 0.0)))
+            model.joint(MbJoint(f"B{n}", "revolute", l1, l2, origin=(0.0, 0.0, 0.0)))
             counterweight(l1, a + c1 * e1, t1, values["m_cw1"])
             counterweight(l2, b + c2 * robot.link * complex(np.exp(1j * t2)), t2, values["m_cw2"])
-            closures.append(
-                LoopClosure(f"SR_C{n}", l2, (robot.link, 0.0, 0.0), pis, (0.0, 0.0, 0.0))
-            )
+            model.closure(f"SR_C{n}", l2, complex(robot.link), pis, 0j)
         if discs:
-            name = f"cr{n}"
-            bodies.append(
-                RigidBody(
-                    name,
-                    "disc",
-                    Pose.planar(a.real, a.imag, th),
-                    disc_mass,
-                    (0.0, 0.0, 0.0),
-                    Inertia.disc(values["I_cr"]),
-                )
-            )
-            joints.append(MbJoint(names.disc_axle(name), "revolute", GROUND, name))
-            couplings.append(Coupling(names.disc_axle(name), f"A{n}", -1.0))
+            model.disc(f"cr{n}", GROUND, a, th, disc_mass, values["I_cr"], f"A{n}", -1.0)
     body("platform", p0, phi0, robot.platform_mass, 0.0, robot.platform_inertia)
     cp1 = robot.platform[0]
-    joints.append(
+    model.joint(
         MbJoint("C1", "revolute", "leg1_piston", "platform", origin=(cp1.real, cp1.imag, 0.0))
     )
     for i in (1, 2):
-        pc = robot.platform[i]
-        closures.append(
-            LoopClosure(
-                f"C{i + 1}", "platform", (pc.real, pc.imag, 0.0), f"leg{i + 1}_piston", (0.0,) * 3
-            )
-        )
-    system = MultibodySystem(
-        f"rpr3_scott_russell_{stage}",
-        tuple(bodies),
-        tuple(joints),
-        tuple(couplings),
-        tuple(closures),
-    )
-    system.verify()
-    return system
+        model.closure(f"C{i + 1}", "platform", robot.platform[i], f"leg{i + 1}_piston", 0j)
+    return model.build()
