@@ -37,7 +37,7 @@ class DocumentFormat:
     load_text: Callable[[str, str], Any]  # (text, path) -> the loaded spec
     compile: Callable[[Any], Any]  # loaded -> compiled design
     artifacts: Callable[[Any], dict[str, str]]  # compiled -> files
-    describe: Callable[[Any], str]  # compiled -> the `check` line
+    describe: Callable[[Any], tuple[str, dict[str, Any], str]]  # `check`: kind, fields, line
     verify: Callable[[Path, Path, Any, bool], Any]  # (models, report dir, compiled, dynamic)
 
 
@@ -71,19 +71,27 @@ def _mechanism_artifacts(result: Any) -> dict[str, str]:
     return artifacts(result)
 
 
-def _mechanism_describe(result: Any) -> str:
+def _mechanism_describe(result: Any) -> tuple[str, dict[str, Any], str]:
     from compiler.pipeline import ArmCompileResult
 
     if isinstance(result, ArmCompileResult):
-        arm = result.spec.arm
+        arm, n = result.spec.arm, len(result.balanced.bodies)
+        fields = {"strategy": result.spec.strategy, "bodies": n}
+        fields |= {"links": len(arm.links), "discs": len(arm.discs)}
         return (
-            f"serial arm, {len(arm.links)} links, {len(arm.discs)} discs, "
-            f"{len(result.balanced.bodies)} bodies balanced, strategy {result.spec.strategy}"
+            "serial-arm",
+            fields,
+            f"serial arm, {len(arm.links)} links, {len(arm.discs)} discs, {n} bodies balanced, "
+            f"strategy {result.spec.strategy}",
         )
     m = result.balanced
+    fields = {"strategy": result.spec.balance.strategy, "bodies": len(m.bodies)}
+    fields |= {"joints": len(m.joints), "mobility": m.mobility, "cut_joints": list(m.cut_joints)}
     return (
+        "planar-linkage",
+        fields,
         f"{len(m.bodies)} bodies, {len(m.joints)} joints, mobility {m.mobility}, loops closed "
-        f"at {', '.join(m.cut_joints) or '-'}, strategy {result.spec.balance.strategy}"
+        f"at {', '.join(m.cut_joints) or '-'}, strategy {result.spec.balance.strategy}",
     )
 
 
@@ -112,9 +120,14 @@ def _robot_artifacts(compiled: Any) -> dict[str, str]:
     return robot_artifacts(compiled)
 
 
-def _robot_describe(c: Any) -> str:
-    stages = ", ".join(c.systems)
-    return f"3-RPR robot, stages {stages}, strategy {c.loaded.spec.balance.strategy}"
+def _robot_describe(c: Any) -> tuple[str, dict[str, Any], str]:
+    strategy = c.loaded.spec.balance.strategy
+    fields = {"strategy": strategy, "stages": list(c.systems)}
+    return (
+        "planar-parallel-robot",
+        fields,
+        f"3-RPR robot, stages {', '.join(c.systems)}, strategy {strategy}",
+    )
 
 
 def _robot_verify(models: Path, out: Path, compiled: Any, dynamic: bool) -> Any:
@@ -141,8 +154,13 @@ def _block_artifacts(compiled: Any) -> dict[str, str]:
     return block_artifacts(compiled)
 
 
-def _block_describe(c: Any) -> str:
-    return f"Scott-Russell block, stages {', '.join(c.systems)}, strategy scott-russell"
+def _block_describe(c: Any) -> tuple[str, dict[str, Any], str]:
+    fields = {"strategy": "scott-russell", "stages": list(c.systems)}
+    return (
+        "scott-russell-block",
+        fields,
+        f"Scott-Russell block, stages {', '.join(c.systems)}, strategy scott-russell",
+    )
 
 
 MECHANISM = DocumentFormat(

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema.json
 # The Scott-Russell building block (Briot & Arakelian 2016, section 3.2.1): a slider-crank
 # with the slider's line through the crank pivot (a = 0) and crank = rod (l_AB = l_BC),
 # balanced completely, force and moment, by two counterweights and the inertia condition on

@@ -321,7 +321,8 @@ def test_two_specs_with_one_name_in_one_command(tmp_path: Path) -> None:
     for cmd in ("check", "compile"):
         code, _, err = run(cmd, a, b)
         assert code == 2
-        assert f"error: {b}:6:1: name:" in err and "a.yaml" in err, err
+        line = FOURBAR_TEXT.splitlines().index("name: fourbar_force") + 1
+        assert f"error: {b}:{line}:1: name:" in err and "a.yaml" in err, err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.yaml", "b.yaml"]
 
 
@@ -330,13 +331,15 @@ def test_every_generated_sdf_name_comes_from_the_names_module() -> None:
     committed models is a name of the IR or one the module generates."""
     import re
 
+    from compiler import documents
     from compiler.ir import names
     from compiler.pipeline import ArmCompileResult, load_and_compile
 
     for d in sorted(p for p in GENERATED.iterdir() if p.is_dir()):
-        if not (REPO / "specs" / f"{d.name}.yaml").exists():  # a robot (balance robot)
-            assert (REPO / "specs" / "robots" / f"{d.name}.yaml").exists(), d
-            continue
+        spec = REPO / "specs" / f"{d.name}.yaml"
+        assert spec.exists(), d
+        if documents.format_of_text(spec.read_text()) is not documents.MECHANISM:
+            continue  # a robot or block: tests/test_robot_cli.py checks its names
         result = load_and_compile(str(REPO / "specs" / f"{d.name}.yaml"))
         sdf = (d / "balanced.sdf").read_text(encoding="utf-8")
         found = set(re.findall(r'<(?:link|joint) name="([^"]+)"', sdf))

@@ -41,7 +41,7 @@ def test_compile_verify_and_speed(spec: Path, tmp_path: Path) -> None:
         [".balance-manifest.json", "design.json", "derivation.tex", "plant.py"]
         + [f"{s}.sdf" for s in stages]
     )
-    v = _run("verify", "--no-dynamic", str(out), "-o", str(tmp_path / "report"))
+    v = _run("verify", "--detail", "--no-dynamic", str(out), "-o", str(tmp_path / "report"))
     t2 = time.perf_counter()
     report = (tmp_path / "report").iterdir()
     assert sorted(p.name for p in report if not p.name.startswith(".")) == [
@@ -74,7 +74,7 @@ def test_edited_counterweight_fails_verify(tmp_path: Path) -> None:
     assert m is not None
     text = text[: m.start(2)] + repr(float(m.group(2)) * 1.1) + text[m.end(2) :]
     sdf.write_text(text)
-    v = _run("verify", "--no-dynamic", str(out), "-o", str(tmp_path / "report"))
+    v = _run("verify", "--detail", "--no-dynamic", str(out), "-o", str(tmp_path / "report"))
     assert v.returncode == 1
     assert "FAIL  force_ratio" in v.stdout
 
@@ -177,7 +177,7 @@ def test_other_dimensions_from_the_spec_alone(tmp_path: Path) -> None:
     out = tmp_path / "other"
     r = _run("compile", str(spec), "-o", str(out))
     assert r.returncode == 0, r.stderr
-    v = _run("verify", "--no-dynamic", str(out), "-o", str(tmp_path / "report"))
+    v = _run("verify", "--detail", "--no-dynamic", str(out), "-o", str(tmp_path / "report"))
     assert v.returncode == 0 and "verdict: PASS" in v.stdout, v.stdout
     ratios = [float(x) for x in re.findall(r"PASS  \w+_ratio: ([0-9.e+-]+)", v.stdout)]
     assert len(ratios) == 4 and max(ratios) < 1e-9
@@ -206,7 +206,6 @@ def test_verify_a_robot_spec_with_a_linkage_and_the_dynamic_check(tmp_path: Path
     """One `balance verify` takes a block spec and a linkage spec (one registry of document
     formats, compiler/documents.py); the block's plant.py is simulated (SAP, dt and dt/2)
     as the linkage's is, and the JSON report carries both ratios."""
-    import json
 
     v = _run(
         "verify",
@@ -216,7 +215,11 @@ def test_verify_a_robot_spec_with_a_linkage_and_the_dynamic_check(tmp_path: Path
         seed="7",
     )
     assert v.returncode == 0, v.stdout + v.stderr
-    docs = json.loads(v.stdout)
+    from tests.test_cli_conventions import valid
+
+    env = valid("verify", v.stdout)  # the documented schema (docs/cli-json.md)
+    assert env["command"] == "verify" and env["passed"] is True
+    docs = [s["report"] for s in env["specs"]]  # type: ignore[attr-defined]
     assert [d["name"] for d in docs] == ["scott_russell", "slider_crank_force"]
     crit = {c["name"]: c for c in docs[0]["criteria"]}
     for name in ("dynamic_force_ratio", "extrapolated_force_ratio", "dynamic_moment_ratio"):
@@ -285,6 +288,17 @@ def test_robot_inverse_kinematics_is_the_engines() -> None:
         d = c - np.array(robot.base)[None, :]
         assert np.max(np.abs(k.rho - np.abs(d))) < 1e-14
         assert np.max(np.abs(np.exp(1j * k.theta) - d / np.abs(d))) < 1e-14
+
+
+def test_verify_one_line_per_robot(tmp_path: Path) -> None:
+    v = _run("verify", "--no-dynamic", "generated/rpr3_scott_russell", "-o", str(tmp_path / "r"))
+    assert v.returncode == 0, v.stderr
+    (line,) = v.stdout.splitlines()
+    assert re.match(
+        r"generated/rpr3_scott_russell: PASS rpr3_scott_russell \(scott-russell-legs\): force "
+        r"ratio [0-9.e-]+, moment ratio [0-9.e-]+, random states L [0-9.e-]+, H [0-9.e-]+; ",
+        line,
+    ), line
 
 
 def test_linkage_only_commands_name_the_robot_spec() -> None:

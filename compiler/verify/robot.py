@@ -76,6 +76,7 @@ class RobotReport:
     files: tuple[str, ...] = ()
     strategy: str = ""
     dynamic: dict[str, Any] | None = None  # RobotDynamic.as_dict()
+    claims: tuple[str, ...] = ()
 
     @property
     def passed(self) -> bool:
@@ -83,6 +84,24 @@ class RobotReport:
 
     def ratio(self, key: str) -> float:
         return self.peaks["balanced"][key] / self.peaks["original"][key]
+
+    @property
+    def failed(self) -> list[str]:
+        return [c[0] for c in self.criteria if not c[3]]
+
+    def figures_line(self) -> str:
+        """The figures of `balance verify`'s one line: exact ratios along the trajectory and
+        at random states, and the dynamic check's at dt and extrapolated to dt -> 0."""
+        line = (
+            f"force ratio {self.ratio('force'):.2e}, moment ratio {self.ratio('moment'):.2e}, "
+            f"random states L {self.ratio('momentum'):.2e}, H {self.ratio('angular'):.2e}"
+        )
+        if self.dynamic is not None:
+            line += (
+                f", SAP force {self.dynamic['force_ratio']:.2e} "
+                f"(dt->0 {self.dynamic['extrapolated_force_ratio']:.2e})"
+            )
+        return line
 
     def summary_row(self) -> str:
         """One row of `balance verify`'s summary of several designs."""
@@ -104,6 +123,7 @@ class RobotReport:
             "name": self.name,
             "kind": "robot",
             "strategy": self.strategy,
+            "claims": list(self.claims),
             "stages": list(self.stages),
             "peaks": self.peaks,
             "criteria": [
@@ -254,6 +274,7 @@ def verify_robot_directory(
         files,
         str(doc.get("design", {}).get("strategy", doc.get("kind", ""))),
         None if dyn is None else dyn.as_dict(),
+        tuple(str(c) for c in doc.get("design", {}).get("claims", ())),
     )
     if out_dir is not None:
         write_report_file(Path(out_dir) / files[-1], report.to_json())
