@@ -5,7 +5,9 @@ full `balance verify` with the dynamic check (SAP simulation of plant.py at dt a
 
 from __future__ import annotations
 
+import os
 import re
+import resource
 import subprocess
 import sys
 import tempfile
@@ -15,17 +17,27 @@ from pathlib import Path
 BIN = Path(sys.executable).parent
 
 
+CPU: list[float] = []  # the CPU time (user + system) of each process run by _timed
+
+
 def _timed(*args: object) -> tuple[float, subprocess.CompletedProcess[str]]:
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     r = subprocess.run([BIN / "balance", *map(str, args)], capture_output=True, text=True)
-    return time.perf_counter() - t0, r
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    CPU.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return wall, r
 
 
 def main(specs: list[str]) -> None:
     print(
-        f"{'robot spec':22}{'compile (s)':>12}{'verify exact (s)':>18}{'checks (s)':>12}"
-        f"{'verify + dynamic (s)':>22}  verdict   (fresh processes, wall; checks: verify's "
-        "own time for the exact checks, after the imports)"
+        f"fresh processes, wall (CPU user + system in parentheses), load average "
+        f"{os.getloadavg()[0]:.1f}; checks: verify's own time for the exact checks"
+    )
+    print(
+        f"{'robot spec':22}{'compile (s)':>16}{'verify exact (s)':>18}{'checks (s)':>12}"
+        f"{'verify + dynamic (s)':>22}  verdict"
     )
     for spec in specs:
         with tempfile.TemporaryDirectory() as tmp:
@@ -34,15 +46,15 @@ def main(specs: list[str]) -> None:
             if c.returncode != 0:
                 print(f"{Path(spec).stem:22} compile failed: {c.stderr.strip()}")
                 continue
-            t_exact, r = _timed("verify", "--no-dynamic", out, "-o", Path(tmp) / "r1")
+            t_exact, r = _timed("verify", "--detail", "--no-dynamic", out, "-o", Path(tmp) / "r1")
             t_full, f = _timed("verify", out, "-o", Path(tmp) / "r2")
             own = re.search(r"exact total ([0-9.]+) s", r.stdout)
             checks = float(own.group(1)) if own else float("nan")
             ok = r.returncode == 0 and f.returncode == 0
-            print(
-                f"{Path(spec).stem:22}{t_compile:12.2f}{t_exact:18.2f}{checks:12.2f}"
-                f"{t_full:22.2f}  {'PASS' if ok else 'FAIL'}"
-            )
+            walls = (t_compile, t_exact, t_full)
+            c, e, d = (f"{w:.2f} ({u:.2f})" for w, u in zip(walls, CPU[-3:], strict=True))
+            verdict = "PASS" if ok else "FAIL"
+            print(f"{Path(spec).stem:22}{c:>16}{e:>18}{checks:12.2f}{d:>22}  {verdict}")
 
 
 if __name__ == "__main__":
