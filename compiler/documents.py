@@ -287,8 +287,15 @@ def design_name(directory: Path) -> str:
         from compiler.verify.plan import design_name as mechanism_name
 
         return mechanism_name(directory)
-    doc = json.loads((Path(directory) / "design.json").read_text(encoding="utf-8"))
-    return str(doc["spec"]["name"])
+    path = Path(directory) / "design.json"
+    doc = json.loads(path.read_text(encoding="utf-8"))  # readable: format_of_directory
+    spec = doc.get("spec")
+    name = spec.get("name") if isinstance(spec, dict) else None
+    if not isinstance(name, str) or not name:
+        from compiler.verify.plan import VerifyInputError
+
+        raise VerifyInputError(path, "spec.name", "no design name: not a compiled design")
+    return name
 
 
 def verify(directory: Path, out_dir: Path, compiled: Compiled | None, dynamic: bool) -> Any:

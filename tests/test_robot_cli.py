@@ -314,3 +314,20 @@ def test_linkage_only_commands_name_the_robot_spec() -> None:
             r.stderr,
             re.M,
         ), r.stderr
+
+
+def test_a_foreign_robot_record_is_bad_input(tmp_path: Path) -> None:
+    """A design.json of robot kind without its verification block, or without a name: exit
+    2 naming the record, not an internal error."""
+    import json
+
+    d = tmp_path / "d"
+    d.mkdir()
+    for doc, fld in (
+        ({"kind": "planar-parallel-robot"}, "spec.name"),
+        ({"kind": "scott-russell-block", "spec": {"name": "x"}}, "verification"),
+    ):
+        (d / "design.json").write_text(json.dumps(doc))
+        r = _run("verify", str(d), "-o", str(tmp_path / "r"))
+        assert r.returncode == 2, r.stdout + r.stderr
+        assert f"design.json:1:1: {fld}: " in r.stderr, r.stderr

@@ -189,21 +189,35 @@ def verify_robot_directory(
     t0 = time.perf_counter()
     directory = Path(directory)
     doc = _doc(directory)
-    ver = doc["verification"]
-    d = ver["drive"]
-    q, v, a = (np.array(d[k], dtype=float) for k in ("position", "rate", "acceleration"))
-    joints = tuple(ver["inputs"])
-    drive = TabulatedDrive(
-        tuple(_Input(j, float(np.max(np.abs(v[:, i]))) or 1.0) for i, j in enumerate(joints)),
-        np.array(d["t"], dtype=float),
-        q,
-        v,
-        a,
-    )
+    try:  # the record's shape: a hand-edited or foreign design.json is bad input, located
+        ver = doc["verification"]
+        d = ver["drive"]
+        q, v, a = (np.array(d[k], dtype=float) for k in ("position", "rate", "acceleration"))
+        joints = tuple(str(j) for j in ver["inputs"])
+        drive = TabulatedDrive(
+            tuple(_Input(j, float(np.max(np.abs(v[:, i]))) or 1.0) for i, j in enumerate(joints)),
+            np.array(d["t"], dtype=float),
+            q,
+            v,
+            a,
+        )
+        rs = ver["random_states"]
+        states = (int(rs["seed"]), int(rs["draws"]), float(rs["spread"]))
+        tol = float(ver["tolerance"])
+        name = str(doc["spec"]["name"])
+        stage_files = {str(k): str(f) for k, f in ver["models"].items()}
+        if q.ndim != 2 or q.shape != v.shape or q.shape != a.shape or q.shape[1] != len(joints):
+            raise ValueError("drive arrays of different shapes")
+        if list(stage_files)[:1] != ["original"] or list(stage_files)[-1:] != ["balanced"]:
+            raise ValueError("the models must run from original to balanced")
+    except (KeyError, TypeError, ValueError, IndexError, AttributeError) as e:
+        raise VerifyInputError(
+            directory / "design.json", "verification", f"not a robot's record: {e!r}"
+        ) from None
     models, exact = {}, {}
     t_load = time.perf_counter()
-    for stage, name in ver["models"].items():
-        path = directory / name
+    for stage, file in stage_files.items():
+        path = directory / file
         try:
             models[stage] = FileModel(path.read_text(encoding="utf-8"), joints)
         except (OSError, RuntimeError, ValueError) as e:
@@ -214,16 +228,15 @@ def verify_robot_directory(
         try:
             exact[stage] = check_file(fm, stage, drive)  # type: ignore[arg-type]
         except ClosureError as e:
-            raise VerifyInputError(directory / ver["models"][stage], "", str(e)) from None
+            raise VerifyInputError(directory / stage_files[stage], "", str(e)) from None
     exact_s = time.perf_counter() - t_exact
-    rs = ver["random_states"]
     span = float(np.max(np.ptp(q, axis=0))) or 1.0
     t_rand = time.perf_counter()
     rnd = check_random(
         models,
         exact,
         drive,  # type: ignore[arg-type]
-        RandomStates(int(rs["seed"]), int(rs["draws"]), int(rs["draws"]) // 2, rs["spread"] / span),
+        RandomStates(states[0], states[1], states[1] // 2, states[2] / span),
     )
     rand_s = time.perf_counter() - t_rand
     peaks = {
@@ -235,7 +248,6 @@ def verify_robot_directory(
         }
         for s in models
     }
-    tol = float(ver["tolerance"])
     o, b = peaks["original"], peaks["balanced"]
     crit = [
         (f"{k}_ratio", b[k] / o[k], tol, bool(b[k] / o[k] < tol))
@@ -256,7 +268,6 @@ def verify_robot_directory(
         crit += dyn.criteria()
         seconds["dynamic (SAP)"] = dyn.seconds
     files: tuple[str, ...] = ()
-    name = doc["spec"]["name"]
     if out_dir is not None:
         from compiler.output import write_report_file
         from compiler.verify.robot_figures import write_robot_report
