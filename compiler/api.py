@@ -9,6 +9,10 @@ functions returning the objects it prints from.
     report = api.verify(result, "out/verify")         # Drake; report.passed, .force_ratio
     sweep, summary = api.sweep(spec)                  # alpha sweep of an Assur design
 
+Every document format of the command line is taken (compiler.documents): a robot or
+Scott-Russell block spec loads, compiles, renders and verifies through the same functions
+(its compiled design: compiler.robots; `api.sweep` takes a linkage).
+
 Errors are exceptions: `compiler.errors.CompilerError` (a bad spec or infeasible design:
 `.diagnostics`, each `file:line:col: field: message`), `compiler.output.OutputError` (an
 output path the tool may not write). `compile` and `load` import no Drake; `verify` does.
@@ -29,25 +33,27 @@ __all__ = ["load", "compile", "artifacts", "write", "verify", "sweep"]
 
 def load(path: str | Path) -> Any:
     """The spec at `path`, parsed and type-checked (LoadedSpec or, for a serial arm,
-    LoadedArmSpec); raises CompilerError with located diagnostics."""
-    from compiler.spec.loader import load_spec
+    LoadedArmSpec; a robot's or block's LoadedRobot); raises CompilerError with located
+    diagnostics."""
+    from compiler.documents import load as load_document
 
-    return load_spec(str(path))
+    return load_document(str(path)).loaded
 
 
 def compile(spec: Any) -> AnyResult:  # noqa: A001 (the command's name)
     """Run the passes: a CompileResult (the IR of both models: `.original`, `.balanced`,
     the synthesis in `.state`) for a spec, a path or a loaded spec."""
-    from compiler.pipeline import compile_spec
+    from compiler.documents import format_of
 
-    return compile_spec(load(spec) if isinstance(spec, str | Path) else spec)
+    loaded = load(spec) if isinstance(spec, str | Path) else spec
+    return format_of(loaded).compile(loaded)  # type: ignore[no-any-return]
 
 
 def artifacts(result: AnyResult) -> dict[str, str]:
     """The emitted files by name (SDFormat, plant.py, derivation.tex, design.json)."""
-    from compiler.emit import artifacts as render
+    from compiler.documents import format_of
 
-    return render(result)
+    return format_of(result).artifacts(result)
 
 
 def write(result: AnyResult, out_dir: str | Path, writer: str = "balance compile") -> Path:
@@ -65,17 +71,18 @@ def verify(spec: Any, out_dir: str | Path, dynamic: bool = False) -> Any:
     plots, CSV and JSON in `out_dir`; returns the report (`.passed`, `.criteria`,
     `.table()`, `.as_dict()` where the design is a linkage). `dynamic=True` adds the SAP
     simulation check (seconds)."""
+    from compiler.documents import format_of
     from compiler.output import check_replaceable, claim_directory, finish_claim
-    from compiler.verify.report import verify_directory
 
-    result = spec if hasattr(spec, "balanced") else compile(spec)
+    compiled = hasattr(spec, "balanced") or hasattr(spec, "systems")  # a compiled design
+    result = spec if compiled and not isinstance(spec, str | Path) else compile(spec)
     out = Path(out_dir)
     check_replaceable(out, results=True)
     claim_directory(out, "balance verify")
     try:
         write(result, out / "model", writer="balance verify")
         model = out / "model"
-        return verify_directory(model, out, compiled=result, dynamic=dynamic)  # type: ignore[arg-type]
+        return format_of(result).verify(model, out, result, dynamic)
     finally:
         finish_claim(out, "balance verify")
 

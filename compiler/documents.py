@@ -326,3 +326,20 @@ def require_mechanism(path: str, command: str) -> None:
             )
         ]
     )
+
+
+def format_of(obj: Any) -> DocumentFormat:
+    """The format a loaded spec or a compiled design (of any format) belongs to: the Python
+    API's dispatch (compiler.api), as the command line's is on the document's text."""
+    from compiler.spec.robot import LoadedRobot
+
+    if isinstance(obj, LoadedRobot):
+        from compiler.spec.block import BlockSpecV1
+
+        return BLOCK if isinstance(obj.spec, BlockSpecV1) else ROBOT
+    kind = type(obj).__name__
+    if kind == "CompiledRobot" and type(obj).__module__ == "compiler.robots.compile":
+        return ROBOT
+    if kind == "CompiledBlock" and type(obj).__module__ == "compiler.robots.block_compile":
+        return BLOCK
+    return MECHANISM

@@ -331,3 +331,16 @@ def test_a_foreign_robot_record_is_bad_input(tmp_path: Path) -> None:
         r = _run("verify", str(d), "-o", str(tmp_path / "r"))
         assert r.returncode == 2, r.stdout + r.stderr
         assert f"design.json:1:1: {fld}: " in r.stderr, r.stderr
+
+
+def test_the_python_api_takes_robot_documents(tmp_path: Path) -> None:
+    from compiler import api
+
+    spec = api.load(REPO / "specs" / "scott_russell.yaml")
+    result = api.compile(spec)
+    files = api.artifacts(result)
+    assert files == {k: (REPO / "generated" / "scott_russell" / k).read_text() for k in files}, (
+        "the API renders what balance compile committed"
+    )
+    report = api.verify(result, tmp_path / "v")
+    assert report.passed and report.ratio("force") < 1e-9 and report.ratio("moment") < 1e-9
