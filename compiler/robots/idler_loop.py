@@ -13,9 +13,10 @@ momentum H about O of every mass of the robot are linear in the unknown counterw
 masses and disc inertias, L = L0 + sum m_k v_k, H = H0 + sum m_k h_k + sum I_d w_d, at any
 configuration and any velocity. The robot is reactionless for every motion iff L = 0 and
 H = 0 at every state: the unknowns solve the stacked equations of many random states
-(poses near the initial one, random platform twists; inverse kinematics for the legs and
-the idler), least squares, and the residual must vanish to round-off (otherwise no choice
-of these masses and inertias balances the robot: the design is refused). The conditions
+(poses near the initial one, random platform twists; the legs and the idler by the shared
+inverse kinematics, compiler.robots.leg_kinematics), least squares, and the residual must
+vanish to round-off (otherwise no choice of these masses and inertias balances the robot:
+the design is refused). The conditions
 found this way are the paper's eqs. (65) and (69) where those are consistent.
 """
 

@@ -6,10 +6,11 @@ polynomial law of Briot & Arakelian's eqs. (70)-(71), s(tau) = 10 tau^3 - 15 tau
 6 tau^5 with tau = (t - t_k) / (t_{k+1} - t_k): zero velocity and acceleration at every
 waypoint. The paper's trajectory is the two-waypoint case.
 
-`check_legs` walks the inverse kinematics along the samples and names the first waypoint
-segment and time where a pose is out of the idler's reach, a leg leaves its stroke, or the
-legs' lines meet at one point (a singular configuration of the 3-RPR with actuated
-prismatic joints: the legs' forces cannot resist a platform rotation about that point).
+`check_legs` solves the inverse kinematics (the shared engine's: leg_kinematics) at every
+sample at once and names the first waypoint segment and time where a pose is out of reach
+(the idler's, a Scott-Russell leg's), a leg leaves its stroke, or the legs' lines meet at
+one point (a singular configuration of the 3-RPR with actuated prismatic joints: the legs'
+forces cannot resist a platform rotation about that point).
 """
 
 from __future__ import annotations
