@@ -28,6 +28,15 @@ def _register_robot() -> None:
 
 _register_robot()
 
+
+def _register_view() -> None:
+    from compiler.view.command import view_cmd
+
+    app.command("view")(view_cmd)
+
+
+_register_view()
+
 T = TypeVar("T")
 EXIT_BAD_INPUT = 2
 EXIT_FAILED = 1

@@ -48,6 +48,8 @@ class Layout:
     size: float  # the largest extent of one stage (m)
     width: float  # x extent of one stage (m)
     height: float  # y extent (m)
+    x_mid: float  # middle of one stage's x extent, before its shift (m)
+    top: float  # the largest y (m)
     center: tuple[float, float, float]  # the middle of the whole scene
     force_scale: float  # m of arrow per N
     moment_scale: float  # m of disc radius per N m
@@ -94,6 +96,8 @@ def layout(motion: ViewMotion) -> Layout:
         size,
         width,
         float(hi[1] - lo[1]),
+        0.5 * (float(lo[0]) + float(hi[0])),
+        float(hi[1]),
         (cx, cy, 0.0),
         ARROW * spacing / peak_f if peak_f > 0 else 0.0,
         DISC * spacing / peak_m if peak_m > 0 else 0.0,
@@ -254,9 +258,10 @@ def _along(f: R) -> Any:
 
 def _camera(meshcat: Any, lay: Layout, n: int) -> None:
     cx, cy, _ = lay.center
-    # the default camera: 75 degrees vertical field of view; fit the row of stages in a
-    # window of aspect 16:9 or wider, and its height
+    # the default camera: 75 degrees vertical field of view; the row of stages fills
+    # about 80 % of a 16:9 window's width (or of its height, with the labels above)
     width = lay.spacing * (n - 1) + lay.width
     half = math.tan(math.radians(75.0) / 2.0)
-    dist = 0.45 * max(width / (half * 16.0 / 9.0), lay.height / half)
+    dist = max(width / (2.0 * 0.8 * half * 16.0 / 9.0), 1.6 * lay.height / (2.0 * 0.8 * half))
+    dist = max(dist, 0.5 * lay.spacing)
     meshcat.SetCameraPose(np.array([cx, cy - 0.25 * dist, dist]), np.array([cx, cy, 0.0]))

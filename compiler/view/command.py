@@ -1,0 +1,54 @@
+"""The `balance view` command (registered by compiler/cli.py): arguments, the output
+path's rule (compiler.view.page), one summary line."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+
+def view_cmd(
+    target: Annotated[
+        Path,
+        typer.Argument(
+            help="A spec (YAML), or a compiled directory (compile's output).", show_default=False
+        ),
+    ],
+    out: Annotated[
+        Path | None,
+        typer.Option("-o", "--out", help="The HTML file to write (default build/view/<name>.html)."),
+    ] = None,
+) -> None:
+    """Write one self-contained HTML page (opens offline) that animates every design stage
+    side by side over one cycle: the shaking force as an arrow at the frame, the shaking
+    moment as a disc, the centre of mass and its path. A compiled directory is read, never
+    written; a spec is compiled in memory."""
+    from compiler.cli import EXIT_BAD_INPUT, _guard, _p
+    from compiler.output import write_report_file
+    from compiler.view.page import check_page_path
+    from compiler.view.run import view
+
+    if not target.exists():
+        typer.echo(f"error: {_p(target)}: no such spec or directory", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    if out is not None:
+        if target.is_dir() and out.resolve().is_relative_to(target.resolve()):
+            typer.echo(
+                f"error: {_p(out)}: inside the viewed directory {_p(target)}, which view "
+                "never writes into; choose another -o",
+                err=True,
+            )
+            raise typer.Exit(EXIT_BAD_INPUT)
+        _guard(lambda: check_page_path(out))
+    result = _guard(lambda: view(target))
+    path = out or Path("build") / "view" / f"{result.motion.name}.html"
+    _guard(lambda: check_page_path(path))
+    _guard(lambda: write_report_file(path, result.html))
+    peaks = ", ".join(f"{s.stage} {s.peak_force:.3g} N" for s in result.motion.stages)
+    typer.echo(
+        f"wrote {_p(path)} ({len(result.html.encode('utf-8')) / 1e6:.1f} MB, "
+        f"{len(result.motion.stages)} stages, {result.motion.t.size} frames; peak shaking "
+        f"force: {peaks}; {result.seconds:.2f} s)"
+    )

@@ -1,0 +1,72 @@
+"""`balance view SPEC|DIR`: the page of a compiled directory, or of a spec compiled in
+memory into a temporary directory (nothing is written anywhere else).
+
+A spec is routed by its top-level key: `robot` or `block` to the robot compiler
+(compiler.cli_robot), anything else to the linkage and serial-arm compiler.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from compiler.view.motion import ViewMotion, load_motion
+
+
+@dataclass(frozen=True)
+class ViewResult:
+    html: str
+    motion: ViewMotion
+    seconds: float  # closing the motion, building the scene and the page
+
+
+def compiled_files(spec: Path) -> dict[str, str]:
+    """The artifacts of the spec at `spec` (name -> text), compiled in memory."""
+    from compiler.cli_robot import _compile, _load, _top_key
+    from compiler.errors import Diagnostic, SpecError
+
+    try:
+        text = spec.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        msg = getattr(e, "strerror", None) or str(e)
+        raise SpecError([Diagnostic(str(spec), 1, 1, "", f"cannot read the spec: {msg}")]) from None
+    if _top_key(text) == "block" or _robot_key(text):
+        return dict(_compile(_load(spec)))
+    from compiler.emit import artifacts
+    from compiler.pipeline import load_and_compile
+
+    return dict(artifacts(load_and_compile(str(spec))))
+
+
+def _robot_key(text: str) -> bool:
+    import yaml
+
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError:
+        return False  # the loader reports it, located
+    if isinstance(root, yaml.MappingNode):
+        return any(isinstance(k, yaml.ScalarNode) and k.value == "robot" for k, _ in root.value)
+    return False
+
+
+def view(target: Path) -> ViewResult:
+    """The page of `target`: a compiled directory (read only) or a spec."""
+    from compiler.view.page import page
+    from compiler.view.scene import build_html
+
+    if target.is_dir():
+        t0 = time.perf_counter()
+        motion = load_motion(target)
+    else:
+        files = compiled_files(target)
+        with tempfile.TemporaryDirectory(prefix="balance-view-") as tmp:
+            for name, text in files.items():
+                (Path(tmp) / name).write_text(text, encoding="utf-8")
+            t0 = time.perf_counter()
+            motion = load_motion(Path(tmp))
+    scene, lay = build_html(motion)
+    html = page(scene, motion, lay)
+    return ViewResult(html, motion, time.perf_counter() - t0)
