@@ -18,7 +18,9 @@ def view_cmd(
     ],
     out: Annotated[
         Path | None,
-        typer.Option("-o", "--out", help="The HTML file to write (default build/view/<name>.html)."),
+        typer.Option(
+            "-o", "--out", help="The HTML file to write (default build/view/<name>.html)."
+        ),
     ] = None,
 ) -> None:
     """Write one self-contained HTML page (opens offline) that animates every design stage

@@ -104,8 +104,8 @@ def load_motion(directory: Path, frames: int = FRAMES) -> ViewMotion:
     """The motion of every stage of the compiled design in `directory` (read only)."""
     directory = Path(directory)
     doc = _read(directory)
-    design = doc.get("design") if isinstance(doc.get("design"), dict) else {}
-    if "decoupled_dynamics" in (design.get("claims") or ()):
+    design = doc.get("design")
+    if isinstance(design, dict) and "decoupled_dynamics" in (design.get("claims") or ()):
         return _arm_motion(directory, doc, frames)
     if doc.get("kind") in ("planar-parallel-robot", "scott-russell-block"):
         return _robot_motion(directory, doc)

@@ -21,7 +21,7 @@ from pathlib import Path
 
 from compiler.output import OutputError
 from compiler.view.motion import ViewMotion
-from compiler.view.scene import FPS, Layout
+from compiler.view.scene import CYCLE, Layout
 
 GENERATOR = '<meta name="generator" content="balance-compiler view">'
 _HEAD_BYTES = 4096
@@ -49,8 +49,7 @@ def check_page_path(path: Path | str) -> None:
     if GENERATOR.encode() not in head:
         raise OutputError(
             path,
-            "exists and was not written by balance view: refusing to replace it; "
-            "choose another -o",
+            "exists and was not written by balance view: refusing to replace it; choose another -o",
         )
 
 
@@ -70,7 +69,7 @@ def _labels_script(motion: ViewMotion, lay: Layout) -> str:
     commands = []
     for i, st in enumerate(motion.stages):
         x = lay.offsets[i] + lay.x_mid
-        y = lay.top + 0.05 * w
+        y = lay.top + 0.3 * w
         tag = f"balance-label-{i}"
         commands.append(
             {
@@ -136,7 +135,7 @@ def _legend(motion: ViewMotion, lay: Layout) -> str:
             f"<td>{e(_number(st.mass, 'kg'))}</td>"
             "</tr>"
         )
-    cycle = motion.t.size / FPS
+    cycle = CYCLE
     fscale = f"{1.0 / lay.force_scale:.3g} N" if lay.force_scale else "-"
     mscale = f"{1.0 / lay.moment_scale:.3g} N m" if lay.moment_scale else "-"
     return (

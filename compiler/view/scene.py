@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from compiler.view.motion import ViewMotion
 
 R = NDArray[np.float64]
-FPS = 30.0  # animation frames per second: FRAMES frames make a 4 s cycle
+CYCLE = 4.0  # seconds of playback for one cycle
 ARROW = 0.45  # the largest force arrow, as a fraction of the stage spacing
 DISC = 0.3  # the largest moment disc radius, likewise
 FORCE_RGBA = (0.85, 0.1, 0.1, 1.0)
@@ -104,8 +104,9 @@ def layout(motion: ViewMotion) -> Layout:
     )
 
 
-def build_html(motion: ViewMotion, fps: float = FPS) -> tuple[str, Layout]:
-    """The static page of the animated scene (Meshcat's HTML, before our overlay)."""
+def build_html(motion: ViewMotion) -> tuple[str, Layout]:
+    """The static page of the animated scene (Meshcat's HTML, before our overlay): one
+    cycle in `CYCLE` seconds of playback."""
     from pydrake.geometry import Meshcat, MeshcatParams
 
     lay = layout(motion)
@@ -119,12 +120,18 @@ def build_html(motion: ViewMotion, fps: float = FPS) -> tuple[str, Layout]:
     meshcat.SetProperty("/Grid", "visible", False)
     meshcat.SetProperty("/Axes", "visible", False)
     frames = motion.t.size
+    fps = frames / CYCLE
     times = np.arange(frames) / fps
     meshcat.SetProperty("/Background", "top_color", [1.0, 1.0, 1.0])
     meshcat.SetProperty("/Background", "bottom_color", [0.92, 0.93, 0.95])
+    from compiler.view.sticks import largest_mass
+
+    m_max = largest_mass([st.sdf for st in motion.stages])
     meshcat.StartRecording(fps, False)
     for i, st in enumerate(motion.stages):
-        _draw_stage(meshcat, f"/stages/{st.stage}", st.sdf, st.q, times, lay.offsets[i])
+        _draw_stage(
+            meshcat, f"/stages/{st.stage}", st.sdf, st.q, times, lay.offsets[i], lay.spacing, m_max
+        )
         meshcat.SetTransform(f"/marks/{st.stage}", _shift(lay.offsets[i]))
         _draw_marks(meshcat, f"/marks/{st.stage}", st, times, lay)
     meshcat.StopRecording()
@@ -139,13 +146,22 @@ def build_html(motion: ViewMotion, fps: float = FPS) -> tuple[str, Layout]:
     return html, lay
 
 
+def pose(p: Any, rot: Any = None) -> Any:
+    """RigidTransform(rot, p) (identity rotation by default), p any 3-sequence."""
+    import importlib
+
+    math_: Any = importlib.import_module("pydrake.math")  # the stubs mistype arrays
+    p = np.asarray(p, dtype=float)
+    return math_.RigidTransform(p) if rot is None else math_.RigidTransform(rot, p)
+
+
 def _shift(x: float) -> Any:
-    from pydrake.math import RigidTransform
-
-    return RigidTransform([x, 0.0, 0.0])
+    return pose([x, 0.0, 0.0])
 
 
-def _draw_stage(meshcat: Any, prefix: str, sdf: str, q: R, times: R, shift: float) -> None:
+def _draw_stage(
+    meshcat: Any, prefix: str, sdf: str, q: R, times: R, shift: float, size: float, m_max: float
+) -> None:
     """The stage's geometry (Drake's MeshcatVisualizer) and its bodies' poses at the frame
     times, shifted by `shift` along x (recorded into the pose itself: a transform of the
     visualizer's prefix path does not move the geometry in the exported page)."""
@@ -180,6 +196,10 @@ def _draw_stage(meshcat: Any, prefix: str, sdf: str, q: R, times: R, shift: floa
             continue
         name = inspector.GetName(frame_id).replace("::", "/")
         frames.append((f"{prefix}/{name}", body))
+    if not frames:  # no illustration geometry in the file: a stick figure
+        from compiler.view.sticks import draw_sticks
+
+        frames = draw_sticks(meshcat, prefix, plant, _instance(plant), sdf, size, m_max)
     x_shift = _shift(shift)
     for k in range(q.shape[0]):
         plant.SetPositions(plant_ctx, q[k])
@@ -196,23 +216,26 @@ def _rgba(c: tuple[float, float, float, float]) -> Any:
 
 def _draw_marks(meshcat: Any, root: str, st: Any, times: R, lay: Layout) -> None:
     from pydrake.geometry import Cylinder, MeshcatCone, Sphere
-    from pydrake.math import RigidTransform, RotationMatrix
+    from pydrake.math import RotationMatrix
 
     s = lay.spacing
     z = MARK_Z * s
     shaft_r, head_l = 0.006 * s, 0.05 * s
     # the force arrow: a unit shaft along +z of its node (scaled to |F|), a cone at the tip
     meshcat.SetObject(f"{root}/force/shaft", Cylinder(shaft_r, 1.0), _rgba(FORCE_RGBA))
-    meshcat.SetTransform(f"{root}/force/shaft", RigidTransform([0.0, 0.0, 0.5]))
+    meshcat.SetTransform(f"{root}/force/shaft", pose([0.0, 0.0, 0.5]))
     meshcat.SetObject(
-        f"{root}/force_head/cone", MeshcatCone(head_l, 2.5 * shaft_r, 2.5 * shaft_r), _rgba(FORCE_RGBA)
+        f"{root}/force_head/cone",
+        MeshcatCone(head_l, 2.5 * shaft_r, 2.5 * shaft_r),
+        _rgba(FORCE_RGBA),
     )
     meshcat.SetTransform(
-        f"{root}/force_head/cone", RigidTransform(RotationMatrix.MakeXRotation(math.pi), [0, 0, head_l])
+        f"{root}/force_head/cone",
+        pose([0, 0, head_l], RotationMatrix.MakeXRotation(math.pi)),
     )
     # the moment disc (radius 1, scaled to |M|) and the centre of mass
     meshcat.SetObject(f"{root}/moment/disc", Cylinder(1.0, 0.002 * s), _rgba(MOMENT_RGBA))
-    meshcat.SetTransform(f"{root}/moment", RigidTransform([0.0, 0.0, 0.5 * z]))
+    meshcat.SetTransform(f"{root}/moment", pose([0.0, 0.0, 0.5 * z]))
     meshcat.SetObject(f"{root}/com/ball", Sphere(0.015 * s), _rgba(COM_RGBA))
     meshcat.SetLine(
         f"{root}/com_path",
@@ -221,26 +244,24 @@ def _draw_marks(meshcat: Any, root: str, st: Any, times: R, lay: Layout) -> None
         _rgba(COM_RGBA),
     )
     meshcat.SetObject(f"{root}/frame_point", Sphere(0.01 * s), _rgba(FORCE_RGBA))
-    meshcat.SetTransform(f"{root}/frame_point", RigidTransform([0.0, 0.0, z]))
+    meshcat.SetTransform(f"{root}/frame_point", pose([0.0, 0.0, z]))
     tiny = 1e-6
     for k, tk in enumerate(times):
         tk = float(tk)
         f = st.force[k]
         length = float(np.linalg.norm(f)) * lay.force_scale
         rot = _along(f)
-        meshcat.SetTransform(f"{root}/force", RigidTransform(rot, [0.0, 0.0, z]), tk)
+        meshcat.SetTransform(f"{root}/force", pose([0.0, 0.0, z], rot), tk)
         meshcat.SetProperty(f"{root}/force", "scale", [1.0, 1.0, max(length, tiny)], tk)
         head = min(1.0, length / head_l) if head_l > 0 else 0.0
         tip = rot.multiply(np.array([0.0, 0.0, max(length - head * head_l, 0.0)]))
-        meshcat.SetTransform(
-            f"{root}/force_head", RigidTransform(rot, [tip[0], tip[1], tip[2] + z]), tk
-        )
+        meshcat.SetTransform(f"{root}/force_head", pose([tip[0], tip[1], tip[2] + z], rot), tk)
         meshcat.SetProperty(f"{root}/force_head", "scale", [max(head, tiny)] * 3, tk)
         radius = float(np.linalg.norm(st.moment[k])) * lay.moment_scale
         r = max(radius, tiny)
         meshcat.SetProperty(f"{root}/moment", "scale", [r, r, 1.0], tk)
         c = st.com[k]
-        meshcat.SetTransform(f"{root}/com", RigidTransform([c[0], c[1], c[2] + z]), tk)
+        meshcat.SetTransform(f"{root}/com", pose([c[0], c[1], c[2] + z]), tk)
 
 
 def _along(f: R) -> Any:
