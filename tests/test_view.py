@@ -1,0 +1,176 @@
+"""`balance view SPEC|DIR -o X.html` (issue 10, item 3), through the real command line:
+one self-contained page that renders offline in headless Chromium (two mechanisms, the
+original's shaking-force arrow far longer than the balanced one's), no external fetch,
+deterministic bytes, the compiled directory never written, a user's file never replaced,
+bad input located with exit 2.
+
+The screenshot test needs Chromium (Debian package `chromium`; .ci/run installs it): it
+is skipped when no Chromium is found, except on CI (CI set), where that is a failure."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+RRR = REPO / "specs" / "fourbar_rrr.yaml"
+GENERATED = REPO / "generated"
+TIMEOUT = 300
+WINDOW = (1280, 720)
+
+
+def _env() -> dict[str, str]:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO), env.get("PYTHONPATH", "")]))
+    env["MPLBACKEND"] = "Agg"
+    return env
+
+
+def _view(*args: object, cwd: Path) -> subprocess.CompletedProcess[str]:
+    argv = [sys.executable, "-m", "compiler.cli", "view", *map(str, args)]
+    return subprocess.run(
+        argv, cwd=cwd, env=_env(), capture_output=True, text=True, timeout=TIMEOUT
+    )
+
+
+def _tree_digest(directory: Path) -> dict[str, str]:
+    return {
+        str(p.relative_to(directory)): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(directory.rglob("*"))
+        if p.is_file()
+    }
+
+
+@pytest.fixture(scope="module")
+def rrr_page(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    tmp = tmp_path_factory.mktemp("view")
+    r = _view(RRR, "-o", tmp / "rrr.html", cwd=tmp)
+    assert r.returncode == 0, r.stderr
+    assert "wrote" in r.stdout and "original" in r.stdout and "balanced" in r.stdout
+    assert sorted(p.name for p in tmp.iterdir()) == ["rrr.html"]  # one file, nothing else
+    return tmp / "rrr.html"
+
+
+def test_page_is_self_contained(rrr_page: Path) -> None:
+    text = rrr_page.read_text(encoding="utf-8")
+    # no element loads anything: every script is inline, no stylesheet, image or frame
+    assert not re.search(r"<(script|link|img|iframe|embed|object)\b[^>]*\b(src|href)\s*=", text)
+    # the scene's commands are data: URLs; nothing is fetched from a network address
+    assert not re.search(r"""fetch\(\s*["'](?!data:)""", text)
+    assert 'fetch("data:application/octet-binary;base64,' in text
+    assert '<meta name="generator" content="balance-compiler view">' in text
+    for label in ("original", "balanced", "peak shaking force", "centre of mass"):
+        assert label in text
+
+
+def _chromium() -> str | None:
+    for name in ("chromium", "chromium-browser", "google-chrome", "chrome"):
+        found = shutil.which(name)
+        if found:
+            return found
+    return None
+
+
+def _screenshot(page: Path, out: Path, budget_ms: int) -> Path:
+    exe = _chromium()
+    if exe is None:
+        if os.environ.get("CI"):
+            pytest.fail("Chromium is not installed on CI (.ci/run installs the chromium package)")
+        pytest.skip("Chromium is not installed (Debian package chromium)")
+    png = out / f"shot_{budget_ms}.png"
+    argv = [
+        exe,
+        "--headless",
+        "--no-sandbox",
+        "--use-angle=swiftshader",
+        "--enable-unsafe-swiftshader",
+        # offline: every network request goes to a closed port and no name resolves
+        "--proxy-server=127.0.0.1:9",
+        "--host-resolver-rules=MAP * ~NOTFOUND",
+        f"--user-data-dir={out / 'profile'}",
+        f"--window-size={WINDOW[0]},{WINDOW[1]}",
+        f"--virtual-time-budget={budget_ms}",
+        f"--screenshot={png}",
+        page.resolve().as_uri(),
+    ]
+    subprocess.run(argv, capture_output=True, timeout=TIMEOUT, check=False)
+    assert png.is_file(), "Chromium wrote no screenshot"
+    return png
+
+
+def test_page_renders_offline_in_chromium(rrr_page: Path, tmp_path: Path) -> None:
+    """The scene draws both mechanisms, and the original's shaking-force arrow (red) is
+    far larger than the balanced one's (only the red dot of its frame point), at two
+    instants of the animation."""
+    import matplotlib.image as mpimg
+
+    for budget in (700, 2300):
+        img = mpimg.imread(_screenshot(rrr_page, tmp_path, budget))[..., :3]
+        assert img.shape[:2] == (WINDOW[1], WINDOW[0])
+        assert float(img.std()) > 0.05  # not blank
+        scene = img[60:500]  # above the legend, below the top bar
+        ink = scene.min(axis=2) < 0.6
+        red = (scene[..., 0] > 0.7) & (scene[..., 1] < 0.3) & (scene[..., 2] < 0.3)
+        half = WINDOW[0] // 2
+        left_ink, right_ink = int(ink[:, :half].sum()), int(ink[:, half:].sum())
+        left_red, right_red = int(red[:, :half].sum()), int(red[:, half:].sum())
+        assert left_ink > 1500 and right_ink > 1500, (left_ink, right_ink)
+        assert left_red > 300 and left_red > 2.5 * right_red, (left_red, right_red)
+
+
+def test_directory_read_only_deterministic_and_own_file_only(tmp_path: Path) -> None:
+    src = GENERATED / "fourbar_rrr"
+    before = _tree_digest(src)
+    a, b = tmp_path / "a.html", tmp_path / "b.html"
+    r = _view(src, "-o", a, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    r = _view(src, "-o", b, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert a.read_bytes() == b.read_bytes()  # same directory -> same bytes
+    assert _tree_digest(src) == before  # nothing written into the compiled directory
+    r = _view(src, "-o", a, cwd=tmp_path)  # its own page: replaced
+    assert r.returncode == 0, r.stderr
+    # a user's file is refused, untouched
+    user = tmp_path / "notes.html"
+    user.write_text("<html>mine</html>", encoding="utf-8")
+    r = _view(src, "-o", user, cwd=tmp_path)
+    assert r.returncode == 2
+    assert "not written by balance view" in r.stderr and "Traceback" not in r.stderr
+    assert user.read_text(encoding="utf-8") == "<html>mine</html>"
+    # a directory at -o, and -o inside the viewed directory
+    (tmp_path / "d").mkdir()
+    assert _view(src, "-o", tmp_path / "d", cwd=tmp_path).returncode == 2
+    r = _view(src, "-o", src / "view.html", cwd=tmp_path)
+    assert r.returncode == 2 and "never writes into" in r.stderr
+    assert _tree_digest(src) == before
+
+
+def test_bad_inputs_are_located(tmp_path: Path) -> None:
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "design.json").write_text("{}", encoding="utf-8")
+    r = _view(bad, "-o", tmp_path / "x.html", cwd=tmp_path)
+    assert r.returncode == 2 and "design.json:1:1:" in r.stderr, r.stderr
+    spec = tmp_path / "broken.yaml"
+    spec.write_text(RRR.read_text(encoding="utf-8").replace("name: fourbar_rrr", "name: [x"))
+    r = _view(spec, "-o", tmp_path / "y.html", cwd=tmp_path)
+    assert r.returncode == 2 and "broken.yaml:" in r.stderr and "Traceback" not in r.stderr
+    r = _view(tmp_path / "missing.yaml", cwd=tmp_path)
+    assert r.returncode == 2 and "missing.yaml" in r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad", "broken.yaml"]
+
+
+def test_robot_directory_shows_every_stage(tmp_path: Path) -> None:
+    r = _view(GENERATED / "rpr3_idler", "-o", tmp_path / "robot.html", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "3 stages" in r.stdout
+    text = (tmp_path / "robot.html").read_text(encoding="utf-8")
+    for stage in ("original", "counterweights", "balanced"):
+        assert f"<b>{stage}</b>" in text
