@@ -285,4 +285,7 @@ def _camera(meshcat: Any, lay: Layout, n: int) -> None:
     half = math.tan(math.radians(75.0) / 2.0)
     dist = max(width / (2.0 * 0.8 * half * 16.0 / 9.0), 1.6 * lay.height / (2.0 * 0.8 * half))
     dist = max(dist, 0.5 * lay.spacing)
-    meshcat.SetCameraPose(np.array([cx, cy - 0.25 * dist, dist]), np.array([cx, cy, 0.0]))
+    # aim below the scene's middle so that it sits above the legend (the page's lower
+    # quarter): 0.2 dist is about 13 % of the visible height
+    ty = cy - 0.2 * dist
+    meshcat.SetCameraPose(np.array([cx, ty - 0.25 * dist, dist]), np.array([cx, ty, 0.0]))
