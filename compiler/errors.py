@@ -9,7 +9,10 @@ and the parameter to change. Neither ever reaches the user as a traceback.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+import warnings
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 
 _LINE_BREAKING = frozenset("\x85\u2028\u2029")
@@ -86,3 +89,37 @@ def locate(source: SourceMap, field: str) -> tuple[int, int]:
 def diagnostic(file: str, source: SourceMap, field: str, message: str) -> Diagnostic:
     line, column = locate(source, field)
     return Diagnostic(file, line, column, field, message)
+
+
+# ---- warnings: located like diagnostics, never fatal ------------------------------------
+class SpecWarning(UserWarning):
+    """A located warning (e.g. a bare number read in SI), for callers without a sink."""
+
+
+_SINK: ContextVar[Callable[[Diagnostic], None] | None] = ContextVar("warning_sink", default=None)
+
+
+def warn(d: Diagnostic) -> None:
+    """Report a located warning: to the sink installed by the CLI or `collecting_warnings`,
+    else as a Python `SpecWarning` (notebooks show it)."""
+    sink = _SINK.get()
+    if sink is None:
+        warnings.warn(str(d), SpecWarning, stacklevel=2)
+    else:
+        sink(d)
+
+
+def set_warning_sink(sink: Callable[[Diagnostic], None] | None) -> None:
+    """The CLI's sink (prints each warning once on stderr), for the rest of the command."""
+    _SINK.set(sink)
+
+
+@contextmanager
+def collecting_warnings() -> Iterator[list[Diagnostic]]:
+    """Collect the warnings raised inside the block (and pass none on)."""
+    got: list[Diagnostic] = []
+    token = _SINK.set(got.append)
+    try:
+        yield got
+    finally:
+        _SINK.reset(token)

@@ -30,7 +30,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from compiler.errors import Diagnostic, SpecError, diagnostic
-from compiler.spec.units import QuantityError, dimension_of, parse_quantity
+from compiler.spec.units import QuantityError, dimension_of, parse_quantity, si_record
 
 Method = Literal["grid", "random", "latin-hypercube", "sobol"]
 FIGURES = (
@@ -157,7 +157,8 @@ def _quantity(value: object, dimension: str) -> float:
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise QuantityError(f"expected a number, got {value!r}")
         return float(value)
-    return parse_quantity(value, dimension)  # type: ignore[arg-type]
+    with si_record():  # a bare number in a study file is SI (ranges name their units)
+        return parse_quantity(value, dimension)  # type: ignore[arg-type]
 
 
 def load_study(path: str, spec_data: Any) -> Study:

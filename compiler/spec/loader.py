@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any, Final, Literal, TypeVar, Union, get_args,
 
 from pydantic import BaseModel, ValidationError
 
-from compiler.errors import Diagnostic, SpecError, diagnostic
+from compiler.errors import Diagnostic, SpecError, diagnostic, warn
 from compiler.ir.config import (
     AddedLink,
     AnyMotionConfig,
@@ -58,7 +58,7 @@ from compiler.spec.model import (
     allowed_keys,
     walk_loc,
 )
-from compiler.spec.units import show
+from compiler.spec.units import show, si_record
 from compiler.spec.yaml_source import _parse, field_path  # noqa: F401 (re-exported)
 
 if TYPE_CHECKING:
@@ -99,6 +99,8 @@ def _translate(err: Any) -> tuple[tuple[int | str, ...], str]:
     ctx: dict[str, Any] = err.get("ctx") or {}
     value = err.get("input")
     path, tp = walk_loc(loc)
+    if kind == "bare_number":
+        return path, str(ctx.get("message", "a number without a unit"))
     if kind == "spec":
         sub = ctx.get("field")
         extra: tuple[int | str, ...] = tuple(str(sub).split(".")) if sub else ()
@@ -151,13 +153,32 @@ def _literal_args(tp: Any) -> tuple[Any, ...]:
     return get_args(tp) if get_origin(tp) is Literal else ()
 
 
+def _validated(
+    model: type[M], data: Any, file: str, smap: dict[str, tuple[int, int]]
+) -> tuple[M | None, list[Any]]:
+    """`model` validated from `data`, or the pydantic errors. A bare nonzero number in a
+    dimensional field is a located warning and read in SI (a second validation, only then)."""
+    try:
+        return model.model_validate(data), []
+    except ValidationError as e:
+        errors = e.errors(include_url=False)
+    bare = [err for err in errors if err["type"] == "bare_number"]
+    if not bare:
+        return None, errors
+    for err in bare:
+        path, message = _translate(err)
+        warn(diagnostic(file, smap, field_path(path), message))
+    with si_record():
+        try:
+            return model.model_validate(data), []
+        except ValidationError as e:
+            return None, e.errors(include_url=False)
+
+
 def _validate(
     data: Any, file: str, smap: dict[str, tuple[int, int]], bad: list[str]
 ) -> tuple[SpecV1 | None, list[Diagnostic]]:
-    try:
-        return SpecV1.model_validate(data), []
-    except ValidationError as e:
-        errors = e.errors(include_url=False)
+    spec, errors = _validated(SpecV1, data, file, smap)
     diags = []
     for err in errors:
         path, message = _translate(err)
@@ -165,7 +186,7 @@ def _validate(
         if any(fld == b or fld.startswith(b + ".") or b == "" for b in bad):
             continue  # already reported by the YAML stage
         diags.append(diagnostic(file, smap, fld, message))
-    return None, diags
+    return spec, diags
 
 
 def validate_document(
@@ -176,14 +197,14 @@ def validate_document(
     data, walker = _parse(text, path)
     if walker.diags:
         raise SpecError(walker.diags)
-    try:
-        return model.model_validate(data), data, walker.smap
-    except ValidationError as e:
-        diags = []
-        for err in e.errors(include_url=False):
-            p, message = _translate(err)
-            diags.append(diagnostic(path, walker.smap, field_path(p), message))
-        raise SpecError(sorted(diags, key=lambda d: (d.line, d.column))) from None
+    doc, errors = _validated(model, data, path, walker.smap)
+    if doc is not None:
+        return doc, data, walker.smap
+    diags = []
+    for err in errors:
+        p, message = _translate(err)
+        diags.append(diagnostic(path, walker.smap, field_path(p), message))
+    raise SpecError(sorted(diags, key=lambda d: (d.line, d.column)))
 
 
 # ---- stage 3: references ------------------------------------------------------------------

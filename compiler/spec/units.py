@@ -1,6 +1,11 @@
-"""Physical quantities in specs: a plain number (already SI) or a string "<number> <unit>".
+"""Physical quantities in specs: a string "<number> <unit>", or a bare 0.
 
     250 mm    164 deg    10 rev/s    600 rpm    0.0004 kg m^2    5 g    2 ms
+
+A bare nonzero number in a dimensional field is an error with a hint naming two units
+(`C: [300, 0]` used to be read as 300 m without a word): the unit is what a reader of the
+spec cannot guess. Zero is zero in every unit and may stay bare. Dimensionless fields
+(ratios, counts) take plain numbers.
 
 The parser is a hand-written table lookup behind one strict regular expression: no
 `eval`, no `sympify`, no unit-registry library (pint and friends). `balance compile`
@@ -15,6 +20,9 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 from typing import Final, Literal
 
 Dimension = Literal["length", "mass", "inertia", "angle", "angular_speed", "time"]
@@ -70,6 +78,16 @@ UNITS: Final[dict[Dimension, dict[str, float]]] = {
     dim: {u: mul / div for u, (mul, div) in table.items()} for dim, table in _SCALES.items()
 }
 
+# The second unit a bare-number hint suggests, besides the SI one.
+_OTHER_UNIT: Final[dict[Dimension, str]] = {
+    "length": "mm",
+    "mass": "g",
+    "inertia": "kg mm^2",
+    "angle": "deg",
+    "angular_speed": "rev/s",
+    "time": "ms",
+}
+
 # Used in messages ("expected a length (e.g. 250 mm), got '3 kg'").
 NOUNS: Final[dict[Dimension, str]] = {
     "length": "a length",
@@ -107,8 +125,28 @@ _BLANKS_RE: Final = re.compile(r"[ \t]+")
 _MAX_SHOWN: Final = 60
 
 
+# True while reading numbers the compiler itself wrote in SI (design.json's spec.inputs,
+# recompiled by `verify DIR`): there a bare number is SI by construction.
+_SI_RECORD: ContextVar[bool] = ContextVar("si_record", default=False)
+
+
+@contextmanager
+def si_record() -> Iterator[None]:
+    """Read bare numbers as SI: only for the compiler's own records (design.json)."""
+    token = _SI_RECORD.set(True)
+    try:
+        yield
+    finally:
+        _SI_RECORD.reset(token)
+
+
 class QuantityError(ValueError):
     """A value is not a valid quantity; the message is in the spec's wording."""
+
+
+class BareNumber(QuantityError):
+    """A nonzero number without a unit in a dimensional field: the loader reports it as a
+    located warning and reads the number in SI."""
 
 
 def show(value: object) -> str:
@@ -171,7 +209,7 @@ def expected(dimension: Dimension) -> str:
 
 
 def parse_quantity(value: object, dimension: Dimension) -> float:
-    """`value` (a number in SI, or "<number> <unit>") -> float in SI, or QuantityError."""
+    """`value` ("<number> <unit>", or a bare 0) -> float in SI, or QuantityError."""
     if isinstance(value, bool) or not isinstance(value, int | float | str):
         raise QuantityError(f"{expected(dimension)}, got {show(value)}")
     if isinstance(value, str):
@@ -195,6 +233,13 @@ def parse_quantity(value: object, dimension: Dimension) -> float:
             result = float(value)
         except OverflowError:
             result = math.inf
+        if result != 0 and math.isfinite(result) and not _SI_RECORD.get():
+            text = show(value)
+            raise BareNumber(
+                f"{text} has no unit, read as {text} {SI_UNITS[dimension]} (SI): write "
+                f"'{text} {SI_UNITS[dimension]}', or e.g. '{text} {_OTHER_UNIT[dimension]}' "
+                "if that was meant"
+            )
     if not math.isfinite(result):
         raise QuantityError(f"must be a finite number, got {show(value)}")
     return result

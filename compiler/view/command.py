@@ -13,13 +13,18 @@ def view_cmd(
     target: Annotated[
         Path,
         typer.Argument(
-            help="A spec (YAML), or a compiled directory (compile's output).", show_default=False
+            metavar="SPEC|DIR",
+            help="A spec (YAML), or a compiled directory (compile's output).",
+            show_default=False,
         ),
     ],
     out: Annotated[
         Path | None,
         typer.Option(
-            "-o", "--out", help="The HTML file to write (default build/view/<name>.html)."
+            "-o",
+            "--out",
+            metavar="FILE",
+            help="The HTML file to write (default build/view/NAME.html).",
         ),
     ] = None,
 ) -> None:
@@ -27,20 +32,20 @@ def view_cmd(
     side by side over one cycle: the shaking force as an arrow at the frame, the shaking
     moment as a disc, the centre of mass and its path. A compiled directory is read, never
     written; a spec is compiled in memory."""
-    from compiler.cli import EXIT_BAD_INPUT, _guard, _p
+    from compiler.cli_common import EXIT_BAD_INPUT, _guard, _p
+    from compiler.cli_output import error
     from compiler.output import write_report_file
     from compiler.view.page import check_page_path
     from compiler.view.run import view
 
     if not target.exists():
-        typer.echo(f"error: {_p(target)}: no such spec or directory", err=True)
+        error(f"{_p(target)}: no such spec or directory")
         raise typer.Exit(EXIT_BAD_INPUT)
     if out is not None:
         if target.is_dir() and out.resolve().is_relative_to(target.resolve()):
-            typer.echo(
-                f"error: {_p(out)}: inside the viewed directory {_p(target)}, which view "
-                "never writes into; choose another -o",
-                err=True,
+            error(
+                f"{_p(out)}: inside the viewed directory {_p(target)}, which view "
+                "never writes into; choose another -o"
             )
             raise typer.Exit(EXIT_BAD_INPUT)
         _guard(lambda: check_page_path(out))
