@@ -33,10 +33,10 @@ def view_cmd(
     moment as a disc, the centre of mass and its path. A compiled directory is read, never
     written; a spec is compiled in memory."""
     from compiler.cli_common import EXIT_BAD_INPUT, _guard, _p
-    from compiler.cli_output import error
+    from compiler.cli_output import error, progress
     from compiler.output import write_report_file
     from compiler.view.page import check_page_path
-    from compiler.view.run import view
+    from compiler.view.run import steps, view
 
     if not target.exists():
         error(f"{_p(target)}: no such spec or directory")
@@ -49,7 +49,8 @@ def view_cmd(
             )
             raise typer.Exit(EXIT_BAD_INPUT)
         _guard(lambda: check_page_path(out))
-    result = _guard(lambda: view(target))
+    with progress("balance view", steps(target)) as bar:
+        result = _guard(lambda: view(target, bar.step))
     path = out or Path("build") / "view" / f"{result.motion.name}.html"
     _guard(lambda: check_page_path(path))
     _guard(lambda: write_report_file(path, result.html))

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -52,8 +53,14 @@ def _robot_key(text: str) -> bool:
     return False
 
 
-def view(target: Path) -> ViewResult:
-    """The page of `target`: a compiled directory (read only) or a spec."""
+def steps(target: Path) -> int:
+    """How many times `view` calls its `step` for `target`."""
+    return 2 if target.is_dir() else 3
+
+
+def view(target: Path, step: Callable[[str], None] = lambda what: None) -> ViewResult:
+    """The page of `target`: a compiled directory (read only) or a spec; `step(what)`
+    after each stage of the work (for a progress line)."""
     from compiler.view.page import page
     from compiler.view.scene import build_html
 
@@ -62,11 +69,14 @@ def view(target: Path) -> ViewResult:
         motion = load_motion(target)
     else:
         files = compiled_files(target)
+        step("compiled")
         with tempfile.TemporaryDirectory(prefix="balance-view-") as tmp:
             for name, text in files.items():
                 (Path(tmp) / name).write_text(text, encoding="utf-8")
             t0 = time.perf_counter()
             motion = load_motion(Path(tmp))
+    step("motion closed from the files")
     scene, lay = build_html(motion)
+    step("scene recorded")
     html = page(scene, motion, lay)
     return ViewResult(html, motion, time.perf_counter() - t0)
