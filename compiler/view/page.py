@@ -102,6 +102,7 @@ def _labels_script(motion: ViewMotion, lay: Layout) -> str:
                             "type": "MeshBasicMaterial",
                             "map": f"{tag}-texture",
                             "transparent": True,
+                            "depthTest": False,  # drawn over the mechanism
                         }
                     ],
                     "object": {

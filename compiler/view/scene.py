@@ -38,6 +38,10 @@ DISC = 0.3  # the largest moment disc radius, likewise
 FORCE_RGBA = (0.85, 0.1, 0.1, 1.0)
 MOMENT_RGBA = (0.45, 0.2, 0.75, 0.35)
 COM_RGBA = (0.05, 0.35, 0.85, 1.0)
+# counterweights and counter-rotation discs (the emitters' visual names) are drawn
+# translucent, so the links and joints behind them stay visible
+TRANSLUCENT = ("__cw", "disc")
+TRANSLUCENT_ALPHA = 0.45
 MARK_Z = 0.04  # marks drawn this far above the mechanism's plane (m), scaled by the size
 
 
@@ -196,6 +200,11 @@ def _draw_stage(
             continue
         name = inspector.GetName(frame_id).replace("::", "/")
         frames.append((f"{prefix}/{name}", body))
+        for g in inspector.GetGeometries(frame_id, Role.kIllustration):
+            g_name = inspector.GetName(g)
+            if any(tag in g_name.rsplit("::", 1)[-1] for tag in TRANSLUCENT):
+                g_path = f"{prefix}/{name}/{g_name.replace('::', '/')}"
+                meshcat.SetProperty(g_path, "modulated_opacity", TRANSLUCENT_ALPHA)
     if not frames:  # no illustration geometry in the file: a stick figure
         from compiler.view.sticks import draw_sticks
 
