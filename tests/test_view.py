@@ -78,6 +78,30 @@ def _chromium() -> str | None:
     return None
 
 
+# Chromium's own background services (time, accounts, checkin, spelling dictionaries):
+# requests the browser makes whatever the page, so they are not the page's
+BROWSER_HOSTS = ("google.com", "gvt1.com", "googleapis.com")
+
+
+def _page_requests(net_log: Path) -> set[str]:
+    """The http(s) URLs Chromium's net log records, minus the browser's own services."""
+    import json
+    from urllib.parse import urlsplit
+
+    doc = json.loads(net_log.read_text(encoding="utf-8"))
+    urls = set()
+    for event in doc.get("events", []):
+        params = event.get("params") or {}
+        for key in ("url", "original_url"):
+            url = params.get(key)
+            if isinstance(url, str) and url.startswith(("http://", "https://")):
+                urls.add(url)
+    host = lambda u: urlsplit(u).hostname or ""  # noqa: E731
+    return {
+        u for u in urls if not any(host(u) == h or host(u).endswith("." + h) for h in BROWSER_HOSTS)
+    }
+
+
 def _screenshot(page: Path, out: Path, budget_ms: int) -> Path:
     exe = _chromium()
     if exe is None:
@@ -97,6 +121,7 @@ def _screenshot(page: Path, out: Path, budget_ms: int) -> Path:
         f"--user-data-dir={out / 'profile'}",
         f"--window-size={WINDOW[0]},{WINDOW[1]}",
         f"--virtual-time-budget={budget_ms}",
+        f"--log-net-log={out / f'net_{budget_ms}.json'}",
         f"--screenshot={png}",
         page.resolve().as_uri(),
     ]
@@ -123,6 +148,8 @@ def test_page_renders_offline_in_chromium(rrr_page: Path, tmp_path: Path) -> Non
         left_red, right_red = int(red[:, :half].sum()), int(red[:, half:].sum())
         assert left_ink > 1500 and right_ink > 1500, (left_ink, right_ink)
         assert left_red > 300 and left_red > 2.5 * right_red, (left_red, right_red)
+        # the page asked for nothing on the network (only the browser's own services did)
+        assert _page_requests(tmp_path / f"net_{budget}.json") == set()
 
 
 def test_directory_read_only_deterministic_and_own_file_only(tmp_path: Path) -> None:
