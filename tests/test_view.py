@@ -201,3 +201,32 @@ def test_robot_directory_shows_every_stage(tmp_path: Path) -> None:
     text = (tmp_path / "robot.html").read_text(encoding="utf-8")
     for stage in ("original", "counterweights", "balanced"):
         assert f"<b>{stage}</b>" in text
+
+
+def test_motion_force_is_mass_times_centre_of_mass_acceleration() -> None:
+    """Two independent computations agree: the shaking force the page draws (autodiff of
+    Drake's momentum along the closed motion) and -m a_com from the centre-of-mass
+    positions it marks, by periodic central differences over one turn: their gap is the
+    differences' O(h^2) error (about 1 % at 120 frames, a quarter of it at 240); the
+    balanced stage's force, moment and centre-of-mass travel vanish."""
+    import numpy as np
+
+    from compiler.view.motion import load_motion
+
+    errors = []
+    for frames in (120, 240):
+        motion = load_motion(GENERATED / "fourbar_rrr", frames)
+        assert [s.stage for s in motion.stages] == ["original", "balanced"]
+        orig, bal = motion.stages
+        dt = float(motion.t[1] - motion.t[0])
+        assert np.allclose(np.diff(motion.t), dt)
+        com = orig.com
+        acc = (np.roll(com, -1, axis=0) - 2 * com + np.roll(com, 1, axis=0)) / dt**2
+        errors.append(
+            np.max(np.linalg.norm(orig.force + orig.mass * acc, axis=1)) / orig.peak_force
+        )
+        assert orig.peak_force > 1e3  # 6.16e3 N
+        assert bal.peak_force / orig.peak_force < 1e-9
+        assert bal.peak_moment / orig.peak_moment < 1e-9
+        assert bal.com_travel < 1e-9 * orig.com_travel + 1e-12
+    assert errors[0] < 0.02 and errors[1] < errors[0] / 3.5, errors  # second order in h
