@@ -3,6 +3,7 @@ path's rule (compiler.view.page), one summary line."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Annotated
 
@@ -51,6 +52,9 @@ def view_cmd(
         _guard(lambda: check_page_path(out))
     with progress("balance view", steps(target)) as bar:
         result = _guard(lambda: view(target, bar.step))
+    if out is None and not re.fullmatch(r"[A-Za-z0-9_][A-Za-z0-9_.-]*", result.motion.name):
+        error(f"{_p(target)}: the design's name {result.motion.name!r} is not a file name; give -o")
+        raise typer.Exit(EXIT_BAD_INPUT)
     path = out or Path("build") / "view" / f"{result.motion.name}.html"
     _guard(lambda: check_page_path(path))
     _guard(lambda: write_report_file(path, result.html))
