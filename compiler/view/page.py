@@ -151,8 +151,9 @@ def _legend(motion: ViewMotion, lay: Layout) -> str:
         '<div><span style="color:#d91a1a">&#9632;</span> red arrow: the shaking force, the '
         "force the mechanism applies to its frame, drawn at the world origin (red dot), "
         f"1 m of arrow = {e(fscale)}. "
-        '<span style="color:#7333bf">&#9632;</span> violet disc: the shaking moment about '
-        f"that point, 1 m of radius = {e(mscale)}. "
+        '<span style="color:#7333bf">&#9632;</span> violet (counter-clockwise) or '
+        '<span style="color:#f28c1a">&#9632;</span> orange (clockwise) disc: the shaking '
+        f"moment about that point, 1 m of radius = {e(mscale)}. "
         '<span style="color:#0d59d9">&#9632;</span> blue ball and line: the centre of mass '
         "of the whole mechanism and its path. Force and moment: minus the time derivative of "
         "Drake's momentum along the motion closed from each SDFormat file.</div>\n</div>\n"

@@ -12,7 +12,8 @@ The marks, under /marks/<stage> with the same shift:
   |F|, one scale for every stage: the largest peak over the stages is `ARROW` times the
   stage spacing;
 - the shaking moment about that point as a flat disc around it, its radius proportional to
-  |M|, one scale likewise;
+  |M|, one scale likewise, violet when M_z >= 0 (counter-clockwise seen from +z), orange
+  when clockwise;
 - the centre of mass of the whole mechanism as a sphere, and its path over the cycle.
 
 Meshcat serves on a localhost port while the scene is built (nothing connects to it).
@@ -36,7 +37,8 @@ CYCLE = 4.0  # seconds of playback for one cycle
 ARROW = 0.45  # the largest force arrow, as a fraction of the stage spacing
 DISC = 0.3  # the largest moment disc radius, likewise
 FORCE_RGBA = (0.85, 0.1, 0.1, 1.0)
-MOMENT_RGBA = (0.45, 0.2, 0.75, 0.35)
+MOMENT_RGBA = (0.45, 0.2, 0.75, 0.35)  # counter-clockwise (M_z >= 0)
+MOMENT_CW_RGBA = (0.95, 0.55, 0.1, 0.4)  # clockwise
 COM_RGBA = (0.05, 0.35, 0.85, 1.0)
 # counterweights and counter-rotation discs (the emitters' visual names) are drawn
 # translucent, so the links and joints behind them stay visible
@@ -242,9 +244,11 @@ def _draw_marks(meshcat: Any, root: str, st: Any, times: R, lay: Layout) -> None
         f"{root}/force_head/cone",
         pose([0, 0, head_l], RotationMatrix.MakeXRotation(math.pi)),
     )
-    # the moment disc (radius 1, scaled to |M|) and the centre of mass
-    meshcat.SetObject(f"{root}/moment/disc", Cylinder(1.0, 0.002 * s), _rgba(MOMENT_RGBA))
-    meshcat.SetTransform(f"{root}/moment", pose([0.0, 0.0, 0.5 * z]))
+    # the moment discs (radius 1, scaled to |M|; one colour per sense about +z, the
+    # other scaled to nothing) and the centre of mass
+    for sense, rgba in (("ccw", MOMENT_RGBA), ("cw", MOMENT_CW_RGBA)):
+        meshcat.SetObject(f"{root}/moment_{sense}/disc", Cylinder(1.0, 0.002 * s), _rgba(rgba))
+        meshcat.SetTransform(f"{root}/moment_{sense}", pose([0.0, 0.0, 0.5 * z]))
     meshcat.SetObject(f"{root}/com/ball", Sphere(0.015 * s), _rgba(COM_RGBA))
     meshcat.SetLine(
         f"{root}/com_path",
@@ -267,8 +271,10 @@ def _draw_marks(meshcat: Any, root: str, st: Any, times: R, lay: Layout) -> None
         meshcat.SetTransform(f"{root}/force_head", pose([tip[0], tip[1], tip[2] + z], rot), tk)
         meshcat.SetProperty(f"{root}/force_head", "scale", [max(head, tiny)] * 3, tk)
         radius = float(np.linalg.norm(st.moment[k])) * lay.moment_scale
-        r = max(radius, tiny)
-        meshcat.SetProperty(f"{root}/moment", "scale", [r, r, 1.0], tk)
+        ccw = st.moment[k][2] >= 0.0
+        for sense, on in (("ccw", ccw), ("cw", not ccw)):
+            r = max(radius, tiny) if on else tiny
+            meshcat.SetProperty(f"{root}/moment_{sense}", "scale", [r, r, 1.0], tk)
         c = st.com[k]
         meshcat.SetTransform(f"{root}/com", pose([c[0], c[1], c[2] + z]), tk)
 
