@@ -137,6 +137,13 @@ def _legend(motion: ViewMotion, lay: Layout) -> str:
             "</tr>"
         )
     cycle = CYCLE
+    note = ""
+    if motion.kind == "arm":
+        note = (
+            "<div>A serial arm's design claims decoupled dynamics (a constant, diagonal "
+            "mass matrix), not a balanced frame: its shaking force and moment are shown "
+            "for comparison, not as a claim.</div>\n"
+        )
     fscale = f"{1.0 / lay.force_scale:.3g} N" if lay.force_scale else "-"
     mscale = f"{1.0 / lay.moment_scale:.3g} N m" if lay.moment_scale else "-"
     return (
@@ -156,7 +163,9 @@ def _legend(motion: ViewMotion, lay: Layout) -> str:
         f"moment about that point, 1 m of radius = {e(mscale)}. "
         '<span style="color:#0d59d9">&#9632;</span> blue ball and line: the centre of mass '
         "of the whole mechanism and its path. Force and moment: minus the time derivative of "
-        "Drake's momentum along the motion closed from each SDFormat file.</div>\n</div>\n"
+        "Drake's momentum along the motion closed from each SDFormat file.</div>\n"
+        + note
+        + "</div>\n"
     )
 
 
