@@ -230,3 +230,24 @@ def test_motion_force_is_mass_times_centre_of_mass_acceleration() -> None:
         assert bal.peak_moment / orig.peak_moment < 1e-9
         assert bal.com_travel < 1e-9 * orig.com_travel + 1e-12
     assert errors[0] < 0.02 and errors[1] < errors[0] / 3.5, errors  # second order in h
+
+
+def test_page_path_rule(tmp_path: Path) -> None:
+    """Only a new path or a page of balance view may be written; a symbolic link (even to
+    a page of ours), a directory, a user's file are refused."""
+    from compiler.output import OutputError
+    from compiler.view.page import GENERATOR, check_page_path
+
+    check_page_path(tmp_path / "new.html")
+    ours = tmp_path / "ours.html"
+    ours.write_text(f"<!DOCTYPE html>\n<html>\n<head>\n  {GENERATOR}\n", encoding="utf-8")
+    check_page_path(ours)
+    link = tmp_path / "link.html"
+    link.symlink_to(ours)
+    for bad in (link, tmp_path, tmp_path / "ours.html" / "x.html"):
+        with pytest.raises(OutputError):
+            check_page_path(bad)
+    late = tmp_path / "late.html"  # the mark must be in the head, not anywhere
+    late.write_text("x" * 5000 + GENERATOR, encoding="utf-8")
+    with pytest.raises(OutputError):
+        check_page_path(late)
