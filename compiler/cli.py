@@ -49,15 +49,6 @@ app = typer.Typer(
 )
 
 
-def _register_robot() -> None:
-    from compiler.cli_robot import robot_app
-
-    app.add_typer(robot_app, name="robot")
-
-
-_register_robot()
-
-
 def _version(value: bool) -> None:
     if value:
         from compiler.version import TOOL, tool_version
@@ -91,74 +82,25 @@ def _root(
 def check(specs: SpecsArg, as_json: JsonOpt = False) -> None:
     """Load, type-check and analyse specs (topology, assembly, synthesis, and rendering the
     outputs in memory) without writing anything."""
-    from compiler.emit import artifacts
-    from compiler.pipeline import ArmCompileResult, compile_spec
-    from compiler.spec.loader import load_spec
+    from compiler import documents
 
     seen = []
     docs = []
     bar = _steps("check", len(specs))
     for spec_path in specs:
         bar.show(_p(spec_path))
-        result = _guard(lambda p=spec_path: compile_spec(load_spec(str(p))))  # type: ignore[misc]
-        _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
+        doc = _guard(lambda p=spec_path: documents.load(str(p)))  # type: ignore[misc]
+        compiled = _guard(lambda d=doc: documents.compile_document(d))  # type: ignore[misc]
         bar.step()
-        seen.append((spec_path, result.spec))
+        seen.append((spec_path, doc))
         _distinct_names(seen)
-        if isinstance(result, ArmCompileResult):  # a serial arm
-            arm = result.spec.arm
-            docs.append(
-                {
-                    "spec": str(spec_path),
-                    "name": result.spec.name,
-                    "ok": True,
-                    "kind": "serial-arm",
-                    "strategy": result.spec.strategy,
-                    "bodies": len(result.balanced.bodies),
-                    "links": len(arm.links),
-                    "discs": len(arm.discs),
-                }
-            )
-            if not as_json:
-                typer.echo(
-                    f"{_p(spec_path)}: {paint('ok', 'green')}: serial arm, {len(arm.links)} "
-                    f"links, {len(arm.discs)} discs, {len(result.balanced.bodies)} bodies "
-                    f"balanced, strategy {result.spec.strategy}"
-                )
-            continue
-        m = result.balanced
-        docs.append(
-            {
-                "spec": str(spec_path),
-                "name": result.spec.name,
-                "ok": True,
-                "kind": "planar-linkage",
-                "strategy": result.spec.balance.strategy,
-                "bodies": len(m.bodies),
-                "joints": len(m.joints),
-                "mobility": m.mobility,
-                "cut_joints": list(m.cut_joints),
-            }
-        )
+        kind, fields, line = doc.format.describe(compiled.result)
+        docs.append({"spec": str(spec_path), "name": doc.name, "ok": True, "kind": kind, **fields})
         if not as_json:
-            typer.echo(
-                f"{_p(spec_path)}: {paint('ok', 'green')}: {len(m.bodies)} bodies, "
-                f"{len(m.joints)} joints, mobility {m.mobility}, loops closed at "
-                f"{', '.join(m.cut_joints) or '-'}, strategy {result.spec.balance.strategy}"
-            )
+            typer.echo(f"{_p(spec_path)}: {paint('ok', 'green')}: {line}")
     bar.close() if bar.on else None
     if as_json:
         typer.echo(document("check", specs=docs))
-
-
-def _compile_files(spec_path: str) -> tuple[str, dict[str, str]]:
-    """(spec name, artifacts): load, compile and render (sympy and the rest imported here,
-    only when the cache has no entry)."""
-    from compiler.emit import artifacts
-    from compiler.pipeline import load_and_compile
-
-    result = load_and_compile(spec_path)
-    return result.spec.name, artifacts(result)
 
 
 @app.command("compile", short_help="Compile specs into models, a plant script, a derivation.")
@@ -186,7 +128,7 @@ def compile_(
     """Compile specs into SDFormat models, a pydrake plant script, a LaTeX derivation and a
     design record. Outputs of a spec compiled before by the same compiler come from the
     compile cache (compiler/cache.py; outside the repository)."""
-    from compiler import cache
+    from compiler import cache, documents
     from compiler.output import (
         MANIFEST,
         check_replaceable,
@@ -204,7 +146,7 @@ def compile_(
     for spec_path in specs:
         bar.show(_p(spec_path))
         name, files = _guard(
-            lambda p=spec_path: cache.compiled(str(p), _compile_files, use=not no_cache)  # type: ignore[misc]
+            lambda p=spec_path: cache.compiled(str(p), documents.compile_files, use=not no_cache)  # type: ignore[misc]
         )
         sha = _guard(lambda p=spec_path: _spec_sha256(p))  # type: ignore[misc]
         manifest = manifest_text("balance compile", files, spec={"name": name, "sha256": sha})
@@ -212,9 +154,7 @@ def compile_(
         names.append((spec_path, name))
         bar.step()
         if len({n for _, n in names}) < len(names):  # located at the spec's `name`: load it
-            from compiler.spec.loader import load_spec
-
-            _distinct_names([(p, _guard(lambda p=p: load_spec(str(p)))) for p, _ in names])  # type: ignore[misc]
+            _distinct_names([(p, _guard(lambda p=p: documents.load(str(p)))) for p, _ in names])  # type: ignore[misc]
     if bar.on:
         bar.close()
     stale_any = False
@@ -290,7 +230,7 @@ def verify(
     check fails."""
     import json
 
-    from compiler.emit import artifacts
+    from compiler import documents
     from compiler.output import (
         check_replaceable,
         claim_directory,
@@ -298,7 +238,6 @@ def verify(
         manifest_text,
         write_atomically,
     )
-    from compiler.pipeline import load_and_compile
 
     if out is not None and len(targets) > 1:
         error("-o/--out takes a single spec or directory")
@@ -307,9 +246,7 @@ def verify(
     compiled_specs: list[tuple[Path, Any]] = []
     for target in targets:  # every spec is compiled (and its errors reported) first
         if target.is_dir():
-            from compiler.verify.plan import design_name
-
-            name = _guard(lambda t=target: design_name(t))  # type: ignore[misc]
+            name = _guard(lambda t=target: documents.design_name(t))  # type: ignore[misc]
             report_dir = out or Path("build") / "verify" / name
             if report_dir.resolve().is_relative_to(target.resolve()):
                 error(
@@ -319,15 +256,14 @@ def verify(
                 raise typer.Exit(EXIT_BAD_INPUT)
             jobs.append((target, None, report_dir))
             continue
-        result = _guard(lambda p=target: load_and_compile(str(p)))  # type: ignore[misc]
-        files = _guard(lambda r=result: artifacts(r))  # type: ignore[misc]
-        out_dir = out or Path("build") / "verify" / result.spec.name
-        jobs.append((out_dir / "model", (result, files), out_dir))
-        compiled_specs.append((target, result.spec))
+        compiled = _guard(lambda p=target: documents.compile_path(str(p)))  # type: ignore[misc]
+        out_dir = out or Path("build") / "verify" / compiled.name
+        jobs.append((out_dir / "model", compiled, out_dir))
+        compiled_specs.append((target, compiled.document))
         _distinct_names(compiled_specs)
     for _, _, out_dir in jobs:  # every output is checked before the first is written
         _guard(lambda d=out_dir: check_replaceable(d, results=True))  # type: ignore[misc]
-    from compiler.verify.report import VerificationError, verify_directory
+    from compiler.verify.plan import VerificationError
 
     reports = []
     bar = _steps("verify", len(jobs))
@@ -336,12 +272,10 @@ def verify(
         _guard(lambda d=out_dir: claim_directory(d, "balance verify"))  # type: ignore[misc]
         try:
             if compiled is not None:
-                model = manifest_text("balance verify", compiled[1])
-                _guard(lambda d=models_at, f=compiled[1], m=model: write_atomically(d, f, m))  # type: ignore[misc]
+                model = manifest_text("balance verify", compiled.files)
+                _guard(lambda d=models_at, f=compiled.files, m=model: write_atomically(d, f, m))  # type: ignore[misc]
             report = _guard(
-                lambda d=models_at, o=out_dir, c=compiled: verify_directory(  # type: ignore[misc]
-                    d, o, compiled=None if c is None else c[0], dynamic=dynamic
-                )
+                lambda d=models_at, o=out_dir, c=compiled: documents.verify(d, o, c, dynamic)  # type: ignore[misc]
             )
         except VerificationError as e:
             typer.echo(f"{paint('FAIL', 'red', err=True)}: {_p(e)}", err=True)
@@ -411,6 +345,9 @@ def sweep(
     if points is not None and points < 3:
         error("--points must be >= 3")
         raise typer.Exit(EXIT_BAD_INPUT)
+    from compiler.documents import require_mechanism
+
+    _guard(lambda: require_mechanism(str(spec), "sweep"))
     loaded_any = _guard(lambda: load_spec(str(spec)))
     from compiler.ir.config import LoadedSpec
 
@@ -471,10 +408,12 @@ def sweep(
 
 from compiler.cli_new import new  # noqa: E402 (after the app it registers on)
 from compiler.cli_study import study, tolerance  # noqa: E402
+from compiler.view.command import view_cmd  # noqa: E402
 
 app.command(short_help="Write a commented starter spec (fourbar, slider-crank, fivebar).")(new)
 app.command(short_help="Run a design-space study: CSV table and plots.")(study)
 app.command(short_help="Monte Carlo over manufacturing tolerances.")(tolerance)
+app.command("view", short_help="Animate the design stages in one offline HTML page.")(view_cmd)
 
 
 def main() -> None:

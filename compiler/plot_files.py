@@ -1,6 +1,7 @@
-"""What every figure balance writes shares: the non-interactive backend, and PNG bytes that
-depend on the figure only (no matplotlib version in the metadata), so that the same data
-give the same file."""
+"""What every figure balance writes shares: matplotlib's object-oriented API on the Agg
+canvas, without pyplot (its import is about a third of a figure's cost, and no figure
+manager keeps figures alive), and PNG bytes that depend on the figure only (no matplotlib
+version in the metadata), so that the same data give the same file."""
 
 from __future__ import annotations
 
@@ -13,14 +14,15 @@ from compiler.output import write_report_file
 DPI = 110
 
 
-def pyplot() -> Any:
-    """matplotlib.pyplot on the Agg backend (imported here, never by `compile`)."""
-    import matplotlib
+def new_figure(figsize: tuple[float, float]) -> Any:
+    """A matplotlib Figure with constrained layout on an Agg canvas (matplotlib imported
+    here, never by `compile`)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    fig = Figure(figsize=figsize, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
 
 
 def png_bytes(fig: Any, dpi: int = DPI) -> bytes:
@@ -30,8 +32,6 @@ def png_bytes(fig: Any, dpi: int = DPI) -> bytes:
 
 
 def save_png(fig: Any, path: Path, dpi: int = DPI) -> Path:
-    """Write `fig` to `path` whole (compiler.output.write_report_file) and close it."""
-    data = png_bytes(fig, dpi)
-    pyplot().close(fig)
-    write_report_file(path, data)
+    """Write `fig` to `path` whole (compiler.output.write_report_file)."""
+    write_report_file(path, png_bytes(fig, dpi))
     return path

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from compiler.plot_files import pyplot, save_png
+from compiler.plot_files import new_figure, save_png
 
 if TYPE_CHECKING:
     from compiler.studies.alpha import Study, Sweep
@@ -147,14 +147,14 @@ def figures(
     study: Study, sw: Sweep, summary: SweepSummary, name: str, marks: Marks
 ) -> tuple[Any, Any]:
     """The parameters figure and the torque figure (matplotlib Figures, not saved)."""
-    plt = pyplot()
     ranges = [(math.degrees(a), math.degrees(b)) for a, b in summary.intervals]
     start = window_start(ranges)
     bands = inadmissible_bands(ranges, start)
     fig_no = ("6", "7") if study.cfg.kind == "RRR" else ("8", "9")
     cites = marks.paper_alpha is not None or marks.paper_ratio is not None
 
-    fig, ax = plt.subplots(1, 2, figsize=(11, 4.6), layout="constrained")
+    fig = new_figure((11, 4.6))
+    ax = fig.subplots(1, 2)
     for b, v in sorted(sw.k_squared.items()):
         k = np.sqrt(np.where(v > 0, v, np.nan))
         ax[0].plot(*_series(sw, start, k), ".-", ms=3, lw=0.8, label=f"k of {b}")
@@ -182,7 +182,8 @@ def figures(
     fig.suptitle(f"{name}: design parameters against alpha{cf}", fontsize=11)
     params = fig
 
-    fig, ax1 = plt.subplots(figsize=(7, 4.8), layout="constrained")
+    fig = new_figure((7, 4.8))
+    ax1 = fig.subplots()
     ax1.plot(*_series(sw, start, sw.peak_torque), ".-", ms=3, lw=0.8, label="peak input torque")
     _axis(ax1, start, bands, labels=True)
     _vlines(ax1, start, summary, marks, labels=True)

@@ -97,10 +97,6 @@ def test_the_rrp_sweeps_band_through_0_deg_is_one_patch() -> None:
             if len(x) > 5:
                 inside = np.any([(x > a + 1) & (x < b - 1) for a, b in spans], axis=0)
                 assert not np.isfinite(y[inside]).any()
-    for fig in (params, torque):
-        import matplotlib.pyplot as plt
-
-        plt.close(fig)
 
 
 def _labels(fig: Any) -> list[str]:
@@ -110,8 +106,6 @@ def _labels(fig: Any) -> list[str]:
 def test_the_sweep_marks_the_spec_alpha_the_optimum_and_cited_paper_values(
     tmp_path: Path,
 ) -> None:
-    import matplotlib.pyplot as plt
-
     from compiler.sweep import paper_values
 
     spec, study, sw, summary = _sweep(RRR)
@@ -126,14 +120,12 @@ def test_the_sweep_marks_the_spec_alpha_the_optimum_and_cited_paper_values(
     assert "paper: 2.12x" in title and "Fig. 7" in title
     assert torque.axes[0].get_xlabel() == "alpha (deg)"
     assert "(N m)" in torque.axes[0].get_ylabel()
-    plt.close(torque)
 
     uncited = load_spec(str(_uncited(tmp_path)))
     params, torque = figures(study, sw, summary, uncited.name, Marks(164.0, *paper_values(uncited)))
     for fig in (params, torque):
         assert not any("paper" in t for t in _labels(fig))
         assert "paper" not in fig.get_suptitle() + torque.axes[0].get_title()
-        plt.close(fig)
     assert [a.get_ylabel() for a in params.axes] == [
         "radius of gyration k (m)",
         "counterweight mass m_cw (kg)",
@@ -173,8 +165,6 @@ def _check(n: int, scale: float, inputs: int = 1) -> SimpleNamespace:
 
 
 def test_verify_figure_force_and_moment_on_their_own_axes_with_units() -> None:
-    import matplotlib.pyplot as plt
-
     from compiler.verify.figures import csv_text, figure
 
     exact = {"original": _check(90, 1000.0), "counterweights": _check(90, 5.0)}
@@ -194,12 +184,10 @@ def test_verify_figure_force_and_moment_on_their_own_axes_with_units() -> None:
     assert ax["T"].get_xlabel() == "input angle from start (deg)"
     assert _labels(fig) == ["original", "counterweights", "balanced"]
     assert "demo_spec" in fig.get_suptitle()
-    plt.close(fig)
     from compiler.plot_files import png_bytes
 
     once, again = (png_bytes(figure("demo_spec", exact, None, True)) for _ in range(2))
     assert once == again  # the same data, the same bytes
-    plt.close("all")
     header = csv_text(exact, None).splitlines()[0].split(",")
     assert_units(header)
     assert header[:6] == [
@@ -214,7 +202,6 @@ def test_verify_figure_force_and_moment_on_their_own_axes_with_units() -> None:
     fig = figure("two_inputs", two, None, moment_balanced=False)  # several inputs: time
     assert fig.axes_by_label["T"].get_xlabel() == "t (s)"
     assert fig.axes_by_label["F"].get_xlim()[1] == pytest.approx(2 * np.pi / 10.0)
-    plt.close(fig)
     torque = {m: np.ones((20, 2)) for m in two}
     header = csv_text(two, torque, ("revolute", "prismatic")).splitlines()[0].split(",")
     assert_units(header)
@@ -222,8 +209,6 @@ def test_verify_figure_force_and_moment_on_their_own_axes_with_units() -> None:
 
 
 def test_robot_figure_and_csv() -> None:
-    import matplotlib.pyplot as plt
-
     from compiler.verify.robot_figures import csv_text, figure
 
     exact = {
@@ -238,7 +223,6 @@ def test_robot_figure_and_csv() -> None:
     assert ax["M_log"].get_yscale() == "log" and "(N m)" in ax["M_log"].get_ylabel()
     assert _labels(fig) == ["original", "counterweights", "balanced"]
     assert "rpr_demo" in fig.get_suptitle()
-    plt.close(fig)
     assert_units(csv_text(exact).splitlines()[0].split(","))
 
 
@@ -265,3 +249,24 @@ def test_study_table_and_tolerance_samples_carry_units() -> None:
         )
     res = {k: np.ones(3) for k in ("force", "moment", "force_linear", "moment_linear")}
     assert_units(table(res).splitlines()[0].split(","))
+
+
+def test_the_figures_do_not_import_pyplot() -> None:
+    """The report figures are drawn on Agg canvases (pyplot's import is a third of the cost)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from tests.test_plots import _check\n"
+        "from compiler.verify import figures, robot_figures\n"
+        "from compiler.plot_files import png_bytes\n"
+        "ex = {m: _check(30, s) for m, s in (('original', 9.0), ('balanced', 1e-12))}\n"
+        "png_bytes(figures.figure('x', ex, None, True))\n"
+        "png_bytes(robot_figures.figure('x', ex))\n"
+        "assert 'matplotlib.pyplot' not in sys.modules\n"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, timeout=120
+    )
+    assert proc.returncode == 0, proc.stderr

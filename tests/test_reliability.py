@@ -331,13 +331,15 @@ def test_every_generated_sdf_name_comes_from_the_names_module() -> None:
     committed models is a name of the IR or one the module generates."""
     import re
 
+    from compiler import documents
     from compiler.ir import names
     from compiler.pipeline import ArmCompileResult, load_and_compile
 
     for d in sorted(p for p in GENERATED.iterdir() if p.is_dir()):
-        if not (REPO / "specs" / f"{d.name}.yaml").exists():  # a robot (balance robot)
-            assert (REPO / "specs" / "robots" / f"{d.name}.yaml").exists(), d
-            continue
+        spec = REPO / "specs" / f"{d.name}.yaml"
+        assert spec.exists(), d
+        if documents.format_of_text(spec.read_text()) is not documents.MECHANISM:
+            continue  # a robot or block: tests/test_robot_cli.py checks its names
         result = load_and_compile(str(REPO / "specs" / f"{d.name}.yaml"))
         sdf = (d / "balanced.sdf").read_text(encoding="utf-8")
         found = set(re.findall(r'<(?:link|joint) name="([^"]+)"', sdf))

@@ -1,5 +1,5 @@
 """Emitters of a compiled robot: one SDFormat model per design stage, design.json (the
-design record and what `balance robot verify` reads: the legs' drive as exact doubles)
+design record and what `balance verify` reads: the legs' drive as exact doubles)
 and derivation.tex (the conditions, the values next to the paper's, the discs)."""
 
 from __future__ import annotations

@@ -18,7 +18,7 @@ import numpy as np
 
 from compiler.csv_columns import column
 from compiler.output import write_report_file
-from compiler.plot_files import pyplot, save_png
+from compiler.plot_files import new_figure, save_png
 
 if TYPE_CHECKING:
     from compiler.verify.dynamic import DynamicCheck
@@ -145,15 +145,13 @@ def figure(
     where it ran), and the input torque ("T"); under a motion law also the law ("W") and
     the shaking moment under it ("L"). Returns the matplotlib Figure (axes by those labels
     in `fig.axes_by_label`)."""
-    plt = pyplot()
     o = exact["original"]
     deg, xlim, xlabel, fold = _drive_axis(o)
     mosaic = [["F", "M"], ["F_log", "M_log"], ["T", "T" if law is None else "W"]]
     if law is not None:
         mosaic.append(["L", "L"])
-    fig, ax = plt.subplot_mosaic(
-        mosaic, figsize=(11.0, 3.3 * len(mosaic) + 0.6), layout="constrained"
-    )
+    fig = new_figure((11.0, 3.3 * len(mosaic) + 0.6))
+    ax = fig.subplot_mosaic(mosaic)
     style = stage_style(list(exact))
     # exact zeros (a sample where the residual vanishes to the last bit) sit at a floor far
     # below round-off of the original's peak, not at 1e-300

@@ -16,7 +16,7 @@ import numpy as np
 
 from compiler.csv_columns import column
 from compiler.output import write_report_file
-from compiler.plot_files import pyplot, save_png
+from compiler.plot_files import new_figure, save_png
 
 STYLE: dict[str, dict[str, Any]] = {
     "original": {"color": "black", "ls": "-"},
@@ -47,15 +47,10 @@ def csv_text(exact: dict[str, Any]) -> str:
 def figure(name: str, exact: dict[str, Any]) -> Any:
     """The matplotlib Figure; its axes by label ("fx", "fy", "mz", "F_log", "M_log") in
     `fig.axes_by_label`."""
-    plt = pyplot()
     stages = list(exact)
     t = exact[stages[0]].t
-    fig, ax = plt.subplot_mosaic(
-        [["fx", "F_log"], ["fy", "F_log"], ["mz", "M_log"]],
-        figsize=(11.0, 8.5),
-        layout="constrained",
-        sharex=True,
-    )
+    fig = new_figure((11.0, 8.5))
+    ax = fig.subplot_mosaic([["fx", "F_log"], ["fy", "F_log"], ["mz", "M_log"]], sharex=True)
     peak = max(
         max(float(np.max(np.abs(e.force))), float(np.max(np.abs(e.moment)))) for e in exact.values()
     )

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema.json
 # 3-RPR planar parallel robot with prismatic legs, made reactionless by an RRR idler loop
 # E-F-P, eight counterweights and six counter-rotations (Briot & Arakelian 2016, section
 # 3.1.2). Two choices the printed numbers force (docs/robots.md): r1 = 0.5 (the printed

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=schema.json
 # 3-RPR planar parallel robot with each leg modified into a Scott-Russell linkage, made
 # reactionless by four counterweights per leg, the inertia condition on link 2 and one
 # counter-rotation per leg: three in all (Briot & Arakelian 2016, sections 3.2.2-3.2.4).
