@@ -57,7 +57,8 @@ def test_render_does_not_depend_on_the_hash_seed() -> None:
 
 def test_no_date_and_plot_data_are_quantised() -> None:
     tex = render_derivation(fourbar_result())
-    assert r"\date{}" in tex and r"\today" not in tex
+    assert r"\today" not in tex  # no date anywhere: the heading is the document's own
+    assert r"\maketitle" not in tex or r"\date{}" in tex
     # the balanced shaking force is round-off: drawn as exact zeros, not machine noise
     balanced = tex.split(r"\addlegendentry{original}")[1].split(r"\addlegendentry{balanced}")[0]
     values = re.findall(r"\(([-0-9.e]+),([-0-9.e]+)\)", balanced)
@@ -71,7 +72,8 @@ def test_no_date_and_plot_data_are_quantised() -> None:
 
 def test_text_from_the_spec_and_the_derivation_is_escaped() -> None:
     tex = render_derivation(fourbar_result(description=NASTY, text=NASTY))
-    assert r"\input{" not in tex
+    # the one \input is the document's own: the verdict balance verify writes beside it
+    assert re.findall(r"\\input\{[^}]*\}", tex) == [r"\input{verification.tex}"]
     assert tex.count(r"\end{document}") == 1
     assert tex.rstrip().endswith(r"\end{document}")
     escaped = r"\textbackslash{}input\{/etc/passwd\} 100\% \$x\$ a\_b \{c\} \#1"

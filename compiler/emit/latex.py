@@ -31,6 +31,7 @@ from sympy.printing.latex import LatexPrinter
 
 from compiler.emit.escape import fmt, latex_escape, latex_paragraph
 from compiler.emit.latex_sketch import _schematic
+from compiler.emit.latex_summary import summary
 from compiler.emit.report import (
     ROUNDOFF_RELATIVE,
     CompileResultLike,
@@ -49,6 +50,8 @@ from compiler.emit.tex import (  # noqa: F401 (re-exported: tests and callers im
     math_number,
     math_unit,
     number,
+    turn_degrees,
+    turn_value,
     unit,
     vector,
 )
@@ -276,7 +279,7 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
     joints = []
     for j in balanced.joints:
         axis = (
-            Tex(f"axis {number(math.degrees(j.axis_angle))}$^\\circ$")
+            Tex(f"axis {number(turn_degrees(math.degrees(j.axis_angle)))}$^\\circ$")
             if j.kind == "prismatic"
             else Tex("")
         )
@@ -316,7 +319,7 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
         {
             "joint": inp.joint,
             "body": inp.body,
-            "angle0": number(math.degrees(inp.angle0)),
+            "angle0": Tex(f"${math_number(turn_degrees(math.degrees(inp.angle0)))}^\\circ$"),
             "speed": number(inp.speed),
             "rev": number(inp.speed / (2.0 * math.pi)),
         }
@@ -453,7 +456,7 @@ def _symbols(symbols: Sequence[SymbolInfo]) -> list[dict[str, object]]:
         {
             "symbol": Tex(f"${s.latex}$"),
             "meaning": s.meaning,
-            "value": number(s.value) if s.value is not None else Tex("symbolic"),
+            "value": number(turn_value(s.value, s.unit)) if s.value is not None else Tex("symbolic"),
             "unit": unit(s.unit),
         }
         for s in symbols
@@ -476,9 +479,9 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
         {
             "name": r.name,
             "meaning": r.meaning,
-            "value": number(r.value),
+            "value": number(turn_value(r.value, r.unit)),
             "unit": unit(r.unit),
-            "paper": number(r.paper) if r.paper is not None else Tex("--"),
+            "paper": number(turn_value(r.paper, r.unit)) if r.paper is not None else Tex("--"),
             "difference": _rel_difference(r),
         }
         for r in d.results
@@ -493,12 +496,13 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
         }
         for c in d.comparisons
     ]
+    shaking = _shaking(result)
     return {
         "name": result.spec.name,
         "description": Tex(latex_paragraph(result.spec.description)),
         "version": tool_version(),
         "strategy": d.strategy,
-        "summary": d.summary,
+        "summary_text": d.summary,
         "mechanism": _mechanism_tables(result.original, result.balanced),
         "symbols": _symbols(d.symbols),
         "steps": steps,
@@ -530,7 +534,8 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
             for f in d.solutions
         ],
         "schematic": _schematic(result.original, result.balanced),
-        "shaking": _shaking(result),
+        "shaking": shaking,
+        "summary": summary(result, shaking),
         "stages": _stages(result),
     }
 

@@ -5,10 +5,21 @@ input arrow, the centre of mass), in page centimetres."""
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from compiler.emit.escape import fmt
+from compiler.emit.sketch_labels import (
+    Box,
+    Circle,
+    Obstacle,
+    Placed,
+    Request,
+    Segment,
+    arc_points,
+    hits,
+    place,
+)
 from compiler.emit.tex import Tex
 from compiler.ir.mechanism import GROUND, Mechanism
 from compiler.kinematics import Motion, drive, solve
@@ -37,9 +48,12 @@ class _Sketch:
     sliders: list[dict[str, Tex]]  # at, rotate
     pins: list[Tex]  # revolute joint positions
     discs: list[dict[str, Tex]]  # counterweights: at, radius
-    labels: list[dict[str, object]]  # at, options (TikZ node options), text
-    driver: dict[str, Tex]  # the input joint: at, start, end (arrow arc, degrees)
+    gears: list[dict[str, Tex]]  # counter-rotating discs: at, radius
+    labels: list[dict[str, object]]  # at (the label box's centre), text
+    drivers: list[dict[str, Tex]]  # every input joint: at, start, end (arrow arc, degrees)
     com: Tex  # the whole mechanism's centre of mass
+    placed: list[Placed]  # the label boxes (page cm), for the layout tests
+    obstacles: list[Obstacle]  # everything drawn that a label must not cover (page cm)
 
 
 def _world(motion: Motion, body: str, p: tuple[float, float]) -> complex:
@@ -50,19 +64,66 @@ def _world(motion: Motion, body: str, p: tuple[float, float]) -> complex:
 def _sketch_points(mech: Mechanism, motion: Motion) -> list[complex]:
     pts = [_world(motion, b.name, p) for b in mech.bodies for _, p in b.points]
     pts += [_world(motion, c.body, c.position) for c in mech.counterweights]
+    pts += [_world(motion, x.carrier, x.position) for x in mech.counter_rotations]
     return pts
 
 
-def _anchor_away(direction: complex) -> Tex:
-    """Node options placing a label on the `direction` side of its point."""
-    if abs(direction) < 1e-12:
-        direction = 1j
-    deg = round(math.degrees(math.atan2(-direction.imag, -direction.real)))
-    return Tex(f"anchor={deg % 360}")
+def _direction(v: complex) -> float:
+    """Degrees of `v` (up for a null vector)."""
+    if abs(v) < 1e-12:
+        return 90.0
+    return math.degrees(math.atan2(v.imag, v.real)) % 360
+
+
+# Sizes of the drawn marks in page cm (the TikZ styles of derivation.tex.j2).
+PIN_RADIUS = 0.05 + 0.02  # 1.4 pt and the line
+LINK_HALF = 0.035  # 1.8 pt lines
+ARM_HALF = 0.025
+ARROW_RADIUS = 0.5
+SLIDER_RADIUS = 0.52  # circumradius of the 9 mm x 5 mm box
+GEAR_RADIUS = 0.22
+COM_RADIUS = 0.17
+
+
+def _pivot_box(at: complex) -> Box:
+    return Box(at.real - 0.36, at.imag - 0.5, at.real + 0.36, at.imag)
+
+
+def _arrow(
+    at: complex, behind: float, ccw: bool, obstacles: Sequence[Obstacle]
+) -> tuple[int, int, list[Obstacle]]:
+    """The input arrow: a quarter arc of radius ARROW_RADIUS around the input joint,
+    turned to the side where it crosses the fewest links, arms and counterweights (nearest
+    the side behind the link on a tie). Returns start and end angles and its obstacles."""
+    best: tuple[int, int, int] | None = None
+    for k in range(12):
+        step = 30 * ((k + 1) // 2) * (1 if k % 2 else -1)
+        start = round(behind + step) % 360
+        end = start + (90 if ccw else -90)
+        pts = arc_points(at, ARROW_RADIUS, start, end)
+        n = sum(
+            1
+            for p in pts
+            for o in obstacles
+            if hits(Box(p.real, p.imag, p.real, p.imag), o, 0.06)
+        )
+        if best is None or n < best[0]:
+            best = (n, start, end)
+    assert best is not None
+    _, start, end = best
+    pts = arc_points(at, ARROW_RADIUS, start, end)
+    marks: list[Obstacle] = [Circle(p, 0.06) for p in pts]
+    marks.append(Circle(pts[-1], 0.12))  # the head
+    lo, hi = (start, end) if end > start else (end, start)
+    return (start, end, marks) if ccw else (hi, lo, marks)
 
 
 def _sketch(
-    mech: Mechanism, motion: Motion, disc_scale: float, paper: Callable[[complex], complex]
+    mech: Mechanism,
+    motion: Motion,
+    disc_scale: float,
+    paper: Callable[[complex], complex],
+    frame: Box,
 ) -> _Sketch:
     """The TikZ drawing of `mech` at the first sample of `motion`; `paper` maps a world
     point (m) to the page (cm), so that every number TikZ reads stays small."""
@@ -72,9 +133,11 @@ def _sketch(
 
     bars: list[Tex] = []
     plates: list[Tex] = []
-    labels: list[dict[str, object]] = []
     sliders: list[dict[str, Tex]] = []
     guides: list[Tex] = []
+    obstacles: list[Obstacle] = []
+    requests: list[Request] = []
+    body_requests: list[Request] = []
     slider_bodies = {j.body_b for j in mech.joints if j.kind == "prismatic"}
     joint_at = {
         j.name: _world(motion, j.body_b, mech.body(j.body_b).point(j.point_b)) for j in mech.joints
@@ -88,19 +151,23 @@ def _sketch(
     mids = {name: sum(world, 0j) / len(world) for name, world in drawn.items()}
     for name, world in drawn.items():
         path = " -- ".join(page(z) for z in world)
+        pz = [paper(z) for z in world]
         mid = mids[name]
         if len(world) > 2:
             plates.append(Tex(path + " -- cycle"))
-            labels.append({"at": page(mid), "options": Tex("anchor=center"), "text": name})
+            for a, b in zip(pz, pz[1:] + pz[:1], strict=True):
+                obstacles.append(Segment(a, b, LINK_HALF))
+            body_requests.append(Request(name, paper(mid), 0.0, 90.0))
             continue
         bars.append(Tex(path))
+        obstacles.append(Segment(pz[0], pz[1], LINK_HALF))
         # beside the bar, on the side away from the nearest other bar (else from the centre)
         others = [z for n, z in mids.items() if n != name]
         ref = min(others, key=lambda z: (abs(z - mid), z.real, z.imag)) if others else centre
         n = 1j * (world[1] - world[0])
         if ((mid - ref) * n.conjugate()).real < 0:
             n = -n
-        labels.append({"at": page(mid), "options": _anchor_away(n), "text": name})
+        body_requests.append(Request(name, paper(mid), LINK_HALF, _direction(n)))
     for j in mech.joints:
         if j.kind != "prismatic":
             continue
@@ -114,9 +181,11 @@ def _sketch(
         pad = 0.2 * max(abs(s), 0.05)  # the guide runs a little past its point and the slider
         lo, hi = min(0.0, s) - pad, max(0.0, s) + pad
         guides.append(Tex(f"{page(g + lo * u)} -- {page(g + hi * u)}"))
+        obstacles.append(Segment(paper(g + lo * u), paper(g + hi * u), ARM_HALF))
         rot = math.degrees(angle)
         sliders.append({"at": page(at), "rotate": Tex(fmt(round(rot, 6), 6))})
-        labels.append({"at": page(at), "options": Tex("anchor=north, yshift=-3mm"), "text": slider})
+        obstacles.append(Circle(paper(at), SLIDER_RADIUS))
+        body_requests.append(Request(slider, paper(at), SLIDER_RADIUS, 270.0))
     pins = []
     pivots = []
     for j in mech.joints:
@@ -124,26 +193,37 @@ def _sketch(
             continue
         at = joint_at[j.name]
         pins.append(page(at))
+        obstacles.append(Circle(paper(at), PIN_RADIUS))
         if GROUND in (j.body_a, j.body_b):
             pivots.append(page(at))
+            obstacles.append(_pivot_box(paper(at)))
             # above the pivot's triangle, on the outer side
-            side = "south east" if (at - centre).real < 0 else "south west"
-            opts = Tex(f"anchor={side}")
+            prefer = 135.0 if (at - centre).real < 0 else 45.0
         else:
-            opts = _anchor_away(at - centre)
-        labels.append({"at": page(at), "options": opts, "text": j.name})
+            prefer = _direction(at - centre)
+        requests.append(Request(j.name, paper(at), PIN_RADIUS, prefer))
     arms = []
     discs = []
     m_max = max((c.mass for c in mech.counterweights), default=1.0)
+    cw_requests = []
     for c in mech.counterweights:
         body = mech.body(c.body)
         at = _world(motion, c.body, c.position)
         anchors = [_world(motion, c.body, p) for _, p in body.points]
         near = min(anchors, key=lambda z: (abs(z - at), z.real, z.imag))
         arms.append(Tex(f"{page(near)} -- {page(at)}"))
+        obstacles.append(Segment(paper(near), paper(at), ARM_HALF))
         # disc area proportional to mass
         r_mm = disc_scale * math.sqrt(c.mass / m_max)
         discs.append({"at": page(at), "radius": Tex(fmt(round(r_mm, 3), 4) + "mm")})
+        obstacles.append(Circle(paper(at), r_mm / 10))
+        cw_requests.append(Request(c.name, paper(at), r_mm / 10, _direction(at - near)))
+    gears = []
+    for x in mech.counter_rotations:
+        at = _world(motion, x.carrier, x.position)
+        gears.append({"at": page(at), "radius": Tex(f"{fmt(GEAR_RADIUS * 10, 4)}mm")})
+        obstacles.append(Circle(paper(at), GEAR_RADIUS))
+        cw_requests.append(Request(x.name, paper(at), GEAR_RADIUS, _direction(at - centre)))
     total = 0j
     mass = 0.0
     for b in mech.moving_bodies:
@@ -152,18 +232,21 @@ def _sketch(
         for c in b.counterweights:
             total += c.mass * _world(motion, b.name, c.position)
             mass += c.mass
-    first = mech.inputs[0]
-    inp = mech.joint(first.joint)
-    # the arrow of the (first) input's sense of rotation, on the side of the pivot behind
-    # the link
-    behind = round(math.degrees(float(motion[first.body].angle[0]))) + 110
-    turn = 90 if first.speed >= 0 else -90
-    start, end = (behind, behind + turn) if turn > 0 else (behind - turn, behind)
-    driver = {
-        "at": page(joint_at[inp.name]),
-        "start": Tex(str(start)),
-        "end": Tex(str(end)),
-    }
+    com = paper(total / mass if mass > 0 else 0j)
+    obstacles.append(Circle(com, COM_RADIUS))
+    drivers = []
+    for inp in mech.inputs:
+        joint = mech.joint(inp.joint)
+        if joint.kind != "revolute":
+            continue
+        # the arrow of the input's sense of rotation, first tried behind the link
+        behind = math.degrees(float(motion[inp.body].angle[0])) + 110
+        at = paper(joint_at[joint.name])
+        start, end, marks = _arrow(at, behind, inp.speed >= 0, obstacles)
+        obstacles.extend(marks)
+        drivers.append({"at": _coord(at), "start": Tex(str(start)), "end": Tex(str(end))})
+    placed = place(requests + body_requests + cw_requests, obstacles, frame)
+    labels = [{"at": _coord(p.box.centre), "text": p.text} for p in placed]
     return _Sketch(
         name=mech.name,
         bars=bars,
@@ -174,9 +257,12 @@ def _sketch(
         sliders=sliders,
         pins=pins,
         discs=discs,
+        gears=gears,
         labels=labels,
-        driver=driver,
-        com=page(total / mass if mass > 0 else 0j),
+        drivers=drivers,
+        com=_coord(com),
+        placed=placed,
+        obstacles=obstacles,
     )
 
 
@@ -190,20 +276,21 @@ def _schematic(original: Mechanism, balanced: Mechanism) -> dict[str, object]:
     height = max(max(ys) - min(ys), 1e-3)
     # both pictures at one scale, each fitting a half-width column (about 7 cm x 6 cm);
     # coordinates are written in cm on the page, from the lower left corner of the drawing
-    cm_per_m = float(f"{min(6.5 / width, 5.5 / height):.4g}")
+    cm_per_m = float(f"{min(6.2 / width, 5.4 / height):.4g}")
     corner = complex(min(xs), min(ys))
 
     def paper(z: complex) -> complex:
         return (z - corner) * cm_per_m
 
-    margin = 0.7  # cm around the drawing, for pivots, discs and labels
+    margin = 0.85  # cm around the drawing, for pivots, discs and labels
     lo = complex(-margin, -margin)
     hi = paper(complex(max(xs), max(ys))) + complex(margin, margin)
+    frame = Box(lo.real, lo.imag, hi.real, hi.imag)
     return {
         "unit": Tex("1cm"),
         "box": Tex(f"{_coord(lo)} rectangle {_coord(hi)}"),
-        "original": _sketch(original, mo, 3.0, paper),
-        "balanced": _sketch(balanced, mb, 3.0, paper),
+        "original": _sketch(original, mo, 3.0, paper, frame),
+        "balanced": _sketch(balanced, mb, 3.0, paper, frame),
     }
 
 

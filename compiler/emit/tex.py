@@ -39,6 +39,23 @@ def vector(p: tuple[float, float], digits: int = DIGITS) -> Tex:
     return Tex(f"$({math_number(x, digits)},\\ {math_number(y, digits)})$")
 
 
+def turn_degrees(deg: float) -> float:
+    """An angle in degrees normalised to one turn, [0, 360) (round-off next to a whole
+    turn printed as 0)."""
+    x = deg % 360.0
+    return 0.0 if math.isclose(x, 360.0, abs_tol=1e-9) or abs(x) < 1e-9 else x
+
+
+def turn_value(value: float, unit_text: str) -> float:
+    """`value` in `unit_text` normalised to one turn when it is an angle (deg: [0, 360),
+    rad: [0, 2 pi)); any other value unchanged."""
+    if unit_text == "deg":
+        return turn_degrees(value)
+    if unit_text == "rad":
+        return math.radians(turn_degrees(math.degrees(value)))
+    return value
+
+
 _UNIT_TOKEN = re.compile(r"([A-Za-z]+)(?:\^(-?[0-9]+))?")
 
 

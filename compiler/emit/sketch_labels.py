@@ -1,0 +1,198 @@
+"""Label placement for the mechanism sketch: every label's box is estimated from its
+character count at the sketch's font size, and placed at the first of a fixed list of
+candidate positions around its anchor that overlaps no other label, joint marker, link,
+arm, counterweight, slider, pivot or input arrow (all in page centimetres). Deterministic:
+the candidates and the order in which labels are placed are fixed."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+# \scriptsize of an 11 pt article is 8 pt; Computer Modern's average glyph is about half
+# an em wide (0.141 cm at 8 pt). The estimate is generous (0.16 cm per glyph plus the
+# node's inner sep of 1.5 pt each side), so a real label fits inside its estimated box.
+CHAR_WIDTH = 0.16
+LABEL_HEIGHT = 0.36
+INNER_SEP = 0.053
+GAP = 0.04  # clearance kept between a label and anything else
+
+
+@dataclass(frozen=True)
+class Box:
+    x0: float
+    y0: float
+    x1: float
+    y1: float
+
+    def grown(self, d: float) -> Box:
+        return Box(self.x0 - d, self.y0 - d, self.x1 + d, self.y1 + d)
+
+    def overlaps(self, other: Box) -> bool:
+        return not (
+            self.x1 <= other.x0 or other.x1 <= self.x0 or self.y1 <= other.y0 or other.y1 <= self.y0
+        )
+
+    @property
+    def centre(self) -> complex:
+        return complex((self.x0 + self.x1) / 2, (self.y0 + self.y1) / 2)
+
+    def distance(self, p: complex) -> float:
+        dx = max(self.x0 - p.real, 0.0, p.real - self.x1)
+        dy = max(self.y0 - p.imag, 0.0, p.imag - self.y1)
+        return math.hypot(dx, dy)
+
+    def corners(self) -> tuple[complex, ...]:
+        return (
+            complex(self.x0, self.y0),
+            complex(self.x1, self.y0),
+            complex(self.x1, self.y1),
+            complex(self.x0, self.y1),
+        )
+
+
+@dataclass(frozen=True)
+class Circle:
+    centre: complex
+    radius: float
+
+
+@dataclass(frozen=True)
+class Segment:
+    a: complex
+    b: complex
+    half_width: float
+
+
+Obstacle = Box | Circle | Segment
+
+
+def label_size(text: str) -> tuple[float, float]:
+    """Estimated width and height (cm) of a sketch label."""
+    return CHAR_WIDTH * len(text) + 2 * INNER_SEP, LABEL_HEIGHT
+
+
+def _point_segment(p: complex, a: complex, b: complex) -> float:
+    d = b - a
+    if abs(d) < 1e-12:
+        return abs(p - a)
+    t = min(1.0, max(0.0, ((p - a) * d.conjugate()).real / abs(d) ** 2))
+    return abs(p - (a + t * d))
+
+
+def _segments_cross(a: complex, b: complex, c: complex, d: complex) -> bool:
+    def cross(u: complex, v: complex) -> float:
+        return (u.conjugate() * v).imag
+
+    d1, d2 = cross(b - a, c - a), cross(b - a, d - a)
+    d3, d4 = cross(d - c, a - c), cross(d - c, b - c)
+    return d1 * d2 < 0 and d3 * d4 < 0
+
+
+def box_segment_distance(box: Box, a: complex, b: complex) -> float:
+    if box.distance(a) == 0.0 or box.distance(b) == 0.0:
+        return 0.0
+    cs = box.corners()
+    for i in range(4):
+        if _segments_cross(a, b, cs[i], cs[(i + 1) % 4]):
+            return 0.0
+    return min(
+        min(box.distance(a), box.distance(b)),
+        min(_point_segment(c, a, b) for c in cs),
+    )
+
+
+def hits(box: Box, obstacle: Obstacle, gap: float = GAP) -> bool:
+    """Whether `box` comes closer than `gap` to `obstacle`."""
+    if isinstance(obstacle, Box):
+        return box.grown(gap).overlaps(obstacle)
+    if isinstance(obstacle, Circle):
+        return box.distance(obstacle.centre) < obstacle.radius + gap
+    return box_segment_distance(box, obstacle.a, obstacle.b) < obstacle.half_width + gap
+
+
+# Candidate directions, in degrees, tried in order of their distance from the preferred one.
+_DIRECTIONS = tuple(range(0, 360, 30))
+_OFFSETS = (0.0, 0.15, 0.35, 0.6, 0.9)
+
+
+def _box_at(anchor: complex, direction: float, distance: float, w: float, h: float) -> Box:
+    """The box whose side (or corner) towards `anchor` is `distance` from it in `direction`."""
+    u = complex(math.cos(math.radians(direction)), math.sin(math.radians(direction)))
+    s = max(abs(u.real), abs(u.imag))
+    c = anchor + distance * u + complex(u.real / s * w / 2, u.imag / s * h / 2)
+    return Box(c.real - w / 2, c.imag - h / 2, c.real + w / 2, c.imag + h / 2)
+
+
+@dataclass(frozen=True)
+class Request:
+    """A label to place: its text, its anchor, the clearance around the anchor (the
+    marker's radius), the preferred direction (degrees) and the obstacles it may touch
+    (its own link, which it names: nothing)."""
+
+    text: str
+    anchor: complex
+    clearance: float
+    prefer: float
+    own: tuple[Obstacle, ...] = ()
+
+
+@dataclass(frozen=True)
+class Placed:
+    text: str
+    box: Box
+    clean: bool  # placed without touching anything
+
+
+def place(
+    requests: Sequence[Request], obstacles: Sequence[Obstacle], frame: Box
+) -> list[Placed]:
+    """Each request's box, in order: the first candidate (nearest the preferred
+    direction, then the smallest offset) inside `frame` that hits no obstacle and no label
+    placed before it; failing that, the candidate with the fewest hits."""
+    placed: list[Placed] = []
+    for r in requests:
+        w, h = label_size(r.text)
+        order = sorted(
+            _DIRECTIONS, key=lambda d: (min(abs(d - r.prefer) % 360, -abs(d - r.prefer) % 360), d)
+        )
+        best: tuple[int, Box] | None = None
+        chosen: Box | None = None
+        for off in _OFFSETS:
+            for d in order:
+                box = _box_at(r.anchor, d, r.clearance + GAP + off, w, h)
+                count = 0 if frame_contains(frame, box) else 1
+                count += sum(1 for o in obstacles if o not in r.own and hits(box, o))
+                count += sum(1 for p in placed if hits(box, p.box))
+                if count == 0:
+                    chosen = box
+                    break
+                if best is None or count < best[0]:
+                    best = (count, box)
+            if chosen is not None:
+                break
+        if chosen is None:
+            assert best is not None
+            placed.append(Placed(r.text, best[1], False))
+        else:
+            placed.append(Placed(r.text, chosen, True))
+    return placed
+
+
+def frame_contains(frame: Box, box: Box) -> bool:
+    return frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 and box.y1 <= frame.y1
+
+
+def arc_points(centre: complex, radius: float, start: float, end: float) -> list[complex]:
+    """Points along an arc (degrees), for an arrow drawn as an obstacle."""
+    n = 7
+    return [
+        centre
+        + radius
+        * complex(
+            math.cos(math.radians(start + (end - start) * i / (n - 1))),
+            math.sin(math.radians(start + (end - start) * i / (n - 1))),
+        )
+        for i in range(n)
+    ]
