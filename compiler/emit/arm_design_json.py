@@ -13,6 +13,7 @@ import sympy as sp
 
 from compiler.emit.design_json import SCHEMA_VERSION, _dumps, _num, _plain
 from compiler.emit.report import TOOL, tool_version
+from compiler.emit.tex_prose import plain
 from compiler.ir import names
 
 if TYPE_CHECKING:
@@ -42,7 +43,7 @@ def arm_document(result: ArmCompileResult) -> Json:
             "symbol": str(s.symbol),
             "body": s.body,
             "field": s.field,
-            "meaning": s.meaning,
+            "meaning": plain(s.meaning),
             "unit": s.unit,
             "value": _num(dec.values[s.symbol]),
         }
@@ -99,7 +100,7 @@ def arm_document(result: ArmCompileResult) -> Json:
                     "given": _num(r.given),
                     "required": _num(r.required),
                     "practicality": r.practicality,
-                    "judgement": r.judgement,
+                    "judgement": plain(r.judgement),
                 }
                 for r in dec.requirements
             ],

@@ -29,6 +29,7 @@ from compiler.emit.report import (
     one_turn,
     tool_version,
 )
+from compiler.emit.tex_prose import plain
 from compiler.ir.derivation import Derivation
 from compiler.ir.drive_law import DriveLaw
 from compiler.ir.mechanism import Mechanism
@@ -208,7 +209,7 @@ def _design(derivation: Derivation, balanced: Mechanism, scale: float) -> Json:
                 "name": r.name,
                 "value": _num(r.value),
                 "unit": r.unit,
-                "meaning": r.meaning,
+                "meaning": plain(r.meaning),
                 "paper": None if r.paper is None else _num(r.paper),
                 "relative_difference": rel,
             }
@@ -228,7 +229,7 @@ def _design(derivation: Derivation, balanced: Mechanism, scale: float) -> Json:
     out: Json = {
         "strategy": derivation.strategy,
         "claims": list(derivation.claims),
-        "summary": derivation.summary,
+        "summary": plain(derivation.summary),
         "values": values,
         "counterweights": counterweights,
     }
@@ -392,10 +393,10 @@ def design_document(result: CompileResultLike) -> Json:
     comparisons = [
         {
             "reference": c.reference,
-            "printed": c.printed,
-            "derived": c.derived,
+            "printed": plain(c.printed),
+            "derived": plain(c.derived),
             "agrees": c.agrees,
-            "note": c.note,
+            "note": plain(c.note),
         }
         for c in result.derivation.comparisons
     ]

@@ -55,6 +55,7 @@ from compiler.emit.tex import (  # noqa: F401 (re-exported: tests and callers im
     unit,
     vector,
 )
+from compiler.emit.tex_prose import prose
 from compiler.ir.derivation import Derivation, DesignValue, Equation, SymbolInfo
 from compiler.ir.mechanism import Body, Mechanism
 from compiler.kinematics import drive
@@ -451,15 +452,33 @@ def _stage_ratio(value: float, reference: float) -> object:
 # ---- the document ---------------------------------------------------------------------
 
 
+# The symbol table's order: by quantity (masses, lengths, then the derived quantities),
+# then by name, so that a symbol is found where a reader looks for it.
+_QUANTITY_ORDER = ("kg", "m", "m^2", "kg m", "kg m^2", "deg", "rad", "rad/s", "kg m^2/s")
+
+
+def _symbol_key(s: SymbolInfo) -> tuple[int, int, str]:
+    rank = _QUANTITY_ORDER.index(s.unit) if s.unit in _QUANTITY_ORDER else len(_QUANTITY_ORDER)
+    return (rank, s.value is None, s.latex)
+
+
+def _table_value(value: float, unit_text: str) -> float:
+    """A tabulated value: an angle in one turn, round-off (below 1e-14) as 0."""
+    value = turn_value(value, unit_text)
+    return 0.0 if abs(value) < 1e-14 else value
+
+
 def _symbols(symbols: Sequence[SymbolInfo]) -> list[dict[str, object]]:
     return [
         {
             "symbol": Tex(f"${s.latex}$"),
-            "meaning": s.meaning,
-            "value": number(turn_value(s.value, s.unit)) if s.value is not None else Tex("symbolic"),
+            "meaning": Tex(prose(s.meaning)),
+            "value": (
+                number(_table_value(s.value, s.unit)) if s.value is not None else Tex("symbolic")
+            ),
             "unit": unit(s.unit),
         }
-        for s in symbols
+        for s in sorted(symbols, key=_symbol_key)
     ]
 
 
@@ -470,7 +489,7 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
     steps = [
         {
             "title": s.title,
-            "text": s.text,
+            "text": Tex(prose(s.text)),
             "equations": [printer.equation(e) for e in s.equations],
         }
         for s in d.steps
@@ -478,7 +497,7 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
     results = [
         {
             "name": r.name,
-            "meaning": r.meaning,
+            "meaning": Tex(prose(r.meaning)),
             "value": number(turn_value(r.value, r.unit)),
             "unit": unit(r.unit),
             "paper": number(turn_value(r.paper, r.unit)) if r.paper is not None else Tex("--"),
@@ -489,10 +508,10 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
     comparisons = [
         {
             "reference": c.reference,
-            "printed": c.printed,
-            "derived": c.derived,
+            "printed": Tex(prose(c.printed)),
+            "derived": Tex(prose(c.derived)),
             "agrees": Tex(r"$\checkmark$" if c.agrees else r"$\times$"),
-            "note": c.note,
+            "note": Tex(prose(c.note)),
         }
         for c in d.comparisons
     ]
@@ -502,7 +521,7 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
         "description": Tex(latex_paragraph(result.spec.description)),
         "version": tool_version(),
         "strategy": d.strategy,
-        "summary_text": d.summary,
+        "summary_text": Tex(prose(d.summary)),
         "mechanism": _mechanism_tables(result.original, result.balanced),
         "symbols": _symbols(d.symbols),
         "steps": steps,

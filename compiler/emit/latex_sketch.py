@@ -102,10 +102,7 @@ def _arrow(
         end = start + (90 if ccw else -90)
         pts = arc_points(at, ARROW_RADIUS, start, end)
         n = sum(
-            1
-            for p in pts
-            for o in obstacles
-            if hits(Box(p.real, p.imag, p.real, p.imag), o, 0.06)
+            1 for p in pts for o in obstacles if hits(Box(p.real, p.imag, p.real, p.imag), o, 0.06)
         )
         if best is None or n < best[0]:
             best = (n, start, end)

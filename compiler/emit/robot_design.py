@@ -10,6 +10,7 @@ from typing import Any
 
 from compiler.emit.escape import fmt_exact, latex_escape
 from compiler.emit.sdf import render_system
+from compiler.emit.tex_prose import plain
 from compiler.robots.compile import CompiledRobot
 from compiler.robots.idler_loop import UNKNOWNS as IDLER_UNKNOWNS
 from compiler.robots.references import CONVENTIONAL_COUNTER_ROTATIONS, REFERENCES
@@ -89,7 +90,7 @@ def _comparison(c: CompiledRobot) -> list[dict[str, Any]]:
             "paper": printed,
             "unit": unit,
             "relative_difference": _x((c.values_massless_discs[q] - printed) / printed),
-            "reason": reason,
+            "reason": plain(reason),
         }
         for q, printed, unit, reason in REFERENCES[ref]
     ]

@@ -145,9 +145,7 @@ class Placed:
     clean: bool  # placed without touching anything
 
 
-def place(
-    requests: Sequence[Request], obstacles: Sequence[Obstacle], frame: Box
-) -> list[Placed]:
+def place(requests: Sequence[Request], obstacles: Sequence[Obstacle], frame: Box) -> list[Placed]:
     """Each request's box, in order: the first candidate (nearest the preferred
     direction, then the smallest offset) inside `frame` that hits no obstacle and no label
     placed before it; failing that, the candidate with the fewest hits."""

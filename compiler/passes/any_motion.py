@@ -122,17 +122,17 @@ class AnyMotion:
         steps = [
             Step(
                 "Angular momentum at any crank speed",
-                "With the counterweights and the added group, H = sum_k C_k omega_k has "
+                "With the counterweights and the added group, `H = sum_k C_k omega_k` has "
                 "constant coefficients, and the terms of the other links cancel through the "
-                "added group's kinematic identity: along a constant-speed turn |H - c omega| "
-                f"stays below {rest:.3g} kg m^2/s. So H = c times the crank speed: constant "
+                "added group's kinematic identity: along a constant-speed turn `|H - c omega|` "
+                f"stays below `{rest:.3g} kg m^2/s`. So `H = c` times the crank speed: constant "
                 "only while the crank speed is, and the frame receives c times the crank "
-                f"acceleration. c = {c:.6g} kg m^2, of which the crank with its counterweight "
-                f"contributes {c_own:.6g} kg m^2 (the rest: the links it carries, through "
+                f"acceleration. `c = {c:.6g} kg m^2`, of which the crank with its counterweight "
+                f"contributes `{c_own:.6g} kg m^2` (the rest: the links it carries, through "
                 f"their masses at its joints). Under the spec's law ({law_text}) the "
-                f"crank acceleration reaches {a_max:.6g} rad/s^2: residual moment c max|alpha| "
-                f"= {c * a_max:.6g} N m (the engine's peak: {b_moment:.6g} N m), against "
-                f"{o_moment:.6g} N m of the original design under the same law.",
+                f"crank acceleration reaches `{a_max:.6g} rad/s^2`: residual moment "
+                f"`c max|alpha| = {c * a_max:.6g} N m` (the engine's peak: `{b_moment:.6g} N m`), "
+                f"against `{o_moment:.6g} N m` of the original design under the same law.",
                 (Equation(c_sym, c_expr), Equation(h_sym, c_sym * w_sym)),
             )
         ]
@@ -141,7 +141,8 @@ class AnyMotion:
                 "angular_momentum.c",
                 c,
                 "kg m^2",
-                f"H = c * crank speed (before any disc), c = {sp.sstr(c_expr)}",
+                "`H = c omega` with `omega` the crank speed (before any disc), "
+                f"`c = {sp.sstr(c_expr)}`",
             ),
             DesignValue(
                 "angular_momentum.c_crank",
@@ -156,7 +157,8 @@ class AnyMotion:
                 "law.residual_moment",
                 c * a_max,
                 "N m",
-                "c * max |crank acceleration|: the moment balanced at constant speed leaves",
+                "`c max |alpha|` (`alpha` the crank acceleration): the moment balanced at constant "
+                "speed leaves",
             ),
             DesignValue(
                 "law.original_peak_moment", o_moment, "N m", "original design, under the law"
@@ -278,15 +280,15 @@ def _add_disc(
         Step(
             "A counter-rotating disc for any motion",
             f"A disc on the ground at {at}, geared to the input joint {im.joint}: it turns at "
-            f"rho times the crank speed and adds I rho to the crank's coefficient. H = 0 for "
+            f"`rho` times the crank speed and adds `I rho` to the crank's coefficient. `H = 0` for "
             "every motion when the coefficient vanishes"
             + (
                 " (inertia given, ratio solved)."
                 if cfg.inertia is not None
                 else " (ratio given, inertia solved)."
             )
-            + f" Along the law, with the disc, |H| stays below {h_peak:.3g} kg m^2/s and the "
-            f"peak shaking moment below {peak_moment:.3g} N m (the engine).",
+            + f" Along the law, with the disc, `|H|` stays below `{h_peak:.3g} kg m^2/s` and the "
+            f"peak shaking moment below `{peak_moment:.3g} N m` (the engine).",
             (
                 Equation(omega_disc, sign * r_sym * w_sym),
                 Equation(k_sym, k_expr),
@@ -302,7 +304,7 @@ def _add_disc(
             "any_motion.reflected_inertia",
             inertia * ratio * ratio,
             "kg m^2",
-            "the disc's inertia reflected to the crank, I rho^2 (added inertia)",
+            "the disc's inertia reflected to the crank, `I rho^2` (added inertia)",
         ),
         DesignValue("law.peak_input_torque", torque, "N m", "under the law, with the disc"),
         DesignValue(

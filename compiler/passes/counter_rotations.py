@@ -297,12 +297,13 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
     steps = (
         Step(
             "Angular momentum of the force-balanced mechanism",
-            "H about the world origin, sum of m Im(conj(z) dz/dt) + I omega over every mass. "
+            "`H` about the world origin, the sum of `m Im(conj(z) dz/dt) + I omega` over every "
+            "mass. "
             + tree_text
             + " H is linear in the angular velocities; the coefficients below are its "
             "constant parts (before discs). The configuration-dependent parts carry the mass "
             "moments the counterweights cancel; evaluated, the largest is "
-            f"{max(vary.values(), default=0.0):.3g} kg m^2.",
+            f"`{max(vary.values(), default=0.0):.3g} kg m^2`.",
             tuple(
                 Equation(
                     sy.get(
@@ -319,8 +320,8 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
         ),
         Step(
             "Counter-rotating discs",
-            "Absolute angular velocity of each disc: carrier omega + ratio * relative angular "
-            "velocity of its drive."
+            "Absolute angular velocity of each disc: the carrier's angular velocity plus the "
+            "ratio times the relative angular velocity of its drive."
             + (" Default arrangement (rule in docs/spec.md)." if default else ""),
             tuple(
                 Equation(

@@ -99,15 +99,16 @@ def _judge(
         if radius > _SLENDER * length:
             return (
                 "impractical",
-                f"{info.body}: J_x about its longitudinal DH x axis must be {required:.6g} "
-                f"kg m^2 (designed {given:.6g}): a solid cylinder of the lumped link's mass "
-                f"would need a radius of {radius:.3g} m on a link {length:.3g} m long, an "
+                f"{info.body}: `J_x` about its longitudinal DH x axis must be "
+                f"`{required:.6g} kg m^2` (designed `{given:.6g} kg m^2`): a solid cylinder of "
+                f"the lumped link's mass would need a radius of `{radius:.3g} m` on a link "
+                f"`{length:.3g} m` long, an "
                 "extremely large cross-section, not practical for an industrial arm",
             )
         return (
             "practical",
-            f"{info.body}: J_x {given:.6g} -> {required:.6g} kg m^2 (a cross-section of "
-            f"radius {radius:.3g} m on a {length:.3g} m link)",
+            f"{info.body}: `J_x` `{given:.6g} -> {required:.6g} kg m^2` (a cross-section of "
+            f"radius `{radius:.3g} m` on a `{length:.3g} m` link)",
         )
     if 1 / _PRACTICAL <= factor <= _PRACTICAL:
         return (

@@ -78,7 +78,7 @@ class MomentBalancing:
                 for b, v in ksq.items()
             ]
             + [
-                DesignValue(f"radius_of_gyration_squared.{b}", v, "m^2", f"k^2 of {b}")
+                DesignValue(f"radius_of_gyration_squared.{b}", v, "m^2", f"`k^2` of {b}")
                 for b, v in ksq.items()
             ]
             + _realisation(cfg, ksq)
@@ -150,10 +150,11 @@ class MomentBalancing:
                     "Admissible free angle",
                     "The added group keeps a transmission angle (at its middle joint; the "
                     "group's Jacobian is singular where it vanishes and its velocity gain is "
-                    f"1/sin of it) of at least {math.degrees(cfg.singularity_margin):g} deg "
-                    f"over the motion for alpha in {fmt_ranges(st.band)}; with every radius of "
-                    "gyration realisable (k^2 >= l^2/12) and every counterweight mass positive "
-                    f"as well, the admissible alpha is {ranges_text}.",
+                    "`1/sin` of it) of at least "
+                    f"`{math.degrees(cfg.singularity_margin):g} deg` over the motion for "
+                    f"`alpha` in {fmt_ranges(st.band)}; with every radius of "
+                    "gyration realisable (`k^2 >= l^2/12`) and every counterweight mass positive "
+                    f"as well, the admissible `alpha` is {ranges_text}.",
                 ),
             )
         )
@@ -188,14 +189,14 @@ def _realisation(cfg: AssurGroupConfig, ksq: dict[str, float]) -> list[DesignVal
                 f"inertia.{b}.bare_link",
                 bare,
                 "kg m^2",
-                f"inertia of {b} as a uniform slender bar (m l^2/12) about its centre of mass",
+                f"inertia of {b} as a uniform slender bar (`m l^2/12`) about its centre of mass",
             ),
             DesignValue(
                 f"inertia.{b}.added_disc",
                 link.mass * k2 - bare,
                 "kg m^2",
                 f"axial inertia to add to {b} at its centre of mass (a disc, its mass part "
-                "of the link's) to reach m k^2",
+                "of the link's) to reach `m k^2`",
             ),
         ]
     return out
@@ -207,15 +208,15 @@ def _realisation_step(cfg: AssurGroupConfig, ksq: dict[str, float]) -> Step:
     for b, k2 in ksq.items():
         link = links[b]
         parts.append(
-            f"{b}: m k^2 = {link.mass * k2:.6g} kg m^2 against m l^2/12 = "
-            f"{link.mass * bare_k_squared(link):.6g} kg m^2, a disc of "
-            f"{link.mass * (k2 - bare_k_squared(link)):.6g} kg m^2 added"
+            f"{b}: `m k^2 = {link.mass * k2:.6g} kg m^2` against `m l^2/12 = "
+            f"{link.mass * bare_k_squared(link):.6g} kg m^2`, a disc of "
+            f"`{link.mass * (k2 - bare_k_squared(link)):.6g} kg m^2` added"
         )
     return Step(
         "Realisable inertias",
         "A link that spans its two joints is taken to have at least the inertia of a uniform "
-        "slender bar of its mass and length about its centre of mass, m l^2/12 (k^2 >= "
-        "l^2/12): the inertia the moment balance asks for is that of the bare bar plus a disc "
+        "slender bar of its mass and length about its centre of mass, `m l^2/12` (`k^2 >= "
+        "l^2/12`): the inertia the moment balance asks for is that of the bare bar plus a disc "
         "at the centre of mass, which a design can add but not remove. Alpha is admissible only "
-        "where every k^2 meets the bound. Here: " + "; ".join(parts) + ".",
+        "where every `k^2` meets the bound. Here: " + "; ".join(parts) + ".",
     )

@@ -20,6 +20,10 @@ from compiler.passes.assur_geometry import FourBar, as_complex
 from compiler.symbolic.group_moment import MomentModel
 from compiler.symbolic.subs import floats as _floats
 
+# The findings of docs/papers.md ("Findings against the papers", Briot & Arakelian,
+# "Misprints") that explain a disagreement, by their numbers there.
+M1, M2, M3, M4, M5, M6 = (f"misprint M{k} of docs/papers.md" for k in range(1, 7))
+
 
 def _cmp(
     ref: str,
@@ -34,8 +38,12 @@ def _cmp(
     agrees = math.isclose(printed, derived, rel_tol=1e-6, abs_tol=1e-12)
     return PaperComparison(
         ref,
-        f"{what} = {printed_form + ' = ' if printed_form else ''}{printed:.6g} {unit}".strip(),
-        f"{what} = {derived_form + ' = ' if derived_form else ''}{derived:.6g} {unit}".strip(),
+        f"`{what} = {printed_form + ' = ' if printed_form else ''}{printed:.6g} {unit}`".replace(
+            " `", "`"
+        ),
+        f"`{what} = {derived_form + ' = ' if derived_form else ''}{derived:.6g} {unit}`".replace(
+            " `", "`"
+        ),
         agrees,
         note if not agrees else (note + " (same value here)" if note else ""),
     )
@@ -50,7 +58,8 @@ def assur_comparisons(
     values: dict[sp.Symbol, float],
 ) -> tuple[PaperComparison, ...]:
     """The printed equations of section 2, evaluated on this design, against the derived
-    values. A disagreement names the finding of docs/papers.md that explains it."""
+    values. A disagreement names the finding of docs/papers.md that explains it, and states
+    it. Formulas are between backticks (typeset by the LaTeX emitter)."""
     crank, coupler, rocker = six.body(fb.crank), six.body(fb.coupler), six.body(fb.rocker)
     cw = {c.body: c for c in six.counterweights}
     a_pt = as_complex(crank.point(six.joint(fb.joint_a).point_on(fb.crank)))
@@ -78,9 +87,9 @@ def assur_comparisons(
         gamma = cmath.phase(pos)
         num = m3 * r3 * math.sin(beta) + load * l3p * math.sin(alpha)
         den_printed = m2 * l3 * r2 / l2 + m3 * r3 * math.cos(beta) + load * l3p * math.sin(alpha)
-        note = "misprint M1: the denominator's last term has cos(alpha), not sin(alpha)"
+        note = f"{M1}: the denominator's last term has `cos(alpha)`, not `sin(alpha)`"
         if not rrr:
-            note += "; misprint M2: the load at D is m4 + m5 + m_cw3"
+            note += f"; {M2}: the load at D is `m4 + m5 + m_cw3`"
         out.append(_cmp(f"eq. {eq[1]}", "tan(gamma)", num / den_printed, math.tan(gamma), "", note))
         v = complex(
             m2 * l3 * r2 / l2 + m3 * r3 * math.cos(beta) + load * l3p * math.cos(alpha), num
@@ -92,7 +101,7 @@ def assur_comparisons(
                 abs(v) / c2.radius,
                 c2.mass,
                 "kg",
-                "" if rrr else "misprint M2: the load at D is m4 + m5 + m_cw3",
+                "" if rrr else f"{M2}: the load at D is `m4 + m5 + m_cw3`",
             )
         )
     third = other.name if rrr else link.name
@@ -117,7 +126,7 @@ def assur_comparisons(
                 printed_i3,
                 i3,
                 "kg m^2",
-                "misprint M4: the last term has l3'^2 (P2 lies at l3' from C)",
+                f"{M4}: the last term has `l3'^2` (P2 lies at `l3'` from C)",
             )
         )
         k4 = float(mm.k_squared[link.name].xreplace(_floats(values)))
@@ -128,7 +137,7 @@ def assur_comparisons(
                 (-i3 - r4**2 + r4 * l4) / m4,
                 k4,
                 "m^2",
-                "misprint M3: I3 is divided by m4",
+                f"{M3}: only `I3` is divided by `m4`",
                 "(-I3 - r4^2 + r4 l4)/m4",
                 "-I3/m4 - r4^2 + r4 l4",
             )
@@ -145,9 +154,9 @@ def assur_comparisons(
                     printed,
                     k5,
                     "m^2",
-                    "misprint M6: from I5 = I3 with eq. (32), the terms other than I3 "
-                    "enter with a minus sign: k5^2 = (I3 - m5 (r5^2 - r_cw3 r5) - m4 (r4/l4) "
-                    "l5 (l5 - r_cw3))/m5",
+                    f"{M6}: from `I5 = I3` with eq. (32), the terms other than `I3` "
+                    "enter with a minus sign: `k5^2 = (I3 - m5 (r5^2 - r_cw3 r5) - m4 (r4/l4) "
+                    "l5 (l5 - r_cw3))/m5`",
                 )
             )
     else:
@@ -162,7 +171,7 @@ def assur_comparisons(
                 printed_i3,
                 i3,
                 "kg m^2",
-                "misprint M5: m2 (r2/l2) l3^2, not m2 r2^2/l2 l3^2",
+                f"{M5}: `m2 (r2/l2) l3^2`, not `m2 r2^2/l2 l3^2`",
             )
         )
         k4 = float(mm.k_squared[link.name].xreplace(_floats(values)))
@@ -207,8 +216,8 @@ def counterweight_comparisons(
         out.append(
             PaperComparison(
                 "eq. (23)",
-                f"m_cw1 = -(l1/r_cw1)(m1 r1/l1 + m2 (l2 - r2)/l2) = {printed:.6g} kg",
-                f"m_cw1 = {derived:.6g} kg",
+                f"`m_cw1 = -(l1/r_cw1)(m1 r1/l1 + m2 (l2 - r2)/l2) = {printed:.6g} kg`",
+                f"`m_cw1 = {derived:.6g} kg`",
                 math.isclose(printed, derived, rel_tol=1e-9),
             )
         )
@@ -221,9 +230,9 @@ def counterweight_comparisons(
             out.append(
                 PaperComparison(
                     "eqs. (4)-(5)",
-                    f"m3 r3 = m2 r2 l3/l2 with the counterweight in m3 r3: "
-                    f"m_cw3 = {printed3:.6g} kg",
-                    f"m_cw3 = {derived3:.6g} kg",
+                    f"`m3 r3 = m2 r2 l3/l2` with the counterweight in `m3 r3`: "
+                    f"`m_cw3 = {printed3:.6g} kg`",
+                    f"`m_cw3 = {derived3:.6g} kg`",
                     math.isclose(printed3, derived3, rel_tol=1e-9),
                 )
             )
@@ -236,15 +245,15 @@ def counterweight_comparisons(
             rcw1 = -rq1.radius / l1
             mcw1 = -(m1 * r1 / l1 + m2 + mcw2 + slider.mass) / rcw1
             for ref, printed, body, name in (
-                ("eq. (75), m_cw2", mcw2, d.link, "m_cw2"),
-                ("eq. (75), m_cw1", mcw1, crank.name, "m_cw1"),
+                ("eq. (75)", mcw2, d.link, "m_cw2"),
+                ("eq. (75)", mcw1, crank.name, "m_cw1"),
             ):
                 derived = abs(w[body]) / float(rq[body].radius or 1.0)
                 out.append(
                     PaperComparison(
                         ref,
-                        f"{name} = {printed:.6g} kg",
-                        f"{name} = {derived:.6g} kg",
+                        f"`{name} = {printed:.6g} kg`",
+                        f"`{name} = {derived:.6g} kg`",
                         math.isclose(printed, derived, rel_tol=1e-9),
                     )
                 )

@@ -146,9 +146,9 @@ def moment_model(
     steps = [
         Step(
             "Physical pendulum coupler",
-            "With k2^2 = r2 (l2 - r2) (eq. 28) the coupler's own coefficient vanishes: a "
-            "floating link's momentum is that of masses m (1 - lambda) and m lambda at its "
-            "joints plus (I - m lambda (1 - lambda) l^2) omega, lambda = r/l (an identity "
+            "With `k2^2 = r2 (l2 - r2)` (eq. 28) the coupler's own coefficient vanishes: a "
+            "floating link's momentum is that of masses `m (1 - lambda)` and `m lambda` at its "
+            "joints plus `(I - m lambda (1 - lambda) l^2) omega`, `lambda = r/l` (an identity "
             "sympy checks), so the coupler is exactly two point masses at A (carried by the "
             "crank) and at B (carried by the rocker).",
             (Equation(sp.Symbol(f"ksq_{fb.coupler}"), pend, "eq. (28)"),),
@@ -156,24 +156,24 @@ def moment_model(
         Step(
             "Angular momentum",
             "Angular momentum about the world origin of every mass of the design (links, "
-            "counterweights), built from the mechanism: H = sum_k C_k omega_k (the "
-            "configuration-dependent parts of the C_k carry the mass moments that the "
+            "counterweights), built from the mechanism: `H = sum_k C_k omega_k` (the "
+            "configuration-dependent parts of the `C_k` carry the mass moments that the "
             "counterweights cancel, and vanish at the design's numbers). The coefficients "
-            "of the rocker and of the group's links, with I = m k^2 for the latter:",
+            "of the rocker and of the group's links, with `I = m k^2` for the latter:",
             tuple(Equation(sp.Symbol(n), inertias[n]) for n in sorted(inertias)),
         ),
         Step(
             "Kinematic identity of the group",
-            f"The {cfg.kind} group: {IDENTITY_TEXT.get(cfg.kind, '')}, so {w_dep} = {w_expr}. "
-            "With it H = "
+            f"The {cfg.kind} group: {IDENTITY_TEXT.get(cfg.kind, '')}, so `{w_dep} = {w_expr}`. "
+            "With it `H = "
             + " + ".join(f"C'_{b} omega_{b}" for b in (*sorted(inputs), *independent))
-            + "; the input turns at constant speed, so H is constant when every other "
+            + "`; the input turns at constant speed, so H is constant when every other "
             "coefficient vanishes:",
             tuple(Equation(sp.Symbol(f"C'_{b}"), conditions[b]) for b in independent),
         ),
         Step(
             "Radii of gyration of the added links",
-            "Solved with sympy (a linear system in the k^2) from the conditions above.",
+            "Solved with sympy (a linear system in the `k^2`) from the conditions above.",
             tuple(Equation(ksq[b], e) for b, e in k_sq.items()),
         ),
     ]
