@@ -11,12 +11,15 @@ lines (aligned), so no line of the file is longer than TeX's buffer allows.
 
 from __future__ import annotations
 
+import math
 import re
 from typing import TYPE_CHECKING
 
 import sympy as sp
 
 from compiler.emit.escape import fmt, latex_escape, latex_paragraph
+from compiler.emit.latex_summary import VERDICT
+from compiler.emit.tex_prose import prose
 from compiler.ir import names
 
 if TYPE_CHECKING:
@@ -105,50 +108,52 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         "\\usepackage{amsmath}",
         "\\usepackage{booktabs}",
         "\\allowdisplaybreaks",
-        f"\\title{{Decoupled dynamics of {latex_escape(spec.name)}}}",
-        "\\author{balance-compiler}",
-        "\\date{}",
         "\\begin{document}",
-        "\\maketitle",
+        "\\begin{center}",
+        f"{{\\Large\\bfseries Decoupled dynamics of \\texttt{{{latex_escape(spec.name)}}}}}"
+        "\\par\\smallskip",
+        "{\\small balance-compiler}",
+        "\\end{center}",
+        *_summary(result),
+        "\\clearpage",
         latex_paragraph(spec.description),
         "",
         "\\section{The arm}",
-        latex_paragraph(
-            "Standard Denavit-Hartenberg convention: frame i is fixed to link i, "
-            "T_{i-1,i} = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i); joint i moves link i about "
-            "(revolute) or along (prismatic) the z axis of frame i-1; q_i is zero at the "
-            "configuration below. Centres of mass and principal inertias are in the link's "
-            "frame. Bodies are numbered as in the paper: links 1 to n, then the discs."
-        ),
+        "Standard Denavit--Hartenberg convention: frame $i$ is fixed to link $i$,",
+        "$T_{i-1,i} = R_z(\\theta_i)\\,T_z(d_i)\\,T_x(a_i)\\,R_x(\\alpha_i)$; joint $i$ moves",
+        "link $i$ about (revolute) or along (prismatic) the $z$ axis of frame $i-1$; $q_i$ is",
+        "zero at the configuration below. Centres of mass and principal inertias are in the",
+        "link's frame. Bodies are numbered as in the paper: links 1 to $n$, then the discs.",
+        "Angles in degrees, in $[0^\\circ, 360^\\circ)$.",
         "\\begin{center}\\begin{tabular}{llrrrrrl}\\toprule",
-        "$i$ & link & $a$ (m) & $\\alpha$ (rad) & $d$ (m) & $\\theta$ (rad) & mass (kg) & "
+        "$i$ & link & $a$ (m) & $\\alpha$ (deg) & $d$ (m) & $\\theta$ (deg) & mass (kg) & "
         "joint \\\\ \\midrule",
     ]
     for i, lk in enumerate(arm.links, start=1):
         out.append(
-            f"{i} & {latex_escape(lk.name)} & {_num(lk.a)} & {_num(lk.alpha)} & {_num(lk.d)} & "
-            f"{_num(lk.theta)} & {_num(lk.mass)} & {latex_escape(lk.joint)} ({lk.kind}) \\\\"
+            f"{i} & {latex_escape(lk.name)} & {_num(lk.a)} & {_deg(lk.alpha)} & {_num(lk.d)} & "
+            f"{_deg(lk.theta)} & {_num(lk.mass)} & {latex_escape(lk.joint)} ({lk.kind}) \\\\"
         )
     out += ["\\bottomrule\\end{tabular}\\end{center}", ""]
     if arm.discs:
         out += ["Counter-rotating discs:", "\\begin{itemize}"]
         for j, d in enumerate(arm.discs, start=n + 1):
             if d.belt_from is not None:
-                drive = f"belt from {d.belt_from}: its angle relative to the carrier is q_k"
+                drive = f"belt from {d.belt_from}: its angle relative to the carrier is `q_k`"
             else:
-                drive = f"gear from {d.gear_from}: ratio times that disc's relative angle"
+                drive = f"gear from {d.gear_from}: the ratio times that disc's relative angle"
             out.append(
                 f"\\item body {j}, {latex_escape(d.name)} on {latex_escape(d.carrier)}: "
-                f"{latex_escape(drive)} (axle {latex_escape(names.disc_axle(d.name))})"
+                f"{prose(drive)} (axle {latex_escape(names.disc_axle(d.name))})"
             )
         out += ["\\end{itemize}", ""]
     out += [
         "\\section{Dynamic model}",
-        latex_paragraph(
-            "M(q) q'' + v(q, q') + g(q) = u (eq. 1), from the spatial back end: every body's "
-            "Jacobians in its own frame, M = sum m Jv^T Jv + Jw^T I Jw, v the Christoffel form of "
-            "M, g = dV/dq. The entries of the gravity term, with every inertial parameter a symbol:"
-        ),
+        "$M(q)\\,\\ddot q + v(q, \\dot q) + g(q) = u$ (eq. 1), from the spatial back end:",
+        "every body's Jacobians in its own frame,",
+        "$M = \\sum m\\,J_v^{\\mathsf T} J_v + J_\\omega^{\\mathsf T} I J_\\omega$, $v$ the",
+        "Christoffel form of $M$, $g = \\partial V/\\partial q$. The entries of the gravity",
+        "term, with every inertial parameter a symbol:",
     ]
     model = st.need_model()
     for row, joint in enumerate(model.moving):
@@ -158,32 +163,28 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         out.append(_equation(f"g_{{{model.joints.index(joint) + 1}}}", g, sn))
     out += [
         "\\section{Static balancing}",
-        latex_paragraph(
-            "Every coefficient of g by configuration monomial must vanish (a prismatic joint "
-            "parallel to gravity keeps a constant load). The conditions are linear in the "
-            f"centres of mass: {len(statics.equations)} coefficients give"
-        ),
+        "Every coefficient of $g$ by configuration monomial must vanish (a prismatic joint",
+        "parallel to gravity keeps a constant load). The conditions are linear in the",
+        f"centres of mass: {len(statics.equations)} coefficients give",
     ]
     for u, e in statics.solution.items():
         out.append(_equation(sn.get(u, str(u)), e, sn))
     for joint, load in statics.loads.items():
         out.append(_equation(f"g_{{\\mathrm{{{latex_escape(joint)}}}}}", load, sn))
     out.append(
-        latex_paragraph(
-            "Realised by counterweights: the lumped link (link and counterweight) has its centre "
-            "at the solved point when the counterweight of mass m_c sits at "
-            "((m_0 + m_c) c* - m_0 c_0) / m_c in the link frame."
-        )
+        "Realised by counterweights: the lumped link (link and counterweight) has its centre\n"
+        "at the solved point $c^\\star$ when the counterweight of mass $m_c$ sits at\n"
+        "$((m_0 + m_c)\\,c^\\star - m_0 c_0) / m_c$ in the link frame\n"
+        "($m_0$, $c_0$: the link's own)."
     )
     out += [
         "\\section{Coupling the discs}",
-        latex_paragraph(
-            "Orsino's subsystem coupling: q_moving = C q, M' = C^T M C, v' = C^T v, "
-            "g' = C^T g (C constant in joint coordinates, so C' = 0). The coupling matrix:"
-        ),
+        "Orsino's subsystem coupling: $q_{\\mathrm{moving}} = C q$,",
+        "$M' = C^{\\mathsf T} M C$, $v' = C^{\\mathsf T} v$, $g' = C^{\\mathsf T} g$",
+        "($C$ constant in joint coordinates, so $\\dot C = 0$). The coupling matrix:",
     ]
     out.append(f"\\[ C = {_tex(coupled.coupling, sn)} \\]")
-    out.append(latex_paragraph("The constant parts of the off-diagonal entries of M':"))
+    out.append("The constant parts of the off-diagonal entries of $M'$:")
     zero = (0,) * len(model.kin)
     for a in range(n):
         for b in range(a + 1, n):
@@ -191,7 +192,7 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
             out.append(_equation(f"D'_{{{a + 1}{b + 1}}}", e, sn))
     out += ["\\section{Decoupling conditions}"]
     if dec.ratios:
-        out.append(latex_paragraph("M' diagonal: the gear ratios"))
+        out.append("$M'$ diagonal: the gear ratios")
         for disc, e in dec.ratios.items():
             sym = coupled.ratios[disc]
             out.append(_equation(sn[sym], e, sn))
@@ -202,19 +203,17 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
             out.append(_equation(sn[u], e, sn))
     if dec.requirements:
         out.append(
-            latex_paragraph(
-                "M' constant (so v' = 0): the conditions that remain, solved for principal "
-                "inertias, each a design requirement:"
-            )
+            "$M'$ constant (so $v' = 0$): the conditions that remain, solved for principal "
+            "inertias, each a design requirement:"
         )
         for r in dec.requirements:
             out.append(_equation(sn[r.symbol], r.value, sn))
-            out.append(latex_paragraph(f"{r.practicality}: {r.judgement}"))
+            out.append(prose(f"{r.practicality}: {r.judgement}"))
     else:
-        out.append(latex_paragraph("No condition remains: v' = 0 follows from M' diagonal."))
+        out.append("No condition remains: $v' = 0$ follows from $M'$ diagonal.")
     out += [
         "\\section{Decoupled model}",
-        latex_paragraph("u_i = k_i q_i'' + (constant load): the decoupled constants"),
+        "$u_i = k_i\\,\\ddot q_i$ + (constant load): the decoupled constants",
     ]
     for i, (k, kv, load) in enumerate(zip(dec.k, dec.k_values, dec.loads, strict=True), 1):
         out.append(_equation(f"k_{{{i}}}", k, sn))
@@ -229,25 +228,24 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         "quantity & value & unit \\\\ \\midrule",
     ]
     for c in dec.counterweights:
-        pos = ", ".join(_num(x) for x in c.position)
+        pos = ", ".join(f"${_num(x)}$" for x in c.position)
         out.append(
-            f"counterweight on {latex_escape(c.link)} & {_num(c.mass)} at ({pos}) & kg, m \\\\"
+            f"counterweight on {latex_escape(c.link)} & ${_num(c.mass)}$ at ({pos}) & "
+            "$\\mathrm{kg}$, $\\mathrm{m}$ \\\\"
         )
     for r in dec.requirements:
         info = model.info(r.symbol)
         out.append(
             f"{latex_escape(info.body)} {latex_escape(info.field)} & "
-            f"{_num(r.given)} $\\to$ {_num(r.required)} & kg m$^2$ \\\\"
+            f"${_num(r.given)} \\to {_num(r.required)}$ & $\\mathrm{{kg\\,m^{{2}}}}$ \\\\"
         )
     out += [
         "\\bottomrule\\end{tabular}\\end{center}",
-        latex_paragraph(
-            "Check of the balanced arm as built (spatial back end, numbers only, disc angles "
-            "as free coordinates): largest off-diagonal coefficient of M' "
-            f"{_small(check.off_diagonal)} of its diagonal, variation of the diagonal "
-            f"{_small(check.variation)}, "
-            f"configuration-dependent gravity {_small(check.gravity_variation)}."
-        ),
+        "Check of the balanced arm as built (spatial back end, numbers only, disc angles\n"
+        "as free coordinates): largest off-diagonal coefficient of $M'$\n"
+        f"{_small(check.off_diagonal)} of its diagonal, variation of the diagonal\n"
+        f"{_small(check.variation)},\n"
+        f"configuration-dependent gravity {_small(check.gravity_variation)}.",
         "\\end{document}",
         "",
     ]
@@ -255,7 +253,85 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
 
 
 def _small(x: float) -> str:
-    return "below 1e-12" if x < 1e-12 else f"{x:.3g}"
+    return "below $10^{-12}$" if x < 1e-12 else f"${fmt(x, 3)}$"
+
+
+def _deg(rad: float) -> str:
+    """An angle of the DH table in degrees, in one turn [0, 360)."""
+    d = math.degrees(rad) % 360.0
+    return _num(0.0 if math.isclose(d, 360.0, abs_tol=1e-9) or abs(d) < 1e-9 else d)
+
+
+def _summary(result: ArmCompileResult) -> list[str]:
+    """Page 1: what was balanced and how, the added parts, the ratios and the constants
+    k_i (the input torque per unit joint acceleration), the verdict of balance verify."""
+    arm = result.spec.arm
+    st = result.state
+    dec = st.need_decoupling()
+    n = len(arm.links)
+    out = [
+        "\\section*{Summary for review}",
+        f"\\textbf{{What was balanced, and how.}} The serial arm of {n} links is balanced so "
+        "that its dynamics decouple: counterweights make the gravity term constant (static "
+        "balancing), and counter-rotating discs, geared or belted to the links with the "
+        "ratios below, make the mass matrix diagonal and constant. Each joint's input is then "
+        "$u_i = k_i\\,\\ddot q_i$ plus a constant load: no joint feels another's motion.",
+        "",
+        "\\medskip\\noindent\\textbf{Added parts.}",
+        "\\begin{center}\\small\\begin{tabular}{@{}l l l r@{}}\\toprule",
+        "part & on & drive & value \\\\ \\midrule",
+    ]
+    for c in dec.counterweights:
+        pos = ", ".join(_num(x) for x in c.position)
+        out.append(
+            f"counterweight & {latex_escape(c.link)} & -- & ${_num(c.mass)}\\,\\mathrm{{kg}}$ "
+            f"at $({pos})\\,\\mathrm{{m}}$ \\\\"
+        )
+    for d in arm.discs:
+        drive = (
+            f"belt from {d.belt_from}" if d.belt_from is not None else f"gear from {d.gear_from}"
+        )
+        ratio = dec.ratio_values.get(d.name)
+        value = f"ratio ${_num(ratio)}$" if ratio is not None else "ratio 1 (belt)"
+        out.append(
+            f"disc {latex_escape(d.name)} & {latex_escape(d.carrier)} & {latex_escape(drive)} & "
+            f"{value} \\\\"
+        )
+    model = st.need_model()
+    for r in dec.requirements:
+        info = model.info(r.symbol)
+        out.append(
+            f"{latex_escape(info.field)} & {latex_escape(info.body)} & -- & "
+            f"${_num(r.given)} \\to {_num(r.required)}\\,\\mathrm{{kg\\,m^{{2}}}}$ "
+            f"({latex_escape(r.practicality)}) \\\\"
+        )
+    out += ["\\bottomrule\\end{tabular}\\end{center}", ""]
+    out += [
+        "\\noindent\\textbf{Result:} the decoupled constants (input torque or force per unit "
+        "joint acceleration):",
+        "\\begin{center}\\small\\begin{tabular}{@{}l l r r@{}}\\toprule",
+        "joint & kind & $k_i$ & constant load \\\\ \\midrule",
+    ]
+    for lk, kv, load in zip(arm.links, dec.k_values, dec.loads, strict=True):
+        rev = lk.kind == "revolute"
+        k_unit, load_unit = ("kg\\,m^{2}", "N\\,m") if rev else ("kg", "N")
+        out.append(
+            f"{latex_escape(lk.joint)} & {lk.kind} & ${_num(kv)}\\,\\mathrm{{{k_unit}}}$ & "
+            f"${_num(load)}\\,\\mathrm{{{load_unit}}}$ \\\\"
+        )
+    assert st.design is not None
+    check = st.design.check
+    out += [
+        "\\bottomrule\\end{tabular}\\end{center}",
+        "Check of the balanced arm as built: largest off-diagonal coefficient of $M'$ "
+        f"{_small(check.off_diagonal)} of its diagonal, variation of the diagonal "
+        f"{_small(check.variation)}, configuration-dependent gravity "
+        f"{_small(check.gravity_variation)}.",
+        "",
+        "\\medskip\\noindent " + VERDICT,
+        "",
+    ]
+    return out
 
 
 def _key(model: object, key: tuple[int, ...]) -> sp.Expr:

@@ -83,7 +83,7 @@ def _judge(
     info = model.info(sym)
     axis = info.field[-1]
     if abs(required - given) <= _MET * max(abs(given), abs(required), 1e-300):
-        return "met", f"{info.body}: J_{axis} as designed already meets it"
+        return "met", f"{info.body}: `J_{axis}` as designed already meets it"
     factor = required / given if given > 0 else float("inf")
     is_disc = info.body in {d for d in _disc_names(model)}
     if is_disc and axis in "xy":
