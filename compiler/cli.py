@@ -257,7 +257,7 @@ def verify(
             if report_dir.resolve().is_relative_to(target.resolve()):
                 typer.echo(
                     f"error: {_p(report_dir)}: inside the verified directory {_p(target)}, "
-                    "which verify never writes into; choose another -o",
+                    "where verify writes nothing but its verdict; choose another -o",
                     err=True,
                 )
                 raise typer.Exit(EXIT_BAD_INPUT)
@@ -285,6 +285,9 @@ def verify(
                     d, o, compiled=None if c is None else c[0], dynamic=dynamic
                 )
             )
+            from compiler.verify.verdict import write_verdict
+
+            _guard(lambda d=models_at, r=report: write_verdict(d, r))  # type: ignore[misc]
         except VerificationError as e:
             typer.echo(f"FAIL: {_p(e)}", err=True)
             raise typer.Exit(EXIT_FAILED) from None

@@ -116,11 +116,13 @@ def verify_robot_cmd(
     along the trajectory and the momentum at random states, balanced against original."""
     from compiler.cli import EXIT_FAILED, _guard
     from compiler.verify.robot import verify_robot_directory
+    from compiler.verify.verdict import write_verdict
 
     failed = False
     for d in directories:
         where = out if out is not None else Path("build") / "verify" / Path(d).name
         report = _guard(lambda x=d, o=where: verify_robot_directory(x, o))  # type: ignore[misc]
+        _guard(lambda x=d, r=report: write_verdict(x, r))  # type: ignore[misc]
         typer.echo(report.table())
         failed |= not report.passed
     if failed:

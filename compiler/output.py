@@ -47,6 +47,10 @@ TOOL = "balance-compiler"
 _TMP = ".tmp-"  # temporary siblings: .<name>.tmp-XXXXXXXX
 _PART = MANIFEST + ".part"  # the manifest while it is written
 _LEGACY = frozenset({"original.sdf", "balanced.sdf", "plant.py", "derivation.tex", "design.json"})
+# What `balance verify` writes into a compiled directory it checked (its verdict, which
+# derivation.tex inputs: compiler/verify/verdict.py): named in the manifest of every compiled
+# directory from compile on, so the directory stays the tool's and compile may replace it.
+VERIFY_FILES = ("verification.tex", "verification.json")
 
 
 class OutputError(CompilerError):
@@ -79,10 +83,14 @@ def manifest_text(
     **extra: Any,
 ) -> str:
     """The manifest's bytes (deterministic): `files` (name -> text) are listed with their
-    SHA-256, `entries` (directories, files written by others of the tool) by name."""
+    SHA-256, `entries` (directories, files written by others of the tool) by name. The
+    manifest of a compiled directory (its files include design.json) names VERIFY_FILES
+    too: balance verify may write its verdict there."""
     from compiler.version import tool_version
 
     listed: dict[str, str | None] = {n: None for n in entries or ()}
+    if files and "design.json" in files:  # a compiled directory: verify may add its verdict
+        listed.update({n: None for n in VERIFY_FILES})
     for name, text in (files or {}).items():
         listed[name] = hashlib.sha256(text.encode("utf-8")).hexdigest()
     doc = {
@@ -383,8 +391,8 @@ def stale_files(out_dir: Path, files: Mapping[str, str]) -> list[str]:
             stale.append(name)
     if out_dir.is_dir():
         for p in sorted(out_dir.iterdir(), key=lambda q: q.name):
-            if p.name in files:
-                continue
+            if p.name in files or (p.name in VERIFY_FILES and p.is_file()):
+                continue  # compile's own, or the verdict of balance verify
             what = "directory" if p.is_dir() and not p.is_symlink() else "file"
             stale.append(
                 f"{json.dumps(p.name, ensure_ascii=True)} ({what} not produced by compile)"

@@ -8,7 +8,8 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from compiler.emit.escape import fmt_exact, latex_escape
+from compiler.emit.escape import fmt_exact, latex_escape, latex_paragraph
+from compiler.emit.latex_summary import VERDICT
 from compiler.emit.sdf import render_system
 from compiler.robots.block_compile import CompiledBlock
 
@@ -72,51 +73,91 @@ def render_derivation(c: CompiledBlock) -> str:
     else:
         discs = ", ".join(
             f"{latex_escape(d['disc'])} on {latex_escape(d['carrier'])} geared to joint "
-            f"{latex_escape(str(d['driver_joint']))} ({_num(d['axial_inertia'])} kg m$^2$)"
+            f"{latex_escape(str(d['driver_joint']))} "
+            f"(${_num(d['axial_inertia'])}\\,\\mathrm{{kg\\,m^{{2}}}}$)"
             for d in conv["counter_rotations"]
         )
         cws = sum(x["mass"] for x in conv["counterweights"])
         comparison = f"""\\section{{Comparison with the conventional solution}}
-The same crank and masses with the guide offset by {_num(conv["offset"])} m ($a \\neq 0$)
-and a rod of {_num(conv["rod_length"])} m, balanced completely by the conventional strategy
+The same crank and masses with the guide offset by ${_num(conv["offset"])}\\,\\mathrm{{m}}$
+($a \\neq 0$) and a rod of ${_num(conv["rod_length"])}\\,\\mathrm{{m}}$, balanced completely by the
+conventional strategy
 (counterweights and geared counter-rotations, compiled by the linkage pipeline):
 
+\\begin{{center}}
 \\begin{{tabular}}{{@{{}}l r r@{{}}}}
 \\toprule
  & Scott-Russell ($a = 0$) & conventional ($a \\neq 0$) \\\\
 \\midrule
-counterweights & 2 ({_num(v["m_cw1"] + v["m_cw2"])} kg) & {len(conv["counterweights"])}
-({_num(cws)} kg) \\\\
+counterweights & 2 (${_num(v["m_cw1"] + v["m_cw2"])}\\,\\mathrm{{kg}}$) &
+{len(conv["counterweights"])} (${_num(cws)}\\,\\mathrm{{kg}}$) \\\\
 counter-rotations & 0 & {len(conv["counter_rotations"])} \\\\
 gear pairs & 0 & {conv["gear_pairs"]} \\\\
-added disc inertia (kg m$^2$) & 0 & {_num(conv["added_inertia"])} \\\\
+added disc inertia ($\\mathrm{{kg\\,m^{{2}}}}$) & 0 & ${_num(conv["added_inertia"])}$ \\\\
 \\bottomrule
 \\end{{tabular}}
+\\end{{center}}
 
 Discs of the conventional design: {discs}.
 """
-    return f"""\\documentclass{{article}}
+    kgm2 = "$\\mathrm{kg\\,m^{2}}$"
+    return f"""\\documentclass[11pt]{{article}}
+\\usepackage[a4paper,margin=2.2cm]{{geometry}}
+\\usepackage{{amsmath}}
 \\usepackage{{booktabs}}
 \\begin{{document}}
-\\section*{{{latex_escape(spec.name)}: the Scott-Russell block}}
-{latex_escape(spec.description)}
+\\begin{{center}}
+{{\\Large\\bfseries {latex_escape(spec.name)}: the Scott-Russell block}}\\par\\smallskip
+{{\\small balance-compiler}}
+\\end{{center}}
+
+\\section*{{Summary for review}}
+\\textbf{{What was balanced, and how.}} A Scott-Russell linkage ($a = 0$, crank and rod of
+equal length): two counterweights cancel the shaking force, and the rod, turning at
+$-\\dot\\theta$ with the inertia $I_{{S2}}$ below, cancels the crank's angular momentum,
+so the frame receives neither force nor moment for any motion, without a counter-rotating
+disc or a gear.
+
+\\medskip\\noindent\\textbf{{Added parts and the inertia condition:}}
+\\begin{{center}}\\small
+\\begin{{tabular}}{{@{{}}l l r l@{{}}}}
+\\toprule
+part & on & value & unit \\\\
+\\midrule
+counterweight $m_{{cw1}}$ & crank $AB$ & ${_num(v["m_cw1"])}$ & $\\mathrm{{kg}}$ \\\\
+counterweight $m_{{cw2}}$ & rod $BC$ & ${_num(v["m_cw2"])}$ & $\\mathrm{{kg}}$ \\\\
+inertia $I_{{S2}}$ & rod $BC$ & ${_num(v["I_S2"])}$ & {kgm2} \\\\
+\\bottomrule
+\\end{{tabular}}
+\\end{{center}}
+
+\\noindent {VERDICT}
+
+\\clearpage
+{latex_paragraph(spec.description)}
 
 \\section{{Derivation}}
-Crank $AB$ at $\\theta$, rod $BC$ at $-\\theta$ ($a = 0$, $l_{{AB}} = l_{{BC}} = {_num(ll)}$ m),
+Crank $AB$ at $\\theta$, rod $BC$ at $-\\theta$ ($a = 0$,
+$l_{{AB}} = l_{{BC}} = {_num(ll)}\\,\\mathrm{{m}}$),
 slider $C = 2 l \\cos\\theta$. The linear momentum and the angular momentum about $A$ of
 every mass are linear in $m_{{cw1}}$, $m_{{cw2}}$ and the rod's inertia $I_{{S2}}$; both
 vanish at every state (random crank angles and rates) for
 
+\\begin{{center}}
 \\begin{{tabular}}{{@{{}}l r l l@{{}}}}
 \\toprule
 unknown & value & unit & closed form \\\\
 \\midrule
-$m_{{cw1}}$ & {_num(v["m_cw1"])} & kg & eq. (75): {_num(eq75_1)} \\\\
-$m_{{cw2}}$ & {_num(v["m_cw2"])} & kg & eq. (75): {_num(eq75_2)} \\\\
-$I_{{S2}}$ & {_num(v["I_S2"])} & kg m$^2$ & eq. (79) with $m_{{cw2}} r_{{cw2}}^2$ (as eq. 86):
-{_num(eq79_corrected)}; as printed ($m_{{cw1}} r_{{cw1}}^2$): {_num(eq79_printed)} \\\\
+$m_{{cw1}}$ & ${_num(v["m_cw1"])}$ & $\\mathrm{{kg}}$ & eq. (75): ${_num(eq75_1)}$ \\\\
+$m_{{cw2}}$ & ${_num(v["m_cw2"])}$ & $\\mathrm{{kg}}$ & eq. (75): ${_num(eq75_2)}$ \\\\
+$I_{{S2}}$ & ${_num(v["I_S2"])}$ & {kgm2} & eq. (79), corrected: ${_num(eq79_corrected)}$ \\\\
 \\bottomrule
 \\end{{tabular}}
+\\end{{center}}
+
+\\noindent The difference with the paper: eq. (79) as printed has $m_{{cw1}} r_{{cw1}}^2$ in the
+rod's term, which gives ${_num(eq79_printed)}$~{kgm2}; the rod carries $m_{{cw2}}$, and with
+$m_{{cw2}} r_{{cw2}}^2$ (as eq. 86 has it) the closed form agrees with the solved value.
 
 No counter-rotation: the rod turns at $-\\dot\\theta$, so its inertia cancels the crank's
 angular momentum (the inertia condition).

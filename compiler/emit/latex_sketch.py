@@ -152,8 +152,8 @@ def _sketch(
         mid = mids[name]
         if len(world) > 2:
             plates.append(Tex(path + " -- cycle"))
-            for a, b in zip(pz, pz[1:] + pz[:1], strict=True):
-                obstacles.append(Segment(a, b, LINK_HALF))
+            for p0, p1 in zip(pz, pz[1:] + pz[:1], strict=True):
+                obstacles.append(Segment(p0, p1, LINK_HALF))
             body_requests.append(Request(name, paper(mid), 0.0, 90.0))
             continue
         bars.append(Tex(path))
@@ -243,7 +243,7 @@ def _sketch(
         obstacles.extend(marks)
         drivers.append({"at": _coord(at), "start": Tex(str(start)), "end": Tex(str(end))})
     placed = place(requests + body_requests + cw_requests, obstacles, frame)
-    labels = [{"at": _coord(p.box.centre), "text": p.text} for p in placed]
+    labels: list[dict[str, object]] = [{"at": _coord(p.box.centre), "text": p.text} for p in placed]
     return _Sketch(
         name=mech.name,
         bars=bars,

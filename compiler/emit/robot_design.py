@@ -8,9 +8,11 @@ import json
 import math
 from typing import Any
 
-from compiler.emit.escape import fmt_exact, latex_escape
+from compiler.emit.escape import fmt, fmt_exact, latex_escape, latex_paragraph
+from compiler.emit.latex_summary import VERDICT
 from compiler.emit.sdf import render_system
-from compiler.emit.tex_prose import plain
+from compiler.emit.tex import math_unit, turn_degrees
+from compiler.emit.tex_prose import plain, prose
 from compiler.robots.compile import CompiledRobot
 from compiler.robots.idler_loop import UNKNOWNS as IDLER_UNKNOWNS
 from compiler.robots.references import CONVENTIONAL_COUNTER_ROTATIONS, REFERENCES
@@ -22,7 +24,7 @@ MEANING = {
     "m_cw2": "counterweight on each leg rod",
     "m_cw5": "counterweight on idler link 5",
     "m_cw6": "counterweight on idler link 6",
-    "I_cr1": "disc on the base at each A_i, geared to joint A_i",
+    "I_cr1": "disc on the base at each `A_i`, geared to joint `A_i`",
     "I_cr2": "disc on link 6 at P, geared to joint P",
     "I_cr3": "disc on link 5 at F, geared to joint F",
     "I_cr4": "disc on the base at E, geared to joint E",
@@ -31,7 +33,7 @@ MEANING = {
     "sr:m_cw3": "counterweight on each piston",
     "sr:m_cw4": "counterweight on each cylinder",
     "sr:I_S2": "axial inertia of each link 2 (the inertia condition)",
-    "sr:I_cr": "disc on the base at each A_i, geared to joint A_i",
+    "sr:I_cr": "disc on the base at each `A_i`, geared to joint `A_i`",
 }
 HOUSINGS = {
     "idler-loop": "Derived with the discs' housings (their mass at P and F), and with "
@@ -149,41 +151,96 @@ def _symbol(name: str) -> str:
     return base + "_{" + sub + "}"
 
 
+HOW = {
+    "idler-loop": "Counterweights on the legs and on an added idler loop cancel the shaking "
+    "force; counter-rotating discs geared to joints of the legs and of the loop cancel the "
+    "angular momentum, so the base receives neither force nor moment for any motion.",
+    "scott-russell-legs": "Each leg is a Scott-Russell linkage whose links balance one another; "
+    "counterweights cancel the shaking force and one disc per leg, on the base, cancels the "
+    "angular momentum: the base receives neither force nor moment for any motion.",
+}
+
+
+def _unit(text: str) -> str:
+    return f"${math_unit(text)}$" if math_unit(text) else latex_escape(text)
+
+
+def _residual(x: float) -> str:
+    return "below $10^{-12}$" if x < 1e-12 else f"${fmt(x, 2)}$"
+
+
 def render_derivation(c: CompiledRobot) -> str:
     spec = c.loaded.spec
     rows = "\n".join(
-        f"${_symbol(k)}$ & {latex_escape(_meaning(c, k))} & "
-        f"{_num(c.values[k])} & {UNITS[k[0]].replace('^2', '$^2$')} \\\\"
+        f"${_symbol(k)}$ & {prose(_meaning(c, k))} & "
+        f"${_num(c.values[k])}$ & {_unit(UNITS[k[0]])} \\\\"
         for k in _unknowns(c)
     )
     disc_rows = "\n".join(
         f"{latex_escape(x['disc'])} & {latex_escape(x['carrier'])} & "
-        f"{latex_escape(x['driver_joint'])} & {x['ratio']:g} & {_num(x['axial_inertia'])} \\\\"
+        f"{latex_escape(x['driver_joint'])} & ${fmt(x['ratio'], 6)}$ & "
+        f"${_num(x['axial_inertia'])}$ \\\\"
         for x in discs(c)
     )
     comp = _comparison(c)
     comp_rows = "\n".join(
-        f"{latex_escape(x['quantity'])} & {_num(x['derived'])} & "
-        f"{_num(x['derived_massless_discs'])} & {_num(x['paper'])} & "
-        f"{x['relative_difference']:+.2%} & {latex_escape(x['reason'])} \\\\".replace("%", "\\%")
+        f"${_symbol(x['quantity'])}$ & ${_num(x['derived'])}$ & "
+        f"${_num(x['derived_massless_discs'])}$ & ${_num(x['paper'])}$ & "
+        f"${100 * x['relative_difference']:+.2f}\\,\\%$ \\\\"
         for x in comp
+    )
+    reasons = "\n".join(
+        f"\\item[${_symbol(q)}$] {prose(reason)}"
+        for q, _, _, reason in REFERENCES.get(spec.balance.reference, ())
+        if reason
     )
     comparison = (
         "\\section{Comparison with the paper}\n"
         f"{HOUSINGS[spec.balance.strategy]}\n\n"
-        "\\begin{tabular}{@{}l r r r r p{6cm}@{}}\n\\toprule\n"
-        "quantity & derived & massless discs & paper & difference & reason \\\\\n"
+        "\\begin{center}\\begin{tabular}{@{}l r r r r@{}}\n\\toprule\n"
+        "quantity & derived & massless discs & paper & difference \\\\\n"
         "\\midrule\n"
-        f"{comp_rows}\n\\bottomrule\n\\end{{tabular}}\n"
+        f"{comp_rows}\n\\bottomrule\n\\end{{tabular}}\\end{{center}}\n\n"
+        "The differences, explained:\n\\begin{description}\n"
+        f"{reasons}\n\\end{{description}}\n"
         if comp
         else "The spec names no paper reference to compare with.\n"
     )
     w0, wf = c.trajectory.waypoints[0], c.trajectory.waypoints[-1]
-    return f"""\\documentclass{{article}}
+    return f"""\\documentclass[11pt]{{article}}
+\\usepackage[a4paper,margin=2.2cm]{{geometry}}
+\\usepackage{{amsmath}}
 \\usepackage{{booktabs}}
 \\begin{{document}}
-\\section*{{{latex_escape(spec.name)}: {TITLE[spec.balance.strategy]}}}
-{latex_escape(spec.description)}
+\\begin{{center}}
+{{\\Large\\bfseries {latex_escape(spec.name)}: {TITLE[spec.balance.strategy]}}}\\par\\smallskip
+{{\\small balance-compiler}}
+\\end{{center}}
+
+\\section*{{Summary for review}}
+\\textbf{{What was balanced, and how.}} {HOW[spec.balance.strategy]}
+The design claims no shaking force and no shaking moment for any motion.
+
+\\medskip\\noindent\\textbf{{Added parts}} (each solved so that the momenta vanish at every
+state; relative residual {_residual(c.residual)}):
+
+\\begin{{center}}\\small
+\\begin{{tabular}}{{@{{}}l l r l@{{}}}}
+\\toprule
+unknown & element & value & unit \\\\
+\\midrule
+{rows}
+\\bottomrule
+\\end{{tabular}}
+\\end{{center}}
+
+\\noindent {len(discs(c))} counter-rotations, each geared to the relative angle of its driver
+joint with ratio $-1$ (a conventional reactionless 3-RPR has {CONVENTIONAL_COUNTER_ROTATIONS}).
+
+\\medskip\\noindent {VERDICT}
+
+\\clearpage
+{latex_paragraph(spec.description)}
 
 \\section{{Derivation}}
 The linear momentum $\\mathbf{{L}}$ and the angular momentum $H_O$ of every mass of the
@@ -193,7 +250,7 @@ state. The robot transmits no force and no moment to its base for every motion i
 $\\mathbf{{L}} = 0$ and $H_O = 0$ at every state: the unknowns solve these equations at
 {64} random states (platform poses near the initial one, random platform twists, inverse
 kinematics of the legs and the idler), and the residual must vanish
-(relative residual {"below 1e-12" if c.residual < 1e-12 else f"{c.residual:.1e}"}).
+(relative residual {_residual(c.residual)}).
 
 \\begin{{tabular}}{{@{{}}l l r l@{{}}}}
 \\toprule
@@ -210,7 +267,7 @@ driver joint (ratio $-1$: on a moving carrier it turns at $2\\omega_c - \\omega_
 
 \\begin{{tabular}}{{@{{}}l l l r r@{{}}}}
 \\toprule
-disc & carrier & driver joint & ratio & axial inertia (kg m$^2$) \\\\
+disc & carrier & driver joint & ratio & axial inertia ($\\mathrm{{kg\\,m^{{2}}}}$) \\\\
 \\midrule
 {disc_rows}
 \\bottomrule
@@ -219,8 +276,8 @@ disc & carrier & driver joint & ratio & axial inertia (kg m$^2$) \\\\
 {comparison}
 \\section{{Trajectory}}
 From $(x, y, \\varphi) = ({_num(w0.x)}\\,\\mathrm{{m}}, {_num(w0.y)}\\,\\mathrm{{m}},
-{_num(math.degrees(w0.phi))}^\\circ)$ to $({_num(wf.x)}, {_num(wf.y)},
-{_num(math.degrees(wf.phi))}^\\circ)$ in {_num(wf.t - w0.t)} s through
+{_num(turn_degrees(math.degrees(w0.phi)))}^\\circ)$ to $({_num(wf.x)}, {_num(wf.y)},
+{_num(turn_degrees(math.degrees(wf.phi)))}^\\circ)$ in ${_num(wf.t - w0.t)}\\,\\mathrm{{s}}$ through
 {len(c.trajectory.waypoints)} waypoints, fifth-order law between them (eqs. 70--71);
 every pose checked for reach, stroke and singularity.
 \\end{{document}}

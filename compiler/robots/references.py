@@ -5,13 +5,13 @@ from __future__ import annotations
 
 # (quantity, printed value, unit, reason the derived value differs)
 SECTION_3_1_2: tuple[tuple[str, float, str, str], ...] = (
-    ("m_cw1", 0.75, "kg", "agrees when r1 = 0.5 (the printed r1 = 2 gives 3 kg)"),
+    ("m_cw1", 0.75, "kg", "agrees when `r1 = 0.5` (the printed `r1 = 2` gives 3 kg)"),
     (
         "m_cw2",
         0.37,
         "kg",
-        "agrees with the counterweight beyond C_i; at the printed r_cw2 = -0.5 the "
-        "momentum needs -0.123 kg",
+        "agrees with the counterweight beyond `C_i`; at the printed `r_cw2 = -0.5` the "
+        "momentum needs `-0.123 kg`",
     ),
     ("m_cw5", 6.92, "kg", "the printed `m_cw5` and `m_cw6` are exchanged (eq. 65 exactly)"),
     ("m_cw6", 21.66, "kg", "exchanged with `m_cw5`; the rest is rounding"),

@@ -1,0 +1,125 @@
+"""sympy's LaTeX printer with the derivation's notation (symbols by their table entry,
+any other name escaped), and the breaking of long displayed equations at whole terms."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+import sympy as sp
+from sympy.core.function import AppliedUndef
+from sympy.printing.latex import LatexPrinter
+
+from compiler.emit.escape import latex_escape
+from compiler.emit.tex import Tex
+from compiler.ir.derivation import Equation, SymbolInfo
+
+_IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+
+
+class DerivationPrinter(LatexPrinter):
+    """sympy's LaTeX printer with the derivation's own notation: a symbol (or an undefined
+    function of time) whose name is in the symbol table prints as its `SymbolInfo.latex`;
+    any other name is escaped, so no symbol name can inject LaTeX."""
+
+    def __init__(self, symbols: Iterable[SymbolInfo], settings: Mapping[str, Any] | None = None):
+        super().__init__(dict(settings or {}))
+        self._names = {s.symbol.name: s.latex for s in symbols}
+
+    def _print_Symbol(self, expr: sp.Symbol, style: str = "plain") -> str:
+        tex = self._names.get(expr.name)
+        if tex is not None:
+            return tex
+        if _IDENTIFIER.fullmatch(expr.name):
+            return str(super()._print_Symbol(expr, style=style))
+        return rf"\text{{{latex_escape(expr.name)}}}"
+
+    def _print_Function(self, expr: sp.Function, exp: Any = None) -> str:
+        if not isinstance(expr, AppliedUndef):
+            return str(super()._print_Function(expr, exp))
+        name = expr.func.__name__
+        head = self._names.get(name) or rf"\operatorname{{{latex_escape(name)}}}"
+        args = ", ".join(str(self._print(a)) for a in expr.args)
+        tex = rf"{head}\left({args}\right)"
+        return rf"{tex}^{{{exp}}}" if exp is not None else tex
+
+    def equation(self, eq: Equation, suffix: str = "") -> Tex:
+        """`lhs = rhs` followed by `suffix` (LaTeX), for an equation environment.
+
+        An equation too wide for the line becomes a `split` (amsmath) aligned at the equals
+        sign, broken after whole terms of the right-hand side: of a sum, or of the numerator
+        of a fraction (printed as 1/den times the bracketed sum). A long left-hand side gets
+        a line of its own. The paper's label, when there is one, ends the last line."""
+        if eq.label:
+            suffix += rf"\qquad\text{{(paper {latex_escape(eq.label)})}}"
+        lhs = str(self.doprint(eq.lhs))
+        one_line = f"{lhs} = {self.doprint(eq.rhs)}"
+        if _width(one_line + suffix) <= LINE_WIDTH:
+            return Tex(one_line + suffix)
+        pieces = self._rhs_pieces(eq.rhs)
+        own_line = _width(lhs) > LINE_WIDTH * 2 // 5
+        if len(pieces) == 1 and not own_line:
+            return Tex(one_line + suffix)  # nothing to break at
+        lines: list[list[str]] = [[]]
+        used = 2 if own_line else _width(lhs) + 2
+        for piece in pieces:
+            w = _width(piece)
+            if lines[-1] and used + w > LINE_WIDTH:
+                lines.append([])
+                used = CONTINUATION_INDENT
+            lines[-1].append(piece)
+            used += w
+        rows = (
+            [f"&{lhs}", "&= " + " ".join(lines[0])]
+            if own_line
+            else [f"{lhs} &= " + " ".join(lines[0])]
+        )
+        rows += [r"&\quad{} " + " ".join(line) for line in lines[1:]]
+        body = " \\\\\n".join(rows) + suffix
+        return Tex("\\begin{split}\n" + body + "\n\\end{split}")
+
+    def _rhs_pieces(self, expr: sp.Basic) -> list[str]:
+        if isinstance(expr, sp.Add):
+            return self._sum_pieces(expr)
+        if isinstance(expr, sp.Expr):
+            num, den = sp.fraction(expr)
+            sign = ""
+            if num.could_extract_minus_sign():
+                sign, num = "-", -num
+            if den != 1 and isinstance(num, sp.Add):
+                pieces = self._sum_pieces(num)
+                pieces[0] = rf"{sign}\frac{{1}}{{{self._print(den)}}}\Bigl(" + pieces[0]
+                pieces[-1] += r"\Bigr)"
+                return pieces
+        return [str(self._print(expr))]
+
+    def _sum_pieces(self, expr: sp.Add) -> list[str]:
+        """The terms of a sum as `_print_Add` prints them, each with its sign."""
+        pieces = []
+        for i, term in enumerate(self._as_ordered_terms(expr, order=None)):
+            sign = ""
+            if i > 0:
+                sign = "+ "
+                if term.could_extract_minus_sign():
+                    sign, term = "- ", -term
+            tex = str(self._print(term))
+            if self._needs_add_brackets(term):
+                tex = rf"\left({tex}\right)"
+            pieces.append(sign + tex)
+        return pieces
+
+
+# Width of a display line, in glyphs of `_width` (about 80 at 11 pt on A4 with these
+# margins; `_width` overestimates fractions and indices, so this errs towards breaking).
+LINE_WIDTH = 95
+CONTINUATION_INDENT = 8
+_STRUCTURE = re.compile(r"\\(?:left|right|mathrm|mathbf|mathit|operatorname|text|frac|dfrac)\b")
+_COMMAND = re.compile(r"\\[A-Za-z]+")
+
+
+def _width(tex: str) -> int:
+    """Rough printed width of math source: commands that only structure count nothing,
+    other commands (\\theta, \\sin) one glyph, braces and index markers nothing."""
+    s = _COMMAND.sub("x", _STRUCTURE.sub("", tex))
+    return sum(1 for ch in s if ch not in "{}^_ ")

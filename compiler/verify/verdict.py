@@ -1,0 +1,125 @@
+"""The verdict of `balance verify` beside the artifacts it checked, for the derivation.
+
+derivation.tex ends its first page with `\\IfFileExists{verification.tex}{\\input{...}}`:
+verify writes `verification.tex` (the verdict and every criterion, LaTeX) and
+`verification.json` (the same, for tools) into the compiled directory it checked, so that
+the next build of the derivation shows the verdict. These two files are the only ones
+verify ever writes into a compiled directory; the artifacts are never touched. The
+directory's manifest names them as the tool's from compile on (compiler/output.py,
+VERIFY_FILES), so compile may replace the directory (a recompile removes a verdict of the
+old artifacts, as it should), `compile --check` does not count them as stray, and a
+directory whose manifest does not name them (compiled before this rule) is left alone.
+Both files are deterministic (no dates); generated/ ignores them (.gitignore)."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+from compiler.emit.escape import fmt, latex_escape
+from compiler.output import MANIFEST, TOOL, VERIFY_FILES, write_report_file
+
+VERDICT_TEX, VERDICT_JSON = VERIFY_FILES
+
+
+def _criteria(report: Any) -> list[tuple[str, float, float, bool]]:
+    """(name, value, limit, passed) of every criterion, whatever the report's kind."""
+    out = []
+    for c in report.criteria:
+        if isinstance(c, tuple):
+            name, value, limit, ok = c
+        else:
+            name, value, limit, ok = c.name, c.value, c.limit, c.passed
+        out.append((str(name), float(value), float(limit), bool(ok)))
+    return out
+
+
+def _claims_verify_files(directory: Path) -> bool:
+    try:
+        doc = json.loads((directory / MANIFEST).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    entries = doc.get("entries") if isinstance(doc, dict) else None
+    return (
+        isinstance(doc, dict)
+        and doc.get("tool") == TOOL
+        and isinstance(entries, dict)
+        and all(n in entries for n in VERIFY_FILES)
+    )
+
+
+def _math(x: float) -> str:
+    if not math.isfinite(x):
+        return r"\infty" if x > 0 else r"-\infty"
+    s = fmt(x, 3)
+    if "e" in s:
+        mant, exp = s.split("e")
+        return (f"{mant[:-1]}" if mant in ("1", "-1") else f"{mant}\\times ") + f"10^{{{exp}}}"
+    return s
+
+
+def verdict_tex(name: str, criteria: Iterable[tuple[str, float, float, bool]], sha: str) -> str:
+    rows = list(criteria)
+    passed = all(ok for *_, ok in rows)
+    failed = [n for n, *_, ok in rows if not ok]
+    head = (
+        r"\textbf{Verification:} \textbf{PASS}, all "
+        f"{len(rows)} criteria met"
+        if passed
+        else r"\textbf{Verification:} \textbf{FAIL}, "
+        + f"{len(failed)} of {len(rows)} criteria not met ("
+        + ", ".join(rf"\texttt{{{latex_escape(n)}}}" for n in failed)
+        + ")"
+    )
+    lines = [
+        "% written by balance verify: its verdict on the artifacts of this directory",
+        head
+        + r" (\texttt{balance verify}, Drake, from the files of \texttt{"
+        + latex_escape(name)
+        + r"}; \texttt{design.json} SHA-256 \texttt{"
+        + sha[:12]
+        + r"}\dots).",
+        r"\begin{center}\footnotesize",
+        r"\begin{tabular}{@{}l r r l@{}}",
+        r"\toprule",
+        r"criterion & value & limit & \\",
+        r"\midrule",
+    ]
+    for n, value, limit, ok in rows:
+        lines.append(
+            rf"\texttt{{{latex_escape(n)}}} & ${_math(value)}$ & ${_math(limit)}$ & "
+            + ("pass" if ok else r"\textbf{fail}")
+            + r" \\"
+        )
+    lines += [r"\bottomrule", r"\end{tabular}", r"\end{center}", ""]
+    return "\n".join(lines)
+
+
+def write_verdict(directory: Path | str, report: Any) -> bool:
+    """Write verification.tex and verification.json into the compiled `directory` that
+    `report` judged; False (nothing written) when its manifest does not name them."""
+    directory = Path(directory)
+    if not _claims_verify_files(directory):
+        return False
+    rows = _criteria(report)
+    try:
+        sha = hashlib.sha256((directory / "design.json").read_bytes()).hexdigest()
+    except OSError:
+        sha = ""
+    doc = {
+        "tool": TOOL,
+        "writer": "balance verify",
+        "design_sha256": sha,
+        "passed": all(ok for *_, ok in rows),
+        "criteria": [
+            {"name": n, "value": v if math.isfinite(v) else None, "limit": lim, "passed": ok}
+            for n, v, lim, ok in rows
+        ],
+    }
+    write_report_file(directory / VERDICT_JSON, json.dumps(doc, indent=2) + "\n")
+    write_report_file(directory / VERDICT_TEX, verdict_tex(str(report.name), rows, sha))
+    return True
