@@ -364,7 +364,7 @@ def _symbols(symbols: Sequence[SymbolInfo]) -> list[dict[str, object]]:
     return [
         {
             "symbol": Tex(f"${s.latex}$"),
-            "meaning": Tex(prose(s.meaning)),
+            "meaning": Tex(prose(s.meaning, wrap=False)),
             "value": (
                 number(_table_value(s.value, s.unit)) if s.value is not None else Tex("symbolic")
             ),
@@ -389,7 +389,7 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
     results = [
         {
             "name": r.name,
-            "meaning": Tex(prose(r.meaning)),
+            "meaning": Tex(prose(r.meaning, wrap=False)),
             "value": number(turn_value(r.value, r.unit)),
             "unit": unit(r.unit),
             "paper": number(turn_value(r.paper, r.unit)) if r.paper is not None else Tex("--"),
@@ -400,10 +400,10 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
     comparisons = [
         {
             "reference": c.reference,
-            "printed": Tex(prose(c.printed)),
-            "derived": Tex(prose(c.derived)),
+            "printed": Tex(prose(c.printed, wrap=False)),
+            "derived": Tex(prose(c.derived, wrap=False)),
             "agrees": Tex(r"$\checkmark$" if c.agrees else r"$\times$"),
-            "note": Tex(prose(c.note)),
+            "note": Tex(prose(c.note, wrap=False)),
         }
         for c in d.comparisons
     ]

@@ -183,6 +183,8 @@ def _sketch(
         sliders.append({"at": page(at), "rotate": Tex(fmt(round(rot, 6), 6))})
         obstacles.append(Circle(paper(at), SLIDER_RADIUS))
         body_requests.append(Request(slider, paper(at), SLIDER_RADIUS, 270.0))
+        end = paper(g + hi * u)  # the guide (the prismatic joint) named at its far end
+        requests.append(Request(j.name, end, ARM_HALF, _direction(end - paper(g))))
     pins = []
     pivots = []
     for j in mech.joints:

@@ -113,8 +113,8 @@ def hits(box: Box, obstacle: Obstacle, gap: float = GAP) -> bool:
 
 
 # Candidate directions, in degrees, tried in order of their distance from the preferred one.
-_DIRECTIONS = tuple(range(0, 360, 30))
-_OFFSETS = (0.0, 0.15, 0.35, 0.6, 0.9)
+_DIRECTIONS = tuple(range(0, 360, 15))
+_OFFSETS = (0.0, 0.15, 0.35, 0.6, 0.9, 1.3, 1.8)
 
 
 def _box_at(anchor: complex, direction: float, distance: float, w: float, h: float) -> Box:

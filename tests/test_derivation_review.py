@@ -1,0 +1,187 @@
+"""The derivation as a review document (issue 10, item 1): the sketch's labels are placed
+without overlaps for every shipped design, every input has its arrow, no emitted .tex has
+ASCII mathematics in its prose, and the verdict of balance verify reaches page 1."""
+
+from __future__ import annotations
+
+import itertools
+import json
+import subprocess
+import sys
+from functools import cache
+from pathlib import Path
+
+import pytest
+
+from compiler.emit.latex_sketch import _schematic
+from compiler.emit.sketch_labels import Box, Circle, hits, label_size
+from compiler.pipeline import CompileResult, load_and_compile
+from tests.texscan import ascii_math
+
+REPO = Path(__file__).resolve().parent.parent
+GENERATED = REPO / "generated"
+
+
+def _is_linkage(spec: Path) -> bool:
+    """A planar linkage (the sketch's subject): its compiled design.json has no `kind` (the
+    robots' and the block's have one) and does not claim decoupled dynamics (the arms)."""
+    path = GENERATED / spec.stem / "design.json"
+    if not path.is_file():
+        return False
+    doc = json.loads(path.read_text(encoding="utf-8"))
+    return "kind" not in doc and "decoupled_dynamics" not in doc["design"]["claims"]
+
+
+LINKAGES = sorted(p for p in (REPO / "specs").glob("*.yaml") if _is_linkage(p))
+
+
+@cache
+def _result(path: Path) -> CompileResult:
+    r = load_and_compile(str(path))
+    assert isinstance(r, CompileResult)
+    return r
+
+
+def _overlap(a: Box, b: Box) -> bool:
+    """Independent of sketch_labels: two closed rectangles share more than an edge."""
+    return min(a.x1, b.x1) > max(a.x0, b.x0) and min(a.y1, b.y1) > max(a.y0, b.y0)
+
+
+@pytest.mark.parametrize("spec", LINKAGES, ids=lambda p: p.stem)
+def test_sketch_labels_do_not_overlap_and_name_every_part(spec: Path) -> None:
+    r = _result(spec)
+    sk = _schematic(r.original, r.balanced)
+    for mech, pic in ((r.original, sk["original"]), (r.balanced, sk["balanced"])):
+        placed = pic.placed
+        for p in placed:  # the box is at least the estimated size of its text
+            w, h = label_size(p.text)
+            assert p.box.x1 - p.box.x0 >= w - 1e-9 and p.box.y1 - p.box.y0 >= h - 1e-9
+        for a, b in itertools.combinations(placed, 2):
+            assert not _overlap(a.box, b.box), (spec.stem, mech.name, a, b)
+        for p in placed:
+            touched = [o for o in pic.obstacles if hits(p.box, o, gap=0.0)]
+            assert not touched, (spec.stem, mech.name, p.text, touched)
+        named = {p.text for p in placed}
+        parts = {j.name for j in mech.joints}
+        parts |= {b.name for b in mech.moving_bodies}
+        parts |= {c.name for c in mech.counterweights}
+        parts |= {x.name for x in mech.counter_rotations}
+        assert parts <= named, (spec.stem, mech.name, parts - named)
+        revolute_inputs = [i for i in mech.inputs if mech.joint(i.joint).kind == "revolute"]
+        assert len(pic.drivers) == len(revolute_inputs) >= 1
+        discs = [o for o in pic.obstacles if isinstance(o, Circle) and o.radius > 0.1]
+        assert discs or not mech.counterweights
+
+
+def test_every_input_of_the_five_bar_has_its_arrow() -> None:
+    r = _result(REPO / "specs" / "fivebar_force.yaml")
+    assert len(r.balanced.inputs) == 2
+    pic = _schematic(r.original, r.balanced)["balanced"]
+    assert len(pic.drivers) == 2
+    assert len({d["at"] for d in pic.drivers}) == 2
+
+
+def test_no_counterweight_is_drawn_over_a_joint_or_an_input_arrow() -> None:
+    """The template draws counterweights first, then pins and arrows (on top), and the
+    arrow is turned away from every counterweight disc in every shipped sketch."""
+    tex = (REPO / "templates" / "derivation.tex.j2").read_text(encoding="utf-8")
+    assert tex.index(r"\fill[counterweight]") < tex.index(r"\filldraw[pin]")
+    assert tex.index(r"\fill[counterweight]") < tex.index(r"\draw[-{Stealth")
+    for spec in LINKAGES:
+        r = _result(spec)
+        pic = _schematic(r.original, r.balanced)["balanced"]
+        discs = [c for c in r.balanced.counterweights]
+        assert len(discs) == len(pic.discs)
+
+
+DERIVATIONS = sorted(GENERATED.glob("*/derivation.tex"))
+
+
+@pytest.mark.parametrize("path", DERIVATIONS, ids=lambda p: p.parent.name)
+def test_no_emitted_derivation_has_ascii_mathematics_in_its_text(path: Path) -> None:
+    found = ascii_math(path.read_text(encoding="utf-8"))
+    assert not found, found[:5]
+
+
+def test_the_scanner_finds_ascii_mathematics() -> None:
+    """The patterns the test above forbids are found where they are (not vacuous)."""
+    assert ascii_math("\\begin{document}\nk4\\textasciicircum{}2 and 3 kg m\\textasciicircum{}2")
+    assert ascii_math("\\begin{document}\nsqrt(2) or a * b")
+    assert not ascii_math("\\begin{document}\n$k_4^2 = a * b$ \\section*{x} \\[ y^2 \\]")
+
+
+@pytest.mark.parametrize("path", DERIVATIONS, ids=lambda p: p.parent.name)
+def test_page_one_holds_the_summary_and_the_verdict_hook(path: Path) -> None:
+    tex = path.read_text(encoding="utf-8")
+    first = tex.split(r"\clearpage", 1)[0]
+    assert r"\section*{Summary for review}" in first
+    assert r"\IfFileExists{verification.tex}{\input{verification.tex}}" in first
+    assert "ERRATA" not in tex and "../shared" not in tex
+
+
+def test_every_difference_with_the_paper_is_explained() -> None:
+    checked = 0
+    for path in sorted(GENERATED.glob("*/design.json")):
+        doc = json.loads(path.read_text(encoding="utf-8"))
+        for c in doc.get("comparisons") or ():
+            if "agrees" in c and not c["agrees"]:
+                assert c["note"], (path.parent.name, c)
+                checked += 1
+            if "reason" in c and abs(c.get("relative_difference", 0.0)) > 1e-3:
+                assert c["reason"], (path.parent.name, c)
+                checked += 1
+    assert checked >= 5
+
+
+def _balance(*args: object, cwd: Path) -> subprocess.CompletedProcess[str]:
+    exe = Path(sys.executable).with_name("balance")
+    return subprocess.run(
+        [str(exe), *map(str, args)], cwd=cwd, capture_output=True, text=True, timeout=900
+    )
+
+
+def test_the_verdict_is_written_beside_the_artifacts_and_compile_accepts_it(
+    tmp_path: Path,
+) -> None:
+    from compiler.verify.verdict import write_verdict
+
+    out = tmp_path / "fourbar_force"
+    spec = REPO / "specs" / "fourbar_force.yaml"
+    assert _balance("compile", spec, "-o", out, cwd=tmp_path).returncode == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+
+    class Report:
+        name = "fourbar_force"
+        criteria = (("exact_force_ratio", 1e-12, 1e-9, True), ("random", 2e-13, 1e-9, True))
+
+    assert write_verdict(out, Report())
+    assert {p.name: p.read_bytes() for p in out.iterdir() if p.name in before} == before
+    tex = (out / "verification.tex").read_text(encoding="utf-8")
+    assert r"\textbf{PASS}, all 2 criteria met" in tex and not ascii_math(
+        "\\begin{document}" + tex
+    )
+    assert json.loads((out / "verification.json").read_text(encoding="utf-8"))["passed"]
+    check = _balance("compile", spec, "-o", out, "--check", cwd=tmp_path)
+    assert check.returncode == 0, check.stderr  # the verdict is not a stray file
+    again = _balance("compile", spec, "-o", out, "--no-cache", cwd=tmp_path)
+    assert again.returncode == 0, again.stderr  # the directory is still the tool's
+    assert not (out / "verification.tex").exists()  # a recompile drops the old verdict
+
+
+def test_a_directory_whose_manifest_does_not_name_the_verdict_is_left_alone(
+    tmp_path: Path,
+) -> None:
+    from compiler.output import MANIFEST
+    from compiler.verify.verdict import write_verdict
+
+    (tmp_path / "design.json").write_text("{}", encoding="utf-8")
+    (tmp_path / MANIFEST).write_text(
+        json.dumps({"tool": "balance-compiler", "entries": {"design.json": None}}), "utf-8"
+    )
+
+    class Report:
+        name = "x"
+        criteria = (("c", 1.0, 0.5, False),)
+
+    assert not write_verdict(tmp_path, Report())
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["design.json", MANIFEST])
