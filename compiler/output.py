@@ -48,8 +48,10 @@ _TMP = ".tmp-"  # temporary siblings: .<name>.tmp-XXXXXXXX
 _PART = MANIFEST + ".part"  # the manifest while it is written
 _LEGACY = frozenset({"original.sdf", "balanced.sdf", "plant.py", "derivation.tex", "design.json"})
 # What `balance verify` writes into a compiled directory it checked (its verdict, which
-# derivation.tex inputs: compiler/verify/verdict.py): named in the manifest of every compiled
-# directory from compile on, so the directory stays the tool's and compile may replace it.
+# derivation.tex inputs: compiler/verify/verdict.py). A compiled directory (its manifest is
+# the tool's and lists design.json) owns these too: compile may replace the directory (which
+# drops a verdict of the old artifacts), and compile --check does not count them stray. The
+# manifest itself is compile's and is never rewritten by verify (generated/ commits it).
 VERIFY_FILES = ("verification.tex", "verification.json")
 
 
@@ -83,14 +85,10 @@ def manifest_text(
     **extra: Any,
 ) -> str:
     """The manifest's bytes (deterministic): `files` (name -> text) are listed with their
-    SHA-256, `entries` (directories, files written by others of the tool) by name. The
-    manifest of a compiled directory (its files include design.json) names VERIFY_FILES
-    too: balance verify may write its verdict there."""
+    SHA-256, `entries` (directories, files written by others of the tool) by name."""
     from compiler.version import tool_version
 
     listed: dict[str, str | None] = {n: None for n in entries or ()}
-    if files and "design.json" in files:  # a compiled directory: verify may add its verdict
-        listed.update({n: None for n in VERIFY_FILES})
     for name, text in (files or {}).items():
         listed[name] = hashlib.sha256(text.encode("utf-8")).hexdigest()
     doc = {
@@ -189,7 +187,8 @@ def check_replaceable(path: Path | str, results: bool = False) -> bool:
             "is a non-empty directory that balance did not create (it has no "
             f"{MANIFEST}): refusing to replace it; choose a new or empty directory",
         )
-    extra = sorted(names - listed - {MANIFEST})
+    owned = set(VERIFY_FILES) if "design.json" in listed else set()
+    extra = sorted(names - listed - owned - {MANIFEST})
     if extra:
         shown = ", ".join(json.dumps(n, ensure_ascii=True) for n in extra[:5])
         more = f" and {len(extra) - 5} more" if len(extra) > 5 else ""

@@ -168,7 +168,7 @@ def test_the_verdict_is_written_beside_the_artifacts_and_compile_accepts_it(
     assert not (out / "verification.tex").exists()  # a recompile drops the old verdict
 
 
-def test_a_directory_whose_manifest_does_not_name_the_verdict_is_left_alone(
+def test_a_directory_without_a_compile_manifest_is_left_alone(
     tmp_path: Path,
 ) -> None:
     from compiler.output import MANIFEST
@@ -176,7 +176,7 @@ def test_a_directory_whose_manifest_does_not_name_the_verdict_is_left_alone(
 
     (tmp_path / "design.json").write_text("{}", encoding="utf-8")
     (tmp_path / MANIFEST).write_text(
-        json.dumps({"tool": "balance-compiler", "entries": {"design.json": None}}), "utf-8"
+        json.dumps({"tool": "balance-compiler", "entries": {"plant.py": None}}), "utf-8"
     )
 
     class Report:

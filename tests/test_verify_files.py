@@ -98,15 +98,23 @@ def test_assur_designs_reach_the_ratio_from_the_files_alone(spec: str) -> None:
         assert c.closed.residual < 1e-14 and c.assembly_residual < 1e-14
 
 
-# ---- (c) verify DIR writes nothing into DIR ------------------------------------------------
-def test_verify_dir_does_not_modify_the_directory(tmp_path: Path) -> None:
-    """With the dynamic check too: plant.py is compiled in memory (no __pycache__)."""
+# ---- (c) verify DIR writes only its verdict into DIR ------------------------------------------
+def test_verify_dir_writes_only_its_verdict_into_the_directory(tmp_path: Path) -> None:
+    """With the dynamic check too: plant.py is compiled in memory (no __pycache__). The one
+    change to DIR is the verdict derivation.tex shows on page 1 (verification.tex, .json,
+    compiler/verify/verdict.py); every artifact and the manifest keep their bytes."""
+    from compiler.output import VERIFY_FILES
+
     model = _compiled(tmp_path, "slider_crank_force")
     before = _tree_digest(model)
     proc = balance("verify", model, "-o", tmp_path / "report")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert re.search(r"^PASS\s+extrapolated_force_ratio", proc.stdout, re.M), proc.stdout
-    assert _tree_digest(model) == before
+    after = _tree_digest(model)
+    assert sorted(set(after) - set(before)) == sorted(VERIFY_FILES)
+    assert {k: v for k, v in after.items() if k not in VERIFY_FILES} == before
+    assert "PASS" in (model / "verification.tex").read_text(encoding="utf-8")
+    assert json.loads((model / "verification.json").read_text(encoding="utf-8"))["passed"]
 
 
 def test_the_report_may_not_go_into_the_verified_directory(tmp_path: Path) -> None:

@@ -50,6 +50,7 @@ class _Sketch:
     discs: list[dict[str, Tex]]  # counterweights: at, radius
     gears: list[dict[str, Tex]]  # counter-rotating discs: at, radius
     labels: list[dict[str, object]]  # at (the label box's centre), text
+    leaders: list[Tex]  # thin lines from a far label to what it names
     drivers: list[dict[str, Tex]]  # every input joint: at, start, end (arrow arc, degrees)
     com: Tex  # the whole mechanism's centre of mass
     placed: list[Placed]  # the label boxes (page cm), for the layout tests
@@ -164,7 +165,8 @@ def _sketch(
         n = 1j * (world[1] - world[0])
         if ((mid - ref) * n.conjugate()).real < 0:
             n = -n
-        body_requests.append(Request(name, paper(mid), LINK_HALF, _direction(n)))
+        along = tuple(paper(world[0] + t * (world[1] - world[0])) for t in (0.3, 0.7, 0.15, 0.85))
+        body_requests.append(Request(name, paper(mid), LINK_HALF, _direction(n), also=along))
     for j in mech.joints:
         if j.kind != "prismatic":
             continue
@@ -182,9 +184,10 @@ def _sketch(
         rot = math.degrees(angle)
         sliders.append({"at": page(at), "rotate": Tex(fmt(round(rot, 6), 6))})
         obstacles.append(Circle(paper(at), SLIDER_RADIUS))
-        body_requests.append(Request(slider, paper(at), SLIDER_RADIUS, 270.0))
-        end = paper(g + hi * u)  # the guide (the prismatic joint) named at its far end
-        requests.append(Request(j.name, end, ARM_HALF, _direction(end - paper(g))))
+        body_requests.append(Request(slider, paper(at), SLIDER_RADIUS * 0.6, 90.0))
+        # the guide (the prismatic joint) named beside its middle, below it
+        mid_guide = paper(g + (lo + hi) / 2 * u)
+        requests.append(Request(j.name, mid_guide, ARM_HALF, 270.0))
     pins = []
     pivots = []
     for j in mech.joints:
@@ -246,6 +249,7 @@ def _sketch(
         drivers.append({"at": _coord(at), "start": Tex(str(start)), "end": Tex(str(end))})
     placed = place(requests + body_requests + cw_requests, obstacles, frame)
     labels: list[dict[str, object]] = [{"at": _coord(p.box.centre), "text": p.text} for p in placed]
+    leaders = [Tex(f"{_coord(p.leader()[0])} -- {_coord(p.leader()[1])}") for p in placed if p.far]
     return _Sketch(
         name=mech.name,
         bars=bars,
@@ -258,6 +262,7 @@ def _sketch(
         discs=discs,
         gears=gears,
         labels=labels,
+        leaders=leaders,
         drivers=drivers,
         com=_coord(com),
         placed=placed,
@@ -275,13 +280,13 @@ def _schematic(original: Mechanism, balanced: Mechanism) -> dict[str, object]:
     height = max(max(ys) - min(ys), 1e-3)
     # both pictures at one scale, each fitting a half-width column (about 7 cm x 6 cm);
     # coordinates are written in cm on the page, from the lower left corner of the drawing
-    cm_per_m = float(f"{min(6.2 / width, 5.4 / height):.4g}")
+    cm_per_m = float(f"{min(5.8 / width, 5.2 / height):.4g}")
     corner = complex(min(xs), min(ys))
 
     def paper(z: complex) -> complex:
         return (z - corner) * cm_per_m
 
-    margin = 0.85  # cm around the drawing, for pivots, discs and labels
+    margin = 1.05  # cm around the drawing, for pivots, discs and labels
     lo = complex(-margin, -margin)
     hi = paper(complex(max(xs), max(ys))) + complex(margin, margin)
     frame = Box(lo.real, lo.imag, hi.real, hi.imag)

@@ -10,10 +10,12 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-# \scriptsize of an 11 pt article is 8 pt; Computer Modern's average glyph is about half
-# an em wide (0.141 cm at 8 pt). The estimate is generous (0.16 cm per glyph plus the
-# node's inner sep of 1.5 pt each side), so a real label fits inside its estimated box.
-CHAR_WIDTH = 0.16
+# \scriptsize of an 11 pt article is 8 pt. Glyph widths of Computer Modern Roman at 8 pt,
+# rounded up (cm): lower case about 0.5 em, m and w 0.8 em, capitals and the escaped
+# underscore wider; the node's inner sep of 1.5 pt each side comes on top. The estimate
+# errs on the large side, so a real label fits inside its estimated box.
+CHAR_WIDTH = 0.15  # a glyph not in the classes below
+_WIDE, _CAPITAL, _DIGIT, _NARROW = 0.24, 0.21, 0.15, 0.14
 LABEL_HEIGHT = 0.36
 INNER_SEP = 0.053
 GAP = 0.04  # clearance kept between a label and anything else
@@ -70,7 +72,19 @@ Obstacle = Box | Circle | Segment
 
 def label_size(text: str) -> tuple[float, float]:
     """Estimated width and height (cm) of a sketch label."""
-    return CHAR_WIDTH * len(text) + 2 * INNER_SEP, LABEL_HEIGHT
+    width = 0.0
+    for ch in text:
+        if ch in "mwMW_":
+            width += _WIDE
+        elif ch.isupper():
+            width += _CAPITAL
+        elif ch.isdigit():
+            width += _DIGIT
+        elif ch.islower():
+            width += _NARROW
+        else:
+            width += CHAR_WIDTH
+    return width + 2 * INNER_SEP, LABEL_HEIGHT
 
 
 def _point_segment(p: complex, a: complex, b: complex) -> float:
@@ -136,6 +150,9 @@ class Request:
     clearance: float
     prefer: float
     own: tuple[Obstacle, ...] = ()
+    # further points the label may stand beside, tried after `anchor` at each offset (along
+    # a bar: the label may slide along the bar it names)
+    also: tuple[complex, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -143,6 +160,19 @@ class Placed:
     text: str
     box: Box
     clean: bool  # placed without touching anything
+    anchor: complex = 0j
+    far: bool = False  # placed away from its anchor: drawn with a leader line
+
+    def leader(self) -> tuple[complex, complex]:
+        """From the anchor to the nearest point of the box."""
+        b = self.box
+        near = complex(
+            min(max(self.anchor.real, b.x0), b.x1), min(max(self.anchor.imag, b.y0), b.y1)
+        )
+        return self.anchor, near
+
+
+FAR = 0.5  # cm: a label placed this far beyond its anchor's clearance gets a leader line
 
 
 def place(requests: Sequence[Request], obstacles: Sequence[Obstacle], frame: Box) -> list[Placed]:
@@ -150,6 +180,7 @@ def place(requests: Sequence[Request], obstacles: Sequence[Obstacle], frame: Box
     direction, then the smallest offset) inside `frame` that hits no obstacle and no label
     placed before it; failing that, the candidate with the fewest hits."""
     placed: list[Placed] = []
+    leaders: list[Segment] = []
     for r in requests:
         w, h = label_size(r.text)
         order = sorted(
@@ -157,24 +188,37 @@ def place(requests: Sequence[Request], obstacles: Sequence[Obstacle], frame: Box
         )
         best: tuple[int, Box] | None = None
         chosen: Box | None = None
-        for off in _OFFSETS:
-            for d in order:
-                box = _box_at(r.anchor, d, r.clearance + GAP + off, w, h)
-                count = 0 if frame_contains(frame, box) else 1
-                count += sum(1 for o in obstacles if o not in r.own and hits(box, o))
-                count += sum(1 for p in placed if hits(box, p.box))
-                if count == 0:
-                    chosen = box
-                    break
-                if best is None or count < best[0]:
-                    best = (count, box)
-            if chosen is not None:
+        candidates = (
+            (anchor, d, off)
+            for off in _OFFSETS
+            for anchor in (r.anchor, *r.also)
+            for d in order
+            if anchor == r.anchor or abs(d - r.prefer) % 360 in (0, 180)
+        )
+        where: dict[Box, tuple[complex, float]] = {}
+        for anchor, d, off in candidates:
+            box = _box_at(anchor, d, r.clearance + 2 * GAP + off, w, h)
+            where[box] = (anchor, off)
+            count = 0 if frame_contains(frame, box) else 1
+            count += sum(1 for o in obstacles if o not in r.own and hits(box, o))
+            count += sum(1 for p in placed if hits(box, p.box))
+            count += sum(1 for ln in leaders if hits(box, ln))
+            if off >= FAR:  # its leader line must cross no label placed before it
+                a, b = Placed(r.text, box, True, r.anchor).leader()
+                count += sum(1 for p in placed if box_segment_distance(p.box, a, b) < GAP)
+            if count == 0:
+                chosen = box
                 break
+            if best is None or count < best[0]:
+                best = (count, box)
+        clean = chosen is not None
         if chosen is None:
             assert best is not None
-            placed.append(Placed(r.text, best[1], False))
-        else:
-            placed.append(Placed(r.text, chosen, True))
+            chosen = best[1]
+        anchor, off = where[chosen]
+        placed.append(Placed(r.text, chosen, clean, r.anchor, off >= FAR))
+        if off >= FAR:
+            leaders.append(Segment(*placed[-1].leader(), 0.01))
     return placed
 
 

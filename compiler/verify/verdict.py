@@ -4,12 +4,12 @@ derivation.tex ends its first page with `\\IfFileExists{verification.tex}{\\inpu
 verify writes `verification.tex` (the verdict and every criterion, LaTeX) and
 `verification.json` (the same, for tools) into the compiled directory it checked, so that
 the next build of the derivation shows the verdict. These two files are the only ones
-verify ever writes into a compiled directory; the artifacts are never touched. The
-directory's manifest names them as the tool's from compile on (compiler/output.py,
-VERIFY_FILES), so compile may replace the directory (a recompile removes a verdict of the
-old artifacts, as it should), `compile --check` does not count them as stray, and a
-directory whose manifest does not name them (compiled before this rule) is left alone.
-Both files are deterministic (no dates); generated/ ignores them (.gitignore)."""
+verify ever writes into a compiled directory; the artifacts and the manifest are never
+touched. A compiled directory owns them by rule (compiler/output.py, VERIFY_FILES), so
+compile may replace the directory (a recompile removes a verdict of the old artifacts, as
+it should) and `compile --check` does not count them as stray; a directory without the
+tool's compile manifest is left alone. Both files are deterministic (no dates);
+generated/ ignores them (.gitignore), so `make demo` leaves the work tree clean."""
 
 from __future__ import annotations
 
@@ -48,7 +48,7 @@ def _claims_verify_files(directory: Path) -> bool:
         isinstance(doc, dict)
         and doc.get("tool") == TOOL
         and isinstance(entries, dict)
-        and all(n in entries for n in VERIFY_FILES)
+        and "design.json" in entries
     )
 
 
@@ -101,7 +101,7 @@ def verdict_tex(name: str, criteria: Iterable[tuple[str, float, float, bool]], s
 
 def write_verdict(directory: Path | str, report: Any) -> bool:
     """Write verification.tex and verification.json into the compiled `directory` that
-    `report` judged; False (nothing written) when its manifest does not name them."""
+    `report` judged; False (nothing written) when it has no compile manifest of the tool."""
     directory = Path(directory)
     if not _claims_verify_files(directory):
         return False
