@@ -229,8 +229,9 @@ def verify(
     """Check designs in Drake from their files: exact (momentum along the drive and at random
     states, every joint state closed from the SDFormat's own numbers) and dynamic (SAP
     simulation of the emitted plant.py). A spec is compiled and its artifacts written to
-    <out>/model/ first; a compiled directory is checked as it is on disk (nothing in it is
-    written). Exit 1 if any check fails."""
+    <out>/model/ first; a compiled directory is checked as it is on disk (no artifact in it
+    is written: only the verdict, verification.tex and .json, that derivation.tex shows).
+    Exit 1 if any check fails."""
     import json
 
     from compiler.emit import artifacts

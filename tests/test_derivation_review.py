@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from compiler.emit.latex_sketch import _schematic
-from compiler.emit.sketch_labels import Box, Circle, hits, label_size
+from compiler.emit.sketch_labels import Box, Circle, box_segment_distance, hits, label_size
 from compiler.pipeline import CompileResult, load_and_compile
 from tests.texscan import ascii_math
 
@@ -61,6 +61,15 @@ def test_sketch_labels_do_not_overlap_and_name_every_part(spec: Path) -> None:
         for p in placed:
             touched = [o for o in pic.obstacles if hits(p.box, o, gap=0.0)]
             assert not touched, (spec.stem, mech.name, p.text, touched)
+        for p in placed:  # a leader line reaches its label crossing no other label
+            if p.far:
+                a0, a1 = p.leader()
+                crossed = [
+                    q.text
+                    for q in placed
+                    if q is not p and box_segment_distance(q.box, a0, a1) == 0
+                ]
+                assert not crossed, (spec.stem, mech.name, p.text, crossed)
         named = {p.text for p in placed}
         parts = {j.name for j in mech.joints}
         parts |= {b.name for b in mech.moving_bodies}
@@ -157,9 +166,7 @@ def test_the_verdict_is_written_beside_the_artifacts_and_compile_accepts_it(
     assert write_verdict(out, Report())
     assert {p.name: p.read_bytes() for p in out.iterdir() if p.name in before} == before
     tex = (out / "verification.tex").read_text(encoding="utf-8")
-    assert r"\textbf{PASS}, all 2 criteria met" in tex and not ascii_math(
-        "\\begin{document}" + tex
-    )
+    assert r"\textbf{PASS}, all 2 criteria met" in tex and not ascii_math("\\begin{document}" + tex)
     assert json.loads((out / "verification.json").read_text(encoding="utf-8"))["passed"]
     check = _balance("compile", spec, "-o", out, "--check", cwd=tmp_path)
     assert check.returncode == 0, check.stderr  # the verdict is not a stray file

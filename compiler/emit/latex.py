@@ -394,6 +394,7 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
             "unit": unit(r.unit),
             "paper": number(turn_value(r.paper, r.unit)) if r.paper is not None else Tex("--"),
             "difference": _rel_difference(r),
+            "differs": r.relative_difference is not None and abs(r.relative_difference) > 1e-9,
         }
         for r in d.results
     ]

@@ -13,6 +13,7 @@ from sympy.printing.latex import LatexPrinter
 
 from compiler.emit.escape import latex_escape
 from compiler.emit.tex import Tex
+from compiler.emit.tex_prose import IDENTIFIER, identifier
 from compiler.ir.derivation import Equation, SymbolInfo
 
 _IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
@@ -31,6 +32,8 @@ class DerivationPrinter(LatexPrinter):
         tex = self._names.get(expr.name)
         if tex is not None:
             return tex
+        if IDENTIFIER.fullmatch(expr.name) and ("'" in expr.name or expr.name[:4] == "ksq_"):
+            return identifier(expr.name)  # C'_rocker, ksq_coupler: the prose notation
         if _IDENTIFIER.fullmatch(expr.name):
             return str(super()._print_Symbol(expr, style=style))
         return rf"\text{{{latex_escape(expr.name)}}}"

@@ -37,9 +37,10 @@ FUNCTIONS = {
 }
 UNITS = frozenset({"kg", "m", "N", "s", "rad", "deg", "Nm"})
 
+IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9]*'*(?:_[A-Za-z0-9]+)*'*")
 _TOKEN = re.compile(
     r"(?P<num>\d+(?:\.\d+)?(?:e-?\d+)?)"
-    r"|(?P<id>[A-Za-z][A-Za-z0-9]*(?:_[A-Za-z0-9]+)*'*)"
+    r"|(?P<id>[A-Za-z][A-Za-z0-9]*'*(?:_[A-Za-z0-9]+)*'*)"
     r"|(?P<op>\*\*|<=|>=|!=|->|[-+*/=<>(),;:^|.'\[\]])"
     r"|(?P<space>\s+)"
     r"|(?P<other>.)"
@@ -51,10 +52,14 @@ def _index(part: str) -> str:
 
 
 def identifier(name: str) -> str:
-    """k4 -> k_{4}, r_cw3 -> r_{\\mathrm{cw3}}, omega_k -> \\omega_{k}, l3' -> l_{3}'."""
-    primes = len(name) - len(name.rstrip("'"))
-    name = name.rstrip("'")
+    """k4 -> k_{4}, r_cw3 -> r_{\\mathrm{cw3}}, omega_k -> \\omega_{k}, l3' -> l'_{3},
+    ksq_b -> k_b^2 (a squared radius of gyration)."""
+    primes = name.count("'")
+    name = name.replace("'", "")
     base, *subs = name.split("_")
+    squared = base == "ksq"  # the passes' name of a squared radius of gyration
+    if squared:
+        base = "k"
     m = re.fullmatch(r"([A-Za-z]+?)(\d+)", base)
     if m and m.group(1) not in GREEK and (len(m.group(1)) == 1 or m.group(1) in GREEK):
         base, subs = m.group(1), [m.group(2), *subs]
@@ -66,8 +71,11 @@ def identifier(name: str) -> str:
         head = base
     else:
         head = rf"\mathit{{{base}}}"
+    head += "'" * primes
     tex = head + (("_{" + ",".join(_index(s) for s in subs) + "}") if subs else "")
-    return "{" + tex + "'" * primes + "}" if primes else tex  # braced: a power may follow
+    if squared:
+        tex += "^{2}"
+    return "{" + tex + "}" if primes or squared else tex  # braced: a power may follow
 
 
 def formula(text: str) -> str:
@@ -115,6 +123,11 @@ def _sequence(tokens: list[tuple[str, str]], i: int, stop: str | None) -> tuple[
             out.append(_number(tok))
         elif kind == "id":
             base, _, sub = tok.partition("_")
+            if tok == "deg" and prev == "num":
+                out.append(r"^{\circ}")
+                prev = "unit"
+                i += 1
+                continue
             if tok in UNITS and prev in ("num", "unit"):
                 out.append(r"\," + rf"\mathrm{{{tok}}}")
                 prev = "unit"

@@ -59,7 +59,7 @@ def _peaks(mech: Mechanism, theta: np.ndarray, omega: np.ndarray, alpha: np.ndar
 
 
 def _c_symbol(sy: Symbols, c: float) -> sp.Symbol:
-    return sy.get("c_H", "c", "angular momentum per unit crank speed, H = c w", c, "kg m^2")
+    return sy.get("c_H", "c", "angular momentum per unit crank speed, `H = c omega`", c, "kg m^2")
 
 
 def _drive_sign(mech: Mechanism) -> int:

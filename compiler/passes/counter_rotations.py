@@ -339,8 +339,8 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
         ),
         Step(
             "Moment balancing conditions",
-            "With the discs, H = sum_k K_k omega_k; the shaking moment dH/dt vanishes for "
-            "every motion when each coefficient K_k vanishes (then H = 0): one linear "
+            "With the discs, `H = sum_k K_k omega_k`; the shaking moment `dH/dt` vanishes for "
+            "every motion when each coefficient `K_k` vanishes (then `H = 0`): one linear "
             "condition in the disc inertias per angular velocity.",
             (Equation(h_sym, sp.Add(*(kd[b] * w for b, w in omega_syms.items()))),)
             + tuple(Equation(kd[b], am.coefficients[b]) for b in am.omegas),

@@ -117,8 +117,8 @@ def synthesize(
     steps = (
         Step(
             "Body poses",
-            "Each body frame is written in complex form: a body point p is at z + p e in the "
-            "world, where z is the frame origin and e the unit vector of the orientation. "
+            "Each body frame is written in complex form: a body point `p` is at `z + p e` in the "
+            "world, where `z` is the frame origin and `e` the unit vector of the orientation. "
             "Links pivoted to ground and slider travels are the independent quantities.",
             tuple(
                 Equation(
@@ -148,7 +148,7 @@ def synthesize(
         Step(
             "Total mass moment",
             "The mass moment of the whole mechanism with a counterweight of unknown mass "
-            "moment w on each chosen body.",
+            "moment `w` on each chosen body.",
             (Equation(big_m * r_g, total),),
         ),
         Step(

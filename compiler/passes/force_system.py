@@ -70,7 +70,7 @@ def _coefficient_equations(
             sy.get(
                 f"K_{v}",
                 latex_symbol("K", str(v)),
-                f"coefficient of {v} in the mass moment",
+                f"coefficient of `{v}` in the mass moment",
                 None,
                 "kg m",
                 real=False,

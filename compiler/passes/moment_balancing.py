@@ -99,12 +99,28 @@ class MomentBalancing:
             ]
         )
         if st.optimum is not None:
+            at_edge = any(
+                min(abs(st.optimum - e) % (2 * math.pi), -abs(st.optimum - e) % (2 * math.pi))
+                < math.radians(0.01)  # the band's ends are printed to 0.001 deg
+                for band in st.ranges
+                for e in band
+            )
+            margin = math.degrees(cfg.singularity_margin)
             results.append(
                 DesignValue(
                     "alpha.optimum",
                     math.degrees(st.optimum),
                     "deg",
-                    "alpha of lowest peak input torque",
+                    "alpha of lowest peak input torque"
+                    + (
+                        ": the edge of the admissible band, as the peak torque falls towards "
+                        "the singular configuration; the band keeps a transmission angle of "
+                        f"`{margin:g} deg`, so its edge, and the optimum, lie that far from the "
+                        "singular configuration; the paper's optimum is the edge of its band "
+                        "without that margin"
+                        if at_edge
+                        else ""
+                    ),
                 )
             )
         coupler = balanced.body(fb.coupler)

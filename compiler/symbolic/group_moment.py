@@ -48,8 +48,8 @@ KINEMATIC_IDENTITIES: dict[str, Identity] = {
 }
 
 IDENTITY_TEXT = {
-    "RRR": "the anti-parallelogram keeps theta3 - theta4 + theta5 constant (eq. 36)",
-    "RRP": "the Scott-Russell mechanism keeps theta4 + theta3 constant (eq. 39)",
+    "RRR": "the anti-parallelogram keeps `theta3 - theta4 + theta5` constant (eq. 36)",
+    "RRP": "the Scott-Russell mechanism keeps `theta4 + theta3` constant (eq. 39)",
 }
 
 VARYING_REL = 1e-9  # configuration-dependent residue allowed after force balancing

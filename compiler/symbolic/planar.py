@@ -122,7 +122,7 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
         e = sy.get(
             f"e_{body}",
             latex_symbol(r"\mathbf{e}", body),
-            f"unit vector exp(i theta) of the orientation of {body}",
+            f"unit vector `exp(i theta)` of the orientation of {body}",
             None,
             "",
             real=False,
