@@ -55,7 +55,7 @@ SECTION_3_2_4: tuple[tuple[str, float, str, str], ...] = (
         "I_cr",
         1.56907,
         "kg m^2",
-        "the momentum's coefficient of each leg angle rate; eq. (88)'s I_cr with the "
+        "the momentum's coefficient of each leg angle rate; eq. (88)'s `I_cr` with the "
         "derived values adds `(m_p/3) l3^2`, a term the momentum does not contain",
     ),
 )
