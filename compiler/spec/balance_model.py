@@ -14,7 +14,7 @@ from pydantic import (
     model_validator,
 )
 from pydantic.json_schema import JsonSchemaValue
-from pydantic_core import core_schema
+from pydantic_core import PydanticCustomError, core_schema
 
 from compiler.spec.arm_model import DecoupledBalance
 from compiler.spec.model_base import (
@@ -35,6 +35,7 @@ from compiler.spec.model_base import (
     spec_error,
 )
 from compiler.spec.units import (
+    BareNumber,
     QuantityError,
     parse_quantity,
     show,
@@ -165,6 +166,8 @@ class AlphaValue:
             return OptimizeSpec(optimize=crit)
         try:
             return parse_quantity(value, "angle")
+        except BareNumber as e:
+            raise PydanticCustomError("bare_number", "{message}", {"message": str(e)}) from None
         except QuantityError:
             raise spec_error(f"{expected}, got {show(value)}") from None
 
