@@ -177,7 +177,9 @@ def test_without_the_disc_the_unit_acceleration_leaves_c(tmp_path: Path) -> None
 
 # ---- verify under the spec's law ------------------------------------------------------
 def test_verify_passes_the_servo_design_under_its_law(tmp_path: Path) -> None:
-    proc = balance("verify", SERVO, "--no-dynamic", "--json", "-o", tmp_path / "r")
+    model = tmp_path / "model"  # a copy: verify writes its verdict into the directory
+    shutil.copytree(SERVO, model)
+    proc = balance("verify", model, "--no-dynamic", "--json", "-o", tmp_path / "r")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     rep = json.loads(proc.stdout)["specs"][0]["report"]
     crit = {c["name"]: c for c in rep["criteria"]}

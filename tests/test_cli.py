@@ -86,7 +86,11 @@ def snapshot(root: Path) -> dict[str, tuple[bytes, int]]:
 def differing(a: Path, b: Path) -> list[str]:
     """Files that differ between two directories (missing on either side included), each
     with the head of a unified diff."""
-    names = sorted({p.name for p in a.iterdir()} | {p.name for p in b.iterdir()})
+    from compiler.output import VERIFY_FILES  # balance verify's verdict: never committed
+
+    names = sorted(
+        ({p.name for p in a.iterdir()} | {p.name for p in b.iterdir()}) - set(VERIFY_FILES)
+    )
     found = []
     for name in names:
         pa, pb = a / name, b / name

@@ -116,9 +116,12 @@ def test_an_output_of_the_tool_is_replaced_and_carries_a_manifest(tmp_path: Path
 
 
 def test_the_committed_outputs_carry_the_manifest() -> None:
+    from compiler.output import VERIFY_FILES  # a verdict of balance verify: not committed
+
     for d in sorted(p for p in GENERATED.iterdir() if p.is_dir()):
         doc = json.loads((d / MANIFEST).read_text(encoding="utf-8"))
-        assert sorted(doc["entries"]) == sorted(p.name for p in d.iterdir() if p.name != MANIFEST)
+        names = {p.name for p in d.iterdir()} - {MANIFEST, *VERIFY_FILES}
+        assert sorted(doc["entries"]) == sorted(names)
 
 
 def test_verify_and_sweep_refuse_a_directory_they_did_not_write(tmp_path: Path) -> None:

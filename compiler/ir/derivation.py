@@ -34,8 +34,13 @@ class Equation:
 
 @dataclass(frozen=True)
 class Step:
+    """Texts here (and the meanings, notes and printed/derived forms below) are plain prose
+    with formulas between backticks in ASCII notation, `k4^2 = (-I3 - r4^2 + r4 l4)/m4`:
+    the LaTeX emitter typesets each formula (compiler/emit/tex_prose.py), design.json
+    keeps the text without the backticks."""
+
     title: str  # plain prose
-    text: str  # plain prose
+    text: str  # plain prose, formulas between backticks
     equations: tuple[Equation, ...] = ()
 
 

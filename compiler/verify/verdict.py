@@ -62,7 +62,12 @@ def _math(x: float) -> str:
     return s
 
 
-def verdict_tex(name: str, criteria: Iterable[tuple[str, float, float, bool]], sha: str) -> str:
+def verdict_tex(
+    name: str,
+    criteria: Iterable[tuple[str, float, float, bool]],
+    sha: str,
+    dynamic_run: bool = True,
+) -> str:
     rows = list(criteria)
     passed = all(ok for *_, ok in rows)
     failed = [n for n, *_, ok in rows if not ok]
@@ -82,7 +87,8 @@ def verdict_tex(name: str, criteria: Iterable[tuple[str, float, float, bool]], s
         + latex_escape(name)
         + r"}; \texttt{design.json} SHA-256 \texttt{"
         + sha[:12]
-        + r"}\dots).",
+        + r"}\dots)"
+        + ("." if dynamic_run else r"; the dynamic check (SAP simulation) was not run."),
         r"\begin{center}\footnotesize",
         r"\begin{tabular}{@{}l r r l@{}}",
         r"\toprule",
@@ -115,11 +121,15 @@ def write_verdict(directory: Path | str, report: Any) -> bool:
         "writer": "balance verify",
         "design_sha256": sha,
         "passed": all(ok for *_, ok in rows),
+        "dynamic_check_run": getattr(report, "dynamic", True) is not None,
         "criteria": [
             {"name": n, "value": v if math.isfinite(v) else None, "limit": lim, "passed": ok}
             for n, v, lim, ok in rows
         ],
     }
     write_report_file(directory / VERDICT_JSON, json.dumps(doc, indent=2) + "\n")
-    write_report_file(directory / VERDICT_TEX, verdict_tex(str(report.name), rows, sha))
+    dynamic_run = getattr(report, "dynamic", True) is not None  # None: --no-dynamic
+    write_report_file(
+        directory / VERDICT_TEX, verdict_tex(str(report.name), rows, sha, dynamic_run)
+    )
     return True
