@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 import subprocess
 import sys
 from functools import cache
@@ -96,11 +97,28 @@ def test_no_counterweight_is_drawn_over_a_joint_or_an_input_arrow() -> None:
     tex = (REPO / "templates" / "derivation.tex.j2").read_text(encoding="utf-8")
     assert tex.index(r"\fill[counterweight]") < tex.index(r"\filldraw[pin]")
     assert tex.index(r"\fill[counterweight]") < tex.index(r"\draw[-{Stealth")
+
+    def point(tex: str) -> complex:
+        x, y = tex.strip("()").split(",")
+        return complex(float(x), float(y))
+
+    checked = 0
     for spec in LINKAGES:
         r = _result(spec)
         pic = _schematic(r.original, r.balanced)["balanced"]
-        discs = [c for c in r.balanced.counterweights]
-        assert len(discs) == len(pic.discs)
+        assert len(pic.discs) == len(r.balanced.counterweights)
+        discs = [(point(d["at"]), float(d["radius"].removesuffix("mm")) / 10) for d in pic.discs]
+        for dr in pic.drivers:  # the arrow: a 5 mm arc from start to end around the joint
+            at, a0, a1 = point(dr["at"]), float(dr["start"]), float(dr["end"])
+            for k in range(9):
+                t = math.radians(a0 + (a1 - a0) * k / 8)
+                p = at + 0.5 * complex(math.cos(t), math.sin(t))
+                assert all(abs(p - c) > rad for c, rad in discs), (spec.stem, dr)
+                checked += 1
+        pins = [point(p) for p in pic.pins]
+        for c, rad in discs:  # no counterweight disc covers a joint's centre
+            assert all(abs(q - c) > rad for q in pins), (spec.stem, c)
+    assert checked
 
 
 DERIVATIONS = sorted(GENERATED.glob("*/derivation.tex"))
