@@ -233,7 +233,7 @@ def orientation_symbol(sy: Symbols, body: str) -> sp.Symbol:
     return sy.get(
         f"e_{body}",
         latex_symbol(r"\mathbf{e}", body),
-        f"unit vector exp(i theta) of the orientation of {body}",
+        f"unit vector `exp(i theta)` of the orientation of {body}",
         None,
         "",
         real=False,
