@@ -476,10 +476,12 @@ def sweep(
 
 from compiler.cli_new import new  # noqa: E402 (after the app it registers on)
 from compiler.cli_study import study, tolerance  # noqa: E402
+from compiler.view.command import view_cmd  # noqa: E402
 
 app.command(short_help="Write a commented starter spec (fourbar, slider-crank, fivebar).")(new)
 app.command(short_help="Run a design-space study: CSV table and plots.")(study)
 app.command(short_help="Monte Carlo over manufacturing tolerances.")(tolerance)
+app.command("view", short_help="Animate the design stages in one offline HTML page.")(view_cmd)
 
 
 def main() -> None:
