@@ -89,18 +89,25 @@ def verdict_tex(
         + sha[:12]
         + r"}\dots)"
         + ("." if dynamic_run else r"; the dynamic check (SAP simulation) was not run."),
-        r"\begin{center}\footnotesize",
-        r"\begin{tabular}{@{}l r r l@{}}",
+    ]
+    # two criteria a row when there are many, so that the verdict stays on page 1
+    cols = 2 if len(rows) > 8 else 1
+    half = -(-len(rows) // cols)
+    cells = [
+        rf"\texttt{{{latex_escape(n)}}} & ${_math(value)}$ & ${_math(limit)}$ & "
+        + ("pass" if ok else r"\textbf{fail}")
+        for n, value, limit, ok in rows
+    ]
+    lines += [
+        r"\begin{center}" + (r"\scriptsize" if cols == 2 else r"\footnotesize"),
+        r"\begin{tabular}{@{}" + r" @{\quad}".join(["l r r l"] * cols) + "@{}}",
         r"\toprule",
-        r"criterion & value & limit & \\",
+        " & ".join([r"criterion & value & limit &"] * cols) + r" \\",
         r"\midrule",
     ]
-    for n, value, limit, ok in rows:
-        lines.append(
-            rf"\texttt{{{latex_escape(n)}}} & ${_math(value)}$ & ${_math(limit)}$ & "
-            + ("pass" if ok else r"\textbf{fail}")
-            + r" \\"
-        )
+    for i in range(half):
+        row = [cells[i + k * half] if i + k * half < len(cells) else "& & &" for k in range(cols)]
+        lines.append(" & ".join(row) + r" \\")
     lines += [r"\bottomrule", r"\end{tabular}", r"\end{center}", ""]
     return "\n".join(lines)
 
