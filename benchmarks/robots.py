@@ -1,9 +1,13 @@
-"""Robot specs: compile and exact verification times, each as a fresh process (wall time,
-imports included) and as the tools report their own work."""
+"""Robot specs: compile and verification times, each as a fresh process (wall time, imports
+included): `balance compile --no-cache` (issue 8's target: < 2 s), `balance verify
+--no-dynamic` (the exact checks along the trajectory and at random states: < 3 s), and the
+full `balance verify` with the dynamic check (SAP simulation of plant.py at dt and dt/2)."""
 
 from __future__ import annotations
 
+import os
 import re
+import resource
 import subprocess
 import sys
 import tempfile
@@ -13,29 +17,44 @@ from pathlib import Path
 BIN = Path(sys.executable).parent
 
 
+CPU: list[float] = []  # the CPU time (user + system) of each process run by _timed
+
+
+def _timed(*args: object) -> tuple[float, subprocess.CompletedProcess[str]]:
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    r = subprocess.run([BIN / "balance", *map(str, args)], capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    CPU.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return wall, r
+
+
 def main(specs: list[str]) -> None:
     print(
-        f"{'robot spec':28}{'compile (s)':>14}{'verify (s)':>14}{'checks (s)':>14}  verdict"
-        "   (fresh processes, wall; checks: verify's own time after the imports)"
+        f"fresh processes, wall (CPU user + system in parentheses), load average "
+        f"{os.getloadavg()[0]:.1f}; checks: verify's own time for the exact checks"
+    )
+    print(
+        f"{'robot spec':22}{'compile (s)':>16}{'verify exact (s)':>18}{'checks (s)':>12}"
+        f"{'verify + dynamic (s)':>22}  verdict"
     )
     for spec in specs:
         with tempfile.TemporaryDirectory() as tmp:
             out = Path(tmp) / Path(spec).stem
-            t0 = time.perf_counter()
-            subprocess.run(
-                [BIN / "balance", "robot", "compile", spec, "-o", out],
-                check=True,
-                capture_output=True,
-            )
-            t1 = time.perf_counter()
-            r = subprocess.run(
-                [BIN / "balance", "robot", "verify", out], capture_output=True, text=True
-            )
-            t2 = time.perf_counter()
-            verdict = "PASS" if r.returncode == 0 else "FAIL"
-            own = re.search(r"total ([0-9.]+) s", r.stdout)
+            t_compile, c = _timed("compile", "--no-cache", spec, "-o", out)
+            if c.returncode != 0:
+                print(f"{Path(spec).stem:22} compile failed: {c.stderr.strip()}")
+                continue
+            t_exact, r = _timed("verify", "--detail", "--no-dynamic", out, "-o", Path(tmp) / "r1")
+            t_full, f = _timed("verify", out, "-o", Path(tmp) / "r2")
+            own = re.search(r"exact total ([0-9.]+) s", r.stdout)
             checks = float(own.group(1)) if own else float("nan")
-            print(f"{Path(spec).stem:28}{t1 - t0:14.2f}{t2 - t1:14.2f}{checks:14.2f}  {verdict}")
+            ok = r.returncode == 0 and f.returncode == 0
+            walls = (t_compile, t_exact, t_full)
+            c, e, d = (f"{w:.2f} ({u:.2f})" for w, u in zip(walls, CPU[-3:], strict=True))
+            verdict = "PASS" if ok else "FAIL"
+            print(f"{Path(spec).stem:22}{c:>16}{e:>18}{checks:12.2f}{d:>22}  {verdict}")
 
 
 if __name__ == "__main__":

@@ -104,6 +104,12 @@ def verify_line(target: str, report: Any, out_dir: str) -> str:
     the plots went, and the failed criteria."""
     import math
 
+    if hasattr(report, "figures_line"):  # a robot or block: its own figures
+        failed = "" if report.passed else f"; failed: {', '.join(report.failed)}"
+        return (
+            f"{target}: {verdict(report.passed)} {report.name} ({report.strategy}): "
+            f"{report.figures_line()}; {out_dir}/{failed}"
+        )
     if hasattr(report, "summary_row"):  # a serial arm: its decoupling figures
         failed = "" if report.passed else f"; failed: {', '.join(report.failed)}"
         b, o = report.figures["balanced"], report.figures["original"]

@@ -91,6 +91,9 @@ def study(
 
     addr = _scheduler(scheduler, workers)
     spec_text = _guard(lambda: spec.read_text(encoding="utf-8"))
+    from compiler.documents import require_mechanism
+
+    _guard(lambda: require_mechanism(str(spec), "study"))
     _linkage(_guard(lambda: load_text(spec_text, str(spec))), spec)  # valid, a linkage
     data, _ = _guard(lambda: parse_document(spec_text, str(spec)))
     st = _guard(lambda: load_study(str(study_file), data))
@@ -158,6 +161,9 @@ def tolerance(
     from compiler.spec.loader import load_spec, parse_document
 
     addr = _scheduler(scheduler, workers)
+    from compiler.documents import require_mechanism
+
+    _guard(lambda: require_mechanism(str(spec), "tolerance"))
     loaded = _guard(lambda: load_spec(str(spec)))
     _linkage(loaded, spec)
     tol = default_tolerance()

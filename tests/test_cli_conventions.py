@@ -112,7 +112,8 @@ def test_progress_only_on_a_terminal() -> None:
 
 
 def test_check_json() -> None:
-    proc = balance("check", "--json", FOURBAR, SLIDER, ARM)
+    robot, block = REPO / "specs" / "rpr3_idler.yaml", REPO / "specs" / "scott_russell.yaml"
+    proc = balance("check", "--json", FOURBAR, SLIDER, ARM, robot, block)
     assert proc.returncode == 0, proc.stderr
     doc = valid("check", proc.stdout)
     kinds = [(s["name"], s["kind"]) for s in doc["specs"]]  # type: ignore[attr-defined]
@@ -120,6 +121,8 @@ def test_check_json() -> None:
         ("fourbar_force", "planar-linkage"),
         ("slider_crank_force", "planar-linkage"),
         ("serial_rrr_planar", "serial-arm"),
+        ("rpr3_idler", "planar-parallel-robot"),
+        ("scott_russell", "scott-russell-block"),
     ]
 
 

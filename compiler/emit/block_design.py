@@ -1,5 +1,5 @@
 """Emitters of a compiled Scott-Russell block: one SDFormat model per design stage,
-design.json (what `balance robot verify` reads) and derivation.tex (the conditions, the
+design.json (what `balance verify` reads) and derivation.tex (the conditions, the
 values, and the comparison with the conventional solution of the slider-crank with
 a != 0)."""
 

@@ -1,8 +1,8 @@
 """`balance view SPEC|DIR`: the page of a compiled directory, or of a spec compiled in
 memory into a temporary directory (nothing is written anywhere else).
 
-A spec is routed by its top-level key: `robot` or `block` to the robot compiler
-(compiler.cli_robot), anything else to the linkage and serial-arm compiler.
+A spec is compiled by its document format (compiler.documents: a linkage or serial arm, a
+robot, a Scott-Russell block).
 """
 
 from __future__ import annotations
@@ -24,33 +24,11 @@ class ViewResult:
 
 
 def compiled_files(spec: Path) -> dict[str, str]:
-    """The artifacts of the spec at `spec` (name -> text), compiled in memory."""
-    from compiler.cli_robot import _compile, _load, _top_key
-    from compiler.errors import Diagnostic, SpecError
+    """The artifacts of the spec at `spec` (name -> text), compiled in memory by its
+    document format (compiler.documents)."""
+    from compiler.documents import compile_path
 
-    try:
-        text = spec.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as e:
-        msg = getattr(e, "strerror", None) or str(e)
-        raise SpecError([Diagnostic(str(spec), 1, 1, "", f"cannot read the spec: {msg}")]) from None
-    if _top_key(text) == "block" or _robot_key(text):
-        return dict(_compile(_load(spec)))
-    from compiler.emit import artifacts
-    from compiler.pipeline import load_and_compile
-
-    return dict(artifacts(load_and_compile(str(spec))))
-
-
-def _robot_key(text: str) -> bool:
-    import yaml
-
-    try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.YAMLError:
-        return False  # the loader reports it, located
-    if isinstance(root, yaml.MappingNode):
-        return any(isinstance(k, yaml.ScalarNode) and k.value == "robot" for k, _ in root.value)
-    return False
+    return dict(compile_path(str(spec)).files)
 
 
 def steps(target: Path) -> int:
