@@ -5,9 +5,10 @@
 # 10 rev/s as in fourbar_rrr.yaml (not printed in the paper). The slider guide runs
 # through C along O->C (guide_angle 0 deg): with it the admissible alpha comes out as
 # 27.1-100.3 or 207.1-280.3 deg before the singularity margin, the paper's "25-100 or
-# 205-280 deg"; ERRATA item 6's reading (guide at -90 deg) gives 117-190 or 297-10 deg.
-# alpha is optimised for the lowest peak input torque (the paper: 205 deg, at the band's
-# edge; here the band's edge is 2 deg inside the singular configuration).
+# 205-280 deg"; reading the paper's "alpha = -90 deg" as the guide's direction
+# (docs/papers.md) gives 117-190 or 297-10 deg. alpha is optimised for the lowest peak
+# input torque (the paper: 205 deg, at the band's edge; here the band's edge keeps the
+# default 10 deg singularity margin, so the optimum is 217.13 deg).
 spec_version: 1
 name: fourbar_rrp
 description: Four-bar of Briot & Arakelian 2.3.2 balanced by an added RRP (Scott-Russell) group.
