@@ -225,9 +225,10 @@ def verify(
     """Check designs in Drake from their files: exact (momentum along the drive and at random
     states, every joint state closed from the SDFormat's own numbers) and dynamic (SAP
     simulation of the emitted plant.py). A spec is compiled and its artifacts written to
-    <out>/model/ first; a compiled directory is checked as it is on disk (nothing in it is
-    written). One line per spec (--detail: the full report; --quiet: none). Exit 1 if any
-    check fails."""
+    <out>/model/ first; a compiled directory is checked as it is on disk (no artifact in it
+    is written: only the verdict, verification.tex and .json, that derivation.tex shows).
+    One line per spec (--detail: the full report; --quiet: none). Exit 1 if any check
+    fails."""
     import json
 
     from compiler import documents
@@ -251,7 +252,7 @@ def verify(
             if report_dir.resolve().is_relative_to(target.resolve()):
                 error(
                     f"{_p(report_dir)}: inside the verified directory {_p(target)}, "
-                    "which verify never writes into; choose another -o"
+                    "where verify writes nothing but its verdict; choose another -o"
                 )
                 raise typer.Exit(EXIT_BAD_INPUT)
             jobs.append((target, None, report_dir))
@@ -277,6 +278,9 @@ def verify(
             report = _guard(
                 lambda d=models_at, o=out_dir, c=compiled: documents.verify(d, o, c, dynamic)  # type: ignore[misc]
             )
+            from compiler.verify.verdict import write_verdict
+
+            _guard(lambda d=models_at, r=report: write_verdict(d, r))  # type: ignore[misc]
         except VerificationError as e:
             typer.echo(f"{paint('FAIL', 'red', err=True)}: {_p(e)}", err=True)
             raise typer.Exit(EXIT_FAILED) from None

@@ -47,6 +47,12 @@ TOOL = "balance-compiler"
 _TMP = ".tmp-"  # temporary siblings: .<name>.tmp-XXXXXXXX
 _PART = MANIFEST + ".part"  # the manifest while it is written
 _LEGACY = frozenset({"original.sdf", "balanced.sdf", "plant.py", "derivation.tex", "design.json"})
+# What `balance verify` writes into a compiled directory it checked (its verdict, which
+# derivation.tex inputs: compiler/verify/verdict.py). A compiled directory (its manifest is
+# the tool's and lists design.json) owns these too: compile may replace the directory (which
+# drops a verdict of the old artifacts), and compile --check does not count them stray. The
+# manifest itself is compile's and is never rewritten by verify (generated/ commits it).
+VERIFY_FILES = ("verification.tex", "verification.json")
 
 
 class OutputError(CompilerError):
@@ -181,7 +187,8 @@ def check_replaceable(path: Path | str, results: bool = False) -> bool:
             "is a non-empty directory that balance did not create (it has no "
             f"{MANIFEST}): refusing to replace it; choose a new or empty directory",
         )
-    extra = sorted(names - listed - {MANIFEST})
+    owned = set(VERIFY_FILES) if "design.json" in listed else set()
+    extra = sorted(names - listed - owned - {MANIFEST})
     if extra:
         shown = ", ".join(json.dumps(n, ensure_ascii=True) for n in extra[:5])
         more = f" and {len(extra) - 5} more" if len(extra) > 5 else ""
@@ -383,8 +390,8 @@ def stale_files(out_dir: Path, files: Mapping[str, str]) -> list[str]:
             stale.append(name)
     if out_dir.is_dir():
         for p in sorted(out_dir.iterdir(), key=lambda q: q.name):
-            if p.name in files:
-                continue
+            if p.name in files or (p.name in VERIFY_FILES and p.is_file()):
+                continue  # compile's own, or the verdict of balance verify
             what = "directory" if p.is_dir() and not p.is_symlink() else "file"
             stale.append(
                 f"{json.dumps(p.name, ensure_ascii=True)} ({what} not produced by compile)"

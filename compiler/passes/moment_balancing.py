@@ -78,7 +78,7 @@ class MomentBalancing:
                 for b, v in ksq.items()
             ]
             + [
-                DesignValue(f"radius_of_gyration_squared.{b}", v, "m^2", f"k^2 of {b}")
+                DesignValue(f"radius_of_gyration_squared.{b}", v, "m^2", f"`k^2` of {b}")
                 for b, v in ksq.items()
             ]
             + _realisation(cfg, ksq)
@@ -99,12 +99,28 @@ class MomentBalancing:
             ]
         )
         if st.optimum is not None:
+            at_edge = any(
+                min(abs(st.optimum - e) % (2 * math.pi), -abs(st.optimum - e) % (2 * math.pi))
+                < math.radians(0.01)  # the band's ends are printed to 0.001 deg
+                for band in st.ranges
+                for e in band
+            )
+            margin = math.degrees(cfg.singularity_margin)
             results.append(
                 DesignValue(
                     "alpha.optimum",
                     math.degrees(st.optimum),
                     "deg",
-                    "alpha of lowest peak input torque",
+                    "alpha of lowest peak input torque"
+                    + (
+                        ": the edge of the admissible band, as the peak torque falls towards "
+                        "the singular configuration; the band keeps a transmission angle of "
+                        f"`{margin:g} deg`, so its edge, and the optimum, lie that far from the "
+                        "singular configuration; the paper's optimum is the edge of its band "
+                        "without that margin"
+                        if at_edge
+                        else ""
+                    ),
                 )
             )
         coupler = balanced.body(fb.coupler)
@@ -150,10 +166,11 @@ class MomentBalancing:
                     "Admissible free angle",
                     "The added group keeps a transmission angle (at its middle joint; the "
                     "group's Jacobian is singular where it vanishes and its velocity gain is "
-                    f"1/sin of it) of at least {math.degrees(cfg.singularity_margin):g} deg "
-                    f"over the motion for alpha in {fmt_ranges(st.band)}; with every radius of "
-                    "gyration realisable (k^2 >= l^2/12) and every counterweight mass positive "
-                    f"as well, the admissible alpha is {ranges_text}.",
+                    "`1/sin` of it) of at least "
+                    f"`{math.degrees(cfg.singularity_margin):g} deg` over the motion for "
+                    f"`alpha` in {fmt_ranges(st.band)}; with every radius of "
+                    "gyration realisable (`k^2 >= l^2/12`) and every counterweight mass positive "
+                    f"as well, the admissible `alpha` is {ranges_text}.",
                 ),
             )
         )
@@ -188,14 +205,14 @@ def _realisation(cfg: AssurGroupConfig, ksq: dict[str, float]) -> list[DesignVal
                 f"inertia.{b}.bare_link",
                 bare,
                 "kg m^2",
-                f"inertia of {b} as a uniform slender bar (m l^2/12) about its centre of mass",
+                f"inertia of {b} as a uniform slender bar (`m l^2/12`) about its centre of mass",
             ),
             DesignValue(
                 f"inertia.{b}.added_disc",
                 link.mass * k2 - bare,
                 "kg m^2",
                 f"axial inertia to add to {b} at its centre of mass (a disc, its mass part "
-                "of the link's) to reach m k^2",
+                "of the link's) to reach `m k^2`",
             ),
         ]
     return out
@@ -207,15 +224,15 @@ def _realisation_step(cfg: AssurGroupConfig, ksq: dict[str, float]) -> Step:
     for b, k2 in ksq.items():
         link = links[b]
         parts.append(
-            f"{b}: m k^2 = {link.mass * k2:.6g} kg m^2 against m l^2/12 = "
-            f"{link.mass * bare_k_squared(link):.6g} kg m^2, a disc of "
-            f"{link.mass * (k2 - bare_k_squared(link)):.6g} kg m^2 added"
+            f"{b}: `m k^2 = {link.mass * k2:.6g} kg m^2` against `m l^2/12 = "
+            f"{link.mass * bare_k_squared(link):.6g} kg m^2`, a disc of "
+            f"`{link.mass * (k2 - bare_k_squared(link)):.6g} kg m^2` added"
         )
     return Step(
         "Realisable inertias",
         "A link that spans its two joints is taken to have at least the inertia of a uniform "
-        "slender bar of its mass and length about its centre of mass, m l^2/12 (k^2 >= "
-        "l^2/12): the inertia the moment balance asks for is that of the bare bar plus a disc "
+        "slender bar of its mass and length about its centre of mass, `m l^2/12` (`k^2 >= "
+        "l^2/12`): the inertia the moment balance asks for is that of the bare bar plus a disc "
         "at the centre of mass, which a design can add but not remove. Alpha is admissible only "
-        "where every k^2 meets the bound. Here: " + "; ".join(parts) + ".",
+        "where every `k^2` meets the bound. Here: " + "; ".join(parts) + ".",
     )
