@@ -19,6 +19,7 @@ import sympy as sp
 
 from compiler.emit.escape import fmt, latex_escape, latex_paragraph
 from compiler.emit.latex_summary import VERDICT
+from compiler.emit.system_sketch import LEGEND, SKETCH_PREAMBLE, sketch_figure, view
 from compiler.emit.tex_prose import prose
 from compiler.ir import names
 
@@ -107,6 +108,7 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         "\\usepackage[a4paper,margin=2.2cm]{geometry}",
         "\\usepackage{amsmath}",
         "\\usepackage{booktabs}",
+        SKETCH_PREAMBLE,
         "\\allowdisplaybreaks",
         "\\begin{document}",
         "\\begin{center}",
@@ -271,6 +273,13 @@ def _summary(result: ArmCompileResult) -> list[str]:
     n = len(arm.links)
     out = [
         "\\section*{Summary for review}",
+        *sketch_figure(
+            [result.original, result.balanced],
+            "The original (left) and the balanced arm (right) at $q = 0$, to one scale, "
+            + view([result.original, result.balanced])
+            + ". "
+            + LEGEND,
+        ),
         f"\\textbf{{What was balanced, and how.}} The serial arm of {n} links is balanced so "
         "that its dynamics decouple: counterweights make the gravity term constant (static "
         "balancing), and counter-rotating discs, geared or belted to the links with the "

@@ -1,0 +1,277 @@
+"""The page-1 sketch of the derivations that are not planar linkages (the serial arms, the
+robots, the Scott-Russell block): a TikZ drawing of a multibody system at its reference
+configuration (every joint coordinate zero: an arm at q = 0, a robot at the first pose of
+its trajectory), taken from the MultibodySystem the SDFormat files are printed from.
+
+A body of role `link` is drawn as a bar (a plate with three or more points) through its
+joints and loop-closure points; revolute joints are pins, those on the ground pivots,
+prismatic joints slider boxes along their axes; counterweights are filled discs on an arm
+from the nearest point of their carrier, counter-rotating discs rings. Every part is named,
+its label placed by compiler/emit/sketch_labels.py. A spatial system (a joint axis not
+along z) is drawn in an oblique projection, a planar one on the x-y plane. The styles are
+the linkage sketch's (templates/derivation.tex.j2), repeated in SKETCH_PREAMBLE."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from compiler.emit.escape import fmt, latex_escape
+from compiler.emit.latex_sketch import (
+    ARM_HALF,
+    GEAR_RADIUS,
+    LINK_HALF,
+    PIN_RADIUS,
+    SLIDER_RADIUS,
+    _coord,
+    _direction,
+    _pivot_box,
+)
+from compiler.emit.sketch_labels import Box, Circle, Obstacle, Placed, Request, Segment, place
+from compiler.ir.multibody import WORLD, MultibodySystem
+
+SKETCH_PREAMBLE = r"""\usepackage{tikz}
+\tikzset{
+  link/.style={line width=1.8pt, line cap=round, draw=black!80},
+  plate/.style={line width=1.4pt, line join=round, draw=black!80, fill=black!10},
+  arm/.style={line width=1.1pt, line cap=round, draw=red!55!black},
+  slider/.style={draw=black!80, line width=1.1pt, fill=white, minimum width=9mm,
+    minimum height=5mm, inner sep=0pt},
+  pin/.style={draw=black, line width=0.7pt, fill=white},
+  counterweight/.style={fill=red!65!black, draw=red!40!black, line width=0.4pt},
+  gear/.style={draw=blue!60!black, line width=1.2pt, fill=blue!10},
+  lbl/.style={font=\scriptsize, inner sep=1.5pt, text=black!75},
+  leader/.style={line width=0.3pt, draw=black!45},
+  pivot/.pic={
+    \draw[line width=0.7pt, fill=black!5] (0,0) -- (-2.2mm,-3.6mm) -- (2.2mm,-3.6mm) -- cycle;
+    \draw[line width=0.7pt] (-3.4mm,-3.6mm) -- (3.4mm,-3.6mm);
+    \foreach \x in {-2.6,-1.3,0,1.3,2.6} \draw[line width=0.35pt] (\x mm+0.6mm,-3.6mm) -- ++(-1.1mm,-1.1mm);
+  },
+}"""
+
+_DISC_MM = 3.0  # radius of the heaviest counterweight's disc
+_SAME = 1e-6  # m: two points closer than this are one
+
+
+@dataclass(frozen=True)
+class SystemSketch:
+    """One picture: its TikZ body (between \\begin{tikzpicture} and \\end) and, for the
+    layout tests, its label boxes and everything drawn (page cm)."""
+
+    name: str
+    tikz: str
+    placed: list[Placed]
+    obstacles: list[Obstacle]
+    parts: frozenset[str]  # the names the picture must show
+
+
+def _spatial(s: MultibodySystem) -> bool:
+    """A joint axis off the z direction in the world: the system is not planar in x-y."""
+    for j in s.joints:
+        if j.kind == "weld":
+            continue
+        axis = s.body(j.child).pose.rotation() @ np.array(j.axis)
+        if j.kind == "revolute" and abs(abs(axis[2]) - 1.0) > 1e-9:
+            return True
+    return False
+
+
+def _projector(spatial: bool):  # type: ignore[no-untyped-def]
+    """World point (m) to the drawing plane (m): x-y, or for a spatial system an oblique
+    view (x to the right, z up, y receding at 30 degrees, foreshortened by half)."""
+    if not spatial:
+        return lambda p: complex(float(p[0]), float(p[1]))
+    c, s = 0.5 * math.cos(math.radians(30)), 0.5 * math.sin(math.radians(30))
+    return lambda p: complex(float(p[0]) + c * float(p[1]), float(p[2]) + s * float(p[1]))
+
+
+def _world(s: MultibodySystem, body: str, local: tuple[float, float, float]) -> np.ndarray:
+    b = s.body(body)
+    return np.array(b.pose.position) + b.pose.rotation() @ np.array(local)
+
+
+def _geometry(s: MultibodySystem) -> dict[str, list[np.ndarray]]:
+    """Every link's drawn points (world): its frame origin where that is on the chain, the
+    joints it carries, the loop-closure points on it, in a fixed order."""
+    roles = {b.name: b.role for b in s.bodies}
+    pts: dict[str, list[np.ndarray]] = {b.name: [] for b in s.bodies if b.role == "link"}
+
+    def add(body: str, p: np.ndarray) -> None:
+        if body in pts and all(np.linalg.norm(p - q) > _SAME for q in pts[body]):
+            pts[body].append(p)
+
+    for j in s.joints:
+        if j.kind == "weld" or roles.get(j.child) != "link":
+            continue
+        at = _world(s, j.child, j.origin)
+        add(j.child, at)
+        add(j.parent, at)
+    for lc in s.loop_closures:
+        add(lc.body_a, _world(s, lc.body_a, lc.point_a))
+        add(lc.body_b, _world(s, lc.body_b, lc.point_b))
+    for name in pts:  # the distal frame of a serial link (DH), when it is not on the link yet
+        if len(pts[name]) < 2:
+            add(name, np.array(s.body(name).pose.position))
+    return pts
+
+
+def sketch_points(s: MultibodySystem, proj) -> list[complex]:  # type: ignore[no-untyped-def]
+    out = [proj(p) for ps in _geometry(s).values() for p in ps]
+    out += [proj(_world(s, b.name, b.com)) for b in s.bodies if b.role in ("counterweight", "disc")]
+    return out
+
+
+def _hull_order(zs: list[complex]) -> list[complex]:
+    c = sum(zs, 0j) / len(zs)
+    return sorted(zs, key=lambda z: (math.atan2((z - c).imag, (z - c).real), z.real))
+
+
+def _sketch(s: MultibodySystem, proj, paper, frame: Box) -> SystemSketch:  # type: ignore[no-untyped-def]
+    def pg(p: np.ndarray) -> complex:
+        return complex(paper(proj(p)))
+
+    lines: list[str] = []
+    obstacles: list[Obstacle] = []
+    body_req: list[Request] = []
+    joint_req: list[Request] = []
+    cw_req: list[Request] = []
+    geo = _geometry(s)
+    all_pts = [pg(p) for ps in geo.values() for p in ps]
+    centre = sum(all_pts, 0j) / max(len(all_pts), 1)
+    parts: set[str] = set()
+    for name, ps in geo.items():
+        zs = [pg(p) for p in ps]
+        parts.add(name)
+        if len(zs) > 2:
+            ring = _hull_order(zs)
+            path = " -- ".join(_coord(z) for z in ring)
+            lines.append(f"\\draw[plate] {path} -- cycle;")
+            for a, b in zip(ring, ring[1:] + ring[:1], strict=True):
+                obstacles.append(Segment(a, b, LINK_HALF))
+            body_req.append(Request(name, sum(zs, 0j) / len(zs), 0.0, 90.0))
+            continue
+        if len(zs) == 1:  # a body that reaches no other point: a short stub
+            zs = [zs[0], zs[0] + 0.3]
+        a, b = zs
+        lines.append(f"\\draw[link] {_coord(a)} -- {_coord(b)};")
+        obstacles.append(Segment(a, b, LINK_HALF))
+        mid = (a + b) / 2
+        n = 1j * (b - a)
+        if ((mid - centre) * n.conjugate()).real < 0:
+            n = -n
+        along = tuple(a + t * (b - a) for t in (0.3, 0.7, 0.15, 0.85))
+        body_req.append(Request(name, mid, LINK_HALF, _direction(n), also=along))
+    ground = {WORLD} | {b.name for b in s.bodies if b.role == "ground"}
+    m_max = max((b.mass for b in s.bodies if b.role == "counterweight"), default=1.0)
+    rings: list[complex] = []
+    for j in s.joints:
+        child = s.body(j.child)
+        at = pg(_world(s, j.child, j.origin))
+        if child.role == "counterweight":
+            cw = pg(_world(s, j.child, child.com))
+            carrier = [pg(p) for p in geo.get(j.parent, [])] or [at]
+            near = min(carrier, key=lambda z: (abs(z - cw), z.real, z.imag))
+            r_cm = _DISC_MM * math.sqrt(child.mass / m_max) / 10
+            lines.append(f"\\draw[arm] {_coord(near)} -- {_coord(cw)};")
+            lines.append(f"\\fill[counterweight] {_coord(cw)} circle[radius={fmt(r_cm, 4)}];")
+            obstacles += [Segment(near, cw, ARM_HALF), Circle(cw, r_cm)]
+            cw_req.append(Request(child.name, cw, r_cm, _direction(cw - near)))
+            parts.add(child.name)
+        elif child.role == "disc":
+            r = GEAR_RADIUS + 0.09 * sum(1 for z in rings if abs(z - at) < 1e-6)
+            rings.append(at)
+            lines.append(f"\\draw[gear] {_coord(at)} circle[radius={fmt(r, 4)}];")
+            obstacles.append(Circle(at, r))
+            cw_req.append(Request(child.name, at, r, _direction(at - centre)))
+            parts.add(child.name)
+        elif j.kind == "prismatic":
+            axis = child.pose.rotation() @ np.array(j.axis)
+            tip = pg(_world(s, j.child, j.origin) + 0.1 * axis)
+            rot = _direction(tip - at) if abs(tip - at) > 1e-6 else 0.0
+            lines.append(f"\\node[slider, rotate={fmt(round(rot, 6), 6)}] at {_coord(at)} {{}};")
+            obstacles.append(Circle(at, SLIDER_RADIUS))
+            joint_req.append(Request(j.name, at, SLIDER_RADIUS, rot + 90.0))
+            parts.add(j.name)
+        elif j.kind == "revolute":
+            if j.parent in ground:
+                lines.append(f"\\pic at {_coord(at)} {{pivot}};")
+                obstacles.append(_pivot_box(at))
+                prefer = 135.0 if (at - centre).real < 0 else 45.0
+            else:
+                prefer = _direction(at - centre)
+            lines.append(f"\\filldraw[pin] {_coord(at)} circle[radius=1.4pt];")
+            obstacles.append(Circle(at, PIN_RADIUS))
+            joint_req.append(Request(j.name, at, PIN_RADIUS, prefer))
+            parts.add(j.name)
+    # pins and sliders on top of bars and discs
+    order = {"\\draw[link]": 0, "\\draw[plate]": 0, "\\draw[arm]": 1, "\\fill[counterweight]": 2}
+    lines.sort(key=lambda ln: next((v for k, v in order.items() if ln.startswith(k)), 3))
+    placed = place(joint_req + body_req + cw_req, obstacles, frame)
+    for p in placed:
+        if p.far:
+            a, b = p.leader()
+            lines.append(f"\\draw[leader] {_coord(a)} -- {_coord(b)};")
+        lines.append(f"\\node[lbl] at {_coord(p.box.centre)} {{{latex_escape(p.text)}}};")
+    return SystemSketch(s.name, "\n".join(lines), placed, obstacles, frozenset(parts))
+
+
+def system_sketches(
+    systems: list[MultibodySystem], width_cm: float, height_cm: float
+) -> tuple[str, list[SystemSketch]]:
+    """The pictures of `systems` at one scale, each fitting width_cm x height_cm; returns
+    the bounding box (TikZ) they share and the pictures."""
+    proj = _projector(any(_spatial(s) for s in systems))
+    pts = [z for s in systems for z in sketch_points(s, proj)]
+    xs, ys = [z.real for z in pts], [z.imag for z in pts]
+    width = max(max(xs) - min(xs), 1e-3)
+    height = max(max(ys) - min(ys), 1e-3)
+    cm_per_m = float(f"{min(width_cm / width, height_cm / height):.4g}")
+    corner = complex(min(xs), min(ys))
+
+    def paper(z: complex) -> complex:
+        return (z - corner) * cm_per_m
+
+    margin = 1.05
+    lo = complex(-margin, -margin)
+    hi = paper(complex(max(xs), max(ys))) + complex(margin, margin)
+    frame = Box(lo.real, lo.imag, hi.real, hi.imag)
+    box = f"{_coord(lo)} rectangle {_coord(hi)}"
+    return box, [_sketch(s, proj, paper, frame) for s in systems]
+
+
+def sketch_figure(systems: list[MultibodySystem], caption: str) -> list[str]:
+    """LaTeX lines of the figure: the systems side by side (one alone: full width)."""
+    pair = len(systems) > 1
+    box, pics = system_sketches(systems, 5.8 if pair else 12.5, 5.2 if pair else 8.0)
+    out = ["\\begin{center}"]
+    for pic in pics:
+        out += [
+            f"\\begin{{minipage}}[b]{{{'0.49' if pair else '0.98'}\\textwidth}}",
+            "\\centering",
+            "\\begin{tikzpicture}[x=1cm, y=1cm]",
+            f"\\useasboundingbox {box};",
+            pic.tikz,
+            "\\end{tikzpicture}",
+            "",
+            f"\\small\\texttt{{{latex_escape(pic.name)}}}",
+            "\\end{minipage}\\hfill",
+        ]
+    out += ["", "\\smallskip", f"\\parbox{{0.95\\textwidth}}{{\\footnotesize {caption}}}"]
+    out += ["\\end{center}", ""]
+    return out
+
+
+def view(systems: list[MultibodySystem]) -> str:
+    """The caption's words for the projection `sketch_figure` uses."""
+    if any(_spatial(s) for s in systems):
+        return "in an oblique view (x to the right, z up, y receding at 30 degrees)"
+    return "seen along z (the x-y plane)"
+
+
+LEGEND = (
+    "Bars and plates are links, triangles ground pivots, white circles revolute joints, boxes "
+    "prismatic joints (along the box's long side); red discs are counterweights (area "
+    "proportional to mass) on their arms, blue rings counter-rotating discs."
+)
