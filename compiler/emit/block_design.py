@@ -11,6 +11,7 @@ from typing import Any
 from compiler.emit.escape import fmt_exact, latex_escape, latex_paragraph
 from compiler.emit.latex_summary import VERDICT
 from compiler.emit.sdf import render_system
+from compiler.emit.system_sketch import LEGEND, SKETCH_PREAMBLE, sketch_figure
 from compiler.robots.block_compile import CompiledBlock
 
 
@@ -101,10 +102,19 @@ added disc inertia ($\\mathrm{{kg\\,m^{{2}}}}$) & 0 & ${_num(conv["added_inertia
 Discs of the conventional design: {discs}.
 """
     kgm2 = "$\\mathrm{kg\\,m^{2}}$"
+    sketch = "\n".join(
+        sketch_figure(
+            [c.systems["original"], c.systems["balanced"]],
+            "The original (left) and the balanced block (right) at the initial crank angle, to "
+            "one scale, seen along z: the crank, the rod, the slider on its guide and the "
+            "counterweights. " + LEGEND,
+        )
+    )
     return f"""\\documentclass[11pt]{{article}}
 \\usepackage[a4paper,margin=2.2cm]{{geometry}}
 \\usepackage{{amsmath}}
 \\usepackage{{booktabs}}
+{SKETCH_PREAMBLE}
 \\begin{{document}}
 \\begin{{center}}
 {{\\Large\\bfseries {latex_escape(spec.name)}: the Scott-Russell block}}\\par\\smallskip
@@ -112,6 +122,7 @@ Discs of the conventional design: {discs}.
 \\end{{center}}
 
 \\section*{{Summary for review}}
+{sketch}
 \\textbf{{What was balanced, and how.}} A Scott-Russell linkage ($a = 0$, crank and rod of
 equal length): two counterweights cancel the shaking force, and the rod, turning at
 $-\\dot\\theta$ with the inertia $I_{{S2}}$ below, cancels the crank's angular momentum,

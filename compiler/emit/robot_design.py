@@ -11,6 +11,7 @@ from typing import Any
 from compiler.emit.escape import fmt, fmt_exact, latex_escape, latex_paragraph
 from compiler.emit.latex_summary import VERDICT
 from compiler.emit.sdf import render_system
+from compiler.emit.system_sketch import LEGEND, SKETCH_PREAMBLE, sketch_figure
 from compiler.emit.tex import math_unit, turn_degrees
 from compiler.emit.tex_prose import plain, prose
 from compiler.robots.compile import CompiledRobot
@@ -207,10 +208,19 @@ def render_derivation(c: CompiledRobot) -> str:
         else "The spec names no paper reference to compare with.\n"
     )
     w0, wf = c.trajectory.waypoints[0], c.trajectory.waypoints[-1]
+    sketch = "\n".join(
+        sketch_figure(
+            [c.systems["balanced"]],
+            "The balanced robot at the first pose of its trajectory, seen along z: the base "
+            "pivots A1 to A3, each leg a cylinder and a rod joined by a prismatic joint, the "
+            "platform, and the parts the balancing added. " + LEGEND,
+        )
+    )
     return f"""\\documentclass[11pt]{{article}}
 \\usepackage[a4paper,margin=2.2cm]{{geometry}}
 \\usepackage{{amsmath}}
 \\usepackage{{booktabs}}
+{SKETCH_PREAMBLE}
 \\begin{{document}}
 \\begin{{center}}
 {{\\Large\\bfseries {latex_escape(spec.name)}: {TITLE[spec.balance.strategy]}}}\\par\\smallskip
@@ -218,6 +228,7 @@ def render_derivation(c: CompiledRobot) -> str:
 \\end{{center}}
 
 \\section*{{Summary for review}}
+{sketch}
 \\textbf{{What was balanced, and how.}} {HOW[spec.balance.strategy]}
 The design claims no shaking force and no shaking moment for any motion.
 

@@ -128,7 +128,9 @@ def _hull_order(zs: list[complex]) -> list[complex]:
     return sorted(zs, key=lambda z: (math.atan2((z - c).imag, (z - c).real), z.real))
 
 
-def _sketch(s: MultibodySystem, proj, paper, frame: Box) -> SystemSketch:  # type: ignore[no-untyped-def]
+def _sketch(  # type: ignore[no-untyped-def]
+    s: MultibodySystem, proj, paper, frame: Box, name_joints: bool
+) -> SystemSketch:
     def pg(p: np.ndarray) -> complex:
         return complex(paper(proj(p)))
 
@@ -180,11 +182,13 @@ def _sketch(s: MultibodySystem, proj, paper, frame: Box) -> SystemSketch:  # typ
             cw_req.append(Request(child.name, cw, r_cm, _direction(cw - near)))
             parts.add(child.name)
         elif child.role == "disc":
-            r = GEAR_RADIUS + 0.09 * sum(1 for z in rings if abs(z - at) < 1e-6)
+            inner = sum(1 for z in rings if abs(z - at) < 1e-6)  # concentric rings before it
+            r = GEAR_RADIUS + 0.09 * inner
             rings.append(at)
             lines.append(f"\\draw[gear] {_coord(at)} circle[radius={fmt(r, 4)}];")
             obstacles.append(Circle(at, r))
-            cw_req.append(Request(child.name, at, r, _direction(at - centre)))
+            away = _direction(at - centre) + 180.0 * (inner % 2)
+            cw_req.append(Request(child.name, at, r, away % 360))
             parts.add(child.name)
         elif j.kind == "prismatic":
             axis = child.pose.rotation() @ np.array(j.axis)
@@ -192,8 +196,9 @@ def _sketch(s: MultibodySystem, proj, paper, frame: Box) -> SystemSketch:  # typ
             rot = _direction(tip - at) if abs(tip - at) > 1e-6 else 0.0
             lines.append(f"\\node[slider, rotate={fmt(round(rot, 6), 6)}] at {_coord(at)} {{}};")
             obstacles.append(Circle(at, SLIDER_RADIUS))
-            joint_req.append(Request(j.name, at, SLIDER_RADIUS, rot + 90.0))
-            parts.add(j.name)
+            if name_joints:
+                joint_req.append(Request(j.name, at, SLIDER_RADIUS, rot + 90.0))
+                parts.add(j.name)
         elif j.kind == "revolute":
             if j.parent in ground:
                 lines.append(f"\\pic at {_coord(at)} {{pivot}};")
@@ -203,10 +208,17 @@ def _sketch(s: MultibodySystem, proj, paper, frame: Box) -> SystemSketch:  # typ
                 prefer = _direction(at - centre)
             lines.append(f"\\filldraw[pin] {_coord(at)} circle[radius=1.4pt];")
             obstacles.append(Circle(at, PIN_RADIUS))
-            joint_req.append(Request(j.name, at, PIN_RADIUS, prefer))
-            parts.add(j.name)
+            if name_joints:
+                joint_req.append(Request(j.name, at, PIN_RADIUS, prefer))
+                parts.add(j.name)
     # pins and sliders on top of bars and discs
-    order = {"\\draw[link]": 0, "\\draw[plate]": 0, "\\draw[arm]": 1, "\\fill[counterweight]": 2}
+    order = {
+        "\\draw[link]": 0,
+        "\\draw[plate]": 0,
+        "\\draw[arm]": 1,
+        "\\fill[counterweight]": 2,
+        "\\draw[gear]": 2,
+    }
     lines.sort(key=lambda ln: next((v for k, v in order.items() if ln.startswith(k)), 3))
     placed = place(joint_req + body_req + cw_req, obstacles, frame)
     for p in placed:
@@ -221,30 +233,35 @@ def system_sketches(
     systems: list[MultibodySystem], width_cm: float, height_cm: float
 ) -> tuple[str, list[SystemSketch]]:
     """The pictures of `systems` at one scale, each fitting width_cm x height_cm; returns
-    the bounding box (TikZ) they share and the pictures."""
+    the bounding box (TikZ) they share and the pictures. The joints are named in the first
+    picture only (they stand at the same places in the others, which name the links and
+    the parts the balancing added)."""
     proj = _projector(any(_spatial(s) for s in systems))
     pts = [z for s in systems for z in sketch_points(s, proj)]
     xs, ys = [z.real for z in pts], [z.imag for z in pts]
     width = max(max(xs) - min(xs), 1e-3)
     height = max(max(ys) - min(ys), 1e-3)
     cm_per_m = float(f"{min(width_cm / width, height_cm / height):.4g}")
+    # the drawing centred in the whole width_cm x height_cm, so that a flat chain (an arm
+    # stretched out at q = 0) leaves its labels room above and below it
+    shift = complex(width_cm - width * cm_per_m, height_cm - height * cm_per_m) / 2
     corner = complex(min(xs), min(ys))
 
     def paper(z: complex) -> complex:
-        return (z - corner) * cm_per_m
+        return (z - corner) * cm_per_m + shift
 
     margin = 1.05
     lo = complex(-margin, -margin)
-    hi = paper(complex(max(xs), max(ys))) + complex(margin, margin)
+    hi = complex(width_cm + margin, height_cm + margin)
     frame = Box(lo.real, lo.imag, hi.real, hi.imag)
     box = f"{_coord(lo)} rectangle {_coord(hi)}"
-    return box, [_sketch(s, proj, paper, frame) for s in systems]
+    return box, [_sketch(s, proj, paper, frame, k == 0) for k, s in enumerate(systems)]
 
 
 def sketch_figure(systems: list[MultibodySystem], caption: str) -> list[str]:
     """LaTeX lines of the figure: the systems side by side (one alone: full width)."""
     pair = len(systems) > 1
-    box, pics = system_sketches(systems, 5.8 if pair else 12.5, 5.2 if pair else 8.0)
+    box, pics = system_sketches(systems, 5.8 if pair else 12.5, 4.2 if pair else 8.0)
     out = ["\\begin{center}"]
     for pic in pics:
         out += [
