@@ -210,3 +210,82 @@ def test_a_directory_without_a_compile_manifest_is_left_alone(
 
     assert not write_verdict(tmp_path, Report())
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["design.json", MANIFEST])
+
+
+# ---- the sketch of the arms, the robots and the block (compiler/emit/system_sketch.py) ----
+ARMS = ("serial_rrr_planar", "serial_rrr_spatial", "scara_rrp", "serial_rrrr_planar")
+ROBOTS = ("rpr3_idler", "rpr3_scott_russell")
+BLOCKS = ("scott_russell",)
+
+
+@cache
+def _systems(stem: str) -> tuple[object, ...]:
+    """The systems the derivation's sketch draws, as the emitters pass them."""
+    path = REPO / "specs" / f"{stem}.yaml"
+    text = path.read_text(encoding="utf-8")
+    if stem in ARMS:
+        r = load_and_compile(str(path))
+        return (r.original, r.balanced)  # type: ignore[union-attr]
+    if stem in ROBOTS:
+        from compiler.robots.compile import compile_robot
+        from compiler.spec.robot import load_robot_text
+
+        return (compile_robot(load_robot_text(text, str(path))).systems["balanced"],)
+    from compiler.robots.block_compile import compile_block
+    from compiler.spec.block import load_block_text
+
+    c = compile_block(load_block_text(text, str(path)))
+    return (c.systems["original"], c.systems["balanced"])
+
+
+@pytest.mark.parametrize("stem", ARMS + ROBOTS + BLOCKS)
+def test_system_sketch_labels_do_not_overlap_and_name_every_part(stem: str) -> None:
+    from compiler.emit.system_sketch import system_sketches
+    from compiler.ir.multibody import MultibodySystem
+
+    systems = _systems(stem)
+    assert all(isinstance(s, MultibodySystem) for s in systems)
+    _, pics = system_sketches(list(systems))  # type: ignore[arg-type]
+    for k, (s, pic) in enumerate(zip(systems, pics, strict=True)):
+        assert isinstance(s, MultibodySystem)
+        placed = pic.placed
+        for p in placed:
+            w, h = label_size(p.text)
+            assert p.box.x1 - p.box.x0 >= w - 1e-9 and p.box.y1 - p.box.y0 >= h - 1e-9
+        for a, b in itertools.combinations(placed, 2):
+            assert not _overlap(a.box, b.box), (stem, s.name, a.text, b.text)
+        for p in placed:
+            touched = [o for o in pic.obstacles if hits(p.box, o, gap=0.0)]
+            assert not touched, (stem, s.name, p.text, touched)
+        for p in placed:
+            if p.far:
+                a0, a1 = p.leader()
+                crossed = [
+                    q.text
+                    for q in placed
+                    if q is not p and box_segment_distance(q.box, a0, a1) == 0
+                ]
+                assert not crossed, (stem, s.name, p.text, crossed)
+        # every link, counterweight and disc is named; the joints in the first picture
+        parts = {b.name for b in s.bodies if b.role != "ground"}
+        if k == 0:
+            parts |= {j.name for j in s.joints if j.kind != "weld" and not j.name.endswith("axle")}
+        named = {n for p in placed for n in p.text.split(", ")}  # concentric discs: one label
+        assert parts <= named, (stem, s.name, parts - named)
+        assert parts == pic.parts
+        cws = [b for b in s.bodies if b.role == "counterweight"]
+        discs = [o for o in pic.obstacles if isinstance(o, Circle) and o.radius > 0.05]
+        assert len(discs) >= len(cws)
+
+
+def test_every_shipped_derivation_draws_its_sketch_on_page_one() -> None:
+    """Every spec of specs/ has a derivation whose first page, before its first numbered
+    section, holds a tikzpicture with labelled parts."""
+    stems = sorted(p.stem for p in (REPO / "specs").glob("*.yaml"))
+    assert set(ARMS + ROBOTS + BLOCKS) <= set(stems)
+    for stem in stems:
+        tex = (GENERATED / stem / "derivation.tex").read_text(encoding="utf-8")
+        body = tex.split("\\begin{document}", 1)[1]
+        first = body.split("\\section{", 1)[0].split("\\clearpage", 1)[0]
+        assert "\\begin{tikzpicture}" in first, stem
+        assert "\\node[lbl]" in first, stem

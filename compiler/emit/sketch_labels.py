@@ -175,10 +175,15 @@ class Placed:
 FAR = 0.5  # cm: a label placed this far beyond its anchor's clearance gets a leader line
 
 
-def place(requests: Sequence[Request], obstacles: Sequence[Obstacle], frame: Box) -> list[Placed]:
+def place(
+    requests: Sequence[Request],
+    obstacles: Sequence[Obstacle],
+    frame: Box,
+    offsets: Sequence[float] = _OFFSETS,
+) -> list[Placed]:
     """Each request's box, in order: the first candidate (nearest the preferred
-    direction, then the smallest offset) inside `frame` that hits no obstacle and no label
-    placed before it; failing that, the candidate with the fewest hits."""
+    direction, then the smallest offset of `offsets`) inside `frame` that hits no obstacle
+    and no label placed before it; failing that, the candidate with the fewest hits."""
     placed: list[Placed] = []
     leaders: list[Segment] = []
     for r in requests:
@@ -190,7 +195,7 @@ def place(requests: Sequence[Request], obstacles: Sequence[Obstacle], frame: Box
         chosen: Box | None = None
         candidates = (
             (anchor, d, off)
-            for off in _OFFSETS
+            for off in offsets
             for anchor in (r.anchor, *r.also)
             for d in order
             if anchor == r.anchor or abs(d - r.prefer) % 360 in (0, 180)

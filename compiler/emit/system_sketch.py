@@ -47,11 +47,16 @@ SKETCH_PREAMBLE = r"""\usepackage{tikz}
   pivot/.pic={
     \draw[line width=0.7pt, fill=black!5] (0,0) -- (-2.2mm,-3.6mm) -- (2.2mm,-3.6mm) -- cycle;
     \draw[line width=0.7pt] (-3.4mm,-3.6mm) -- (3.4mm,-3.6mm);
-    \foreach \x in {-2.6,-1.3,0,1.3,2.6} \draw[line width=0.35pt] (\x mm+0.6mm,-3.6mm) -- ++(-1.1mm,-1.1mm);
+    \foreach \x in {-2.6,-1.3,0,1.3,2.6}
+      \draw[line width=0.35pt] (\x mm+0.6mm,-3.6mm) -- ++(-1.1mm,-1.1mm);
   },
 }"""
 
 _DISC_MM = 3.0  # radius of the heaviest counterweight's disc
+_DISC_MIN_MM = 0.9  # the lightest drawn (a robot's leg counterweights are 1/30 of the idler's)
+# label offsets (cm) beyond the linkage sketch's: an arm at q = 0 is a straight chain with
+# its discs stacked at the joints, and some labels stand well above or below it
+OFFSETS = (0.0, 0.15, 0.35, 0.6, 0.9, 1.3, 1.8, 2.3, 2.8, 3.3)
 _SAME = 1e-6  # m: two points closer than this are one
 
 
@@ -64,7 +69,8 @@ class SystemSketch:
     tikz: str
     placed: list[Placed]
     obstacles: list[Obstacle]
-    parts: frozenset[str]  # the names the picture must show
+    parts: frozenset[str]  # the names the picture must show (a label may name several,
+    # separated by ", ": concentric discs)
 
 
 def _spatial(s: MultibodySystem) -> bool:
@@ -152,7 +158,8 @@ def _sketch(  # type: ignore[no-untyped-def]
             lines.append(f"\\draw[plate] {path} -- cycle;")
             for a, b in zip(ring, ring[1:] + ring[:1], strict=True):
                 obstacles.append(Segment(a, b, LINK_HALF))
-            body_req.append(Request(name, sum(zs, 0j) / len(zs), 0.0, 90.0))
+            inside = tuple((z + sum(zs, 0j) / len(zs)) / 2 for z in ring)
+            body_req.insert(0, Request(name, sum(zs, 0j) / len(zs), 0.0, 90.0, also=inside))
             continue
         if len(zs) == 1:  # a body that reaches no other point: a short stub
             zs = [zs[0], zs[0] + 0.3]
@@ -168,6 +175,7 @@ def _sketch(  # type: ignore[no-untyped-def]
     ground = {WORLD} | {b.name for b in s.bodies if b.role == "ground"}
     m_max = max((b.mass for b in s.bodies if b.role == "counterweight"), default=1.0)
     rings: list[complex] = []
+    disc_req: set[int] = set()  # the indices of cw_req that name discs
     for j in s.joints:
         child = s.body(j.child)
         at = pg(_world(s, j.child, j.origin))
@@ -175,7 +183,7 @@ def _sketch(  # type: ignore[no-untyped-def]
             cw = pg(_world(s, j.child, child.com))
             carrier = [pg(p) for p in geo.get(j.parent, [])] or [at]
             near = min(carrier, key=lambda z: (abs(z - cw), z.real, z.imag))
-            r_cm = _DISC_MM * math.sqrt(child.mass / m_max) / 10
+            r_cm = max(_DISC_MM * math.sqrt(child.mass / m_max), _DISC_MIN_MM) / 10
             lines.append(f"\\draw[arm] {_coord(near)} -- {_coord(cw)};")
             lines.append(f"\\fill[counterweight] {_coord(cw)} circle[radius={fmt(r_cm, 4)}];")
             obstacles += [Segment(near, cw, ARM_HALF), Circle(cw, r_cm)]
@@ -187,8 +195,13 @@ def _sketch(  # type: ignore[no-untyped-def]
             rings.append(at)
             lines.append(f"\\draw[gear] {_coord(at)} circle[radius={fmt(r, 4)}];")
             obstacles.append(Circle(at, r))
-            away = _direction(at - centre) + 180.0 * (inner % 2)
-            cw_req.append(Request(child.name, at, r, away % 360))
+            stack = [k for k, q in enumerate(cw_req) if q.anchor == at and k in disc_req]
+            if stack:  # concentric discs (an arm's discs stacked on one axle): one label
+                q = cw_req[stack[0]]
+                cw_req[stack[0]] = Request(f"{q.text}, {child.name}", at, r, q.prefer)
+            else:
+                disc_req.add(len(cw_req))
+                cw_req.append(Request(child.name, at, r, _direction(at - centre)))
             parts.add(child.name)
         elif j.kind == "prismatic":
             axis = child.pose.rotation() @ np.array(j.axis)
@@ -220,7 +233,7 @@ def _sketch(  # type: ignore[no-untyped-def]
         "\\draw[gear]": 2,
     }
     lines.sort(key=lambda ln: next((v for k, v in order.items() if ln.startswith(k)), 3))
-    placed = place(joint_req + body_req + cw_req, obstacles, frame)
+    placed = place(joint_req + cw_req + body_req, obstacles, frame, OFFSETS)
     for p in placed:
         if p.far:
             a, b = p.leader()
@@ -229,13 +242,13 @@ def _sketch(  # type: ignore[no-untyped-def]
     return SystemSketch(s.name, "\n".join(lines), placed, obstacles, frozenset(parts))
 
 
-def system_sketches(
-    systems: list[MultibodySystem], width_cm: float, height_cm: float
-) -> tuple[str, list[SystemSketch]]:
-    """The pictures of `systems` at one scale, each fitting width_cm x height_cm; returns
+def system_sketches(systems: list[MultibodySystem]) -> tuple[str, list[SystemSketch]]:
+    """The pictures of `systems` at one scale, each fitting a half-width column (about
+    7 cm x 6 cm) when there are two or more, else 14 cm x 10 cm; returns
     the bounding box (TikZ) they share and the pictures. The joints are named in the first
     picture only (they stand at the same places in the others, which name the links and
     the parts the balancing added)."""
+    width_cm, height_cm = (5.8, 5.2) if len(systems) > 1 else (12.5, 9.0)
     proj = _projector(any(_spatial(s) for s in systems))
     pts = [z for s in systems for z in sketch_points(s, proj)]
     xs, ys = [z.real for z in pts], [z.imag for z in pts]
@@ -261,7 +274,7 @@ def system_sketches(
 def sketch_figure(systems: list[MultibodySystem], caption: str) -> list[str]:
     """LaTeX lines of the figure: the systems side by side (one alone: full width)."""
     pair = len(systems) > 1
-    box, pics = system_sketches(systems, 5.8 if pair else 12.5, 4.2 if pair else 8.0)
+    box, pics = system_sketches(systems)
     out = ["\\begin{center}"]
     for pic in pics:
         out += [
@@ -290,5 +303,6 @@ def view(systems: list[MultibodySystem]) -> str:
 LEGEND = (
     "Bars and plates are links, triangles ground pivots, white circles revolute joints, boxes "
     "prismatic joints (along the box's long side); red discs are counterweights (area "
-    "proportional to mass) on their arms, blue rings counter-rotating discs."
+    "proportional to mass, at least 0.9 mm in radius) on their arms, blue rings "
+    "counter-rotating discs (concentric rings: discs on one axle, named by one label)."
 )
