@@ -206,11 +206,16 @@ def _sketch(  # type: ignore[no-untyped-def]
         elif j.kind == "prismatic":
             axis = child.pose.rotation() @ np.array(j.axis)
             tip = pg(_world(s, j.child, j.origin) + 0.1 * axis)
-            rot = _direction(tip - at) if abs(tip - at) > 1e-6 else 0.0
-            lines.append(f"\\node[slider, rotate={fmt(round(rot, 6), 6)}] at {_coord(at)} {{}};")
-            obstacles.append(Circle(at, SLIDER_RADIUS))
+            end_on = abs(tip - at) < 1e-3  # along the line of sight: a small square
+            rot = 0.0 if end_on else _direction(tip - at)
+            size = ", minimum width=2.4mm, minimum height=2.4mm" if end_on else ""
+            lines.append(
+                f"\\node[slider{size}, rotate={fmt(round(rot, 6), 6)}] at {_coord(at)} {{}};"
+            )
+            radius = 0.17 if end_on else SLIDER_RADIUS
+            obstacles.append(Circle(at, radius))
             if name_joints:
-                joint_req.append(Request(j.name, at, SLIDER_RADIUS, rot + 90.0))
+                joint_req.append(Request(j.name, at, radius, rot + 90.0))
                 parts.add(j.name)
         elif j.kind == "revolute":
             if j.parent in ground:
@@ -267,8 +272,31 @@ def system_sketches(systems: list[MultibodySystem]) -> tuple[str, list[SystemSke
     lo = complex(-margin, -margin)
     hi = complex(width_cm + margin, height_cm + margin)
     frame = Box(lo.real, lo.imag, hi.real, hi.imag)
+    pics = [_sketch(s, proj, paper, frame, k == 0) for k, s in enumerate(systems)]
+    # the bounding box shrunk to what is drawn (a flat chain leaves the frame half empty)
+    used = [_extent(o) for pic in pics for o in pic.obstacles]
+    used += [pic_p.box for pic in pics for pic_p in pic.placed]
+    lo = complex(
+        max(lo.real, min(b.x0 for b in used) - 0.1), max(lo.imag, min(b.y0 for b in used) - 0.1)
+    )
+    hi = complex(
+        min(hi.real, max(b.x1 for b in used) + 0.1), min(hi.imag, max(b.y1 for b in used) + 0.1)
+    )
     box = f"{_coord(lo)} rectangle {_coord(hi)}"
-    return box, [_sketch(s, proj, paper, frame, k == 0) for k, s in enumerate(systems)]
+    return box, pics
+
+
+def _extent(o: Obstacle) -> Box:
+    if isinstance(o, Box):
+        return o
+    if isinstance(o, Circle):
+        return Box(o.centre.real, o.centre.imag, o.centre.real, o.centre.imag).grown(o.radius)
+    return Box(
+        min(o.a.real, o.b.real),
+        min(o.a.imag, o.b.imag),
+        max(o.a.real, o.b.real),
+        max(o.a.imag, o.b.imag),
+    ).grown(o.half_width)
 
 
 def sketch_figure(systems: list[MultibodySystem], caption: str) -> list[str]:
@@ -302,7 +330,8 @@ def view(systems: list[MultibodySystem]) -> str:
 
 LEGEND = (
     "Bars and plates are links, triangles ground pivots, white circles revolute joints, boxes "
-    "prismatic joints (along the box's long side); red discs are counterweights (area "
-    "proportional to mass, at least 0.9 mm in radius) on their arms, blue rings "
+    "prismatic joints (along the box's long side; a small square: along the line of sight); "
+    "red discs are counterweights (area proportional to mass, at least 0.9 mm in radius) on "
+    "their arms, blue rings "
     "counter-rotating discs (concentric rings: discs on one axle, named by one label)."
 )
