@@ -270,6 +270,7 @@ def test_system_sketch_labels_do_not_overlap_and_name_every_part(stem: str) -> N
         parts = {b.name for b in s.bodies if b.role != "ground"}
         if k == 0:
             parts |= {j.name for j in s.joints if j.kind != "weld" and not j.name.endswith("axle")}
+            parts |= {lc.name for lc in s.loop_closures}  # cut joints: the platform's pins
         named = {n for p in placed for n in p.text.split(", ")}  # concentric discs: one label
         assert parts <= named, (stem, s.name, parts - named)
         assert parts == pic.parts

@@ -37,6 +37,7 @@ SKETCH_PREAMBLE = r"""\usepackage{tikz}
   link/.style={line width=1.8pt, line cap=round, draw=black!80},
   plate/.style={line width=1.4pt, line join=round, draw=black!80, fill=black!10},
   arm/.style={line width=1.1pt, line cap=round, draw=red!55!black},
+  guide/.style={line width=0.9pt, draw=black!70},
   slider/.style={draw=black!80, line width=1.1pt, fill=white, minimum width=9mm,
     minimum height=5mm, inner sep=0pt},
   pin/.style={draw=black, line width=0.7pt, fill=white},
@@ -213,6 +214,15 @@ def _sketch(  # type: ignore[no-untyped-def]
                 f"\\node[slider{size}, rotate={fmt(round(rot, 6), 6)}] at {_coord(at)} {{}};"
             )
             radius = 0.17 if end_on else SLIDER_RADIUS
+            if j.parent in ground and not end_on:  # the guide: along the axis, spanning the
+                # projections of everything drawn on it
+                u = (tip - at) / abs(tip - at)
+                ts = [((z - at) * u.conjugate()).real for z in all_pts]
+                lo_t, hi_t = min(ts), max(ts)
+                pad = 0.1 * (hi_t - lo_t) + SLIDER_RADIUS
+                g0, g1 = at + (lo_t - pad) * u, at + (hi_t + pad) * u
+                lines.append(f"\\draw[guide] {_coord(g0)} -- {_coord(g1)};")
+                obstacles.append(Segment(g0, g1, ARM_HALF))
             obstacles.append(Circle(at, radius))
             if name_joints:
                 joint_req.append(Request(j.name, at, radius, rot + 90.0))
@@ -229,8 +239,17 @@ def _sketch(  # type: ignore[no-untyped-def]
             if name_joints:
                 joint_req.append(Request(j.name, at, PIN_RADIUS, prefer))
                 parts.add(j.name)
+    for lc in s.loop_closures:  # a cut revolute joint (a loop closed on the platform, the
+        # slider): a pin where the two points meet
+        at = pg(_world(s, lc.body_a, lc.point_a))
+        lines.append(f"\\filldraw[pin] {_coord(at)} circle[radius=1.4pt];")
+        obstacles.append(Circle(at, PIN_RADIUS))
+        if name_joints:
+            joint_req.append(Request(lc.name, at, PIN_RADIUS, _direction(at - centre)))
+            parts.add(lc.name)
     # pins and sliders on top of bars and discs
     order = {
+        "\\draw[guide]": -1,
         "\\draw[link]": 0,
         "\\draw[plate]": 0,
         "\\draw[arm]": 1,
@@ -238,7 +257,16 @@ def _sketch(  # type: ignore[no-untyped-def]
         "\\draw[gear]": 2,
     }
     lines.sort(key=lambda ln: next((v for k, v in order.items() if ln.startswith(k)), 3))
-    placed = place(joint_req + cw_req + body_req, obstacles, frame, OFFSETS)
+    # the placer is greedy: of a few fixed orders of the labels, the first that places the
+    # most labels clean (deterministic)
+    orders = (
+        joint_req + cw_req + body_req,
+        joint_req + body_req + cw_req,
+        body_req + joint_req + cw_req,
+        cw_req + joint_req + body_req,
+    )
+    tries = [place(reqs, obstacles, frame, OFFSETS) for reqs in orders]
+    placed = min(tries, key=lambda ps: sum(1 for p in ps if not p.clean))
     for p in placed:
         if p.far:
             a, b = p.leader()
