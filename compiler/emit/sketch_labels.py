@@ -123,7 +123,20 @@ def hits(box: Box, obstacle: Obstacle, gap: float = GAP) -> bool:
         return box.grown(gap).overlaps(obstacle)
     if isinstance(obstacle, Circle):
         return box.distance(obstacle.centre) < obstacle.radius + gap
-    return box_segment_distance(box, obstacle.a, obstacle.b) < obstacle.half_width + gap
+    return _near_segment(box, obstacle.a, obstacle.b, obstacle.half_width + gap)
+
+
+def _near_segment(box: Box, a: complex, b: complex, d: float) -> bool:
+    """box_segment_distance(box, a, b) < d, the exact distance only when the box comes
+    within d of the segment's bounding box."""
+    if (
+        box.x1 + d < min(a.real, b.real)
+        or box.x0 - d > max(a.real, b.real)
+        or box.y1 + d < min(a.imag, b.imag)
+        or box.y0 - d > max(a.imag, b.imag)
+    ):
+        return False
+    return box_segment_distance(box, a, b) < d
 
 
 # Candidate directions, in degrees, tried in order of their distance from the preferred one.
@@ -186,8 +199,17 @@ def place(
     and no label placed before it; failing that, the candidate with the fewest hits."""
     placed: list[Placed] = []
     leaders: list[Segment] = []
+    extents = [_extent(o) for o in obstacles]
     for r in requests:
         w, h = label_size(r.text)
+        # only the obstacles a candidate box can come near (every candidate lies within
+        # `reach` of its anchor): the same result, fewer tests
+        reach = r.clearance + 2 * GAP + max(offsets) + w + h + GAP
+        near = [
+            o
+            for o, e in zip(obstacles, extents, strict=True)
+            if o not in r.own and any(e.distance(a) <= reach for a in (r.anchor, *r.also))
+        ]
         order = sorted(
             _DIRECTIONS, key=lambda d: (min(abs(d - r.prefer) % 360, -abs(d - r.prefer) % 360), d)
         )
@@ -205,12 +227,12 @@ def place(
             box = _box_at(anchor, d, r.clearance + 2 * GAP + off, w, h)
             where[box] = (anchor, off)
             count = 0 if frame_contains(frame, box) else 1
-            count += sum(1 for o in obstacles if o not in r.own and hits(box, o))
+            count += sum(1 for o in near if hits(box, o))
             count += sum(1 for p in placed if hits(box, p.box))
             count += sum(1 for ln in leaders if hits(box, ln))
             if off >= FAR:  # its leader line must cross no label placed before it
                 a, b = Placed(r.text, box, True, r.anchor).leader()
-                count += sum(1 for p in placed if box_segment_distance(p.box, a, b) < GAP)
+                count += sum(1 for p in placed if _near_segment(p.box, a, b, GAP))
             if count == 0:
                 chosen = box
                 break
@@ -225,6 +247,18 @@ def place(
         if off >= FAR:
             leaders.append(Segment(*placed[-1].leader(), 0.01))
     return placed
+
+
+def _extent(o: Obstacle) -> Box:
+    """The axis-aligned box around an obstacle."""
+    if isinstance(o, Box):
+        return o
+    if isinstance(o, Circle):
+        c = o.centre
+        return Box(c.real, c.imag, c.real, c.imag).grown(o.radius)
+    lo = complex(min(o.a.real, o.b.real), min(o.a.imag, o.b.imag))
+    hi = complex(max(o.a.real, o.b.real), max(o.a.imag, o.b.imag))
+    return Box(lo.real, lo.imag, hi.real, hi.imag).grown(o.half_width)
 
 
 def frame_contains(frame: Box, box: Box) -> bool:

@@ -29,7 +29,16 @@ from compiler.emit.latex_sketch import (
     _direction,
     _pivot_box,
 )
-from compiler.emit.sketch_labels import Box, Circle, Obstacle, Placed, Request, Segment, place
+from compiler.emit.sketch_labels import (
+    Box,
+    Circle,
+    Obstacle,
+    Placed,
+    Request,
+    Segment,
+    _extent,
+    place,
+)
 from compiler.ir.multibody import WORLD, MultibodySystem
 
 SKETCH_PREAMBLE = r"""\usepackage{tikz}
@@ -265,8 +274,15 @@ def _sketch(  # type: ignore[no-untyped-def]
         body_req + joint_req + cw_req,
         cw_req + joint_req + body_req,
     )
-    tries = [place(reqs, obstacles, frame, OFFSETS) for reqs in orders]
-    placed = min(tries, key=lambda ps: sum(1 for p in ps if not p.clean))
+    placed: list[Placed] = []
+    worst = len(joint_req + cw_req + body_req) + 1
+    for reqs in orders:
+        trial = place(reqs, obstacles, frame, OFFSETS)
+        unclean = sum(1 for p in trial if not p.clean)
+        if unclean < worst:
+            placed, worst = trial, unclean
+        if unclean == 0:
+            break
     for p in placed:
         if p.far:
             a, b = p.leader()
@@ -312,19 +328,6 @@ def system_sketches(systems: list[MultibodySystem]) -> tuple[str, list[SystemSke
     )
     box = f"{_coord(lo)} rectangle {_coord(hi)}"
     return box, pics
-
-
-def _extent(o: Obstacle) -> Box:
-    if isinstance(o, Box):
-        return o
-    if isinstance(o, Circle):
-        return Box(o.centre.real, o.centre.imag, o.centre.real, o.centre.imag).grown(o.radius)
-    return Box(
-        min(o.a.real, o.b.real),
-        min(o.a.imag, o.b.imag),
-        max(o.a.real, o.b.real),
-        max(o.a.imag, o.b.imag),
-    ).grown(o.half_width)
 
 
 def sketch_figure(systems: list[MultibodySystem], caption: str) -> list[str]:
