@@ -120,7 +120,9 @@ def build_html(motion: ViewMotion) -> tuple[str, Layout]:
     level = drake_log.level
     drake_log.setLevel(logging.WARNING)  # "Meshcat listening for connections at ..."
     try:
-        meshcat = Meshcat(MeshcatParams(host="localhost"))
+        # port 0: an ephemeral port the OS picks (the page never connects to it), so a
+        # machine with 7000-7999 busy still builds the page
+        meshcat = Meshcat(MeshcatParams(host="localhost", port=0))
     finally:
         drake_log.setLevel(level)
     meshcat.SetProperty("/Grid", "visible", False)
