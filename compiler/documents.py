@@ -26,7 +26,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from compiler.errors import Diagnostic, SourceMap, SpecError
+from compiler.errors import SourceMap, SpecError
+from compiler.spec.source import read_spec
 
 
 @dataclass(frozen=True)
@@ -214,18 +215,6 @@ def format_of_text(text: str) -> DocumentFormat:
         if fmt.key in keys and MECHANISM.key not in keys:
             return fmt
     return MECHANISM
-
-
-def read_spec(path: str) -> str:
-    try:
-        with open(path, encoding="utf-8") as f:
-            return f.read()
-    except UnicodeDecodeError as e:
-        raise SpecError([Diagnostic(path, 1, 1, "", f"not UTF-8 text: {e.reason}")]) from None
-    except OSError as e:
-        raise SpecError(
-            [Diagnostic(path, 1, 1, "", f"cannot read the spec: {e.strerror}")]
-        ) from None
 
 
 def load_text(text: str, path: str) -> Document:

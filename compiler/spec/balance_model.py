@@ -14,7 +14,7 @@ from pydantic import (
     model_validator,
 )
 from pydantic.json_schema import JsonSchemaValue
-from pydantic_core import PydanticCustomError, core_schema
+from pydantic_core import core_schema
 
 from compiler.spec.arm_model import DecoupledBalance
 from compiler.spec.model_base import (
@@ -31,6 +31,7 @@ from compiler.spec.model_base import (
     SpecModel,
     _exactly_one,
     _one_of_schema,
+    bare_number_error,
     describe,
     spec_error,
 )
@@ -167,7 +168,7 @@ class AlphaValue:
         try:
             return parse_quantity(value, "angle")
         except BareNumber as e:
-            raise PydanticCustomError("bare_number", "{message}", {"message": str(e)}) from None
+            raise bare_number_error(e) from None
         except QuantityError:
             raise spec_error(f"{expected}, got {show(value)}") from None
 

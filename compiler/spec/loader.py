@@ -53,6 +53,7 @@ from compiler.spec.model import (
     SerialArmSpec,
     SpecV1,
 )
+from compiler.spec.source import read_spec
 from compiler.spec.units import show
 from compiler.spec.validation import _validate, validate_document  # noqa: F401 (re-exported)
 from compiler.spec.yaml_source import _parse, field_path  # noqa: F401 (re-exported)
@@ -449,13 +450,4 @@ def load_data(data: Any, path: str, smap: dict[str, tuple[int, int]]) -> LoadedS
 
 def load_spec(path: str) -> AnySpec:
     """Load the spec file at `path` (UTF-8)."""
-    try:
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except UnicodeDecodeError as e:
-        raise SpecError([Diagnostic(path, 1, 1, "", f"not UTF-8 text: {e.reason}")]) from None
-    except OSError as e:
-        raise SpecError(
-            [Diagnostic(path, 1, 1, "", f"cannot read the spec: {e.strerror}")]
-        ) from None
-    return load_text(text, path)
+    return load_text(read_spec(path), path)

@@ -52,6 +52,15 @@ def spec_error(message: str, field: str | None = None) -> PydanticCustomError:
     return PydanticCustomError("spec", "{message}", ctx)
 
 
+# The pydantic error type of a bare number in a dimensional field: spec/validation.py turns
+# these into located warnings and validates again with bare numbers read in SI.
+BARE_NUMBER = "bare_number"
+
+
+def bare_number_error(e: BareNumber) -> PydanticCustomError:
+    return PydanticCustomError(BARE_NUMBER, "{message}", {"message": str(e)})
+
+
 def _fmt(bound: float) -> str:
     return f"{bound:g}"
 
@@ -74,7 +83,7 @@ class Quantity:
             else:
                 x = parse_quantity(value, self.dimension)
         except BareNumber as e:
-            raise PydanticCustomError("bare_number", "{message}", {"message": str(e)}) from None
+            raise bare_number_error(e) from None
         except QuantityError as e:
             raise spec_error(str(e)) from None
         unit = f" {SI_UNITS[self.dimension]}" if self.dimension is not None else ""

@@ -17,6 +17,7 @@ from compiler.spec.model import (
     allowed_keys,
     walk_loc,
 )
+from compiler.spec.model_base import BARE_NUMBER
 from compiler.spec.units import show, si_record
 from compiler.spec.yaml_source import _parse, field_path
 
@@ -52,7 +53,7 @@ def _translate(err: Any) -> tuple[tuple[int | str, ...], str]:
     ctx: dict[str, Any] = err.get("ctx") or {}
     value = err.get("input")
     path, tp = walk_loc(loc)
-    if kind == "bare_number":
+    if kind == BARE_NUMBER:
         return path, str(ctx.get("message", "a number without a unit"))
     if kind == "spec":
         sub = ctx.get("field")
@@ -115,7 +116,7 @@ def _validated(
         return model.model_validate(data), []
     except ValidationError as e:
         errors = e.errors(include_url=False)
-    bare = [err for err in errors if err["type"] == "bare_number"]
+    bare = [err for err in errors if err["type"] == BARE_NUMBER]
     if not bare:
         return None, errors
     for err in bare:

@@ -170,15 +170,22 @@ def _motion(item: Any, path: Path, base: str) -> DriveLaw:
     return law
 
 
-def load_plan(directory: Path) -> VerifyPlan:
-    """The verification plan of the compiled directory (design.json, read only)."""
+def read_record(directory: Path) -> Any:
+    """The compiled directory's design.json as JSON data (VerifyInputError, located, when
+    it is missing or unreadable). Every verifier and `balance view` read it through here."""
     path = directory / DESIGN
     try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
+        return json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise VerifyInputError(path, "", "no design.json: not a compiled directory") from None
     except (OSError, UnicodeDecodeError, ValueError) as e:
         raise VerifyInputError(path, "", f"cannot read: {e}") from None
+
+
+def load_plan(directory: Path) -> VerifyPlan:
+    """The verification plan of the compiled directory (design.json, read only)."""
+    path = directory / DESIGN
+    doc = read_record(directory)
     claims = [LEGACY_CLAIMS.get(c, c) for c in _get(doc, "design.claims", list, path)]
     for c in claims:
         if c not in ALL_CLAIMS:

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from compiler.verify.plan import RandomStates, VerifyInputError
+from compiler.verify.plan import RandomStates, VerifyInputError, read_record
 
 R = np.ndarray
 
@@ -166,12 +166,7 @@ class RobotReport:
 
 def _doc(directory: Path) -> dict[str, Any]:
     path = directory / "design.json"
-    try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise VerifyInputError(path, "", "no design.json: not a compiled directory") from None
-    except (OSError, UnicodeDecodeError, ValueError) as e:
-        raise VerifyInputError(path, "", f"cannot read: {e}") from None
+    doc = read_record(directory)
     if doc.get("kind") not in ("planar-parallel-robot", "scott-russell-block"):
         raise VerifyInputError(path, "kind", "not a compiled robot")
     return doc

@@ -20,7 +20,6 @@ pydrake is imported lazily.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -29,7 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from compiler.verify.plan import VerifyInputError
+from compiler.verify.plan import VerifyInputError, read_record
 
 R = NDArray[np.float64]
 FRAMES = 120  # frames over one cycle
@@ -70,12 +69,7 @@ class ViewMotion:
 
 def _read(directory: Path) -> dict[str, Any]:
     path = directory / "design.json"
-    try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise VerifyInputError(path, "", "no design.json: not a compiled directory") from None
-    except (OSError, UnicodeDecodeError, ValueError) as e:
-        raise VerifyInputError(path, "", f"cannot read: {e}") from None
+    doc = read_record(directory)
     if not isinstance(doc, dict):
         raise VerifyInputError(path, "", "not a design record (expected a JSON object)")
     return doc
