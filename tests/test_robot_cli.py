@@ -126,6 +126,28 @@ def test_schema_errors_are_located(tmp_path: Path) -> None:
     assert r.returncode == 2 and "scott_russell: required by strategy" in r.stderr
 
 
+@pytest.mark.parametrize("spec", ["rpr3_idler", "scott_russell"])
+def test_robot_and_block_headers_are_checked_as_the_linkage_specs(
+    spec: str, tmp_path: Path
+) -> None:
+    """name and spec_version use the linkage format's types: an identifier in its words, and
+    `spec_version: true` refused (it used to pass as the literal 1)."""
+    text = (REPO / "specs" / f"{spec}.yaml").read_text(encoding="utf-8")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(
+        text.replace(f"name: {spec}\n", "name: 9bad-name\n").replace(
+            "spec_version: 1\n", "spec_version: true\n"
+        ),
+        encoding="utf-8",
+    )
+    r = _run("check", str(bad))
+    assert r.returncode == 2
+    assert re.search(
+        r"bad\.yaml:\d+:1: name: must be an ASCII identifier, got '9bad-name'", r.stderr
+    )
+    assert re.search(r"bad\.yaml:\d+:1: spec_version: expected an integer, got true", r.stderr)
+
+
 def test_scott_russell_block_record() -> None:
     import json
 

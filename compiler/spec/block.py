@@ -5,23 +5,20 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
 from compiler.spec.model_base import (
+    DESCRIPTION_MAX_LENGTH,
     Angle,
+    Name,
     NonNegativeInertia,
     NonZeroSpeed,
     PositiveLength,
     PositiveMass,
     Quantity,
+    SpecVersion,
 )
-from compiler.spec.robot import LoadedRobot
-
-Fraction = Annotated[float, Quantity(None)]
-
-
-class _M(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+from compiler.spec.robot import _M, Fraction, LoadedRobot  # the robot format's model base
 
 
 class Link(_M):
@@ -79,9 +76,9 @@ class BlockVerify(_M):
 
 
 class BlockSpecV1(_M):
-    spec_version: Literal[1]
-    name: Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")]
-    description: str = Field(default="", max_length=200000)
+    spec_version: Annotated[int, SpecVersion()]
+    name: Name
+    description: str = Field(default="", max_length=DESCRIPTION_MAX_LENGTH)
     block: BlockModel
     balance: BlockBalance
     verify: BlockVerify = BlockVerify()

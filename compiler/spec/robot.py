@@ -18,12 +18,15 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from compiler.errors import DesignError, SourceMap, SpecError, diagnostic
 from compiler.spec.model_base import (
+    DESCRIPTION_MAX_LENGTH,
     Angle,
     Length,
+    Name,
     NonNegativeInertia,
     PositiveLength,
     PositiveMass,
     Quantity,
+    SpecVersion,
 )
 
 Time = Annotated[float, Quantity("time", ge=0)]
@@ -140,9 +143,9 @@ class RobotVerify(_M):
 
 
 class RobotSpecV1(_M):
-    spec_version: Literal[1]
-    name: Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")]
-    description: str = Field(default="", max_length=200000)
+    spec_version: Annotated[int, SpecVersion()]
+    name: Name
+    description: str = Field(default="", max_length=DESCRIPTION_MAX_LENGTH)
     robot: RobotSpecModel
     balance: RobotBalance
     verify: RobotVerify = RobotVerify()
