@@ -201,7 +201,7 @@ def test_unknown_key_on_a_revolute_joint_hints_at_prismatic() -> None:
     text = edit(FOURBAR_TEXT, "[crank.A, coupler.A]}", "[crank.A, coupler.A], axis: 0}")
     assert error(text) == (
         "specs/x.yaml:38:57: mechanism.joints.A.axis: unknown key 'axis' "
-        "(expected one of: type, connects); only prismatic joints have an axis"
+        "(expected one of: type, connects, range); only prismatic joints have an axis"
     )
 
 

@@ -42,9 +42,11 @@ def test_one_input_in_list_form_equals_the_mapping_form() -> None:
 def test_input_and_inputs_are_exclusive() -> None:
     both = edit(FIVEBAR_TEXT, "  inputs:\n", "  input: {joint: O1, speed: 1 rev/s}\n  inputs:\n")
     (msg,) = errors(both)
-    assert "mechanism.inputs: give exactly one of input or inputs, not both" in msg
+    assert (
+        "mechanism.inputs: give exactly one of input, inputs or drive, not input and inputs" in msg
+    )
     neither = FIVEBAR_TEXT.split("  inputs:\n")[0] + FIVEBAR_TEXT.split("rev/s}\n")[-1]
-    assert any("give exactly one of input or inputs" in e for e in errors(neither))
+    assert any("give exactly one of input, inputs or drive" in e for e in errors(neither))
 
 
 def test_bad_input_in_the_list_is_located() -> None:

@@ -26,6 +26,7 @@ from typing import Literal
 
 from compiler.errors import Diagnostic, SourceMap, locate
 from compiler.ir.drive_law import CONSTANT, DriveLaw
+from compiler.ir.pose_drive import PoseDrive
 
 Vec2 = tuple[float, float]
 GROUND = "ground"
@@ -108,6 +109,10 @@ class Joint:
     body_b: str
     point_b: str
     axis_angle: float = 0.0  # prismatic only: guide direction in body_a's frame
+    # the joint's admissible travel (lo, hi), checked along the motion: a prismatic joint's
+    # coordinate (m, body_b's point along the guide from body_a's point), a revolute
+    # joint's relative angle (rad, body_b's frame angle minus body_a's); None: unlimited
+    range: tuple[float, float] | None = None
 
     def other(self, body: str) -> str:
         if body == self.body_a:
@@ -133,8 +138,12 @@ class InputMotion:
     `body` is its slider (body_b), `angle0` its coordinate at t = 0 (m) and `speed` in m/s.
     `law` is the motion the design's users run (constant speed, a servo law, start-up or
     braking); the constant-speed checks use `speed`, the law's checks the law.
-    Such inputs are solved from a prescribed output-body pose (kinematics/inverse.py);
-    the topology pass decomposes only from revolute inputs to ground."""
+    Such inputs are solved from a prescribed output-body pose (kinematics/inverse.py).
+
+    With a pose drive (`Mechanism.drive`) the inputs are its actuated joints, of either
+    kind, anywhere in the mechanism: `body` is the joint's body_b, `angle0` the joint's
+    coordinate at the trajectory's start (0 until the assembly pass has solved it) and
+    `speed` its rate there (0: the trajectory starts at rest); `law` is constant."""
 
     joint: str
     body: str  # the input link (the joint's non-ground body; the slider if prismatic)
@@ -194,6 +203,9 @@ class Mechanism:
     dyads: tuple[Dyad, ...] = ()
     assembly: tuple[AssemblyHint, ...] = ()
     counter_rotations: tuple[CounterRotation, ...] = ()
+    # a prescribed trajectory of an output body; the inputs then are its actuated joints
+    # and the dyads are solved from the ground and that body (None: crank inputs)
+    drive: PoseDrive | None = None
     source_file: str = "<spec>"
     source_map: Mapping[str, tuple[int, int]] = field(default_factory=dict, compare=False)
 
@@ -236,22 +248,34 @@ class Mechanism:
 
     @property
     def cut_joints(self) -> tuple[str, ...]:
-        """The joint cut to close each dyad's loop in the tree models (ball constraints),
-        in `dyads` order: the middle joint, unless a counter-rotation is geared to it (a
-        geared angle must be a tree coordinate); then the first of the dyad's outer joints
+        """The joint cut to close each loop in the tree models (ball constraints), in
+        `dyads` order (with a pose drive, of every group but the first): the middle joint,
+        unless a counter-rotation is geared to it (a geared angle must be a tree
+        coordinate); then the first of the dyad's outer joints
         that is revolute and drives no gear. Any one of a dyad's three joints opens its
         loop and leaves the bodies solved before it a tree."""
         geared = {d.drive_joint for d in self.counter_rotations}
         cuts: list[str] = []
-        for d in self.dyads:
-            for jn in (d.middle, d.joint_link, d.joint_other):
+        dyads = self.dyads
+        if self.drive is not None:
+            # solved from the ground and the driven body: the first group carries that
+            # body on the tree (no loop); each further one closes a loop, cut at a joint
+            # that is not actuated (an actuated joint has its actuator in the tree),
+            # preferably the one at the driven body
+            dyads = dyads[1:]
+            geared = geared | set(self.input_joints)
+        for d in dyads:
+            order = (d.middle, d.joint_link, d.joint_other)
+            if self.drive is not None:
+                order = (d.middle, d.joint_other, d.joint_link)
+            for jn in order:
                 if jn not in geared and self.joint(jn).kind == "revolute":
                     cuts.append(jn)
                     break
             else:
                 raise IRError(
                     f"the loop of the group at {d.middle} has no revolute joint left to cut: "
-                    "every one drives a counter-rotation"
+                    "every one drives a counter-rotation or is actuated"
                 )
         return tuple(cuts)
 
@@ -300,8 +324,35 @@ class Mechanism:
                 raise IRError(f"joint {j.name} connects a body to itself")
         if not self.inputs or len(set(self.input_joints)) != len(self.inputs):
             raise IRError("inputs must be distinct joints, at least one")
+        for j in self.joints:
+            if j.range is not None and not (
+                math.isfinite(j.range[0]) and math.isfinite(j.range[1]) and j.range[0] < j.range[1]
+            ):
+                raise IRError(f"joint {j.name}: range must be finite, lo < hi")
+        self._verify_inputs()
+        self._verify_counter_rotations(names, jnames)
+        if self.dyads:
+            self._verify_dyads(names, jnames)
+
+    def _verify_inputs(self) -> None:
+        if self.drive is not None:
+            d = self.drive
+            out = self.body(d.body)
+            if out.is_ground:
+                raise IRError("the driven body of a pose drive must move")
+            if d.point is not None:
+                out.point(d.point)
+            problems = d.problems()
+            if problems:
+                raise IRError(f"pose drive: {problems[0]}")
+            if len(self.inputs) != 3:
+                raise IRError("a pose drive (x, y, phi) has three actuated joints")
         for im in self.inputs:
             inp = self.joint(im.joint)
+            if self.drive is not None:
+                if im.body != inp.body_b or not im.law.constant:
+                    raise IRError(f"actuated joint {im.joint}: body_b, constant law")
+                continue
             if inp.kind == "prismatic":
                 if inp.body_b != im.body:
                     raise IRError(f"input {im.joint}: a prismatic input drives its body_b")
@@ -310,14 +361,18 @@ class Mechanism:
                 raise IRError(f"input {im.joint} must be a revolute joint to ground or prismatic")
             if inp.other(GROUND) != im.body:
                 raise IRError(f"input {im.joint}: input body mismatch")
-        self._verify_counter_rotations(names, jnames)
-        if not self.dyads:
-            return
-        if any(self.joint(i.joint).kind != "revolute" for i in self.inputs):
-            raise IRError("dyads are solved from revolute inputs to ground only")
-        # Dyads: each solved from known bodies, together covering every moving body once.
-        known = {GROUND, *(i.body for i in self.inputs)}
-        used = set(self.input_joints)
+
+    def _verify_dyads(self, names: list[str], jnames: list[str]) -> None:
+        """Each dyad solved from known bodies, together covering every moving body once:
+        from the ground and the input links, or (pose drive) the ground and the driven
+        body, whose groups then hold every joint, the actuated ones too."""
+        if self.drive is not None:
+            known, used = {GROUND, self.drive.body}, set()
+        else:
+            if any(self.joint(i.joint).kind != "revolute" for i in self.inputs):
+                raise IRError("dyads are solved from revolute inputs to ground only")
+            known = {GROUND, *(i.body for i in self.inputs)}
+            used = set(self.input_joints)
         for d in self.dyads:
             for jn in (d.joint_link, d.middle, d.joint_other):
                 if jn in used:

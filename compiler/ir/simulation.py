@@ -34,6 +34,19 @@ class ModelSimulation:
 
 
 @dataclass(frozen=True)
+class TabulatedDrive:
+    """The actuated joints' motion along a prescribed output trajectory, tabulated at the
+    trajectory's check samples for the plant's PD set points: per joint (in input order)
+    its tree coordinate relative to the model's zero configuration (the trajectory's
+    start) and its rate, 12 significant digits."""
+
+    joints: tuple[str, ...]
+    t: tuple[float, ...]  # s
+    position: tuple[tuple[float, ...], ...]  # per sample, per joint (m or rad)
+    rate: tuple[tuple[float, ...], ...]
+
+
+@dataclass(frozen=True)
 class SimulationChoices:
     actuators: tuple[Actuator, ...]  # in input order
     models: tuple[ModelSimulation, ...]
@@ -42,6 +55,7 @@ class SimulationChoices:
     warmup_turns: float  # fraction of the period simulated before t = 0
     time_step: float  # s, the discrete plant's step
     cycles: int  # recorded periods
+    tabulated: TabulatedDrive | None = None  # a pose drive's actuated joints (else None)
 
     def model(self, name: str) -> ModelSimulation:
         for m in self.models:

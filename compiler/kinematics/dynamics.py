@@ -49,6 +49,9 @@ def _masses(mech: Mechanism, motion: Motion) -> list[tuple[C, C, C, float, float
     return out
 
 
+mass_points = _masses  # public name for the kinematics' own use (kinematics/trajectory.py)
+
+
 def inertial(mech: Mechanism, motion: Motion) -> Inertial:
     n = motion.theta.shape[0]
     f = np.zeros(n, dtype=np.complex128)

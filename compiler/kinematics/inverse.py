@@ -86,12 +86,16 @@ def inverse(mech: Mechanism, target: Target, guess: R | None = None) -> InverseS
     if target.angle is not None:
         dyads, problems = find_groups(mech, {GROUND, target.body}, set(), "the output body")
         if not problems:
-            return _closed_form(mech, target, tuple(dyads))
+            return closed_form(mech, target, tuple(dyads))
     with np.errstate(divide="ignore", invalid="ignore"):
         return _newton(mech, target, guess)
 
 
-def _closed_form(mech: Mechanism, target: Target, dyads: tuple[Dyad, ...]) -> InverseSolution:
+def closed_form(
+    mech: Mechanism, target: Target, dyads: tuple[Dyad, ...], check: bool = True
+) -> InverseSolution:
+    """The groups `dyads` (solved from the ground and the target body, in order) along the
+    target pose; InverseFailure where one cannot close or (`check`) is singular."""
     n = target.t.shape[0]
     ang = np.asarray(target.angle, float)
     out = pinned(
@@ -118,7 +122,7 @@ def _closed_form(mech: Mechanism, target: Target, dyads: tuple[Dyad, ...]) -> In
             i,
             float(target.t[i]),
         ) from None
-    for d in dyads:
+    for d in dyads if check else ():
         c = motion.conditioning[d.middle]
         i = int(np.argmin(c))
         if not c[i] >= SINGULAR:

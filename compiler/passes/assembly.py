@@ -18,6 +18,7 @@ from compiler.ir.mechanism import GROUND, Dyad, Mechanism
 from compiler.kinematics import AssemblyFailure, drive, solve
 from compiler.kinematics.groups import GROUPS
 from compiler.passes.base import PassOrderError, State
+from compiler.passes.pose_assembly import check_driven, check_ranges
 
 TURN_SAMPLES = 3600
 SINGULAR = 1e-6  # |sin| of the angle between the two directions of a dyad
@@ -180,6 +181,8 @@ def check_motion(mech: Mechanism, theta: np.ndarray | None = None) -> None:
                     )
                 ]
             )
+    if any(j.range is not None for j in mech.joints):
+        check_ranges(mech, motion, lambda i: f"input angle {math.degrees(th[i]) % 360:.2f} deg")
 
 
 def _check_several(mech: Mechanism, theta: np.ndarray | None) -> None:
@@ -235,6 +238,8 @@ def _check_several(mech: Mechanism, theta: np.ndarray | None) -> None:
                     )
                 ]
             )
+    if any(j.range is not None for j in mech.joints):
+        check_ranges(mech, motion, where)
 
 
 @dataclass(frozen=True)
@@ -244,5 +249,7 @@ class AssemblyPass:
     def apply(self, state: State) -> State:
         if not state.mechanism.dyads:
             raise PassOrderError("assembly needs the topology pass")
+        if state.mechanism.drive is not None:
+            return replace(state, mechanism=check_driven(state.mechanism), assembled=True)
         check_motion(state.mechanism)
         return replace(state, assembled=True)

@@ -23,7 +23,12 @@ from compiler.symbolic.subs import floats as _floats
 
 def evaluate(mech: Mechanism) -> Derivation:
     """The mass-moment analysis of a design whose counterweights are given: the
-    coefficient of each independent quantity, evaluated. All zero = force-balanced."""
+    coefficient of each independent quantity, evaluated. All zero = force-balanced. A
+    mechanism driven by a prescribed output pose is evaluated along its trajectory."""
+    if mech.drive is not None:
+        from compiler.passes.given_driven import evaluate_driven
+
+        return evaluate_driven(mech)
     sy = _Symbols()
     model = _model(mech, sy)
     masses = _mass_symbols(mech, sy)

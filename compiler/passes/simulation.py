@@ -187,6 +187,10 @@ def choose(models: dict[str, Mechanism], time_step: float, cycles: int) -> Simul
     for the input motion, which every model shares)."""
     mechs = tuple(models.values())
     first = mechs[0]
+    if first.drive is not None:
+        from compiler.passes.pose_simulation import choose_driven
+
+        return choose_driven(models, time_step, cycles)
     if any(m.inputs != first.inputs for m in mechs):
         raise PassOrderError("the simulated designs must share their input motion")
     gains = pd_gains(*mechs)

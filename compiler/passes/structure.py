@@ -46,7 +46,12 @@ class TreeJoint:
 
 
 def reference_motion(mech: Mechanism) -> Motion:
-    """The reference (assembled) configuration: every tree coordinate is zero here."""
+    """The reference (assembled) configuration: every tree coordinate is zero here (with a
+    pose drive: the trajectory's start)."""
+    if mech.drive is not None:
+        from compiler.kinematics.trajectory import follow
+
+        return follow(mech, np.array([mech.drive.start])).motion
     return solve(mech, drive.initial(mech))
 
 

@@ -14,7 +14,7 @@ import numpy as np
 from compiler.ir import names as generated
 from compiler.ir.mechanism import GROUND, CounterRotation, Counterweight, Mechanism
 from compiler.ir.multibody import Pose, Vec3, Visual
-from compiler.kinematics import drive, solve
+from compiler.kinematics.trajectory import drive_motion
 from compiler.passes.structure import (
     joint_states,
     prismatic_axis_in_parent,
@@ -88,8 +88,7 @@ def _guide_visuals(mech: Mechanism) -> dict[str, list[Visual]]:
     """A rail on the guide's body for each prismatic joint, spanning the slider's travel."""
     out: dict[str, list[Visual]] = {}
     motion0 = reference_motion(mech)
-    th = drive.cycle(mech, TURN_SAMPLES)
-    states = joint_states(mech, solve(mech, th))
+    states = joint_states(mech, drive_motion(mech, TURN_SAMPLES))
     for tj in spanning_tree(mech):
         if tj.kind != "prismatic":
             continue

@@ -53,6 +53,7 @@ from compiler.spec.model import (
     SerialArmSpec,
     SpecV1,
 )
+from compiler.spec.pose_drive import check_drive, lower_drive
 from compiler.spec.source import read_spec
 from compiler.spec.units import show
 from compiler.spec.validation import _validate, validate_document  # noqa: F401 (re-exported)
@@ -146,6 +147,7 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
                 f"{inp.joint} connects {ends[0]} and {ends[1]}",
             )
     check_laws(mech, err)
+    check_drive(mech, bodies, err)
     _check_balance(spec.balance, "balance", bodies, joints, err)
     if isinstance(spec.balance, CounterRotationBalance):
         check_counter_rotations(spec.balance, mech, bodies, err)
@@ -263,11 +265,13 @@ def _lower(
     joints = []
     for jname, j in mech.joints.items():
         (ba, _, pa), (bb, _, pb) = (r.partition(".") for r in j.connects)
+        rng = None if j.range is None else (j.range[0], j.range[1])
         if isinstance(j, PrismaticJoint):
-            joints.append(Joint(jname, "prismatic", ba, pa, bb, pb, j.axis))
+            joints.append(Joint(jname, "prismatic", ba, pa, bb, pb, j.axis, rng))
         else:
-            joints.append(Joint(jname, "revolute", ba, pa, bb, pb))
-    inputs = []
+            joints.append(Joint(jname, "revolute", ba, pa, bb, pb, range=rng))
+    actuated, pose_drive = lower_drive(mech)
+    inputs = list(actuated)
     for _, inp in mech.drives:
         ends = [r.partition(".")[0] for r in mech.joints[inp.joint].connects]
         driven = ends[1] if ends[0] == GROUND else ends[0]
@@ -284,6 +288,7 @@ def _lower(
         joints=tuple(joints),
         inputs=tuple(inputs),
         assembly=tuple(hints),
+        drive=pose_drive,
         source_file=file,
         source_map=smap,
     )

@@ -40,6 +40,16 @@ from compiler.spec.balance_model import (
     GivenCounterweightSpec,
     RRRGroupSpec,
 )
+from compiler.spec.input_model import (
+    DriveSpec,
+    HarmonicSpec,
+    InputSpec,
+    LawSpec,
+    RampSpec,
+    RangeMixin,
+    ServoLawSpec,
+    WaypointSpec,
+)
 from compiler.spec.model_base import (
     _POINTS,
     DESCRIPTION_MAX_LENGTH,
@@ -48,8 +58,8 @@ from compiler.spec.model_base import (
     REFERENCE_PATTERN,
     SPEC_VERSION,
     Angle,
+    Length,
     Name,
-    NonZeroSpeed,
     NotNull,
     OptNonNegativeInertia,
     OptNonNegativeLength,
@@ -73,6 +83,13 @@ __all__ = [  # re-exported from the split modules (the loader and others import 
     "REFERENCE_PATTERN",
     "SPEC_VERSION",
     "AssurRRPBalance",
+    "DriveSpec",
+    "HarmonicSpec",
+    "InputSpec",
+    "LawSpec",
+    "RampSpec",
+    "ServoLawSpec",
+    "WaypointSpec",
     "AssurRRRBalance",
     "CounterRotationBalance",
     "DecoupledBalance",
@@ -140,16 +157,21 @@ Connects = Annotated[
 ]
 
 
-class RevoluteJoint(SpecModel):
+class RevoluteJoint(RangeMixin):
     """Pins the two points together."""
 
     key_hints: typing.ClassVar[dict[str, str]] = {"axis": "only prismatic joints have an axis"}
 
     type: Literal["revolute"]
     connects: Connects = Field(description="[body.point, body.point]: the points pinned together")
+    range: Annotated[list[Angle] | None, NotNull(), Field(min_length=2, max_length=2)] = Field(
+        default=None,
+        description="[lowest, highest] relative angle (second body's frame minus the "
+        "first's), checked along the motion (default: unlimited)",
+    )
 
 
-class PrismaticJoint(SpecModel):
+class PrismaticJoint(RangeMixin):
     """The second point slides along the line through the first point with direction
     `axis` (in the first body's frame); the second body is the slider."""
 
@@ -159,6 +181,11 @@ class PrismaticJoint(SpecModel):
     )
     axis: Angle = Field(
         description=describe("direction of the guide line in the guide body's frame", "angle")
+    )
+    range: Annotated[list[Length] | None, NotNull(), Field(min_length=2, max_length=2)] = Field(
+        default=None,
+        description="[shortest, longest] travel: the slider's point along the guide from the "
+        "guide's point (a leg's stroke), checked along the motion (default: unlimited)",
     )
 
 
@@ -193,95 +220,6 @@ class AssemblySpec(SpecModel):
         return self
 
 
-class HarmonicSpec(SpecModel):
-    """One harmonic of a servo law's speed ratio: amplitude cos(order x + phase), x the
-    crank angle travelled from the input's angle at t = 0."""
-
-    order: Annotated[int, Field(ge=1, le=64)] = Field(description="harmonic order, 1 to 64")
-    amplitude: Annotated[float, Quantity(None)] = Field(
-        description="amplitude, a fraction of the speed (0.2: +-20 %)"
-    )
-    phase: Angle = Field(default=0.0, description=describe("phase", "angle"))
-
-
-class ServoLawSpec(SpecModel):
-    """A periodic servo law: the crank speed is `speed` times a ratio that varies with the
-    crank angle, given as harmonics (ratio 1 + sum) or as a table at evenly spaced angles
-    (interpolated smoothly and periodically: its trigonometric interpolant)."""
-
-    model_config = ConfigDict(json_schema_extra=_one_of_schema("harmonics", "table"))
-
-    harmonics: Annotated[list[HarmonicSpec] | None, NotNull(), Field(min_length=1)] = Field(
-        default=None, description="speed ratio 1 + sum of harmonics (or give table)"
-    )
-    table: Annotated[
-        list[Annotated[float, Quantity(None, gt=0)]] | None,
-        NotNull(),
-        Field(min_length=3, max_length=360),
-    ] = Field(
-        default=None,
-        description="speed ratios (> 0) at crank angles 2 pi j / N from the angle at t = 0 "
-        "(or give harmonics)",
-    )
-
-    @model_validator(mode="after")
-    def _one_form(self) -> ServoLawSpec:
-        _exactly_one(self, "harmonics", "table")
-        return self
-
-
-class RampSpec(SpecModel):
-    duration: PositiveTime = Field(description=describe("ramp duration, > 0", "time"))
-
-
-class LawSpec(SpecModel):
-    """The input's motion law (absent: constant speed)."""
-
-    model_config = ConfigDict(
-        json_schema_extra={"oneOf": [{"required": [k]} for k in ("servo", "start_up", "braking")]}
-    )
-
-    servo: Annotated[ServoLawSpec | None, NotNull()] = Field(
-        default=None, description="periodic servo law: speed varying within a turn"
-    )
-    start_up: Annotated[RampSpec | None, NotNull()] = Field(
-        default=None, description="start-up from rest to `speed` (half-cosine ramp)"
-    )
-    braking: Annotated[RampSpec | None, NotNull()] = Field(
-        default=None, description="braking from `speed` to rest (half-cosine ramp)"
-    )
-
-    @model_validator(mode="after")
-    def _one_law(self) -> LawSpec:
-        given = [k for k in ("servo", "start_up", "braking") if getattr(self, k) is not None]
-        if len(given) != 1:
-            raise spec_error(
-                "give exactly one of servo, start_up or braking"
-                + (f", not {' and '.join(given)}" if given else ""),
-                given[-1] if given else None,
-            )
-        return self
-
-
-class InputSpec(SpecModel):
-    """A driven joint: revolute, to ground, at constant speed or under a motion law."""
-
-    joint: Name = Field(description="the driven joint: revolute, between ground and the crank")
-    angle: Angle = Field(
-        default=0.0, description=describe("crank angle relative to ground at t = 0", "angle")
-    )
-    speed: NonZeroSpeed = Field(
-        description=describe(
-            "crank speed, nonzero (> 0 is CCW): constant, or the law's reference speed",
-            "angular_speed",
-        )
-    )
-    law: Annotated[LawSpec | None, NotNull()] = Field(
-        default=None,
-        description="the motion law the design's users run (absent: constant speed)",
-    )
-
-
 class PlanarLinkage(SpecModel):
     kind: Literal["planar-linkage"] = Field(description="a planar linkage of lower pairs")
     bodies: BodiesSpec = Field(description="`ground` and the moving bodies, by name")
@@ -293,26 +231,39 @@ class PlanarLinkage(SpecModel):
         description="for each loop, by the name of its middle joint: which closure",
     )
     input: Annotated[InputSpec | None, NotNull()] = Field(
-        default=None, description="the driven joint and its motion (or give inputs)"
+        default=None, description="the driven joint and its motion (or give inputs or drive)"
     )
     inputs: Annotated[list[InputSpec] | None, NotNull(), Field(min_length=1)] = Field(
         default=None,
-        description="several driven joints, one per degree of freedom (or give input)",
+        description="several driven joints, one per degree of freedom (or give input or drive)",
+    )
+    drive: Annotated[DriveSpec | None, NotNull()] = Field(
+        default=None,
+        description="a prescribed trajectory of an output body and the actuated joints that "
+        "follow it (or give input or inputs)",
     )
 
-    model_config = ConfigDict(json_schema_extra=_one_of_schema("input", "inputs"))
+    model_config = ConfigDict(json_schema_extra=_one_of_schema("input", "inputs", "drive"))
 
     @model_validator(mode="after")
     def _one_input_form(self) -> PlanarLinkage:
-        _exactly_one(self, "input", "inputs")
+        given = [k for k in ("input", "inputs", "drive") if getattr(self, k) is not None]
+        if len(given) > 1:
+            raise spec_error(
+                f"give exactly one of input, inputs or drive, not {given[0]} and {given[1]}",
+                given[1],
+            )
+        if not given:
+            raise spec_error("give exactly one of input, inputs or drive")
         return self
 
     @property
     def drives(self) -> list[tuple[str, InputSpec]]:
-        """(field, input) of every driven joint, in order."""
+        """(field, input) of every driven joint, in order (none with a pose `drive`)."""
         if self.inputs is not None:
             return [(f"mechanism.inputs.{k}", i) for k, i in enumerate(self.inputs)]
-        assert self.input is not None
+        if self.input is None:
+            return []
         return [("mechanism.input", self.input)]
 
 

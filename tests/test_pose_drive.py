@@ -1,0 +1,237 @@
+"""A mechanism driven by a prescribed output pose (`mechanism.drive`): the 3-RPR robot of
+specs/rpr3_idler.yaml written as bodies and joints (tests/data/rpr3_plain.yaml) is loaded,
+decomposed from the ground and the platform, assembled pose by pose, and its motion equals
+the robot path's (compiler/robots/trajectory.py and leg_kinematics) on the same trajectory;
+bad drives, unreachable and singular poses and a leg beyond its stroke are located errors."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from compiler.errors import DesignError, SpecError
+from compiler.ir.config import LoadedSpec
+from compiler.ir.mechanism import IRError, Mechanism
+from compiler.ir.pose_drive import PoseDrive, Waypoint
+from compiler.kinematics.trajectory import follow, pose_conditioning
+from compiler.passes.assembly import AssemblyPass
+from compiler.passes.base import State
+from compiler.passes.topology import TopologyPass
+from compiler.spec.loader import load_spec, load_text
+
+SPEC = Path(__file__).parent / "data" / "rpr3_plain.yaml"
+TEXT = SPEC.read_text(encoding="utf-8")
+
+
+def _load(text: str = TEXT) -> LoadedSpec:
+    spec = load_text(text, "rpr3_plain.yaml")
+    assert isinstance(spec, LoadedSpec)
+    return spec
+
+
+def _assembled(mech: Mechanism, spec: LoadedSpec) -> Mechanism:
+    st = State(spec=spec, mechanism=mech)
+    for p in (TopologyPass(), AssemblyPass()):
+        st = p.apply(st)
+        st.mechanism.verify()
+    return st.mechanism
+
+
+def _error(exc: pytest.ExceptionInfo[DesignError] | pytest.ExceptionInfo[SpecError]) -> str:
+    return "\n".join(str(d) for d in exc.value.diagnostics)
+
+
+def test_the_drive_is_lowered_into_the_ir() -> None:
+    spec = load_spec(str(SPEC))
+    assert isinstance(spec, LoadedSpec)
+    m = spec.mechanism
+    assert m.drive == PoseDrive(
+        "platform",
+        "P",
+        (Waypoint(0.0, 0.05, 0.0, np.radians(15.0)), Waypoint(0.25, 0.2, 0.0, np.radians(45.0))),
+        101,
+    )
+    assert m.input_joints == ("slide1", "slide2", "slide3")
+    assert [i.body for i in m.inputs] == ["rod1", "rod2", "rod3"]
+    assert m.joint("slide2").range == (0.05, 0.5)
+    m.verify()
+
+
+def test_decomposed_from_ground_and_platform_and_assembled() -> None:
+    spec = _load()
+    m = _assembled(spec.mechanism, spec)
+    assert [(d.kind, d.middle) for d in m.dyads] == [
+        ("RPR", "slide1"),
+        ("RPR", "slide2"),
+        ("RPR", "slide3"),
+    ]
+    # the inputs start where the trajectory starts: leg i's length at t = 0
+    mo = follow(m, np.array([0.0])).motion
+    for im in m.inputs:
+        assert im.angle0 == mo.slider[im.joint][0][0] and im.speed == 0.0
+        assert 0.05 < im.angle0 < 0.5
+
+
+def test_motion_matches_the_robot_path_on_the_same_trajectory() -> None:
+    from compiler.robots.compile import robot_of
+    from compiler.robots.leg_kinematics import platform_motion
+    from compiler.robots.trajectory import Trajectory
+    from compiler.robots.trajectory import Waypoint as RobotWaypoint
+    from compiler.spec.robot import load_robot_text
+
+    root = Path(__file__).parents[1]
+    lr = load_robot_text((root / "specs/rpr3_idler.yaml").read_text(), "rpr3_idler.yaml")
+    robot = robot_of(lr)
+    traj = Trajectory(
+        tuple(RobotWaypoint(w.t, w.x, w.y, w.phi) for w in lr.spec.robot.trajectory.waypoints)
+    )
+    t = np.linspace(*traj.duration, lr.spec.robot.trajectory.samples)
+    st, pdd, phidd = traj.sample(t)
+    theirs = platform_motion(robot, st.p, st.phi, st.pd, st.phid, pdd, phidd, t)
+
+    spec = _load()
+    m = _assembled(spec.mechanism, spec)
+    assert m.drive is not None and np.array_equal(m.drive.times(), t)
+    sol = follow(m)
+    ours = sol.motion
+    worst = 0.0
+    for body in ("platform", *(f"{k}{i}" for k in ("cylinder", "rod") for i in (1, 2, 3))):
+        a, b = ours[body], theirs[body]
+        for f in ("origin", "velocity", "acceleration", "omega", "alpha"):
+            x, y = getattr(a, f), getattr(b, f)
+            worst = max(worst, float(np.max(np.abs(x - y) / np.maximum(1.0, np.abs(y)))))
+        d = np.angle(np.exp(1j * (a.angle - b.angle)))
+        worst = max(worst, float(np.max(np.abs(d))))
+    for i in (1, 2, 3):
+        for x, y in zip(ours.slider[f"slide{i}"], theirs.slider[f"slide{i}"], strict=True):
+            worst = max(worst, float(np.max(np.abs(x - y) / np.maximum(1.0, np.abs(y)))))
+        # the actuated joints' travel is the legs' slide
+        for x, y in zip(ours.inputs[f"slide{i}"], theirs.slider[f"slide{i}"], strict=True):
+            worst = max(worst, float(np.max(np.abs(x - y) / np.maximum(1.0, np.abs(y)))))
+    assert worst < 1e-12
+    assert sol.q.shape == (101, 3) and sol.qdd.shape == (101, 3)
+
+
+def test_the_pose_singularity_measure_is_the_robots_wrench_determinant_up_to_row_norms() -> None:
+    """The robot path's |det| of the legs' unit wrenches and ours vanish together: ours is
+    theirs divided by the rows' norms (sqrt(1 + ((C_i - P) x u_i / L)^2) for a leg)."""
+    from compiler.robots.compile import robot_of
+    from compiler.robots.idler_loop import State as RobotState
+    from compiler.robots.trajectory import leg_states, singularity
+    from compiler.spec.robot import load_robot_text
+
+    root = Path(__file__).parents[1]
+    lr = load_robot_text((root / "specs/rpr3_idler.yaml").read_text(), "rpr3_idler.yaml")
+    robot = robot_of(lr)
+    spec = _load()
+    m = _assembled(spec.mechanism, spec)
+    t = m.drive.times() if m.drive else None
+    p = m.drive.at(t) if m.drive else None
+    assert p is not None
+    st = RobotState(p.position, p.angle, p.velocity, p.omega)
+    legs = leg_states(robot, st)
+    theirs = singularity(robot, st, legs)
+    u = np.exp(1j * legs.theta)
+    arm = legs.c - p.position[:, None]
+    size = max(abs(c) for c in robot.platform)
+    norms = np.prod(np.sqrt(1.0 + (np.imag(np.conj(arm) * u) / size) ** 2), axis=1)
+    ours = np.abs(pose_conditioning(m, t))
+    assert np.max(np.abs(ours - theirs / norms)) < 1e-12
+
+
+def _with(old: str, new: str) -> str:
+    assert old in TEXT
+    return TEXT.replace(old, new, 1)
+
+
+def test_a_leg_beyond_its_stroke_names_the_time_and_the_joint() -> None:
+    """Leg 3 grows from 297 mm to 453 mm: a stroke of 400 mm ends inside the motion."""
+    spec = _load(_with("range: [50 mm, 500 mm]}\n    C3", "range: [50 mm, 400 mm]}\n    C3"))
+    with pytest.raises(DesignError) as e:
+        _assembled(spec.mechanism, spec)
+    msg = _error(e)
+    assert re.search(r"rpr3_plain\.yaml:\d+:\d+: mechanism\.joints\.slide3\.range: at t = ", msg)
+    assert "joint slide3 would be at 0.40" in msg and "outside its range 0.05 m .. 0.4 m" in msg
+    assert "between waypoints 0 and 1" in msg
+
+
+def test_a_singular_pose_inside_the_motion_names_the_pose() -> None:
+    """At phi = 0 base and platform are similar triangles with parallel sides: the legs'
+    lines meet at one point (the reason rpr3_idler rotates 15 -> 45 deg)."""
+    spec = _load(_with("phi: 15 deg}", "phi: -15 deg}"))
+    with pytest.raises(DesignError) as e:
+        _assembled(spec.mechanism, spec)
+    msg = _error(e)
+    assert re.search(r"mechanism\.drive\.waypoints\.[01]: singular pose at t = ", msg)
+    assert "do not fix the pose of platform" in msg
+    phi = float(re.search(r"phi (-?[0-9.e-]+) deg", msg).group(1))  # type: ignore[union-attr]
+    assert abs(phi) < 2.0
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "where", "what"),
+    [
+        (
+            "output: platform",
+            "output: plate",
+            "mechanism.drive.output",
+            "unknown moving body 'plate'",
+        ),
+        ("output: platform", "output: ground", "mechanism.drive.output", "ground is fixed"),
+        ("point: P", "point: Q", "mechanism.drive.point", "has no point 'Q'"),
+        (
+            "actuated: [slide1, slide2, slide3]",
+            "actuated: [slide1, slide2]",
+            "mechanism.drive.actuated",
+            "by 3 actuated joints, got 2",
+        ),
+        (
+            "actuated: [slide1, slide2, slide3]",
+            "actuated: [slide1, slide2, slide9]",
+            "mechanism.drive.actuated.2",
+            "unknown joint 'slide9'",
+        ),
+        (
+            "actuated: [slide1, slide2, slide3]",
+            "actuated: [slide1, slide1, slide3]",
+            "mechanism.drive.actuated.1",
+            "already actuated",
+        ),
+        ("t: 0.25 s", "t: 0 s", "mechanism.drive.waypoints.1.t", "must be after waypoint 0's time"),
+        (
+            "range: [50 mm, 500 mm]}\n    C1",
+            "range: [500 mm, 50 mm]}\n    C1",
+            "mechanism.joints.slide1.range",
+            "expected [lowest, highest]",
+        ),
+        ("samples: 101", "samples: 2", "mechanism.drive.samples", ">= 3"),
+        (
+            "  drive:\n",
+            "  input: {joint: A1, speed: 1 rev/s}\n  drive:\n",
+            "mechanism.drive",
+            "exactly one of input, inputs or drive",
+        ),
+    ],
+)
+def test_bad_drives_are_located(old: str, new: str, where: str, what: str) -> None:
+    with pytest.raises(SpecError) as e:
+        _load(_with(old, new))
+    msg = _error(e)
+    assert re.search(rf"rpr3_plain\.yaml:\d+:\d+: {re.escape(where)}: ", msg), msg
+    assert what in msg, msg
+
+
+def test_verify_rejects_a_drive_that_breaks_the_invariants() -> None:
+    m = _load().mechanism
+    assert m.drive is not None
+    with pytest.raises(IRError):
+        replace(m, drive=replace(m.drive, body="ground")).verify()
+    with pytest.raises(IRError):
+        replace(m, inputs=m.inputs[:2]).verify()
+    decomposed = _assembled(m, _load())
+    with pytest.raises(IRError):  # dyads that leave a body unsolved
+        replace(decomposed, dyads=decomposed.dyads[:2]).verify()
