@@ -235,3 +235,33 @@ def test_verify_rejects_a_drive_that_breaks_the_invariants() -> None:
     decomposed = _assembled(m, _load())
     with pytest.raises(IRError):  # dyads that leave a body unsolved
         replace(decomposed, dyads=decomposed.dyads[:2]).verify()
+
+
+def test_compiles_through_the_one_pipeline_with_the_drive_recorded() -> None:
+    """`balance check` runs this: the pipeline (IR verified after every pass), the
+    simulation choices, every artifact rendered."""
+    import json
+
+    from compiler.emit import artifacts
+    from compiler.pipeline import compile_spec
+
+    result = compile_spec(_load())
+    assert result.balanced.cut_joints == ("C2", "C3")  # leg 1 carries the platform
+    tab = result.simulation.tabulated
+    assert tab is not None and tab.joints == ("slide1", "slide2", "slide3")
+    assert len(tab.t) == 101 and tab.position[0] == (0.0, 0.0, 0.0)
+    files = artifacts(result)
+    doc = json.loads(files["design.json"])
+    drive = doc["verification"]["drive"]
+    assert drive["pose"]["body"] == "platform" and len(drive["pose"]["waypoints"]) == 2
+    assert drive["pose"]["waypoints"][1] == {"t": 0.25, "x": 0.2, "y": 0.0, "phi": np.radians(45)}
+    assert [i["law"] for i in drive["inputs"]] == ["tabulated"] * 3
+    legs = follow(result.balanced).motion
+    for k, name in enumerate(("slide1", "slide2", "slide3")):
+        travel = np.array([row[k] for row in drive["tabulated"]["position"]])
+        s = legs.slider[name][0]
+        assert np.max(np.abs(travel - (s - s[0]))) < 1e-11
+    assert "TABLE_T = (" in files["plant.py"] and "def table_motion(t):" in files["plant.py"]
+    values = {v["name"]: v["value"] for v in doc["design"]["values"]}
+    assert values["unbalance.x"] > 1.0  # as built: the robot is not force-balanced
+    assert values["shaking_force.peak"] == pytest.approx(29.838, rel=1e-4)

@@ -18,6 +18,7 @@ from collections.abc import Mapping
 from dataclasses import fields
 from typing import Any
 
+from compiler.emit.drive_record import topology_inputs, verification_drive
 from compiler.emit.report import (
     ROUNDOFF_RELATIVE,
     TOOL,
@@ -33,7 +34,9 @@ from compiler.emit.tex_prose import plain
 from compiler.ir.derivation import Derivation
 from compiler.ir.drive_law import DriveLaw
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import drive, solve
+from compiler.ir.simulation import TabulatedDrive
+from compiler.kinematics import drive
+from compiler.kinematics.trajectory import initial_motion
 
 SCHEMA_VERSION = 1
 SIGNIFICANT = 12
@@ -153,7 +156,10 @@ def _topology(original: Mechanism, mech: Mechanism, scale: float) -> Json:
 
 
 def _inputs(mech: Mechanism) -> dict[str, Any]:
-    """`input` of a one-input mechanism; `inputs` and the `period` checked for several."""
+    """`input` of a one-input mechanism; `inputs` and the `period` checked for several;
+    with a pose drive, the actuated joints and the drive (compiler/emit/drive_record.py)."""
+    if mech.drive is not None:
+        return topology_inputs(mech)
     rows = [
         {
             "joint": im.joint,
@@ -173,7 +179,7 @@ def _inputs(mech: Mechanism) -> dict[str, Any]:
 
 
 def _initial_configuration(mech: Mechanism, scale: float) -> Json:
-    motion = solve(mech, drive.initial(mech))
+    motion = initial_motion(mech)
     poses = []
     for b in mech.bodies:
         bm = motion[b.name]
@@ -381,9 +387,20 @@ def _verification(result: CompileResultLike) -> Json:
         "tolerances": {f.name: _plain(getattr(tol, f.name)) for f in fields(tol)},
         # one SDFormat model per design stage, in order: original first, balanced last
         "models": {s.name: s.file for s in result.stages},
-        "drive": _drive(result.balanced),
+        "drive": (
+            _drive(result.balanced)
+            if result.balanced.drive is None
+            else verification_drive(result.balanced, _table(result))
+        ),
         "random_states": dict(RANDOM_STATES),
     }
+
+
+def _table(result: CompileResultLike) -> TabulatedDrive:
+    """The simulation pass's tabulated drive (a pose-driven design's result has it)."""
+    table = getattr(result, "simulation").tabulated  # noqa: B009 (not in the Protocol)
+    assert isinstance(table, TabulatedDrive)
+    return table
 
 
 def design_document(result: CompileResultLike) -> Json:

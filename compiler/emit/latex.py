@@ -230,7 +230,11 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
         "input": inputs[0],
         "inputs": inputs,
         "angles0": Tex(", ".join(str(i["angle0"]) for i in inputs)),
-        "period": drive.period(balanced).statement,
+        "period": (
+            balanced.drive.statement
+            if balanced.drive is not None
+            else drive.period(balanced).statement
+        ),
     }
 
 

@@ -22,7 +22,8 @@ from compiler.emit.sketch_labels import (
 )
 from compiler.emit.tex import Tex
 from compiler.ir.mechanism import GROUND, Mechanism
-from compiler.kinematics import Motion, drive, solve
+from compiler.kinematics import Motion
+from compiler.kinematics.trajectory import initial_motion
 
 # ---- the schematic --------------------------------------------------------------------
 
@@ -271,8 +272,7 @@ def _sketch(
 
 
 def _schematic(original: Mechanism, balanced: Mechanism) -> dict[str, object]:
-    mo = solve(original, drive.initial(original))
-    mb = solve(balanced, drive.initial(balanced))
+    mo, mb = initial_motion(original), initial_motion(balanced)
     pts = _sketch_points(original, mo) + _sketch_points(balanced, mb)
     xs = [z.real for z in pts]
     ys = [z.imag for z in pts]

@@ -63,6 +63,13 @@ def _peak_torques(mech: Mechanism, theta: np.ndarray) -> list[float]:
     return [float(np.max(np.abs(tau[:, k]))) for k in range(tau.shape[1])]
 
 
+def _peak_driven(mech: Mechanism) -> list[float]:
+    from compiler.kinematics.trajectory import actuated_dynamics
+
+    tau = actuated_dynamics(mech)[1]
+    return [float(np.max(np.abs(tau[:, k]))) for k in range(tau.shape[1])]
+
+
 def added_parts(result: CompileResultLike) -> list[dict[str, object]]:
     """Every part the balancing added: counterweights, links of an added group, discs."""
     b = result.balanced
@@ -110,9 +117,12 @@ def summary(result: CompileResultLike, shaking: dict[str, object]) -> dict[str, 
     d = result.derivation
     parts = added_parts(result)
     samples = max(result.spec.verify.samples, 2)
-    theta = _turn_inputs(result.original, samples)
-    before = _peak_torques(result.original, theta)
-    after = _peak_torques(result.balanced, theta)
+    if result.original.drive is not None:  # along the trajectory's samples
+        before, after = (_peak_driven(m) for m in (result.original, result.balanced))
+    else:
+        theta = _turn_inputs(result.original, samples)
+        before = _peak_torques(result.original, theta)
+        after = _peak_torques(result.balanced, theta)
     torques = [
         {
             "joint": inp.joint,

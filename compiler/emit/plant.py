@@ -10,6 +10,10 @@ the input torques.
 `compiler.verify.dynamic` imports the very same file and calls its `simulate`, so the
 artifact users run is the one verified.
 
+A mechanism driven by a prescribed output pose (a parallel robot) drives its actuated
+joints by their tabulated motion along the trajectory instead (the simulation pass's
+`TabulatedDrive`), from the trajectory's start at rest.
+
 The gains, initial states, time step and warm-up are the simulation pass's
 (`compiler.passes.simulation`); this module only formats them. Every constant reaches the
 script through the `py` filter (repr); the block that holds them is fenced with
@@ -67,4 +71,5 @@ def render_plant(result: CompiledDesign) -> str:
         time_step=sim.time_step,
         warmup=sim.warmup_turns,
         initial_state=tuple((m, sim.model(m).initial_state) for m in models),
+        table=sim.tabulated,  # a pose drive's actuated joints (None: inputs at speed or law)
     )

@@ -98,14 +98,21 @@ def one_turn(
     if samples < 2:
         raise ValueError("a sweep needs at least two samples")
     turn = np.linspace(0.0, 2.0 * math.pi, samples, endpoint=endpoint)
-    if len(original.inputs) == 1:
+    if original.drive is not None:  # a pose drive: `turn` is the phase of its trajectory
+        from compiler.kinematics.trajectory import follow
+
+        d = original.drive
+        t = d.start + turn / (2.0 * math.pi) * d.duration
+        io, ib = (inertial(m, follow(m, t).motion) for m in (original, balanced))
+    elif len(original.inputs) == 1:
         direction = -1.0 if original.input.speed < 0 else 1.0
         theta = original.input.angle0 + direction * turn
     else:  # several inputs: `turn` is the phase of their common period
         t = turn / (2.0 * math.pi) * drive.period(original).duration
         theta = drive.times_to_inputs(original, t)
-    io = inertial(original, solve(original, theta))
-    ib = inertial(balanced, solve(balanced, theta))
+    if original.drive is None:
+        io = inertial(original, solve(original, theta))
+        ib = inertial(balanced, solve(balanced, theta))
     return ShakingSweep(
         turn=turn,
         force_original=np.abs(io.force),

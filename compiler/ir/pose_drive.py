@@ -67,6 +67,15 @@ class PoseDrive:
     def duration(self) -> float:
         return self.end - self.start
 
+    @property
+    def statement(self) -> str:
+        """What the checks cover, for messages and the design record."""
+        where = "its frame origin" if self.point is None else f"point {self.point}"
+        return (
+            f"the prescribed trajectory of {self.body} ({where}) through "
+            f"{len(self.waypoints)} waypoints from {self.start:g} s to {self.end:g} s"
+        )
+
     def times(self, n: int | None = None) -> R:
         """`n` (default `samples`) evenly spaced times from the first waypoint to the last,
         both included."""

@@ -38,12 +38,13 @@ class TabulatedDrive:
     """The actuated joints' motion along a prescribed output trajectory, tabulated at the
     trajectory's check samples for the plant's PD set points: per joint (in input order)
     its tree coordinate relative to the model's zero configuration (the trajectory's
-    start) and its rate, 12 significant digits."""
+    start), its rate and acceleration, 12 significant digits."""
 
     joints: tuple[str, ...]
     t: tuple[float, ...]  # s
     position: tuple[tuple[float, ...], ...]  # per sample, per joint (m or rad)
     rate: tuple[tuple[float, ...], ...]
+    acceleration: tuple[tuple[float, ...], ...]
 
 
 @dataclass(frozen=True)

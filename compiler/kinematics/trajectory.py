@@ -73,6 +73,17 @@ def drive_motion(mech: Mechanism, n: int) -> Motion:
     return follow(mech, mech.drive.times(n)).motion
 
 
+def initial_motion(mech: Mechanism) -> Motion:
+    """The motion at t = 0 of the drive: the inputs at their initial values, or the
+    trajectory's start (one sample)."""
+    if mech.drive is None:
+        from compiler.kinematics.drive import initial
+        from compiler.kinematics.engine import solve
+
+        return solve(mech, initial(mech))
+    return follow(mech, np.array([mech.drive.start])).motion
+
+
 def joint_coordinate(mech: Mechanism, motion: Motion, joint: str) -> tuple[R, R, R]:
     """A joint's coordinate, rate and acceleration along `motion`: a prismatic joint's
     travel (body_b's point along the guide from body_a's point), a revolute joint's

@@ -40,11 +40,13 @@ def _tabulated(mech: Mechanism) -> TabulatedDrive:
     joints = mech.input_joints
     q = np.stack([states[j].q for j in joints], axis=1)
     v = np.stack([states[j].v for j in joints], axis=1)
+    a = np.stack([states[j].vdot for j in joints], axis=1)
 
     def table(x: np.ndarray) -> tuple[tuple[float, ...], ...]:
         return tuple(tuple(rounded(float(y), 12) + 0.0 for y in row) for row in x)
 
-    return TabulatedDrive(joints, tuple(rounded(float(x), 12) for x in t), table(q), table(v))
+    times = tuple(rounded(float(x), 12) + 0.0 for x in t)
+    return TabulatedDrive(joints, times, table(q), table(v), table(a))
 
 
 def _initial_state(mech: Mechanism) -> tuple[tuple[str, float, float], ...]:

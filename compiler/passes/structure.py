@@ -19,7 +19,8 @@ import numpy as np
 
 from compiler.ir import names as generated
 from compiler.ir.mechanism import GROUND, CounterRotation, IRError, Joint, Mechanism
-from compiler.kinematics import Motion, R, drive, solve
+from compiler.kinematics import Motion, R
+from compiler.kinematics.trajectory import initial_motion
 
 
 @dataclass(frozen=True)
@@ -48,11 +49,7 @@ class TreeJoint:
 def reference_motion(mech: Mechanism) -> Motion:
     """The reference (assembled) configuration: every tree coordinate is zero here (with a
     pose drive: the trajectory's start)."""
-    if mech.drive is not None:
-        from compiler.kinematics.trajectory import follow
-
-        return follow(mech, np.array([mech.drive.start])).motion
-    return solve(mech, drive.initial(mech))
+    return initial_motion(mech)
 
 
 def spanning_tree(mech: Mechanism) -> tuple[TreeJoint, ...]:
