@@ -10,6 +10,7 @@ when the file no longer says what the compiler designed.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -67,11 +68,26 @@ def _ratio(a: float, b: float) -> float:
     return a / b
 
 
+def _kinematic_torque(mech: Mechanism, motion: Any, t: R, several: bool) -> R:
+    """The engine's input torques along the motion (a pose drive's actuated joints: by
+    virtual power through the output twist, kinematics.trajectory.actuated_dynamics)."""
+    if mech.drive is not None:
+        from compiler.kinematics.trajectory import actuated_dynamics
+
+        return np.asarray(actuated_dynamics(mech, mech.drive.start + np.asarray(t))[1])
+    return np.asarray((input_torques if several else input_torque)(mech, motion), dtype=float)
+
+
 def compare(fm: FileModel, fc: FileCheck, mech: Mechanism) -> CompilerComparison:
     """The engine's motion of `mech` at the file check's input angles against `fc` (for
     several inputs, every input's angle at the check's times)."""
     several = len(mech.inputs) > 1
-    motion = solve(mech, drive.times_to_inputs(mech, fc.t) if several else fc.angle)
+    if mech.drive is not None:  # along the trajectory, from its start
+        from compiler.kinematics.trajectory import follow
+
+        motion = follow(mech, mech.drive.start + np.asarray(fc.t)).motion
+    else:
+        motion = solve(mech, drive.times_to_inputs(mech, fc.t) if several else fc.angle)
     q_file = fc.closed.q
     # joint coordinates, by name (revolute differences wrapped to (-pi, pi])
     joint_diff = 0.0
@@ -112,7 +128,5 @@ def compare(fm: FileModel, fc: FileCheck, mech: Mechanism) -> CompilerComparison
         momentum_scale=lin_scale,
         angular_momentum_scale=ang_scale,
         length_scale=fc.size,
-        kinematic_torque=np.asarray(
-            (input_torques if several else input_torque)(mech, motion), dtype=float
-        ),
+        kinematic_torque=_kinematic_torque(mech, motion, fc.t, several),
     )

@@ -27,6 +27,7 @@ from compiler.ir.drive_law import CONSTANT, LAW_KINDS, DriveLaw
 R = NDArray[np.float64]
 DESIGN = "design.json"
 MODELS = ("original", "balanced")
+TABULATED = "tabulated"  # the law of a pose drive's actuated joints (their motion tabulated)
 
 
 class VerificationError(Exception):
@@ -61,20 +62,38 @@ class DriveInput:
 
 
 @dataclass(frozen=True)
+class Table:
+    """A pose drive's actuated joints, tabulated along the trajectory (design.json's
+    verification.drive.tabulated): times from its start, and per sample and input the
+    joint coordinate (zero at the start), rate and acceleration."""
+
+    t: R  # (n,)
+    position: R  # (n, m)
+    rate: R
+    acceleration: R
+
+
+@dataclass(frozen=True)
 class Drive:
     inputs: tuple[DriveInput, ...]
-    duration: float  # s, the sampled span (one turn of the first input)
+    duration: float  # s, the sampled span (one turn of the first input, or the trajectory)
     samples: int
+    table: Table | None = None  # a pose drive: the inputs' motion, tabulated
 
     @property
     def joints(self) -> tuple[str, ...]:
         return tuple(i.joint for i in self.inputs)
 
     def times(self) -> R:
+        if self.table is not None:
+            return self.table.t
         return np.linspace(0.0, self.duration, self.samples, endpoint=False)
 
     def states(self) -> tuple[R, R, R]:
         """Input joint positions, velocities, accelerations, each (samples, inputs)."""
+        if self.table is not None:
+            tab = self.table
+            return tab.position.copy(), tab.rate.copy(), tab.acceleration.copy()
         t = self.times()[:, None]
         rate = np.array([i.rate for i in self.inputs])[None, :]
         q0 = np.array([i.position0 for i in self.inputs])[None, :]
@@ -96,8 +115,11 @@ class Drive:
         return t, theta, alpha, q[:, None], v[:, None], a[:, None]
 
     def input_angles(self) -> R:
-        """The first input's spec angle (rad) at the samples: the report's x axis."""
+        """The first input's spec angle (rad) at the samples: the report's x axis (a pose
+        drive: the first actuated joint's coordinate)."""
         first = self.inputs[0]
+        if self.table is not None:
+            return first.angle0 + self.table.position[:, 0]
         return first.angle0 + first.speed * self.times()
 
 
@@ -170,6 +192,31 @@ def _motion(item: Any, path: Path, base: str) -> DriveLaw:
     return law
 
 
+def _table(doc: Any, m: int, path: Path) -> Table | None:
+    """verification.drive.tabulated, if the record has one (a pose drive)."""
+    drive = _get(doc, "verification.drive", dict, path)
+    if "tabulated" not in drive:
+        return None
+    base = "verification.drive.tabulated"
+    rec = _get(doc, base, dict, path)
+    t = np.array([float(x) for x in _get(rec, "t", list, path)], dtype=float)
+    if t.shape[0] < 2 or not (np.all(np.isfinite(t)) and np.all(np.diff(t) > 0)):
+        raise VerifyInputError(path, f"{base}.t", "expected at least two increasing times")
+    cols = []
+    for key in ("position", "rate", "acceleration"):
+        rows = _get(rec, key, list, path)
+        try:
+            arr = np.array(rows, dtype=float)
+        except (TypeError, ValueError):
+            arr = np.zeros(0)
+        if arr.shape != (t.shape[0], m) or not np.all(np.isfinite(arr)):
+            raise VerifyInputError(
+                path, f"{base}.{key}", f"expected {t.shape[0]} rows of {m} finite numbers"
+            )
+        cols.append(arr)
+    return Table(t, cols[0], cols[1], cols[2])
+
+
 def read_record(directory: Path) -> Any:
     """The compiled directory's design.json as JSON data (VerifyInputError, located, when
     it is missing or unreadable). Every verifier and `balance view` read it through here."""
@@ -198,10 +245,11 @@ def load_plan(directory: Path) -> VerifyPlan:
         base = f"verification.drive.inputs[{i}]"
         item = {"x": raw}
         law = _get(item, "x.law", str, path)
-        if law not in LAW_KINDS:
+        tabulated = law == TABULATED and "tabulated" in doc["verification"]["drive"]
+        if law not in LAW_KINDS and not tabulated:
             raise VerifyInputError(path, f"{base}.law", f"unknown drive law {law!r}")
-        motion = CONSTANT if law == "constant_speed" else _motion(item, path, base)
-        if motion.kind != law:
+        motion = CONSTANT if law == "constant_speed" or tabulated else _motion(item, path, base)
+        if motion.kind != law and not tabulated:
             raise VerifyInputError(path, f"{base}.motion_law.kind", f"is not {law!r}")
         inputs.append(
             DriveInput(
@@ -219,8 +267,12 @@ def load_plan(directory: Path) -> VerifyPlan:
         raise VerifyInputError(path, "verification.drive.inputs", "a law needs one input")
     if not inputs:
         raise VerifyInputError(path, "verification.drive.inputs", "no input joint")
+    table = _table(doc, len(inputs), path)
     drive = Drive(
-        tuple(inputs), _number(doc, "verification.drive.duration", path, positive=True), samples
+        tuple(inputs),
+        _number(doc, "verification.drive.duration", path, positive=True),
+        samples if table is None else table.t.shape[0],
+        table,
     )
     rnd = _get(doc, "verification.random_states", dict, path)
     tol = _get(doc, "verification.tolerances", dict, path)

@@ -242,6 +242,11 @@ def _torque_at(
     from compiler.kinematics import input_torque, input_torques, solve
 
     mech = mechs[model]
+    if mech.drive is not None:  # along the trajectory at the simulated times
+        from compiler.kinematics.trajectory import actuated_dynamics
+
+        t = mech.drive.start + np.clip(np.asarray(run["t"]), 0.0, mech.drive.duration)
+        return float(np.max(np.abs(actuated_dynamics(mech, t)[1][:, 0])))
     if len(mech.inputs) > 1:  # plant.py's `torque` is the first input's
         q = np.stack([run[f"angle_{im.joint}"] for im in mech.inputs], axis=1)
         return float(np.max(np.abs(input_torques(mech, solve(mech, q))[:, 0])))
