@@ -208,16 +208,7 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
         }
         for d in balanced.dyads
     ]
-    inputs = [
-        {
-            "joint": inp.joint,
-            "body": inp.body,
-            "angle0": Tex(f"${math_number(turn_degrees(math.degrees(inp.angle0)))}^\\circ$"),
-            "speed": number(inp.speed),
-            "rev": number(inp.speed / (2.0 * math.pi)),
-        }
-        for inp in balanced.inputs
-    ]
+    inputs = _input_rows(balanced)
     return {
         "bodies": bodies,
         "joints": joints,
@@ -230,11 +221,52 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
         "input": inputs[0],
         "inputs": inputs,
         "angles0": Tex(", ".join(str(i["angle0"]) for i in inputs)),
+        "drive": _drive(balanced),
         "period": (
             balanced.drive.statement
             if balanced.drive is not None
             else drive.period(balanced).statement
         ),
+    }
+
+
+def _input_rows(balanced: Mechanism) -> list[dict[str, object]]:
+    return [
+        {
+            "joint": inp.joint,
+            "body": inp.body,
+            "kind": balanced.joint(inp.joint).kind,
+            "start": _coordinate(balanced, inp.joint, inp.angle0),
+            "angle0": (
+                _coordinate(balanced, inp.joint, inp.angle0)
+                if balanced.drive is not None
+                else Tex(f"${math_number(turn_degrees(math.degrees(inp.angle0)))}^\\circ$")
+            ),
+            "speed": number(inp.speed),
+            "rev": number(inp.speed / (2.0 * math.pi)),
+        }
+        for inp in balanced.inputs
+    ]
+
+
+def _coordinate(mech: Mechanism, joint: str, q: float) -> Tex:
+    """A joint coordinate: a length (prismatic) or an angle in degrees (revolute)."""
+    if mech.joint(joint).kind == "prismatic":
+        return Tex(f"${math_number(q)}$~$\\mathrm{{m}}$")
+    return Tex(f"${math_number(turn_degrees(math.degrees(q)))}^\\circ$")
+
+
+def _drive(mech: Mechanism) -> dict[str, object] | None:
+    d = mech.drive
+    if d is None:
+        return None
+    return {
+        "body": d.body,
+        "point": "its frame origin" if d.point is None else f"point {d.point}",
+        "waypoints": len(d.waypoints),
+        "start": number(d.start),
+        "end": number(d.end),
+        "samples": d.samples,
     }
 
 

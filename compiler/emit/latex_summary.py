@@ -63,6 +63,13 @@ def _peak_torques(mech: Mechanism, theta: np.ndarray) -> list[float]:
     return [float(np.max(np.abs(tau[:, k]))) for k in range(tau.shape[1])]
 
 
+def _effort(mech: Mechanism, joint: str) -> dict[str, object]:
+    """What drives the input joint: a force (N) for a prismatic one, else a torque."""
+    if mech.joint(joint).kind == "prismatic":
+        return {"what": "force", "unit": Tex(r"$\mathrm{N}$")}
+    return {"what": "torque", "unit": Tex(r"$\mathrm{N\,m}$")}
+
+
 def _peak_driven(mech: Mechanism) -> list[float]:
     from compiler.kinematics.trajectory import actuated_dynamics
 
@@ -126,6 +133,7 @@ def summary(result: CompileResultLike, shaking: dict[str, object]) -> dict[str, 
     torques = [
         {
             "joint": inp.joint,
+            **_effort(result.balanced, inp.joint),
             "original": number(o),
             "balanced": number(a),
             "ratio": number(a / o, 4) if o > 0 else Tex("--"),

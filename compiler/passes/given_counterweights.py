@@ -26,9 +26,7 @@ def evaluate(mech: Mechanism) -> Derivation:
     coefficient of each independent quantity, evaluated. All zero = force-balanced. A
     mechanism driven by a prescribed output pose is evaluated along its trajectory."""
     if mech.drive is not None:
-        from compiler.passes.given_driven import evaluate_driven
-
-        return evaluate_driven(mech)
+        return _evaluate_driven(mech)
     sy = _Symbols()
     model = _model(mech, sy)
     masses = _mass_symbols(mech, sy)
@@ -111,6 +109,12 @@ def evaluate(mech: Mechanism) -> Derivation:
         steps=steps,
         results=tuple(results),
     )
+
+
+def _evaluate_driven(mech: Mechanism) -> Derivation:
+    from compiler.passes.given_driven import evaluate_driven
+
+    return evaluate_driven(mech)
 
 
 @dataclass(frozen=True)
