@@ -298,15 +298,30 @@ def verify(directory: Path, out_dir: Path, compiled: Compiled | None, dynamic: b
 
 
 def require_mechanism(path: str, command: str) -> None:
-    """`command` takes a planar-linkage spec: a robot or block spec is a located error
-    (exit 2) at its top-level key, not a list of missing linkage fields."""
+    """`command` takes a planar-linkage spec driven by input joints: a robot or block spec
+    is a located error (exit 2) at its top-level key, not a list of missing linkage fields,
+    and so is a pose drive (`mechanism.drive`), at that key."""
     text = read_spec(path)
     fmt = format_of_text(text)
-    if fmt is MECHANISM:
-        return
     from compiler.errors import diagnostic
     from compiler.spec.loader import parse_document
 
+    if fmt is MECHANISM:
+        data, smap = parse_document(text, path)
+        mech = data.get("mechanism") if isinstance(data, dict) else None
+        if isinstance(mech, dict) and "drive" in mech:  # a pose drive: not for the studies
+            raise SpecError(
+                [
+                    diagnostic(
+                        path,
+                        smap,
+                        "mechanism.drive",
+                        f"{command} takes a linkage driven by input joints (input or "
+                        "inputs); a prescribed output trajectory (drive) is not supported there",
+                    )
+                ]
+            )
+        return
     _, smap = parse_document(text, path)
     raise SpecError(
         [

@@ -265,3 +265,30 @@ def test_compiles_through_the_one_pipeline_with_the_drive_recorded() -> None:
     values = {v["name"]: v["value"] for v in doc["design"]["values"]}
     assert values["unbalance.x"] > 1.0  # as built: the robot is not force-balanced
     assert values["shaking_force.peak"] == pytest.approx(29.838, rel=1e-4)
+
+
+def test_a_range_is_checked_on_a_crank_driven_linkage_too() -> None:
+    text = (Path(__file__).parents[1] / "specs" / "slider_crank_force.yaml").read_text()
+    old = "guide: {type: prismatic, connects: [ground.G, slider.B], axis: 0 deg}"
+    assert old in text
+    spec = load_text(text.replace(old, old[:-1] + ", range: [-1 m, 1 mm]}"), "sc.yaml")
+    assert isinstance(spec, LoadedSpec)
+    with pytest.raises(DesignError) as e:
+        _assembled(spec.mechanism, spec)
+    msg = _error(e)
+    assert re.search(r"sc\.yaml:\d+:\d+: mechanism\.joints\.guide\.range: at input angle ", msg)
+    assert "outside its range -1 m .. 0.001 m" in msg
+    wide = load_text(text.replace(old, old[:-1] + ", range: [-1 m, 1 m]}"), "sc.yaml")
+    assert isinstance(wide, LoadedSpec)
+    _assembled(wide.mechanism, wide)  # within its range over the whole turn
+
+
+def test_the_studies_refuse_a_pose_drive_located() -> None:
+    from compiler.documents import require_mechanism
+
+    for command in ("study", "tolerance", "sweep"):
+        with pytest.raises(SpecError) as e:
+            require_mechanism(str(SPEC), command)
+        msg = _error(e)
+        assert re.search(rf"rpr3_plain\.yaml:\d+:3: mechanism\.drive: {command} takes a ", msg)
+    require_mechanism(str(Path(__file__).parents[1] / "specs" / "fivebar_force.yaml"), "study")
