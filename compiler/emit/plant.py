@@ -72,4 +72,7 @@ def render_plant(result: CompiledDesign) -> str:
         warmup=sim.warmup_turns,
         initial_state=tuple((m, sim.model(m).initial_state) for m in models),
         table=sim.tabulated,  # a pose drive's actuated joints (None: inputs at speed or law)
+        prismatic=tuple(
+            a.joint for a in sim.actuators if result.balanced.joint(a.joint).kind == "prismatic"
+        ),
     )
