@@ -292,3 +292,19 @@ def test_the_studies_refuse_a_pose_drive_located() -> None:
         msg = _error(e)
         assert re.search(rf"rpr3_plain\.yaml:\d+:3: mechanism\.drive: {command} takes a ", msg)
     require_mechanism(str(Path(__file__).parents[1] / "specs" / "fivebar_force.yaml"), "study")
+
+
+def test_revolute_actuated_joints_follow_the_same_trajectory() -> None:
+    """The base pivots actuated instead of the slides: the same motion of every body; the
+    inputs are the cylinders' angles (their coordinate at the start: the leg's direction)."""
+    spec = _load(_with("actuated: [slide1, slide2, slide3]", "actuated: [A1, A2, A3]"))
+    m = _assembled(spec.mechanism, spec)
+    assert m.input_joints == ("A1", "A2", "A3") and m.cut_joints == ("C2", "C3")
+    ref = _load()
+    ours, theirs = follow(m).motion, follow(_assembled(ref.mechanism, ref)).motion
+    for body in ("platform", "cylinder2", "rod3"):
+        assert np.max(np.abs(ours[body].acceleration - theirs[body].acceleration)) < 1e-12
+    for k, im in enumerate(m.inputs):
+        angle = theirs[f"cylinder{k + 1}"].angle[0]
+        assert abs(np.angle(np.exp(1j * (im.angle0 - angle)))) < 1e-14
+        assert np.array_equal(ours.inputs[im.joint][1], ours[f"cylinder{k + 1}"].omega)
