@@ -1,0 +1,1 @@
+"""Physical models over the IR: momentum (compiler/model/momentum.py)."""
