@@ -107,6 +107,43 @@ class AnyMotionConfig:
 
 
 @dataclass(frozen=True)
+class MomentumCounterweight:
+    """Strategy momentum: a counterweight at `position` (body frame) of `body`, its mass
+    given or (None) solved."""
+
+    body: str
+    position: tuple[float, float]
+    mass: float | None = None
+
+
+@dataclass(frozen=True)
+class MomentumDisc:
+    """Strategy momentum: a counter-rotating disc (as DiscRequest), its axial inertia and
+    its mass each given or (None) solved."""
+
+    name: str
+    carrier: str
+    at: str
+    ratio: float
+    drive_joint: str | None = None
+    drive_disc: str | None = None
+    inertia: float | None = None
+    mass: float | None = None
+
+
+@dataclass(frozen=True)
+class MomentumConfig:
+    """Strategy momentum (compiler/passes/momentum_balancing.py): the claims to meet and
+    the balancing elements whose unknown values the momentum synthesis solves;
+    `inertias`: bodies whose inertia about their centre of mass is solved."""
+
+    claims: tuple[str, ...]
+    counterweights: tuple[MomentumCounterweight, ...] = ()
+    discs: tuple[MomentumDisc, ...] = ()
+    inertias: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
 class BalanceConfig:
     strategy: str  # "counterweights", "assur-rrr", "assur-rrp", "given", "counter-rotations"
     counterweights: tuple[CounterweightRequest, ...]
@@ -115,6 +152,7 @@ class BalanceConfig:
     references: Mapping[str, float] = field(default_factory=dict)
     counter_rotation: CounterRotationConfig | None = None  # strategy counter-rotations
     any_motion: AnyMotionConfig | None = None  # assur-*: the disc for the any-motion claim
+    momentum: MomentumConfig | None = None  # strategy momentum
 
 
 @dataclass(frozen=True)

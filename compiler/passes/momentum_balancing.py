@@ -1,0 +1,309 @@
+"""Synthesis pass: momentum balancing, the one generic synthesis over the momentum model.
+
+The spec's balancing elements (strategy `momentum`: counterweights at given points,
+counter-rotating discs geared to joints or to other discs, bodies whose inertia is to be
+chosen) give the design unknowns: every value written `solve`. The claims give linear
+conditions on the momentum L = L0 + Y_L x, H = H0 + Y_H x (compiler/model/momentum.py) at
+sampled states (compiler/passes/momentum_solve.py); the stacked system is solved by least
+squares, and then, in this order:
+1. the residual: when it does not vanish, no values of these elements meet the claims; the
+   error names the momentum component that remains (L_x, L_y, H_z), its size relative to
+   the original's, and the elements that would remove it, found by re-solving with each
+   candidate element added alone (a counterweight on each moving body, its centre of
+   mass moved, its inertia chosen, a disc geared to each joint);
+2. the rank: unknowns the conditions leave free are named;
+3. feasibility: a negative mass or inertia names its element and what to change.
+The solved values are applied unrounded: counterweights (a mass of zero to round-off is
+left out and said), disc inertias and masses, body inertias.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from compiler.errors import DesignError
+from compiler.ir import names
+from compiler.ir.config import MomentumConfig
+from compiler.ir.mechanism import Counterweight, CounterRotation, Mechanism
+from compiler.errors import Diagnostic
+from compiler.model.momentum import (
+    BodyInertia,
+    CounterweightMass,
+    DiscInertia,
+    DiscMass,
+    FirstMoment,
+    Unknown,
+)
+from compiler.passes.base import PassOrderError, State
+from compiler.passes.momentum_record import derivation
+from compiler.passes.momentum_solve import (
+    Candidate,
+    Conditions,
+    Stacked,
+    StateSource,
+    States,
+    drive_states,
+    removers,
+    stack,
+)
+
+NEGATIVE_TOL = 1e-9  # of a value's own scale: below this a negative value is round-off
+
+
+@dataclass(frozen=True)
+class Element:
+    """One design unknown as the spec names it: the spec field of its value and prose."""
+
+    unknown: Unknown
+    field: str
+    label: str
+
+
+def placed(mech: Mechanism, cfg: MomentumConfig) -> tuple[Mechanism, tuple[Element, ...]]:
+    """The mechanism with the spec's discs placed (values given or 0 until solved) and
+    known counterweights added, and the elements whose values are unknown."""
+    elements: list[Element] = []
+    discs: list[CounterRotation] = []
+    for d in cfg.discs:
+        at = f"balance.discs.{d.name}"
+        discs.append(
+            CounterRotation(
+                d.name,
+                d.carrier,
+                mech.body(d.carrier).point(d.at),
+                d.ratio,
+                d.inertia or 0.0,
+                d.mass or 0.0,
+                d.drive_joint,
+                d.drive_disc,
+            )
+        )
+        if d.inertia is None:
+            elements.append(
+                Element(
+                    Unknown(f"I_{d.name}", (DiscInertia(d.name),)),
+                    f"{at}.inertia",
+                    f"the axial inertia of disc {d.name}",
+                )
+            )
+        if d.mass is None:
+            elements.append(
+                Element(
+                    Unknown(f"m_{d.name}", (DiscMass(d.name),)),
+                    f"{at}.mass",
+                    f"the mass of disc {d.name}",
+                )
+            )
+    known: list[Counterweight] = []
+    for c in cfg.counterweights:
+        at = f"balance.counterweights.{c.body}"
+        if c.mass is None:
+            elements.append(
+                Element(
+                    Unknown(f"m_cw_{c.body}", (CounterweightMass(c.body, c.position),)),
+                    f"{at}.mass",
+                    f"the mass of the counterweight on {c.body} at {_mm(c.position)}",
+                )
+            )
+        else:
+            known.append(_counterweight(mech, c.body, c.position, c.mass, len(known)))
+    for b in cfg.inertias:
+        elements.append(
+            Element(
+                Unknown(f"I_{b}", (BodyInertia(b),)),
+                f"balance.inertias.{b}",
+                f"the inertia of {b} about its centre of mass",
+            )
+        )
+    out = replace(mech, counter_rotations=mech.counter_rotations + tuple(discs))
+    out = out.with_counterweights(tuple(known), mech.name)
+    return out, tuple(elements)
+
+
+def _counterweight(
+    mech: Mechanism, body: str, p: tuple[float, float], mass: float, index: int
+) -> Counterweight:
+    index += len(mech.body(body).counterweights)
+    return Counterweight(
+        names.counterweight_link(body, index), body, p, mass, radius=float(np.hypot(*p))
+    )
+
+
+def _mm(p: tuple[float, float]) -> str:
+    """A point in mm, round-off below a nanometre shown as 0."""
+    x, y = (0.0 if abs(v) < 1e-9 else v * 1e3 for v in p)
+    return f"[{x:.6g} mm, {y:.6g} mm]"
+
+
+@dataclass(frozen=True)
+class Synthesis:
+    design: Mechanism
+    stacked: Stacked
+    states: States
+    elements: tuple[Element, ...]
+    unneeded: tuple[str, ...]  # counterweights solved to zero mass, left out
+
+
+def synthesize(
+    mech: Mechanism,
+    elements: Sequence[Element],
+    claims: Sequence[str],
+    states: States,
+    claims_field: str = "balance.claims",
+) -> Synthesis:
+    """Solve the claims' conditions for the elements' unknowns on `mech` (elements
+    placed), check residual, rank and signs (module docstring), apply the values."""
+    cond = Conditions.of(claims)
+    us = tuple(e.unknown for e in elements)
+    st = stack(mech, states, us, cond)
+    if st.failing:
+        raise DesignError([_residual_message(mech, states, us, cond, st, claims_field)])
+    if st.undetermined:
+        raise DesignError([_rank_message(mech, elements, st, claims_field)])
+    _signs(mech, elements, st)
+    design, unneeded = apply(mech, elements, st)
+    return Synthesis(design, st, states, tuple(elements), unneeded)
+
+
+def _residual_message(
+    mech: Mechanism,
+    states: States,
+    us: tuple[Unknown, ...],
+    cond: Conditions,
+    st: Stacked,
+    claims_field: str,
+) -> Diagnostic:
+    what = ", ".join(
+        f"{c} {st.residual[c]:.3g} ({st.relative(c):.3g} of the original's peak)"
+        for c in st.failing
+    )
+    claim = " and ".join(
+        ["shaking_force"] * any(c.startswith("L") for c in st.failing)
+        + ["the shaking moment claim"] * ("H_z" in st.failing)
+    )
+    found = removers(mech, states, us, cond)
+    if found:
+        fix = "; it vanishes with " + " or ".join(_detail(c, s) for c, s in found[:6])
+        fld = found[0][0].field
+    else:
+        fix = "; no single added element (a counterweight, a moved centre of mass, a chosen "
+        fix += "inertia, a disc geared to a joint) removes it: add several, or drop the claim"
+        fld = claims_field
+    return mech.diagnostic(
+        fld,
+        f"the balancing elements cannot meet {claim}: at the best values the momentum keeps "
+        f"{what}{fix}",
+    )
+
+
+def _detail(cand: Candidate, st: Stacked) -> str:
+    """The candidate with the values that remove the residual."""
+    k = len(cand.unknowns)
+    vals = [float(v) for v in st.x[len(st.x) - k - (st.c is not None) :][:k]]
+    t = cand.unknowns[0].terms[0]
+    if isinstance(t, FirstMoment):
+        to = _mm((vals[0] / cand.mass, vals[1] / cand.mass))
+        return f"{cand.label} ({'e.g. ' if st.undetermined else ''}to {to})"
+    return f"{cand.label} ({vals[0]:.6g} {t.unit})"
+
+
+def _rank_message(
+    mech: Mechanism, elements: Sequence[Element], st: Stacked, claims_field: str
+) -> Diagnostic:
+    by = {e.unknown.name: e for e in elements}
+    free = [by[n].label if n in by else "the constant c" for n in st.undetermined]
+    fld = by[st.undetermined[0]].field if st.undetermined[0] in by else claims_field
+    return mech.diagnostic(
+        fld,
+        f"the claims do not determine {', '.join(free)} (rank {st.rank} of {st.columns}): "
+        "they do not change the momentum independently; give one of them a value or "
+        "remove it",
+    )
+
+
+def _signs(mech: Mechanism, elements: Sequence[Element], st: Stacked) -> None:
+    problems = []
+    for e, v in zip(elements, st.x, strict=False):
+        col = np.concatenate([np.abs(st.regressor.Y_L).ravel(), np.abs(st.regressor.Y_H).ravel()])
+        if v >= 0 or abs(v) * float(np.max(col, initial=0.0)) <= NEGATIVE_TOL * _size(st):
+            continue
+        t = e.unknown.terms[0]
+        if isinstance(t, CounterweightMass):
+            change = (
+                "place it on the other side of the body (the mass moment it must give "
+                f"points the other way, e.g. at {_mm((-t.position[0], -t.position[1]))})"
+            )
+        elif isinstance(t, DiscInertia):
+            change = "reverse the sign of its gear ratio or drive it from another joint"
+        elif isinstance(t, BodyInertia):
+            change = "no body has that: add a counter-rotating disc for it"
+        else:
+            change = "give it a value instead, and solve another element"
+        problems.append(
+            mech.diagnostic(e.field, f"{e.label} would be negative ({v:.6g} {t.unit}): {change}")
+        )
+    if problems:
+        raise DesignError(problems)
+
+
+def _size(st: Stacked) -> float:
+    return max(st.scale.values(), default=1.0)
+
+
+def apply(
+    mech: Mechanism, elements: Sequence[Element], st: Stacked
+) -> tuple[Mechanism, tuple[str, ...]]:
+    """`mech` with the solved values (negative round-off clipped to zero)."""
+    values = {e.unknown.name: max(float(v), 0.0) for e, v in zip(elements, st.x, strict=False)}
+    cws: list[Counterweight] = []
+    unneeded: list[str] = []
+    discs = {d.name: d for d in mech.counter_rotations}
+    bodies = {b.name: b for b in mech.bodies}
+    for e in elements:
+        v = values[e.unknown.name]
+        for t in e.unknown.terms:
+            if isinstance(t, CounterweightMass):
+                if v > 0:
+                    count = sum(c.body == t.body for c in cws)
+                    cws.append(_counterweight(mech, t.body, t.position, v, count))
+                else:
+                    unneeded.append(t.body)
+            elif isinstance(t, DiscInertia):
+                discs[t.disc] = replace(discs[t.disc], inertia=v)
+            elif isinstance(t, DiscMass):
+                discs[t.disc] = replace(discs[t.disc], mass=v)
+            elif isinstance(t, BodyInertia):
+                bodies[t.body] = replace(bodies[t.body], inertia=v)
+    out = replace(
+        mech,
+        bodies=tuple(bodies[b.name] for b in mech.bodies),
+        counter_rotations=tuple(discs[d.name] for d in mech.counter_rotations),
+    )
+    return out.with_counterweights(tuple(cws), f"{mech.name}_balanced"), tuple(unneeded)
+
+
+@dataclass(frozen=True)
+class MomentumBalancing:
+    """Strategy momentum: the spec's elements, solved for the spec's claims."""
+
+    settings: MomentumConfig
+    states: StateSource = drive_states
+    name: str = "momentum-balancing"
+
+    def apply(self, state: State) -> State:
+        if not state.mechanism.dyads or not state.assembled:
+            raise PassOrderError("momentum balancing needs the topology and assembly passes")
+        if state.derivation is not None:
+            raise PassOrderError("the mechanism is already balanced")
+        mech, elements = placed(state.mechanism, self.settings)
+        mech.verify()
+        syn = synthesize(mech, elements, self.settings.claims, self.states(mech))
+        return replace(
+            state,
+            mechanism=syn.design,
+            original=state.original or state.mechanism,
+            derivation=derivation(syn, self.settings.claims),
+        )
