@@ -24,11 +24,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from compiler.errors import DesignError
+from compiler.errors import DesignError, Diagnostic
 from compiler.ir import names
 from compiler.ir.config import MomentumConfig
-from compiler.ir.mechanism import Counterweight, CounterRotation, Mechanism
-from compiler.errors import Diagnostic
+from compiler.ir.mechanism import CounterRotation, Counterweight, Mechanism
 from compiler.model.momentum import (
     BodyInertia,
     CounterweightMass,
@@ -43,8 +42,8 @@ from compiler.passes.momentum_solve import (
     Candidate,
     Conditions,
     Stacked,
-    StateSource,
     States,
+    StateSource,
     drive_states,
     removers,
     stack,

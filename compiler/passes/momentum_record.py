@@ -60,7 +60,9 @@ def _symbols(syn: Synthesis) -> tuple[list[SymbolInfo], dict[str, sp.Symbol]]:
         return s
 
     for e, v in zip(syn.elements, syn.stacked.x, strict=False):
-        add(e.unknown.name, _latex(e.unknown.name), f"{e.label} (unknown)", float(v), e.unknown.unit)
+        add(
+            e.unknown.name, _latex(e.unknown.name), f"{e.label} (unknown)", float(v), e.unknown.unit
+        )
     add("L", "L", "linear momentum of the mechanism (complex: L_x + i L_y)", None, "kg m/s")
     add("H_O", latex_symbol("H", "O"), "angular momentum about the world origin", None, "kg m^2/s")
     add("L_0", latex_symbol("L", "0"), "linear momentum of the known masses", None, "kg m/s")
@@ -107,7 +109,9 @@ def derivation(syn: Synthesis, claims: tuple[str, ...]) -> Derivation:
         conds.append(Equation(s["H_O"], sp.Integer(0)))
     elif syn.stacked.c is not None:
         conds.append(Equation(s["H_O"], s["c"] * s["omega_in"]))
-    solved = [Equation(s[n], sp.Float(float(v), 15)) for n, v in zip(names, syn.stacked.x)]
+    solved = [
+        Equation(s[n], sp.Float(float(v), 15)) for n, v in zip(names, syn.stacked.x, strict=False)
+    ]
     if syn.stacked.c is not None:
         solved.append(Equation(s["c"], sp.Float(syn.stacked.c, 15)))
     steps = (

@@ -203,7 +203,9 @@ class Stacked:
         return self.residual[component] / ref
 
 
-def stack(mech: Mechanism, states: States, unknowns: Sequence[Unknown], cond: Conditions) -> Stacked:
+def stack(
+    mech: Mechanism, states: States, unknowns: Sequence[Unknown], cond: Conditions
+) -> Stacked:
     """Solve the conditions of `cond` for `unknowns` at `states` (module docstring)."""
     motion = states.motion
     reg = regressor(mech, motion, unknowns)
@@ -219,8 +221,10 @@ def stack(mech: Mechanism, states: States, unknowns: Sequence[Unknown], cond: Co
     if cond.moment:
         blocks.append(("H_z", reg.Y_H[ok], -reg.H0[ok], s_h))
     a = np.vstack(
-        [np.hstack([y, np.full((y.shape[0], extra), -1.0 if n == "H_z" else 0.0)]) / s
-         for n, y, _, s in blocks]
+        [
+            np.hstack([y, np.full((y.shape[0], extra), -1.0 if n == "H_z" else 0.0)]) / s
+            for n, y, _, s in blocks
+        ]
     )
     b = np.concatenate([r / s for _, _, r, s in blocks])
     x, rank, free = _lstsq(a, b)
@@ -234,8 +238,17 @@ def stack(mech: Mechanism, states: States, unknowns: Sequence[Unknown], cond: Co
         orig[n] = float(np.max(np.abs(ref[ok]), initial=0.0))
         scale[n] = s
     return Stacked(
-        reg, x, float(x[k]) if extra else None, rank, a.shape[1],
-        tuple(names[i] for i in free), resid, orig, scale, a.shape[0], int(ok.sum()),
+        reg,
+        x,
+        float(x[k]) if extra else None,
+        rank,
+        a.shape[1],
+        tuple(names[i] for i in free),
+        resid,
+        orig,
+        scale,
+        a.shape[0],
+        int(ok.sum()),
     )
 
 

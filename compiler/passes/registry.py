@@ -11,6 +11,7 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 from compiler.ir.claims import (
+    ALL_CLAIMS,
     DECOUPLED_DYNAMICS,
     SHAKING_FORCE,
     SHAKING_MOMENT_ANY_MOTION,
@@ -39,7 +40,16 @@ class Strategy:
     any_motion_option: bool = False
 
     def claims_of(self, balance: object) -> tuple[Claim, ...]:
-        """The claims of a design of this strategy with the spec's `balance` settings."""
+        """The claims of a design of this strategy with the spec's `balance` settings
+        (strategy momentum: the spec's claims; H = 0 implies H = c * speed, c = 0)."""
+        momentum = getattr(balance, "momentum", None)
+        if self.name == MOMENTUM and momentum is not None:
+            claims = tuple(c for c in ALL_CLAIMS if c in momentum.claims)
+            if SHAKING_MOMENT_ANY_MOTION in claims and SHAKING_MOMENT_CONSTANT_SPEED not in claims:
+                claims = tuple(
+                    c for c in ALL_CLAIMS if c in claims or c == SHAKING_MOMENT_CONSTANT_SPEED
+                )
+            return claims
         if self.any_motion_option and getattr(balance, "any_motion", None) is not None:
             return (*self.claims, SHAKING_MOMENT_ANY_MOTION)
         return self.claims
@@ -89,6 +99,17 @@ def _counter_rotations(spec: LoadedSpec) -> tuple[Pass, ...]:
         CounterRotationBalancing(cfg, spec.balance.counterweights),
         SolutionComparison(spec.balance.strategy, cfg.compare, compile_alternative),
     )
+
+
+MOMENTUM = "momentum"
+
+
+def _momentum(spec: LoadedSpec) -> tuple[Pass, ...]:
+    from compiler.passes.momentum_balancing import MomentumBalancing
+
+    cfg = spec.balance.momentum
+    assert cfg is not None  # the loader gives every momentum spec its settings
+    return (MomentumBalancing(cfg),)
 
 
 def _decoupled(spec: LoadedArmSpec) -> tuple[ArmPass, ...]:
@@ -144,6 +165,13 @@ STRATEGIES: dict[str, Strategy] = {
             _counter_rotations,
             "shaking force and moment balancing by counterweights and geared counter-rotating "
             "discs",
+        ),
+        Strategy(
+            MOMENTUM,
+            (),  # the spec's own: Strategy.claims_of
+            _momentum,
+            "the unknown masses and inertias of the given elements solved so that the momentum "
+            "meets the spec's claims at every state",
         ),
         Strategy(
             "decoupled-dynamics",

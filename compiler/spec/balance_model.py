@@ -28,6 +28,7 @@ from compiler.spec.model_base import (
     PositiveLength,
     PositiveMass,
     Quantity,
+    SolveOr,
     SpecModel,
     _exactly_one,
     _one_of_schema,
@@ -360,12 +361,73 @@ class CounterRotationBalance(SpecModel):
     )
 
 
+# ---- strategy momentum: a value written `solve` is solved ------------------------------
+SolvedMass = Annotated[float | str, SolveOr("mass", gt=0)]  # a mass or SOLVE
+SolvedInertia = Annotated[float | str, SolveOr("inertia", ge=0)]
+ClaimName = Literal["shaking_force", "shaking_moment_constant_speed", "shaking_moment_any_motion"]
+
+
+class MomentumCounterweightSpec(SpecModel):
+    """A counterweight (a point mass) at a point of the body; its mass given or solved."""
+
+    at: Point = Field(description="[x, y] in the body's frame")
+    mass: SolvedMass = Field(
+        description=describe("solve, or the counterweight's mass, > 0", "mass")
+    )
+
+
+class MomentumDiscSpec(SpecModel):
+    """A counter-rotating disc on `carrier`, its axle at the carrier's point `at`, turned
+    relative to the carrier by `drive`; its axial inertia and its mass given or solved."""
+
+    carrier: Name = Field(description="the body that carries the disc's axle")
+    at: Name = Field(description="the carrier's point on the disc's axle")
+    drive: DiscDriveSpec = Field(description="the joint or disc that drives it, and the ratio")
+    inertia: SolvedInertia = Field(
+        description=describe("solve, or the disc's axial inertia, >= 0", "inertia")
+    )
+    mass: SolvedMass = Field(
+        description=describe(
+            "solve, or the disc's mass, > 0 (at its axle: on a moving carrier it enters the "
+            "force balance)",
+            "mass",
+        )
+    )
+
+
+class MomentumBalance(SpecModel):
+    strategy: Literal["momentum"] = Field(
+        description="momentum balancing: the values written `solve` of the given elements "
+        "are solved so that the momentum meets the claims at every state"
+    )
+    claims: Annotated[list[ClaimName], Field(min_length=1)] = Field(
+        description="what the design must meet: shaking_force (L = 0 for every motion), "
+        "shaking_moment_any_motion (H = 0 for every motion), shaking_moment_constant_speed "
+        "(H = c * input speed: no moment at constant speed; one input only)"
+    )
+    counterweights: dict[Name, MomentumCounterweightSpec] = Field(
+        default_factory=dict, description="one counterweight per named moving body"
+    )
+    discs: dict[Name, MomentumDiscSpec] = Field(
+        default_factory=dict, description="counter-rotating discs, by name"
+    )
+    inertias: dict[Name, Literal["solve"]] = Field(
+        default_factory=dict,
+        description="moving bodies whose inertia about their centre of mass is solved "
+        "(the inertia the body must have): body: solve",
+    )
+    references: ReferencesSpec = Field(
+        default_factory=ReferencesSpec, description="published values to compare with"
+    )
+
+
 BalanceSpec = Annotated[
     CounterweightBalance
     | AssurRRRBalance
     | AssurRRPBalance
     | GivenBalance
     | CounterRotationBalance
-    | DecoupledBalance,
+    | DecoupledBalance
+    | MomentumBalance,
     Field(discriminator="strategy"),
 ]

@@ -38,6 +38,7 @@ from compiler.ir.config import (
 )
 from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint, Mechanism
 from compiler.ir.names import model_name_problems
+from compiler.spec.balance_model import MomentumBalance
 from compiler.spec.counter_rotation import check_counter_rotations, lower_counter_rotations
 from compiler.spec.drive_law import check_laws, drive_law
 from compiler.spec.model import (
@@ -53,6 +54,7 @@ from compiler.spec.model import (
     SerialArmSpec,
     SpecV1,
 )
+from compiler.spec.momentum import check_momentum, lower_momentum
 from compiler.spec.source import read_spec
 from compiler.spec.units import show
 from compiler.spec.validation import _validate, validate_document  # noqa: F401 (re-exported)
@@ -147,6 +149,8 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
             )
     check_laws(mech, err)
     _check_balance(spec.balance, "balance", bodies, joints, err)
+    if isinstance(spec.balance, MomentumBalance):
+        check_momentum(spec.balance, mech, bodies, err)
     if isinstance(spec.balance, CounterRotationBalance):
         check_counter_rotations(spec.balance, mech, bodies, err)
         for label, alt in spec.balance.compare.items():
@@ -312,11 +316,14 @@ def _lower(
 def _balance_config(b: Any) -> BalanceConfig:
     return BalanceConfig(
         strategy=b.strategy,
-        counterweights=tuple(_request(body, c) for body, c in b.counterweights.items()),
+        counterweights=()
+        if isinstance(b, MomentumBalance)
+        else tuple(_request(body, c) for body, c in b.counterweights.items()),
         assur=_assur(b),
         references=_references(b.references),
         counter_rotation=lower_counter_rotations(b, _balance_config),
         any_motion=_any_motion(b),
+        momentum=lower_momentum(b),
     )
 
 

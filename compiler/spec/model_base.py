@@ -229,3 +229,29 @@ def _exactly_one(model: BaseModel, a: str, b: str) -> None:
 
 def _one_of_schema(*keys: str) -> dict[str, Any]:
     return {"oneOf": [{"required": [k]} for k in keys]}
+
+
+SOLVE = "solve"  # a value the compiler solves (strategy momentum)
+
+
+@dataclass(frozen=True)
+class SolveOr(Quantity):
+    """`solve` (kept as the string SOLVE: the compiler solves the value) or a quantity."""
+
+    def validate(self, value: object) -> float | str:  # type: ignore[override]
+        if value == SOLVE:
+            return SOLVE
+        if isinstance(value, str) and value.strip().lower() == SOLVE:
+            raise spec_error(f"write {SOLVE} in lower case, without spaces, got {value!r}")
+        return super().validate(value)
+
+    def __get_pydantic_core_schema__(
+        self, source: Any, handler: GetCoreSchemaHandler
+    ) -> core_schema.CoreSchema:
+        return core_schema.no_info_plain_validator_function(self.validate)
+
+    def __get_pydantic_json_schema__(
+        self, schema: core_schema.CoreSchema, handler: GetJsonSchemaHandler
+    ) -> JsonSchemaValue:
+        quantity = super().__get_pydantic_json_schema__(schema, handler)
+        return {"anyOf": [{"const": SOLVE}, quantity]}
