@@ -39,6 +39,7 @@ from compiler.model.momentum import (
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.momentum_record import derivation
 from compiler.passes.momentum_solve import (
+    FORCE_FIRST,
     Candidate,
     Conditions,
     Stacked,
@@ -159,7 +160,8 @@ def synthesize(
     us = tuple(e.unknown for e in elements)
     st = stack(mech, states, us, cond)
     if st.failing:
-        raise DesignError([_residual_message(mech, states, us, cond, st, claims_field)])
+        first = stack(mech, states, us, cond, FORCE_FIRST) if cond.force and cond.moment else st
+        raise DesignError([_residual_message(mech, states, us, cond, first, claims_field)])
     if st.undetermined:
         raise DesignError([_rank_message(mech, elements, st, claims_field)])
     _signs(mech, elements, st)
@@ -176,7 +178,8 @@ def _residual_message(
     claims_field: str,
 ) -> Diagnostic:
     what = ", ".join(
-        f"{c} {st.residual[c]:.3g} ({st.relative(c):.3g} of the original's peak)"
+        f"{c} {st.residual[c]:.3g} {'kg m/s' if c[0] == 'L' else 'kg m^2/s'} "
+        f"({st.relative(c):.3g} of the original's peak)"
         for c in st.failing
     )
     claim = " and ".join(

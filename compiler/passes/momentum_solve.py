@@ -47,6 +47,7 @@ from compiler.model.momentum import (
 )
 
 RESIDUAL_TOL = 1e-9  # of the gross momentum: the claims are met to round-off
+FORCE_FIRST = 1e6  # the force rows' weight when the residual is reported
 RANK_TOL = 1e-9  # singular values below this fraction of the largest: rank deficient
 COMPONENTS = ("L_x", "L_y", "H_z")
 
@@ -204,9 +205,15 @@ class Stacked:
 
 
 def stack(
-    mech: Mechanism, states: States, unknowns: Sequence[Unknown], cond: Conditions
+    mech: Mechanism,
+    states: States,
+    unknowns: Sequence[Unknown],
+    cond: Conditions,
+    force_weight: float = 1.0,
 ) -> Stacked:
-    """Solve the conditions of `cond` for `unknowns` at `states` (module docstring)."""
+    """Solve the conditions of `cond` for `unknowns` at `states` (module docstring).
+    `force_weight` > 1 weights the force rows: with FORCE_FIRST, the force is met first
+    where it can be and the moment's residual is what remains with it met."""
     motion = states.motion
     reg = regressor(mech, motion, unknowns)
     ok = _finite(reg)
@@ -217,7 +224,7 @@ def stack(
     extra = 1 if cond.moment == "constant" else 0
     if cond.force:
         for name, f in (("L_x", np.real), ("L_y", np.imag)):
-            blocks.append((name, f(reg.Y_L[ok]), -f(reg.L0[ok]), s_l))
+            blocks.append((name, f(reg.Y_L[ok]), -f(reg.L0[ok]), s_l / force_weight))
     if cond.moment:
         blocks.append(("H_z", reg.Y_H[ok], -reg.H0[ok], s_h))
     a = np.vstack(
@@ -231,12 +238,12 @@ def stack(
     names = [u.name for u in reg.unknowns] + (["c"] if extra else [])
     resid, orig, scale = {}, {}, {}
     lin, ang = reg.momentum(x[:k])
-    for n, _, _, s in blocks:
+    for n, _, _, _ in blocks:
         val = {"L_x": np.real(lin), "L_y": np.imag(lin), "H_z": ang - (x[k] if extra else 0.0)}[n]
         ref = {"L_x": np.real(cur_l), "L_y": np.imag(cur_l), "H_z": cur_h}[n]
         resid[n] = float(np.max(np.abs(val[ok]), initial=0.0))
         orig[n] = float(np.max(np.abs(ref[ok]), initial=0.0))
-        scale[n] = s
+        scale[n] = s_h if n == "H_z" else s_l
     return Stacked(
         reg,
         x,
@@ -342,13 +349,34 @@ def candidates(mech: Mechanism) -> list[Candidate]:
 def removers(
     mech: Mechanism, states: States, unknowns: Sequence[Unknown], cond: Conditions
 ) -> list[tuple[Candidate, Stacked]]:
-    """The candidates that, added alone to the unknowns, make every residual vanish."""
+    """The candidates that, added alone to the unknowns, make every residual vanish with
+    every mass and inertia of the solution >= 0."""
     found = []
     for cand in candidates(mech):
         m = mech
         if cand.disc is not None:
             m = replace(mech, counter_rotations=mech.counter_rotations + (cand.disc,))
         st = stack(m, states, tuple(unknowns) + cand.unknowns, cond)
-        if not st.failing:
+        if not st.failing and _feasible(m, st):
             found.append((cand, st))
     return found
+
+
+def _feasible(mech: Mechanism, st: Stacked) -> bool:
+    """Masses and inertias >= 0 (to round-off), and a body whose centre of mass moves
+    keeps a nonnegative inertia about it."""
+    tol = 1e-9 * max(1.0, float(np.max(np.abs(st.x), initial=0.0)))
+    moments: dict[str, dict[str, float]] = {}
+    for u, v in zip(st.regressor.unknowns, st.x, strict=False):
+        t = u.terms[0]
+        if isinstance(t, FirstMoment):
+            moments.setdefault(t.body, {})[t.axis] = float(v)
+        elif v < -tol:
+            return False
+    for body, h in moments.items():
+        b = mech.body(body)
+        j = b.inertia + b.mass * (b.com[0] ** 2 + b.com[1] ** 2)
+        cx, cy = h.get("x", b.mass * b.com[0]) / b.mass, h.get("y", b.mass * b.com[1]) / b.mass
+        if j - b.mass * (cx * cx + cy * cy) < -tol:
+            return False
+    return True
