@@ -246,7 +246,7 @@ def test_duplicate_key() -> None:
             "strategy: counterweights",
             "strategy: assur-rrx",
             "48:3: balance.strategy: must be one of: counterweights, assur-rrr, assur-rrp, "
-            "given, counter-rotations, decoupled-dynamics, got 'assur-rrx'",
+            "given, counter-rotations, decoupled-dynamics, momentum, got 'assur-rrx'",
         ),
         (
             "{type: revolute, connects: [crank.A",
