@@ -312,3 +312,14 @@ def test_constant_speed_claim_solves_c() -> None:
     values = {v.name: v.value for v in result.derivation.results}
     assert _close(values["momentum.constant"], 0.053136 - 0.05)
     assert result.derivation.claims == ("shaking_force", "shaking_moment_constant_speed")
+
+
+def test_the_inertia_a_body_must_have() -> None:
+    """The coupler's inertia solved: with discs only on the frame, its coefficient in H
+    must vanish by itself, which makes it a physical pendulum about its joints,
+    k^2 = r (l - r): I = 1 kg * 135 mm * 135 mm, the shipped coupler's value."""
+    text = MOMENTUM.read_text().replace("  discs:", "  inertias: {coupler: solve}\n  discs:")
+    result = api.compile(load_text(text, str(MOMENTUM)))
+    values = {v.name: v.value for v in result.derivation.results}
+    assert _close(values["body.coupler.inertia"], 1.0 * 0.135 * (0.270 - 0.135))
+    assert _close(result.balanced.body("coupler").inertia, 0.135 * 0.135)

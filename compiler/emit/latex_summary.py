@@ -39,6 +39,8 @@ STRATEGY_WORDS = {
     "the shaking force and, at constant input speed, the shaking moment.",
     "counter-rotations": "Counterweights cancel the shaking force; counter-rotating discs, "
     "geared to the links, cancel the angular momentum and so the shaking moment.",
+    "momentum": "The designer's counterweights, discs and chosen inertias, their unknown "
+    "values solved so that the momentum of the mechanism meets the claims in every state.",
 }
 
 VERDICT = (
