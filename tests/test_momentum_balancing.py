@@ -5,6 +5,8 @@ strategy momentum compiles and passes `balance verify`."""
 
 from __future__ import annotations
 
+import cmath
+import math
 from dataclasses import replace
 from pathlib import Path
 
@@ -323,3 +325,27 @@ def test_the_inertia_a_body_must_have() -> None:
     values = {v.name: v.value for v in result.derivation.results}
     assert _close(values["body.coupler.inertia"], 1.0 * 0.135 * (0.270 - 0.135))
     assert _close(result.balanced.body("coupler").inertia, 0.135 * 0.135)
+
+
+def test_rpr3_platform_joints_off_the_idler_pivot_are_named_at_the_platform() -> None:
+    """Issue 16, item 8: rpr3_idler with the third platform joint at 140 deg (not 150):
+    the platform joints' centroid leaves P, where the idler holds the platform, and no
+    values of the eight elements balance the moment. The message names H_z (the force is
+    met) at the platform, whose centre of mass would have to move."""
+    from compiler.robots.compile import robot_of
+
+    lr = api.load("specs/rpr3_idler.yaml")
+    robot = robot_of(lr)
+    plat = (*robot.platform[:2], 0.1 * cmath.exp(1j * math.radians(140.0)))
+    assert abs(sum(plat) / 3) > 5e-3  # the centroid is off P = 0
+    robot = replace(robot, platform=plat)
+    w0 = lr.spec.robot.trajectory.waypoints[0]
+    p0, phi0 = complex(w0.x, w0.y), w0.phi
+    mech, elements = _rpr3_idler(robot)
+    states = trajectory_states(mech, "platform", p0, phi0, near=32, seed=3)
+    with pytest.raises(DesignError) as e:
+        synthesize(mech, elements, ANY, states)
+    (d,) = e.value.diagnostics
+    assert d.field == "mechanism.bodies.platform.com"
+    assert "H_z" in d.message and "L_x" not in d.message and "L_y" not in d.message
+    assert "the centre of mass of platform moved" in d.message
