@@ -243,7 +243,8 @@ def test_negative_counterweight_is_named_after_the_residual_test() -> None:
         api.compile(load_text(text, str(MOMENTUM)))
     (d,) = e.value.diagnostics
     assert d.field == "balance.counterweights.crank.mass"
-    assert "would be negative (-2 kg)" in d.message and "other side" in d.message
+    assert "would be negative (-2 kg)" in d.message
+    assert "other side of the body: at [-100 mm, 0 mm] it solves to 2 kg" in d.message
 
 
 def test_undetermined_unknown_is_named() -> None:

@@ -46,6 +46,7 @@ from compiler.passes.momentum_solve import (
     States,
     StateSource,
     drive_states,
+    feasible,
     removers,
     stack,
 )
@@ -164,7 +165,7 @@ def synthesize(
         raise DesignError([_residual_message(mech, states, us, cond, first, claims_field)])
     if st.undetermined:
         raise DesignError([_rank_message(mech, elements, st, claims_field)])
-    _signs(mech, elements, st)
+    _signs(mech, elements, st, states, cond)
     design, unneeded = apply(mech, elements, st)
     return Synthesis(design, st, states, tuple(elements), unneeded)
 
@@ -226,18 +227,26 @@ def _rank_message(
     )
 
 
-def _signs(mech: Mechanism, elements: Sequence[Element], st: Stacked) -> None:
+def _signs(
+    mech: Mechanism,
+    elements: Sequence[Element],
+    st: Stacked,
+    states: States,
+    cond: Conditions,
+) -> None:
+    """A negative mass or inertia (beyond round-off of its own column) is an error at its
+    element; a counterweight is tried on the other side of its body's frame origin."""
     problems = []
-    for e, v in zip(elements, st.x, strict=False):
-        col = np.concatenate([np.abs(st.regressor.Y_L).ravel(), np.abs(st.regressor.Y_H).ravel()])
-        if v >= 0 or abs(v) * float(np.max(col, initial=0.0)) <= NEGATIVE_TOL * _size(st):
+    for j, (e, v) in enumerate(zip(elements, st.x, strict=False)):
+        col = max(
+            float(np.max(np.abs(st.regressor.Y_L[:, j]), initial=0.0)),
+            float(np.max(np.abs(st.regressor.Y_H[:, j]), initial=0.0)),
+        )
+        if v >= 0 or abs(v) * col <= NEGATIVE_TOL * _size(st):
             continue
         t = e.unknown.terms[0]
         if isinstance(t, CounterweightMass):
-            change = (
-                "place it on the other side of the body (the mass moment it must give "
-                f"points the other way, e.g. at {_mm((-t.position[0], -t.position[1]))})"
-            )
+            change = _other_side(mech, elements, j, states, cond)
         elif isinstance(t, DiscInertia):
             change = "reverse the sign of its gear ratio or drive it from another joint"
         elif isinstance(t, BodyInertia):
@@ -249,6 +258,28 @@ def _signs(mech: Mechanism, elements: Sequence[Element], st: Stacked) -> None:
         )
     if problems:
         raise DesignError(problems)
+
+
+def _other_side(
+    mech: Mechanism, elements: Sequence[Element], j: int, states: States, cond: Conditions
+) -> str:
+    """What to do with the negative counterweight `j`: its point mirrored through the
+    body's frame origin, if the design solves there with every value >= 0."""
+    us = [e.unknown for e in elements]
+    terms = tuple(
+        CounterweightMass(t.body, (-t.position[0], -t.position[1]))
+        for t in us[j].terms
+        if isinstance(t, CounterweightMass)
+    )
+    us[j] = Unknown(us[j].name, terms)
+    st = stack(mech, states, us, cond)
+    where = _mm(terms[0].position)
+    if not st.failing and not st.undetermined and feasible(mech, st):
+        return f"place it on the other side of the body: at {where} it solves to {st.x[j]:.6g} kg"
+    return (
+        "no mass at this point or at " + where + " balances with the other values >= 0: "
+        "move it to where the mass moment it must give points"
+    )
 
 
 def _size(st: Stacked) -> float:

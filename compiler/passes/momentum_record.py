@@ -69,8 +69,8 @@ def _symbols(syn: Synthesis) -> tuple[list[SymbolInfo], dict[str, sp.Symbol]]:
     add("H_0", latex_symbol("H", "0"), "angular momentum of the known masses", None, "kg m^2/s")
     for e in syn.elements:
         n = e.unknown.name
-        add(f"Y_L_{n}", f"Y_{{L,{_latex(n)}}}", f"dL/d{n} (a function of the state)", None, "")
-        add(f"Y_H_{n}", f"Y_{{H,{_latex(n)}}}", f"dH/d{n} (a function of the state)", None, "")
+        add(f"Y_L_{n}", latex_symbol("Y", f"L,{n}"), f"dL/d{n} (a function of the state)", None, "")
+        add(f"Y_H_{n}", latex_symbol("Y", f"H,{n}"), f"dH/d{n} (a function of the state)", None, "")
     if syn.stacked.c is not None:
         add("c", "c", "the constant of H = c * input speed (unknown)", syn.stacked.c, "kg m^2")
         add("omega_in", latex_symbol(r"\omega", "in"), "input speed", None, "rad/s")

@@ -357,12 +357,12 @@ def removers(
         if cand.disc is not None:
             m = replace(mech, counter_rotations=mech.counter_rotations + (cand.disc,))
         st = stack(m, states, tuple(unknowns) + cand.unknowns, cond)
-        if not st.failing and _feasible(m, st):
+        if not st.failing and feasible(m, st):
             found.append((cand, st))
     return found
 
 
-def _feasible(mech: Mechanism, st: Stacked) -> bool:
+def feasible(mech: Mechanism, st: Stacked) -> bool:
     """Masses and inertias >= 0 (to round-off), and a body whose centre of mass moves
     keeps a nonnegative inertia about it."""
     tol = 1e-9 * max(1.0, float(np.max(np.abs(st.x), initial=0.0)))
