@@ -350,3 +350,25 @@ def test_rpr3_platform_joints_off_the_idler_pivot_are_named_at_the_platform() ->
     assert d.field == "mechanism.bodies.platform.com"
     assert "H_z" in d.message and "L_x" not in d.message and "L_y" not in d.message
     assert "the centre of mass of platform moved" in d.message
+
+
+@pytest.mark.parametrize(
+    "path",
+    ["specs/fivebar_force.yaml", "specs/slider_crank_force.yaml", "specs/fourbar_force.yaml"],
+)
+def test_force_balance_matches_the_counterweights_strategy(path: str) -> None:
+    """Strategy counterweights' designs (two inputs; a slider) re-solved for their masses
+    at the positions it chose, with the claim shaking_force alone."""
+    spec = load_spec(path)
+    reference = run(spec).mechanism  # type: ignore[arg-type]
+    assert reference.counterweights
+    mech = decompose(spec.mechanism)  # type: ignore[union-attr]
+    cfg = MomentumConfig(
+        ("shaking_force",),
+        tuple(MomentumCounterweight(c.body, c.position) for c in reference.counterweights),
+    )
+    m, elements = placed(mech, cfg)
+    syn = synthesize(m, elements, cfg.claims, drive_states(m))
+    for c in reference.counterweights:
+        (g,) = [x for x in syn.design.counterweights if x.body == c.body]
+        assert _close(g.mass, c.mass), (c.body, g.mass, c.mass)
