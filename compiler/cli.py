@@ -79,11 +79,34 @@ def _root(
 
 
 @app.command(short_help="Check specs without writing anything.")
-def check(specs: SpecsArg, as_json: JsonOpt = False) -> None:
+def check(
+    specs: SpecsArg,
+    as_json: JsonOpt = False,
+    expanded: Annotated[
+        bool,
+        typer.Option(
+            "--expanded",
+            help="Print each spec with its shorthands (legs) written out as bodies and "
+            "joints, as YAML that loads to the same mechanism; nothing is compiled.",
+        ),
+    ] = False,
+) -> None:
     """Load, type-check and analyse specs (topology, assembly, synthesis, and rendering the
     outputs in memory) without writing anything."""
     from compiler import documents
 
+    if expanded:
+        from compiler.spec.sugar.emit import expand_file
+
+        if as_json:
+            error("--expanded prints YAML: it does not combine with --json")
+            raise typer.Exit(EXIT_BAD_INPUT)
+        texts = []
+        for spec_path in specs:
+            _guard(lambda p=spec_path: documents.load(str(p)))  # type: ignore[misc]
+            texts.append(_guard(lambda p=spec_path: expand_file(str(p))))  # type: ignore[misc]
+        typer.echo("\n".join(texts), nl=False)
+        return
     seen = []
     docs = []
     bar = _steps("check", len(specs))

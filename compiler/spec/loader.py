@@ -54,6 +54,7 @@ from compiler.spec.model import (
     SpecV1,
 )
 from compiler.spec.source import read_spec
+from compiler.spec.sugar import expand, relabel
 from compiler.spec.units import show
 from compiler.spec.validation import _validate, validate_document  # noqa: F401 (re-exported)
 from compiler.spec.yaml_source import _parse, field_path  # noqa: F401 (re-exported)
@@ -406,21 +407,26 @@ def load_text(text: str, path: str) -> AnySpec:
     """Load a spec from its text; `path` names it in diagnostics. Raises `SpecError`
     (all problems found, one diagnostic each) and nothing else on a bad spec."""
     data, walker = _parse(text, path)
-    spec, diags = _validate(data, path, walker.smap, walker.bad)
-    diags = walker.diags + diags
+    try:
+        ex = expand(data, walker.smap, path)
+    except SpecError as e:
+        raise SpecError(_sorted(walker.diags + list(e.diagnostics))) from None
+    data, smap = ex.data, ex.smap
+    spec, diags = _validate(data, path, smap, walker.bad)
+    diags = walker.diags + relabel(diags, ex.origins)
     if diags or spec is None:
         raise SpecError(_sorted(diags) or [Diagnostic(path, 1, 1, "", "invalid spec")])
     if isinstance(spec.mechanism, SerialArmSpec):
         from compiler.spec.arm_loader import check_arm, lower_arm
 
-        problems = check_arm(spec, path, walker.smap)
+        problems = check_arm(spec, path, smap)
         if problems:
             raise SpecError(_sorted(problems))
-        return lower_arm(spec, data, path, walker.smap)
-    problems = _check(spec, path, walker.smap)
+        return lower_arm(spec, data, path, smap)
+    problems = relabel(_check(spec, path, smap), ex.origins)
     if problems:
         raise SpecError(_sorted(problems))
-    return _lower(spec, data, path, walker.smap)
+    return _lower(spec, data, path, smap)
 
 
 def parse_document(text: str, path: str) -> tuple[Any, dict[str, tuple[int, int]]]:
@@ -435,14 +441,17 @@ def parse_document(text: str, path: str) -> tuple[Any, dict[str, tuple[int, int]
 def load_data(data: Any, path: str, smap: dict[str, tuple[int, int]]) -> LoadedSpec:
     """Stages 2-4 on plain data (a parsed planar-linkage spec with some values replaced by
     a study): the same checks and diagnostics as `load_text`, located with `smap`."""
+    ex = expand(data, smap, path)
+    data, smap = ex.data, ex.smap
     spec, diags = _validate(data, path, smap, [])
+    diags = relabel(diags, ex.origins)
     if diags or spec is None:
         raise SpecError(_sorted(diags) or [Diagnostic(path, 1, 1, "", "invalid spec")])
     if isinstance(spec.mechanism, SerialArmSpec):
         raise SpecError(
             [diagnostic(path, smap, "mechanism.kind", "studies take a planar-linkage spec")]
         )
-    problems = _check(spec, path, smap)
+    problems = relabel(_check(spec, path, smap), ex.origins)
     if problems:
         raise SpecError(_sorted(problems))
     return _lower(spec, data, path, smap)

@@ -1,0 +1,223 @@
+"""`mechanism.legs`: a leg written once and repeated about an axis expands into the bodies
+and joints of the robot written out by hand; errors in the expansion are located at the
+template (naming the leg); `balance check --expanded` prints YAML that loads back to the
+same mechanism, for every shipped linkage spec too."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+from compiler.errors import SpecError
+from compiler.ir.mechanism import Mechanism
+from compiler.spec.loader import load_spec, load_text
+from compiler.spec.sugar.emit import expand_file
+
+REPO = Path(__file__).resolve().parents[1]
+DATA = REPO / "tests" / "data"
+LEGS = DATA / "rrr3_legs.yaml"
+WRITTEN = DATA / "rrr3_written_out.yaml"
+
+
+def _mech(text: str, path: str = "x.yaml") -> Mechanism:
+    spec = load_text(text, path)
+    return replace(spec.mechanism, source_file="-")  # type: ignore[union-attr]
+
+
+def _errors(text: str) -> list[str]:
+    with pytest.raises(SpecError) as e:
+        load_text(text, "x.yaml")
+    return [str(d) for d in e.value.diagnostics]
+
+
+def _line(text: str, needle: str, nth: int = 0) -> int:
+    lines = [i for i, line in enumerate(text.splitlines(), 1) if needle in line]
+    return lines[nth]
+
+
+def test_legs_expand_to_the_robot_written_out_leg_by_leg() -> None:
+    sugar = _mech(LEGS.read_text(), str(LEGS))
+    by_hand = _mech(WRITTEN.read_text(), str(WRITTEN))
+    assert sugar == by_hand
+    assert [b.name for b in sugar.bodies] == [
+        "ground", "platform", "crank1", "distal1", "crank2", "distal2", "crank3", "distal3"
+    ]  # fmt: skip
+    assert sugar.body("ground").point("A2") == (0.35 * math.sqrt(3) / 2, 0.175)
+    assert sugar.mobility == 3
+
+
+def test_step_is_the_same_as_the_angles() -> None:
+    text = LEGS.read_text()
+    stepped = text.replace("angles: [-90 deg, 30 deg, 150 deg]", "start: -90 deg, step: 120 deg")
+    assert stepped != text
+    assert _mech(stepped) == _mech(text)
+
+
+def test_an_override_changes_only_that_leg() -> None:
+    text = LEGS.read_text()
+    base = _mech(text.replace("2: {distal: {mass: 0.45 kg}}", "{}"))
+    over = _mech(text)
+    changed = [b.name for b in over.bodies if b != base.body(b.name)]
+    assert changed == ["distal2"]
+    assert over.body("distal2").mass == 0.45 and base.body("distal2").mass == 0.4
+    # the inertia follows the override's mass (radius of gyration from the template)
+    assert over.body("distal2").inertia == pytest.approx(0.45 * 0.06**2, rel=1e-15)
+    assert over.joints == base.joints
+
+
+def test_an_error_in_one_leg_is_located_at_the_override_and_names_the_leg() -> None:
+    text = LEGS.read_text().replace("2: {distal: {mass: 0.45 kg}}", "2: {distal: {mass: -1 kg}}")
+    (msg,) = _errors(text)
+    line = _line(text, "mass: -1 kg")
+    assert msg.startswith(f"x.yaml:{line}:")
+    assert 'mechanism.legs.overrides."2".distal.mass: leg 2: must be > 0' in msg
+
+
+def test_an_error_in_the_template_is_reported_once_per_leg_at_the_template_line() -> None:
+    text = LEGS.read_text().replace("mass: 0.4 kg", "mass: 0 kg")
+    msgs = _errors(text)
+    line = _line(text, "mass: 0 kg")
+    # legs 1 and 3 take the template's mass; leg 2 overrides it
+    assert [m.split(": ", 1)[0] for m in msgs] == [f"x.yaml:{line}:9"] * 2
+    assert [m.split("leg ")[1][0] for m in msgs] == ["1", "3"]
+    assert all("mechanism.legs.bodies.distal.mass: leg" in m for m in msgs)
+
+
+def test_a_bad_reference_in_a_template_joint_is_located_there() -> None:
+    text = LEGS.read_text().replace("connects: [crank.B, distal.B]", "connects: [crank.B, distl.B]")
+    msgs = _errors(text)
+    line = _line(text, "distl.B")
+    assert len(msgs) == 3
+    for k, m in enumerate(msgs, 1):
+        assert m.startswith(f"x.yaml:{line}:")
+        assert f"mechanism.legs.joints.B.connects.1: leg {k}: unknown body 'distl'" in m
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "field", "words"),
+    [
+        ("count: 3,", "count: 4,", "mechanism.legs.repeat.angles", "3 angles for count 4"),
+        ("2: {distal:", "5: {distal:", 'mechanism.legs.overrides."5"', "a leg number 1 to 3"),
+        ("2: {distal:", "2: {distl:", 'mechanism.legs.overrides."2".distl', "unknown key 'distl'"),
+        ("platform: {C:", "plaform: {C:", "mechanism.legs.points.plaform", "unknown body"),
+        ("about: [0, 0]", "about: [0, 0, 0]", "mechanism.legs.repeat.about", "a point [x, y]"),
+        ("angles: [-90 deg,", "angles: [-90,", "mechanism.legs.repeat.angles.0", "no unit"),
+        ("  inputs:", "    foo: 1\n  inputs:", "mechanism.legs.foo", "unknown key 'foo'"),
+        ("    crank:\n", "    platform:\n", "mechanism.legs.bodies.platform", "a body of the spec"),
+    ],
+)
+def test_malformed_legs_are_located(old: str, new: str, field: str, words: str) -> None:
+    text = LEGS.read_text()
+    assert old in text
+    text = text.replace(old, new, 1)
+    if words == "no unit":  # a bare number is read in SI with a warning, like any field
+        with pytest.warns(UserWarning, match="has no unit"):
+            _mech(text)
+        return
+    msgs = _errors(text)
+    assert any(f": {field}: " in m and words in m for m in msgs), msgs
+    assert all(m.startswith("x.yaml:") for m in msgs)
+
+
+PRR = """\
+spec_version: 1
+name: prr3
+description: Sliders on ground guides, one per leg, the guides turning with the legs.
+mechanism:
+  kind: planar-linkage
+  bodies:
+    ground: {points: {O: [0, 0]}}
+    platform: {mass: 1 kg, com: [0, 0], inertia: 0.01 kg m^2, points: {P: [0, 0]}}
+  legs:
+    repeat: {count: 3, step: 120 deg}
+    points: {ground: {G: [300 mm, 0]}, platform: {C: [80 mm, 0]}}
+    bodies:
+      slider: {mass: 0.5 kg, com: [0, 0], inertia: 0.001 kg m^2, points: {S: [0, 0]}}
+      link:
+        {mass: 0.3 kg, com: [100 mm, 0], inertia: 0.001 kg m^2, points: {S: [0, 0], C: [200 mm, 0]}}
+    joints:
+      G: {type: prismatic, connects: [ground.G, slider.S], axis: 90 deg}
+      S: {type: revolute, connects: [slider.S, link.S]}
+      C: {type: revolute, connects: [link.C, platform.C]}
+  input: {joint: S1, angle: 0 deg, speed: 1 rev/s}
+balance: {strategy: given}
+"""
+
+
+def test_a_guide_on_a_shared_body_turns_with_the_leg() -> None:
+    # stage 3 refuses a revolute input that is not to ground: the expansion is what matters
+    msgs = _errors(PRR)
+    assert all("mechanism.input.joint" in m for m in msgs), msgs
+    from compiler.spec.sugar import expand
+    from compiler.spec.yaml_source import _parse
+
+    data, walker = _parse(PRR, "x.yaml")
+    joints = expand(data, walker.smap, "x.yaml").data["mechanism"]["joints"]
+    assert [joints[f"G{i}"]["axis"] for i in (1, 2, 3)] == [
+        f"{math.pi / 2!r} rad",
+        f"{math.pi / 2 + 2 * math.pi / 3!r} rad",
+        f"{math.pi / 2 + 4 * math.pi / 3!r} rad",
+    ]
+    assert joints["S2"]["connects"] == ["slider2.S", "link2.S"]  # leg bodies: own frames
+
+
+def test_expanded_output_loads_to_the_same_mechanism(tmp_path: Path) -> None:
+    out = tmp_path / "expanded.yaml"
+    out.write_text(expand_file(str(LEGS)))
+    assert out.read_text().startswith(f"# {LEGS}, expanded by `balance check --expanded`")
+    assert "legs:" not in out.read_text()
+    again = replace(load_spec(str(out)).mechanism, source_file="-")  # type: ignore[union-attr]
+    assert again == _mech(LEGS.read_text())
+
+
+LINKAGES = [
+    p
+    for p in sorted((REPO / "specs").glob("*.yaml"))
+    if "kind: planar-linkage" in p.read_text() or "kind: serial-arm" in p.read_text()
+]
+
+
+@pytest.mark.parametrize("spec", LINKAGES, ids=lambda p: p.stem)
+def test_a_spec_without_shorthands_prints_itself_and_loads_back(spec: Path, tmp_path: Path) -> None:
+    out = tmp_path / spec.name
+    out.write_text(expand_file(str(spec)))
+    a, b = (load_spec(str(p)) for p in (spec, out))
+    assert _same(a) == _same(b)
+
+
+def _same(loaded: object) -> object:
+    """A loaded spec without the file name and the source positions (comments moved)."""
+    for key in ("mechanism", "arm"):
+        ir = getattr(loaded, key, None)
+        if ir is not None:
+            moved = replace(ir, source_file="-", source_map={})
+            loaded = replace(loaded, **{key: moved})  # type: ignore[type-var]
+    return replace(loaded, path="-", source_map={})  # type: ignore[type-var]
+
+
+def test_balance_check_expanded_on_the_command_line(tmp_path: Path) -> None:
+    run = subprocess.run(
+        [sys.executable, "-m", "compiler.cli", "check", "--expanded", str(LEGS)],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=120,
+    )
+    assert run.returncode == 0, run.stderr
+    assert run.stdout == expand_file(str(LEGS))
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(LEGS.read_text().replace("count: 3,", "count: 4,"))
+    run = subprocess.run(
+        [sys.executable, "-m", "compiler.cli", "check", "--expanded", str(bad)],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=120,
+    )
+    assert run.returncode == 2 and run.stdout == ""
+    assert "mechanism.legs.repeat.angles: 3 angles for count 4" in run.stderr
