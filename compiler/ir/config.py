@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from compiler.ir.mechanism import Mechanism
+from compiler.ir.rules import Rule
 
 
 @dataclass(frozen=True)
@@ -115,6 +116,8 @@ class BalanceConfig:
     references: Mapping[str, float] = field(default_factory=dict)
     counter_rotation: CounterRotationConfig | None = None  # strategy counter-rotations
     any_motion: AnyMotionConfig | None = None  # assur-*: the disc for the any-motion claim
+    # structural rules (compiler/ir/rules.py) run before the synthesis passes, in order
+    rules: tuple[Rule, ...] = ()
 
 
 @dataclass(frozen=True)
