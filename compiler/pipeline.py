@@ -80,10 +80,12 @@ def compile_arm(spec: LoadedArmSpec) -> ArmCompileResult:
 
 def passes(spec: LoadedSpec) -> tuple[Pass, ...]:
     from compiler.passes.references import ReferencePass
+    from compiler.passes.rules import rule_passes
 
     return (
         TopologyPass(),
         AssemblyPass(),
+        *rule_passes(spec.balance.rules),
         *strategy_passes(spec),
         ReferencePass(spec.balance.references),
     )

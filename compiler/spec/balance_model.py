@@ -35,6 +35,7 @@ from compiler.spec.model_base import (
     describe,
     spec_error,
 )
+from compiler.spec.rules_model import RULES_DESCRIPTION, RulesField
 from compiler.spec.units import (
     BareNumber,
     QuantityError,
@@ -96,6 +97,7 @@ class CounterweightBalance(SpecModel):
     references: ReferencesSpec = Field(
         default_factory=ReferencesSpec, description="published values to compare with"
     )
+    rules: RulesField = Field(default=None, description=RULES_DESCRIPTION)
 
 
 class GivenCounterweightSpec(SpecModel):
@@ -120,6 +122,7 @@ class GivenBalance(SpecModel):
     references: ReferencesSpec = Field(
         default_factory=ReferencesSpec, description="published values to compare with"
     )
+    rules: RulesField = Field(default=None, description=RULES_DESCRIPTION)
 
 
 class AddedLinkSpec(SpecModel):
@@ -281,6 +284,7 @@ class _AssurBalance(SpecModel):
     sweep_points: Annotated[int, Field(ge=3, le=10001)] = Field(
         default=181, description="alpha values of the study that picks or checks alpha"
     )
+    rules: RulesField = Field(default=None, description=RULES_DESCRIPTION)
 
 
 class AssurRRRBalance(_AssurBalance):
@@ -358,6 +362,7 @@ class CounterRotationBalance(SpecModel):
     references: ReferencesSpec = Field(
         default_factory=ReferencesSpec, description="published values to compare with"
     )
+    rules: RulesField = Field(default=None, description=RULES_DESCRIPTION)
 
 
 BalanceSpec = Annotated[

@@ -53,6 +53,7 @@ from compiler.spec.model import (
     SerialArmSpec,
     SpecV1,
 )
+from compiler.spec.rules import check_rules, lower_rules
 from compiler.spec.source import read_spec
 from compiler.spec.sugar import expand, relabel
 from compiler.spec.units import show
@@ -164,6 +165,8 @@ def _check_balance(
 ) -> None:
     """The balance section's references to bodies (`at`: its field path)."""
     added: dict[str, str] = {}  # bodies the strategy adds -> field that names them
+    if at == "balance":
+        added.update(check_rules(balance, bodies, joints, err))
     if isinstance(balance, AssurRRRBalance | AssurRRPBalance):
         g = balance.group
         if g.attach_to == GROUND or g.attach_to not in bodies:
@@ -318,6 +321,7 @@ def _balance_config(b: Any) -> BalanceConfig:
         references=_references(b.references),
         counter_rotation=lower_counter_rotations(b, _balance_config),
         any_motion=_any_motion(b),
+        rules=lower_rules(b),
     )
 
 

@@ -1,0 +1,131 @@
+"""`balance.rules` in a spec: validated with located errors, lowered to the IR's rules and
+run by the pipeline after the assembly pass and before the strategy's synthesis (a
+slider-crank given Scott-Russell links on its guide, then force-balanced)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from compiler.errors import SpecError
+from compiler.ir.config import LoadedSpec
+from compiler.ir.rules import RuleLink, ScottRussellDyad
+from compiler.passes.base import State
+from compiler.pipeline import run
+from compiler.spec.loader import load_text
+
+REPO = Path(__file__).resolve().parents[1]
+SPEC = REPO / "tests" / "data" / "slider_crank_scott_russell.yaml"
+RULE = """\
+  rules:
+    - scott_russell_dyad:
+        legs: [guide]
+        length: 250 mm
+        elbow: left
+        links:
+          - {name: sr_crank, mass: 0.4 kg, com: 125 mm, radius_of_gyration: 72 mm}
+          - {name: sr_rod, mass: 0.4 kg, com: 125 mm, radius_of_gyration: 72 mm}
+"""
+
+
+def test_the_rule_is_lowered_with_si_values() -> None:
+    text = SPEC.read_text()
+    assert RULE in text
+    spec = load_text(text, "x.yaml")
+    assert isinstance(spec, LoadedSpec)
+    link = RuleLink("sr_crank", 0.25, 0.4, 0.125, 0.4 * 0.072**2)
+    rod = RuleLink("sr_rod", 0.25, 0.4, 0.125, 0.4 * 0.072**2)
+    assert spec.balance.rules == (
+        ScottRussellDyad("balance.rules.0.scott_russell_dyad", ("guide",), 1, (link, rod)),
+    )
+    assert "rules" in spec.inputs["balance"]
+
+
+def test_the_pipeline_runs_the_rule_before_the_synthesis() -> None:
+    spec = load_text(SPEC.read_text(), str(SPEC))
+    assert isinstance(spec, LoadedSpec)
+    seen: list[tuple[str, int]] = []
+
+    def after(name: str, state: State) -> None:
+        seen.append((name, len(state.mechanism.bodies)))
+
+    state = run(spec, after)
+    assert [n for n, _ in seen][:4] == [
+        "topology",
+        "assembly",
+        "scott-russell-dyad",
+        "counterweights",
+    ]
+    assert [b for _, b in seen][:3] == [4, 4, 6]
+    mech = state.mechanism
+    assert [d.kind for d in mech.dyads] == ["RRP", "RRR"]
+    assert {c.body for c in mech.counterweights} == {"crank", "rod", "sr_crank"}
+    # the original design (for the comparison) already carries the added links
+    assert state.original is not None and "sr_rod" in {b.name for b in state.original.bodies}
+
+
+SR = "balance.rules.0.scott_russell_dyad"
+
+
+def _errors(text: str) -> list[str]:
+    with pytest.raises(SpecError) as e:
+        load_text(text, "x.yaml")
+    return [str(d) for d in e.value.diagnostics]
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "field", "words"),
+    [
+        ("legs: [guide]", "legs: [gide]", SR + ".legs.0", "unknown joint 'gide'"),
+        ("legs: [guide]", "legs: [A]", SR + ".legs.0", "A is a revolute joint"),
+        ("{name: sr_rod,", "{name: rod,", SR + ".links.1.name", "already a body"),
+        ("elbow: left", "elbow: up", SR + ".elbow", "must be one of: left, right"),
+        ("- scott_russell_dyad:", "- scott_russel_dyad:", "balance.rules.0.scott_russel_dyad",
+         "unknown key"),
+        ("length: 250 mm", "length: -250 mm", SR + ".length", "must be > 0"),
+        ("radius_of_gyration: 72 mm}\n  ", "inertia: 0.002 kg m^2, radius_of_gyration: 72 mm}\n  ",
+         SR + ".links.0.radius_of_gyration", "exactly one"),
+    ],
+)  # fmt: skip
+def test_bad_rules_are_located(old: str, new: str, field: str, words: str) -> None:
+    text = SPEC.read_text()
+    assert old in text
+    text = text.replace(old, new, 1)
+    msgs = _errors(text)
+    assert any(f": {field}: " in m and words in m for m in msgs), msgs
+    line = next(i for i, s in enumerate(text.splitlines(), 1) if new.split("\n")[0] in s)
+    assert any(m.startswith(f"x.yaml:{line}:") for m in msgs), (line, msgs)
+
+
+IDLER = """\
+    - idler_dyad:
+        pivot: O
+        to: slider.B
+        elbow: right
+        links:
+          - {name: i1, length: 300 mm, mass: 0.3 kg, com: 150 mm, inertia: 0.002 kg m^2}
+          - {name: i2, length: 200 mm, mass: 0.3 kg, com: 100 mm, inertia: 0.002 kg m^2}
+"""
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "field", "words"),
+    [
+        ("pivot: O", "pivot: Q", "balance.rules.1.idler_dyad.pivot", "unknown ground point 'Q'"),
+        ("to: slider.B", "to: slidr.B", "balance.rules.1.idler_dyad.to", "unknown moving body"),
+        ("to: slider.B", "to: slider.Z", "balance.rules.1.idler_dyad.to", "has no point 'Z'"),
+        (
+            "{name: i2,",
+            "{name: sr_rod,",
+            "balance.rules.1.idler_dyad.links.1.name",
+            "already a body",
+        ),
+    ],
+)
+def test_bad_idler_rules_are_located(old: str, new: str, field: str, words: str) -> None:
+    text = SPEC.read_text().replace(RULE, RULE + IDLER)
+    spec = load_text(text, "x.yaml")  # the good one loads: two rules
+    assert isinstance(spec, LoadedSpec) and len(spec.balance.rules) == 2
+    msgs = _errors(text.replace(old, new, 1))
+    assert any(f": {field}: " in m and words in m for m in msgs), msgs
