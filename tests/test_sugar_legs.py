@@ -8,10 +8,14 @@ from __future__ import annotations
 import math
 import subprocess
 import sys
+import warnings
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from compiler.errors import SpecError
 from compiler.ir.mechanism import Mechanism
@@ -221,3 +225,76 @@ def test_balance_check_expanded_on_the_command_line(tmp_path: Path) -> None:
     )
     assert run.returncode == 2 and run.stdout == ""
     assert "mechanism.legs.repeat.angles: 3 angles for count 4" in run.stderr
+
+
+def test_the_shorthand_validates_against_the_schema() -> None:
+    jsonschema = pytest.importorskip("jsonschema")
+    import yaml
+
+    from compiler.spec.schema import json_schema
+
+    validator = jsonschema.Draft202012Validator(json_schema())
+    data = yaml.safe_load(LEGS.read_text())
+    assert list(validator.iter_errors(data)) == []
+    data["mechanism"]["legs"]["repeat"]["count"] = 0
+    assert list(validator.iter_errors(data))
+    del data["mechanism"]["legs"]
+    assert list(validator.iter_errors(data))  # then joints are required
+
+
+_SCALARS = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(min_value=-5, max_value=5),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.sampled_from(["250 mm", "30 deg", "ground.A", "crank.A", "A", "revolute", "prismatic",
+                     "2", "x.y.z", "0"]),
+)  # fmt: skip
+_VALUES = st.recursive(
+    _SCALARS,
+    lambda inner: st.one_of(
+        st.lists(inner, max_size=3),
+        st.dictionaries(
+            st.sampled_from(["1", "2", "A", "crank", "mass", "points", "joints", "ground"]),
+            inner,
+            max_size=3,
+        ),
+    ),
+    max_leaves=5,
+)
+
+
+def _paths(node: Any, prefix: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
+    out = [prefix]
+    items = (
+        node.items()
+        if isinstance(node, dict)
+        else enumerate(node)
+        if isinstance(node, list)
+        else ()
+    )
+    for k, v in items:
+        out += _paths(v, (*prefix, k))
+    return out
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_a_mutated_shorthand_loads_or_is_a_located_error(data: Any) -> None:
+    import yaml
+
+    tree = yaml.safe_load(LEGS.read_text())
+    legs = tree["mechanism"]["legs"]
+    paths = _paths(legs)[1:]
+    path = data.draw(st.sampled_from(paths))
+    node = legs
+    for k in path[:-1]:
+        node = node[k]
+    node[path[-1]] = data.draw(_VALUES)
+    text = yaml.safe_dump(tree, sort_keys=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            load_text(text, "x.yaml")
+        except SpecError as e:
+            assert e.diagnostics and all(d.line >= 1 for d in e.diagnostics)

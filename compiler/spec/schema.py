@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from compiler.spec.model import IDENTIFIER_PATTERN, SPEC_VERSION, SpecV1
+from compiler.spec.sugar.schema import with_legs
 
 SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
 SCHEMA_ID = f"urn:balance-compiler:spec:v{SPEC_VERSION}"
@@ -69,6 +70,7 @@ def json_schema() -> dict[str, Any]:
     union = TypeAdapter(SpecV1 | RobotSpecV1 | BlockSpecV1).json_schema(mode="validation")
     union["oneOf"] = union.pop("anyOf")
     body = _name_keyed_maps(_drop_null_defaults(union))
+    with_legs(body["$defs"])
     head = {
         "$schema": SCHEMA_DIALECT,
         "$id": SCHEMA_ID,
