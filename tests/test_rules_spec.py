@@ -129,3 +129,17 @@ def test_bad_idler_rules_are_located(old: str, new: str, field: str, words: str)
     assert isinstance(spec, LoadedSpec) and len(spec.balance.rules) == 2
     msgs = _errors(text.replace(old, new, 1))
     assert any(f": {field}: " in m and words in m for m in msgs), msgs
+
+
+def test_a_dyad_that_cannot_close_is_a_design_error_at_the_rule() -> None:
+    from compiler.errors import DesignError
+
+    text = SPEC.read_text().replace("length: 250 mm", "length: 150 mm")  # |GC| reaches 450 mm
+    spec = load_text(text, "x.yaml")
+    assert isinstance(spec, LoadedSpec)
+    with pytest.raises(DesignError) as e:
+        run(spec)
+    (d,) = e.value.diagnostics
+    line = next(i for i, s in enumerate(text.splitlines(), 1) if "- scott_russell_dyad:" in s)
+    assert (d.line, d.field) == (line, SR)
+    assert "sr_crank_sr_rod does not close" in d.message and "scott-russell-dyad rule" in d.message

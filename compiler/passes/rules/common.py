@@ -98,4 +98,17 @@ class RulePass:
 
     def apply(self, state: State) -> State:
         mech = state.mechanism
-        return replace(state, mechanism=settle(mech, self.add(mech, self.rule)))
+        added = self.add(mech, self.rule)
+        try:
+            return replace(state, mechanism=settle(mech, added))
+        except DesignError as e:  # the added loop does not close or is singular
+            raise DesignError(
+                [
+                    mech.diagnostic(
+                        self.rule.at,
+                        f"{d.message} (a loop this {self.name} rule adds: change its lengths, "
+                        "its elbow or the motion)",
+                    )
+                    for d in e.diagnostics
+                ]
+            ) from None
