@@ -6,6 +6,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any, cast, overload
 
+from compiler.errors import DesignError
 from compiler.ir.arm_config import LoadedArmSpec
 from compiler.ir.claims import Claim
 from compiler.ir.config import LoadedSpec
@@ -126,7 +127,14 @@ def compile_spec(spec: LoadedSpec | LoadedArmSpec) -> AnyResult:
 
     if isinstance(spec, LoadedArmSpec):
         return compile_arm(spec)
-    state = simulate(spec, run(spec))
+    try:
+        state = simulate(spec, run(spec))
+    except DesignError as e:
+        if not spec.origins:
+            raise
+        from compiler.spec.sugar import relabel
+
+        raise DesignError(relabel(list(e.diagnostics), spec.origins)) from None
     assert state.original is not None and state.derivation is not None
     assert state.simulation is not None
     derivation = replace(

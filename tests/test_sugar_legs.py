@@ -298,3 +298,23 @@ def test_a_mutated_shorthand_loads_or_is_a_located_error(data: Any) -> None:
             load_text(text, "x.yaml")
         except SpecError as e:
             assert e.diagnostics and all(d.line >= 1 for d in e.diagnostics)
+
+
+TWIN = DATA / "twin_fourbars_legs.yaml"
+
+
+def test_a_design_error_in_a_generated_body_is_located_at_the_template_and_names_the_leg() -> None:
+    from compiler.errors import DesignError
+    from compiler.pipeline import compile_spec
+
+    text = TWIN.read_text()
+    result = compile_spec(load_text(text, "x.yaml"))  # the design as written compiles
+    assert result.balanced.body("coupler2").mass == 1.2
+    bad = text.replace("2: {coupler: {mass: 1.2 kg}}", "2: {rocker: {points: {B: [0, 0]}}}")
+    assert bad != text
+    with pytest.raises(DesignError) as e:
+        compile_spec(load_text(bad, "x.yaml"))
+    (d,) = e.value.diagnostics
+    assert d.field == "mechanism.legs.bodies.rocker.points.C"
+    assert d.line == _line(bad, "rocker: {mass: 1 kg")
+    assert d.message.startswith("leg 2: link rocker2 has zero length")

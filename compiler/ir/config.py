@@ -151,3 +151,6 @@ class LoadedSpec:
     source_map: Mapping[str, tuple[int, int]] = field(default_factory=dict, compare=False)
     # the spec as plain data, values normalised to SI floats (design.json echoes it)
     inputs: Mapping[str, Any] = field(default_factory=dict, compare=False)
+    # fields the spec's shorthands generated -> (the shorthand's field, the leg): design
+    # errors at a generated field are reworded at the shorthand (compiler/spec/sugar/)
+    origins: Mapping[str, tuple[str, int]] = field(default_factory=dict, compare=False)

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any, TypeVar, Union
 
 from pydantic import BaseModel
@@ -430,7 +431,7 @@ def load_text(text: str, path: str) -> AnySpec:
     problems = relabel(_check(spec, path, smap), ex.origins)
     if problems:
         raise SpecError(_sorted(problems))
-    return _lower(spec, data, path, smap)
+    return replace(_lower(spec, data, path, smap), origins=ex.origins)
 
 
 def parse_document(text: str, path: str) -> tuple[Any, dict[str, tuple[int, int]]]:
@@ -458,7 +459,7 @@ def load_data(data: Any, path: str, smap: dict[str, tuple[int, int]]) -> LoadedS
     problems = relabel(_check(spec, path, smap), ex.origins)
     if problems:
         raise SpecError(_sorted(problems))
-    return _lower(spec, data, path, smap)
+    return replace(_lower(spec, data, path, smap), origins=ex.origins)
 
 
 def load_spec(path: str) -> AnySpec:

@@ -22,8 +22,9 @@ from __future__ import annotations
 import copy
 import math
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
-from typing import Any, Final
+from typing import Any, Final, NamedTuple
 
 from compiler.errors import Diagnostic, SpecError, diagnostic, locate, warn
 from compiler.spec.model_base import IDENTIFIER_PATTERN
@@ -38,8 +39,7 @@ _REPEAT_KEYS: Final = ("count", "angles", "step", "start", "about")
 _IDENT: Final = re.compile(IDENTIFIER_PATTERN)
 
 
-@dataclass(frozen=True)
-class Origin:
+class Origin(NamedTuple):
     """Where a generated field comes from: a path in the user's file, and the leg."""
 
     path: str
@@ -54,7 +54,7 @@ class Expansion:
     legs: int = 0  # legs generated (0: the spec has no `legs`)
 
 
-def relabel(diags: list[Diagnostic], origins: dict[str, Origin]) -> list[Diagnostic]:
+def relabel(diags: list[Diagnostic], origins: Mapping[str, tuple[str, int]]) -> list[Diagnostic]:
     """Diagnostics of generated fields reworded at their template field, naming the leg."""
     if not origins:
         return diags
@@ -66,10 +66,8 @@ def relabel(diags: list[Diagnostic], origins: dict[str, Origin]) -> list[Diagnos
         if not p:
             out.append(d)
             continue
-        o = origins[p]
-        out.append(
-            replace(d, field=o.path + d.field[len(p) :], message=f"leg {o.leg}: {d.message}")
-        )
+        src, leg = origins[p]
+        out.append(replace(d, field=src + d.field[len(p) :], message=f"leg {leg}: {d.message}"))
     return out
 
 
