@@ -1,6 +1,6 @@
 """Structural rule `idler_dyad`: an idler loop between the base and a moving body (Briot &
-Arakelian 2016, section 3.1: the RRR chain E-F-P between the base and the platform of a
-3-RPR robot). Two links and three revolute joints: the first link pivoted at a ground
+Arakelian 2016, section 3.1: an RRR chain between the base and the platform of a parallel
+robot with prismatic legs). Two links and three revolute joints: the first link pivoted at a ground
 point, the second pinned to a point of the moving body, the elbow on the side the spec
 names. The chain adds no degree of freedom (3 x 2 - 2 x 3 = 0): for every pose of the body
 it closes as an RRR group between ground and the body, so the balancing passes can give
