@@ -143,3 +143,24 @@ def test_a_dyad_that_cannot_close_is_a_design_error_at_the_rule() -> None:
     line = next(i for i, s in enumerate(text.splitlines(), 1) if "- scott_russell_dyad:" in s)
     assert (d.line, d.field) == (line, SR)
     assert "sr_crank_sr_rod does not close" in d.message and "scott-russell-dyad rule" in d.message
+
+
+def test_an_idler_dyad_on_a_four_bar_is_balanced_by_the_strategy() -> None:
+    import numpy as np
+
+    from compiler.kinematics import solve
+
+    path = REPO / "tests" / "data" / "fourbar_idler.yaml"
+    spec = load_text(path.read_text(), str(path))
+    assert isinstance(spec, LoadedSpec)
+    state = run(spec)
+    mech = state.mechanism
+    assert {b.name for b in mech.bodies} >= {"i1", "i2"}
+    assert {c.body for c in mech.counterweights} == {"crank", "rocker", "i1"}
+    mo = solve(mech, np.linspace(0, 2 * np.pi, 37))
+    e = complex(0.15, -0.15)
+    f = mo["i1"].point(0.2 + 0j)[0]
+    m = mo["coupler"].point(0.135 + 0j)[0]
+    assert np.max(np.abs(np.abs(f - e) - 0.2)) < 1e-12
+    assert np.max(np.abs(np.abs(m - f) - 0.25)) < 1e-12
+    assert np.all(np.imag(np.conj(m - e) * (f - e)) < 0)  # elbow right of E -> M
