@@ -107,6 +107,7 @@ def test_a_bad_reference_in_a_template_joint_is_located_there() -> None:
     [
         ("count: 3,", "count: 4,", "mechanism.legs.repeat.angles", "3 angles for count 4"),
         ("2: {distal:", "5: {distal:", 'mechanism.legs.overrides."5"', "a leg number 1 to 3"),
+        ("2: {distal:", "\u00b2: {distal:", 'mechanism.legs.overrides."\\u00b2"', "a leg number"),
         ("2: {distal:", "2: {distl:", 'mechanism.legs.overrides."2".distl', "unknown key 'distl'"),
         ("platform: {C:", "plaform: {C:", "mechanism.legs.points.plaform", "unknown body"),
         ("about: [0, 0]", "about: [0, 0, 0]", "mechanism.legs.repeat.about", "a point [x, y]"),

@@ -304,7 +304,7 @@ class _Template:
         out: dict[int, dict[str, Any]] = {}
         for key, over in x.mapping(value, at, "legs (1, 2, ...)").items():
             here = _join(at, key)
-            if not (key.isdigit() and 1 <= int(key) <= n):
+            if not (key.isascii() and key.isdigit() and 1 <= int(key) <= n):
                 x.err(here, f"expected a leg number 1 to {n}, got {show(key)}")
                 continue
             over = x.mapping(over, here, "leg bodies, points or joints")
