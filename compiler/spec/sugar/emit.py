@@ -22,7 +22,8 @@ class _Dumper(yaml.SafeDumper):
 
 def _str(dumper: yaml.SafeDumper, value: str) -> yaml.Node:
     plain_reads_back = _core_scalar(value) == value and isinstance(_core_scalar(value), str)
-    style = None if plain_reads_back and "\n" not in value else '"'
+    one_line = value.isprintable() and not any(c in value for c in "\x85\u2028\u2029")
+    style = None if plain_reads_back and one_line else '"'
     return dumper.represent_scalar("tag:yaml.org,2002:str", value, style=style)
 
 

@@ -416,7 +416,10 @@ class _Template:
             a = assembly[new] = copy.deepcopy(spec)
             x.record(spec, f"mechanism.assembly.{new}", f"{AT}.assembly.{name}", i)
             if isinstance(a, dict) and isinstance(a.get("left_of"), list):
-                a["left_of"] = [f"{j}{i}" if j in self.joints else j for j in a["left_of"]]
+                a["left_of"] = [
+                    f"{j}{i}" if isinstance(j, str) and j in self.joints else j
+                    for j in a["left_of"]
+                ]
 
     def merge(self, base: Any, over: Any, dst: str, src: str, i: int) -> None:
         """`over` merged into `base` (mappings key by key, anything else replaced)."""
