@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from compiler.ir.mechanism import Mechanism
+from compiler.ir.rules import Rule
 
 
 @dataclass(frozen=True)
@@ -153,6 +154,8 @@ class BalanceConfig:
     counter_rotation: CounterRotationConfig | None = None  # strategy counter-rotations
     any_motion: AnyMotionConfig | None = None  # assur-*: the disc for the any-motion claim
     momentum: MomentumConfig | None = None  # strategy momentum
+    # structural rules (compiler/ir/rules.py) run before the synthesis passes, in order
+    rules: tuple[Rule, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -186,3 +189,6 @@ class LoadedSpec:
     source_map: Mapping[str, tuple[int, int]] = field(default_factory=dict, compare=False)
     # the spec as plain data, values normalised to SI floats (design.json echoes it)
     inputs: Mapping[str, Any] = field(default_factory=dict, compare=False)
+    # fields the spec's shorthands generated -> (the shorthand's field, the leg): design
+    # errors at a generated field are reworded at the shorthand (compiler/spec/sugar/)
+    origins: Mapping[str, tuple[str, int]] = field(default_factory=dict, compare=False)
