@@ -308,3 +308,31 @@ def test_revolute_actuated_joints_follow_the_same_trajectory() -> None:
         angle = theirs[f"cylinder{k + 1}"].angle[0]
         assert abs(np.angle(np.exp(1j * (im.angle0 - angle)))) < 1e-14
         assert np.array_equal(ours.inputs[im.joint][1], ours[f"cylinder{k + 1}"].omega)
+
+
+def test_the_momentum_synthesis_samples_the_trajectory_and_finds_the_legs_cannot_balance() -> None:
+    """strategy momentum on the robot (states: poses along and near the trajectory, the
+    platform at unit twist): L = 0 is met only with negative masses: each rod's total mass
+    must vanish less a third of the platform's, -(0.37 + 1/3) kg of counterweight at its
+    tip (the platform's mass lumped at its three pins C_i, cancelled there), which is why
+    a 3-RPR needs an idler loop to be force-balanced."""
+    text = TEXT.replace(
+        "balance:\n  strategy: given\n",
+        "balance:\n  strategy: momentum\n  claims: [shaking_force]\n  counterweights:\n"
+        + "".join(
+            f"    cylinder{i}: {{at: [-50 mm, 0], mass: solve}}\n"
+            f"    rod{i}: {{at: [50 mm, 0], mass: solve}}\n"
+            for i in (1, 2, 3)
+        ),
+    )
+    from compiler.pipeline import compile_spec
+
+    with pytest.raises(DesignError) as e:
+        compile_spec(_load(text))
+    msg = _error(e)
+    for i in (1, 2, 3):
+        assert re.search(
+            rf"balance\.counterweights\.rod{i}\.mass: the mass of the counterweight on rod{i} "
+            r"at \[50 mm, 0 mm\] would be negative \(-0\.703333 kg\)",
+            msg,
+        ), msg
