@@ -55,3 +55,36 @@ def test_compile_then_verify_runs_end_to_end_and_fails_on_the_shaking_force(
     for run in runs:
         assert run["peak_force"] == pytest.approx(exact["peak_force"], rel=1e-3)
     assert crit["dynamic_force_ratio"]["passed"] is False
+
+
+IDLER = REPO / "tests" / "data" / "rpr3_idler_plain.yaml"
+
+
+def test_the_robot_with_an_idler_dyad_is_force_balanced_by_the_momentum_synthesis(
+    tmp_path: Path,
+) -> None:
+    """Bodies and joints, an idler_dyad rule, strategy momentum: the solved counterweights
+    make L = 0 at every state; verify from the files passes (exact along the trajectory,
+    random states), exit 0."""
+    from compiler.pipeline import compile_spec
+    from compiler.spec.loader import load_spec
+
+    result = compile_spec(load_spec(str(IDLER)))  # type: ignore[arg-type]
+    values = {v.name: v.value for v in result.derivation.results}
+    for i in (1, 2, 3):  # the legs alike, every mass positive
+        assert values[f"counterweight.cylinder{i}.mass"] == pytest.approx(
+            values["counterweight.cylinder1.mass"], rel=1e-12
+        )
+        assert values[f"counterweight.rod{i}.mass"] > 0
+    assert values["counterweight.link5.mass"] > 0
+    assert max(values["momentum.residual.L_x"], values["momentum.residual.L_y"]) < 1e-12
+    out = tmp_path / "rpr3_idler_plain"
+    proc = balance("compile", IDLER, "-o", out)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    proc = balance("verify", out, "--no-dynamic", "--json", "-o", tmp_path / "report")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    report = json.loads(proc.stdout)["specs"][0]["report"]
+    crit = {c["name"]: c for c in report["criteria"]}
+    assert crit["exact_force_ratio"]["passed"] and crit["exact_force_ratio"]["value"] < 1e-12
+    assert crit["random_force_ratio"]["passed"] and crit["random_momentum_ratio"]["passed"]
+    assert report["exact"]["original"]["peak_force"] > 30.0  # the idler's own mass moves

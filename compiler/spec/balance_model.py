@@ -421,6 +421,7 @@ class MomentumBalance(SpecModel):
         description="moving bodies whose inertia about their centre of mass is solved "
         "(the inertia the body must have): body: solve",
     )
+    rules: RulesField = Field(default=None, description=RULES_DESCRIPTION)
     references: ReferencesSpec = Field(
         default_factory=ReferencesSpec, description="published values to compare with"
     )
