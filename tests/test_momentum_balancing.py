@@ -372,3 +372,30 @@ def test_force_balance_matches_the_counterweights_strategy(path: str) -> None:
     for c in reference.counterweights:
         (g,) = [x for x in syn.design.counterweights if x.body == c.body]
         assert _close(g.mass, c.mass), (c.body, g.mass, c.mass)
+
+
+def test_rpr3_idler_end_to_end_as_bodies_and_joints(tmp_path: Path) -> None:
+    """tests/data/rpr3_momentum.yaml: the robot of specs/rpr3_idler.yaml written as bodies
+    and joints, its idler loop added by the idler_dyad rule, its elements solved by
+    strategy momentum (one unknown per leg): every leg gets the values of
+    generated/rpr3_idler/design.json (12 digits there), and balance verify passes."""
+    import json
+
+    result = api.compile("tests/data/rpr3_momentum.yaml")
+    got = {v.name: v.value for v in result.derivation.results}
+    ref = json.loads(Path("generated/rpr3_idler/design.json").read_text())["design"]["values"]
+    pairs = {
+        "m_cw1": [f"counterweight.cylinder{i}.mass" for i in (1, 2, 3)],
+        "m_cw2": [f"counterweight.rod{i}.mass" for i in (1, 2, 3)],
+        "m_cw5": ["counterweight.link5.mass"],
+        "m_cw6": ["counterweight.link6.mass"],
+        "I_cr1": [f"disc.cr1_{i}.inertia" for i in (1, 2, 3)],
+        "I_cr2": ["disc.cr2.inertia"],
+        "I_cr3": ["disc.cr3.inertia"],
+        "I_cr4": ["disc.cr4.inertia"],
+    }
+    for k, names in pairs.items():
+        for n in names:
+            assert _close(got[n], ref[k]), (n, got[n], ref[k])
+    report = api.verify(result, tmp_path / "verify")
+    assert report.passed, report.table()

@@ -249,7 +249,8 @@ class Mechanism:
     @property
     def cut_joints(self) -> tuple[str, ...]:
         """The joint cut to close each loop in the tree models (ball constraints), in
-        `dyads` order (with a pose drive, of every group but the first): the middle joint,
+        `dyads` order (with a pose drive, of every group but the one that carries the
+        driven body on the tree, see below): the middle joint,
         unless a counter-rotation is geared to it (a geared angle must be a tree
         coordinate); then the first of the dyad's outer joints
         that is revolute and drives no gear. Any one of a dyad's three joints opens its
@@ -261,9 +262,19 @@ class Mechanism:
             # solved from the ground and the driven body: the first group carries that
             # body on the tree (no loop); each further one closes a loop, cut at a joint
             # that is not actuated (an actuated joint has its actuator in the tree),
-            # preferably the one at the driven body
-            dyads = dyads[1:]
+            # preferably the one at the driven body. The group left uncut is the first
+            # whose joints all drive gears or are actuated (an idler chain geared at every
+            # joint), else the first.
             geared = geared | set(self.input_joints)
+
+            def cuttable(d: Dyad) -> bool:
+                return any(
+                    jn not in geared and self.joint(jn).kind == "revolute"
+                    for jn in (d.middle, d.joint_link, d.joint_other)
+                )
+
+            keep = next((d for d in dyads if not cuttable(d)), dyads[0] if dyads else None)
+            dyads = tuple(d for d in dyads if d is not keep)
         for d in dyads:
             order = (d.middle, d.joint_link, d.joint_other)
             if self.drive is not None:

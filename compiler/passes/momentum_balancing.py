@@ -26,7 +26,7 @@ import numpy as np
 
 from compiler.errors import DesignError, Diagnostic
 from compiler.ir import names
-from compiler.ir.config import MomentumConfig
+from compiler.ir.config import MomentumConfig, MomentumDisc
 from compiler.ir.mechanism import CounterRotation, Counterweight, Mechanism
 from compiler.model.momentum import (
     BodyInertia,
@@ -45,10 +45,10 @@ from compiler.passes.momentum_solve import (
     Stacked,
     States,
     StateSource,
-    drive_states,
     feasible,
     removers,
     stack,
+    states_of,
 )
 
 NEGATIVE_TOL = 1e-9  # of a value's own scale: below this a negative value is round-off
@@ -70,6 +70,7 @@ def placed(mech: Mechanism, cfg: MomentumConfig) -> tuple[Mechanism, tuple[Eleme
     discs: list[CounterRotation] = []
     for d in cfg.discs:
         at = f"balance.discs.{d.name}"
+        _check_disc(mech, d, at)
         discs.append(
             CounterRotation(
                 d.name,
@@ -122,6 +123,23 @@ def placed(mech: Mechanism, cfg: MomentumConfig) -> tuple[Mechanism, tuple[Eleme
     out = replace(mech, counter_rotations=mech.counter_rotations + tuple(discs))
     out = out.with_counterweights(tuple(known), mech.name)
     return out, tuple(elements)
+
+
+def _check_disc(mech: Mechanism, d: MomentumDisc, at: str) -> None:
+    """A disc's references to what the structural rules added (the loader checked the
+    others): a located DesignError."""
+    bodies = {b.name: b for b in mech.bodies}
+    joints = {j.name for j in mech.joints}
+    if d.carrier not in bodies:
+        msg = f"unknown body {d.carrier!r} (bodies: {', '.join(bodies)})"
+        raise DesignError([mech.diagnostic(f"{at}.carrier", msg)])
+    points = dict(bodies[d.carrier].points)
+    if d.at not in points:
+        msg = f"body {d.carrier!r} has no point {d.at!r} (points: {', '.join(points)})"
+        raise DesignError([mech.diagnostic(f"{at}.at", msg)])
+    if d.drive_joint is not None and d.drive_joint not in joints:
+        msg = f"unknown joint {d.drive_joint!r} (joints: {', '.join(sorted(joints))})"
+        raise DesignError([mech.diagnostic(f"{at}.drive.joint", msg)])
 
 
 def _counterweight(
@@ -323,7 +341,7 @@ class MomentumBalancing:
     """Strategy momentum: the spec's elements, solved for the spec's claims."""
 
     settings: MomentumConfig
-    states: StateSource = drive_states
+    states: StateSource = states_of
     name: str = "momentum-balancing"
 
     def apply(self, state: State) -> State:

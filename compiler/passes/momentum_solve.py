@@ -110,6 +110,75 @@ def drive_states(mech: Mechanism, along: int = 24, near: int = 12, seed: int = 1
     )
 
 
+def pose_states(mech: Mechanism, along: int = 24, near: int = 12, seed: int = 1) -> States:
+    """States of a mechanism driven by a prescribed pose of its output body (Mechanism.
+    drive): poses along the trajectory and `near` seeded random ones within 0.2 of the
+    output's size and 0.2 rad of it (those the groups can close, away from singular
+    poses), each with the output's three unit twists (kinematics/trajectory.py)."""
+    from compiler.kinematics.inverse import InverseFailure, closed_form
+    from compiler.kinematics.trajectory import output_size, target
+
+    d = mech.drive
+    assert d is not None
+    base = target(mech, d.times(along))
+    size = output_size(mech)
+    rng = np.random.default_rng(seed)
+    idx = rng.integers(0, along, near)
+    pos = base.position[idx] + 0.2 * size * (
+        rng.uniform(-1, 1, near) + 1j * rng.uniform(-1, 1, near)
+    )
+    assert base.angle is not None
+    ang = base.angle[idx] + 0.2 * rng.uniform(-1, 1, near)
+    keep = np.ones(near, dtype=bool)
+    while keep.any():
+        t = np.arange(int(keep.sum()), dtype=float)
+        try:
+            closed_form(
+                mech,
+                replace(
+                    base,
+                    t=t,
+                    position=pos[keep],
+                    angle=ang[keep],
+                    velocity=None,
+                    acceleration=None,
+                    omega=None,
+                    alpha=None,
+                ),
+                mech.dyads,
+            )
+            break
+        except InverseFailure as e:
+            keep[np.flatnonzero(keep)[e.sample]] = False
+    positions = np.concatenate([base.position, pos[keep]])
+    angles = np.concatenate([base.angle, ang[keep]])
+    n = positions.shape[0]
+    motions = []
+    for v, w in ((1.0 + 0j, 0.0), (1j, 0.0), (0j, 1.0 / size)):
+        unit = Target(
+            d.body,
+            np.arange(n, dtype=float),
+            positions,
+            angle=angles,
+            point=base.point,
+            velocity=np.full(n, v, dtype=complex),
+            omega=np.full(n, w),
+        )
+        motions.append(closed_form(mech, unit, mech.dyads, check=False).motion)
+    return States(
+        _concatenate(motions),
+        n,
+        3,
+        f"{along} poses along {d.statement} and {n - along} random ones near them, each "
+        f"with the three unit twists of {d.body} ({3 * n} states)",
+    )
+
+
+def states_of(mech: Mechanism) -> States:
+    """The states of the mechanism's drive: its inputs, or its prescribed output pose."""
+    return drive_states(mech) if mech.drive is None else pose_states(mech)
+
+
 def _solve_unit(mech: Mechanism, q: R, k: int) -> Motion:
     m = len(mech.inputs)
     if m == 1:

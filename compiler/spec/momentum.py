@@ -13,6 +13,7 @@ from compiler.ir.mechanism import GROUND
 from compiler.spec.balance_model import MomentumBalance
 from compiler.spec.counter_rotation import check_counter_rotations
 from compiler.spec.model_base import SOLVE
+from compiler.spec.rules import rule_links
 from compiler.spec.units import show
 
 
@@ -22,7 +23,21 @@ def check_momentum(
     bodies: dict[str, Any],
     err: Callable[[str, str], None],
 ) -> None:
-    check_counter_rotations(balance, mech, bodies, err)  # type: ignore[arg-type]
+    """The discs' references as strategy counter-rotations checks them, except those to
+    bodies and joints the structural rules add (the pass checks these, located at the
+    same fields: compiler/passes/momentum_balancing.placed)."""
+    added = {name for name, _ in rule_links(balance)}
+
+    def disc_err(fld: str, message: str) -> None:
+        name = fld.split(".")[2] if fld.startswith("balance.discs.") else ""
+        d = balance.discs.get(name)
+        if d is not None and fld.endswith((".carrier", ".at")) and d.carrier in added:
+            return
+        if d is not None and fld.endswith(".drive.joint") and added:
+            return
+        err(fld, message)
+
+    check_counter_rotations(balance, mech, bodies, disc_err)  # type: ignore[arg-type]
     for i, claim in enumerate(balance.claims):
         if claim in balance.claims[:i]:
             err(f"balance.claims.{i}", f"{claim} is listed twice")
@@ -37,8 +52,8 @@ def check_momentum(
         fld = f"balance.inertias.{name}"
         if name == GROUND:
             err(fld, "ground is fixed: its inertia does not enter the momentum")
-        elif name not in bodies:
-            err(fld, f"unknown body {show(name)} (bodies: {', '.join(bodies)})")
+        elif name not in bodies and name not in added:
+            err(fld, f"unknown body {show(name)} (bodies: {', '.join([*bodies, *added])})")
     given = [c.mass for c in balance.counterweights.values()]
     given += [x for d in balance.discs.values() for x in (d.inertia, d.mass)]
     if balance.inertias or SOLVE in given:

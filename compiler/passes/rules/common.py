@@ -86,6 +86,10 @@ def settle(before: Mechanism, after: Mechanism) -> Mechanism:
     from compiler.passes.topology import decompose
 
     out = decompose(after)
+    if out.drive is not None:  # a prescribed output pose: the trajectory's checks
+        from compiler.passes.pose_assembly import check_driven
+
+        return check_driven(out)
     check_motion(out)
     return out
 
