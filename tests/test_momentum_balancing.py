@@ -399,3 +399,33 @@ def test_rpr3_idler_end_to_end_as_bodies_and_joints(tmp_path: Path) -> None:
             assert _close(got[n], ref[k]), (n, got[n], ref[k])
     report = api.verify(result, tmp_path / "verify")
     assert report.passed, report.table()
+
+
+def test_rpr3_scott_russell_end_to_end_as_bodies_and_joints(tmp_path: Path) -> None:
+    """tests/data/rpr3_sr_momentum.yaml: the robot of specs/rpr3_scott_russell.yaml as
+    bodies and joints, each leg made a Scott-Russell dyad by the rule, its counterweights,
+    link 2's inertia (the inertia condition) and one disc per leg solved by strategy
+    momentum: the values of generated/rpr3_scott_russell/design.json on every leg (the
+    rod's counterweight not needed: left out), and balance verify passes."""
+    import json
+
+    result = api.compile("tests/data/rpr3_sr_momentum.yaml")
+    got = {v.name: v.value for v in result.derivation.results}
+    path = Path("generated/rpr3_scott_russell/design.json")
+    ref = json.loads(path.read_text())["design"]["values"]
+    legs = (1, 2, 3)
+    pairs = {
+        "m_cw1": [f"counterweight.sr_a{i}.mass" for i in legs],
+        "m_cw2": [f"counterweight.sr_b{i}.mass" for i in legs],
+        "m_cw3": [f"counterweight.rod{i}.mass" for i in legs],
+        "m_cw4": [f"counterweight.cylinder{i}.mass" for i in legs],
+        "I_S2": [f"body.sr_b{i}.inertia" for i in legs],
+        "I_cr": [f"disc.cr{i}.inertia" for i in legs],
+    }
+    assert ref["m_cw3"] == 0.0
+    for k, names in pairs.items():
+        for n in names:
+            assert _close(got[n], ref[k]), (n, got[n], ref[k])
+    assert not [c for c in result.balanced.counterweights if c.body.startswith("rod")]
+    report = api.verify(result, tmp_path / "verify")
+    assert report.passed, report.table()

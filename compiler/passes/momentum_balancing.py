@@ -51,8 +51,6 @@ from compiler.passes.momentum_solve import (
     states_of,
 )
 
-NEGATIVE_TOL = 1e-9  # of a value's own scale: below this a negative value is round-off
-
 
 @dataclass(frozen=True)
 class Element:
@@ -256,11 +254,7 @@ def _signs(
     element; a counterweight is tried on the other side of its body's frame origin."""
     problems = []
     for j, (e, v) in enumerate(zip(elements, st.x, strict=False)):
-        col = max(
-            float(np.max(np.abs(st.regressor.Y_L[:, j]), initial=0.0)),
-            float(np.max(np.abs(st.regressor.Y_H[:, j]), initial=0.0)),
-        )
-        if v >= 0 or abs(v) * col <= NEGATIVE_TOL * _size(st):
+        if v >= 0 or st.negligible(j):
             continue
         t = e.unknown.terms[0]
         if isinstance(t, CounterweightMass):
@@ -300,15 +294,15 @@ def _other_side(
     )
 
 
-def _size(st: Stacked) -> float:
-    return max(st.scale.values(), default=1.0)
-
-
 def apply(
     mech: Mechanism, elements: Sequence[Element], st: Stacked
 ) -> tuple[Mechanism, tuple[str, ...]]:
-    """`mech` with the solved values (negative round-off clipped to zero)."""
-    values = {e.unknown.name: max(float(v), 0.0) for e, v in zip(elements, st.x, strict=False)}
+    """`mech` with the solved values (a value that changes the momentum by round-off
+    only is zero)."""
+    values = {
+        e.unknown.name: 0.0 if st.negligible(j) else max(float(v), 0.0)
+        for j, (e, v) in enumerate(zip(elements, st.x, strict=False))
+    }
     cws: list[Counterweight] = []
     unneeded: list[str] = []
     discs = {d.name: d for d in mech.counter_rotations}

@@ -150,9 +150,10 @@ def derivation(syn: Synthesis, claims: tuple[str, ...]) -> Derivation:
 def _results(syn: Synthesis) -> tuple[DesignValue, ...]:
     st = syn.stacked
     out = []
-    for e, v in zip(syn.elements, st.x, strict=False):
+    for j, (e, v) in enumerate(zip(syn.elements, st.x, strict=False)):
         t = e.unknown.terms[0]
-        out.append(DesignValue(_value_name(t), max(float(v), 0.0), t.unit, e.label))
+        value = 0.0 if st.negligible(j) else max(float(v), 0.0)
+        out.append(DesignValue(_value_name(t), value, t.unit, e.label))
     if st.c is not None:
         out.append(DesignValue("momentum.constant", st.c, "kg m^2", "H = c * input speed"))
     out.append(DesignValue("momentum.states", float(st.states), "", syn.states.statement))

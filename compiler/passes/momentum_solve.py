@@ -48,6 +48,7 @@ from compiler.model.momentum import (
 
 RESIDUAL_TOL = 1e-9  # of the gross momentum: the claims are met to round-off
 FORCE_FIRST = 1e6  # the force rows' weight when the residual is reported
+NEGLIGIBLE = 1e-9  # a value whose momentum is below this of the gross momentum is zero
 RANK_TOL = 1e-9  # singular values below this fraction of the largest: rank deficient
 COMPONENTS = ("L_x", "L_y", "H_z")
 
@@ -263,6 +264,16 @@ class Stacked:
     @property
     def failing(self) -> tuple[str, ...]:
         return tuple(k for k, v in self.residual.items() if not v <= RESIDUAL_TOL * self.scale[k])
+
+    def negligible(self, j: int) -> bool:
+        """Unknown j's value changes the momentum by round-off only (NEGLIGIBLE of the
+        gross momentum): it is zero (a counterweight not needed, not a negative mass)."""
+        col = max(
+            float(np.max(np.abs(self.regressor.Y_L[:, j]), initial=0.0)),
+            float(np.max(np.abs(self.regressor.Y_H[:, j]), initial=0.0)),
+        )
+        size = max(self.scale.values(), default=1.0)
+        return abs(float(self.x[j])) * col <= NEGLIGIBLE * size
 
     def relative(self, component: str) -> float:
         """The residual of `component` relative to the original's peak (or, for a
