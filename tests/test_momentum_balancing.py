@@ -429,3 +429,22 @@ def test_rpr3_scott_russell_end_to_end_as_bodies_and_joints(tmp_path: Path) -> N
     assert not [c for c in result.balanced.counterweights if c.body.startswith("rod")]
     report = api.verify(result, tmp_path / "verify")
     assert report.passed, report.table()
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "field"),
+    [
+        ("at: link6_platform,", "at: nowhere,", "balance.discs.cr2.at"),
+        ("joint: link5_link6,", "joint: link5_link7,", "balance.discs.cr3.drive.joint"),
+        ("cr2: {carrier: link6,", "cr2: {carrier: link7,", "balance.discs.cr2.carrier"),
+    ],
+)
+def test_references_to_rule_bodies_are_checked_by_the_pass(old: str, new: str, field: str) -> None:
+    path = Path("tests/data/rpr3_momentum.yaml")
+    text = path.read_text()
+    assert old in text
+    with pytest.raises((DesignError, SpecError)) as e:
+        api.compile(load_text(text.replace(old, new), str(path)))
+    d = e.value.diagnostics[0]
+    assert d.field == field, d
+    assert (d.line, d.column) != (1, 1)
