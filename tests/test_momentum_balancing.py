@@ -448,3 +448,13 @@ def test_references_to_rule_bodies_are_checked_by_the_pass(old: str, new: str, f
     d = e.value.diagnostics[0]
     assert d.field == field, d
     assert (d.line, d.column) != (1, 1)
+
+
+def test_negative_disc_inertia_suggests_the_reversed_ratio() -> None:
+    text = MOMENTUM.read_text().replace("{joint: C, ratio: -1}", "{joint: C, ratio: 1}")
+    with pytest.raises(DesignError) as e:
+        api.compile(load_text(text, str(MOMENTUM)))
+    (d,) = e.value.diagnostics
+    assert d.field == "balance.discs.disc_rocker.inertia"
+    assert "would be negative (-0.116771 kg m^2)" in d.message
+    assert "with ratio -1 it solves to 0.116771 kg m^2" in d.message

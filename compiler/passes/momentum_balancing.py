@@ -260,7 +260,7 @@ def _signs(
         if isinstance(t, CounterweightMass):
             change = _other_side(mech, elements, j, states, cond)
         elif isinstance(t, DiscInertia):
-            change = "reverse the sign of its gear ratio or drive it from another joint"
+            change = _reversed_ratio(mech, elements, j, states, cond)
         elif isinstance(t, BodyInertia):
             change = "no body has that: add a counter-rotating disc for it"
         else:
@@ -270,6 +270,26 @@ def _signs(
         )
     if problems:
         raise DesignError(problems)
+
+
+def _reversed_ratio(
+    mech: Mechanism, elements: Sequence[Element], j: int, states: States, cond: Conditions
+) -> str:
+    """What to do with the disc of negative inertia `j`: its ratio reversed, if the design
+    solves so with every value >= 0."""
+    names = {t.disc for t in elements[j].unknown.terms if isinstance(t, DiscInertia)}
+    discs = tuple(
+        replace(d, ratio=-d.ratio) if d.name in names else d for d in mech.counter_rotations
+    )
+    flipped = replace(mech, counter_rotations=discs)
+    st = stack(flipped, states, [e.unknown for e in elements], cond)
+    ratio = -next(d.ratio for d in mech.counter_rotations if d.name in names)
+    if not st.failing and not st.undetermined and feasible(flipped, st):
+        return f"reverse its gear ratio: with ratio {ratio:g} it solves to {st.x[j]:.6g} kg m^2"
+    return (
+        f"with ratio {ratio:g} the design does not balance with every value >= 0 either: "
+        "drive it from another joint"
+    )
 
 
 def _other_side(
