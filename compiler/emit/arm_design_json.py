@@ -88,6 +88,7 @@ def arm_document(result: ArmCompileResult) -> Json:
                         "name": names.counterweight_link(c.link),
                         "mass": _num(c.mass),
                         "position": _vec(c.position),
+                        **({} if c.needed else {"needed": False, "note": c.note}),
                     }
                     for c in dec.counterweights
                 ],

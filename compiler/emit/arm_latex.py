@@ -40,16 +40,40 @@ def _names(result: ArmCompileResult) -> dict[sp.Symbol, str]:
     return out
 
 
+_LONG = 10**9  # an integer this long in a printed fraction: the equation is approximate
+_SHORT = 10**6  # in an approximate equation, rationals this long are printed as floats
+
+
+def _long(e: sp.Expr) -> bool:
+    return any(max(abs(r.p), r.q) >= _LONG for r in e.atoms(sp.Rational))
+
+
+def _tidy(e: sp.Expr) -> sp.Expr:
+    """`e` as printed: where its common fraction would carry integers of 13 digits or more
+    (the rationals that approximate cos and sin of an irrational DH angle), expanded term
+    by term with 6-digit floats; exact geometry keeps its fractions."""
+    e = sp.sympify(e)
+    num, den = sp.fraction(sp.together(e))
+    if not (_long(e) or _long(num) or _long(den)):
+        return e
+    e = sp.expand(e)
+    return e.xreplace(
+        {r: sp.Float(r, 6) for r in e.atoms(sp.Rational) if max(abs(r.p), r.q) >= _SHORT}
+    )
+
+
 def _tex(e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
-    return sp.latex(e, symbol_names=sn, order="lex")
+    return sp.latex(_tidy(e), symbol_names=sn, order="lex")
 
 
 def _equation(lhs: str, e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
     """`lhs = e` in an aligned block, a long sum split over lines; a long quotient as
     lhs = N / D with N and D each written out."""
-    e = sp.sympify(e)
+    e = _tidy(e)
     if _width(_tex(e, sn)) <= _LINE_WIDTH:
         return f"\\begin{{align*}}\n{lhs} &= {_tex(e, sn)}\n\\end{{align*}}"
+    if e.has(sp.Float):  # approximate: written out term by term, no common denominator
+        return _sum(lhs, sp.expand(e), sn, "")
     num, den = sp.fraction(sp.together(e))
     if den != 1 and _width(_tex(den, sn)) > _LINE_WIDTH // 3:
         return "\n".join(
@@ -180,6 +204,11 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         "($m_0$, $c_0$: the link's own)."
     )
     out += [
+        latex_paragraph(c.note[0].upper() + c.note[1:] + ".")
+        for c in dec.counterweights
+        if not c.needed
+    ]
+    out += [
         "\\section{Coupling the discs}",
         "Orsino's subsystem coupling: $q_{\\mathrm{moving}} = C q$,",
         "$M' = C^{\\mathsf T} M C$, $v' = C^{\\mathsf T} v$, $g' = C^{\\mathsf T} g$",
@@ -232,7 +261,8 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
     for c in dec.counterweights:
         pos = ", ".join(f"${_num(x)}$" for x in c.position)
         out.append(
-            f"counterweight on {latex_escape(c.link)} & ${_num(c.mass)}$ at ({pos}) & "
+            f"counterweight on {latex_escape(c.link)}{' (not needed)' * (not c.needed)} & "
+            f"${_num(c.mass)}$ at ({pos}) & "
             "$\\mathrm{kg}$, $\\mathrm{m}$ \\\\"
         )
     for r in dec.requirements:

@@ -44,6 +44,11 @@ class ArmLink:
     effort_limit: float
 
 
+def link_length(lk: ArmLink) -> float:
+    """The length of link i's segment, from joint i to the origin of its frame."""
+    return math.hypot(lk.a, lk.d)
+
+
 @dataclass(frozen=True)
 class Disc:
     name: str

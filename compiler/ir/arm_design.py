@@ -63,6 +63,10 @@ class PlacedCounterweightRecord:
     link: str
     mass: float
     position: Vec3  # link frame
+    # False: the balancing leaves the link's centre of mass where it is, so the
+    # counterweight sits at it and only adds mass and inertia (`note` says so)
+    needed: bool = True
+    note: str = ""
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,15 @@ import sympy as sp
 
 from compiler.errors import DesignError, diagnostic
 from compiler.ir.arm_design import Decoupling, Practicality, Requirement, SymbolicArm
-from compiler.ir.multibody import Inertia
+from compiler.passes.arm_physical import check_physical
+from compiler.passes.arm_roundoff import (
+    Settle,
+    arm_reach,
+    arm_sizes,
+    settle_lengths,
+    show,
+    solve_settled,
+)
 from compiler.passes.arm_state import ArmState
 from compiler.passes.static_balancing import place_counterweights
 from compiler.symbolic.coefficients import clean, exact, is_constant_key
@@ -177,9 +185,14 @@ class DecouplingPass:
         rsyms = set(coupled.ratios.values())
         ratio_eqs = [e for e in eqs if e.free_symbols & rsyms]
         ratio_sol: dict[sp.Symbol, sp.Expr] = {}
+        settle = Settle(arm_sizes(arm, model))
+        values = dict(statics.values)
+        own = _own_values(state, model)
+        provisional = {**values, **own}
         if rsyms:
-            sols = sp.solve(ratio_eqs, sorted(rsyms, key=str), dict=True) if ratio_eqs else []
-            if not sols:
+            unknown = sorted(rsyms, key=str)
+            sols, unmet = solve_settled(ratio_eqs, unknown, provisional, settle)
+            if not sols or unmet:
                 disc = next(iter(coupled.ratios))
                 raise _error(
                     state,
@@ -196,28 +209,28 @@ class DecouplingPass:
                         f"mechanism.discs.{disc}.drive.ratio",
                         "the decoupling conditions do not fix this ratio: give it",
                     )
-        rest = [_numer(e.xreplace(ratio_sol)) for e in eqs]
+        rest = [_numer(settle.substituted(e, ratio_sol)) for e in eqs]
         rest = [e for e in rest if e != 0]
-        values = dict(statics.values)
-        own = _own_values(state, model)
-        provisional = {**values, **own}
         candidates = list(statics.free)
         candidates += [s.symbol for f in _ORDER for s in model.symbols if s.field == f]
         chosen = _pick_unknowns(rest, candidates, provisional)
         req_sol: dict[sp.Symbol, sp.Expr] = {}
         if rest:
-            sols = sp.solve(rest, chosen, dict=True) if chosen else []
-            sols = [x for x in sols if len(x) == len(chosen)]
+            sols, unmet = solve_settled(rest, chosen, provisional, settle)
             if not sols:
                 raise _error(
                     state,
                     "mechanism.discs",
                     "the conditions for v' = 0 cannot be met by the links' centres of mass "
                     "and the links' and discs' inertias: "
-                    + "; ".join(f"{sp.sstr(e)} = 0" for e in rest[:3]),
+                    + "; ".join(f"{show(e)} = 0" for e in (unmet or rest)[:3]),
                 )
             req_sol = {k: clean(v) for k, v in _closest(sols, provisional).items()}
-        com_req = {k: v for k, v in req_sol.items() if k in statics.free}
+        com_req = settle_lengths(
+            {k: v for k, v in req_sol.items() if k in statics.free},
+            arm_reach(arm),
+            settle.sizes,
+        )
         fixed_com = {u: exact(own[u]) for u in statics.free if u not in com_req}
         com_expr = {**statics.solution, **com_req, **fixed_com}
         com: dict[str, tuple[float, float, float]] = {}
@@ -251,7 +264,7 @@ class DecouplingPass:
             )
         for r in requirements:
             values[r.symbol] = r.required
-        self._check_physical(state, model, values, lumped)
+        check_physical(state, model, values, lumped, requirements)
         ratios = {
             d: clean(ratio_sol[s].xreplace(req_sol).xreplace(fixed_com))
             for d, s in coupled.ratios.items()
@@ -290,39 +303,3 @@ class DecouplingPass:
         )
         seconds = {**state.seconds, self.name: time.perf_counter() - t0}
         return replace(state, decoupling=dec, seconds=seconds)
-
-    def _check_physical(
-        self,
-        state: ArmState,
-        model: SymbolicArm,
-        values: dict[sp.Symbol, float],
-        lumped: dict[str, Inertia],
-    ) -> None:
-        """Every body as built has principal inertias some mass distribution has: a link
-        carries the requirement's change of its lumped inertia (its counterweights'
-        parallel-axis terms stay), a disc the required value itself."""
-        arm = state.spec.arm
-        built: list[tuple[str, str, list[float]]] = []
-        for lk in arm.links:
-            t = lumped[lk.name]
-            now = [values[model.symbol(lk.name, f)] for f in _ORDER]
-            own = [
-                m + a - b for m, a, b in zip(lk.moments, now, (t.ixx, t.iyy, t.izz), strict=True)
-            ]
-            built.append((lk.name, "links", own))
-        for d in arm.discs:
-            built.append((d.name, "discs", [values[model.symbol(d.name, f)] for f in _ORDER]))
-        for body, where, j in built:
-            for i, axis in enumerate("xyz"):
-                others = sum(j) - j[i]
-                if j[i] <= 0 or j[i] > others * (1 + 1e-12):
-                    raise _error(
-                        state,
-                        f"mechanism.{where}.{body}.inertia",
-                        f"the decoupling requires {body}'s own J_{axis} = {j[i]:.6g} kg m^2 "
-                        f"(its J as built would be {', '.join(f'{v:.6g}' for v in j)}): no "
-                        "mass distribution has it (each principal inertia must be positive "
-                        "and at most the sum of the other two); raise the other inertias of "
-                        f"{body} (by at least {j[i] - others:.6g} kg m^2) or change the "
-                        "masses and lengths",
-                    )

@@ -19,8 +19,9 @@ import sympy as sp
 
 from compiler.ir import names
 from compiler.ir.arm_design import CoefficientMap, CoupledModel
+from compiler.passes.arm_roundoff import Settle, arm_sizes
 from compiler.passes.arm_state import ArmState
-from compiler.symbolic.coefficients import clean, combine, exact
+from compiler.symbolic.coefficients import exact
 
 
 def ratio_symbol(index: int) -> sp.Symbol:
@@ -61,11 +62,19 @@ class DiscCouplingPass:
             C[r, model.joints.index(d.belt_from)] = k
         rows = range(len(model.moving))
         sol = statics.solution
+        settle = Settle(arm_sizes(arm, model))
 
-        def reduce(m: CoefficientMap) -> CoefficientMap:
+        def reduce(pairs: list[tuple[sp.Expr, CoefficientMap]]) -> CoefficientMap:
             out = {}
-            for key, e in m.items():
-                v = clean(e.xreplace(sol))
+            keys = sorted({k for f, m in pairs if f != 0 for k in m})
+            for key in keys:
+                parts = [
+                    f * t.xreplace(sol)
+                    for f, m in pairs
+                    if f != 0 and key in m
+                    for t in sp.Add.make_args(m[key])
+                ]
+                v = settle(parts)
                 if v != 0:
                     out[key] = v
             return out
@@ -73,22 +82,19 @@ class DiscCouplingPass:
         mass = tuple(
             tuple(
                 reduce(
-                    combine(
-                        [
-                            (C[k, a] * C[m, b], model.mass[k][m])
-                            for k in rows
-                            for m in rows
-                            if C[k, a] != 0 and C[m, b] != 0
-                        ]
-                    )
+                    [
+                        (C[k, a] * C[m, b], model.mass[k][m])
+                        for k in rows
+                        for m in rows
+                        if C[k, a] != 0 and C[m, b] != 0
+                    ]
                 )
                 for b in range(n)
             )
             for a in range(n)
         )
         gravity = tuple(
-            reduce(combine([(C[k, a], model.gravity[k]) for k in rows if C[k, a] != 0]))
-            for a in range(n)
+            reduce([(C[k, a], model.gravity[k]) for k in rows if C[k, a] != 0]) for a in range(n)
         )
         coupled = CoupledModel(coupling=C, ratios=ratios, mass=mass, gravity=gravity)
         seconds = {**state.seconds, self.name: time.perf_counter() - t0}

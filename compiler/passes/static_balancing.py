@@ -22,9 +22,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 import sympy as sp
 
-from compiler.errors import DesignError, diagnostic
+from compiler.errors import DesignError, diagnostic, warn
 from compiler.ir.arm_design import PlacedCounterweightRecord, StaticBalance, SymbolicArm
 from compiler.ir.multibody import Inertia
+from compiler.passes.arm_roundoff import arm_reach, arm_sizes, settle_lengths
 from compiler.passes.arm_state import ArmState
 from compiler.symbolic.coefficients import clean, exact, is_constant_key
 
@@ -85,9 +86,11 @@ class StaticBalancingPass:
             for c, v in zip("xyz", lk.com, strict=True):
                 own[model.symbol(lk.name, f"com.{c}")] = exact(v)
         free = tuple(u for u, e in zip(unknowns, tup, strict=True) if e == u)
-        solution = {
-            u: clean(sp.sympify(e)) for u, e in zip(unknowns, tup, strict=True) if u not in free
-        }
+        solution = settle_lengths(
+            {u: sp.sympify(e) for u, e in zip(unknowns, tup, strict=True) if u not in free},
+            arm_reach(arm),
+            arm_sizes(arm, model),
+        )
         loads = {j: clean(e.xreplace(solution)) for j, e in load_terms.items()}
         statics = StaticBalance(
             equations=tuple(equations),
@@ -137,13 +140,31 @@ def place_counterweights(
             continue
         m0, mc = lk.mass, cw.mass
         p = ((m0 + mc) * cs - m0 * c0) / mc
+        needed = float(np.max(np.abs(cs - c0))) > _SHIFT_TOL * scale
+        note = "" if needed else _unneeded(state, lk.name, mc, c0)
         placed.append(
-            PlacedCounterweightRecord(lk.name, mc, (float(p[0]), float(p[1]), float(p[2])))
+            PlacedCounterweightRecord(
+                lk.name, mc, (float(p[0]), float(p[1]), float(p[2])), needed, note
+            )
         )
         sphere = 0.4 * mc * cw.radius**2 * np.eye(3)
         tensor = tensor + _shift(sphere, mc, p - cs)
         lumped[lk.name] = _tensor(tensor)
     return tuple(placed), lumped
+
+
+def _unneeded(state: ArmState, link: str, mass: float, com: np.ndarray) -> str:
+    """The note (and warning) on a counterweight the balancing does not need."""
+    at = ", ".join(f"{v:.6g}" for v in com)
+    note = (
+        f"the counterweight on {link} is not needed: the balancing (g = 0, M' constant) "
+        f"leaves the link's centre of mass where it is ([{at}] m in its frame), so the "
+        f"counterweight sits at it and only adds {mass:.6g} kg and its inertia; it is kept "
+        f"as specified: remove balance.counterweights.{link} for a lighter arm"
+    )
+    field = f"balance.counterweights.{link}"
+    warn(diagnostic(state.spec.path, state.spec.source_map, field, note))
+    return note
 
 
 def _infeasible(state: ArmState, equations: list[sp.Expr]) -> DesignError:
