@@ -2,15 +2,15 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any, cast, overload
+from typing import TYPE_CHECKING, Any, TypeVar, cast, overload
 
 from compiler.ir.arm_config import LoadedArmSpec
 from compiler.ir.claims import Claim
 from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
-from compiler.ir.mechanism import Mechanism
+from compiler.ir.mechanism import IRError, Mechanism
 from compiler.ir.multibody import MultibodySystem
 from compiler.ir.simulation import SimulationChoices
 from compiler.ir.stages import Stage, ordered
@@ -67,15 +67,13 @@ def strategy_passes(spec: LoadedSpec) -> tuple[Pass, ...]:
 
 
 def compile_arm(spec: LoadedArmSpec) -> ArmCompileResult:
-    """The serial-arm passes of the spec's strategy, in order (each checks its inputs)."""
+    """The serial-arm passes of the spec's strategy through `run` (verified after each)."""
     from compiler.passes.registry import strategy
 
-    strat = strategy(spec.strategy)
-    state = ArmState(spec=spec)
-    for p in cast(tuple["ArmPass", ...], cast(Any, strat.passes)(spec)):
-        state = p.apply(state)
+    state = run(spec)
     assert state.design is not None
-    return ArmCompileResult(spec, state, state.design.original, state.design.balanced, strat.claims)
+    claims = strategy(spec.strategy).claims
+    return ArmCompileResult(spec, state, state.design.original, state.design.balanced, claims)
 
 
 def passes(spec: LoadedSpec) -> tuple[Pass, ...]:
@@ -89,17 +87,54 @@ def passes(spec: LoadedSpec) -> tuple[Pass, ...]:
     )
 
 
-def run(spec: LoadedSpec, dump_after: Callable[[str, State], None] | None = None) -> State:
-    state = State(spec=spec, mechanism=spec.mechanism)
-    state.mechanism.verify()
-    for p in passes(spec):
+def arm_passes(spec: LoadedArmSpec) -> tuple[ArmPass, ...]:
+    """The synthesis passes of a serial arm's strategy (compiler/passes/registry.py)."""
+    from compiler.passes.registry import strategy
+
+    return cast(tuple["ArmPass", ...], cast(Any, strategy(spec.strategy).passes)(spec))
+
+
+class PassIRError(IRError):
+    """A pass left a state that breaks an IR invariant: a bug of that pass."""
+
+    def __init__(self, pass_name: str, cause: IRError) -> None:
+        super().__init__(f"after pass {pass_name!r}: {cause}")
+        self.pass_name = pass_name
+
+
+S = TypeVar("S", State, ArmState)
+
+
+def run_passes(
+    state: S, steps: Sequence[Any], dump_after: Callable[[str, S], None] | None = None
+) -> S:
+    """Each pass in order, the state's `verify()` before the first and after every one; a
+    broken invariant is reported under the name of the pass that broke it."""
+    state.verify()
+    for p in steps:
         state = p.apply(state)
-        state.mechanism.verify()
-        for s in state.stages:
-            s.mechanism.verify()
+        try:
+            state.verify()
+        except IRError as e:
+            raise PassIRError(p.name, e) from e
         if dump_after is not None:
             dump_after(p.name, state)
     return state
+
+
+@overload
+def run(spec: LoadedSpec, dump_after: Callable[[str, State], None] | None = None) -> State: ...
+@overload
+def run(
+    spec: LoadedArmSpec, dump_after: Callable[[str, ArmState], None] | None = None
+) -> ArmState: ...
+
+
+def run(spec: LoadedSpec | LoadedArmSpec, dump_after: Any = None) -> State | ArmState:
+    """The one pipeline: a linkage's or an arm's passes through `run_passes`."""
+    if isinstance(spec, LoadedArmSpec):
+        return run_passes(ArmState(spec=spec), arm_passes(spec), dump_after)
+    return run_passes(State(spec=spec, mechanism=spec.mechanism), passes(spec), dump_after)
 
 
 def simulate(spec: LoadedSpec, state: State) -> State:

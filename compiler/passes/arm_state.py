@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Protocol
 
+from compiler.ir import arm_invariants as inv
 from compiler.ir.arm_config import LoadedArmSpec
 from compiler.ir.arm_design import (
     ArmDesign,
@@ -14,6 +15,7 @@ from compiler.ir.arm_design import (
     StaticBalance,
     SymbolicArm,
 )
+from compiler.ir.mechanism import IRError
 from compiler.passes.base import PassOrderError
 
 
@@ -26,6 +28,26 @@ class ArmState:
     decoupling: Decoupling | None = None
     design: ArmDesign | None = None
     seconds: dict[str, float] = field(default_factory=dict)
+
+    def verify(self) -> None:
+        """The arm IR and every record present (compiler.ir.arm_invariants); a record only
+        with the records before it."""
+        arm = self.spec.arm
+        arm.verify()
+        chain = (self.model, self.statics, self.coupled, self.decoupling, self.design)
+        present = [r is not None for r in chain]
+        if present != sorted(present, reverse=True):
+            raise IRError("arm state: a record is present only with the records before it")
+        if self.model is not None:
+            inv.verify_model(arm, self.model)
+        if self.model is not None and self.statics is not None:
+            inv.verify_statics(arm, self.model, self.statics)
+        if self.model is not None and self.coupled is not None:
+            inv.verify_coupled(arm, self.model, self.coupled)
+        if self.model is not None and self.coupled is not None and self.decoupling is not None:
+            inv.verify_decoupling(arm, self.model, self.coupled, self.decoupling)
+        if self.decoupling is not None and self.design is not None:
+            inv.verify_design(arm, self.decoupling, self.design)
 
     def need_model(self) -> SymbolicArm:
         if self.model is None:

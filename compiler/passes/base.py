@@ -36,6 +36,15 @@ class State:
     stages: tuple[Stage, ...] = ()
     simulation: SimulationChoices | None = None  # the simulation pass's choices
 
+    def verify(self) -> None:
+        """The mechanism being transformed, the original and every stage
+        (`Mechanism.verify()`)."""
+        self.mechanism.verify()
+        if self.original is not None:
+            self.original.verify()
+        for s in self.stages:
+            s.mechanism.verify()
+
 
 class Pass(Protocol):
     @property
