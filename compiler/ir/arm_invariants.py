@@ -119,9 +119,7 @@ def verify_decoupling(
     if set(dec.ratio_values) != set(coupled.ratios):
         raise IRError("decoupling: a value for every solved gear ratio")
     _finite(dec.ratio_values.values(), "decoupling: gear ratios")
-    if len(dec.k_values) != len(links) or not all(
-        math.isfinite(k) and k > 0 for k in dec.k_values
-    ):
+    if len(dec.k_values) != len(links) or not all(math.isfinite(k) and k > 0 for k in dec.k_values):
         raise IRError("decoupling: k_i must be finite and positive, one per joint")
     if set(dec.com) != set(links) or set(dec.lumped_inertia) != set(links):
         raise IRError("decoupling: a centre of mass and a lumped inertia per link")
