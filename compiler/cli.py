@@ -78,11 +78,44 @@ def _root(
     set_warning_sink(warning_printer())
 
 
+def _print_expanded(spec_path: Path) -> None:
+    """The spec with its shorthands expanded (a serial arm's DH table as bodies and
+    joints), as YAML on stdout; a spec without shorthands as it is."""
+    import yaml
+
+    from compiler.ir.arm_config import LoadedArmSpec
+    from compiler.spec.loader import load_spec
+
+    loaded = _guard(lambda: load_spec(str(spec_path)))
+    if isinstance(loaded, LoadedArmSpec):
+        data = dict(loaded.expanded)
+    else:
+        data = yaml.safe_load(spec_path.read_text(encoding="utf-8"))
+    typer.echo(f"# {_p(spec_path)}, expanded")
+    text = yaml.safe_dump(data, sort_keys=False, allow_unicode=True, default_flow_style=None)
+    typer.echo(text, nl=False)
+
+
+ExpandedOpt = Annotated[
+    bool,
+    typer.Option(
+        "--expanded",
+        help="Print each spec with its shorthands expanded into bodies and joints (YAML).",
+    ),
+]
+
+
 @app.command(short_help="Check specs without writing anything.")
-def check(specs: SpecsArg, as_json: JsonOpt = False) -> None:
+def check(specs: SpecsArg, as_json: JsonOpt = False, expanded: ExpandedOpt = False) -> None:
     """Load, type-check and analyse specs (topology, assembly, synthesis, and rendering the
-    outputs in memory) without writing anything."""
+    outputs in memory) without writing anything; with --expanded, print each spec with its
+    shorthands expanded instead."""
     from compiler import documents
+
+    if expanded:
+        for spec_path in specs:
+            _print_expanded(spec_path)
+        return
 
     seen = []
     docs = []

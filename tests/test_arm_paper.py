@@ -85,7 +85,7 @@ def paper_bodies(state: ArmState, vals: dict[sp.Symbol, float]) -> list[dict[str
             r = pos - com
             J = J + mass * (float(r @ r) * np.eye(3) - np.outer(r, r))
         out.append(
-            {"m": total, "lg": float(com[0]) + lk.a, "Jx": J[0, 0], "Jy": J[1, 1], "Jz": J[2, 2]}
+            {"m": total, "lg": float(com[0]) + lk.dh.a, "Jx": J[0, 0], "Jy": J[1, 1], "Jz": J[2, 2]}
         )
     return out
 

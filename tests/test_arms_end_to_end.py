@@ -234,8 +234,9 @@ def _scaled(spec: object, mass: float, length: float) -> object:
     links = tuple(
         replace(
             lk,
-            a=lk.a * length,
-            d=lk.d * length,
+            position=v(lk.position),
+            joint_at=v(lk.joint_at),
+            dh=None if lk.dh is None else replace(lk.dh, a=lk.dh.a * length, d=lk.dh.d * length),
             mass=lk.mass * mass,
             com=v(lk.com),
             moments=tuple(j * inertia for j in lk.moments),

@@ -24,6 +24,7 @@ from compiler.emit.tex_prose import prose
 from compiler.ir import names
 
 if TYPE_CHECKING:
+    from compiler.ir.arm import SerialArm
     from compiler.pipeline import ArmCompileResult
 
 _LINE_WIDTH = 56  # printed characters (estimated) of one line of a long sum
@@ -145,22 +146,8 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         latex_paragraph(spec.description),
         "",
         "\\section{The arm}",
-        "Standard Denavit--Hartenberg convention: frame $i$ is fixed to link $i$,",
-        "$T_{i-1,i} = R_z(\\theta_i)\\,T_z(d_i)\\,T_x(a_i)\\,R_x(\\alpha_i)$; joint $i$ moves",
-        "link $i$ about (revolute) or along (prismatic) the $z$ axis of frame $i-1$; $q_i$ is",
-        "zero at the configuration below. Centres of mass and principal inertias are in the",
-        "link's frame. Bodies are numbered as in the paper: links 1 to $n$, then the discs.",
-        "Angles in degrees, in $[0^\\circ, 360^\\circ)$.",
-        "\\begin{center}\\begin{tabular}{llrrrrrl}\\toprule",
-        "$i$ & link & $a$ (m) & $\\alpha$ (deg) & $d$ (m) & $\\theta$ (deg) & mass (kg) & "
-        "joint \\\\ \\midrule",
     ]
-    for i, lk in enumerate(arm.links, start=1):
-        out.append(
-            f"{i} & {latex_escape(lk.name)} & {_num(lk.a)} & {_deg(lk.alpha)} & {_num(lk.d)} & "
-            f"{_deg(lk.theta)} & {_num(lk.mass)} & {latex_escape(lk.joint)} ({lk.kind}) \\\\"
-        )
-    out += ["\\bottomrule\\end{tabular}\\end{center}", ""]
+    out += _arm_table(arm)
     if arm.discs:
         out += ["Counter-rotating discs:", "\\begin{itemize}"]
         for j, d in enumerate(arm.discs, start=n + 1):
@@ -282,6 +269,50 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         "",
     ]
     return "\n".join(out)
+
+
+def _arm_table(arm: SerialArm) -> list[str]:
+    """The DH table when every link was given by a DH row, else the bodies and joints."""
+    rows = [lk.dh for lk in arm.links]
+    if all(r is not None for r in rows):
+        out = [
+            "Standard Denavit--Hartenberg convention: frame $i$ is fixed to link $i$,",
+            "$T_{i-1,i} = R_z(\\theta_i)\\,T_z(d_i)\\,T_x(a_i)\\,R_x(\\alpha_i)$; joint $i$ moves",
+            "link $i$ about (revolute) or along (prismatic) the $z$ axis of frame $i-1$; $q_i$ is",
+            "zero at the configuration below. Centres of mass and principal inertias are in the",
+            "link's frame. Bodies are numbered as in the paper: links 1 to $n$, then the discs.",
+            "Angles in degrees, in $[0^\\circ, 360^\\circ)$.",
+            "\\begin{center}\\begin{tabular}{llrrrrrl}\\toprule",
+            "$i$ & link & $a$ (m) & $\\alpha$ (deg) & $d$ (m) & $\\theta$ (deg) & mass (kg) & "
+            "joint \\\\ \\midrule",
+        ]
+        for i, (lk, r) in enumerate(zip(arm.links, rows, strict=True), start=1):
+            assert r is not None
+            out.append(
+                f"{i} & {latex_escape(lk.name)} & {_num(r.a)} & {_deg(r.alpha)} & {_num(r.d)} & "
+                f"{_deg(r.theta)} & {_num(lk.mass)} & {latex_escape(lk.joint)} ({lk.kind}) \\\\"
+            )
+        return [*out, "\\bottomrule\\end{tabular}\\end{center}", ""]
+    out = [
+        "Links as bodies and joints: each link frame's pose in the base frame at the",
+        "reference configuration (every $q_i$ zero; position, roll-pitch-yaw), and joint $i$,",
+        "which moves link $i$ about (revolute) or along (prismatic) its axis through its point",
+        "(base frame). Centres of mass and principal inertias are in the link's frame. Bodies",
+        "are numbered links 1 to $n$, then the discs. Angles in degrees.",
+        "\\begin{center}\\begin{tabular}{llllllr}\\toprule",
+        "$i$ & link & position (m) & rpy (deg) & joint & axis, point (m) & mass (kg) "
+        "\\\\ \\midrule",
+    ]
+    for i, lk in enumerate(arm.links, start=1):
+        pos = ", ".join(_num(x) for x in lk.position)
+        rpy = ", ".join(_deg(x) for x in lk.rpy)
+        axis = ", ".join(_num(x) for x in lk.joint_axis)
+        at = ", ".join(_num(x) for x in lk.joint_at)
+        out.append(
+            f"{i} & {latex_escape(lk.name)} & ${pos}$ & ${rpy}$ & {latex_escape(lk.joint)} "
+            f"({lk.kind}) & ${axis}$; ${at}$ & ${_num(lk.mass)}$ \\\\"
+        )
+    return [*out, "\\bottomrule\\end{tabular}\\end{center}", ""]
 
 
 def _small(x: float) -> str:

@@ -1,17 +1,19 @@
-"""The serial-arm IR: a chain of links given by standard Denavit-Hartenberg parameters,
-their inertial data, counter-rotating discs and the counterweights asked for.
+"""The serial-arm IR: a chain of links, each a body and the joint that moves it, their
+inertial data, counter-rotating discs and the counterweights asked for.
 
-Convention (standard DH, as Coutinho & Hess Coelho use it): frame i is fixed to link i and
-T_{i-1,i} = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i); joint i moves link i about (revolute,
-coordinate theta_i - theta_offset_i) or along (prismatic, coordinate d_i - d_offset_i) the
-z axis of frame i-1; frame 0 is the base (world) frame. The coordinate q_i is zero at the
-reference configuration given by the offsets. A link's centre of mass and principal
-inertias J_x, J_y, J_z are in frame i (axes of frame i are principal axes).
+Link i is a body whose frame is posed at `position`, `rpy` (SDFormat roll-pitch-yaw) in the
+base (world) frame at the reference configuration, where every joint coordinate q is zero.
+Joint i connects `parent` (link i-1, `world` for the first) to link i and moves it about
+(revolute) or along (prismatic) `joint_axis` (a unit vector) through `joint_at`, both in the
+base frame at the reference configuration. A link's centre of mass and principal inertias
+J_x, J_y, J_z are in its own frame (the axes of the frame are principal axes). A spec's DH
+table is sugar for exactly these (compiler/spec/sugar/dh.py); its row is kept beside the
+link (`dh`, not compared) for the derivation's DH table.
 
 A disc rides on its carrier link on an axle through `position` along `axis` (carrier frame,
-default: the carrier's z axis through its origin, i.e. coaxial with the next joint). Its
-angle relative to the carrier is q_k (belt from joint k) or ratio * the other disc's
-relative angle (gear); a ratio of None is solved by the decoupling pass.
+default: the carrier's z axis through its origin, i.e. coaxial with the next joint of a DH
+arm). Its angle relative to the carrier is q_k (belt from joint k) or ratio * the other
+disc's relative angle (gear); a ratio of None is solved by the decoupling pass.
 
 The arm is lowered to a `MultibodySystem` by `compiler.passes.arm_structure`.
 """
@@ -24,9 +26,19 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from compiler.ir.mechanism import IRError
-from compiler.ir.multibody import Vec3
+from compiler.ir.multibody import WORLD, Vec3
 
 ArmJointKind = Literal["revolute", "prismatic"]
+
+
+@dataclass(frozen=True)
+class DHRow:
+    """A link's standard DH parameters as the spec gave them (for the DH table)."""
+
+    a: float  # m
+    alpha: float  # rad
+    d: float  # m
+    theta: float  # rad
 
 
 @dataclass(frozen=True)
@@ -34,19 +46,24 @@ class ArmLink:
     name: str
     joint: str  # the name of joint i (moves this link)
     kind: ArmJointKind
-    a: float  # m
-    alpha: float  # rad
-    d: float  # m (the offset of a prismatic joint)
-    theta: float  # rad (the offset of a revolute joint)
+    parent: str  # link i-1, or `world`
+    position: Vec3  # the link frame's origin, base frame, reference configuration
+    rpy: Vec3  # its orientation (SDFormat roll-pitch-yaw)
+    joint_at: Vec3  # a point of joint i's axis, base frame, reference configuration
+    joint_axis: Vec3  # unit, base frame, reference configuration
     mass: float
-    com: Vec3  # frame i
+    com: Vec3  # link frame
     moments: Vec3  # principal inertias J_x, J_y, J_z about the centre of mass
     effort_limit: float
+    dh: DHRow | None = field(default=None, compare=False)  # the spec's DH row, if any
 
 
 def link_length(lk: ArmLink) -> float:
-    """The length of link i's segment, from joint i to the origin of its frame."""
-    return math.hypot(lk.a, lk.d)
+    """The length of link i's segment, from joint i's point to the origin of its frame
+    (sqrt(a^2 + d^2) of a DH row)."""
+    if lk.dh is not None:
+        return math.hypot(lk.dh.a, lk.dh.d)
+    return math.dist(lk.position, lk.joint_at)
 
 
 @dataclass(frozen=True)
@@ -108,10 +125,14 @@ class SerialArm:
         names += [lk.joint for lk in self.links]
         if len(set(names)) != len(names):
             raise IRError(f"{self.name}: links, joints and discs need distinct names")
-        for lk in self.links:
-            vals = (lk.a, lk.alpha, lk.d, lk.theta, *lk.com, *lk.moments, lk.mass)
-            if not all(math.isfinite(v) for v in vals) or lk.mass <= 0:
+        for i, lk in enumerate(self.links):
+            vals = (*lk.position, *lk.rpy, *lk.joint_at, *lk.joint_axis, *lk.com, *lk.moments)
+            if not all(math.isfinite(v) for v in (*vals, lk.mass)) or lk.mass <= 0:
                 raise IRError(f"link {lk.name}: parameters must be finite, mass > 0")
+            if abs(math.sqrt(sum(a * a for a in lk.joint_axis)) - 1.0) > 1e-9:
+                raise IRError(f"joint {lk.joint}: axis must be a unit vector")
+            if lk.parent != (WORLD if i == 0 else self.links[i - 1].name):
+                raise IRError(f"joint {lk.joint}: the parent of a link is the previous link")
         links = {lk.name for lk in self.links}
         discs = {d.name for d in self.discs}
         for d in self.discs:

@@ -33,3 +33,5 @@ class LoadedArmSpec:
     verify: ArmVerifyConfig
     source_map: Mapping[str, tuple[int, int]] = field(default_factory=dict, compare=False)
     inputs: Mapping[str, Any] = field(default_factory=dict, compare=False)
+    # the spec's YAML data with its sugar expanded (a DH table as bodies and joints)
+    expanded: Mapping[str, Any] = field(default_factory=dict, compare=False)

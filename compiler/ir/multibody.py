@@ -45,6 +45,25 @@ MbJointKind = Literal["revolute", "prismatic", "weld"]
 _TOL = 1e-9  # relative tolerance of the tensor and axis checks
 
 
+def rpy_of(R: NDArray[np.float64]) -> Vec3:
+    """SDFormat roll-pitch-yaw of R = Rz(y) Ry(p) Rx(r) (the inverse of `rotation_rpy`);
+    angles below 1e-15 are 0."""
+    sp_ = -R[2, 0]
+    if abs(sp_) < 1.0 - 1e-12:
+        p = math.asin(sp_)
+        r = math.atan2(R[2, 1], R[2, 2])
+        y = math.atan2(R[1, 0], R[0, 0])
+    else:  # gimbal lock: yaw 0, roll carries the rest
+        p = math.copysign(math.pi / 2, sp_)
+        y = 0.0
+        r = math.atan2(-R[1, 2], R[1, 1])
+    return (_clean(r), _clean(p), _clean(y))
+
+
+def _clean(x: float) -> float:
+    return 0.0 if abs(x) < 1e-15 else float(x)
+
+
 def rotation_rpy(rpy: Vec3) -> NDArray[np.float64]:
     """SDFormat's rotation: R = Rz(yaw) Ry(pitch) Rx(roll)."""
     r, p, y = rpy

@@ -34,6 +34,9 @@ _LINK_FIELDS = (
     ("inertia.iyy", "J_{y_{%d}}", "principal inertia of link %s about y", "kg m^2"),
     ("inertia.izz", "J_{z_{%d}}", "principal inertia of link %s about z", "kg m^2"),
 )
+_POSED_FIELDS = tuple(  # a link given by pose: its frame is not a DH frame
+    (f, t, m.replace("its DH frame", "its frame"), u) for f, t, m, u in _LINK_FIELDS
+)
 _DISC_FIELDS = (
     ("mass", "m_{%d}", "mass of disc %s", "kg"),
     ("inertia.ixx", "J_{x_{%d}}", "transverse inertia of disc %s about x", "kg m^2"),
@@ -45,7 +48,7 @@ _DISC_FIELDS = (
 def arm_symbols(arm: SerialArm) -> tuple[ArmSymbol, ...]:
     out = []
     bodies: list[tuple[str, tuple[tuple[str, str, str, str], ...]]]
-    bodies = [(lk.name, _LINK_FIELDS) for lk in arm.links]
+    bodies = [(lk.name, _LINK_FIELDS if lk.dh else _POSED_FIELDS) for lk in arm.links]
     bodies += [(d.name, _DISC_FIELDS) for d in arm.discs]
     for i, (body, fields) in enumerate(bodies, start=1):
         for fld, tex, meaning, unit in fields:

@@ -1,12 +1,12 @@
-"""Lowering of a serial arm (standard DH, `compiler.ir.arm`) into the multibody IR.
+"""Lowering of a serial arm (`compiler.ir.arm`: bodies posed at the reference configuration,
+joints by point and axis) into the multibody IR.
 
-Frame i of the DH chain is the body frame of link i; at the reference configuration (every
-q zero, the offsets theta_i, d_i as given) it is posed at T_{0,i} = prod_k Rz(theta_k)
-Tz(d_k) Tx(a_k) Rx(alpha_k). Joint i sits on the z axis of frame i-1 (at its origin) and
-moves link i about or along that axis, so in the child frame its origin is R_i^T (o_{i-1} -
-o_i) and its axis R_i^T z_{i-1}. A disc is a body on its carrier with a revolute axle (its
-own z axis, `names.disc_axle`) and a coupling: belt, multiplier 1 to joint k; gear,
-multiplier `ratio` to the other disc's axle. A counterweight is a welded solid sphere.
+Link i's body frame is posed at its `position`, `rpy`. Joint i sits at its point and moves
+link i about or along its axis, so in the child frame its origin is R_i^T (at_i - o_i) and
+its axis R_i^T axis_i (for a DH arm: R_i^T (o_{i-1} - o_i) and R_i^T z_{i-1}). A disc is a
+body on its carrier with a revolute axle (its own z axis, `names.disc_axle`) and a
+coupling: belt, multiplier 1 to joint k; gear, multiplier `ratio` to the other disc's axle.
+A counterweight is a welded solid sphere.
 """
 
 from __future__ import annotations
@@ -21,7 +21,6 @@ from numpy.typing import NDArray
 from compiler.ir import names
 from compiler.ir.arm import ArmLink, SerialArm
 from compiler.ir.multibody import (
-    WORLD,
     Coupling,
     Inertia,
     MbJoint,
@@ -30,6 +29,8 @@ from compiler.ir.multibody import (
     RigidBody,
     Vec3,
     Visual,
+    rotation_rpy,
+    rpy_of,
 )
 
 R3 = NDArray[np.float64]
@@ -64,41 +65,9 @@ def _v(a: R3) -> Vec3:
     return (float(a[0]), float(a[1]), float(a[2]))
 
 
-def dh_transform(lk: ArmLink) -> tuple[R3, R3]:
-    """(R, p) of T_{i-1,i} at the reference configuration."""
-    ct, st = math.cos(lk.theta), math.sin(lk.theta)
-    ca, sa = math.cos(lk.alpha), math.sin(lk.alpha)
-    R = np.array([[ct, -st * ca, st * sa], [st, ct * ca, -ct * sa], [0.0, sa, ca]])
-    p = np.array([lk.a * ct, lk.a * st, lk.d])
-    return R, p
-
-
 def frames(arm: SerialArm) -> list[tuple[R3, R3]]:
-    """World (R, o) of frames 0..n at the reference configuration."""
-    out = [(np.eye(3), np.zeros(3))]
-    for lk in arm.links:
-        R0, p0 = out[-1]
-        R, p = dh_transform(lk)
-        out.append((R0 @ R, p0 + R0 @ p))
-    return out
-
-
-def rpy_of(R: R3) -> Vec3:
-    """SDFormat roll-pitch-yaw of R = Rz(y) Ry(p) Rx(r)."""
-    sp_ = -R[2, 0]
-    if abs(sp_) < 1.0 - 1e-12:
-        p = math.asin(sp_)
-        r = math.atan2(R[2, 1], R[2, 2])
-        y = math.atan2(R[1, 0], R[0, 0])
-    else:  # gimbal lock: yaw 0, roll carries the rest
-        p = math.copysign(math.pi / 2, sp_)
-        y = 0.0
-        r = math.atan2(-R[1, 2], R[1, 1])
-    return (_clean(r), _clean(p), _clean(y))
-
-
-def _clean(x: float) -> float:
-    return 0.0 if abs(x) < 1e-15 else x
+    """World (R, o) of the link frames 1..n at the reference configuration."""
+    return [(rotation_rpy(lk.rpy), np.array(lk.position, dtype=float)) for lk in arm.links]
 
 
 def _z_to(axis: R3) -> R3:
@@ -137,21 +106,26 @@ def build_system(
     joints: list[MbJoint] = []
     couplings: list[Coupling] = []
     for i, lk in enumerate(arm.links, start=1):
-        R, o = fr[i]
-        Rp, op = fr[i - 1]
+        R, o = fr[i - 1]
+        at = np.array(lk.joint_at, dtype=float)
         lm = masses.get(lk.name, spec_mass(lk))
-        parent = WORLD if i == 1 else arm.links[i - 2].name
         cws = [c for c in counterweights if c.link == lk.name]
-        visuals = [_bar(lk, R, Rp, op, o, lk.name)]
+        visuals = [_bar(R, at, o, lk.name)]
         bodies.append(
             RigidBody(
-                lk.name, "link", Pose(_v(o), rpy_of(R)), lm.mass, lm.com, lm.inertia, tuple(visuals)
+                lk.name,
+                "link",
+                Pose(lk.position, lk.rpy),
+                lm.mass,
+                lm.com,
+                lm.inertia,
+                tuple(visuals),
             )
         )
-        origin = R.T @ (op - o)
-        axis = R.T @ Rp[:, 2]
+        origin = R.T @ (at - o)
+        axis = R.T @ np.array(lk.joint_axis, dtype=float)
         joints.append(
-            MbJoint(lk.joint, lk.kind, parent, lk.name, _v(origin), _v(axis), lk.effort_limit)
+            MbJoint(lk.joint, lk.kind, lk.parent, lk.name, _v(origin), _v(axis), lk.effort_limit)
         )
         for k, c in enumerate(cws):
             cw = names.counterweight_link(lk.name, k)
@@ -160,7 +134,7 @@ def build_system(
                 RigidBody(
                     cw,
                     "counterweight",
-                    Pose(_v(pos), rpy_of(R)),
+                    Pose(_v(pos), lk.rpy),
                     c.mass,
                     (0.0, 0.0, 0.0),
                     c.inertia,
@@ -169,7 +143,7 @@ def build_system(
             )
             joints.append(MbJoint(names.counterweight_weld(cw), "weld", lk.name, cw))
     if with_discs:
-        link_frame = {lk.name: fr[i] for i, lk in enumerate(arm.links, start=1)}
+        link_frame = {lk.name: fr[i] for i, lk in enumerate(arm.links)}
         for d in arm.discs:
             Rc, oc = link_frame[d.carrier]
             Rd = Rc @ _z_to(np.array(d.axis))
@@ -201,10 +175,10 @@ def build_system(
     return MultibodySystem(name, tuple(bodies), tuple(joints), tuple(couplings), (), arm.gravity)
 
 
-def _bar(lk: ArmLink, R: R3, Rp: R3, op: R3, o: R3, name: str) -> Visual:
-    """A box from the previous frame's origin to this one's (the link's DH segment), in
-    the link frame; a short stub where the segment has no length."""
-    start = R.T @ (op - o)
+def _bar(R: R3, at: R3, o: R3, name: str) -> Visual:
+    """A box from the joint's point to the link frame's origin (a DH link's segment from
+    frame i-1 to frame i), in the link frame; a short stub where it has no length."""
+    start = R.T @ (at - o)
     length = float(np.linalg.norm(start))
     if length < 1e-6:
         return Visual(names.bar_visual(name, 0), "box", Pose(), (0.05, 0.05, 0.05), _LINK_COLOUR)

@@ -22,6 +22,7 @@ import numpy as np
 import sympy as sp
 
 from compiler.errors import DesignError, diagnostic
+from compiler.ir.arm import link_length
 from compiler.ir.arm_design import Decoupling, Practicality, Requirement, SymbolicArm
 from compiler.passes.arm_physical import check_physical
 from compiler.passes.arm_roundoff import (
@@ -248,8 +249,7 @@ class DecouplingPass:
             for fld, v in zip(_ORDER, (t.ixx, t.iyy, t.izz), strict=True):
                 values[model.symbol(lk.name, fld)] = v
         sizes = {
-            lk.name: (values[model.symbol(lk.name, "mass")], float(np.hypot(lk.a, lk.d)))
-            for lk in arm.links
+            lk.name: (values[model.symbol(lk.name, "mass")], link_length(lk)) for lk in arm.links
         }
         requirements = []
         for sym in chosen:

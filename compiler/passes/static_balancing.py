@@ -23,6 +23,7 @@ import numpy as np
 import sympy as sp
 
 from compiler.errors import DesignError, diagnostic, warn
+from compiler.ir.arm import link_length
 from compiler.ir.arm_design import PlacedCounterweightRecord, StaticBalance, SymbolicArm
 from compiler.ir.multibody import Inertia
 from compiler.passes.arm_roundoff import arm_reach, arm_sizes, settle_lengths
@@ -117,7 +118,7 @@ def place_counterweights(
         scale = max(
             float(np.max(np.abs(c0))),
             float(np.max(np.abs(cs))),
-            float(np.hypot(lk.a, lk.d)),
+            link_length(lk),
             1e-300,
         )
         tensor = _shift(np.diag(lk.moments), lk.mass, c0 - cs)

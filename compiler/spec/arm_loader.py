@@ -1,5 +1,7 @@
 """Stages 3 and 4 of the loader for a `serial-arm` spec: references, then the arm IR.
 
+Links given by pose: a joint's parent is the previous link (`world` for the first), its
+axis is not the zero vector; DH rows expand into such links (compiler/spec/sugar/dh.py).
 References: a disc's carrier is a link; a belt names a joint; a gear names another disc;
 gears form no cycle; a counterweight names a link; the stepped joint is a joint; every
 name (links, joints, discs and what the compiler generates from them: counterweight
@@ -14,10 +16,18 @@ from typing import Any
 
 from compiler.errors import Diagnostic, diagnostic
 from compiler.ir import names
-from compiler.ir.arm import ArmLink, CounterweightSpec, Disc, SerialArm
+from compiler.ir.arm import ArmLink, CounterweightSpec, DHRow, Disc, SerialArm
 from compiler.ir.arm_config import ArmVerifyConfig, LoadedArmSpec
-from compiler.spec.arm_model import ArmBeltDrive, DecoupledBalance, SerialArmSpec
+from compiler.ir.multibody import WORLD
+from compiler.spec.arm_model import (
+    ArmBeltDrive,
+    ArmLinkSpec,
+    DecoupledBalance,
+    DHSpec,
+    SerialArmSpec,
+)
 from compiler.spec.model import SpecV1
+from compiler.spec.sugar.dh import expand_dh, expanded_data
 from compiler.spec.units import show
 
 
@@ -52,6 +62,18 @@ def check_arm(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list
         cw = names.counterweight_link(n)
         claim(cw, f"balance.counterweights.{n}")
         claim(names.counterweight_weld(cw), f"balance.counterweights.{n}")
+    previous = WORLD
+    for n, lk in arm.links.items():
+        base = f"mechanism.links.{n}.joint"
+        if lk.joint.parent is not None and lk.joint.parent != previous:
+            err(
+                f"{base}.parent",
+                f"the parent of {n} must be {show(previous)} (a serial arm's joint connects "
+                f"a link to the previous one), got {show(lk.joint.parent)}",
+            )
+        if lk.joint.axis is not None and not any(lk.joint.axis):
+            err(f"{base}.axis", "the joint axis must not be the zero vector")
+        previous = n
     if not any(arm.gravity):
         err("mechanism.gravity", "gravity must not be the zero vector (give the base frame's g)")
     for n, lk in arm.links.items():
@@ -116,27 +138,37 @@ def _v3(v: list[float]) -> tuple[float, float, float]:
     return (float(v[0]), float(v[1]), float(v[2]))
 
 
+def _link(name: str, lk: ArmLinkSpec, row: DHSpec | None, previous: str) -> ArmLink:
+    """A link of the expanded spec (pose, joint point and axis) as the IR's; its joint's
+    parent defaults to the previous link (`world` for the first)."""
+    assert lk.pose is not None and lk.joint.at is not None and lk.joint.axis is not None
+    return ArmLink(
+        name=name,
+        joint=lk.joint.name,
+        kind=lk.joint.type,
+        parent=lk.joint.parent or previous,
+        position=_v3(lk.pose.position),
+        rpy=_v3(lk.pose.rpy),
+        joint_at=_v3(lk.joint.at),
+        joint_axis=_unit(lk.joint.axis),
+        mass=lk.mass,
+        com=_v3(lk.com),
+        moments=(lk.inertia.Jx, lk.inertia.Jy, lk.inertia.Jz),
+        effort_limit=lk.joint.effort_limit,
+        dh=None if row is None else DHRow(row.a, row.alpha, row.d, row.theta),
+    )
+
+
 def lower_arm(
     spec: SpecV1, raw: dict[str, Any], file: str, smap: dict[str, tuple[int, int]]
 ) -> LoadedArmSpec:
     arm = spec.mechanism
     balance = spec.balance
     assert isinstance(arm, SerialArmSpec) and isinstance(balance, DecoupledBalance)
+    expanded, rows = expand_dh(arm)
+    names_ = [WORLD, *expanded.links]
     links = tuple(
-        ArmLink(
-            name=n,
-            joint=lk.joint.name,
-            kind=lk.joint.type,
-            a=lk.dh.a,
-            alpha=lk.dh.alpha,
-            d=lk.dh.d,
-            theta=lk.dh.theta,
-            mass=lk.mass,
-            com=_v3(lk.com),
-            moments=(lk.inertia.Jx, lk.inertia.Jy, lk.inertia.Jz),
-            effort_limit=lk.joint.effort_limit,
-        )
-        for n, lk in arm.links.items()
+        _link(n, lk, rows.get(n), names_[i]) for i, (n, lk) in enumerate(expanded.links.items())
     )
     discs = []
     for n, d in arm.discs.items():
@@ -183,4 +215,5 @@ def lower_arm(
         verify=config,
         source_map=smap,
         inputs=data,
+        expanded=expanded_data(raw, arm),
     )

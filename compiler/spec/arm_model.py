@@ -1,16 +1,21 @@
 """Pydantic models of the `serial-arm` mechanism and the `decoupled-dynamics` strategy
 (docs/spec.md, "Serial arms"). Members of the unions of compiler.spec.model.
 
-Links are given by standard Denavit-Hartenberg parameters (T_{i-1,i} = Rz(theta) Tz(d)
-Tx(a) Rx(alpha); joint i moves link i about or along z_{i-1}); each link's centre of mass
-and principal inertias J_x, J_y, J_z are in its DH frame i. Discs ride on a carrier link.
+A link is a body and the joint that moves it. The body is given by its pose (`pose`: its
+frame in the base frame at the reference configuration, every joint coordinate zero) and
+the joint by a point on its axis and the axis direction (`joint.at`, `joint.axis`, base
+frame, reference configuration) between its `parent` (the previous link, `world` for the
+first) and the link. A standard Denavit-Hartenberg row (`dh:`; T_{i-1,i} = Rz(theta)
+Tz(d) Tx(a) Rx(alpha), joint i about or along z_{i-1}) is sugar for exactly that body and
+joint (compiler/spec/sugar/dh.py). Each link's centre of mass and principal inertias J_x,
+J_y, J_z are in its own frame (the DH frame i for a DH row). Discs ride on a carrier link.
 """
 
 from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import ConfigDict, Field, model_validator
 
 from compiler.spec.model_base import (
     Angle,
@@ -23,6 +28,8 @@ from compiler.spec.model_base import (
     PositiveMass,
     Quantity,
     SpecModel,
+    _exactly_one,
+    _one_of_schema,
     describe,
     spec_error,
 )
@@ -35,13 +42,28 @@ PositiveEffort = Annotated[float, Quantity(None, gt=0)]
 
 
 class ArmJointSpec(SpecModel):
-    """Joint i: moves link i about (revolute) or along (prismatic) the z axis of DH frame
-    i-1."""
+    """Joint i: moves link i about (revolute) or along (prismatic) its axis: the z axis of
+    DH frame i-1 for a DH row, else `axis` through `at`."""
 
     name: Name = Field(description="the joint's name (SDFormat joint)")
     type: Literal["revolute", "prismatic"] = Field(description="revolute or prismatic")
     effort_limit: PositiveEffort = Field(
         default=1000.0, description="actuator effort limit, N m or N (default 1000)"
+    )
+    parent: Annotated[Name | None, NotNull()] = Field(
+        default=None,
+        description="the body the joint connects the link to: the previous link, world for "
+        "the first (default)",
+    )
+    at: Annotated[Vector3 | None, NotNull()] = Field(
+        default=None,
+        description="a point on the joint axis, base frame at the reference configuration, m "
+        "(links given by pose; a DH row fixes it)",
+    )
+    axis: Annotated[Direction | None, NotNull()] = Field(
+        default=None,
+        description="the joint axis direction, base frame at the reference configuration "
+        "(links given by pose; a DH row fixes it)",
     )
 
 
@@ -63,12 +85,45 @@ class PrincipalInertiaSpec(SpecModel):
     Jz: NonNegativeInertia = Field(description=describe("J_z, about z_i", "inertia"))
 
 
+class PoseSpec(SpecModel):
+    """A body frame in the base frame at the reference configuration: position and
+    SDFormat roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll))."""
+
+    position: Vector3 = Field(description="the frame's origin, m")
+    rpy: Annotated[list[Angle], Field(min_length=3, max_length=3)] = Field(
+        default_factory=lambda: [0.0, 0.0, 0.0],
+        description="roll, pitch, yaw (default 0 0 0)",
+    )
+
+
 class ArmLinkSpec(SpecModel):
+    """A link: the body (`pose`, or the DH row that implies it) and the joint moving it."""
+
+    model_config = ConfigDict(json_schema_extra=_one_of_schema("dh", "pose"))
+
     joint: ArmJointSpec = Field(description="joint i, which moves this link")
-    dh: DHSpec = Field(description="the link's standard DH parameters")
+    dh: Annotated[DHSpec | None, NotNull()] = Field(
+        default=None, description="the link's standard DH parameters (or give pose)"
+    )
+    pose: Annotated[PoseSpec | None, NotNull()] = Field(
+        default=None,
+        description="the link frame at the reference configuration, base frame (or give dh)",
+    )
     mass: PositiveMass = Field(description=describe("mass of the link, > 0", "mass"))
     com: Vector3 = Field(description="centre of mass [x, y, z] in the link's DH frame, m")
     inertia: PrincipalInertiaSpec = Field(description="principal inertias about the centre")
+
+    @model_validator(mode="after")
+    def _geometry(self) -> ArmLinkSpec:
+        _exactly_one(self, "dh", "pose")
+        if self.dh is not None:
+            for f in ("at", "axis", "parent"):
+                if getattr(self.joint, f) is not None:
+                    raise spec_error(f"a DH row fixes the joint's {f}: give dh or pose", f)
+        elif self.joint.axis is None or self.joint.at is None:
+            missing = "axis" if self.joint.axis is None else "at"
+            raise spec_error(f"a link given by pose needs joint.{missing}", "joint")
+        return self
 
 
 class ArmBeltDrive(SpecModel):
@@ -117,7 +172,9 @@ class ArmDiscSpec(SpecModel):
 
 
 class SerialArmSpec(SpecModel):
-    kind: Literal["serial-arm"] = Field(description="a serial arm given by DH parameters")
+    kind: Literal["serial-arm"] = Field(
+        description="a serial arm: links given as bodies and joints, or by DH parameters"
+    )
     gravity: Direction = Field(description="gravity in the base frame, m/s^2")
     links: Annotated[dict[Name, ArmLinkSpec], Field(min_length=1, max_length=12)] = Field(
         description="links 1..n in order from the base: joint, DH parameters, inertia"
