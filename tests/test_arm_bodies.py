@@ -206,3 +206,48 @@ def test_check_expanded_command_line(tmp_path: Path) -> None:
     link3 = _load(path).arm.links[2]
     assert link3.kind == "prismatic" and link3.dh is None
     assert link3.position == pytest.approx((0.4, 0.0, 0.2), abs=1e-15)
+
+
+def test_link_frame_that_is_not_a_dh_frame(tmp_path: Path) -> None:
+    """Link 2's frame turned 90 deg about z (its x axis across the link), its centre of
+    mass and inertias given in that frame: the same arm, so the same ratios, k_i and
+    counterweight (at the same world point), and Drake finds it decoupled."""
+    from compiler.verify.arm_check import read_design
+    from compiler.verify.arm_report import verify_arm_directory
+
+    old = (
+        "      pose: {position: [0.9 m, 0, 0], rpy: [0 deg, 0 deg, 0 deg]}\n      mass: 2 kg\n"
+        "      com: [-200 mm, 0, 0]\n"
+        "      inertia: {Jx: 0.003 kg m^2, Jy: 0.03 kg m^2, Jz: 0.03 kg m^2}"
+    )
+    new = (
+        "      pose: {position: [0.9 m, 0, 0], rpy: [0 deg, 0 deg, 90 deg]}\n      mass: 2 kg\n"
+        "      com: [0, 200 mm, 0]\n"
+        "      inertia: {Jx: 0.03 kg m^2, Jy: 0.003 kg m^2, Jz: 0.03 kg m^2}"
+    )
+    assert old in PLANAR_BODIES
+    path = _planar_bodies(tmp_path, old, new)
+    turned = compile_spec(_load(path))
+    dh = compile_spec(_load(REPO / "specs" / "serial_rrr_planar.yaml"))
+    a, b = turned.state.need_decoupling(), dh.state.need_decoupling()
+    for x, y in zip(
+        (*a.ratio_values.values(), *a.k_values),
+        (*b.ratio_values.values(), *b.k_values),
+        strict=True,
+    ):
+        assert math.isclose(x, y, rel_tol=1e-12)
+    cw = {c.link: c.position for c in a.counterweights}["link2"]
+    assert cw == pytest.approx((0.0, 1.22, 0.0), abs=1e-12)  # world (-1.22, 0) from the frame
+    out = tmp_path / "out"
+    proc = subprocess.run(
+        [sys.executable, "-m", "compiler.cli", "compile", str(path), "-o", str(out), "--no-cache"],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert proc.returncode == 0, proc.stderr
+    doc = read_design(out)
+    assert doc is not None
+    report = verify_arm_directory(out, tmp_path / "verify", doc, dynamic=False)
+    assert report.passed, report.table()
