@@ -88,13 +88,17 @@ def test_theta_offset_is_a_reparametrisation(
 
 
 def test_no_long_rationals_printed(tmp_path: Path) -> None:
-    """The derivation of an arm with an irrational DH angle prints its approximate
-    coefficients as floats, and an infeasible one's message has no 58-digit numbers."""
+    """The derivation and design.json of an arm with an irrational DH angle print its
+    approximate coefficients as floats (they had integers of 58 digits), and an infeasible
+    one's message has none either."""
+    from compiler.emit.arm_design_json import render_arm_design
     from compiler.emit.arm_latex import render_arm_derivation
 
     edit = ("dh: {a: 0.5 m, alpha: 0 deg, d: 0 m, theta: 0 deg}", "dh: {a: 0.5 m, theta: 30 deg}")
-    tex = render_arm_derivation(_compile(_variant(tmp_path, "serial_rrr_planar", edit)))
-    assert not re.search(r"\d{10,}", tex)
+    result = _compile(_variant(tmp_path, "serial_rrr_planar", edit))
+    tex = render_arm_derivation(result)
+    assert not re.search(r"\d{13,}", tex)
+    assert not re.search(r"\d{13,}", render_arm_design(result))
     ratio = ("drive: {gear: disc6, ratio: solve}", "drive: {gear: disc6, ratio: -2}")
     with pytest.raises(DesignError) as err:
         _compile(_variant(tmp_path, "serial_rrr_planar", edit, ratio))

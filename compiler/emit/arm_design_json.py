@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
+from compiler.emit.arm_numbers import tidy
 from compiler.emit.design_json import SCHEMA_VERSION, _dumps, _num, _plain
 from compiler.emit.report import TOOL, tool_version
 from compiler.emit.tex_prose import plain
@@ -23,7 +24,7 @@ Json = dict[str, Any]
 
 
 def _expr(e: sp.Expr) -> str:
-    return sp.sstr(e, order="lex")
+    return sp.sstr(tidy(e, 12), order="lex")
 
 
 def _vec(v: tuple[float, float, float] | list[float]) -> list[float]:

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 
 import sympy as sp
 
+from compiler.emit.arm_numbers import tidy
 from compiler.emit.escape import fmt, latex_escape, latex_paragraph
 from compiler.emit.latex_summary import VERDICT
 from compiler.emit.system_sketch import LEGEND, SKETCH_PREAMBLE, sketch_figure, view
@@ -41,36 +42,14 @@ def _names(result: ArmCompileResult) -> dict[sp.Symbol, str]:
     return out
 
 
-_LONG = 10**9  # an integer this long in a printed fraction: the equation is approximate
-_SHORT = 10**6  # in an approximate equation, rationals this long are printed as floats
-
-
-def _long(e: sp.Expr) -> bool:
-    return any(max(abs(r.p), r.q) >= _LONG for r in e.atoms(sp.Rational))
-
-
-def _tidy(e: sp.Expr) -> sp.Expr:
-    """`e` as printed: where its common fraction would carry integers of 13 digits or more
-    (the rationals that approximate cos and sin of an irrational DH angle), expanded term
-    by term with 6-digit floats; exact geometry keeps its fractions."""
-    e = sp.sympify(e)
-    num, den = sp.fraction(sp.together(e))
-    if not (_long(e) or _long(num) or _long(den)):
-        return e
-    e = sp.expand(e)
-    return e.xreplace(
-        {r: sp.Float(r, 6) for r in e.atoms(sp.Rational) if max(abs(r.p), r.q) >= _SHORT}
-    )
-
-
 def _tex(e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
-    return sp.latex(_tidy(e), symbol_names=sn, order="lex")
+    return sp.latex(tidy(e), symbol_names=sn, order="lex")
 
 
 def _equation(lhs: str, e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
     """`lhs = e` in an aligned block, a long sum split over lines; a long quotient as
     lhs = N / D with N and D each written out."""
-    e = _tidy(e)
+    e = tidy(e)
     if _width(_tex(e, sn)) <= _LINE_WIDTH:
         return f"\\begin{{align*}}\n{lhs} &= {_tex(e, sn)}\n\\end{{align*}}"
     if e.has(sp.Float):  # approximate: written out term by term, no common denominator
