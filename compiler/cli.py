@@ -78,45 +78,35 @@ def _root(
     set_warning_sink(warning_printer())
 
 
-def _print_expanded(spec_path: Path) -> None:
-    """The spec with its shorthands expanded (a serial arm's DH table as bodies and
-    joints), as YAML on stdout; a spec without shorthands as it is."""
-    import yaml
-
-    from compiler.ir.arm_config import LoadedArmSpec
-    from compiler.spec.loader import load_spec
-
-    loaded = _guard(lambda: load_spec(str(spec_path)))
-    if isinstance(loaded, LoadedArmSpec):
-        data = dict(loaded.expanded)
-    else:
-        data = yaml.safe_load(spec_path.read_text(encoding="utf-8"))
-    typer.echo(f"# {_p(spec_path)}, expanded")
-    text = yaml.safe_dump(data, sort_keys=False, allow_unicode=True, default_flow_style=None)
-    typer.echo(text, nl=False)
-
-
-ExpandedOpt = Annotated[
-    bool,
-    typer.Option(
-        "--expanded",
-        help="Print each spec with its shorthands expanded into bodies and joints (YAML).",
-    ),
-]
-
-
 @app.command(short_help="Check specs without writing anything.")
-def check(specs: SpecsArg, as_json: JsonOpt = False, expanded: ExpandedOpt = False) -> None:
+def check(
+    specs: SpecsArg,
+    as_json: JsonOpt = False,
+    expanded: Annotated[
+        bool,
+        typer.Option(
+            "--expanded",
+            help="Print each spec with its shorthands (legs, DH rows) written out as bodies and "
+            "joints, as YAML that loads to the same mechanism; nothing is compiled.",
+        ),
+    ] = False,
+) -> None:
     """Load, type-check and analyse specs (topology, assembly, synthesis, and rendering the
-    outputs in memory) without writing anything; with --expanded, print each spec with its
-    shorthands expanded instead."""
+    outputs in memory) without writing anything."""
     from compiler import documents
 
     if expanded:
-        for spec_path in specs:
-            _print_expanded(spec_path)
-        return
+        from compiler.spec.sugar.emit import expand_file
 
+        if as_json:
+            error("--expanded prints YAML: it does not combine with --json")
+            raise typer.Exit(EXIT_BAD_INPUT)
+        texts = []
+        for spec_path in specs:
+            _guard(lambda p=spec_path: documents.load(str(p)))  # type: ignore[misc]
+            texts.append(_guard(lambda p=spec_path: expand_file(str(p))))  # type: ignore[misc]
+        typer.echo("\n".join(texts), nl=False)
+        return
     seen = []
     docs = []
     bar = _steps("check", len(specs))

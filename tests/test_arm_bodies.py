@@ -63,19 +63,9 @@ def _same_numbers(a: ArmCompileResult, b: ArmCompileResult) -> int:
 
 
 def _expanded_text(name: str) -> str:
-    from compiler.cli import _print_expanded  # the CLI's printer, called in-process
+    from compiler.spec.sugar.emit import expand_file  # `balance check --expanded`'s text
 
-    return _capture(lambda: _print_expanded(REPO / "specs" / f"{name}.yaml"))
-
-
-def _capture(fn: Any) -> str:
-    import io
-    from contextlib import redirect_stdout
-
-    buf = io.StringIO()
-    with redirect_stdout(buf):
-        fn()
-    return buf.getvalue()
+    return expand_file(str(REPO / "specs" / f"{name}.yaml"))
 
 
 @pytest.mark.parametrize("name", ARMS)
@@ -197,7 +187,10 @@ def test_check_expanded_command_line(tmp_path: Path) -> None:
         timeout=300,
     )
     assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.startswith("# specs/scara_rrp.yaml, expanded\n")
+    assert proc.stdout.startswith(
+        "# specs/scara_rrp.yaml, expanded by `balance check --expanded` (3 DH rows written "
+        "out as bodies and joints).\n"
+    )
     assert sorted(p.name for p in tmp_path.iterdir()) == before
     data = yaml.safe_load(proc.stdout)
     assert data["mechanism"]["links"]["link3"]["joint"]["axis"] == [0.0, 0.0, 1.0]
