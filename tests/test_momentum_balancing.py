@@ -372,3 +372,89 @@ def test_force_balance_matches_the_counterweights_strategy(path: str) -> None:
     for c in reference.counterweights:
         (g,) = [x for x in syn.design.counterweights if x.body == c.body]
         assert _close(g.mass, c.mass), (c.body, g.mass, c.mass)
+
+
+def test_rpr3_idler_end_to_end_as_bodies_and_joints(tmp_path: Path) -> None:
+    """tests/data/rpr3_momentum.yaml: the robot of specs/rpr3_idler.yaml written as bodies
+    and joints, its idler loop added by the idler_dyad rule, its elements solved by
+    strategy momentum (one unknown per leg): every leg gets the values of
+    generated/rpr3_idler/design.json (12 digits there), and balance verify passes."""
+    import json
+
+    result = api.compile("tests/data/rpr3_momentum.yaml")
+    got = {v.name: v.value for v in result.derivation.results}
+    ref = json.loads(Path("generated/rpr3_idler/design.json").read_text())["design"]["values"]
+    pairs = {
+        "m_cw1": [f"counterweight.cylinder{i}.mass" for i in (1, 2, 3)],
+        "m_cw2": [f"counterweight.rod{i}.mass" for i in (1, 2, 3)],
+        "m_cw5": ["counterweight.link5.mass"],
+        "m_cw6": ["counterweight.link6.mass"],
+        "I_cr1": [f"disc.cr1_{i}.inertia" for i in (1, 2, 3)],
+        "I_cr2": ["disc.cr2.inertia"],
+        "I_cr3": ["disc.cr3.inertia"],
+        "I_cr4": ["disc.cr4.inertia"],
+    }
+    for k, names in pairs.items():
+        for n in names:
+            assert _close(got[n], ref[k]), (n, got[n], ref[k])
+    report = api.verify(result, tmp_path / "verify")
+    assert report.passed, report.table()
+
+
+def test_rpr3_scott_russell_end_to_end_as_bodies_and_joints(tmp_path: Path) -> None:
+    """tests/data/rpr3_sr_momentum.yaml: the robot of specs/rpr3_scott_russell.yaml as
+    bodies and joints, each leg made a Scott-Russell dyad by the rule, its counterweights,
+    link 2's inertia (the inertia condition) and one disc per leg solved by strategy
+    momentum: the values of generated/rpr3_scott_russell/design.json on every leg (the
+    rod's counterweight not needed: left out), and balance verify passes."""
+    import json
+
+    result = api.compile("tests/data/rpr3_sr_momentum.yaml")
+    got = {v.name: v.value for v in result.derivation.results}
+    path = Path("generated/rpr3_scott_russell/design.json")
+    ref = json.loads(path.read_text())["design"]["values"]
+    legs = (1, 2, 3)
+    pairs = {
+        "m_cw1": [f"counterweight.sr_a{i}.mass" for i in legs],
+        "m_cw2": [f"counterweight.sr_b{i}.mass" for i in legs],
+        "m_cw3": [f"counterweight.rod{i}.mass" for i in legs],
+        "m_cw4": [f"counterweight.cylinder{i}.mass" for i in legs],
+        "I_S2": [f"body.sr_b{i}.inertia" for i in legs],
+        "I_cr": [f"disc.cr{i}.inertia" for i in legs],
+    }
+    assert ref["m_cw3"] == 0.0
+    for k, names in pairs.items():
+        for n in names:
+            assert _close(got[n], ref[k]), (n, got[n], ref[k])
+    assert not [c for c in result.balanced.counterweights if c.body.startswith("rod")]
+    report = api.verify(result, tmp_path / "verify")
+    assert report.passed, report.table()
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "field"),
+    [
+        ("at: link6_platform,", "at: nowhere,", "balance.discs.cr2.at"),
+        ("joint: link5_link6,", "joint: link5_link7,", "balance.discs.cr3.drive.joint"),
+        ("cr2: {carrier: link6,", "cr2: {carrier: link7,", "balance.discs.cr2.carrier"),
+    ],
+)
+def test_references_to_rule_bodies_are_checked_by_the_pass(old: str, new: str, field: str) -> None:
+    path = Path("tests/data/rpr3_momentum.yaml")
+    text = path.read_text()
+    assert old in text
+    with pytest.raises((DesignError, SpecError)) as e:
+        api.compile(load_text(text.replace(old, new), str(path)))
+    d = e.value.diagnostics[0]
+    assert d.field == field, d
+    assert (d.line, d.column) != (1, 1)
+
+
+def test_negative_disc_inertia_suggests_the_reversed_ratio() -> None:
+    text = MOMENTUM.read_text().replace("{joint: C, ratio: -1}", "{joint: C, ratio: 1}")
+    with pytest.raises(DesignError) as e:
+        api.compile(load_text(text, str(MOMENTUM)))
+    (d,) = e.value.diagnostics
+    assert d.field == "balance.discs.disc_rocker.inertia"
+    assert "would be negative (-0.116771 kg m^2)" in d.message
+    assert "with ratio -1 it solves to 0.116771 kg m^2" in d.message

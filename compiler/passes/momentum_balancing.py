@@ -26,7 +26,7 @@ import numpy as np
 
 from compiler.errors import DesignError, Diagnostic
 from compiler.ir import names
-from compiler.ir.config import MomentumConfig
+from compiler.ir.config import MomentumConfig, MomentumDisc
 from compiler.ir.mechanism import CounterRotation, Counterweight, Mechanism
 from compiler.model.momentum import (
     BodyInertia,
@@ -45,13 +45,11 @@ from compiler.passes.momentum_solve import (
     Stacked,
     States,
     StateSource,
-    drive_states,
     feasible,
     removers,
     stack,
+    states_of,
 )
-
-NEGATIVE_TOL = 1e-9  # of a value's own scale: below this a negative value is round-off
 
 
 @dataclass(frozen=True)
@@ -70,6 +68,7 @@ def placed(mech: Mechanism, cfg: MomentumConfig) -> tuple[Mechanism, tuple[Eleme
     discs: list[CounterRotation] = []
     for d in cfg.discs:
         at = f"balance.discs.{d.name}"
+        _check_disc(mech, d, at)
         discs.append(
             CounterRotation(
                 d.name,
@@ -122,6 +121,23 @@ def placed(mech: Mechanism, cfg: MomentumConfig) -> tuple[Mechanism, tuple[Eleme
     out = replace(mech, counter_rotations=mech.counter_rotations + tuple(discs))
     out = out.with_counterweights(tuple(known), mech.name)
     return out, tuple(elements)
+
+
+def _check_disc(mech: Mechanism, d: MomentumDisc, at: str) -> None:
+    """A disc's references to what the structural rules added (the loader checked the
+    others): a located DesignError."""
+    bodies = {b.name: b for b in mech.bodies}
+    joints = {j.name for j in mech.joints}
+    if d.carrier not in bodies:
+        msg = f"unknown body {d.carrier!r} (bodies: {', '.join(bodies)})"
+        raise DesignError([mech.diagnostic(f"{at}.carrier", msg)])
+    points = dict(bodies[d.carrier].points)
+    if d.at not in points:
+        msg = f"body {d.carrier!r} has no point {d.at!r} (points: {', '.join(points)})"
+        raise DesignError([mech.diagnostic(f"{at}.at", msg)])
+    if d.drive_joint is not None and d.drive_joint not in joints:
+        msg = f"unknown joint {d.drive_joint!r} (joints: {', '.join(sorted(joints))})"
+        raise DesignError([mech.diagnostic(f"{at}.drive.joint", msg)])
 
 
 def _counterweight(
@@ -238,17 +254,13 @@ def _signs(
     element; a counterweight is tried on the other side of its body's frame origin."""
     problems = []
     for j, (e, v) in enumerate(zip(elements, st.x, strict=False)):
-        col = max(
-            float(np.max(np.abs(st.regressor.Y_L[:, j]), initial=0.0)),
-            float(np.max(np.abs(st.regressor.Y_H[:, j]), initial=0.0)),
-        )
-        if v >= 0 or abs(v) * col <= NEGATIVE_TOL * _size(st):
+        if v >= 0 or st.negligible(j):
             continue
         t = e.unknown.terms[0]
         if isinstance(t, CounterweightMass):
             change = _other_side(mech, elements, j, states, cond)
         elif isinstance(t, DiscInertia):
-            change = "reverse the sign of its gear ratio or drive it from another joint"
+            change = _reversed_ratio(mech, elements, j, states, cond)
         elif isinstance(t, BodyInertia):
             change = "no body has that: add a counter-rotating disc for it"
         else:
@@ -258,6 +270,26 @@ def _signs(
         )
     if problems:
         raise DesignError(problems)
+
+
+def _reversed_ratio(
+    mech: Mechanism, elements: Sequence[Element], j: int, states: States, cond: Conditions
+) -> str:
+    """What to do with the disc of negative inertia `j`: its ratio reversed, if the design
+    solves so with every value >= 0."""
+    names = {t.disc for t in elements[j].unknown.terms if isinstance(t, DiscInertia)}
+    discs = tuple(
+        replace(d, ratio=-d.ratio) if d.name in names else d for d in mech.counter_rotations
+    )
+    flipped = replace(mech, counter_rotations=discs)
+    st = stack(flipped, states, [e.unknown for e in elements], cond)
+    ratio = -next(d.ratio for d in mech.counter_rotations if d.name in names)
+    if not st.failing and not st.undetermined and feasible(flipped, st):
+        return f"reverse its gear ratio: with ratio {ratio:g} it solves to {st.x[j]:.6g} kg m^2"
+    return (
+        f"with ratio {ratio:g} the design does not balance with every value >= 0 either: "
+        "drive it from another joint"
+    )
 
 
 def _other_side(
@@ -282,15 +314,15 @@ def _other_side(
     )
 
 
-def _size(st: Stacked) -> float:
-    return max(st.scale.values(), default=1.0)
-
-
 def apply(
     mech: Mechanism, elements: Sequence[Element], st: Stacked
 ) -> tuple[Mechanism, tuple[str, ...]]:
-    """`mech` with the solved values (negative round-off clipped to zero)."""
-    values = {e.unknown.name: max(float(v), 0.0) for e, v in zip(elements, st.x, strict=False)}
+    """`mech` with the solved values (a value that changes the momentum by round-off
+    only is zero)."""
+    values = {
+        e.unknown.name: 0.0 if st.negligible(j) else max(float(v), 0.0)
+        for j, (e, v) in enumerate(zip(elements, st.x, strict=False))
+    }
     cws: list[Counterweight] = []
     unneeded: list[str] = []
     discs = {d.name: d for d in mech.counter_rotations}
@@ -323,7 +355,7 @@ class MomentumBalancing:
     """Strategy momentum: the spec's elements, solved for the spec's claims."""
 
     settings: MomentumConfig
-    states: StateSource = drive_states
+    states: StateSource = states_of
     name: str = "momentum-balancing"
 
     def apply(self, state: State) -> State:
