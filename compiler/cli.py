@@ -86,7 +86,7 @@ def check(
         bool,
         typer.Option(
             "--expanded",
-            help="Print each spec with its shorthands (legs) written out as bodies and "
+            help="Print each spec with its shorthands (legs, DH rows) written out as bodies and "
             "joints, as YAML that loads to the same mechanism; nothing is compiled.",
         ),
     ] = False,

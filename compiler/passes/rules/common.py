@@ -86,7 +86,7 @@ def settle(before: Mechanism, after: Mechanism) -> Mechanism:
     from compiler.passes.topology import decompose
 
     out = decompose(after)
-    if out.drive is not None:  # decomposed from ground + the driven body, checked pose by pose
+    if out.drive is not None:  # a prescribed output pose: the trajectory's checks
         from compiler.passes.pose_assembly import check_driven
 
         return check_driven(out)
