@@ -20,7 +20,7 @@ import numpy as np
 
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.pose_drive import PoseDrive
-from compiler.kinematics.inverse import InverseFailure, InverseSolution, Target, closed_form
+from compiler.kinematics.inverse import InverseSolution, Target, closed_form
 from compiler.kinematics.motion import Motion, R, vec
 
 SINGULAR_POSE = 1e-3  # |det| of the row-normalised actuation matrix below this: singular
@@ -144,45 +144,6 @@ def twists_at(mech: Mechanism, base: Target, check: bool = False) -> list[Invers
         )
         out.append(closed_form(mech, unit, mech.dyads, check=check))
     return out
-
-
-def pose_states(
-    mech: Mechanism, along: int = 24, near: int = 12, seed: int = 1
-) -> tuple[list[Motion], int]:
-    """States for a sampled-momentum synthesis: `along` poses evenly along the trajectory
-    and `near` seeded random ones about them (within a tenth of the output's size and
-    0.1 rad; those that every group reaches, away from singular configurations), each
-    with the output at unit twist in turn: (one Motion per twist direction, poses)."""
-    d = _drive(mech)
-    base = target(mech, d.times(along))
-    rng = np.random.default_rng(seed)
-    pick = rng.integers(0, along, near)
-    size = output_size(mech)
-    dz = size * 0.1 * (rng.uniform(-1, 1, near) + 1j * rng.uniform(-1, 1, near))
-    da = rng.uniform(-0.1, 0.1, near)
-    keep = []
-    for k in range(near):
-        one = Target(
-            d.body,
-            base.t[pick[k] : pick[k] + 1],
-            base.position[pick[k] : pick[k] + 1] + dz[k],
-            angle=np.asarray(base.angle)[pick[k] : pick[k] + 1] + da[k],
-            point=base.point,
-        )
-        try:
-            closed_form(mech, one, mech.dyads)
-        except InverseFailure:
-            continue
-        keep.append(k)
-    idx = np.asarray(keep, dtype=int)
-    poses = Target(
-        d.body,
-        np.concatenate([base.t, base.t[pick[idx]]]),
-        np.concatenate([base.position, base.position[pick[idx]] + dz[idx]]),
-        angle=np.concatenate([np.asarray(base.angle), np.asarray(base.angle)[pick[idx]] + da[idx]]),
-        point=base.point,
-    )
-    return [sol.motion for sol in twists_at(mech, poses)], int(poses.t.shape[0])
 
 
 def actuation_matrix(mech: Mechanism, t: R | None = None) -> R:

@@ -90,17 +90,6 @@ def drive_states(mech: Mechanism, along: int = 24, near: int = 12, seed: int = 1
     """Configurations along the inputs' motion over their period (compiler/kinematics/
     drive.py) and `near` seeded random ones within 0.3 rad of it (those that assemble),
     each with every input at unit speed and the others still."""
-    if mech.drive is not None:  # a pose drive: poses along and near its trajectory
-        from compiler.kinematics.trajectory import pose_states
-
-        twists, poses = pose_states(mech, along, near, seed)
-        return States(
-            _concatenate(twists),
-            poses,
-            len(twists),
-            f"{along} poses along the trajectory and {poses - along} random ones near it, "
-            f"the output at unit twist in each direction in turn ({poses * len(twists)} states)",
-        )
     m = len(mech.inputs)
     q = np.asarray(cycle(mech, along), dtype=float).reshape(along, m)
     rng = np.random.default_rng(seed)
