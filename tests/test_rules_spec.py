@@ -164,3 +164,40 @@ def test_an_idler_dyad_on_a_four_bar_is_balanced_by_the_strategy() -> None:
     assert np.max(np.abs(np.abs(f - e) - 0.2)) < 1e-12
     assert np.max(np.abs(np.abs(m - f) - 0.25)) < 1e-12
     assert np.all(np.imag(np.conj(m - e) * (f - e)) < 0)  # elbow right of E -> M
+
+
+def test_a_scott_russell_dyad_made_reactionless_by_the_momentum_synthesis() -> None:
+    """Discs and counterweights on the links a rule adds, named as its pass names them; the
+    balanced slider-crank's L and H vanish at any crank angle and speed (recomputed here
+    from the design by the momentum model, not read from the synthesis)."""
+    import numpy as np
+
+    from compiler.kinematics import solve
+    from compiler.model.momentum import momentum
+
+    path = REPO / "tests" / "data" / "slider_crank_sr_reactionless.yaml"
+    spec = load_text(path.read_text(), str(path))
+    assert isinstance(spec, LoadedSpec)
+    state = run(spec)
+    mech, original = state.mechanism, state.original
+    assert original is not None
+    assert mech.counter_rotation("d_g").drive_joint == "sr_crank_G"
+    assert {c.body for c in mech.counterweights} == {"crank", "rod", "sr_crank"}
+    rng = np.random.default_rng(5)
+    theta = rng.uniform(0, 2 * np.pi, 40)
+    omega = rng.normal(size=40)
+    l_bal, h_bal = momentum(mech, solve(mech, theta, omega))
+    l_orig, h_orig = momentum(original, solve(original, theta, omega))
+    assert np.max(np.abs(l_bal)) < 1e-12 * np.max(np.abs(l_orig))
+    assert np.max(np.abs(h_bal)) < 1e-12 * np.max(np.abs(h_orig))
+    assert np.max(np.abs(h_orig)) > 1e-2 and np.max(np.abs(l_orig)) > 1e-2  # unbalanced
+
+
+def test_a_disc_on_a_point_the_rule_does_not_add_is_located() -> None:
+    path = REPO / "tests" / "data" / "slider_crank_sr_reactionless.yaml"
+    text = path.read_text().replace("drive: {joint: sr_crank_G,", "drive: {joint: sr_crank_H,")
+    msgs = _errors(text)
+    assert any(": balance.discs.d_g.drive.joint: unknown joint 'sr_crank_H'" in m for m in msgs)
+    text = path.read_text().replace("carrier: crank, at: A,", "carrier: sr_rod, at: A,")
+    msgs = _errors(text)
+    assert any("balance.discs.d_rod.at: body 'sr_rod' has no point 'A'" in m for m in msgs), msgs

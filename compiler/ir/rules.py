@@ -5,7 +5,10 @@ design errors are located."""
 
 from __future__ import annotations
 
+import cmath
 from dataclasses import dataclass
+
+from compiler.ir.names import fresh
 
 
 @dataclass(frozen=True)
@@ -51,3 +54,34 @@ class ScottRussellDyad:
 
 
 Rule = IdlerDyad | ScottRussellDyad
+
+
+def dyad_names(
+    taken: set[str], first: str, second: str, start_point: str, end_body: str
+) -> tuple[str, str, str]:
+    """The three joints of an added dyad from point `start_point` to body `end_body`:
+    `<first>_<start point>`, `<first>_<second>`, `<second>_<end body>` (with `_` appended
+    while taken; added to `taken`). Each link's points are named after its joints. The
+    spec's checks and the rule's pass name them alike."""
+    return (
+        fresh(taken, f"{first}_{start_point}"),
+        fresh(taken, f"{first}_{second}"),
+        fresh(taken, f"{second}_{end_body}"),
+    )
+
+
+def pick_pivot(
+    guide_point: complex, axis: float, candidates: list[tuple[str, complex, bool]], length: float
+) -> str | None:
+    """The revolute joint of a guide body that a Scott-Russell dyad's link 1 is pinned
+    coaxially with: of `candidates` (joint name, its point on the guide body, whether it
+    joins the ground), those on the guide line through `guide_point` with direction `axis`
+    (within 1e-9 of the dyad's size), the one to the ground first, then by name; None if
+    the line passes through none."""
+    u = cmath.exp(1j * axis)
+    on_line = [
+        (not to_ground, name)
+        for name, q, to_ground in candidates
+        if abs(((q - guide_point) * u.conjugate()).imag) <= 1e-9 * max(length, abs(q - guide_point))
+    ]
+    return min(on_line)[1] if on_line else None

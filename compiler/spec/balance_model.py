@@ -424,6 +424,7 @@ class MomentumBalance(SpecModel):
     references: ReferencesSpec = Field(
         default_factory=ReferencesSpec, description="published values to compare with"
     )
+    rules: RulesField = Field(default=None, description=RULES_DESCRIPTION)
 
 
 BalanceSpec = Annotated[

@@ -57,7 +57,7 @@ from compiler.spec.model import (
 )
 from compiler.spec.momentum import check_momentum, lower_momentum
 from compiler.spec.pose_drive import check_drive, lower_drive
-from compiler.spec.rules import check_rules, lower_rules
+from compiler.spec.rules import check_rules, lower_rules, with_rules
 from compiler.spec.source import read_spec
 from compiler.spec.sugar import expand, relabel
 from compiler.spec.units import show
@@ -154,10 +154,13 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
     check_laws(mech, err)
     check_drive(mech, bodies, err)
     _check_balance(spec.balance, "balance", bodies, joints, err)
+    # discs may sit on the links the structural rules add, at their joints
+    xbodies, xjoints = with_rules(spec.balance, mech, bodies, joints)
+    xmech = mech.model_copy(update={"joints": xjoints}) if xjoints != joints else mech
     if isinstance(spec.balance, MomentumBalance):
-        check_momentum(spec.balance, mech, bodies, err)
+        check_momentum(spec.balance, xmech, xbodies, err)
     if isinstance(spec.balance, CounterRotationBalance):
-        check_counter_rotations(spec.balance, mech, bodies, err)
+        check_counter_rotations(spec.balance, xmech, xbodies, err)
         for label, alt in spec.balance.compare.items():
             _check_balance(alt, f"balance.compare.{label}", bodies, joints, err)
     return diags

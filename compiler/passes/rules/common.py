@@ -9,8 +9,7 @@ from typing import Any
 
 from compiler.errors import DesignError
 from compiler.ir.mechanism import AssemblyHint, Body, Joint, Mechanism
-from compiler.ir.names import fresh
-from compiler.ir.rules import RuleLink
+from compiler.ir.rules import RuleLink, dyad_names
 from compiler.passes.base import State
 
 
@@ -58,9 +57,7 @@ def add_dyad(
     start -> end. Joints named `<link1>_<start point>`, `<link1>_<link2>`,
     `<link2>_<end body>`; each link's points are named after its joints."""
     first, second = links
-    j_start = fresh(names, f"{first.name}_{start[1]}")
-    j_mid = fresh(names, f"{first.name}_{second.name}")
-    j_end = fresh(names, f"{second.name}_{end[0]}")
+    j_start, j_mid, j_end = dyad_names(names, first.name, second.name, start[1], end[0])
     bodies = (link_body(first, j_start, j_mid), link_body(second, j_mid, j_end))
     joints = (
         Joint(j_start, "revolute", start[0], start[1], first.name, j_start),
@@ -77,15 +74,18 @@ def add_dyad(
 
 
 def settle(before: Mechanism, after: Mechanism) -> Mechanism:
-    """`after` decomposed again and its motion checked when `before` was decomposed (a
-    mechanism driven by revolute inputs); left to the drive otherwise (a prescribed
-    output pose solves it by inverse kinematics)."""
+    """`after` decomposed again and its motion checked as the assembly pass checks it
+    (over the inputs' turn, or pose by pose along a prescribed trajectory) when `before`
+    was decomposed; left undecomposed otherwise."""
     if not before.dyads:
         return after
     from compiler.passes.assembly import check_motion
+    from compiler.passes.pose_assembly import check_driven
     from compiler.passes.topology import decompose
 
     out = decompose(after)
+    if out.drive is not None:
+        return check_driven(out)
     check_motion(out)
     return out
 

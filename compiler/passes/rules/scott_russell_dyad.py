@@ -14,11 +14,10 @@ while 0 < |AC| < 2 l."""
 
 from __future__ import annotations
 
-import cmath
 from dataclasses import replace
 
 from compiler.ir.mechanism import GROUND, Joint, Mechanism
-from compiler.ir.rules import RuleLink, ScottRussellDyad
+from compiler.ir.rules import RuleLink, ScottRussellDyad, pick_pivot
 from compiler.passes.rules.common import add_dyad, check_new, fail, taken
 
 
@@ -28,16 +27,13 @@ def _pivot(mech: Mechanism, leg: Joint, at: str, length: float) -> tuple[str, st
     if leg.body_a == GROUND:
         return GROUND, leg.point_a
     g = mech.body(leg.body_a)
-    p = complex(*g.point(leg.point_a))
-    u = cmath.exp(1j * leg.axis_angle)
-    on_line = []
-    for j in mech.joints_of(g.name):
-        if j.kind != "revolute" or j.name == leg.name:
-            continue
-        q = complex(*g.point(j.point_on(g.name)))
-        if abs(((q - p) * u.conjugate()).imag) <= 1e-9 * max(length, abs(q - p)):
-            on_line.append(j)
-    if not on_line:
+    candidates = [
+        (j.name, complex(*g.point(j.point_on(g.name))), j.other(g.name) == GROUND)
+        for j in mech.joints_of(g.name)
+        if j.kind == "revolute"
+    ]
+    name = pick_pivot(complex(*g.point(leg.point_a)), leg.axis_angle, candidates, length)
+    if name is None:
         raise fail(
             mech,
             at,
@@ -45,7 +41,7 @@ def _pivot(mech: Mechanism, leg: Joint, at: str, length: float) -> tuple[str, st
             "Scott-Russell dyad needs the slider's line through the pivot of its guide "
             "(a = 0), where link 1 is pinned",
         )
-    j = min(on_line, key=lambda j: (j.other(g.name) != GROUND, j.name))
+    j = mech.joint(name)
     base = j.other(g.name)
     return base, j.point_on(base)
 
