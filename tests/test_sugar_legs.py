@@ -5,6 +5,7 @@ same mechanism, for every shipped linkage spec too."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import subprocess
 import sys
@@ -319,3 +320,62 @@ def test_a_design_error_in_a_generated_body_is_located_at_the_template_and_names
     assert d.field == "mechanism.legs.bodies.rocker.points.C"
     assert d.line == _line(bad, "rocker: {mass: 1 kg")
     assert d.message.startswith("leg 2: link rocker2 has zero length")
+
+
+RPR_LEGS = DATA / "rpr3_legs.yaml"
+RPR_PLAIN = DATA / "rpr3_plain.yaml"
+
+
+def _floats_close(a: object, b: object) -> bool:
+    """Equal, floats within round-off (the hand-written points are decimal strings)."""
+    if isinstance(a, float) and isinstance(b, float):
+        return math.isclose(a, b, rel_tol=4e-16, abs_tol=1e-18)
+    if isinstance(a, tuple | list) and isinstance(b, tuple | list):
+        return len(a) == len(b) and all(_floats_close(x, y) for x, y in zip(a, b, strict=True))
+    if dataclasses.is_dataclass(a) and type(a) is type(b):
+        fields = [f.name for f in dataclasses.fields(a) if f.compare]
+        return all(_floats_close(getattr(a, f), getattr(b, f)) for f in fields)
+    return a == b
+
+
+def test_a_pose_driven_robot_written_with_legs_is_the_robot_written_out() -> None:
+    text = RPR_LEGS.read_text()
+    bare = text.replace("      points: {E: [0 mm, 0 mm]}\n", "      points: {}\n")
+    bare = bare[: bare.index("  rules:\n")]
+    sugar = _mech(bare)
+    plain = _mech(RPR_PLAIN.read_text())
+    assert [b.name for b in sugar.bodies] == [b.name for b in plain.bodies]
+    assert sugar.joints == plain.joints and sugar.assembly == plain.assembly
+    assert sugar.inputs == plain.inputs and sugar.drive == plain.drive
+    assert _floats_close(replace(sugar, name="-"), replace(plain, name="-"))
+    heavier = _mech(bare.replace("mass: 0.37 kg", "mass: 0.3700001 kg"))
+    assert not _floats_close(replace(heavier, name="-"), replace(plain, name="-"))
+    # the ground point A2 of the file is written with 17 digits; ours is sqrt(3)/2 x 350 mm
+    assert sugar.body("ground").point("A2") != plain.body("ground").point("A2")
+
+
+def test_the_robot_with_legs_and_an_idler_rule_compiles_and_moves_as_the_idler_robot() -> None:
+    import numpy as np
+
+    from compiler.kinematics.inverse import Target, inverse
+    from compiler.pipeline import run
+    from compiler.robots import idler_loop
+    from compiler.robots.compile import robot_of
+    from compiler.robots.trajectory import Trajectory, Waypoint
+    from compiler.spec.robot import load_robot_text
+
+    spec = load_text(RPR_LEGS.read_text(), str(RPR_LEGS))
+    state = run(spec)  # type: ignore[arg-type]
+    mech = state.mechanism
+    assert {"link5", "link6"} <= {b.name for b in mech.bodies}
+    ref_spec = REPO / "specs" / "rpr3_idler.yaml"
+    lr = load_robot_text(ref_spec.read_text(), str(ref_spec))
+    robot = robot_of(lr)
+    w = lr.spec.robot.trajectory.waypoints
+    traj = Trajectory(tuple(Waypoint(x.t, x.x, x.y, x.phi) for x in w))
+    t = np.linspace(*traj.duration, 101)
+    st, _, _ = traj.sample(t)
+    target = Target("platform", t, st.p, angle=st.phi, velocity=st.pd, omega=st.phid)
+    f = inverse(mech, target).motion["link5"].point(0.15 + 0j)[0]
+    ref = idler_loop.inverse(robot, st)  # type: ignore[arg-type]
+    assert np.max(np.abs(f - ref.f)) < 1e-12
