@@ -201,3 +201,26 @@ def test_a_disc_on_a_point_the_rule_does_not_add_is_located() -> None:
     text = path.read_text().replace("carrier: crank, at: A,", "carrier: sr_rod, at: A,")
     msgs = _errors(text)
     assert any("balance.discs.d_rod.at: body 'sr_rod' has no point 'A'" in m for m in msgs), msgs
+
+
+def test_a_robot_written_with_legs_and_an_idler_rule_is_force_balanced_as_eq_65_says() -> None:
+    """Legs shorthand + idler_dyad rule + momentum synthesis on a pose-driven 3-RPR: the
+    counterweights solved at random poses near the start equal the closed form of
+    Briot & Arakelian eq. (65) with no counterweight on the rods (m_cw2 = 0)."""
+    path = REPO / "tests" / "data" / "rpr3_legs_force.yaml"
+    spec = load_text(path.read_text(), str(path))
+    assert isinstance(spec, LoadedSpec)
+    state = run(spec)
+    masses = {c.body: c.mass for c in state.mechanism.counterweights}
+    m1, m2, mp, m5, m6 = 0.75, 0.37, 1.0, 0.42, 0.47
+    r1, r2, rcw1 = 0.025, 0.025, -0.025  # A S1, the rod's com from C towards A, A M1 (m)
+    r5 = r6 = 0.5  # centres of mass at half of E F and F P
+    rcw5 = rcw6 = -0.5  # counterweights at -0.5 E F and -0.5 F P
+    m_cw1 = -(m1 * r1 - m2 * r2) / rcw1
+    m_cw6 = -(3 * m2 + mp + m6 * r6) / rcw6
+    m_cw5 = -(3 * m2 + mp + m5 * r5 + m6 + m_cw6) / rcw5
+    for i in (1, 2, 3):
+        assert masses[f"cylinder{i}"] == pytest.approx(m_cw1, rel=1e-9)
+    assert masses["link6"] == pytest.approx(m_cw6, rel=1e-9)
+    assert masses["link5"] == pytest.approx(m_cw5, rel=1e-9)
+    assert (m_cw1, m_cw5, m_cw6) == pytest.approx((0.38, 14.96, 4.69), rel=1e-12)

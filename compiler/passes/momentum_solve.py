@@ -88,7 +88,15 @@ StateSource = Callable[[Mechanism], States]
 def drive_states(mech: Mechanism, along: int = 24, near: int = 12, seed: int = 1) -> States:
     """Configurations along the inputs' motion over their period (compiler/kinematics/
     drive.py) and `near` seeded random ones within 0.3 rad of it (those that assemble),
-    each with every input at unit speed and the others still."""
+    each with every input at unit speed and the others still. A mechanism driven by a
+    prescribed pose: `trajectory_states` near the trajectory's initial pose."""
+    if mech.drive is not None:
+        from compiler.kinematics.trajectory import initial_motion
+
+        out = initial_motion(mech)[mech.drive.body]
+        return trajectory_states(
+            mech, mech.drive.body, complex(out.origin[0]), float(out.angle[0]), seed=seed
+        )
     m = len(mech.inputs)
     q = np.asarray(cycle(mech, along), dtype=float).reshape(along, m)
     rng = np.random.default_rng(seed)
