@@ -224,3 +224,33 @@ def test_a_robot_written_with_legs_and_an_idler_rule_is_force_balanced_as_eq_65_
     assert masses["link6"] == pytest.approx(m_cw6, rel=1e-9)
     assert masses["link5"] == pytest.approx(m_cw5, rel=1e-9)
     assert (m_cw1, m_cw5, m_cw6) == pytest.approx((0.38, 14.96, 4.69), rel=1e-12)
+
+
+def test_the_reactionless_idler_robot_in_the_linkage_format_gives_the_robot_specs_design() -> None:
+    """The robot of specs/rpr3_idler.yaml written as legs + idler_dyad + strategy momentum
+    solves to the values the robot format's own module derived (generated/rpr3_idler)."""
+    import json
+
+    path = REPO / "tests" / "data" / "rpr3_legs_reactionless.yaml"
+    spec = load_text(path.read_text(), str(path))
+    assert isinstance(spec, LoadedSpec)
+    mech = run(spec).mechanism
+    # every idler joint drives a disc: the platform hangs from the idler, the legs are cut
+    assert mech.cut_joints == ("C1", "C2", "C3")
+    ref = json.loads((REPO / "generated" / "rpr3_idler" / "design.json").read_text())
+    want = ref["design"]["values"]
+    cw = {c.body: c.mass for c in mech.counterweights}
+    disc = {d.name: d.inertia for d in mech.counter_rotations}
+    got = {
+        "m_cw1": [cw[f"cylinder{i}"] for i in (1, 2, 3)],
+        "m_cw2": [cw[f"rod{i}"] for i in (1, 2, 3)],
+        "m_cw5": [cw["link5"]],
+        "m_cw6": [cw["link6"]],
+        "I_cr1": [disc[f"cr_A{i}"] for i in (1, 2, 3)],
+        "I_cr2": [disc["cr_P"]],
+        "I_cr3": [disc["cr_F"]],
+        "I_cr4": [disc["cr_E"]],
+    }
+    for name, values in got.items():
+        for v in values:  # the robot module rounds to 12 digits
+            assert v == pytest.approx(want[name], rel=1e-9), name

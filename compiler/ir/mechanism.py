@@ -258,12 +258,22 @@ class Mechanism:
         cuts: list[str] = []
         dyads = self.dyads
         if self.drive is not None:
-            # solved from the ground and the driven body: the first group carries that
-            # body on the tree (no loop); each further one closes a loop, cut at a joint
-            # that is not actuated (an actuated joint has its actuator in the tree),
-            # preferably the one at the driven body
-            dyads = dyads[1:]
+            # solved from the ground and the driven body: one group carries that body on
+            # the tree (no loop), the first whose joints all drive gears or are actuated
+            # (it could not be cut), else the first; each other one closes a loop, cut at
+            # a joint that is not actuated (an actuated joint has its actuator in the
+            # tree), preferably the one at the driven body
             geared = geared | set(self.input_joints)
+            stuck = [
+                d
+                for d in dyads
+                if all(
+                    jn in geared or self.joint(jn).kind != "revolute"
+                    for jn in (d.middle, d.joint_link, d.joint_other)
+                )
+            ]
+            carrier = stuck[0] if stuck else dyads[0] if dyads else None
+            dyads = tuple(d for d in dyads if d is not carrier)
         for d in dyads:
             order = (d.middle, d.joint_link, d.joint_other)
             if self.drive is not None:
