@@ -254,3 +254,26 @@ def test_the_reactionless_idler_robot_in_the_linkage_format_gives_the_robot_spec
     for name, values in got.items():
         for v in values:  # the robot module rounds to 12 digits
             assert v == pytest.approx(want[name], rel=1e-9), name
+
+
+def test_the_scott_russell_robot_in_the_linkage_format_gives_the_robot_specs_design() -> None:
+    """specs/rpr3_scott_russell.yaml as legs + scott_russell_dyad + strategy momentum: the
+    counterweights, link 2's inertia and the discs equal generated/rpr3_scott_russell's."""
+    import json
+
+    path = REPO / "tests" / "data" / "rpr3_sr_legs_reactionless.yaml"
+    spec = load_text(path.read_text(), str(path))
+    assert isinstance(spec, LoadedSpec)
+    mech = run(spec).mechanism
+    ref = json.loads((REPO / "generated" / "rpr3_scott_russell" / "design.json").read_text())
+    want = ref["design"]["values"]
+    cw = {c.body: c.mass for c in mech.counterweights}
+    disc = {d.name: d.inertia for d in mech.counter_rotations}
+    assert want["m_cw3"] == 0.0
+    for i in (1, 2, 3):
+        assert cw[f"sr_crank{i}"] == pytest.approx(want["m_cw1"], rel=1e-9)
+        assert cw[f"sr_rod{i}"] == pytest.approx(want["m_cw2"], rel=1e-9)
+        assert cw.get(f"rod{i}", 0.0) < 1e-9 * want["m_cw1"]  # m_cw3 = 0 to round-off
+        assert cw[f"cylinder{i}"] == pytest.approx(want["m_cw4"], rel=1e-9)
+        assert mech.body(f"sr_rod{i}").inertia == pytest.approx(want["I_S2"], rel=1e-9)
+        assert disc[f"cr{i}"] == pytest.approx(want["I_cr"], rel=1e-9)
