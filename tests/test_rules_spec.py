@@ -193,14 +193,29 @@ def test_a_scott_russell_dyad_made_reactionless_by_the_momentum_synthesis() -> N
     assert np.max(np.abs(h_orig)) > 1e-2 and np.max(np.abs(l_orig)) > 1e-2  # unbalanced
 
 
+def _check_errors(text: str) -> list[str]:
+    """The located errors of `balance check`: of the loader, or of the passes (a disc on a
+    link a rule adds is checked where the link exists)."""
+    from compiler.errors import CompilerError
+
+    with pytest.raises(CompilerError) as e:
+        spec = load_text(text, "x.yaml")
+        assert isinstance(spec, LoadedSpec)
+        run(spec)
+    return [str(d) for d in e.value.diagnostics]
+
+
 def test_a_disc_on_a_point_the_rule_does_not_add_is_located() -> None:
     path = REPO / "tests" / "data" / "slider_crank_sr_reactionless.yaml"
-    text = path.read_text().replace("drive: {joint: sr_crank_G,", "drive: {joint: sr_crank_H,")
-    msgs = _errors(text)
-    assert any(": balance.discs.d_g.drive.joint: unknown joint 'sr_crank_H'" in m for m in msgs)
-    text = path.read_text().replace("carrier: crank, at: A,", "carrier: sr_rod, at: A,")
-    msgs = _errors(text)
-    assert any("balance.discs.d_rod.at: body 'sr_rod' has no point 'A'" in m for m in msgs), msgs
+    good = path.read_text()
+    text = good.replace("drive: {joint: sr_crank_G,", "drive: {joint: sr_crank_H,")
+    line = next(i for i, s in enumerate(text.splitlines(), 1) if "sr_crank_H" in s)
+    (msg,) = _check_errors(text)
+    assert msg.startswith(f"x.yaml:{line}:")
+    assert "balance.discs.d_g.drive.joint: unknown joint 'sr_crank_H'" in msg
+    text = good.replace("carrier: crank, at: A,", "carrier: sr_rod, at: A,")
+    (msg,) = _check_errors(text)
+    assert "balance.discs.d_rod.at: body 'sr_rod' has no point 'A'" in msg
 
 
 def test_a_robot_written_with_legs_and_an_idler_rule_is_force_balanced_as_eq_65_says() -> None:

@@ -9,7 +9,8 @@ from typing import Any
 
 from compiler.errors import DesignError
 from compiler.ir.mechanism import AssemblyHint, Body, Joint, Mechanism
-from compiler.ir.rules import RuleLink, dyad_names
+from compiler.ir.names import fresh
+from compiler.ir.rules import RuleLink
 from compiler.passes.base import State
 
 
@@ -57,7 +58,9 @@ def add_dyad(
     start -> end. Joints named `<link1>_<start point>`, `<link1>_<link2>`,
     `<link2>_<end body>`; each link's points are named after its joints."""
     first, second = links
-    j_start, j_mid, j_end = dyad_names(names, first.name, second.name, start[1], end[0])
+    j_start = fresh(names, f"{first.name}_{start[1]}")
+    j_mid = fresh(names, f"{first.name}_{second.name}")
+    j_end = fresh(names, f"{second.name}_{end[0]}")
     bodies = (link_body(first, j_start, j_mid), link_body(second, j_mid, j_end))
     joints = (
         Joint(j_start, "revolute", start[0], start[1], first.name, j_start),
@@ -80,11 +83,12 @@ def settle(before: Mechanism, after: Mechanism) -> Mechanism:
     if not before.dyads:
         return after
     from compiler.passes.assembly import check_motion
-    from compiler.passes.pose_assembly import check_driven
     from compiler.passes.topology import decompose
 
     out = decompose(after)
-    if out.drive is not None:
+    if out.drive is not None:  # a prescribed output pose: the trajectory's checks
+        from compiler.passes.pose_assembly import check_driven
+
         return check_driven(out)
     check_motion(out)
     return out

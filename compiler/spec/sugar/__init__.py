@@ -8,8 +8,9 @@ diagnostics of the generated fields in terms of the shorthand (`leg 2: ...`). No
 executed: the expansion copies, renames and rotates values.
 
 Shorthands: `mechanism.legs` (a leg written once and repeated about an axis,
-compiler/spec/sugar/legs.py). `balance check --expanded` prints the expanded tree
-(compiler/spec/sugar/emit.py).
+compiler/spec/sugar/legs.py); a serial arm's `dh:` rows (compiler/spec/sugar/dh.py, run
+by the arm loader after validation, as a DH row's pose needs its units parsed).
+`balance check --expanded` prints the expanded tree (compiler/spec/sugar/emit.py).
 """
 
 from __future__ import annotations

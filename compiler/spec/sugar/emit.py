@@ -38,8 +38,10 @@ _Dumper.add_representer(str, _str)
 _Dumper.add_representer(float, _float)
 
 
-def expanded_yaml(data: Any, source: str, legs: int) -> str:
+def expanded_yaml(data: Any, source: str, legs: int, dh_rows: int = 0) -> str:
     what = f"{legs} legs written out" if legs else "no shorthands"
+    if dh_rows:
+        what = f"{dh_rows} DH rows written out as bodies and joints"
     header = (
         f"# {source}, expanded by `balance check --expanded` ({what}).\n"
         "# Loads to the same mechanism as the file it comes from.\n"
@@ -60,4 +62,22 @@ def expand_file(path: str) -> str:
     text = read_spec(path)
     data, walker = _parse(text, path)
     ex = expand(data, walker.smap, path)
+    if _dh_rows(ex.data):  # a serial arm's DH rows: expanded by the loader (units parsed)
+        from compiler.ir.arm_config import LoadedArmSpec
+        from compiler.spec.loader import load_spec
+
+        loaded = load_spec(path)
+        assert isinstance(loaded, LoadedArmSpec)
+        return expanded_yaml(dict(loaded.expanded), path, 0, _dh_rows(ex.data))
     return expanded_yaml(ex.data, path, ex.legs)
+
+
+def _dh_rows(data: Any) -> int:
+    """How many links of a serial arm's tree are given by a DH row."""
+    mech = data.get("mechanism") if isinstance(data, dict) else None
+    if not (isinstance(mech, dict) and mech.get("kind") == "serial-arm"):
+        return 0
+    links = mech.get("links")
+    if not isinstance(links, dict):
+        return 0
+    return sum(isinstance(lk, dict) and "dh" in lk for lk in links.values())
