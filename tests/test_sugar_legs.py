@@ -379,3 +379,28 @@ def test_the_robot_with_legs_and_an_idler_rule_compiles_and_moves_as_the_idler_r
     f = inverse(mech, target).motion["link5"].point(0.15 + 0j)[0]
     ref = idler_loop.inverse(robot, st)  # type: ignore[arg-type]
     assert np.max(np.abs(f - ref.f)) < 1e-12
+
+
+def test_overrides_of_a_template_point_and_of_a_joint_change_that_leg_only() -> None:
+    text = LEGS.read_text()
+    old = "      2: {distal: {mass: 0.45 kg}}"
+    assert old in text
+    moved = _mech(text.replace(old, old + "\n      3: {points: {ground: {A: [400 mm, 0]}}}"))
+    base = _mech(text)
+    g, g0 = moved.body("ground"), base.body("ground")
+    assert g.point("A1") == g0.point("A1") and g.point("A2") == g0.point("A2")
+    assert g.point("A3") == (-0.4 * math.sqrt(3) / 2, 0.4 * 0.5)  # 150 deg, exact
+    assert moved.body("platform") == base.body("platform")
+    from compiler.spec.sugar import expand
+    from compiler.spec.yaml_source import _parse
+
+    over = PRR.replace("  input:", "    overrides: {2: {joints: {G: {axis: 0 deg}}}}\n  input:")
+    data, walker = _parse(over, "x.yaml")
+    joints = expand(data, walker.smap, "x.yaml").data["mechanism"]["joints"]
+    assert joints["G1"]["axis"] == f"{math.pi / 2!r} rad"
+    assert joints["G2"]["axis"] == f"{2 * math.pi / 3!r} rad"  # 0 deg + the leg's 120 deg
+    bad = over.replace("joints: {G: {axis", "joints: {H: {axis")
+    data, walker = _parse(bad, "x.yaml")
+    with pytest.raises(SpecError) as e:
+        expand(data, walker.smap, "x.yaml")
+    assert "mechanism.legs.overrides.\"2\".joints.H: the leg has no joint 'H'" in str(e.value)
