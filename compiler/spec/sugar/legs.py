@@ -278,9 +278,13 @@ class _Template:
         self.points: dict[str, dict[str, tuple[float, float]]] = {}
         if not self.bodies and not self.joints:
             x.err(AT, "a leg needs bodies or joints")
-        for name in [*self.bodies, *self.joints]:
-            if not _IDENT.fullmatch(name):
-                x.err(f"{AT}.bodies", f"leg names must be ASCII identifiers, got {show(name)}")
+        for section, names in (("bodies", self.bodies), ("joints", self.joints)):
+            for name in names:
+                if not _IDENT.fullmatch(name):
+                    x.err(
+                        _join(f"{AT}.{section}", name),
+                        f"must be an ASCII identifier, got {show(name)}",
+                    )
         for name in self.bodies:
             if name == GROUND or name in self.bodies_in:
                 x.err(
