@@ -164,3 +164,131 @@ def test_an_idler_dyad_on_a_four_bar_is_balanced_by_the_strategy() -> None:
     assert np.max(np.abs(np.abs(f - e) - 0.2)) < 1e-12
     assert np.max(np.abs(np.abs(m - f) - 0.25)) < 1e-12
     assert np.all(np.imag(np.conj(m - e) * (f - e)) < 0)  # elbow right of E -> M
+
+
+def test_a_scott_russell_dyad_made_reactionless_by_the_momentum_synthesis() -> None:
+    """Discs and counterweights on the links a rule adds, named as its pass names them; the
+    balanced slider-crank's L and H vanish at any crank angle and speed (recomputed here
+    from the design by the momentum model, not read from the synthesis)."""
+    import numpy as np
+
+    from compiler.kinematics import solve
+    from compiler.model.momentum import momentum
+
+    path = REPO / "tests" / "data" / "slider_crank_sr_reactionless.yaml"
+    spec = load_text(path.read_text(), str(path))
+    assert isinstance(spec, LoadedSpec)
+    state = run(spec)
+    mech, original = state.mechanism, state.original
+    assert original is not None
+    assert mech.counter_rotation("d_g").drive_joint == "sr_crank_G"
+    assert {c.body for c in mech.counterweights} == {"crank", "rod", "sr_crank"}
+    rng = np.random.default_rng(5)
+    theta = rng.uniform(0, 2 * np.pi, 40)
+    omega = rng.normal(size=40)
+    l_bal, h_bal = momentum(mech, solve(mech, theta, omega))
+    l_orig, h_orig = momentum(original, solve(original, theta, omega))
+    assert np.max(np.abs(l_bal)) < 1e-12 * np.max(np.abs(l_orig))
+    assert np.max(np.abs(h_bal)) < 1e-12 * np.max(np.abs(h_orig))
+    assert np.max(np.abs(h_orig)) > 1e-2 and np.max(np.abs(l_orig)) > 1e-2  # unbalanced
+
+
+def _check_errors(text: str) -> list[str]:
+    """The located errors of `balance check`: of the loader, or of the passes (a disc on a
+    link a rule adds is checked where the link exists)."""
+    from compiler.errors import CompilerError
+
+    with pytest.raises(CompilerError) as e:
+        spec = load_text(text, "x.yaml")
+        assert isinstance(spec, LoadedSpec)
+        run(spec)
+    return [str(d) for d in e.value.diagnostics]
+
+
+def test_a_disc_on_a_point_the_rule_does_not_add_is_located() -> None:
+    path = REPO / "tests" / "data" / "slider_crank_sr_reactionless.yaml"
+    good = path.read_text()
+    text = good.replace("drive: {joint: sr_crank_G,", "drive: {joint: sr_crank_H,")
+    line = next(i for i, s in enumerate(text.splitlines(), 1) if "sr_crank_H" in s)
+    (msg,) = _check_errors(text)
+    assert msg.startswith(f"x.yaml:{line}:")
+    assert "balance.discs.d_g.drive.joint: unknown joint 'sr_crank_H'" in msg
+    text = good.replace("carrier: crank, at: A,", "carrier: sr_rod, at: A,")
+    (msg,) = _check_errors(text)
+    assert "balance.discs.d_rod.at: body 'sr_rod' has no point 'A'" in msg
+
+
+def test_a_robot_written_with_legs_and_an_idler_rule_is_force_balanced_as_eq_65_says() -> None:
+    """Legs shorthand + idler_dyad rule + momentum synthesis on a pose-driven 3-RPR: the
+    counterweights solved at random poses near the start equal the closed form of
+    Briot & Arakelian eq. (65) with no counterweight on the rods (m_cw2 = 0)."""
+    path = REPO / "tests" / "data" / "rpr3_legs_force.yaml"
+    spec = load_text(path.read_text(), str(path))
+    assert isinstance(spec, LoadedSpec)
+    state = run(spec)
+    masses = {c.body: c.mass for c in state.mechanism.counterweights}
+    m1, m2, mp, m5, m6 = 0.75, 0.37, 1.0, 0.42, 0.47
+    r1, r2, rcw1 = 0.025, 0.025, -0.025  # A S1, the rod's com from C towards A, A M1 (m)
+    r5 = r6 = 0.5  # centres of mass at half of E F and F P
+    rcw5 = rcw6 = -0.5  # counterweights at -0.5 E F and -0.5 F P
+    m_cw1 = -(m1 * r1 - m2 * r2) / rcw1
+    m_cw6 = -(3 * m2 + mp + m6 * r6) / rcw6
+    m_cw5 = -(3 * m2 + mp + m5 * r5 + m6 + m_cw6) / rcw5
+    for i in (1, 2, 3):
+        assert masses[f"cylinder{i}"] == pytest.approx(m_cw1, rel=1e-9)
+    assert masses["link6"] == pytest.approx(m_cw6, rel=1e-9)
+    assert masses["link5"] == pytest.approx(m_cw5, rel=1e-9)
+    assert (m_cw1, m_cw5, m_cw6) == pytest.approx((0.38, 14.96, 4.69), rel=1e-12)
+
+
+def test_the_reactionless_idler_robot_in_the_linkage_format_gives_the_robot_specs_design() -> None:
+    """The robot of specs/rpr3_idler.yaml written as legs + idler_dyad + strategy momentum
+    solves to the values the robot format's own module derived (generated/rpr3_idler)."""
+    import json
+
+    path = REPO / "tests" / "data" / "rpr3_legs_reactionless.yaml"
+    spec = load_text(path.read_text(), str(path))
+    assert isinstance(spec, LoadedSpec)
+    mech = run(spec).mechanism
+    # every idler joint drives a disc: the platform hangs from the idler, the legs are cut
+    assert mech.cut_joints == ("C1", "C2", "C3")
+    ref = json.loads((REPO / "generated" / "rpr3_idler" / "design.json").read_text())
+    want = ref["design"]["values"]
+    cw = {c.body: c.mass for c in mech.counterweights}
+    disc = {d.name: d.inertia for d in mech.counter_rotations}
+    got = {
+        "m_cw1": [cw[f"cylinder{i}"] for i in (1, 2, 3)],
+        "m_cw2": [cw[f"rod{i}"] for i in (1, 2, 3)],
+        "m_cw5": [cw["link5"]],
+        "m_cw6": [cw["link6"]],
+        "I_cr1": [disc[f"cr_A{i}"] for i in (1, 2, 3)],
+        "I_cr2": [disc["cr_P"]],
+        "I_cr3": [disc["cr_F"]],
+        "I_cr4": [disc["cr_E"]],
+    }
+    for name, values in got.items():
+        for v in values:  # the robot module rounds to 12 digits
+            assert v == pytest.approx(want[name], rel=1e-9), name
+
+
+def test_the_scott_russell_robot_in_the_linkage_format_gives_the_robot_specs_design() -> None:
+    """specs/rpr3_scott_russell.yaml as legs + scott_russell_dyad + strategy momentum: the
+    counterweights, link 2's inertia and the discs equal generated/rpr3_scott_russell's."""
+    import json
+
+    path = REPO / "tests" / "data" / "rpr3_sr_legs_reactionless.yaml"
+    spec = load_text(path.read_text(), str(path))
+    assert isinstance(spec, LoadedSpec)
+    mech = run(spec).mechanism
+    ref = json.loads((REPO / "generated" / "rpr3_scott_russell" / "design.json").read_text())
+    want = ref["design"]["values"]
+    cw = {c.body: c.mass for c in mech.counterweights}
+    disc = {d.name: d.inertia for d in mech.counter_rotations}
+    assert want["m_cw3"] == 0.0
+    for i in (1, 2, 3):
+        assert cw[f"sr_crank{i}"] == pytest.approx(want["m_cw1"], rel=1e-9)
+        assert cw[f"sr_rod{i}"] == pytest.approx(want["m_cw2"], rel=1e-9)
+        assert cw.get(f"rod{i}", 0.0) < 1e-9 * want["m_cw1"]  # m_cw3 = 0 to round-off
+        assert cw[f"cylinder{i}"] == pytest.approx(want["m_cw4"], rel=1e-9)
+        assert mech.body(f"sr_rod{i}").inertia == pytest.approx(want["I_S2"], rel=1e-9)
+        assert disc[f"cr{i}"] == pytest.approx(want["I_cr"], rel=1e-9)
