@@ -131,17 +131,17 @@ def store(k: str, name: str, files: dict[str, str]) -> None:
 
 
 def compiled(
-    spec_path: str, compile_fn: Callable[[str], tuple[str, dict[str, str]]], use: bool = True
+    spec_path: str,
+    data: bytes,
+    compile_fn: Callable[[], tuple[str, dict[str, str]]],
+    use: bool = True,
 ) -> tuple[str, dict[str, str]]:
-    """(spec name, artifacts) of the spec at `spec_path`: from the cache when an entry
-    for these spec bytes and this compiler exists, else `compile_fn(spec_path)` (whose
-    errors propagate, uncached), stored for next time."""
+    """(spec name, artifacts) of the spec `data` read from `spec_path` (once, by the
+    caller: a pipe cannot be read twice): from the cache when an entry for these spec
+    bytes and this compiler exists, else `compile_fn()` (the compile of exactly these
+    bytes, whose errors propagate, uncached), stored for next time."""
     if not (use and enabled()):
-        return compile_fn(spec_path)
-    try:
-        data = Path(spec_path).read_bytes()
-    except OSError:
-        return compile_fn(spec_path)  # the loader reports it, located
+        return compile_fn()
     k = key(spec_path, data)
     hit = load(k)
     if hit is not None:
@@ -149,16 +149,10 @@ def compiled(
     from compiler.errors import collecting_warnings, warn
 
     with collecting_warnings() as warned:
-        name, files = compile_fn(spec_path)
+        name, files = compile_fn()
     for w in warned:
         warn(w)
     if warned:  # not cached: a spec with warnings shows them on every compile
         return name, files
-    # the spec may have changed while it compiled: keep the entry only for the bytes read
-    try:
-        unchanged = Path(spec_path).read_bytes() == data
-    except OSError:
-        unchanged = False
-    if unchanged:
-        store(k, name, files)
+    store(k, name, files)  # the artifacts of the bytes the key hashes
     return name, files

@@ -22,7 +22,6 @@ from compiler.cli_common import (
     _distinct_names,
     _guard,
     _p,
-    _spec_sha256,
     _steps,
 )
 from compiler.cli_output import (
@@ -128,6 +127,8 @@ def compile_(
     """Compile specs into SDFormat models, a pydrake plant script, a LaTeX derivation and a
     design record. Outputs of a spec compiled before by the same compiler come from the
     compile cache (compiler/cache.py; outside the repository)."""
+    import hashlib
+
     from compiler import cache, documents
     from compiler.output import (
         MANIFEST,
@@ -136,25 +137,34 @@ def compile_(
         stale_files,
         write_atomically,
     )
+    from compiler.spec.source import read_spec_bytes, spec_text
 
     if out is not None and len(specs) > 1:
         error("-o/--out takes a single spec")
         raise typer.Exit(EXIT_BAD_INPUT)
     rendered = []
+    texts: dict[Path, str] = {}
     names: list[tuple[Path, str]] = []
     bar = _steps("compile", len(specs))
     for spec_path in specs:
         bar.show(_p(spec_path))
+        data = _guard(lambda p=spec_path: read_spec_bytes(str(p)))  # type: ignore[misc]
+        text = _guard(lambda p=spec_path, d=data: spec_text(d, str(p)))  # type: ignore[misc]
+        texts[spec_path] = text  # every input is read once (a pipe cannot be read twice)
         name, files = _guard(
-            lambda p=spec_path: cache.compiled(str(p), documents.compile_files, use=not no_cache)  # type: ignore[misc]
+            lambda p=spec_path, d=data, t=text: cache.compiled(  # type: ignore[misc]
+                str(p), d, lambda: documents.compile_text(t, str(p)), use=not no_cache
+            )
         )
-        sha = _guard(lambda p=spec_path: _spec_sha256(p))  # type: ignore[misc]
+        sha = hashlib.sha256(data).hexdigest()
         manifest = manifest_text("balance compile", files, spec={"name": name, "sha256": sha})
         rendered.append((spec_path, out or _default_out(name), {**files, MANIFEST: manifest}))
         names.append((spec_path, name))
         bar.step()
         if len({n for _, n in names}) < len(names):  # located at the spec's `name`: load it
-            _distinct_names([(p, _guard(lambda p=p: documents.load(str(p)))) for p, _ in names])  # type: ignore[misc]
+            _distinct_names(
+                [(p, _guard(lambda p=p: documents.load_text(texts[p], str(p)))) for p, _ in names]  # type: ignore[misc]
+            )
     if bar.on:
         bar.close()
     stale_any = False

@@ -70,12 +70,6 @@ def _raise(e: Exception) -> None:
     raise e
 
 
-def _spec_sha256(path: Path) -> str:
-    import hashlib
-
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
 def _default_out(spec_name: str) -> Path:
     return Path("generated") / spec_name
 

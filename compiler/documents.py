@@ -255,6 +255,12 @@ def compile_files(path: str) -> tuple[str, dict[str, str]]:
     return c.name, c.files
 
 
+def compile_text(text: str, path: str) -> tuple[str, dict[str, str]]:
+    """(spec name, artifacts) of the spec `text` read from `path` (read once by the caller)."""
+    c = compile_document(load_text(text, path))
+    return c.name, c.files
+
+
 def format_of_directory(directory: Path) -> DocumentFormat:
     """The format of the compiled design in `directory`, from its design.json's `kind`
     (an unreadable record is the mechanism verifier's to report, located)."""

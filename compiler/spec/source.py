@@ -8,12 +8,25 @@ from compiler.errors import Diagnostic, SpecError
 
 
 def read_spec(path: str) -> str:
+    return spec_text(read_spec_bytes(path), path)
+
+
+def read_spec_bytes(path: str) -> bytes:
+    """The spec file's bytes, read once: a pipe (`<(cat spec.yaml)`) cannot be read twice,
+    so whoever needs them (the cache key, the manifest's hash, the loader) shares these."""
     try:
-        with open(path, encoding="utf-8") as f:
+        with open(path, "rb") as f:
             return f.read()
-    except UnicodeDecodeError as e:
-        raise SpecError([Diagnostic(path, 1, 1, "", f"not UTF-8 text: {e.reason}")]) from None
     except OSError as e:
         raise SpecError(
             [Diagnostic(path, 1, 1, "", f"cannot read the spec: {e.strerror}")]
         ) from None
+
+
+def spec_text(data: bytes, path: str) -> str:
+    """The spec's bytes as text (UTF-8, newlines as a text-mode read gives them)."""
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise SpecError([Diagnostic(path, 1, 1, "", f"not UTF-8 text: {e.reason}")]) from None
+    return text.replace("\r\n", "\n").replace("\r", "\n")
