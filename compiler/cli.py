@@ -253,11 +253,16 @@ def verify(
     if out is not None and len(targets) > 1:
         error("-o/--out takes a single spec or directory")
         raise typer.Exit(EXIT_BAD_INPUT)
+    from compiler.verify.files import DirectoryFiles
+
     jobs: list[tuple[Path, Any, Path]] = []  # (models directory, compile result, report dir)
     compiled_specs: list[tuple[Path, Any]] = []
+    read: dict[Path, DirectoryFiles] = {}  # each directory's files, read once (verify/files.py)
     for target in targets:  # every spec is compiled (and its errors reported) first
         if target.is_dir():
-            name = _guard(lambda t=target: documents.design_name(t))  # type: ignore[misc]
+            files = read[target] = DirectoryFiles(target)
+            with files.active():
+                name = _guard(lambda t=target: documents.design_name(t))  # type: ignore[misc]
             report_dir = out or Path("build") / "verify" / name
             if report_dir.resolve().is_relative_to(target.resolve()):
                 error(
@@ -285,12 +290,14 @@ def verify(
             if compiled is not None:
                 model = manifest_text("balance verify", compiled.files)
                 _guard(lambda d=models_at, f=compiled.files, m=model: write_atomically(d, f, m))  # type: ignore[misc]
-            report = _guard(
-                lambda d=models_at, o=out_dir, c=compiled: documents.verify(d, o, c, dynamic)  # type: ignore[misc]
-            )
+            files = read.get(models_at) or DirectoryFiles(models_at)
+            with files.active():
+                report = _guard(
+                    lambda d=models_at, o=out_dir, c=compiled: documents.verify(d, o, c, dynamic)  # type: ignore[misc]
+                )
             from compiler.verify.verdict import write_verdict
 
-            _guard(lambda d=models_at, r=report: write_verdict(d, r))  # type: ignore[misc]
+            _guard(lambda f=files, r=report: write_verdict(f, r))  # type: ignore[misc]
         except VerificationError as e:
             typer.echo(f"{paint('FAIL', 'red', err=True)}: {_p(e)}", err=True)
             raise typer.Exit(EXIT_FAILED) from None

@@ -264,8 +264,10 @@ def compile_text(text: str, path: str) -> tuple[str, dict[str, str]]:
 def format_of_directory(directory: Path) -> DocumentFormat:
     """The format of the compiled design in `directory`, from its design.json's `kind`
     (an unreadable record is the mechanism verifier's to report, located)."""
+    from compiler.verify.files import read_text
+
     try:
-        doc = json.loads((Path(directory) / "design.json").read_text(encoding="utf-8"))
+        doc = json.loads(read_text(Path(directory) / "design.json"))
     except (OSError, UnicodeDecodeError, ValueError):
         return MECHANISM
     kind = doc.get("kind") if isinstance(doc, dict) else None
@@ -282,8 +284,10 @@ def design_name(directory: Path) -> str:
         from compiler.verify.plan import design_name as mechanism_name
 
         return mechanism_name(directory)
+    from compiler.verify.files import read_text
+
     path = Path(directory) / "design.json"
-    doc = json.loads(path.read_text(encoding="utf-8"))  # readable: format_of_directory
+    doc = json.loads(read_text(path))  # readable: format_of_directory
     spec = doc.get("spec")
     name = spec.get("name") if isinstance(spec, dict) else None
     if not isinstance(name, str) or not name:

@@ -201,12 +201,15 @@ def check_replaceable(path: Path | str, results: bool = False) -> bool:
 
 
 @contextlib.contextmanager
-def _locked(directory: Path) -> Iterator[None]:
+def _locked(directory: Path, required: bool = True) -> Iterator[None]:
     """Exclusive flock on `directory` for the duration (blocks while another holds it)."""
     try:
         fd = os.open(directory, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
     except OSError as e:
-        raise write_error(e, directory) from None
+        if required:
+            raise write_error(e, directory) from None
+        yield
+        return
     try:
         try:
             import fcntl
@@ -217,6 +220,14 @@ def _locked(directory: Path) -> Iterator[None]:
         yield
     finally:
         os.close(fd)
+
+
+def parent_lock(path: Path | str, required: bool = True) -> contextlib.AbstractContextManager[None]:
+    """The lock compile holds while it replaces the directory `path` (the flock of its
+    parent, the real one when `path` goes through a symbolic link): held, no compile puts
+    another directory at `path` and none deletes the old one. `required=False` (a reader):
+    a parent that cannot be opened is not locked rather than an error."""
+    return _locked(Path(os.path.realpath(path)).parent, required)
 
 
 def _make_parent(parent: Path, shown: Path | str) -> None:

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from compiler.verify.files import is_file, read_text
 from compiler.verify.plan import VerifyInputError
 
 R = NDArray[np.float64]
@@ -76,7 +77,7 @@ def load_arm_plan(directory: Path, doc: dict[str, Any]) -> ArmPlan:
         ) from None
     for m in MODELS:
         name = plan.models[m]
-        if Path(name).name != name or not (directory / name).is_file():
+        if Path(name).name != name or not is_file(directory / name):
             raise VerifyInputError(path, f"verification.models.{m}", f"no file {name!r} here")
     if not plan.joints or plan.samples < 1:
         raise VerifyInputError(path, "verification.joints", "no joints or no samples")
@@ -219,24 +220,26 @@ class StepFigures:
 
 
 def check_step(directory: Path) -> StepFigures:
-    from compiler.verify.dynamic import load_plant_module
+    from compiler.verify.plant_run import Call, PlantError, run_plant
 
     t0 = time.perf_counter()
-    module = load_plant_module(directory / "plant.py")
-    ex: dict[str, dict[str, float]] = {}
-    for m in MODELS:
-        run = module.simulate(directory / f"{m}.sdf")
-        ex[m] = module.excursions(run)
-    joint = str(module.STEP_JOINT)
+    calls = [Call("simulate", ({"file": f"{m}.sdf"},), then="excursions") for m in MODELS]
+    plant = run_plant(directory, [f"{m}.sdf" for m in MODELS], ["STEP_JOINT", "STEP"], calls)
+    ex: dict[str, dict[str, float]] = dict(zip(MODELS, plant.results, strict=True))
+    joint = str(plant.constants["STEP_JOINT"])
+    try:
+        step = float(plant.constants["STEP"])
+    except ValueError:
+        raise PlantError(directory / "plant.py", "STEP must be a number") from None
     dist = {m: max((v for j, v in ex[m].items() if j != joint), default=0.0) for m in MODELS}
-    return StepFigures(joint, float(module.STEP), dist, ex, time.perf_counter() - t0)
+    return StepFigures(joint, step, dist, ex, time.perf_counter() - t0)
 
 
 def read_design(directory: Path) -> dict[str, Any] | None:
     """design.json as data, or None when it cannot be read (the linkage plan loader then
     reports why)."""
     try:
-        doc = json.loads((directory / "design.json").read_text(encoding="utf-8"))
+        doc = json.loads(read_text(directory / "design.json"))
     except (OSError, ValueError):
         return None
     return doc if isinstance(doc, dict) else None

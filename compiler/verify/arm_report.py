@@ -35,6 +35,7 @@ from compiler.verify.arm_check import (
     load_arm_plan,
 )
 from compiler.verify.criteria import CONSISTENCY, Criterion, criterion, finite
+from compiler.verify.files import model_text
 
 STEP_DISTURBANCE = 1e-3
 
@@ -202,7 +203,7 @@ def verify_arm_directory(
     import_pydrake()
     figs = {}
     for m in MODELS:
-        text = (directory / plan.models[m]).read_text(encoding="utf-8")
+        text = model_text(directory / plan.models[m])
         figs[m] = check_model(text, m, plan)
     step = check_step(directory) if dynamic else None
     criteria = arm_criteria(plan, figs, step)

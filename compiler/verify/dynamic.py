@@ -1,7 +1,8 @@
 """Dynamic check: the emitted `plant.py` simulates both designs (SAP, discrete time).
 
-The generated module is imported from the output directory and its own `simulate` runs,
-so what is verified is the artifact users get. SAP regularises the loop constraints: the
+The directory's plant.py runs its own `simulate` (in a subprocess with a time limit, on
+the bytes verify read: compiler.verify.plant_run), so what is verified is the artifact
+users get. SAP regularises the loop constraints: the
 residual shaking force of a balanced design is first order in the time step (DRAKE-NOTES),
 so each design runs at `dt` and `dt / 2` and the check reports both ratios and their
 quotient (about 2 for first order). The two runs also give, sample by sample, the
@@ -138,8 +139,9 @@ def ratio(a: float, b: float) -> float:
 
 def load_plant_module(plant_py: Path) -> ModuleType:
     """Import a generated plant.py under a private module name (not added to sys.modules,
-    so two output directories never share one module). The source is compiled in memory:
-    no `__pycache__` is written next to it (a verified directory is never modified)."""
+    so two output directories never share one module): for tests of the emitted scripts;
+    verify runs plant.py in a subprocess instead (compiler.verify.plant_run). The source is
+    compiled in memory: no `__pycache__` is written next to it."""
     tag = hashlib.sha1(str(plant_py.resolve()).encode()).hexdigest()[:12]
     source = plant_py.read_bytes()
     module = ModuleType(f"_balance_plant_{tag}")
@@ -163,6 +165,9 @@ def run_stats(model: str, dt: float, run: dict[str, R], seconds: float) -> RunSt
     )
 
 
+SERIES = ("t", "fx", "fy", "mz", "torque", "crank_angle")  # what verify reads of a run
+
+
 def check_dynamic(
     model_dir: Path,
     dt: float | None = None,
@@ -171,26 +176,39 @@ def check_dynamic(
 ) -> DynamicCheck:
     """Simulate every design stage in `models` (original first, balanced last) with the
     plant.py in `model_dir` at dt and dt / 2 (dt, cycles default to the script's
-    TIME_STEP and CYCLES, i.e. the spec's)."""
+    TIME_STEP and CYCLES, i.e. the spec's), in a subprocess (compiler.verify.plant_run)."""
+    from compiler.verify.plant_run import Call, PlantError, run_plant
+
     t_all = time.perf_counter()
-    module = load_plant_module(model_dir / "plant.py")
-    step = float(module.TIME_STEP if dt is None else dt)
-    turns = int(module.CYCLES if cycles is None else cycles)
+    turns: Any = {"const": "CYCLES"} if cycles is None else int(cycles)
+    calls, labels = [], []
+    for label, scale in (("dt", 1.0), ("dt/2", 0.5)):
+        for model in models:
+            h = {"const": "TIME_STEP", "times": scale} if dt is None else dt * scale
+            calls.append(Call("simulate", ({"file": f"{model}.sdf"}, h, turns), keys=SERIES))
+            labels.append((label, model))
+    constants = ["TIME_STEP", "CYCLES", "WARMUP_TURNS", "PERIOD"]
+    plant = run_plant(model_dir, [f"{m}.sdf" for m in models], constants, calls)
+    try:
+        c = {k: float(plant.constants[k]) for k in constants}
+    except ValueError:
+        raise PlantError(
+            model_dir / "plant.py", f"{', '.join(constants)} must be numbers"
+        ) from None
+    step = c["TIME_STEP"] if dt is None else float(dt)
     runs: dict[str, RunStats] = {}
     series: dict[str, dict[str, R]] = {}
     series_half: dict[str, dict[str, R]] = {}
-    for label, h, store in (("dt", step, series), ("dt/2", step / 2, series_half)):
-        for model in models:
-            t0 = time.perf_counter()
-            result = module.simulate(model_dir / f"{model}.sdf", h, turns)
-            seconds = time.perf_counter() - t0
-            store[model] = {k: np.asarray(v, dtype=np.float64) for k, v in result.items()}
-            runs[f"{model}@{label}"] = run_stats(model, h, store[model], seconds)
+    for (label, model), result, seconds in zip(labels, plant.results, plant.seconds, strict=True):
+        store = series if label == "dt" else series_half
+        store[model] = result
+        h = step if label == "dt" else step / 2
+        runs[f"{model}@{label}"] = run_stats(model, h, result, seconds)
     return DynamicCheck(
         dt=step,
-        cycles=turns,
-        warmup=float(module.WARMUP_TURNS),
-        period=float(module.PERIOD),
+        cycles=int(c["CYCLES"]) if cycles is None else int(cycles),
+        warmup=c["WARMUP_TURNS"],
+        period=c["PERIOD"],
         runs=runs,
         series=series,
         series_half=series_half,

@@ -123,7 +123,9 @@ class VerifyPlan:
     spec_inputs: dict[str, Any]  # the spec as recorded (to recompile for the comparison)
 
     def sdf_text(self, model: str) -> str:
-        return (self.directory / self.models[model]).read_text(encoding="utf-8")
+        from compiler.verify.files import model_text
+
+        return model_text(self.directory / self.models[model])
 
 
 def _get(doc: Any, path: str, kind: type | tuple[type, ...], where: Path) -> Any:
@@ -173,9 +175,11 @@ def _motion(item: Any, path: Path, base: str) -> DriveLaw:
 def read_record(directory: Path) -> Any:
     """The compiled directory's design.json as JSON data (VerifyInputError, located, when
     it is missing or unreadable). Every verifier and `balance view` read it through here."""
+    from compiler.verify.files import read_text
+
     path = directory / DESIGN
     try:
-        return json.loads(path.read_text(encoding="utf-8"))
+        return json.loads(read_text(path))
     except FileNotFoundError:
         raise VerifyInputError(path, "", "no design.json: not a compiled directory") from None
     except (OSError, UnicodeDecodeError, ValueError) as e:
@@ -184,6 +188,8 @@ def read_record(directory: Path) -> Any:
 
 def load_plan(directory: Path) -> VerifyPlan:
     """The verification plan of the compiled directory (design.json, read only)."""
+    from compiler.verify.files import is_file
+
     path = directory / DESIGN
     doc = read_record(directory)
     claims = [LEGACY_CLAIMS.get(c, c) for c in _get(doc, "design.claims", list, path)]
@@ -234,7 +240,7 @@ def load_plan(directory: Path) -> VerifyPlan:
         )
     for m in stages:
         name = _get(models, m, str, path)
-        if Path(name).name != name or not (directory / name).is_file():
+        if Path(name).name != name or not is_file(directory / name):
             raise VerifyInputError(path, f"verification.models.{m}", f"no file {name!r} here")
     return VerifyPlan(
         directory=directory,

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from compiler.verify.files import model_text
 from compiler.verify.plan import RandomStates, VerifyInputError, read_record
 
 R = np.ndarray
@@ -214,7 +215,7 @@ def verify_robot_directory(
     for stage, file in stage_files.items():
         path = directory / file
         try:
-            models[stage] = FileModel(path.read_text(encoding="utf-8"), joints)
+            models[stage] = FileModel(model_text(path), joints)
         except (OSError, RuntimeError, ValueError) as e:
             raise VerifyInputError(path, "", f"cannot load the model: {e}") from None
     load = time.perf_counter() - t_load

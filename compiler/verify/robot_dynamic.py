@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from compiler.verify.dynamic import load_plant_module, ratio
+from compiler.verify.dynamic import ratio
 
 MODELS = ("original", "balanced")
 
@@ -72,16 +72,23 @@ def _peaks(run: dict[str, np.ndarray]) -> tuple[float, float]:
 
 def check_robot_dynamic(directory: Path) -> RobotDynamic:
     """Run `directory`'s plant.py on original.sdf and balanced.sdf at dt and dt / 2."""
+    from compiler.verify.plant_run import Call, PlantError, run_plant
+
     t0 = time.perf_counter()
-    module = load_plant_module(Path(directory) / "plant.py")
-    dt = float(module.TIME_STEP)
-    runs: dict[str, dict[str, np.ndarray]] = {}
-    for label, h in (("dt", dt), ("dt/2", dt / 2)):
+    calls, labels = [], []
+    for label, scale in (("dt", 1.0), ("dt/2", 0.5)):
         for model in MODELS:
-            result = module.simulate(Path(directory) / f"{model}.sdf", h)
-            runs[f"{model}@{label}"] = {
-                k: np.asarray(v, dtype=np.float64) for k, v in result.items()
-            }
+            h = {"const": "TIME_STEP", "times": scale}
+            calls.append(
+                Call("simulate", ({"file": f"{model}.sdf"}, h), keys=("t", "fx", "fy", "mz"))
+            )
+            labels.append(f"{model}@{label}")
+    plant = run_plant(Path(directory), [f"{m}.sdf" for m in MODELS], ["TIME_STEP"], calls)
+    try:
+        dt = float(plant.constants["TIME_STEP"])
+    except ValueError:
+        raise PlantError(Path(directory) / "plant.py", "TIME_STEP must be a number") from None
+    runs: dict[str, dict[str, np.ndarray]] = dict(zip(labels, plant.results, strict=True))
     extrapolated = {}
     for model in MODELS:
         a, b = runs[f"{model}@dt"], runs[f"{model}@dt/2"]

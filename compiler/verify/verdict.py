@@ -13,7 +13,6 @@ generated/ ignores them (.gitignore), so `make demo` leaves the work tree clean.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 from collections.abc import Iterable
@@ -21,7 +20,9 @@ from pathlib import Path
 from typing import Any
 
 from compiler.emit.escape import fmt, latex_escape
-from compiler.output import MANIFEST, TOOL, VERIFY_FILES, write_report_file
+from compiler.errors import CompilerError, Diagnostic
+from compiler.output import MANIFEST, TOOL, VERIFY_FILES, parent_lock, write_report_file
+from compiler.verify.files import DirectoryFiles, RefusedFile
 
 VERDICT_TEX, VERDICT_JSON = VERIFY_FILES
 
@@ -38,10 +39,10 @@ def _criteria(report: Any) -> list[tuple[str, float, float, bool]]:
     return out
 
 
-def _claims_verify_files(directory: Path) -> bool:
+def _claims_verify_files(files: DirectoryFiles) -> bool:
     try:
-        doc = json.loads((directory / MANIFEST).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        doc = json.loads(files.read_bytes(MANIFEST))
+    except (OSError, ValueError, RefusedFile):
         return False
     entries = doc.get("entries") if isinstance(doc, dict) else None
     return (
@@ -50,6 +51,27 @@ def _claims_verify_files(directory: Path) -> bool:
         and isinstance(entries, dict)
         and "design.json" in entries
     )
+
+
+class ChangedWhileRead(CompilerError):
+    """The directory no longer holds the bytes verify judged: no verdict (exit 2)."""
+
+    def __init__(self, directory: Path, changed: list[str]):
+        names = ", ".join(changed[:5]) + (
+            f" and {len(changed) - 5} more" if len(changed) > 5 else ""
+        )
+        super().__init__(
+            [
+                Diagnostic(
+                    str(directory),
+                    0,
+                    0,
+                    "",
+                    f"changed while balance verify read it ({names}): no verdict written "
+                    "(the report is of the files as they were read); run balance verify again",
+                )
+            ]
+        )
 
 
 def _math(x: float) -> str:
@@ -112,31 +134,40 @@ def verdict_tex(
     return "\n".join(lines)
 
 
-def write_verdict(directory: Path | str, report: Any) -> bool:
-    """Write verification.tex and verification.json into the compiled `directory` that
-    `report` judged; False (nothing written) when it has no compile manifest of the tool."""
-    directory = Path(directory)
-    if not _claims_verify_files(directory):
-        return False
+def write_verdict(files: DirectoryFiles | Path | str, report: Any) -> bool:
+    """Write verification.tex and verification.json into the compiled directory that
+    `report` judged, as `files` read it; False (nothing written) when it has no compile
+    manifest of the tool. Under the lock compile holds while it replaces a directory, and
+    only if the directory still holds every byte verify read (else `ChangedWhileRead`):
+    the verdict and its design.json hash always belong to the files beside them."""
+    if not isinstance(files, DirectoryFiles):
+        files = DirectoryFiles(files)  # the files as they are now
+    directory = files.directory
+    with parent_lock(directory):
+        if not _claims_verify_files(files):
+            return False
+        changed = files.changed()
+        if changed:
+            raise ChangedWhileRead(directory, changed)
+        _write(directory, report, files.sha256("design.json"))
+    return True
+
+
+def _write(directory: Path, report: Any, sha: str) -> None:
     rows = _criteria(report)
-    try:
-        sha = hashlib.sha256((directory / "design.json").read_bytes()).hexdigest()
-    except OSError:
-        sha = ""
+    dynamic_run = getattr(report, "dynamic", True) is not None  # None: --no-dynamic
     doc = {
         "tool": TOOL,
         "writer": "balance verify",
         "design_sha256": sha,
         "passed": all(ok for *_, ok in rows),
-        "dynamic_check_run": getattr(report, "dynamic", True) is not None,
+        "dynamic_check_run": dynamic_run,
         "criteria": [
             {"name": n, "value": v if math.isfinite(v) else None, "limit": lim, "passed": ok}
             for n, v, lim, ok in rows
         ],
     }
     write_report_file(directory / VERDICT_JSON, json.dumps(doc, indent=2) + "\n")
-    dynamic_run = getattr(report, "dynamic", True) is not None  # None: --no-dynamic
     write_report_file(
         directory / VERDICT_TEX, verdict_tex(str(report.name), rows, sha, dynamic_run)
     )
-    return True
