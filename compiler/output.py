@@ -41,18 +41,17 @@ from pathlib import Path
 from typing import Any
 
 from compiler.errors import CompilerError, Diagnostic
+from compiler.ownership import MANIFEST, TOOL, VERIFY_FILES, foreign, listed, own_directory
 
-MANIFEST = ".balance-manifest.json"
-TOOL = "balance-compiler"
+__all__ = ["MANIFEST", "TOOL", "VERIFY_FILES"]
+
 _TMP = ".tmp-"  # temporary siblings: .<name>.tmp-XXXXXXXX
 _PART = MANIFEST + ".part"  # the manifest while it is written
-_LEGACY = frozenset({"original.sdf", "balanced.sdf", "plant.py", "derivation.tex", "design.json"})
-# What `balance verify` writes into a compiled directory it checked (its verdict, which
-# derivation.tex inputs: compiler/verify/verdict.py). A compiled directory (its manifest is
-# the tool's and lists design.json) owns these too: compile may replace the directory (which
-# drops a verdict of the old artifacts), and compile --check does not count them stray. The
-# manifest itself is compile's and is never rewritten by verify (generated/ commits it).
-VERIFY_FILES = ("verification.tex", "verification.json")
+# VERIFY_FILES: what `balance verify` writes into a compiled directory it checked (its
+# verdict, which derivation.tex inputs: compiler/verify/verdict.py). A compiled directory
+# (its manifest is the tool's and lists design.json) owns these too: compile may replace the
+# directory (which drops a verdict of the old artifacts), and compile --check does not count
+# them stray. The manifest itself is compile's and is never rewritten by verify.
 
 
 class OutputError(CompilerError):
@@ -82,43 +81,42 @@ def manifest_text(
     writer: str,
     files: Mapping[str, str] | None = None,
     entries: list[str] | None = None,
+    digests: Mapping[str, str] | None = None,
     **extra: Any,
 ) -> str:
     """The manifest's bytes (deterministic): `files` (name -> text) are listed with their
-    SHA-256, `entries` (directories, files written by others of the tool) by name."""
+    SHA-256, `digests` (name -> SHA-256) as given, `entries` (directories, files written by
+    others of the tool) by name. `log=NAME` (in `extra`) continues it in that append-only
+    file (compiler.ownership, `append_log`)."""
     from compiler.version import tool_version
 
-    listed: dict[str, str | None] = {n: None for n in entries or ()}
+    names: dict[str, str | None] = {n: None for n in entries or ()}
+    names |= dict(digests or {})
     for name, text in (files or {}).items():
-        listed[name] = hashlib.sha256(text.encode("utf-8")).hexdigest()
+        names[name] = hashlib.sha256(text.encode("utf-8")).hexdigest()
     doc = {
         "tool": TOOL,
         "version": tool_version(),
         "writer": writer,
         **extra,
-        "entries": {n: listed[n] for n in sorted(listed)},
+        "entries": {n: names[n] for n in sorted(names)},
     }
     return json.dumps(doc, indent=2, sort_keys=False) + "\n"
 
 
-def _listed(directory: Path, names: set[str]) -> set[str] | None:
-    """The entries the tool's manifest in `directory` lists, or None if it has none."""
+def append_log(path: Path, name: str, digest: str) -> None:
+    """Add the entry `name` with SHA-256 `digest` to a manifest's log (one line, appended
+    and fsync'd: a kill leaves at most a last line without its newline, which is ignored)."""
+    line = f"{digest}  {name}\n".encode()
     try:
-        with open(directory / MANIFEST, encoding="utf-8") as f:
-            doc = json.load(f)
-    except (OSError, ValueError):
-        doc = None
-    if isinstance(doc, dict) and doc.get("tool") == TOOL and isinstance(doc.get("entries"), dict):
-        return {str(n) for n in doc["entries"]}
-    if MANIFEST not in names and names <= _LEGACY and "design.json" in names:
-        try:  # a compile output written before manifests existed
-            with open(directory / "design.json", encoding="utf-8") as f:
-                legacy = json.load(f)
-        except (OSError, ValueError):
-            return None
-        if isinstance(legacy, dict) and (legacy.get("tool") or {}).get("name") == TOOL:
-            return set(names)
-    return None
+        fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+        try:
+            os.write(fd, line)
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+    except OSError as e:
+        raise write_error(e, path) from None
 
 
 _KINDS = (
@@ -139,11 +137,11 @@ _LEGACY_RESULTS = re.compile(
 
 def _legacy_results(target: Path, names: set[str]) -> bool:
     for n in names:
-        if n == "model" and (target / n).is_dir() and not (target / n).is_symlink():
-            inner = set(os.listdir(target / n))
-            if inner and _listed(target / n, inner) is None:
+        p = target / n
+        if n == "model" and p.is_dir() and not p.is_symlink():
+            if not own_directory(p):
                 return False
-        elif not _LEGACY_RESULTS.fullmatch(n):
+        elif not (_LEGACY_RESULTS.fullmatch(n) and p.is_file() and not p.is_symlink()):
             return False
     return True
 
@@ -178,19 +176,18 @@ def check_replaceable(path: Path | str, results: bool = False) -> bool:
         raise OutputError(path, f"cannot be listed: {_reason(e)}") from None
     if not names:
         return True
-    listed = _listed(target, names)
-    if listed is None and results and _legacy_results(target, names):
-        listed = names
-    if listed is None:
+    entries = listed(target, names)
+    if entries is None and results and _legacy_results(target, names):
+        entries = dict.fromkeys(names)
+    if entries is None:
         raise OutputError(
             path,
             "is a non-empty directory that balance did not create (it has no "
             f"{MANIFEST}): refusing to replace it; choose a new or empty directory",
         )
-    owned = set(VERIFY_FILES) if "design.json" in listed else set()
-    extra = sorted(names - listed - owned - {MANIFEST})
+    extra = foreign(target, names, entries)  # by name, type and content
     if extra:
-        shown = ", ".join(json.dumps(n, ensure_ascii=True) for n in extra[:5])
+        shown = ", ".join(extra[:5])
         more = f" and {len(extra) - 5} more" if len(extra) > 5 else ""
         raise OutputError(
             path,
@@ -294,28 +291,49 @@ def _exchange(a: Path, b: Path) -> bool:
 
 
 def _remove_leftovers(parent: Path, name: str) -> None:
-    """Temporary siblings of `name` stranded by a killed writer (empty or the tool's own);
-    called with the parent locked, so no live writer is using them."""
-    prefix = f".{name}{_TMP}"
+    """Temporary siblings of `name` stranded by a killed writer: named as this module
+    names them (mkdtemp's eight characters) and holding only the tool's entries (by type
+    and content, `_stranded`); called with the parent locked, so no live writer uses them.
+    A user's directory of a similar name (`.o2.tmp-mine`) or content is left alone."""
+    pattern = re.compile(re.escape(f".{name}{_TMP}") + r"[a-z0-9_]{8}")
     with contextlib.suppress(OSError):
         for entry in os.scandir(parent):
-            if not entry.name.startswith(prefix) or not entry.is_dir(follow_symlinks=False):
+            if not pattern.fullmatch(entry.name) or not entry.is_dir(follow_symlinks=False):
                 continue
             if _stranded(Path(entry.path)):
-                shutil.rmtree(entry.path, ignore_errors=True)
+                _remove_tree(Path(entry.path))
 
 
 def _stranded(p: Path) -> bool:
     """A temporary directory of the tool: empty, or holding only the manifest being
-    written, or a manifest (written first, so every later file is the tool's), or (the
-    fallback swap) the old output under `old`."""
+    written, or a manifest (written first) and only entries it lists, of their kind, or
+    (the fallback swap) an old output of the tool under `old`."""
     names = set(os.listdir(p))
-    if names <= {_PART}:
+    if not names or names == {_PART} and os.path.isfile(p / _PART):
         return True
     if names == {"old"} and (p / "old").is_dir() and not (p / "old").is_symlink():
-        inner = set(os.listdir(p / "old"))
-        return not inner or _listed(p / "old", inner) is not None
-    return _listed(p, names) is not None
+        return own_directory(p / "old")
+    entries = listed(p, names)
+    return entries is not None and not foreign(p, names, entries)
+
+
+def _remove_tree(p: Path) -> None:
+    """Remove the tool's directory `p`, its manifest last: a kill part-way leaves a
+    directory that is still recognisably the tool's (and removed by the next writer)."""
+    with contextlib.suppress(OSError):
+        for entry in os.scandir(p):
+            if entry.name == MANIFEST:
+                continue
+            if entry.is_dir(follow_symlinks=False):
+                shutil.rmtree(entry.path, ignore_errors=True)
+            else:
+                with contextlib.suppress(OSError):
+                    os.unlink(entry.path)
+    with contextlib.suppress(OSError):
+        os.unlink(p / MANIFEST)
+    with contextlib.suppress(OSError):
+        os.rmdir(p)
+    shutil.rmtree(p, ignore_errors=True)
 
 
 def write_atomically(
@@ -357,7 +375,7 @@ def write_atomically(
         except BaseException:
             shutil.rmtree(tmp, ignore_errors=True)
             raise
-        shutil.rmtree(tmp, ignore_errors=True)  # the old content
+        _remove_tree(tmp)  # the old content
 
 
 def claim_directory(out_dir: Path | str, writer: str) -> None:

@@ -199,12 +199,13 @@ def test_without_rename_exchange_the_fallback_still_replaces_whole(
 def test_a_stranded_temporary_directory_is_removed_by_the_next_compile(tmp_path: Path) -> None:
     out = tmp_path / "out"
     assert run("compile", FOURBAR, "-o", out)[0] == 0
-    stranded = tmp_path / ".out.tmp-killed"  # what a kill -9 after the swap leaves
+    # named as mkdtemp names them (eight characters; issue 20: the name is checked too)
+    stranded = tmp_path / ".out.tmp-killed00"  # what a kill -9 after the swap leaves
     shutil.copytree(out, stranded)
-    (tmp_path / ".out.tmp-empty").mkdir()  # ... or before the first file
-    (tmp_path / ".out.tmp-part").mkdir()  # ... or while the manifest was written
-    (tmp_path / ".out.tmp-part" / (MANIFEST + ".part")).write_text('{"to', encoding="utf-8")
-    shutil.copytree(out, tmp_path / ".out.tmp-aside" / "old")  # ... or in the fallback swap
+    (tmp_path / ".out.tmp-empty000").mkdir()  # ... or before the first file
+    (tmp_path / ".out.tmp-partial0").mkdir()  # ... or while the manifest was written
+    (tmp_path / ".out.tmp-partial0" / (MANIFEST + ".part")).write_text('{"to', encoding="utf-8")
+    shutil.copytree(out, tmp_path / ".out.tmp-aside000" / "old")  # ... or in the fallback swap
     user = tmp_path / ".out.tmp-mine"  # not the tool's: kept
     user.mkdir()
     (user / "x").write_text("x\n", encoding="utf-8")

@@ -5,22 +5,23 @@ Layout of the output directory (claimed with compiler.output, manifest-listed):
     study.json           what is being run: the spec's and the study file's SHA-256, the
                          number of points and the batch size (a resumed run must match it)
     parts/batch-N.csv    the rows of batch N, each written whole (temporary file + rename)
-                         as soon as its task finishes
+                         as soon as its task finishes, its SHA-256 recorded first in
+                         parts/digests.sha256 (compiler/design_space/parts.py)
     table.csv            every row in point order, when all batches are done
     table.columns.json   units and meaning of every column
     *.png                the plots (compiler/design_space/plots.py)
 
 A study killed at any point is resumed by the same command: the batches already on disk
-(whole, of the same study) are kept and only the others run, so the final table is the
+(of the same study, with the digest recorded when they were written: a part cut short or
+edited is run again) are kept and only the others run, so the final table is the
 uninterrupted run's, byte for byte. A different spec or study file in the same directory
-starts over.
+starts over (removing only the parts the tool wrote; a user's file there is refused).
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
-import shutil
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -30,6 +31,7 @@ from typing import Any
 from compiler.design_space import backend
 from compiler.design_space.evaluate import PointResult, evaluate_batch
 from compiler.design_space.model import Study
+from compiler.design_space.parts import Parts
 from compiler.design_space.sampling import design_matrix
 from compiler.design_space.table import (
     COLUMNS,
@@ -42,7 +44,6 @@ from compiler.design_space.table import (
 from compiler.output import claim_directory, finish_claim, write_report_file
 
 WRITER = "balance study"
-PARTS = "parts"
 RUN = "study.json"
 
 
@@ -97,21 +98,20 @@ def batches(study: Study) -> list[tuple[int, list[int]]]:
     ]
 
 
-def _part(out: Path, k: int) -> Path:
-    return out / PARTS / f"batch-{k:06d}.csv"
-
-
-def _done(study: Study, out: Path, batch: list[tuple[int, list[int]]]) -> set[int]:
-    """Batches whose part is on disk, whole, with exactly its points."""
-    done = set()
+def _done(study: Study, parts: Parts, batch: list[tuple[int, list[int]]]) -> dict[int, str]:
+    """The text of every batch whose part is on disk as the study wrote it (its recorded
+    digest), whole, with exactly its points."""
+    done = {}
     for k, idx in batch:
-        p = _part(out, k)
+        text = parts.verified(k)
+        if text is None:
+            continue
         try:
-            rows = parse_part(study, p.read_text(encoding="utf-8"))
-        except (OSError, ValueError, UnicodeDecodeError):
+            rows = parse_part(study, text)
+        except ValueError:
             continue
         if [r[0] for r in rows] == [str(i) for i in idx]:
-            done.add(k)
+            done[k] = text
     return done
 
 
@@ -130,14 +130,16 @@ def run_study(
     try:
         run_file = out / RUN
         same = run_file.is_file() and run_file.read_text(encoding="utf-8") == ident
-        if not same and (out / PARTS).exists():
-            shutil.rmtree(out / PARTS)
-        (out / PARTS).mkdir(exist_ok=True)
+        parts = Parts(out)
+        if not same:
+            parts.clear()  # only the tool's parts; a user's file there: refused
+        parts.create()
         if not same:
             write_report_file(run_file, ident)
         finish_claim(out, WRITER)
         batch = batches(study)
-        done = _done(study, out, batch) if same else set()
+        done = _done(study, parts, batch) if same else {}
+        texts = dict(done)
         X = design_matrix(study)
         names = tuple(p.name for p in study.parameters)
         paths = tuple(p.path for p in study.parameters)
@@ -151,21 +153,22 @@ def run_study(
 
         def on_done(results: list[PointResult]) -> None:
             k = results[0].index // study.batch_size
-            write_report_file(_part(out, k), rows_text(study, results))
+            texts[k] = rows_text(study, results)
+            parts.write(k, texts[k])
             if progress is not None:
                 progress(len(results))
 
         t0 = time.perf_counter()
         where = backend.run(evaluate_batch, tasks, on_done, workers, scheduler)
         seconds = time.perf_counter() - t0
-        parts = [_part(out, k).read_text(encoding="utf-8") for k, _ in batch]
-        table = header_text(study) + "".join(parts)
+        rows_of = [texts[k] for k, _ in batch]  # as written or checked: read once
+        table = header_text(study) + "".join(rows_of)
         write_report_file(out / TABLE, table)
         write_report_file(out / COLUMNS, column_metadata(study))
         from compiler.design_space.plots import plot_study
 
         figures = tuple(plot_study(study, table, out))
-        rows = [r for p in parts for r in parse_part(study, p)]
+        rows = [r for p in rows_of for r in parse_part(study, p)]
         feasible = sum(r[len(study.parameters) + 1] == "1" for r in rows)
         balanced = sum(r[len(study.parameters) + 2] == "1" for r in rows)
     finally:
