@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -87,19 +89,91 @@ def simulate(sdf_path: Path, dt: float = TIME_STEP) -> dict:
     return {n: rows[:, i].copy() for i, n in enumerate(("t", "fx", "fy", "mz"))}
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--dt", type=float, default=TIME_STEP)
-    parser.add_argument("--out", type=Path, default=Path("sim"))
-    args = parser.parse_args()
-    if not args.dt > 0:
-        parser.error("--dt must be > 0")
-    here = Path(__file__).resolve().parent
-    args.out.mkdir(parents=True, exist_ok=True)
+MANIFEST = ".balance-manifest.json"
+
+
+def _listed(out: Path) -> set[str] | None:
+    """Entries the tool's manifest in `out` lists, or None without one."""
+    try:
+        doc = json.loads((out / MANIFEST).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    entries = doc.get("entries") if isinstance(doc, dict) else None
+    if doc.get("tool") != "balance-compiler" or not isinstance(entries, dict):
+        return None
+    return set(entries)
+
+
+def out_problem(out: Path) -> str | None:
+    """Why `out` may not receive the results, or None: it must be missing, empty, or a
+    directory that balance-compiler wrote (every entry listed in its manifest)."""
+    if out.is_symlink() or (out.exists() and not out.is_dir()):
+        return f"{out!s}: exists and is not a directory: refusing to write there"
+    if not out.exists():
+        return None
+    names = set(os.listdir(out))
+    listed = _listed(out)
+    if names and listed is None:
+        return (
+            f"{out!s}: a non-empty directory this script did not create (no {MANIFEST}): "
+            "refusing to write there; choose a new or empty directory"
+        )
+    extra = sorted(names - (listed or set()) - {MANIFEST})
+    if extra:
+        return f"{out!s}: holds files this script did not write ({', '.join(extra)}): refusing"
+    return None
+
+
+def _claim(out: Path) -> None:
+    entries = sorted(set(os.listdir(out)) - {MANIFEST})
+    doc = {"tool": "balance-compiler", "writer": "plant.py", "entries": dict.fromkeys(entries)}
+    (out / MANIFEST).write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+
+
+def _fail(message: str) -> int:
+    """One line on stderr, exit status 2: the problem, where."""
+    print(f"plant.py: error: {' '.join(message.split())}", file=sys.stderr)
+    return 2
+
+
+def run_models(here: Path, dt: float) -> dict | str:
+    """Every model simulated at `dt`, or why one cannot be (a line)."""
     results = {}
     for model in MODELS:
-        run = simulate(here / f"{model}.sdf", args.dt)
-        results[model] = run
+        path = here / f"{model}.sdf"
+        if not path.is_file():
+            return f"{path}: no such model file"
+        try:
+            results[model] = simulate(path, dt)
+        except (OSError, RuntimeError, ValueError, KeyError, IndexError, TypeError) as e:
+            return f"{path}: cannot load or simulate the model: {e}"
+    return results
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--dt", type=float, default=TIME_STEP)
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=Path("sim"),
+        help="output directory: new, empty, or one this script wrote",
+    )
+    args = parser.parse_args(argv)
+    if not args.dt > 0:
+        parser.error("--dt must be > 0")
+    problem = out_problem(args.out)
+    if problem:
+        return _fail(f"--out {problem}")
+    results = run_models(Path(__file__).resolve().parent, args.dt)
+    if isinstance(results, str):
+        return _fail(results)  # nothing written
+    try:
+        args.out.mkdir(parents=True, exist_ok=True)
+        _claim(args.out)
+    except OSError as e:
+        return _fail(f"--out {args.out!s}: cannot write: {e.strerror}")
+    for model, run in results.items():
         table = np.column_stack([run[c] for c in ("t", "fx", "fy", "mz")])
         np.savetxt(
             args.out / f"shaking_{model}.csv",
@@ -129,7 +203,10 @@ def main() -> None:
     fig.suptitle(f"{NAME}: SAP simulation, dt = {args.dt:g} s")
     fig.tight_layout()
     fig.savefig(args.out / "shaking.png", dpi=110, metadata={"Software": None})
+    _claim(args.out)
+    print(f"wrote {args.out}/")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -190,6 +190,26 @@ def _claim(out: Path) -> None:
     (out / MANIFEST).write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
 
 
+def _fail(message: str) -> int:
+    """One line on stderr, exit status 2: the problem, where."""
+    print(f"plant.py: error: {' '.join(message.split())}", file=sys.stderr)
+    return 2
+
+
+def run_models(here: Path, *args: float) -> dict | str:
+    """Every model simulated (`simulate(path, *args)`), or why one cannot be (a line)."""
+    results = {}
+    for model in MODELS:
+        path = here / f"{model}.sdf"
+        if not path.is_file():
+            return f"{path}: no such model file"
+        try:
+            results[model] = simulate(path, *args)
+        except (OSError, RuntimeError, ValueError, KeyError, IndexError, TypeError) as e:
+            return f"{path}: cannot load or simulate the model: {e}"
+    return results
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dt", type=_positive, default=TIME_STEP, help="time step (s), > 0")
@@ -205,18 +225,18 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--duration / --dt would take more than {MAX_STEPS} steps")
     problem = out_problem(args.out)
     if problem:
-        parser.error(f"--out {problem}")
-    here = Path(__file__).resolve().parent
+        return _fail(f"--out {problem}")
+    results = run_models(Path(__file__).resolve().parent, args.dt, args.duration)
+    if isinstance(results, str):
+        return _fail(results)  # nothing written
     try:
         args.out.mkdir(parents=True, exist_ok=True)
         _claim(args.out)
     except OSError as e:
-        parser.error(f"--out {args.out!s}: cannot write: {e.strerror}")
-    results = {}
-    for model in MODELS:
-        results[model] = simulate(here / f"{model}.sdf", args.dt, args.duration)
-        write_csv(args.out / f"step_{model}.csv", results[model])
-        ex = excursions(results[model])
+        return _fail(f"--out {args.out!s}: cannot write: {e.strerror}")
+    for model, run in results.items():
+        write_csv(args.out / f"step_{model}.csv", run)
+        ex = excursions(run)
         print(f"{model}: largest excursion " + ", ".join(f"{n} {v:.3e}" for n, v in ex.items()))
     plot(results, args.out / "step.png")
     _claim(args.out)
