@@ -1,16 +1,17 @@
 """The files of a compiled directory as `balance verify` reads them: once, hashed as read,
 and only the directory's own.
 
-`DirectoryFiles(directory)` reads every regular file at the top of the directory at once,
-under the lock compile holds while it replaces a directory (compiler.output.parent_lock),
-so that what verify judges is one directory's bytes, never half of an old design and half
-of a new one. The verifiers read through it (`read_bytes`, `read_text`, `model_text` of a
-path in a directory made `active`); it records the names they read (`used`), and the
-verdict is written beside them only if the directory still holds exactly those bytes
-(`changed`, compiler.verify.verdict). A symbolic link, a directory, a device or a named
-pipe among the files read is refused (exit 2, located), as is a file larger than
-MAX_FILE_BYTES; nothing is followed out of the directory. An SDFormat model that names
-other files (`<include>`, any `<uri>`) is refused by `model_text`: Drake would load them.
+`DirectoryFiles(directory)` reads the files verify needs (design.json, the manifest,
+plant.py, the models) at once, under the lock compile holds while it replaces a directory
+(compiler.output.parent_lock), so that what verify judges is one directory's bytes, never
+half of an old design and half of a new one. The verifiers read through it (`read_bytes`,
+`read_text`, `model_text` of a path in a directory made `active`); it records the names
+they read (`used`), and the verdict is written beside them only if the directory still
+holds exactly those bytes (`changed`, compiler.verify.verdict). A symbolic link, a
+directory, a device or a named pipe among the files read is refused (exit 2, located), as
+is a file larger than MAX_FILE_BYTES; nothing is followed out of the directory. An
+SDFormat model that names other files (`<include>`, any `<uri>`) is refused by
+`model_text`: Drake would load them.
 """
 
 from __future__ import annotations
@@ -28,7 +29,10 @@ from pathlib import Path
 from compiler.errors import CompilerError, Diagnostic
 
 MAX_FILE_BYTES = 64 * 2**20  # a compiled directory's files are far smaller (KB to a few MB)
-MAX_ENTRIES = 256  # read at once; entries beyond these (not the tool's) are read when asked
+MAX_ENTRIES = 256  # looked at when the snapshot is taken; others are read when asked for
+MAX_SNAPSHOT_BYTES = 256 * 2**20  # read at once, at most; the rest when asked for
+# what verify reads, read at once (anything else of the directory only when asked for)
+_VERIFIED = re.compile(r"design\.json|plant\.py|\.balance-manifest\.json|[^/]+\.sdf")
 _OPEN = os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0)
 _DIR = os.O_RDONLY | getattr(os, "O_DIRECTORY", 0)
 
@@ -90,11 +94,14 @@ class DirectoryFiles:
                 self._fd = os.open(self.directory, _DIR)
             except OSError:
                 return  # every read reports the missing directory, located
+            total = 0
             with contextlib.suppress(OSError), os.scandir(self._fd) as it:
                 for k, entry in enumerate(it):
-                    if k >= MAX_ENTRIES:
+                    if k >= MAX_ENTRIES or total > MAX_SNAPSHOT_BYTES:
                         break
-                    self._load(entry.name)
+                    if _VERIFIED.fullmatch(entry.name):
+                        self._load(entry.name)
+                        total += len(self._bytes.get(entry.name, b""))
 
     def _load(self, name: str) -> None:
         try:
@@ -108,6 +115,9 @@ class DirectoryFiles:
         if self._fd is not None:
             os.close(self._fd)
             self._fd = None
+
+    def __del__(self) -> None:
+        self.close()
 
     def read_bytes(self, name: str) -> bytes:
         shown = self.directory / name
