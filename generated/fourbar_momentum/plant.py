@@ -358,6 +358,26 @@ def _claim(out: Path) -> None:
     (out / MANIFEST).write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
 
 
+def _fail(message: str) -> int:
+    """One line on stderr, exit status 2: the problem, where."""
+    print(f"plant.py: error: {' '.join(message.split())}", file=sys.stderr)
+    return 2
+
+
+def run_models(here: Path, *args: float) -> dict | str:
+    """Every model simulated (`simulate(path, *args)`), or why one cannot be (a line)."""
+    results = {}
+    for model in MODELS:
+        path = here / f"{model}.sdf"
+        if not path.is_file():
+            return f"{path}: no such model file"
+        try:
+            results[model] = simulate(path, *args)
+        except (OSError, RuntimeError, ValueError, KeyError, IndexError, TypeError) as e:
+            return f"{path}: cannot load or simulate the model: {e}"
+    return results
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dt", type=_time_step, default=TIME_STEP, help="time step (s), > 0")
@@ -385,7 +405,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--dt {args.dt:g} s would take more than {MAX_STEPS} steps")
     problem = out_problem(args.out)
     if problem:
-        parser.error(f"--out {problem}")
+        return _fail(f"--out {problem}")
     if per_turn < MIN_STEPS_PER_TURN:
         print(
             f"warning: --dt {args.dt:g} s is {per_turn:.3g} steps per crank turn (fewer than "
@@ -394,17 +414,16 @@ def main(argv: list[str] | None = None) -> int:
             "design's; do not read the balanced force from this run",
             file=sys.stderr,
         )
-    here = Path(__file__).resolve().parent
+    results = run_models(Path(__file__).resolve().parent, args.dt, args.cycles)
+    if isinstance(results, str):
+        return _fail(results)  # nothing written
     try:
         args.out.mkdir(parents=True, exist_ok=True)
         _claim(args.out)
     except OSError as e:
-        parser.error(f"--out {args.out!s}: cannot write: {e.strerror}")
-    results = {}
-    for model in MODELS:
-        results[model] = simulate(here / f"{model}.sdf", args.dt, args.cycles)
-        write_csv(args.out / f"shaking_{model}.csv", results[model])
-        run = results[model]
+        return _fail(f"--out {args.out!s}: cannot write: {e.strerror}")
+    for model, run in results.items():
+        write_csv(args.out / f"shaking_{model}.csv", run)
         force = np.hypot(run["fx"], run["fy"])
         print(
             f"{model}: peak |F| {force.max():.6g} N, peak |M| {np.abs(run['mz']).max():.6g} N m, "
