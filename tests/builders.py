@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
-from compiler.ir.mechanism import AssemblyHint, Body, InputMotion, Joint, Mechanism
+from typing import TYPE_CHECKING
+
+from compiler.ir.mechanism import AssemblyHint, Body, Counterweight, InputMotion, Joint, Mechanism
 from compiler.passes.topology import decompose
+
+if TYPE_CHECKING:
+    from compiler.pipeline import CompileResult
 
 
 def fourbar(
@@ -212,3 +217,68 @@ def rpr3(
     m = Mechanism("rpr3", tuple(bodies), tuple(joints), tuple(inputs), assembly=tuple(hints))
     m.verify()
     return m
+
+
+# ---- balanced by hand: counterweights from the paper's conditions, not the synthesis pass
+def _c(p: tuple[float, float]) -> complex:
+    return complex(p[0], p[1])
+
+
+def _counterweight(body: str, w: complex, r: float, scale: float = 1.0) -> Counterweight:
+    """The counterweight of mass moment w (body frame) at distance r from the origin."""
+    pos = r * w / abs(w)
+    return Counterweight(f"{body}__cw", body, (pos.real, pos.imag), scale * abs(w) / r, 0.0, r)
+
+
+def balanced_fourbar(scale: float = 1.0) -> tuple[Mechanism, Mechanism]:
+    m = fourbar()
+    crank, coupler, rocker = m.body("crank"), m.body("coupler"), m.body("rocker")
+    l1 = _c(crank.point("A"))
+    l2 = abs(_c(coupler.point("B")) - _c(coupler.point("A")))
+    l3 = _c(rocker.point("B"))
+    s2 = _c(coupler.com)
+    w1 = -(crank.mass * _c(crank.com) + coupler.mass * l1 * (1 - s2 / l2))
+    w3 = -(rocker.mass * _c(rocker.com) + coupler.mass * s2 * l3 / l2)
+    cws = (_counterweight("crank", w1, 0.1, scale), _counterweight("rocker", w3, 0.25))
+    return m, m.with_counterweights(cws, "fourbar_balanced")
+
+
+def balanced_slider_crank(scale: float = 1.0) -> tuple[Mechanism, Mechanism]:
+    m = slider_crank()
+    crank, rod, slider = m.body("crank"), m.body("rod"), m.body("slider")
+    length = abs(_c(rod.point("B")) - _c(rod.point("A")))
+    # Rod (frame at A, x to B) plus slider: their mass moment about A must vanish.
+    w2 = -(rod.mass * _c(rod.com) + slider.mass * length)
+    cw2 = _counterweight("rod", w2, 0.1)
+    # Then rod, its counterweight and the slider act as a point mass at A on the crank.
+    w1 = -(crank.mass * _c(crank.com) + (rod.mass + cw2.mass + slider.mass) * _c(crank.point("A")))
+    cws = (_counterweight("crank", w1, 0.08, scale), cw2)
+    return m, m.with_counterweights(cws, "slider_crank_balanced")
+
+
+def compile_result(original: Mechanism, balanced: Mechanism) -> CompileResult:
+    """The two models as the pipeline's result (no derivation), for the emitters."""
+    from compiler.ir.config import BalanceConfig, LoadedSpec, VerifyConfig
+    from compiler.ir.derivation import Derivation
+    from compiler.passes.simulation import choose
+    from compiler.pipeline import CompileResult
+
+    spec = LoadedSpec(
+        path="<test>",
+        name=original.name,
+        description="",
+        mechanism=original,
+        balance=BalanceConfig("counterweights", ()),
+        verify=VerifyConfig(),
+    )
+    return CompileResult(
+        spec,
+        original,
+        balanced,
+        Derivation("counterweights", "", (), (), (), claims=("shaking_force",)),
+        choose(
+            {"original": original, "balanced": balanced},
+            spec.verify.tolerances.dynamic_time_step,
+            spec.verify.cycles,
+        ),
+    )

@@ -53,7 +53,9 @@ def test_alpha_just_outside_the_range_is_rejected_with_a_range_that_excludes_it(
     with pytest.raises(DesignError) as e:
         check_alpha(fourbar(), study, None, alpha)
     msg = e.value.diagnostics[0].message
-    for a, b in _printed(msg.split("admissible alpha:")[1]):
+    printed = _printed(msg.split("admissible alpha:")[1])
+    assert printed, msg  # the message gives the admissible ranges
+    for a, b in printed:
         assert not a <= math.degrees(alpha) <= b, msg
 
 

@@ -9,12 +9,12 @@ import re
 import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
 
 from compiler.emit import artifacts
+from compiler.output import VERIFY_FILES
 from compiler.pipeline import ArmCompileResult, load_and_compile
 
 REPO = Path(__file__).resolve().parents[1]
@@ -179,6 +179,8 @@ def test_fourth_arm_from_its_spec_alone() -> None:
 def test_compile_is_deterministic_and_matches_generated() -> None:
     for name in ARMS:
         a = artifacts(load_and_compile(str(REPO / "specs" / f"{name}.yaml")))
+        committed = {p.name for p in (REPO / "generated" / name).iterdir()}
+        assert set(a) == committed - {".balance-manifest.json", *VERIFY_FILES}, name
         for fname, text in a.items():
             assert (REPO / "generated" / name / fname).read_text() == text, (name, fname)
 
@@ -210,15 +212,6 @@ def test_plant_step_shows_decoupling(tmp_path: Path) -> None:
     assert (tmp_path / "sim" / "step.png").is_file()
     header = (tmp_path / "sim" / "step_balanced.csv").read_text().splitlines()[0]
     assert header == "t_s,joint1_rad,joint2_rad,joint3_rad"  # every column with its unit
-
-
-@pytest.mark.parametrize("name", ("serial_rrr_planar", "serial_rrr_spatial", "scara_rrp"))
-def test_derivation_time(name: str) -> None:
-    """The whole derivation of a 3-dof arm (model, statics, discs, conditions, k_i) in a
-    few seconds even on a loaded machine (benchmarks/arms.py compares with KanesMethod)."""
-    t0 = time.perf_counter()
-    load_and_compile(str(REPO / "specs" / f"{name}.yaml"))
-    assert time.perf_counter() - t0 < 20.0
 
 
 def _scaled(spec: object, mass: float, length: float) -> object:
@@ -269,6 +262,7 @@ def test_arms_balance_at_any_scale(name: str, mass: float, length: float) -> Non
     ref = compile_arm(spec)  # type: ignore[arg-type]
     got = compile_arm(_scaled(spec, mass, length))  # type: ignore[arg-type]
     d0, d1 = ref.state.need_decoupling(), got.state.need_decoupling()
+    assert set(d1.ratio_values) == set(d0.ratio_values)
     for disc, r in d0.ratio_values.items():
         assert abs(d1.ratio_values[disc] - r) <= 1e-9 * abs(r)
     for lk, k0, k1 in zip(spec.arm.links, d0.k_values, d1.k_values, strict=True):  # type: ignore[attr-defined]

@@ -74,12 +74,12 @@ def test_shell_completion_script_and_protocol() -> None:
     assert proc.stdout.split() == ["verify"], proc.stdout + proc.stderr
 
 
-def _on_a_terminal(*args: object, **env: str) -> str:
-    """stdout and stderr of `balance ARGS` run on a pseudo-terminal."""
+def _on_a_terminal(*args: object, unset: tuple[str, ...] = (), **env: str) -> str:
+    """stdout and stderr of `balance ARGS` run on a pseudo-terminal, with the variables
+    `unset` removed from the environment and `env` set."""
     leader, follower = pty.openpty()
-    proc = subprocess.Popen(
-        _argv(*args), cwd=REPO, env=_env(**env), stdout=follower, stderr=follower
-    )
+    environ = {k: v for k, v in _env(**env).items() if k not in unset}
+    proc = subprocess.Popen(_argv(*args), cwd=REPO, env=environ, stdout=follower, stderr=follower)
     os.close(follower)
     out = b""
     while True:
@@ -96,10 +96,11 @@ def _on_a_terminal(*args: object, **env: str) -> str:
 
 
 def test_colour_only_on_a_terminal_and_never_with_no_color() -> None:
-    env = {k: v for k, v in os.environ.items() if k != "NO_COLOR"}
-    assert "NO_COLOR" not in env or True
-    tty = _on_a_terminal("check", FOURBAR, NO_COLOR="")
-    assert ANSI.search(tty), tty  # a terminal: `ok` in colour
+    # a terminal, NO_COLOR absent from the environment (whatever the caller's is): colour
+    tty = _on_a_terminal("check", FOURBAR, unset=("NO_COLOR",))
+    assert ANSI.search(tty), tty  # `ok` in colour
+    # NO_COLOR set but empty is not set (https://no-color.org): still colour
+    assert ANSI.search(_on_a_terminal("check", FOURBAR, NO_COLOR=""))
     assert not ANSI.search(_on_a_terminal("check", FOURBAR, NO_COLOR="1"))
     piped = balance("check", FOURBAR, NO_COLOR="")
     assert piped.returncode == 0 and not ANSI.search(piped.stdout + piped.stderr)
@@ -157,5 +158,5 @@ def test_sweep_json(tmp_path: Path) -> None:
     proc = balance("sweep", RRR, "alpha", "--points", "24", "--json", "-o", tmp_path / "s")
     assert proc.returncode == 0, proc.stderr
     doc = valid("sweep", proc.stdout)
-    assert all(Path(f).is_file() for f in doc["files"])  # type: ignore[attr-defined]
+    assert doc["files"] and all(Path(f).is_file() for f in doc["files"])  # type: ignore[attr-defined]
     assert doc["worst"]["peak_torque"] >= doc["optimum"]["peak_torque"]  # type: ignore[index]

@@ -6,6 +6,7 @@ pass), so these tests check the emitters and the verifier on their own.
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import subprocess
@@ -19,16 +20,19 @@ import pytest
 
 from compiler.emit.plant import render_plant
 from compiler.emit.sdf import render_sdf
-from compiler.ir.config import BalanceConfig, LoadedSpec, VerifyConfig
-from compiler.ir.derivation import Derivation
-from compiler.ir.mechanism import Counterweight, Mechanism
+from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import inertial, solve
 from compiler.passes.structure import joint_states, spanning_tree
-from compiler.pipeline import CompileResult
 from compiler.verify.dynamic import check_dynamic
 from compiler.verify.momentum import check_momentum, load_plant
 from compiler.verify.report import ensure_artifacts, verify
-from tests.builders import fourbar, slider_crank
+from tests.builders import (  # re-exported: other test files import them from here
+    balanced_fourbar,
+    balanced_slider_crank,
+    compile_result,
+    fourbar,
+    slider_crank,
+)
 
 REPO = Path(__file__).resolve().parents[1]
 SPEC_NAMES = sorted(p.stem for p in (REPO / "specs").glob("*.yaml"))
@@ -38,70 +42,10 @@ LINKAGE_NAMES = [
 ]
 
 
-def _c(p: tuple[float, float]) -> complex:
-    return complex(p[0], p[1])
-
-
-def _counterweight(body: str, w: complex, r: float, scale: float = 1.0) -> Counterweight:
-    """The counterweight of mass moment w (body frame) at distance r from the origin."""
-    pos = r * w / abs(w)
-    return Counterweight(f"{body}__cw", body, (pos.real, pos.imag), scale * abs(w) / r, 0.0, r)
-
-
-def balanced_fourbar(scale: float = 1.0) -> tuple[Mechanism, Mechanism]:
-    m = fourbar()
-    crank, coupler, rocker = m.body("crank"), m.body("coupler"), m.body("rocker")
-    l1 = _c(crank.point("A"))
-    l2 = abs(_c(coupler.point("B")) - _c(coupler.point("A")))
-    l3 = _c(rocker.point("B"))
-    s2 = _c(coupler.com)
-    w1 = -(crank.mass * _c(crank.com) + coupler.mass * l1 * (1 - s2 / l2))
-    w3 = -(rocker.mass * _c(rocker.com) + coupler.mass * s2 * l3 / l2)
-    cws = (_counterweight("crank", w1, 0.1, scale), _counterweight("rocker", w3, 0.25))
-    return m, m.with_counterweights(cws, "fourbar_balanced")
-
-
-def balanced_slider_crank(scale: float = 1.0) -> tuple[Mechanism, Mechanism]:
-    m = slider_crank()
-    crank, rod, slider = m.body("crank"), m.body("rod"), m.body("slider")
-    length = abs(_c(rod.point("B")) - _c(rod.point("A")))
-    # Rod (frame at A, x to B) plus slider: their mass moment about A must vanish.
-    w2 = -(rod.mass * _c(rod.com) + slider.mass * length)
-    cw2 = _counterweight("rod", w2, 0.1)
-    # Then rod, its counterweight and the slider act as a point mass at A on the crank.
-    w1 = -(crank.mass * _c(crank.com) + (rod.mass + cw2.mass + slider.mass) * _c(crank.point("A")))
-    cws = (_counterweight("crank", w1, 0.08, scale), cw2)
-    return m, m.with_counterweights(cws, "slider_crank_balanced")
-
-
 BUILDERS: dict[str, Callable[[], tuple[Mechanism, Mechanism]]] = {
     "fourbar": balanced_fourbar,
     "slider_crank": balanced_slider_crank,
 }
-
-
-def compile_result(original: Mechanism, balanced: Mechanism) -> CompileResult:
-    spec = LoadedSpec(
-        path="<test>",
-        name=original.name,
-        description="",
-        mechanism=original,
-        balance=BalanceConfig("counterweights", ()),
-        verify=VerifyConfig(),
-    )
-    from compiler.passes.simulation import choose
-
-    return CompileResult(
-        spec,
-        original,
-        balanced,
-        Derivation("counterweights", "", (), (), (), claims=("shaking_force",)),
-        choose(
-            {"original": original, "balanced": balanced},
-            spec.verify.tolerances.dynamic_time_step,
-            spec.verify.cycles,
-        ),
-    )
 
 
 def _turn(m: Mechanism, n: int = 360) -> np.ndarray:
@@ -130,6 +74,7 @@ def test_sdf_loads_under_strict_parsing(build, which) -> None:  # type: ignore[n
     actuator = plant.get_joint_actuator(plant.GetJointActuatorIndices(instance)[0])
     assert actuator.joint().name() == mech.input.joint
     assert actuator.effort_limit() > 0
+    assert len(mech.counterweights) == (2 if which else 0)
     for cw in mech.counterweights:
         body = plant.GetBodyByName(f"{cw.body}__cw", instance)
         assert body.default_mass() == pytest.approx(cw.mass, rel=1e-11)
@@ -143,7 +88,7 @@ def test_zero_joint_positions_are_the_assembled_configuration(build) -> None:  #
     assert not plant.GetPositions(ctx).any()
     motion0 = solve(mech, mech.input.angle0)
     states = joint_states(mech, motion0)
-    assert all(abs(s.q[0]) < 1e-15 for s in states.values())
+    assert states and all(abs(s.q[0]) < 1e-15 for s in states.values())
     world = plant.world_frame()
     for j in map(mech.joint, mech.cut_joints):  # the ball constraints hold at q = 0
         pa, pb = mech.body(j.body_a).point(j.point_a), mech.body(j.body_b).point(j.point_b)
@@ -212,10 +157,16 @@ def test_verify_fourbar_passes_with_dynamic_check(fourbar_report) -> None:  # ty
     for m in ("original", "balanced"):
         diff = report.torque_difference(m)
         assert diff is not None and diff < 0.05
+    assert report.files == (
+        "verify_fourbar.csv",
+        "verify_fourbar.png",
+        "verify_fourbar.json",
+    )
     for name in report.files:
         assert (out / name).is_file()
-    assert report.to_json() == report.to_json()
-    assert list(__import__("json").loads(report.to_json()))[:4] == [
+    # the JSON written is the report's own document
+    assert (out / "verify_fourbar.json").read_text(encoding="utf-8") == report.to_json()
+    assert list(json.loads(report.to_json()))[:4] == [
         "name",
         "strategy",
         "claims",
@@ -223,10 +174,13 @@ def test_verify_fourbar_passes_with_dynamic_check(fourbar_report) -> None:  # ty
     ]
 
 
-def test_exact_check_is_fast(fourbar_report) -> None:  # type: ignore[no-untyped-def]
+def test_exact_check_of_each_model_is_recorded(fourbar_report) -> None:  # type: ignore[no-untyped-def]
+    """Each model's exact check, with the time it took (the figure: benchmarks/run.py
+    verify; a time is no assertion on a shared machine)."""
     report, _ = fourbar_report
+    assert set(report.exact) == {"original", "balanced"}
     for m in ("original", "balanced"):
-        assert report.exact[m].seconds < 2.0
+        assert report.exact[m].seconds > 0.0
 
 
 def test_dynamic_check_of_the_slider_crank(tmp_path: Path) -> None:
@@ -269,14 +223,64 @@ def test_generated_plant_script_passes_ruff(build, tmp_path: Path) -> None:  # t
         assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
-@pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())
-def test_rendering_is_deterministic(build) -> None:  # type: ignore[no-untyped-def]
+# What each hash seed's fresh interpreter renders: the balanced SDFormat and plant.py of
+# each builder, and the SDFormat of the same models renamed.
+RENDER = """
+import json, sys
+from dataclasses import replace
+from compiler.emit.plant import render_plant
+from compiler.emit.sdf import render_sdf
+from tests.builders import balanced_fourbar, balanced_slider_crank, compile_result
+out = {}
+for key, build in (("fourbar", balanced_fourbar), ("slider_crank", balanced_slider_crank)):
     original, balanced = build()
-    assert render_sdf(balanced, "balanced") == render_sdf(balanced, "balanced")
-    result = compile_result(original, balanced)
-    assert render_plant(result) == render_plant(result)
     other = compile_result(replace(original, name="renamed"), replace(balanced, name="x"))
-    assert render_sdf(other.balanced, "balanced") == render_sdf(balanced, "balanced")
+    out[key] = {
+        "sdf": render_sdf(balanced, "balanced"),
+        "plant": render_plant(compile_result(original, balanced)),
+        "renamed_sdf": render_sdf(other.balanced, "balanced"),
+    }
+sys.stdout.write(json.dumps(out))
+"""
+
+
+@pytest.fixture(scope="module")
+def renders_by_seed() -> dict[str, dict[str, dict[str, str]]]:
+    """RENDER run in two fresh interpreters at once, under different PYTHONHASHSEED."""
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO), env.get("PYTHONPATH", "")]))
+    procs = {
+        seed: subprocess.Popen(
+            [sys.executable, "-c", RENDER],
+            cwd=REPO,
+            env=dict(env, PYTHONHASHSEED=seed),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+        )
+        for seed in ("0", "4242")
+    }
+    out = {}
+    for seed, p in procs.items():
+        stdout, stderr = p.communicate(timeout=300)
+        assert p.returncode == 0, f"PYTHONHASHSEED={seed}: {stderr.decode()}"
+        out[seed] = json.loads(stdout)
+    return out
+
+
+@pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())
+def test_rendering_is_deterministic(build, renders_by_seed) -> None:  # type: ignore[no-untyped-def]
+    """The same bytes from interpreters under other hash seeds and from this one; the
+    models' names do not reach the SDFormat of a model named by the caller."""
+    key = next(k for k, b in BUILDERS.items() if b is build)
+    original, balanced = build()
+    here = {
+        "sdf": render_sdf(balanced, "balanced"),
+        "plant": render_plant(compile_result(original, balanced)),
+    }
+    a, b = renders_by_seed["0"][key], renders_by_seed["4242"][key]
+    for part in ("sdf", "plant"):
+        assert a[part] == b[part] == here[part], (key, part)
+    assert a["renamed_sdf"] == b["renamed_sdf"] == here["sdf"]
 
 
 def test_verify_modules_do_not_import_pydrake() -> None:

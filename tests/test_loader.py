@@ -6,6 +6,9 @@ from __future__ import annotations
 import copy
 import json
 import math
+import os
+import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -683,7 +686,18 @@ def test_committed_schema_is_current() -> None:
     schema = json_schema()
     assert schema["$schema"] == "https://json-schema.org/draft/2020-12/schema"
     assert schema["$id"] and schema["title"]
-    assert render() == render()  # deterministic
+    # deterministic: fresh interpreters under other hash seeds render the same bytes (a
+    # set or dict order that followed str hashes would differ between them)
+    out = {}
+    for seed in ("0", "4242"):
+        env = dict(os.environ, PYTHONHASHSEED=seed, PYTHONPATH=str(ROOT))
+        code = "import sys; from compiler.spec.schema import render; sys.stdout.write(render())"
+        proc = subprocess.run(
+            [sys.executable, "-c", code], env=env, cwd=ROOT, capture_output=True, timeout=300
+        )
+        assert proc.returncode == 0, proc.stderr
+        out[seed] = proc.stdout
+    assert out["0"] == out["4242"] == SCHEMA_PATH.read_bytes()
 
 
 def test_examples_validate_against_the_schema() -> None:

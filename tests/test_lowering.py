@@ -209,6 +209,7 @@ def test_geared_discs_in_drake(case: str) -> None:
         turned = max(turned, abs(ql))
         assert abs(qf - c.multiplier * ql) < 1e-4 * abs(c.multiplier * ql)
     assert turned > 0.1  # the mechanism moved
+    assert m.counter_rotations
     for d in m.counter_rotations:  # and the absolute relation holds in the simulated plant
         drive = m.joint(d.drive_joint or "")
         rel = _yaw(plant, ctx, instance, drive.body_b) - _yaw(plant, ctx, instance, drive.body_a)

@@ -141,7 +141,7 @@ def test_sweep_csv_units_and_the_same_png_bytes_twice(tmp_path: Path) -> None:
     first = [p.read_bytes() for p in a]
     b = plot(study, sw, summary, tmp_path, spec)
     assert [p.read_bytes() for p in b] == first
-    assert all(b"matplotlib" not in data for data in first)  # no version in the metadata
+    assert first and all(b"matplotlib" not in data for data in first)  # no version in the metadata
 
 
 # ---- verify ------------------------------------------------------------------------------

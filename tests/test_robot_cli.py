@@ -1,5 +1,5 @@
 """`balance compile|verify` of the robot and block specs: end to end, located errors, a
-hand-edited model fails, determinism, speed."""
+hand-edited model fails, determinism (their times: benchmarks/robots.py)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,6 @@ import re
 import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -26,11 +25,9 @@ def _run(*args: str, seed: str = "0") -> subprocess.CompletedProcess[str]:
 
 
 @pytest.mark.parametrize("spec", ROBOTS, ids=lambda p: p.stem)
-def test_compile_verify_and_speed(spec: Path, tmp_path: Path) -> None:
+def test_compile_and_verify(spec: Path, tmp_path: Path) -> None:
     out = tmp_path / spec.stem
-    t0 = time.perf_counter()
     r = _run("compile", str(spec), "-o", str(out))
-    t1 = time.perf_counter()
     assert r.returncode == 0, r.stderr
     import json
 
@@ -42,7 +39,6 @@ def test_compile_verify_and_speed(spec: Path, tmp_path: Path) -> None:
         + [f"{s}.sdf" for s in stages]
     )
     v = _run("verify", "--detail", "--no-dynamic", str(out), "-o", str(tmp_path / "report"))
-    t2 = time.perf_counter()
     report = (tmp_path / "report").iterdir()
     assert sorted(p.name for p in report if not p.name.startswith(".")) == [
         f"verify_{spec.stem}.csv",
@@ -56,10 +52,6 @@ def test_compile_verify_and_speed(spec: Path, tmp_path: Path) -> None:
     # the committed output is what the spec compiles to, under another hash seed too
     c = _run("compile", "--check", str(spec), seed="12345")
     assert c.returncode == 0, c.stderr
-    # issue 8: compile < 2 s, exact verification < 3 s, as fresh processes (x2 here: a
-    # loaded shared machine; scott_russell also compiles its conventional comparison)
-    assert t1 - t0 < 2.0 * 2 * (2 if spec.stem == "scott_russell" else 1)
-    assert t2 - t1 < 3.0 * 2
 
 
 def test_edited_counterweight_fails_verify(tmp_path: Path) -> None:
@@ -210,18 +202,24 @@ def test_robot_model_names_come_from_the_names_module() -> None:
     models are named by compiler.ir.names, as the linkages' are."""
     from compiler.ir import names
 
+    models = cws = axles = 0
     for spec in ROBOTS:
         for sdf in (REPO / "generated" / spec.stem).glob("*.sdf"):
+            models += 1
             text = sdf.read_text()
             links = set(re.findall(r'<link name="([^"]+)"', text))
             joints = set(re.findall(r'<joint name="([^"]+)"', text))
             assert names.WELD_JOINT in joints
             for ln in links:
                 if ln.endswith("__cw") or "__cw" in ln:
+                    cws += 1
                     assert names.counterweight_weld(ln) in joints, (sdf, ln)
             for j in joints:
                 if j.endswith("_axle") or "axle" in j:
+                    axles += 1
                     assert any(names.disc_axle(d) == j for d in links), (sdf, j)
+    # the committed models have counterweights and discs whose names were checked
+    assert models >= 2 * len(ROBOTS) and cws > 0 and axles > 0, (models, cws, axles)
 
 
 def test_verify_a_robot_spec_with_a_linkage_and_the_dynamic_check(tmp_path: Path) -> None:

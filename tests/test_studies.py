@@ -160,7 +160,8 @@ def test_two_local_workers_give_the_in_process_table(tmp_path: Path) -> None:
     assert len(rows) == 24
     bad = [r for r in rows if r["feasible"] == "0"]
     assert bad and all("Grashof" in r["reason"] for r in bad)  # recorded, with the reason
-    assert all(float(r["force_ratio"]) < 1e-9 for r in rows if r["feasible"] == "1")
+    good = [r for r in rows if r["feasible"] == "1"]
+    assert good and all(float(r["force_ratio"]) < 1e-9 for r in good)
     meta = json.loads((tmp_path / "a" / "table.columns.json").read_text())
     # the column names carry the unit, and the metadata lists exactly the table's columns
     assert meta["columns"]["coupler_length_m"] == {
@@ -170,6 +171,7 @@ def test_two_local_workers_give_the_in_process_table(tmp_path: Path) -> None:
     }
     assert meta["columns"]["peak_input_torque_Nm"]["unit"] == "N m"
     assert list(meta["columns"]) == ta.decode().splitlines()[0].split(",")
+    assert a.figures
     for png in a.figures:
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 

@@ -314,14 +314,14 @@ def test_a_mimic_gear_coupling_is_closed_from_the_file() -> None:
     assert np.allclose(closed.vdot[:, jb], 2.5, rtol=0, atol=1e-15)
 
 
-def test_the_exact_check_from_the_file_is_fast() -> None:
-    """360 samples closed, differentiated and projected in well under a second a model."""
+def test_the_exact_check_from_the_file_closes_in_few_iterations() -> None:
+    """360 samples closed, differentiated and projected, the loops closed in at most three
+    Newton iterations (the time it takes: benchmarks/run.py verify)."""
     plan = load_plan(GENERATED / "fourbar_rrr")
     fm = FileModel(plan.sdf_text("balanced"), plan.drive.joints)
     chk = check_file(fm, "balanced", plan.drive)
     assert plan.drive.samples == 360
-    assert chk.seconds < 1.0
-    assert chk.closed.iterations <= 3
+    assert 1 <= chk.closed.iterations <= 3
 
 
 @pytest.mark.parametrize("case", ["ground_crank", "middle_geared"])
