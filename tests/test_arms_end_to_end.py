@@ -15,20 +15,12 @@ import pytest
 
 from compiler.emit import artifacts
 from compiler.output import VERIFY_FILES
-from compiler.pipeline import ArmCompileResult, load_and_compile
+from compiler.pipeline import ArmCompileResult
+from tests import shipped
+from tests.clirun import balance  # in this process (typer's CliRunner)
 
 REPO = Path(__file__).resolve().parents[1]
 ARMS = ("serial_rrr_planar", "serial_rrr_spatial", "scara_rrp", "serial_rrrr_planar")
-
-
-def balance(*args: object) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "compiler.cli", *map(str, args)],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
 
 
 def write_spec(tmp_path: Path, name: str, edit: tuple[str, str]) -> Path:
@@ -162,7 +154,7 @@ def test_tampered_gear_ratio_fails_verification(tmp_path: Path) -> None:
 def test_fourth_arm_from_its_spec_alone() -> None:
     """The planar RRRR is no case of the passes: three ratios solved, no requirement left,
     four decoupled constants, the balanced system diagonal to round-off."""
-    result = load_and_compile(str(REPO / "specs" / "serial_rrrr_planar.yaml"))
+    result = shipped.result("serial_rrrr_planar")
     assert isinstance(result, ArmCompileResult)
     dec = result.state.need_decoupling()
     assert set(dec.ratios) == {"elbow_gear", "wrist_gear", "knuckle_gear"}
@@ -178,7 +170,7 @@ def test_fourth_arm_from_its_spec_alone() -> None:
 
 def test_compile_is_deterministic_and_matches_generated() -> None:
     for name in ARMS:
-        a = artifacts(load_and_compile(str(REPO / "specs" / f"{name}.yaml")))
+        a = shipped.artifacts(name)  # compiled in this session, in this process
         committed = {p.name for p in (REPO / "generated" / name).iterdir()}
         assert set(a) == committed - {".balance-manifest.json", *VERIFY_FILES}, name
         for fname, text in a.items():

@@ -1,5 +1,7 @@
 """The compile cache: a hit gives the bytes a compile gives, without importing sympy;
-anything stale, corrupt or disabled is compiled afresh; concurrent compiles are safe."""
+anything stale, corrupt or disabled is compiled afresh; concurrent compiles are safe.
+Fresh interpreters where the process is the subject (what a hit imports, concurrent
+processes); the other compiles in this process."""
 
 from __future__ import annotations
 
@@ -11,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from compiler import cache
+from tests.clirun import balance
 from tests.test_cli import REPO, _env
 
 SPEC = REPO / "specs" / "fourbar_rrr.yaml"
@@ -19,14 +22,9 @@ SPEC = REPO / "specs" / "fourbar_rrr.yaml"
 def _compile(
     out: Path, cache_dir: Path, *args: str, **env: str
 ) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "compiler.cli", "compile", str(SPEC), "-o", str(out), *args],
-        cwd=REPO,
-        env=_env(BALANCE_CACHE_DIR=str(cache_dir), **env),
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    """`balance compile SPEC -o OUT` with the cache in `cache_dir`, in this process (typer's
+    CliRunner; the cache is read and written as from a process of its own)."""
+    return balance("compile", SPEC, "-o", out, *args, BALANCE_CACHE_DIR=str(cache_dir), **env)
 
 
 def _files(d: Path) -> dict[str, bytes]:

@@ -1,7 +1,8 @@
-"""End to end through the real `balance` command line, in subprocesses: exit codes, located
-messages without tracebacks, nothing written on bad input, atomic and deterministic output
-equal to the committed generated/ files, `compile --check`, the import boundary of
-`compile`, `verify` and `sweep`."""
+"""End to end through the real `balance` command line: exit codes, located messages without
+tracebacks, nothing written on bad input, atomic and deterministic output equal to the
+committed generated/ files, `compile --check`, the import boundary of `compile`, `verify`
+and `sweep`. In this process (typer's CliRunner, tests/clirun.py) except where the process
+is the subject: the exit codes 2 and 1 of the console entry point, hash seeds, imports."""
 
 from __future__ import annotations
 
@@ -9,7 +10,6 @@ import csv
 import difflib
 import io
 import json
-import os
 import re
 import shutil
 import subprocess
@@ -18,6 +18,8 @@ from pathlib import Path
 
 import pytest
 
+from tests.clirun import TIMEOUT, _argv, _env, balance, balance_process  # noqa: F401 (re-exported)
+
 REPO = Path(__file__).resolve().parents[1]
 SPECS = sorted((REPO / "specs").glob("*.yaml"))
 FOURBAR = REPO / "specs" / "fourbar_force.yaml"
@@ -25,31 +27,6 @@ RRR = REPO / "specs" / "fourbar_rrr.yaml"
 SLIDER = REPO / "specs" / "slider_crank_force.yaml"
 WRONG_CW = REPO / "tests" / "data" / "fourbar_wrong_cw.yaml"
 GENERATED = REPO / "generated"
-TIMEOUT = 300
-
-
-def _env(**extra: str) -> dict[str, str]:
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO), env.get("PYTHONPATH", "")]))
-    env["MPLBACKEND"] = "Agg"
-    env.update(extra)
-    return env
-
-
-def _argv(*args: object) -> list[str]:
-    return [sys.executable, "-m", "compiler.cli", *map(str, args)]
-
-
-def balance(*args: object, cwd: Path = REPO, **env: str) -> subprocess.CompletedProcess[str]:
-    """Run `balance ARGS...` in a fresh interpreter."""
-    return subprocess.run(
-        _argv(*args),
-        cwd=cwd,
-        env=_env(**env),
-        capture_output=True,
-        text=True,
-        timeout=TIMEOUT,
-    )
 
 
 def no_traceback(proc: subprocess.CompletedProcess[str]) -> None:
@@ -119,7 +96,7 @@ def test_check_reports_an_unknown_key_located_and_exits_2(tmp_path: Path) -> Non
     assert text.splitlines()[-2].startswith("  samples:")
     spec = write_spec(tmp_path, "unknown_key", text)
     line = len(text.splitlines())
-    proc = balance("check", spec)
+    proc = balance_process("check", spec)  # the console entry point's exit code, in a process
     assert proc.returncode == 2, proc.stdout + proc.stderr
     no_traceback(proc)
     assert re.search(
@@ -375,7 +352,7 @@ def test_check_mode_names_the_stale_file_and_exits_1(tmp_path: Path) -> None:
     data[i] = ord("7" if chr(data[i]) != "7" else "8")
     design.write_bytes(bytes(data))
     before = snapshot(tmp_path)
-    proc = balance("compile", "--check", "-o", out, FOURBAR)
+    proc = balance_process("compile", "--check", "-o", out, FOURBAR)  # exit 1, in a process
     assert proc.returncode == 1, proc.stdout + proc.stderr
     no_traceback(proc)
     assert "stale" in proc.stderr and "design.json" in proc.stderr, proc.stderr

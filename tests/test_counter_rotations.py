@@ -250,7 +250,6 @@ def test_compared_solutions_are_the_shipped_assur_designs() -> None:
     """balance.compare holds the balance sections of fourbar_rrr.yaml and fourbar_rrp.yaml
     (their published references aside), and the compared figures are those designs'."""
     from compiler.dynamics.discs import input_torque_with_discs as torque
-    from compiler.pipeline import load_and_compile
     from compiler.spec.loader import load_spec
 
     spec = load_spec(str(FOURBAR))
@@ -261,7 +260,7 @@ def test_compared_solutions_are_the_shipped_assur_designs() -> None:
     for label, name in (("rrr", "fourbar_rrr"), ("rrp", "fourbar_rrp")):
         shipped = load_spec(str(REPO / "specs" / f"{name}.yaml"))
         assert compare[label] == replace(shipped.balance, references={})
-        design = load_and_compile(str(REPO / "specs" / f"{name}.yaml")).balanced
+        design = shipped.result(name).balanced
         th = np.linspace(0.0, 2 * np.pi, 360, endpoint=False)
         peak = float(np.abs(torque(design, solve(design, th))).max())
         assert rows[label].peak_input_torque == pytest.approx(peak, rel=1e-12)

@@ -17,6 +17,7 @@ from compiler.kinematics import inertial, solve
 from compiler.passes.counterweight_mass import least_radius, mass_for_radius, solve_order
 from compiler.passes.counterweights import synthesize
 from compiler.pipeline import load_and_compile
+from tests import shipped
 from tests.builders import fourbar, slider_crank
 
 DATA = Path(__file__).parent / "data"
@@ -47,9 +48,9 @@ def _shifted(m: Mechanism, body: str, d: tuple[float, float]) -> Mechanism:
 
 def test_spec_with_the_crank_frame_at_its_centre_of_mass_gives_the_shipped_design() -> None:
     moved = load_and_compile(str(DATA / "fourbar_force_crank_at_com.yaml"))
-    shipped = load_and_compile("specs/fourbar_force.yaml")
+    ours = shipped.result("fourbar_force")
     cw = {c.body: c for c in moved.balanced.counterweights}
-    ref = {c.body: c for c in shipped.balanced.counterweights}
+    ref = {c.body: c for c in ours.balanced.counterweights}
     assert cw["crank"].mass == pytest.approx(ref["crank"].mass, rel=1e-12)  # 2 kg
     assert cw["crank"].mass == pytest.approx(2.0, rel=1e-12)
     # 100 mm from O opposite A: 200 mm from the centre of mass, O at -100 mm
@@ -144,7 +145,7 @@ def test_assur_study_with_the_crank_frame_at_its_centre_of_mass(tmp_path: Path) 
     spec = tmp_path / "rrr_crank_at_com.yaml"
     spec.write_text(moved, encoding="utf-8")
     a = load_and_compile(str(spec))
-    b = load_and_compile("specs/fourbar_rrr.yaml")
+    b = shipped.result("fourbar_rrr")
     va = {r.name: r.value for r in a.derivation.results}
     vb = {r.name: r.value for r in b.derivation.results}
     for key in (

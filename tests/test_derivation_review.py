@@ -7,8 +7,6 @@ from __future__ import annotations
 import itertools
 import json
 import math
-import subprocess
-import sys
 from functools import cache
 from pathlib import Path
 
@@ -16,7 +14,9 @@ import pytest
 
 from compiler.emit.latex_sketch import _schematic
 from compiler.emit.sketch_labels import Box, Circle, box_segment_distance, hits, label_size
-from compiler.pipeline import CompileResult, load_and_compile
+from compiler.pipeline import CompileResult
+from tests import shipped
+from tests.clirun import balance  # in this process (typer's CliRunner)
 from tests.texscan import ascii_math
 
 REPO = Path(__file__).resolve().parent.parent
@@ -36,10 +36,9 @@ def _is_linkage(spec: Path) -> bool:
 LINKAGES = sorted(p for p in (REPO / "specs").glob("*.yaml") if _is_linkage(p))
 
 
-@cache
 def _result(path: Path) -> CompileResult:
-    r = load_and_compile(str(path))
-    assert isinstance(r, CompileResult)
+    r = shipped.result(path.stem)  # a shipped spec, compiled once a session
+    assert path == shipped.spec_path(path.stem) and isinstance(r, CompileResult)
     return r
 
 
@@ -160,13 +159,6 @@ def test_every_difference_with_the_paper_is_explained() -> None:
     assert checked >= 5
 
 
-def _balance(*args: object, cwd: Path) -> subprocess.CompletedProcess[str]:
-    exe = Path(sys.executable).with_name("balance")
-    return subprocess.run(
-        [str(exe), *map(str, args)], cwd=cwd, capture_output=True, text=True, timeout=900
-    )
-
-
 def test_the_verdict_is_written_beside_the_artifacts_and_compile_accepts_it(
     tmp_path: Path,
 ) -> None:
@@ -174,7 +166,7 @@ def test_the_verdict_is_written_beside_the_artifacts_and_compile_accepts_it(
 
     out = tmp_path / "fourbar_force"
     spec = REPO / "specs" / "fourbar_force.yaml"
-    assert _balance("compile", spec, "-o", out, cwd=tmp_path).returncode == 0
+    assert balance("compile", spec, "-o", out, cwd=tmp_path).returncode == 0
     before = {p.name: p.read_bytes() for p in out.iterdir()}
 
     class Report:
@@ -186,9 +178,9 @@ def test_the_verdict_is_written_beside_the_artifacts_and_compile_accepts_it(
     tex = (out / "verification.tex").read_text(encoding="utf-8")
     assert r"\textbf{PASS}, all 2 criteria met" in tex and not ascii_math("\\begin{document}" + tex)
     assert json.loads((out / "verification.json").read_text(encoding="utf-8"))["passed"]
-    check = _balance("compile", spec, "-o", out, "--check", cwd=tmp_path)
+    check = balance("compile", spec, "-o", out, "--check", cwd=tmp_path)
     assert check.returncode == 0, check.stderr  # the verdict is not a stray file
-    again = _balance("compile", spec, "-o", out, "--no-cache", cwd=tmp_path)
+    again = balance("compile", spec, "-o", out, "--no-cache", cwd=tmp_path)
     assert again.returncode == 0, again.stderr  # the directory is still the tool's
     assert not (out / "verification.tex").exists()  # a recompile drops the old verdict
 
@@ -224,7 +216,7 @@ def _systems(stem: str) -> tuple[object, ...]:
     path = REPO / "specs" / f"{stem}.yaml"
     text = path.read_text(encoding="utf-8")
     if stem in ARMS:
-        r = load_and_compile(str(path))
+        r = shipped.result(stem)
         return (r.original, r.balanced)  # type: ignore[union-attr]
     if stem in ROBOTS:
         from compiler.robots.compile import compile_robot

@@ -26,6 +26,7 @@ from compiler.passes.structure import joint_states, spanning_tree
 from compiler.verify.dynamic import check_dynamic
 from compiler.verify.momentum import check_momentum, load_plant
 from compiler.verify.report import ensure_artifacts, verify
+from tests import shipped
 from tests.builders import (  # re-exported: other test files import them from here
     balanced_fourbar,
     balanced_slider_crank,
@@ -324,9 +325,7 @@ def test_exact_check_on_other_geometries(build) -> None:  # type: ignore[no-unty
 @pytest.mark.parametrize("spec", ["fourbar_rrr", "fourbar_rrp"])
 def test_assur_designs_balance_force_and_moment_in_drake(spec: str, tmp_path: Path) -> None:
     """The compiled Assur-group designs (added bodies and joints, two loops), exact check."""
-    from compiler.pipeline import load_and_compile
-
-    result = load_and_compile(str(REPO / "specs" / f"{spec}.yaml"))
+    result = shipped.result(spec)
     report = verify(result, tmp_path, dynamic=False)
     crit = {c.name: c for c in report.criteria}
     assert {"exact_force_ratio", "exact_moment_ratio"} <= set(crit)
@@ -342,10 +341,9 @@ def test_plant_script_starts_the_warm_up_on_the_motion(spec: str) -> None:
     angle0 - WARMUP_TURNS turn; under a motion law: where the law is then)."""
     from pydrake.multibody.tree import JacobianWrtVariable
 
-    from compiler.pipeline import load_and_compile
     from compiler.verify.dynamic import load_plant_module
 
-    result = load_and_compile(str(REPO / "specs" / f"{spec}.yaml"))
+    result = shipped.result(spec)
     module = load_plant_module(REPO / "generated" / spec / "plant.py")
     mechs = {"original": result.original, "balanced": result.balanced}
     for model, mech in mechs.items():

@@ -13,7 +13,7 @@ import pytest
 
 from compiler.kinematics import drive, inertial, solve
 from compiler.passes.structure import joint_states
-from compiler.pipeline import load_and_compile
+from tests import shipped
 
 REPO = Path(__file__).resolve().parents[1]
 SPEC = REPO / "specs" / "fivebar_force.yaml"
@@ -22,7 +22,7 @@ GENERATED = REPO / "generated" / "fivebar_force"
 
 @pytest.fixture(scope="module")
 def result():  # type: ignore[no-untyped-def]
-    return load_and_compile(str(SPEC))
+    return shipped.result("fivebar_force")
 
 
 def _random_states(n: int, seed: int = 7) -> tuple[np.ndarray, np.ndarray]:

@@ -14,6 +14,7 @@ from compiler.dynamics.reactions import reactions
 from compiler.ir.mechanism import GROUND, Mechanism
 from compiler.kinematics import solve
 from compiler.pipeline import load_and_compile
+from tests import shipped
 
 REPO = Path(__file__).resolve().parents[1]
 SPECS = [
@@ -65,7 +66,8 @@ def _frame_wrench(mech: Mechanism, th: np.ndarray, w: float, a: float) -> tuple:
 @pytest.mark.parametrize("spec", SPECS)
 @pytest.mark.parametrize("which", ["original", "balanced"])
 def test_frame_wrench_and_torque_match_the_momentum(spec: str, which: str) -> None:
-    r = load_and_compile(str(REPO / spec))
+    shipped_spec = spec.startswith("specs/")  # compiled once a session
+    r = shipped.result(Path(spec).stem) if shipped_spec else load_and_compile(str(REPO / spec))
     mech = getattr(r, which)
     th = mech.input.angle0 + np.linspace(0.0, 2 * np.pi, 90, endpoint=False)
     for w, a in ((mech.input.speed, 0.0), (5.0, 200.0)):
@@ -82,7 +84,7 @@ def test_crank_pin_reaction_of_a_lone_crank_is_m_r_omega_squared() -> None:
     """The pivot of the balanced design's crank carries the centripetal force of what it
     drives: checked against Newton on the crank alone (its own mass, counterweight and the
     force of the coupler at A, with the joint forces of the solve)."""
-    r = load_and_compile(str(REPO / "specs/fourbar_force.yaml"))
+    r = shipped.result("fourbar_force")
     mech = r.balanced
     th = np.linspace(0.0, 2 * np.pi, 36, endpoint=False)
     mo = solve(mech, th)

@@ -19,6 +19,7 @@ from typer.testing import CliRunner
 import compiler.output
 from compiler.cli import app
 from compiler.output import MANIFEST
+from tests import shipped
 
 REPO = Path(__file__).resolve().parents[1]
 FOURBAR = REPO / "specs" / "fourbar_force.yaml"
@@ -336,14 +337,14 @@ def test_every_generated_sdf_name_comes_from_the_names_module() -> None:
 
     from compiler import documents
     from compiler.ir import names
-    from compiler.pipeline import ArmCompileResult, load_and_compile
+    from compiler.pipeline import ArmCompileResult
 
     for d in sorted(p for p in GENERATED.iterdir() if p.is_dir()):
         spec = REPO / "specs" / f"{d.name}.yaml"
         assert spec.exists(), d
         if documents.format_of_text(spec.read_text()) is not documents.MECHANISM:
             continue  # a robot or block: tests/test_robot_cli.py checks its names
-        result = load_and_compile(str(REPO / "specs" / f"{d.name}.yaml"))
+        result = shipped.result(d.name)
         sdf = (d / "balanced.sdf").read_text(encoding="utf-8")
         found = set(re.findall(r'<(?:link|joint) name="([^"]+)"', sdf))
         if isinstance(result, ArmCompileResult):  # a serial arm: spec names and generated

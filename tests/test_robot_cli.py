@@ -3,25 +3,27 @@ hand-edited model fails, determinism (their times: benchmarks/robots.py)."""
 
 from __future__ import annotations
 
-import os
 import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+
+from tests.clirun import balance, balance_process
 
 REPO = Path(__file__).resolve().parent.parent
 ROBOTS = [
     REPO / "specs" / f"{n}.yaml" for n in ("rpr3_idler", "rpr3_scott_russell", "scott_russell")
 ]
-BALANCE = str(Path(sys.executable).parent / "balance")
 
 
-def _run(*args: str, seed: str = "0") -> subprocess.CompletedProcess[str]:
-    env = dict(os.environ, PYTHONHASHSEED=seed)
-    return subprocess.run([BALANCE, *args], capture_output=True, text=True, env=env, cwd=REPO)
+def _run(*args: str, seed: str | None = None) -> subprocess.CompletedProcess[str]:
+    """`balance ARGS` from the repository: in this process, or under PYTHONHASHSEED=seed in
+    a fresh interpreter."""
+    if seed is None:
+        return balance(*args)
+    return balance_process(*args, PYTHONHASHSEED=seed)
 
 
 @pytest.mark.parametrize("spec", ROBOTS, ids=lambda p: p.stem)

@@ -13,21 +13,21 @@ from compiler.emit import artifacts
 from compiler.ir.mechanism import IRError
 from compiler.ir.stages import Stage, ordered
 from compiler.kinematics import drive, solve
-from compiler.pipeline import load_and_compile
 from compiler.verify.plan import VerifyInputError, load_plan
+from tests import shipped
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
 
 
 def test_two_stage_strategies_keep_two_models() -> None:
-    r = load_and_compile(str(SPECS / "fourbar_rrr.yaml"))
+    r = shipped.result("fourbar_rrr")
     assert [s.name for s in r.stages] == ["original", "balanced"]
     files = artifacts(r)
     assert sorted(f for f in files if f.endswith(".sdf")) == ["balanced.sdf", "original.sdf"]
 
 
 def test_counter_rotations_add_the_counterweight_stage() -> None:
-    r = load_and_compile(str(SPECS / "fourbar_counter_rotation.yaml"))
+    r = shipped.result("fourbar_counter_rotation")
     assert [s.name for s in r.stages] == ["original", "counterweights", "balanced"]
     files = artifacts(r)
     assert '<model name="counterweights">' in files["counterweights.sdf"]
@@ -48,7 +48,7 @@ def test_counter_rotations_add_the_counterweight_stage() -> None:
 
 
 def test_stage_names_are_checked() -> None:
-    r = load_and_compile(str(SPECS / "fourbar_force.yaml"))
+    r = shipped.result("fourbar_force")
     with pytest.raises(IRError, match="repeat"):
         ordered(r.original, (Stage("original", "x", r.original),), r.balanced)
     with pytest.raises(IRError, match="identifier"):
@@ -56,7 +56,7 @@ def test_stage_names_are_checked() -> None:
 
 
 def test_verify_plan_reads_every_stage_in_order(tmp_path: Path) -> None:
-    r = load_and_compile(str(SPECS / "fourbar_counter_rotation.yaml"))
+    r = shipped.result("fourbar_counter_rotation")
     for name, text in artifacts(r).items():
         (tmp_path / name).write_text(text)
     plan = load_plan(tmp_path)

@@ -25,8 +25,10 @@ from compiler.design_space.runner import run_study
 from compiler.design_space.sampling import design_matrix
 from compiler.design_space.table import read_rows
 from compiler.errors import CompilerError, SpecError
-from compiler.pipeline import compile_spec, load_and_compile
+from compiler.pipeline import compile_spec
 from compiler.spec.loader import load_data, parse_document
+from tests import shipped
+from tests.clirun import balance
 
 REPO = Path(__file__).resolve().parents[1]
 FOURBAR = REPO / "specs" / "fourbar_force.yaml"
@@ -98,13 +100,7 @@ def test_bad_study_file_exits_2_and_writes_nothing(tmp_path: Path) -> None:
     f = tmp_path / "s.yaml"
     f.write_text("study_version: 1\nname: s\nparameters: {a: {path: x.y, range: [0, 1]}}\n")
     out = tmp_path / "out"
-    proc = subprocess.run(
-        [sys.executable, "-m", "compiler.cli", "study", str(FOURBAR), str(f), "-o", str(out)],
-        env=_env(),
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    proc = balance("study", FOURBAR, f, "-o", out)  # in this process (typer's CliRunner)
     assert proc.returncode == 2, proc.stderr
     assert "s.yaml:3:" in proc.stderr and "parameters.a.path" in proc.stderr
     assert not out.exists()
@@ -238,7 +234,7 @@ def test_batched_copies_are_the_engine_on_each_copy() -> None:
     from compiler.design_space.batched import batch_mechanism, items, shaking
     from compiler.kinematics import inertial, solve
 
-    mech = load_and_compile(str(RRR)).balanced
+    mech = shipped.result("fourbar_rrr").balanced
     its = items(mech, 5e-5, 0.01, 1e-4)
     th = mech.input.angle0 + np.linspace(0, 2 * math.pi, 90, endpoint=False)
     d = np.random.default_rng(1).uniform(-1, 1, (3, len(its))) * [i.half_width for i in its]
@@ -278,7 +274,7 @@ def test_batched_copies_are_the_engine_on_each_copy() -> None:
 def test_tolerance_first_order_agrees_within_its_stated_error(tmp_path: Path) -> None:
     from compiler.design_space.tolerance_run import run_tolerance
 
-    result = load_and_compile(str(RRR))
+    result = shipped.result("fourbar_rrr")
     tol = replace(default_tolerance(), samples=1000)
     doc = run_tolerance(result, tol, tmp_path / "t")
     half = run_tolerance(
@@ -375,7 +371,7 @@ def test_copies_that_do_not_assemble_are_counted_and_a_design_at_its_limit_is_an
     from compiler.design_space.tolerance import report
     from compiler.design_space.tolerance_run import monte_carlo
 
-    result = load_and_compile(str(FOURBAR))
+    result = shipped.result("fourbar_force")
     tol = replace(default_tolerance(), samples=500, lengths=5e-3)
     s, res, sec, where = monte_carlo(result, tol)
     doc = report(s, tol, res, sec, where)

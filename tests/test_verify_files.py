@@ -7,7 +7,6 @@ import hashlib
 import json
 import math
 import re
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +15,7 @@ import pytest
 from compiler.verify.closure import ClosureError, LoopClosure, read_constraints
 from compiler.verify.file_check import FileModel, check_file, load_plant
 from compiler.verify.plan import load_plan
+from tests import shipped
 from tests.test_cli import GENERATED, SPECS, balance, no_traceback
 
 SHIPPED = [p.stem for p in SPECS]
@@ -31,10 +31,9 @@ def _tree_digest(directory: Path) -> dict[str, str]:
 
 
 def _compiled(tmp_path: Path, spec: str) -> Path:
-    """A copy of the committed compile output of `spec` (generated/ is never touched)."""
-    target = tmp_path / spec
-    shutil.copytree(GENERATED / spec, target)
-    return target
+    """A copy of specs/<spec>.yaml compiled in this session (tests/shipped.py), the test's
+    own to edit (generated/ is never touched)."""
+    return shipped.copy(spec, tmp_path / spec)
 
 
 def _edit_mass(sdf: Path, link: str, factor: float) -> tuple[float, float]:

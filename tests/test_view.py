@@ -14,10 +14,11 @@ import os
 import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+
+from tests.clirun import balance
 
 REPO = Path(__file__).resolve().parents[1]
 RRR = REPO / "specs" / "fourbar_rrr.yaml"
@@ -34,10 +35,8 @@ def _env() -> dict[str, str]:
 
 
 def _view(*args: object, cwd: Path) -> subprocess.CompletedProcess[str]:
-    argv = [sys.executable, "-m", "compiler.cli", "view", *map(str, args)]
-    return subprocess.run(
-        argv, cwd=cwd, env=_env(), capture_output=True, text=True, timeout=TIMEOUT
-    )
+    """`balance view ARGS` in `cwd`, in this process (typer's CliRunner)."""
+    return balance("view", *args, cwd=cwd)
 
 
 def _tree_digest(directory: Path) -> dict[str, str]:
