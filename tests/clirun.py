@@ -69,3 +69,25 @@ def balance(*args: object, cwd: Path = REPO, **env: str) -> subprocess.Completed
         code = EXIT_INTERNAL
         stderr += "".join(traceback.format_exception(r.exception))
     return subprocess.CompletedProcess(["balance", *argv], code, r.stdout, stderr)
+
+
+def under_seeds(code: str, seeds: tuple[str, ...] = ("0", "4242")) -> dict[str, str]:
+    """The stdout of `python -c CODE` run from the repository in one fresh interpreter per
+    hash seed (PYTHONHASHSEED), all at once; a failing run fails the test."""
+    procs = {
+        seed: subprocess.Popen(
+            [sys.executable, "-c", code],
+            cwd=REPO,
+            env=_env(PYTHONHASHSEED=seed),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for seed in seeds
+    }
+    out = {}
+    for seed, p in procs.items():
+        stdout, stderr = p.communicate(timeout=TIMEOUT)
+        assert p.returncode == 0, f"PYTHONHASHSEED={seed}: {stderr}"
+        out[seed] = stdout
+    return out

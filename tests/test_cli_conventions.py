@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 
 from compiler.version import tool_version
+from tests.clirun import balance_process
 from tests.test_cli import FOURBAR, REPO, RRR, SLIDER, WRONG_CW, _argv, _env, balance
 
 DOC = REPO / "docs" / "cli-json.md"
@@ -60,7 +61,9 @@ def test_shell_completion_script_and_protocol() -> None:
     # the script --install-completion installs, for each shell (typer detects the user's
     # shell; its own switch names it explicitly instead)
     for shell, needle in (("bash", "complete "), ("zsh", "compdef"), ("fish", "complete ")):
-        proc = balance("--show-completion", shell, _TYPER_COMPLETE_TEST_DISABLE_SHELL_DETECTION="1")
+        proc = balance_process(  # the script names the program the process runs as
+            "--show-completion", shell, _TYPER_COMPLETE_TEST_DISABLE_SHELL_DETECTION="1"
+        )
         assert proc.returncode == 0, proc.stderr
         assert "_BALANCE_COMPLETE" in proc.stdout and needle in proc.stdout, proc.stdout
     # what the bash script asks the program when the user types `balance ver<TAB>`

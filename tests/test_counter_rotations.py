@@ -17,6 +17,7 @@ from compiler.pipeline import CompileResult, compile_spec
 from compiler.spec.loader import load_text
 from compiler.symbolic.planar import Symbols
 from compiler.symbolic.planar_momentum import angular_momentum, split_identity_residual
+from tests import shipped
 
 REPO = Path(__file__).resolve().parents[1]
 FOURBAR = REPO / "specs" / "fourbar_counter_rotation.yaml"
@@ -258,8 +259,8 @@ def test_compared_solutions_are_the_shipped_assur_designs() -> None:
     r = _compile(FOURBAR)
     rows = {f.label: f for f in r.derivation.solutions}
     for label, name in (("rrr", "fourbar_rrr"), ("rrp", "fourbar_rrp")):
-        shipped = load_spec(str(REPO / "specs" / f"{name}.yaml"))
-        assert compare[label] == replace(shipped.balance, references={})
+        as_shipped = load_spec(str(REPO / "specs" / f"{name}.yaml"))
+        assert compare[label] == replace(as_shipped.balance, references={})
         design = shipped.result(name).balanced
         th = np.linspace(0.0, 2 * np.pi, 360, endpoint=False)
         peak = float(np.abs(torque(design, solve(design, th))).max())

@@ -34,6 +34,7 @@ from tests.builders import (  # re-exported: other test files import them from h
     fourbar,
     slider_crank,
 )
+from tests.clirun import under_seeds
 
 REPO = Path(__file__).resolve().parents[1]
 SPEC_NAMES = sorted(p.stem for p in (REPO / "specs").glob("*.yaml"))
@@ -248,24 +249,7 @@ sys.stdout.write(json.dumps(out))
 @pytest.fixture(scope="module")
 def renders_by_seed() -> dict[str, dict[str, dict[str, str]]]:
     """RENDER run in two fresh interpreters at once, under different PYTHONHASHSEED."""
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO), env.get("PYTHONPATH", "")]))
-    procs = {
-        seed: subprocess.Popen(
-            [sys.executable, "-c", RENDER],
-            cwd=REPO,
-            env=dict(env, PYTHONHASHSEED=seed),
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-        )
-        for seed in ("0", "4242")
-    }
-    out = {}
-    for seed, p in procs.items():
-        stdout, stderr = p.communicate(timeout=300)
-        assert p.returncode == 0, f"PYTHONHASHSEED={seed}: {stderr.decode()}"
-        out[seed] = json.loads(stdout)
-    return out
+    return {seed: json.loads(text) for seed, text in under_seeds(RENDER, ("0", "4242")).items()}
 
 
 @pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())

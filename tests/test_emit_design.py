@@ -4,9 +4,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import subprocess
-import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -17,6 +14,7 @@ from compiler.emit.report import ROUNDOFF_RELATIVE
 from compiler.ir.config import Tolerances
 from compiler.ir.mechanism import Counterweight
 from compiler.kinematics import solve
+from tests.clirun import under_seeds
 from tests.emit_fixtures import M_CW1, fourbar_result, slider_crank_result
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -27,19 +25,6 @@ from tests.emit_fixtures import fourbar_result
 from compiler.emit.design_json import render_design
 sys.stdout.write(render_design(fourbar_result()))
 """
-
-
-def _in_subprocess(seed: str) -> str:
-    env = dict(os.environ, PYTHONHASHSEED=seed, PYTHONPATH=str(ROOT))
-    out = subprocess.run(
-        [sys.executable, "-c", RENDER],
-        env=env,
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    return out.stdout
 
 
 def _floats(value: object) -> list[float]:
@@ -55,7 +40,7 @@ def test_render_twice_is_identical() -> None:
 
 
 def test_render_does_not_depend_on_the_hash_seed() -> None:
-    a, b = _in_subprocess("0"), _in_subprocess("2718281")
+    a, b = under_seeds(RENDER, ("0", "2718281")).values()  # two interpreters at once
     assert a == b
     assert a == render_design(fourbar_result())
 

@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import os
 import re
 import shutil
 import subprocess
-import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -17,6 +15,7 @@ from compiler.emit import latex
 from compiler.emit.escape import latex_symbol
 from compiler.emit.latex import DerivationPrinter, Tex, number, render_derivation, unit
 from compiler.ir.derivation import Equation, SymbolInfo
+from tests.clirun import under_seeds
 from tests.emit_fixtures import NASTY, fourbar_result, slider_crank_result
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -29,19 +28,6 @@ sys.stdout.write(render_derivation(fourbar_result(NASTY, NASTY)))
 """
 
 
-def _in_subprocess(seed: str) -> str:
-    env = dict(os.environ, PYTHONHASHSEED=seed, PYTHONPATH=str(ROOT))
-    out = subprocess.run(
-        [sys.executable, "-c", RENDER],
-        env=env,
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    return out.stdout
-
-
 # ---- determinism ----------------------------------------------------------------------
 
 
@@ -50,7 +36,7 @@ def test_render_twice_is_identical() -> None:
 
 
 def test_render_does_not_depend_on_the_hash_seed() -> None:
-    a, b = _in_subprocess("0"), _in_subprocess("1618033")
+    a, b = under_seeds(RENDER, ("0", "1618033")).values()  # two interpreters at once
     assert a == b
     assert a == render_derivation(fourbar_result(NASTY, NASTY))
 

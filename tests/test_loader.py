@@ -6,9 +6,6 @@ from __future__ import annotations
 import copy
 import json
 import math
-import os
-import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +18,7 @@ from compiler.errors import Diagnostic, SpecError
 from compiler.spec.loader import load_spec, load_text
 from compiler.spec.schema import SCHEMA_PATH, json_schema, render
 from compiler.spec.units import QuantityError, parse_quantity
+from tests.clirun import under_seeds
 
 ROOT = Path(__file__).resolve().parents[1]
 FOURBAR = ROOT / "specs" / "fourbar_force.yaml"
@@ -688,16 +686,9 @@ def test_committed_schema_is_current() -> None:
     assert schema["$id"] and schema["title"]
     # deterministic: fresh interpreters under other hash seeds render the same bytes (a
     # set or dict order that followed str hashes would differ between them)
-    out = {}
-    for seed in ("0", "4242"):
-        env = dict(os.environ, PYTHONHASHSEED=seed, PYTHONPATH=str(ROOT))
-        code = "import sys; from compiler.spec.schema import render; sys.stdout.write(render())"
-        proc = subprocess.run(
-            [sys.executable, "-c", code], env=env, cwd=ROOT, capture_output=True, timeout=300
-        )
-        assert proc.returncode == 0, proc.stderr
-        out[seed] = proc.stdout
-    assert out["0"] == out["4242"] == SCHEMA_PATH.read_bytes()
+    code = "import sys; from compiler.spec.schema import render; sys.stdout.write(render())"
+    out = under_seeds(code, ("0", "4242"))
+    assert out["0"] == out["4242"] == SCHEMA_PATH.read_text(encoding="utf-8")
 
 
 def test_examples_validate_against_the_schema() -> None:
