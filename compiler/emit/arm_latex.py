@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 
 import sympy as sp
 
+from compiler.emit.arm_numbers import tidy
 from compiler.emit.escape import fmt, latex_escape, latex_paragraph
 from compiler.emit.latex_summary import VERDICT
 from compiler.emit.system_sketch import LEGEND, SKETCH_PREAMBLE, sketch_figure, view
@@ -24,6 +25,7 @@ from compiler.emit.tex_prose import prose
 from compiler.ir import names
 
 if TYPE_CHECKING:
+    from compiler.ir.arm import SerialArm
     from compiler.pipeline import ArmCompileResult
 
 _LINE_WIDTH = 56  # printed characters (estimated) of one line of a long sum
@@ -41,15 +43,17 @@ def _names(result: ArmCompileResult) -> dict[sp.Symbol, str]:
 
 
 def _tex(e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
-    return sp.latex(e, symbol_names=sn, order="lex")
+    return sp.latex(tidy(e), symbol_names=sn, order="lex")
 
 
 def _equation(lhs: str, e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
     """`lhs = e` in an aligned block, a long sum split over lines; a long quotient as
     lhs = N / D with N and D each written out."""
-    e = sp.sympify(e)
+    e = tidy(e)
     if _width(_tex(e, sn)) <= _LINE_WIDTH:
         return f"\\begin{{align*}}\n{lhs} &= {_tex(e, sn)}\n\\end{{align*}}"
+    if e.has(sp.Float):  # approximate: written out term by term, no common denominator
+        return _sum(lhs, sp.expand(e), sn, "")
     num, den = sp.fraction(sp.together(e))
     if den != 1 and _width(_tex(den, sn)) > _LINE_WIDTH // 3:
         return "\n".join(
@@ -121,22 +125,8 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         latex_paragraph(spec.description),
         "",
         "\\section{The arm}",
-        "Standard Denavit--Hartenberg convention: frame $i$ is fixed to link $i$,",
-        "$T_{i-1,i} = R_z(\\theta_i)\\,T_z(d_i)\\,T_x(a_i)\\,R_x(\\alpha_i)$; joint $i$ moves",
-        "link $i$ about (revolute) or along (prismatic) the $z$ axis of frame $i-1$; $q_i$ is",
-        "zero at the configuration below. Centres of mass and principal inertias are in the",
-        "link's frame. Bodies are numbered as in the paper: links 1 to $n$, then the discs.",
-        "Angles in degrees, in $[0^\\circ, 360^\\circ)$.",
-        "\\begin{center}\\begin{tabular}{llrrrrrl}\\toprule",
-        "$i$ & link & $a$ (m) & $\\alpha$ (deg) & $d$ (m) & $\\theta$ (deg) & mass (kg) & "
-        "joint \\\\ \\midrule",
     ]
-    for i, lk in enumerate(arm.links, start=1):
-        out.append(
-            f"{i} & {latex_escape(lk.name)} & {_num(lk.a)} & {_deg(lk.alpha)} & {_num(lk.d)} & "
-            f"{_deg(lk.theta)} & {_num(lk.mass)} & {latex_escape(lk.joint)} ({lk.kind}) \\\\"
-        )
-    out += ["\\bottomrule\\end{tabular}\\end{center}", ""]
+    out += _arm_table(arm)
     if arm.discs:
         out += ["Counter-rotating discs:", "\\begin{itemize}"]
         for j, d in enumerate(arm.discs, start=n + 1):
@@ -179,6 +169,11 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         "$((m_0 + m_c)\\,c^\\star - m_0 c_0) / m_c$ in the link frame\n"
         "($m_0$, $c_0$: the link's own)."
     )
+    out += [
+        latex_paragraph(c.note[0].upper() + c.note[1:] + ".")
+        for c in dec.counterweights
+        if not c.needed
+    ]
     out += [
         "\\section{Coupling the discs}",
         "Orsino's subsystem coupling: $q_{\\mathrm{moving}} = C q$,",
@@ -232,7 +227,8 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
     for c in dec.counterweights:
         pos = ", ".join(f"${_num(x)}$" for x in c.position)
         out.append(
-            f"counterweight on {latex_escape(c.link)} & ${_num(c.mass)}$ at ({pos}) & "
+            f"counterweight on {latex_escape(c.link)}{' (not needed)' * (not c.needed)} & "
+            f"${_num(c.mass)}$ at ({pos}) & "
             "$\\mathrm{kg}$, $\\mathrm{m}$ \\\\"
         )
     for r in dec.requirements:
@@ -252,6 +248,50 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         "",
     ]
     return "\n".join(out)
+
+
+def _arm_table(arm: SerialArm) -> list[str]:
+    """The DH table when every link was given by a DH row, else the bodies and joints."""
+    rows = [lk.dh for lk in arm.links]
+    if all(r is not None for r in rows):
+        out = [
+            "Standard Denavit--Hartenberg convention: frame $i$ is fixed to link $i$,",
+            "$T_{i-1,i} = R_z(\\theta_i)\\,T_z(d_i)\\,T_x(a_i)\\,R_x(\\alpha_i)$; joint $i$ moves",
+            "link $i$ about (revolute) or along (prismatic) the $z$ axis of frame $i-1$; $q_i$ is",
+            "zero at the configuration below. Centres of mass and principal inertias are in the",
+            "link's frame. Bodies are numbered as in the paper: links 1 to $n$, then the discs.",
+            "Angles in degrees, in $[0^\\circ, 360^\\circ)$.",
+            "\\begin{center}\\begin{tabular}{llrrrrrl}\\toprule",
+            "$i$ & link & $a$ (m) & $\\alpha$ (deg) & $d$ (m) & $\\theta$ (deg) & mass (kg) & "
+            "joint \\\\ \\midrule",
+        ]
+        for i, (lk, r) in enumerate(zip(arm.links, rows, strict=True), start=1):
+            assert r is not None
+            out.append(
+                f"{i} & {latex_escape(lk.name)} & {_num(r.a)} & {_deg(r.alpha)} & {_num(r.d)} & "
+                f"{_deg(r.theta)} & {_num(lk.mass)} & {latex_escape(lk.joint)} ({lk.kind}) \\\\"
+            )
+        return [*out, "\\bottomrule\\end{tabular}\\end{center}", ""]
+    out = [
+        "Links as bodies and joints: each link frame's pose in the base frame at the",
+        "reference configuration (every $q_i$ zero; position, roll-pitch-yaw), and joint $i$,",
+        "which moves link $i$ about (revolute) or along (prismatic) its axis through its point",
+        "(base frame). Centres of mass and principal inertias are in the link's frame. Bodies",
+        "are numbered links 1 to $n$, then the discs. Angles in degrees.",
+        "\\begin{center}\\begin{tabular}{llllllr}\\toprule",
+        "$i$ & link & position (m) & rpy (deg) & joint & axis, point (m) & mass (kg) "
+        "\\\\ \\midrule",
+    ]
+    for i, lk in enumerate(arm.links, start=1):
+        pos = ", ".join(_num(x) for x in lk.position)
+        rpy = ", ".join(_deg(x) for x in lk.rpy)
+        axis = ", ".join(_num(x) for x in lk.joint_axis)
+        at = ", ".join(_num(x) for x in lk.joint_at)
+        out.append(
+            f"{i} & {latex_escape(lk.name)} & ${pos}$ & ${rpy}$ & {latex_escape(lk.joint)} "
+            f"({lk.kind}) & ${axis}$; ${at}$ & ${_num(lk.mass)}$ \\\\"
+        )
+    return [*out, "\\bottomrule\\end{tabular}\\end{center}", ""]
 
 
 def _small(x: float) -> str:
