@@ -11,6 +11,8 @@ an internal error: returncode 3, and its traceback appended to stderr, so that a
 from __future__ import annotations
 
 import contextlib
+import contextvars
+import functools
 import os
 import subprocess
 import sys
@@ -62,8 +64,13 @@ def balance(*args: object, cwd: Path = REPO, **env: str) -> subprocess.Completed
     from compiler.cli import app
 
     argv = [str(a) for a in args]
+    invoke = functools.partial(
+        CliRunner().invoke, app, argv, env={"MPLBACKEND": "Agg", **env}, prog_name="balance"
+    )
     with contextlib.chdir(cwd):
-        r = CliRunner().invoke(app, argv, env={"MPLBACKEND": "Agg", **env}, prog_name="balance")
+        # in a copy of this context: what the command sets for "the rest of the command"
+        # (the CLI's warning sink, a context variable) ends with it, as its process would
+        r = contextvars.copy_context().run(invoke)
     code, stderr = r.exit_code, r.stderr
     if r.exception is not None and not isinstance(r.exception, SystemExit):
         code = EXIT_INTERNAL

@@ -4,6 +4,7 @@ on the code before the issue was fixed (noted per test)."""
 
 from __future__ import annotations
 
+import contextvars
 import errno
 import hashlib
 import json
@@ -30,7 +31,8 @@ GENERATED = REPO / "generated"
 def run(*args: object) -> tuple[int, str, str]:
     """`balance ARGS` in this process: (exit code, stdout, stderr); an exception that
     escapes the command (a bug: exit 3 from main()) fails the test."""
-    r = CliRunner().invoke(app, [str(a) for a in args])
+    argv = [str(a) for a in args]
+    r = contextvars.copy_context().run(CliRunner().invoke, app, argv)  # the sink ends with it
     if r.exception is not None and not isinstance(r.exception, SystemExit):
         raise r.exception
     return r.exit_code, r.stdout, r.stderr

@@ -12,6 +12,7 @@
 
 from __future__ import annotations
 
+import contextvars
 import json
 import os
 import re
@@ -262,7 +263,7 @@ def test_the_command_line_never_fails_with_a_traceback(case: tuple[str, str]) ->
         spec.write_text(text, encoding="utf-8")
         out, user = _plant_path(root, kind)
         args = ["check", str(spec)] if kind == "none" else ["compile", str(spec), "-o", str(out)]
-        r = CliRunner().invoke(app, args)
+        r = contextvars.copy_context().run(CliRunner().invoke, app, args)  # sink ends with it
         if r.exception is not None and not isinstance(r.exception, SystemExit):
             raise r.exception  # a bug: main() would report it as exit 3
         _RUNS["runs"] += 1
