@@ -4,7 +4,7 @@ The same spatial RRR (tests/arms.py `dh_rrr`, masses, centres of mass and princi
 inertias as symbols, lengths numeric) is derived twice:
 - baseline: `KanesMethod` (frames, points, bodies, gravity loads) + `simplify` of each
   entry of its mass matrix (what issue 9 item 6 measures against);
-- ours: `compiler.symbolic.spatial` mass matrix, bias and gravity terms from the
+- ours: `compiler.model.spatial` mass matrix, bias and gravity terms from the
   multibody IR.
 Both mass matrices are evaluated at random parameters and configurations and must agree.
 Run: `.venv/bin/python benchmarks/spatial.py` (also part of `make bench`).
@@ -24,7 +24,7 @@ from sympy.physics import mechanics as me
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from compiler.symbolic.spatial import spatial_model  # noqa: E402
+from compiler.model.spatial import spatial_model  # noqa: E402
 from tests.arms import DH_RRR_UNKNOWNS, dh_rrr  # noqa: E402
 
 H, L2 = 0.4, 0.35
@@ -103,7 +103,7 @@ def main() -> None:
         worst = max(worst, float(np.max(np.abs(a - b)) / np.max(np.abs(a))))
     print("spatial RRR symbolic model (masses, centres of mass, inertias as symbols; median of 3)")
     print(f"  KanesMethod + simplify(M)        {t_kane:8.3f} s")
-    print(f"  compiler.symbolic.spatial M, v, g {t_ours:7.3f} s  ({t_kane / t_ours:.0f}x faster)")
+    print(f"  compiler.model.spatial M, v, g {t_ours:7.3f} s  ({t_kane / t_ours:.0f}x faster)")
     print(f"  mass matrices agree to           {worst:8.1e} (relative, 5 random points)")
     if worst > 1e-12:
         raise SystemExit("the two mass matrices differ")

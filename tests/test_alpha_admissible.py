@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from compiler.errors import DesignError
-from compiler.kinematics import input_torque, solve
+from compiler.kinematics import solve
+from compiler.model.dynamics import input_torque
 from compiler.studies.alpha import EDGE_TOL, admissible_ranges, build_study
 from compiler.studies.alpha_report import check_alpha, fmt_ranges
 from tests.builders import fourbar

@@ -18,7 +18,8 @@ from compiler.ir.config import (
     LoadedSpec,
     VerifyConfig,
 )
-from compiler.kinematics import inertial, input_torque, solve
+from compiler.kinematics import solve
+from compiler.model.dynamics import inertial, input_torque
 from compiler.passes.assembly import AssemblyPass
 from compiler.passes.assur_group import AssurGroupInsertion
 from compiler.passes.base import State

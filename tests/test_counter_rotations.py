@@ -13,10 +13,10 @@ from compiler.dynamics.discs import disc_motion, inertial_with_discs, input_torq
 from compiler.errors import DesignError
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import solve
+from compiler.model.planar_symbolic import angular_momentum, split_identity_residual
 from compiler.pipeline import CompileResult, compile_spec
 from compiler.spec.loader import load_text
 from compiler.symbolic.planar import Symbols
-from compiler.symbolic.planar_momentum import angular_momentum, split_identity_residual
 from tests import shipped
 
 REPO = Path(__file__).resolve().parents[1]
@@ -180,8 +180,8 @@ def test_drake_finds_force_and_moment_balanced(path: Path) -> None:
 def test_linear_momentum_builder_matches_the_engine() -> None:
     """L = d(M r_G)/dt from the builder, at the engine's angular velocities, equals the
     engine's linear momentum (original four-bar), and vanishes for the balanced one."""
+    from compiler.model.planar_symbolic import linear_momentum, omega_symbol
     from compiler.symbolic.planar import build_model
-    from compiler.symbolic.planar_momentum import linear_momentum, omega_symbol
 
     r = _compile(FOURBAR)
     th = np.linspace(0.0, 2 * np.pi, 5)

@@ -13,7 +13,8 @@ import pytest
 from compiler.errors import DesignError
 from compiler.ir.config import CounterweightRequest as Req
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import inertial, solve
+from compiler.kinematics import solve
+from compiler.model.dynamics import inertial
 from compiler.passes.counterweight_mass import least_radius, mass_for_radius, solve_order
 from compiler.passes.counterweights import synthesize
 from compiler.pipeline import load_and_compile

@@ -10,7 +10,8 @@ import pytest
 
 from compiler.errors import DesignError
 from compiler.ir.config import CounterweightRequest as Req
-from compiler.kinematics import inertial, solve
+from compiler.kinematics import solve
+from compiler.model.dynamics import inertial
 from compiler.passes.counterweights import synthesize
 from tests.builders import fourbar, slider_crank
 

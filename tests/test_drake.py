@@ -21,7 +21,8 @@ import pytest
 from compiler.emit.plant import render_plant
 from compiler.emit.sdf import render_sdf
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import inertial, solve
+from compiler.kinematics import solve
+from compiler.model.dynamics import inertial
 from compiler.passes.structure import joint_states, spanning_tree
 from compiler.verify.dynamic import check_dynamic
 from compiler.verify.momentum import check_momentum, load_plant
@@ -374,7 +375,7 @@ def test_drake_inverse_dynamics_gives_the_lagrangian_input_torque(build) -> None
     """Drake's M vdot + C v of the tree, projected onto the motion, is the torque of the
     kinematics engine's Lagrangian; a model whose coupler (connecting rod) inertia differs
     by 10 % in the SDFormat alone is told apart."""
-    from compiler.kinematics import input_torque
+    from compiler.model.dynamics import input_torque
 
     for mech in build():
         chk = check_momentum(mech, samples=120)

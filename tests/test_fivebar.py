@@ -11,7 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from compiler.kinematics import drive, inertial, solve
+from compiler.kinematics import drive, solve
+from compiler.model.dynamics import inertial
 from compiler.passes.structure import joint_states
 from tests import shipped
 

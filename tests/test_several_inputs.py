@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from compiler.errors import DesignError
-from compiler.kinematics import drive, inertial, input_torques, solve
+from compiler.kinematics import drive, solve
+from compiler.model.dynamics import inertial, input_torques
 from compiler.passes.assembly import check_motion
 from compiler.passes.topology import decompose
 from tests.builders import fivebar

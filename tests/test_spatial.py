@@ -19,7 +19,7 @@ import sympy as sp
 from compiler.emit.sdf import render_system
 from compiler.ir.mechanism import IRError
 from compiler.ir.multibody import MultibodySystem
-from compiler.symbolic.spatial import SpatialModel, spatial_model
+from compiler.model.spatial import SpatialModel, spatial_model
 from tests.arms import dh_rrr, planar_rr, spatial_rrp_with_discs, spatial_rrr
 
 ARMS: dict[str, Callable[[], MultibodySystem]] = {

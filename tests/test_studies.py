@@ -232,7 +232,8 @@ def test_study_points_agree_with_drakes_check_from_the_files(tmp_path: Path) -> 
 # ---- tolerance -----------------------------------------------------------------------------
 def test_batched_copies_are_the_engine_on_each_copy() -> None:
     from compiler.design_space.batched import batch_mechanism, items, shaking
-    from compiler.kinematics import inertial, solve
+    from compiler.kinematics import solve
+    from compiler.model.dynamics import inertial
 
     mech = shipped.result("fourbar_rrr").balanced
     its = items(mech, 5e-5, 0.01, 1e-4)

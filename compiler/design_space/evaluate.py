@@ -44,8 +44,9 @@ class PointResult:
 
 
 def _peaks(mech: Any, per_turn: int) -> tuple[float, float, float]:
-    from compiler.kinematics import inertial, input_torques, solve
+    from compiler.kinematics import solve
     from compiler.kinematics.drive import samples
+    from compiler.model.dynamics import inertial, input_torques
 
     _, q = samples(mech, per_turn)
     motion = solve(mech, q[:, 0] if q.shape[1] == 1 else q)

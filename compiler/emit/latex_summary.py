@@ -20,7 +20,7 @@ from compiler.ir.claims import (
 )
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import drive, solve
-from compiler.kinematics.dynamics import input_torques
+from compiler.model.dynamics import input_torques
 
 CLAIM_WORDS = {
     SHAKING_FORCE: "no shaking force (the centre of mass of the moving parts stays still)",
@@ -73,7 +73,7 @@ def _effort(mech: Mechanism, joint: str) -> dict[str, object]:
 
 
 def _peak_driven(mech: Mechanism) -> list[float]:
-    from compiler.kinematics.trajectory import actuated_dynamics
+    from compiler.model.dynamics import actuated_dynamics
 
     tau = actuated_dynamics(mech)[1]
     return [float(np.max(np.abs(tau[:, k]))) for k in range(tau.shape[1])]

@@ -19,7 +19,8 @@ from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.stages import Stage
-from compiler.kinematics import drive, inertial, solve
+from compiler.kinematics import drive, solve
+from compiler.model.dynamics import inertial
 
 R = NDArray[np.float64]
 
@@ -80,7 +81,7 @@ def changes(original: Mechanism, balanced: Mechanism) -> Changes:
 class ShakingSweep:
     """Shaking force magnitude |f| (N) and shaking moment about the world origin (N m) of
     the original and the balanced mechanism over one input turn, at the spec's constant
-    input speed, no gravity (`compiler.kinematics.inertial`)."""
+    input speed, no gravity (`compiler.model.dynamics.inertial`)."""
 
     turn: R  # input angle travelled since angle0, rad, 0 .. 2 pi (sign of the speed ignored)
     force_original: R

@@ -15,8 +15,8 @@ from typing import Literal
 import sympy as sp
 
 from compiler.ir.multibody import Inertia, MultibodySystem, Vec3
+from compiler.model.spatial import SpatialModel
 from compiler.symbolic.coefficients import Key
-from compiler.symbolic.spatial import SpatialModel
 
 CoefficientMap = dict[Key, sp.Expr]
 Practicality = Literal["met", "practical", "impractical"]

@@ -1,7 +1,7 @@
 """The multibody IR: rigid bodies in 3D, joints with axes, gears, loop closures.
 
 This is the one model that the SDFormat emitter formats, Drake verifies and the spatial
-symbolic back end (`compiler.symbolic.spatial`) derives from. Planar linkages reach it
+symbolic back end (`compiler.model.spatial`) derives from. Planar linkages reach it
 through the lowering pass (`compiler.passes.lowering`); spatial serial arms are built in it
 directly. Conventions:
 

@@ -173,32 +173,3 @@ def singular_sample(det: R) -> tuple[int, int | None] | None:
     for k in flips[:1]:
         found.append((int(k) if abs(det[k]) <= abs(det[k + 1]) else int(k) + 1, int(k)))
     return min(found, key=lambda f: f[0]) if found else None
-
-
-def actuated_dynamics(mech: Mechanism, t: R | None = None) -> tuple[R, R]:
-    """(M, tau) at the drive's poses at times `t`: the mass matrix in the actuated joints'
-    coordinates (n, m, m) and the actuated joints' forces (torques for revolute ones)
-    without gravity along the trajectory (n, m), by virtual power through the unit output
-    twists: with J the joints' rates per unit twist (qd = J tw), K the kinetic energy's
-    matrix in twist coordinates and F the inertial forces' power per unit twist,
-    M = J^-T K J^-1 and tau = J^-T F."""
-    from compiler.kinematics.dynamics import mass_points
-
-    sol = follow(mech, t)
-    units = unit_twists(mech, t)
-    jac = np.stack([u.qd for u in units], axis=-1)  # (n, m, 3)
-    n = jac.shape[0]
-    k = np.zeros((n, 3, 3))
-    f = np.zeros((n, 3))
-    actual = mass_points(mech, sol.motion)
-    partial = [mass_points(mech, u.motion) for u in units]
-    for i, (_, _, a, mass, inertia, _, al) in enumerate(actual):
-        vs = [(p[i][1], p[i][5]) for p in partial]  # (velocity, omega) per unit twist
-        for c, (vc, wc) in enumerate(vs):
-            f[:, c] += mass * np.real(np.conj(vc) * a) + inertia * wc * al
-            for e, (ve, we) in enumerate(vs):
-                k[:, c, e] += mass * np.real(np.conj(vc) * ve) + inertia * wc * we
-    inv = np.linalg.inv(jac)  # (n, 3, m): tw = inv qd
-    m_q = np.einsum("nci,ncd,ndj->nij", inv, k, inv)
-    tau = np.einsum("nci,nc->ni", inv, f)
-    return np.asarray(m_q), np.asarray(tau)

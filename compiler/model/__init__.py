@@ -1,1 +1,12 @@
-"""Physical models over the IR: momentum (compiler/model/momentum.py)."""
+"""The momentum model of a mechanism over the IR, with its back ends (the one place that
+computes momentum, shaking force and moment, and the mass matrix):
+
+- `momentum`: numeric regressor of a planar Mechanism over any Motion, L = L0 + Y_L x and
+  H = H0 + Y_H x in the typed design unknowns (CounterweightMass, DiscInertia, ...);
+- `dynamics`: numeric inertial quantities along a solved motion (shaking force and moment,
+  L, H, kinetic energy, input torques, the actuated joints' mass matrix);
+- `planar_symbolic`: the planar symbolic back end (complex form), where a derivation is
+  printed (counterweights, Assur groups, counter-rotations);
+- `spatial`: the spatial symbolic back end of a MultibodySystem tree (M, bias, gravity,
+  L, H) for serial arms.
+"""

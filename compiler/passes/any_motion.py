@@ -3,7 +3,7 @@ and the disc that removes it (`balance.any_motion`).
 
 A force-balanced design whose angular momentum is constant at constant input speed (the
 Assur-group strategies) keeps H = c * crank speed: the builder of
-`compiler.symbolic.planar_momentum` writes H = sum_k C_k omega_k with constant C_k, and
+`compiler.model.planar_symbolic` writes H = sum_k C_k omega_k with constant C_k, and
 the remaining terms (the added group's) cancel through its kinematic identity, so c is
 the crank's coefficient C_crank, symbolically; the pass evaluates c, checks along a turn
 that H - c omega_crank vanishes (the engine's momentum of the design), and reports the
@@ -31,10 +31,11 @@ from compiler.ir.config import AnyMotionConfig
 from compiler.ir.derivation import DesignValue, Equation, Step, SymbolInfo
 from compiler.ir.mechanism import GROUND, CounterRotation, Mechanism
 from compiler.ir.texnames import latex_symbol
-from compiler.kinematics import drive, inertial, input_torque, solve
+from compiler.kinematics import drive, solve
+from compiler.model.dynamics import inertial, input_torque
+from compiler.model.planar_symbolic import angular_momentum
 from compiler.passes.base import PassOrderError, State
 from compiler.symbolic.planar import Symbols
-from compiler.symbolic.planar_momentum import angular_momentum
 from compiler.symbolic.subs import floats as _floats
 
 REST_REL = 1e-9  # |H - c omega| allowed, relative to |c omega|

@@ -20,10 +20,10 @@ import sympy as sp
 from compiler.ir.arm import SerialArm
 from compiler.ir.arm_design import ArmSymbol, SymbolicArm
 from compiler.ir.multibody import Inertia
+from compiler.model.spatial import spatial_model
 from compiler.passes.arm_state import ArmState
 from compiler.passes.arm_structure import LinkMass, build_system
 from compiler.symbolic.coefficients import coefficient_map, kinematic_indices
-from compiler.symbolic.spatial import spatial_model
 
 _LINK_FIELDS = (
     ("mass", "m_{%d}", "mass of link %s (with its counterweights)", "kg"),

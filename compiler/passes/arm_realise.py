@@ -23,9 +23,9 @@ import numpy as np
 from compiler.errors import DesignError, diagnostic
 from compiler.ir.arm_design import ArmDesign, DecouplingCheck
 from compiler.ir.multibody import Inertia, MultibodySystem
+from compiler.model.spatial import spatial_model
 from compiler.passes.arm_state import ArmState
 from compiler.passes.arm_structure import LinkMass, PlacedCounterweight, build_system
-from compiler.symbolic.spatial import spatial_model
 from compiler.symbolic.trigpoly import TrigPoly
 
 _FIELDS = ("inertia.ixx", "inertia.iyy", "inertia.izz")

@@ -6,7 +6,7 @@ counterweights and then counter-rotating discs geared to the links.
    at its axle: for the force balance (and the angular momentum) it is folded into the
    carrier body.
 2. The angular momentum of the force-balanced mechanism about the origin, built from the
-   IR by `compiler.symbolic.planar_momentum`, is H = sum_k C_k omega_k with constant C_k
+   IR by `compiler.model.planar_symbolic`, is H = sum_k C_k omega_k with constant C_k
    (the configuration-dependent parts carry the mass moments that the counterweights
    cancel; they are evaluated and must vanish). Each disc adds I_d omega_d, omega_d =
    carrier omega + ratio * (relative angular velocity of its drive). The shaking moment
@@ -37,15 +37,15 @@ from compiler.ir.derivation import Derivation, DesignValue, Equation, Step, Symb
 from compiler.ir.mechanism import GROUND, Body, CounterRotation, Mechanism
 from compiler.ir.stages import COUNTERWEIGHTS, Stage
 from compiler.ir.texnames import latex_symbol
-from compiler.passes.base import PassOrderError, State
-from compiler.passes.counterweights import synthesize
-from compiler.passes.force_system import _floats, _solve_linear, _Underdetermined
-from compiler.symbolic.planar import Symbols
-from compiler.symbolic.planar_momentum import (
+from compiler.model.planar_symbolic import (
     angular_momentum,
     largest_varying,
     split_identity_residual,
 )
+from compiler.passes.base import PassOrderError, State
+from compiler.passes.counterweights import synthesize
+from compiler.passes.force_system import _floats, _solve_linear, _Underdetermined
+from compiler.symbolic.planar import Symbols
 
 ZERO_REL = 1e-10  # a coefficient below this fraction of the largest needs no disc
 VARYING_REL = 1e-9  # configuration-dependent residue allowed after force balancing

@@ -13,8 +13,8 @@ import numpy as np
 
 from compiler.ir.derivation import Derivation, DesignValue, Step
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics.dynamics import inertial
 from compiler.kinematics.trajectory import follow, output_size, unit_twists
+from compiler.model.dynamics import inertial
 
 
 def evaluate_driven(mech: Mechanism) -> Derivation:

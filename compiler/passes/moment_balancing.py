@@ -1,6 +1,6 @@
 """Synthesis pass: the shaking moment of the four-bar with an added Assur group. The
 radii of gyration of the added links come from the angular momentum built from the IR
-(compiler/symbolic/group_moment.py on compiler/symbolic/planar_momentum.py); each must be
+(compiler/symbolic/group_moment.py on compiler/model/planar_symbolic.py); each must be
 realisable (k^2 >= l^2/12, the bare link as a uniform slender bar, the rest a disc at its
 centre of mass, both reported). The derivation record gains the moment steps, the alpha
 study's admissible ranges and the comparison with the paper's printed equations

@@ -22,7 +22,8 @@ import numpy as np
 
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.simulation import Actuator, ModelSimulation, SimulationChoices, TabulatedDrive
-from compiler.kinematics.trajectory import actuated_dynamics, follow
+from compiler.kinematics.trajectory import follow
+from compiler.model.dynamics import actuated_dynamics
 from compiler.passes.base import PassOrderError
 from compiler.passes.simulation import (
     EFFORT_MARGIN,

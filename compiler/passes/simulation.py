@@ -28,7 +28,8 @@ from compiler.errors import DesignError
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.simulation import Actuator, ModelSimulation, SimulationChoices
 from compiler.ir.stages import ordered
-from compiler.kinematics import drive, inertial, input_torque, input_torques, solve
+from compiler.kinematics import drive, solve
+from compiler.model.dynamics import inertial, input_torque, input_torques
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.structure import joint_states
 
@@ -121,7 +122,7 @@ def input_effort_limit(mech: Mechanism) -> float:
 
 def effort_limits(mech: Mechanism) -> dict[str, float]:
     """Effort limit of every input joint's actuator: EFFORT_MARGIN x its peak kinematic
-    torque (virtual power, kinematics.input_torques) over the period of all inputs."""
+    torque (virtual power, model.dynamics.input_torques) over the period of all inputs."""
     if len(mech.inputs) == 1:
         return {mech.input.joint: input_effort_limit(mech)}
     tau = input_torques(mech, solve(mech, drive.cycle(mech, EFFORT_SAMPLES)))

@@ -22,7 +22,7 @@ from fractions import Fraction
 
 import sympy as sp
 
-from compiler.symbolic.spatial import SpatialModel
+from compiler.model.spatial import SpatialModel
 from compiler.symbolic.trigpoly import TrigPoly
 
 Key = tuple[int, ...]  # exponents of the kinematic generators

@@ -1,5 +1,5 @@
 """The shaking moment of a force-balanced mechanism with an added Assur group, derived on
-the angular-momentum builder (`compiler.symbolic.planar_momentum`): the radii of gyration
+the angular-momentum builder (`compiler.model.planar_symbolic`): the radii of gyration
 of the group's links that make the angular momentum constant.
 
 H about the world origin is built from the IR, H = sum_k C_k omega_k, with the inertia of
@@ -25,15 +25,15 @@ from compiler.ir.config import AssurGroupConfig
 from compiler.ir.derivation import Equation, Step, SymbolInfo
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.texnames import latex_symbol
-from compiler.passes.assur_geometry import FourBar
-from compiler.passes.base import PassOrderError
-from compiler.symbolic.planar import Symbols
-from compiler.symbolic.planar_momentum import (
+from compiler.model.planar_symbolic import (
     AngularMomentum,
     angular_momentum,
     largest_varying,
     split_identity_residual,
 )
+from compiler.passes.assur_geometry import FourBar
+from compiler.passes.base import PassOrderError
+from compiler.symbolic.planar import Symbols
 from compiler.symbolic.subs import floats as _floats
 
 # group kind -> the dependent body ("link" or "other") and its angular velocity from

@@ -16,7 +16,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import drive, inertial, input_torque, input_torques, solve
+from compiler.kinematics import drive, solve
+from compiler.model.dynamics import inertial, input_torque, input_torques
 from compiler.passes.structure import joint_states
 from compiler.verify.file_check import FileCheck, FileModel
 from compiler.verify.momentum import gross_momentum
@@ -70,9 +71,9 @@ def _ratio(a: float, b: float) -> float:
 
 def _kinematic_torque(mech: Mechanism, motion: Any, t: R, several: bool) -> R:
     """The engine's input torques along the motion (a pose drive's actuated joints: by
-    virtual power through the output twist, kinematics.trajectory.actuated_dynamics)."""
+    virtual power through the output twist, model.dynamics.actuated_dynamics)."""
     if mech.drive is not None:
-        from compiler.kinematics.trajectory import actuated_dynamics
+        from compiler.model.dynamics import actuated_dynamics
 
         return np.asarray(actuated_dynamics(mech, mech.drive.start + np.asarray(t))[1])
     return np.asarray((input_torques if several else input_torque)(mech, motion), dtype=float)

@@ -35,7 +35,8 @@ from numpy.typing import NDArray
 
 from compiler.emit.sdf import render_sdf
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import Motion, drive, inertial, solve
+from compiler.kinematics import Motion, drive, solve
+from compiler.model.dynamics import inertial
 from compiler.passes.structure import joint_states
 from compiler.verify.file_check import load_plant
 

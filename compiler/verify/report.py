@@ -239,11 +239,12 @@ def _torque_at(
     mechs = {} if compiled is None else {s.name: s.mechanism for s in compiled.stages}
     if model not in mechs:
         return float(chk.peak_input_torque)
-    from compiler.kinematics import input_torque, input_torques, solve
+    from compiler.kinematics import solve
+    from compiler.model.dynamics import input_torque, input_torques
 
     mech = mechs[model]
     if mech.drive is not None:  # along the trajectory at the simulated times
-        from compiler.kinematics.trajectory import actuated_dynamics
+        from compiler.model.dynamics import actuated_dynamics
 
         t = mech.drive.start + np.clip(np.asarray(run["t"]), 0.0, mech.drive.duration)
         return float(np.max(np.abs(actuated_dynamics(mech, t)[1][:, 0])))

@@ -1,5 +1,7 @@
 """Inertial quantities along a solved motion: shaking force and moment, momenta, kinetic
-energy, and the input torque from the power balance."""
+energy, the input torque from the power balance, and the actuated joints' mass matrix and
+forces along a prescribed output trajectory (the numeric back end of the momentum model,
+next to the regressor of compiler/model/momentum.py)."""
 
 from __future__ import annotations
 
@@ -10,6 +12,7 @@ import numpy as np
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics.discs import disc_motion
 from compiler.kinematics.motion import C, Motion, R, vec
+from compiler.kinematics.trajectory import follow, unit_twists
 
 
 @dataclass(frozen=True)
@@ -47,9 +50,6 @@ def _masses(mech: Mechanism, motion: Motion) -> list[tuple[C, C, C, float, float
         r, v, a = motion[d.carrier].point(vec(d.position))
         out.append((r, v, a, d.mass, d.inertia, spins[d.name].omega, spins[d.name].alpha))
     return out
-
-
-mass_points = _masses  # public name for the kinematics' own use (kinematics/trajectory.py)
 
 
 def inertial(mech: Mechanism, motion: Motion) -> Inertial:
@@ -111,3 +111,30 @@ def input_torques(mech: Mechanism, motion: Motion) -> R:
         ):
             out[:, k] += mass * np.real(np.conj(vk) * a) + inertia * wk * al
     return out
+
+
+def actuated_dynamics(mech: Mechanism, t: R | None = None) -> tuple[R, R]:
+    """(M, tau) at the drive's poses at times `t`: the mass matrix in the actuated joints'
+    coordinates (n, m, m) and the actuated joints' forces (torques for revolute ones)
+    without gravity along the trajectory (n, m), by virtual power through the unit output
+    twists: with J the joints' rates per unit twist (qd = J tw), K the kinetic energy's
+    matrix in twist coordinates and F the inertial forces' power per unit twist,
+    M = J^-T K J^-1 and tau = J^-T F."""
+    sol = follow(mech, t)
+    units = unit_twists(mech, t)
+    jac = np.stack([u.qd for u in units], axis=-1)  # (n, m, 3)
+    n = jac.shape[0]
+    k = np.zeros((n, 3, 3))
+    f = np.zeros((n, 3))
+    actual = _masses(mech, sol.motion)
+    partial = [_masses(mech, u.motion) for u in units]
+    for i, (_, _, a, mass, inertia, _, al) in enumerate(actual):
+        vs = [(p[i][1], p[i][5]) for p in partial]  # (velocity, omega) per unit twist
+        for c, (vc, wc) in enumerate(vs):
+            f[:, c] += mass * np.real(np.conj(vc) * a) + inertia * wc * al
+            for e, (ve, we) in enumerate(vs):
+                k[:, c, e] += mass * np.real(np.conj(vc) * ve) + inertia * wc * we
+    inv = np.linalg.inv(jac)  # (n, 3, m): tw = inv qd
+    m_q = np.einsum("nci,ncd,ndj->nij", inv, k, inv)
+    tau = np.einsum("nci,nc->ni", inv, f)
+    return np.asarray(m_q), np.asarray(tau)
