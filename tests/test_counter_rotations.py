@@ -1,5 +1,5 @@
 """Strategy counter-rotations: counterweights plus geared discs, checked on the motion of
-the kinematics engine (discs added by compiler.dynamics.discs), and in Drake."""
+the kinematics engine (discs included by compiler.model.dynamics), and in Drake."""
 
 from __future__ import annotations
 
@@ -9,10 +9,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from compiler.dynamics.discs import disc_motion, inertial_with_discs, input_torque_with_discs
 from compiler.errors import DesignError
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import solve
+from compiler.kinematics.discs import disc_motion
+from compiler.model.dynamics import inertial as inertial_with_discs
+from compiler.model.dynamics import input_torque as input_torque_with_discs
 from compiler.model.planar_symbolic import angular_momentum, split_identity_residual
 from compiler.pipeline import CompileResult, compile_spec
 from compiler.spec.loader import load_text
@@ -250,7 +252,7 @@ def test_disc_names_that_clash_are_spec_errors(name: str) -> None:
 def test_compared_solutions_are_the_shipped_assur_designs() -> None:
     """balance.compare holds the balance sections of fourbar_rrr.yaml and fourbar_rrp.yaml
     (their published references aside), and the compared figures are those designs'."""
-    from compiler.dynamics.discs import input_torque_with_discs as torque
+    from compiler.model.dynamics import input_torque as torque
     from compiler.spec.loader import load_spec
 
     spec = load_spec(str(FOURBAR))

@@ -1,4 +1,4 @@
-"""Joint reactions (compiler.dynamics.reactions) against independent evaluations: the
+"""Joint reactions (compiler.model.reactions) against independent evaluations: the
 frame's total force and moment against the momentum of the kinematics engine, the input
 torque against the power balance, and Drake's inverse dynamics of the tree."""
 
@@ -9,10 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from compiler.dynamics.discs import inertial_with_discs, input_torque_with_discs
-from compiler.dynamics.reactions import reactions
 from compiler.ir.mechanism import GROUND, Mechanism
 from compiler.kinematics import solve
+from compiler.model.dynamics import inertial as inertial_with_discs
+from compiler.model.dynamics import input_torque as input_torque_with_discs
+from compiler.model.reactions import reactions
 from compiler.pipeline import load_and_compile
 from tests import shipped
 

@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from compiler.dynamics.discs import inertial_with_discs
 from compiler.emit import artifacts
 from compiler.ir.mechanism import IRError
 from compiler.ir.stages import Stage, ordered
 from compiler.kinematics import drive, solve
+from compiler.model.dynamics import inertial as inertial_with_discs
 from compiler.verify.plan import VerifyInputError, load_plan
 from tests import shipped
 

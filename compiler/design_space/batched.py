@@ -6,7 +6,8 @@ counterweight's position. A batch of S copies stores each as an array of shape (
 otherwise ordinary `Mechanism` (dataclasses.replace), and the kinematics engine's closed
 forms broadcast against the input samples: every array along the motion has shape (S, n).
 No synthesis is re-run (the counterweights are the built ones) and no Drake plant is made:
-the shaking force sum m a and moment dH/dt of each copy are exact along its own motion.
+the shaking force sum m a and moment dH/dt of each copy (compiler.model.dynamics.shaking)
+are exact along its own motion.
 A body's inertia about its centre of mass scales with its mass (the same part, heavier).
 """
 
@@ -21,6 +22,7 @@ from numpy.typing import NDArray
 from compiler.errors import DesignError
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics.motion import AssemblyFailure, Motion
+from compiler.model.dynamics import shaking as shaking_of
 
 Array = NDArray[Any]
 
@@ -145,28 +147,4 @@ def shaking(mech: Mechanism, theta: Array, raw: bool = False) -> tuple[Array, Ar
         raise DesignError(
             [mech.diagnostic("mechanism", f"a manufactured copy does not assemble: {e}")]
         ) from None
-    f: Any = 0.0
-    mom: Any = 0.0
-    for b in mech.moving_bodies:
-        # Per body, with e = exp(i phi), K = i alpha - omega^2 and point i at r = o + e p_i
-        # (a = a_o + K e p_i): sum m a = M a_o + K e S and
-        # sum m r x a + I alpha = Im(M conj(o) a_o + conj(o) K e S + conj(e S) a_o)
-        # + alpha (J + sum I), with M = sum m, S = sum m p, J = sum m |p|^2 (the same sums
-        # as point by point, fewer operations on (S, n) arrays).
-        bm = motion[b.name]
-        ms = [b.mass, *(cw.mass for cw in b.counterweights)]
-        ps: list[Any] = [complex(b.com[0], b.com[1])]
-        ps += [
-            np.asarray(cw.position[0]) + 1j * np.asarray(cw.position[1]) for cw in b.counterweights
-        ]
-        M = sum(ms)
-        S = sum(m * p for m, p in zip(ms, ps, strict=True))
-        J = sum(m * np.abs(p) ** 2 for m, p in zip(ms, ps, strict=True))
-        inertia = b.inertia + sum(cw.inertia for cw in b.counterweights)
-        eS = np.exp(1j * bm.angle) * S
-        K = 1j * bm.alpha - bm.omega**2
-        o, ao = bm.origin, bm.acceleration
-        f = f + M * ao + K * eS
-        mom = mom + np.imag(np.conj(o) * (M * ao + K * eS) + np.conj(eS) * ao)
-        mom = mom + bm.alpha * (J + inertia)
-    return np.asarray(f), np.asarray(mom)
+    return shaking_of(mech, motion)

@@ -6,6 +6,7 @@ next to the regressor of compiler/model/momentum.py)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -138,3 +139,35 @@ def actuated_dynamics(mech: Mechanism, t: R | None = None) -> tuple[R, R]:
     m_q = np.einsum("nci,ncd,ndj->nij", inv, k, inv)
     tau = np.einsum("nci,nc->ni", inv, f)
     return np.asarray(m_q), np.asarray(tau)
+
+
+def shaking(mech: Mechanism, motion: Motion) -> tuple[Any, Any]:
+    """Shaking force sum m a (complex) and moment dH/dt about the world origin of the moving
+    bodies and their counterweights along `motion`, whose parameters may be arrays (a batch
+    of manufactured copies, compiler/design_space/batched.py: each result of shape (S, n));
+    no counter-rotation discs (`inertial` has them)."""
+    f: Any = 0.0
+    mom: Any = 0.0
+    for b in mech.moving_bodies:
+        # Per body, with e = exp(i phi), K = i alpha - omega^2 and point i at r = o + e p_i
+        # (a = a_o + K e p_i): sum m a = M a_o + K e S and
+        # sum m r x a + I alpha = Im(M conj(o) a_o + conj(o) K e S + conj(e S) a_o)
+        # + alpha (J + sum I), with M = sum m, S = sum m p, J = sum m |p|^2 (the same sums
+        # as point by point, fewer operations on (S, n) arrays).
+        bm = motion[b.name]
+        ms = [b.mass, *(cw.mass for cw in b.counterweights)]
+        ps: list[Any] = [complex(b.com[0], b.com[1])]
+        ps += [
+            np.asarray(cw.position[0]) + 1j * np.asarray(cw.position[1]) for cw in b.counterweights
+        ]
+        M = sum(ms)
+        S = sum(m * p for m, p in zip(ms, ps, strict=True))
+        J = sum(m * np.abs(p) ** 2 for m, p in zip(ms, ps, strict=True))
+        inertia = b.inertia + sum(cw.inertia for cw in b.counterweights)
+        eS = np.exp(1j * bm.angle) * S
+        K = 1j * bm.alpha - bm.omega**2
+        o, ao = bm.origin, bm.acceleration
+        f = f + M * ao + K * eS
+        mom = mom + np.imag(np.conj(o) * (M * ao + K * eS) + np.conj(eS) * ao)
+        mom = mom + bm.alpha * (J + inertia)
+    return np.asarray(f), np.asarray(mom)

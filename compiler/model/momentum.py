@@ -305,3 +305,22 @@ def gross_scale(mech: Mechanism, motion: Motion) -> tuple[float, float]:
             sl += m * np.abs(v)
             sh += m * np.abs(r) * np.abs(v) + inertia * np.abs(motion[b.name].omega)
     return float(np.max(sl)), float(np.max(sh))
+
+
+def gross_momentum(mech: Mechanism, motion: Motion) -> tuple[float, float]:
+    """Max over the samples of sum |m v| and of sum (|m r x v| + |I w|), every mass of
+    every moving body (counterweights included), r about the world origin: the scale of the
+    verifier's differences between Drake's momentum and this model's (`gross_scale`, the
+    synthesis' scale, bounds |r x v| by |r| |v|)."""
+    n = motion.theta.shape[0]
+    lin = np.zeros(n)
+    ang = np.zeros(n)
+    for b in mech.moving_bodies:
+        bm = motion[b.name]
+        items = [(b.com, b.mass, b.inertia)]
+        items += [(c.position, c.mass, c.inertia) for c in b.counterweights]
+        for p, m, inertia in items:
+            r, v, _ = bm.point(complex(p[0], p[1]))
+            lin += m * np.abs(v)
+            ang += m * np.abs(np.imag(np.conj(r) * v)) + inertia * np.abs(bm.omega)
+    return float(np.max(lin)), float(np.max(ang))

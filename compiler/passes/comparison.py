@@ -5,7 +5,7 @@ lists under `balance.compare` (compiled in-process from the same mechanism with 
 balance section): added mass (counterweights, added links, discs), added inertia (the
 own inertias of those parts about their centres), gear pairs, peak input torque and peak
 joint reaction over one input turn at the spec's constant speed (the kinematics engine,
-discs included, and the inverse dynamics of `compiler.dynamics.reactions`).
+discs included, and the inverse dynamics of `compiler.model.reactions`).
 """
 
 from __future__ import annotations
@@ -16,12 +16,12 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from compiler.dynamics.discs import input_torque_with_discs
-from compiler.dynamics.reactions import reactions
 from compiler.ir.config import BalanceConfig
 from compiler.ir.derivation import SolutionFigures
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import solve
+from compiler.model.dynamics import input_torque
+from compiler.model.reactions import reactions
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.counter_rotations import gear_pairs
 
@@ -48,7 +48,7 @@ def figures(label: str, strategy: str, original: Mechanism, design: Mechanism) -
     )
     th = design.input.angle0 + np.linspace(0.0, 2 * math.pi, SAMPLES, endpoint=False)
     motion = solve(design, th)
-    torque = float(np.max(np.abs(input_torque_with_discs(design, motion))))
+    torque = float(np.max(np.abs(input_torque(design, motion))))
     joint, peak = reactions(design, motion).peak()
     return SolutionFigures(
         label,

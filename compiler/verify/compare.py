@@ -18,9 +18,9 @@ from numpy.typing import NDArray
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import drive, solve
 from compiler.model.dynamics import inertial, input_torque, input_torques
+from compiler.model.momentum import gross_momentum
 from compiler.passes.structure import joint_states
 from compiler.verify.file_check import FileCheck, FileModel
-from compiler.verify.momentum import gross_momentum
 
 R = NDArray[np.float64]
 

@@ -35,8 +35,9 @@ from numpy.typing import NDArray
 
 from compiler.emit.sdf import render_sdf
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import Motion, drive, solve
+from compiler.kinematics import drive, solve
 from compiler.model.dynamics import inertial
+from compiler.model.momentum import gross_momentum
 from compiler.passes.structure import joint_states
 from compiler.verify.file_check import load_plant
 
@@ -231,23 +232,6 @@ def _input_torques(plant: Any, ctx: Any, q: R, v: R, vdot: R, partials: list[R])
         for i, nk in enumerate(partials):
             out[k, i] = float(np.dot(nk[k], tau))
     return out
-
-
-def gross_momentum(mech: Mechanism, motion: Motion) -> tuple[float, float]:
-    """Max over the samples of sum |m v| and of sum (|m r x v| + |I w|), every mass of
-    every moving body (counterweights included), r about the world origin."""
-    n = motion.theta.shape[0]
-    lin = np.zeros(n)
-    ang = np.zeros(n)
-    for b in mech.moving_bodies:
-        bm = motion[b.name]
-        items = [(b.com, b.mass, b.inertia)]
-        items += [(c.position, c.mass, c.inertia) for c in b.counterweights]
-        for p, m, inertia in items:
-            r, v, _ = bm.point(complex(p[0], p[1]))
-            lin += m * np.abs(v)
-            ang += m * np.abs(np.imag(np.conj(r) * v)) + inertia * np.abs(bm.omega)
-    return float(np.max(lin)), float(np.max(ang))
 
 
 def _geometry_residuals(
