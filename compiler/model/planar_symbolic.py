@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import cmath
 import random
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import sympy as sp
@@ -40,6 +41,7 @@ import sympy as sp
 from compiler.errors import DesignError
 from compiler.ir.mechanism import GROUND, CounterRotation, Mechanism
 from compiler.ir.texnames import latex_symbol
+from compiler.model.momentum import BodyInertia, BodyMass, DiscInertia, DiscMass, Term
 from compiler.symbolic.planar import (
     PlanarModel,
     Symbols,
@@ -239,9 +241,14 @@ def mass_items(
     mech: Mechanism,
     sy: Symbols,
     builder: _Builder,
-    disc_inertia: dict[str, sp.Expr],
+    unknowns: Mapping[Term, sp.Expr],
 ) -> list[MassItem]:
-    """Every mass of the design as a symbolic item (numbers as symbols with values)."""
+    """Every mass of the design as a symbolic item (numbers as symbols with values; a
+    parameter named in `unknowns` is that expression instead)."""
+    kinds = BodyMass | BodyInertia | DiscMass | DiscInertia
+    bad = [t for t in unknowns if not isinstance(t, kinds)]
+    if bad:
+        raise ValueError(f"not a parameter of the planar symbolic model: {bad[0]!r}")
     items: list[MassItem] = []
     for b in mech.moving_bodies:
         n = b.name
@@ -256,8 +263,10 @@ def mass_items(
                     (latex_symbol("x^{S}", n), latex_symbol("y^{S}", n)),
                     f"the centre of mass of {n} (body frame)",
                 ),
-                sy.get(f"m_{n}", latex_symbol("m", n), f"mass of {n}", b.mass, "kg"),
-                sy.get(
+                unknowns.get(BodyMass(n))
+                or sy.get(f"m_{n}", latex_symbol("m", n), f"mass of {n}", b.mass, "kg"),
+                unknowns.get(BodyInertia(n))
+                or sy.get(
                     f"I_{n}",
                     latex_symbol("I", n),
                     f"inertia of {n} about its centre of mass",
@@ -313,10 +322,11 @@ def mass_items(
                     (latex_symbol("x^{D}", d.name), latex_symbol("y^{D}", d.name)),
                     f"the axle of disc {d.name} (carrier frame)",
                 ),
-                sy.get(
+                unknowns.get(DiscMass(d.name))
+                or sy.get(
                     f"m_{d.name}", latex_symbol("m", d.name), f"mass of disc {d.name}", d.mass, "kg"
                 ),
-                disc_inertia.get(d.name)
+                unknowns.get(DiscInertia(d.name))
                 or sy.get(
                     f"I_{d.name}",
                     latex_symbol("I", d.name),
@@ -331,13 +341,15 @@ def mass_items(
 
 
 def angular_momentum(
-    mech: Mechanism, sy: Symbols, disc_inertia: dict[str, sp.Expr] | None = None
+    mech: Mechanism, sy: Symbols, unknowns: Mapping[Term, sp.Expr] | None = None
 ) -> AngularMomentum:
     """H about the world origin of the design `mech` (bodies, counterweights, discs);
-    `disc_inertia` replaces the axial inertia of the named discs (e.g. by unknowns)."""
+    `unknowns` replaces parameters by expressions (e.g. unknown symbols), in the momentum
+    model's vocabulary (compiler/model/momentum.py): BodyMass, BodyInertia, DiscMass,
+    DiscInertia."""
     tree = structure(mech)
     bld = _Builder(mech, sy, tree)
-    items = mass_items(mech, sy, bld, disc_inertia or {})
+    items = mass_items(mech, sy, bld, unknowns or {})
     total = sp.expand(sp.Add(*(bld.item_momentum(it) for it in items)))
     coefficients: dict[str, sp.Expr] = {}
     varying: dict[str, sp.Expr] = {}

@@ -37,6 +37,7 @@ from compiler.ir.derivation import Derivation, DesignValue, Equation, Step, Symb
 from compiler.ir.mechanism import GROUND, Body, CounterRotation, Mechanism
 from compiler.ir.stages import COUNTERWEIGHTS, Stage
 from compiler.ir.texnames import latex_symbol
+from compiler.model.momentum import DiscInertia
 from compiler.model.planar_symbolic import (
     angular_momentum,
     largest_varying,
@@ -210,7 +211,7 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
         )
         for d in placed.counter_rotations
     }
-    am = angular_momentum(model_mech, sy, dict(unknown))
+    am = angular_momentum(model_mech, sy, {DiscInertia(n): s for n, s in unknown.items()})
     values = _floats(sy.values())
     unk = list(unknown.values())
     # coefficients without a disc term are checked below (numerically), not solved
