@@ -39,7 +39,7 @@ def _compiled(stem: str) -> Any:
 
     path = str(spec_path(stem))
     c = documents.compile_path(path)
-    cache.compiled(path, lambda _: (c.name, c.files))
+    cache.compiled(path, Path(path).read_bytes(), lambda: (c.name, c.files))
     return c
 
 
