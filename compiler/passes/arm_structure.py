@@ -143,36 +143,44 @@ def build_system(
             )
             joints.append(MbJoint(names.counterweight_weld(cw), "weld", lk.name, cw))
     if with_discs:
-        link_frame = {lk.name: fr[i] for i, lk in enumerate(arm.links)}
-        for d in arm.discs:
-            Rc, oc = link_frame[d.carrier]
-            Rd = Rc @ _z_to(np.array(d.axis))
-            pos = oc + Rc @ np.array(d.position)
-            radius = max(math.sqrt(2 * d.moments[2] / d.mass), 1e-3)
-            bodies.append(
-                RigidBody(
-                    d.name,
-                    "disc",
-                    Pose(_v(pos), rpy_of(Rd)),
-                    d.mass,
-                    (0.0, 0.0, 0.0),
-                    Inertia(*d.moments),
-                    (
-                        Visual(
-                            d.name, "cylinder", Pose(), (radius, 0.2 * radius, 0.0), _DISC_COLOUR
-                        ),
-                    ),
-                )
-            )
-            axle = names.disc_axle(d.name)
-            joints.append(MbJoint(axle, "revolute", d.carrier, d.name))
-            if d.belt_from is not None:
-                couplings.append(Coupling(axle, d.belt_from, 1.0))
-            else:
-                assert d.gear_from is not None
-                ratio = ratios.get(d.name, d.ratio if d.ratio is not None else 1.0)
-                couplings.append(Coupling(axle, names.disc_axle(d.gear_from), ratio))
+        _add_discs(arm, fr, ratios, bodies, joints, couplings)
     return MultibodySystem(name, tuple(bodies), tuple(joints), tuple(couplings), (), arm.gravity)
+
+
+def _add_discs(
+    arm: SerialArm,
+    fr: list[tuple[R3, R3]],
+    ratios: Mapping[str, float],
+    bodies: list[RigidBody],
+    joints: list[MbJoint],
+    couplings: list[Coupling],
+) -> None:
+    """Each disc as a body on a revolute axle to its carrier, with its coupling."""
+    link_frame = {lk.name: fr[i] for i, lk in enumerate(arm.links)}
+    for d in arm.discs:
+        Rc, oc = link_frame[d.carrier]
+        Rd = Rc @ _z_to(np.array(d.axis))
+        pos = oc + Rc @ np.array(d.position)
+        radius = max(math.sqrt(2 * d.moments[2] / d.mass), 1e-3)
+        bodies.append(
+            RigidBody(
+                d.name,
+                "disc",
+                Pose(_v(pos), rpy_of(Rd)),
+                d.mass,
+                (0.0, 0.0, 0.0),
+                Inertia(*d.moments),
+                (Visual(d.name, "cylinder", Pose(), (radius, 0.2 * radius, 0.0), _DISC_COLOUR),),
+            )
+        )
+        axle = names.disc_axle(d.name)
+        joints.append(MbJoint(axle, "revolute", d.carrier, d.name))
+        if d.belt_from is not None:
+            couplings.append(Coupling(axle, d.belt_from, 1.0))
+        else:
+            assert d.gear_from is not None
+            ratio = ratios.get(d.name, d.ratio if d.ratio is not None else 1.0)
+            couplings.append(Coupling(axle, names.disc_axle(d.gear_from), ratio))
 
 
 def _bar(R: R3, at: R3, o: R3, name: str) -> Visual:

@@ -23,7 +23,13 @@ import sympy as sp
 
 from compiler.errors import DesignError, diagnostic
 from compiler.ir.arm import link_length
-from compiler.ir.arm_design import Decoupling, Practicality, Requirement, SymbolicArm
+from compiler.ir.arm_design import (
+    CoupledModel,
+    Decoupling,
+    Practicality,
+    Requirement,
+    SymbolicArm,
+)
 from compiler.passes.arm_physical import check_physical
 from compiler.passes.arm_roundoff import (
     Settle,
@@ -165,6 +171,143 @@ def _disc_names(model: SymbolicArm) -> list[str]:
     ]
 
 
+def _conditions(coupled: CoupledModel, n: int) -> list[sp.Expr]:
+    """Numerators of the coefficients of M' that must vanish: every off-diagonal one and
+    every configuration-dependent diagonal one."""
+    eqs: list[sp.Expr] = []
+    for a in range(n):
+        for b in range(a, n):
+            for key, e in coupled.mass[a][b].items():
+                if a != b or not is_constant_key(key):
+                    eqs.append(_numer(e))
+    return [e for e in eqs if e != 0]
+
+
+def _solve_ratios(
+    state: ArmState,
+    coupled: CoupledModel,
+    eqs: list[sp.Expr],
+    provisional: dict[sp.Symbol, float],
+    settle: Settle,
+) -> tuple[list[sp.Expr], dict[sp.Symbol, sp.Expr]]:
+    """The conditions with a gear ratio to solve, and the ratios that meet them."""
+    rsyms = set(coupled.ratios.values())
+    ratio_eqs = [e for e in eqs if e.free_symbols & rsyms]
+    if not rsyms:
+        return ratio_eqs, {}
+    sols, unmet = solve_settled(ratio_eqs, sorted(rsyms, key=str), provisional, settle)
+    if not sols or unmet:
+        disc = next(iter(coupled.ratios))
+        raise _error(
+            state,
+            f"mechanism.discs.{disc}.drive.ratio",
+            "no gear ratio makes the coupled mass matrix M' = C^T M C diagonal "
+            "(the discs cannot cancel the inertia coupling); give the ratio or "
+            "change the discs' inertias",
+        )
+    ratio_sol = {k: clean(v) for k, v in sols[0].items()}
+    for disc, s in coupled.ratios.items():
+        if s not in ratio_sol:
+            raise _error(
+                state,
+                f"mechanism.discs.{disc}.drive.ratio",
+                "the decoupling conditions do not fix this ratio: give it",
+            )
+    return ratio_eqs, ratio_sol
+
+
+def _solve_rest(
+    state: ArmState,
+    rest: list[sp.Expr],
+    chosen: list[sp.Symbol],
+    provisional: dict[sp.Symbol, float],
+    settle: Settle,
+) -> dict[sp.Symbol, sp.Expr]:
+    """The chosen centres of mass and inertias that meet the remaining conditions."""
+    if not rest:
+        return {}
+    sols, unmet = solve_settled(rest, chosen, provisional, settle)
+    if not sols:
+        raise _error(
+            state,
+            "mechanism.discs",
+            "the conditions for v' = 0 cannot be met by the links' centres of mass "
+            "and the links' and discs' inertias: "
+            + "; ".join(f"{show(e)} = 0" for e in (unmet or rest)[:3]),
+        )
+    return {k: clean(v) for k, v in _closest(sols, provisional).items()}
+
+
+def _centres(
+    state: ArmState,
+    model: SymbolicArm,
+    com_expr: dict[sp.Symbol, sp.Expr],
+    subs: tuple[dict[sp.Symbol, sp.Expr], ...],
+    values: dict[sp.Symbol, float],
+) -> dict[str, tuple[float, float, float]]:
+    """Each lumped link's centre of mass, numeric (entered into `values`)."""
+    com: dict[str, tuple[float, float, float]] = {}
+    for lk in state.spec.arm.links:
+        xyz = []
+        for c in "xyz":
+            u = model.symbol(lk.name, f"com.{c}")
+            e = com_expr[u]
+            for sub in subs:
+                e = e.xreplace(sub)
+            v = float(e.xreplace(values))
+            values[u] = v
+            xyz.append(v)
+        com[lk.name] = (xyz[0], xyz[1], xyz[2])
+    return com
+
+
+def _requirements(
+    state: ArmState,
+    model: SymbolicArm,
+    chosen: list[sp.Symbol],
+    req_sol: dict[sp.Symbol, sp.Expr],
+    skip: dict[sp.Symbol, sp.Expr],
+    fixed_com: dict[sp.Symbol, sp.Expr],
+    values: dict[sp.Symbol, float],
+) -> list[Requirement]:
+    """The inertia requirements (the chosen unknowns that are not centres of mass), judged."""
+    arm = state.spec.arm
+    sizes = {lk.name: (values[model.symbol(lk.name, "mass")], link_length(lk)) for lk in arm.links}
+    out = []
+    for sym in chosen:
+        if sym in skip:
+            continue
+        value = clean(req_sol[sym].xreplace(fixed_com))
+        given = values[sym]
+        required = float(value.xreplace(values))
+        practicality, judgement = _judge(model, sym, given, required, sizes)
+        out.append(Requirement(sym - value, sym, value, given, required, practicality, judgement))
+    return out
+
+
+def _constants(
+    model: SymbolicArm,
+    coupled: CoupledModel,
+    n: int,
+    subs: tuple[dict[sp.Symbol, sp.Expr], ...],
+    values: dict[sp.Symbol, float],
+) -> tuple[tuple[sp.Expr, ...], tuple[float, ...], tuple[float, ...]]:
+    """k_i (the constant diagonal of M'), symbolic and numeric, and the constant loads."""
+    zero = (0,) * len(model.kin)
+    ks = []
+    for i in range(n):
+        e = coupled.mass[i][i].get(zero, sp.Integer(0))
+        for sub in subs:
+            e = e.xreplace(sub)
+        ks.append(clean(e))
+    k = tuple(ks)
+    k_values = tuple(float(e.xreplace(values)) for e in k)
+    loads = tuple(
+        float(coupled.gravity[i].get(zero, sp.Integer(0)).xreplace(values)) for i in range(n)
+    )
+    return k, k_values, loads
+
+
 @dataclass(frozen=True)
 class DecouplingPass:
     name: str = "decoupling"
@@ -176,57 +319,18 @@ class DecouplingPass:
         coupled = state.need_coupled()
         arm = state.spec.arm
         n = len(arm.links)
-        eqs: list[sp.Expr] = []
-        for a in range(n):
-            for b in range(a, n):
-                for key, e in coupled.mass[a][b].items():
-                    if a != b or not is_constant_key(key):
-                        eqs.append(_numer(e))
-        eqs = [e for e in eqs if e != 0]
-        rsyms = set(coupled.ratios.values())
-        ratio_eqs = [e for e in eqs if e.free_symbols & rsyms]
-        ratio_sol: dict[sp.Symbol, sp.Expr] = {}
+        eqs = _conditions(coupled, n)
         settle = Settle(arm_sizes(arm, model))
         values = dict(statics.values)
         own = _own_values(state, model)
         provisional = {**values, **own}
-        if rsyms:
-            unknown = sorted(rsyms, key=str)
-            sols, unmet = solve_settled(ratio_eqs, unknown, provisional, settle)
-            if not sols or unmet:
-                disc = next(iter(coupled.ratios))
-                raise _error(
-                    state,
-                    f"mechanism.discs.{disc}.drive.ratio",
-                    "no gear ratio makes the coupled mass matrix M' = C^T M C diagonal "
-                    "(the discs cannot cancel the inertia coupling); give the ratio or "
-                    "change the discs' inertias",
-                )
-            ratio_sol = {k: clean(v) for k, v in sols[0].items()}
-            for disc, s in coupled.ratios.items():
-                if s not in ratio_sol:
-                    raise _error(
-                        state,
-                        f"mechanism.discs.{disc}.drive.ratio",
-                        "the decoupling conditions do not fix this ratio: give it",
-                    )
+        ratio_eqs, ratio_sol = _solve_ratios(state, coupled, eqs, provisional, settle)
         rest = [_numer(settle.substituted(e, ratio_sol)) for e in eqs]
         rest = [e for e in rest if e != 0]
         candidates = list(statics.free)
         candidates += [s.symbol for f in _ORDER for s in model.symbols if s.field == f]
         chosen = _pick_unknowns(rest, candidates, provisional)
-        req_sol: dict[sp.Symbol, sp.Expr] = {}
-        if rest:
-            sols, unmet = solve_settled(rest, chosen, provisional, settle)
-            if not sols:
-                raise _error(
-                    state,
-                    "mechanism.discs",
-                    "the conditions for v' = 0 cannot be met by the links' centres of mass "
-                    "and the links' and discs' inertias: "
-                    + "; ".join(f"{show(e)} = 0" for e in (unmet or rest)[:3]),
-                )
-            req_sol = {k: clean(v) for k, v in _closest(sols, provisional).items()}
+        req_sol = _solve_rest(state, rest, chosen, provisional, settle)
         com_req = settle_lengths(
             {k: v for k, v in req_sol.items() if k in statics.free},
             arm_reach(arm),
@@ -234,34 +338,13 @@ class DecouplingPass:
         )
         fixed_com = {u: exact(own[u]) for u in statics.free if u not in com_req}
         com_expr = {**statics.solution, **com_req, **fixed_com}
-        com: dict[str, tuple[float, float, float]] = {}
-        for lk in arm.links:
-            xyz = []
-            for c in "xyz":
-                u = model.symbol(lk.name, f"com.{c}")
-                v = float(com_expr[u].xreplace(com_req).xreplace(fixed_com).xreplace(values))
-                values[u] = v
-                xyz.append(v)
-            com[lk.name] = (xyz[0], xyz[1], xyz[2])
+        com = _centres(state, model, com_expr, (com_req, fixed_com), values)
         placed, lumped = place_counterweights(state, com)
         for lk in arm.links:
             t = lumped[lk.name]
             for fld, v in zip(_ORDER, (t.ixx, t.iyy, t.izz), strict=True):
                 values[model.symbol(lk.name, fld)] = v
-        sizes = {
-            lk.name: (values[model.symbol(lk.name, "mass")], link_length(lk)) for lk in arm.links
-        }
-        requirements = []
-        for sym in chosen:
-            if sym in com_req:
-                continue
-            value = clean(req_sol[sym].xreplace(fixed_com))
-            given = values[sym]
-            required = float(value.xreplace(values))
-            practicality, judgement = _judge(model, sym, given, required, sizes)
-            requirements.append(
-                Requirement(sym - value, sym, value, given, required, practicality, judgement)
-            )
+        requirements = _requirements(state, model, chosen, req_sol, com_req, fixed_com, values)
         for r in requirements:
             values[r.symbol] = r.required
         check_physical(state, model, values, lumped, requirements)
@@ -272,21 +355,8 @@ class DecouplingPass:
         ratio_values = {d: float(e.xreplace(values)) for d, e in ratios.items()}
         for d, s in coupled.ratios.items():
             values[s] = ratio_values[d]
-        zero = (0,) * len(model.kin)
-        k = tuple(
-            clean(
-                coupled.mass[i][i]
-                .get(zero, sp.Integer(0))
-                .xreplace(ratio_sol)
-                .xreplace(req_sol)
-                .xreplace(fixed_com)
-            )
-            for i in range(n)
-        )
-        k_values = tuple(float(e.xreplace(values)) for e in k)
-        loads = tuple(
-            float(coupled.gravity[i].get(zero, sp.Integer(0)).xreplace(values)) for i in range(n)
-        )
+        subs = (ratio_sol, req_sol, fixed_com)
+        k, k_values, loads = _constants(model, coupled, n, subs, values)
         dec = Decoupling(
             ratio_equations=tuple(ratio_eqs),
             ratios=ratios,

@@ -62,18 +62,7 @@ def check_arm(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list
         cw = names.counterweight_link(n)
         claim(cw, f"balance.counterweights.{n}")
         claim(names.counterweight_weld(cw), f"balance.counterweights.{n}")
-    previous = WORLD
-    for n, lk in arm.links.items():
-        base = f"mechanism.links.{n}.joint"
-        if lk.joint.parent is not None and lk.joint.parent != previous:
-            err(
-                f"{base}.parent",
-                f"the parent of {n} must be {show(previous)} (a serial arm's joint connects "
-                f"a link to the previous one), got {show(lk.joint.parent)}",
-            )
-        if lk.joint.axis is not None and not any(lk.joint.axis):
-            err(f"{base}.axis", "the joint axis must not be the zero vector")
-        previous = n
+    _check_joints(err, arm)
     if not any(arm.gravity):
         err("mechanism.gravity", "gravity must not be the zero vector (give the base frame's g)")
     for n, lk in arm.links.items():
@@ -116,6 +105,23 @@ def check_arm(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list
     if step is not None and step.joint not in joints:
         err("verify.step.joint", f"unknown joint {show(step.joint)} (joints: {', '.join(joints)})")
     return diags
+
+
+def _check_joints(err: Any, arm: SerialArmSpec) -> None:
+    """A joint given by point and axis: its parent is the previous link (`world` for the
+    first), its axis not the zero vector."""
+    previous = WORLD
+    for n, lk in arm.links.items():
+        base = f"mechanism.links.{n}.joint"
+        if lk.joint.parent is not None and lk.joint.parent != previous:
+            err(
+                f"{base}.parent",
+                f"the parent of {n} must be {show(previous)} (a serial arm's joint connects "
+                f"a link to the previous one), got {show(lk.joint.parent)}",
+            )
+        if lk.joint.axis is not None and not any(lk.joint.axis):
+            err(f"{base}.axis", "the joint axis must not be the zero vector")
+        previous = n
 
 
 def _triangle(err: Any, fld: str, j: tuple[float, float, float]) -> None:
