@@ -22,7 +22,6 @@ from compiler.cli_common import (
     _distinct_names,
     _guard,
     _p,
-    _spec_sha256,
     _steps,
 )
 from compiler.cli_output import (
@@ -151,6 +150,8 @@ def compile_(
     """Compile specs into SDFormat models, a pydrake plant script, a LaTeX derivation and a
     design record. Outputs of a spec compiled before by the same compiler come from the
     compile cache (compiler/cache.py; outside the repository)."""
+    import hashlib
+
     from compiler import cache, documents
     from compiler.output import (
         MANIFEST,
@@ -159,25 +160,34 @@ def compile_(
         stale_files,
         write_atomically,
     )
+    from compiler.spec.source import read_spec_bytes, spec_text
 
     if out is not None and len(specs) > 1:
         error("-o/--out takes a single spec")
         raise typer.Exit(EXIT_BAD_INPUT)
     rendered = []
+    texts: dict[Path, str] = {}
     names: list[tuple[Path, str]] = []
     bar = _steps("compile", len(specs))
     for spec_path in specs:
         bar.show(_p(spec_path))
+        data = _guard(lambda p=spec_path: read_spec_bytes(str(p)))  # type: ignore[misc]
+        text = _guard(lambda p=spec_path, d=data: spec_text(d, str(p)))  # type: ignore[misc]
+        texts[spec_path] = text  # every input is read once (a pipe cannot be read twice)
         name, files = _guard(
-            lambda p=spec_path: cache.compiled(str(p), documents.compile_files, use=not no_cache)  # type: ignore[misc]
+            lambda p=spec_path, d=data, t=text: cache.compiled(  # type: ignore[misc]
+                str(p), d, lambda: documents.compile_text(t, str(p)), use=not no_cache
+            )
         )
-        sha = _guard(lambda p=spec_path: _spec_sha256(p))  # type: ignore[misc]
+        sha = hashlib.sha256(data).hexdigest()
         manifest = manifest_text("balance compile", files, spec={"name": name, "sha256": sha})
         rendered.append((spec_path, out or _default_out(name), {**files, MANIFEST: manifest}))
         names.append((spec_path, name))
         bar.step()
         if len({n for _, n in names}) < len(names):  # located at the spec's `name`: load it
-            _distinct_names([(p, _guard(lambda p=p: documents.load(str(p)))) for p, _ in names])  # type: ignore[misc]
+            _distinct_names(
+                [(p, _guard(lambda p=p: documents.load_text(texts[p], str(p)))) for p, _ in names]  # type: ignore[misc]
+            )
     if bar.on:
         bar.close()
     stale_any = False
@@ -266,11 +276,16 @@ def verify(
     if out is not None and len(targets) > 1:
         error("-o/--out takes a single spec or directory")
         raise typer.Exit(EXIT_BAD_INPUT)
+    from compiler.verify.files import DirectoryFiles
+
     jobs: list[tuple[Path, Any, Path]] = []  # (models directory, compile result, report dir)
     compiled_specs: list[tuple[Path, Any]] = []
+    read: dict[Path, DirectoryFiles] = {}  # each directory's files, read once (verify/files.py)
     for target in targets:  # every spec is compiled (and its errors reported) first
         if target.is_dir():
-            name = _guard(lambda t=target: documents.design_name(t))  # type: ignore[misc]
+            files = read[target] = DirectoryFiles(target)
+            with files.active():
+                name = _guard(lambda t=target: documents.design_name(t))  # type: ignore[misc]
             report_dir = out or Path("build") / "verify" / name
             if report_dir.resolve().is_relative_to(target.resolve()):
                 error(
@@ -298,12 +313,14 @@ def verify(
             if compiled is not None:
                 model = manifest_text("balance verify", compiled.files)
                 _guard(lambda d=models_at, f=compiled.files, m=model: write_atomically(d, f, m))  # type: ignore[misc]
-            report = _guard(
-                lambda d=models_at, o=out_dir, c=compiled: documents.verify(d, o, c, dynamic)  # type: ignore[misc]
-            )
+            files = read.get(models_at) or DirectoryFiles(models_at)
+            with files.active():
+                report = _guard(
+                    lambda d=models_at, o=out_dir, c=compiled: documents.verify(d, o, c, dynamic)  # type: ignore[misc]
+                )
             from compiler.verify.verdict import write_verdict
 
-            _guard(lambda d=models_at, r=report: write_verdict(d, r))  # type: ignore[misc]
+            _guard(lambda f=files, r=report: write_verdict(f, r))  # type: ignore[misc]
         except VerificationError as e:
             typer.echo(f"{paint('FAIL', 'red', err=True)}: {_p(e)}", err=True)
             raise typer.Exit(EXIT_FAILED) from None

@@ -255,11 +255,19 @@ def compile_files(path: str) -> tuple[str, dict[str, str]]:
     return c.name, c.files
 
 
+def compile_text(text: str, path: str) -> tuple[str, dict[str, str]]:
+    """(spec name, artifacts) of the spec `text` read from `path` (read once by the caller)."""
+    c = compile_document(load_text(text, path))
+    return c.name, c.files
+
+
 def format_of_directory(directory: Path) -> DocumentFormat:
     """The format of the compiled design in `directory`, from its design.json's `kind`
     (an unreadable record is the mechanism verifier's to report, located)."""
+    from compiler.verify.files import read_text
+
     try:
-        doc = json.loads((Path(directory) / "design.json").read_text(encoding="utf-8"))
+        doc = json.loads(read_text(Path(directory) / "design.json"))
     except (OSError, UnicodeDecodeError, ValueError):
         return MECHANISM
     kind = doc.get("kind") if isinstance(doc, dict) else None
@@ -276,8 +284,10 @@ def design_name(directory: Path) -> str:
         from compiler.verify.plan import design_name as mechanism_name
 
         return mechanism_name(directory)
+    from compiler.verify.files import read_text
+
     path = Path(directory) / "design.json"
-    doc = json.loads(path.read_text(encoding="utf-8"))  # readable: format_of_directory
+    doc = json.loads(read_text(path))  # readable: format_of_directory
     spec = doc.get("spec")
     name = spec.get("name") if isinstance(spec, dict) else None
     if not isinstance(name, str) or not name:
@@ -298,15 +308,30 @@ def verify(directory: Path, out_dir: Path, compiled: Compiled | None, dynamic: b
 
 
 def require_mechanism(path: str, command: str) -> None:
-    """`command` takes a planar-linkage spec: a robot or block spec is a located error
-    (exit 2) at its top-level key, not a list of missing linkage fields."""
+    """`command` takes a planar-linkage spec driven by input joints: a robot or block spec
+    is a located error (exit 2) at its top-level key, not a list of missing linkage fields,
+    and so is a pose drive (`mechanism.drive`), at that key."""
     text = read_spec(path)
     fmt = format_of_text(text)
-    if fmt is MECHANISM:
-        return
     from compiler.errors import diagnostic
     from compiler.spec.loader import parse_document
 
+    if fmt is MECHANISM:
+        data, smap = parse_document(text, path)
+        mech = data.get("mechanism") if isinstance(data, dict) else None
+        if isinstance(mech, dict) and "drive" in mech:  # a pose drive: not for the studies
+            raise SpecError(
+                [
+                    diagnostic(
+                        path,
+                        smap,
+                        "mechanism.drive",
+                        f"{command} takes a linkage driven by input joints (input or "
+                        "inputs); a prescribed output trajectory (drive) is not supported there",
+                    )
+                ]
+            )
+        return
     _, smap = parse_document(text, path)
     raise SpecError(
         [

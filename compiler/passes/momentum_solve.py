@@ -48,6 +48,7 @@ from compiler.model.momentum import (
 
 RESIDUAL_TOL = 1e-9  # of the gross momentum: the claims are met to round-off
 FORCE_FIRST = 1e6  # the force rows' weight when the residual is reported
+NEGLIGIBLE = 1e-9  # a value whose momentum is below this of the gross momentum is zero
 RANK_TOL = 1e-9  # singular values below this fraction of the largest: rank deficient
 COMPONENTS = ("L_x", "L_y", "H_z")
 
@@ -108,6 +109,75 @@ def drive_states(mech: Mechanism, along: int = 24, near: int = 12, seed: int = 1
         f"{along} configurations along the drive and {n - along} random ones near it, "
         f"each input at unit speed in turn ({n * m} states)",
     )
+
+
+def pose_states(mech: Mechanism, along: int = 24, near: int = 12, seed: int = 1) -> States:
+    """States of a mechanism driven by a prescribed pose of its output body (Mechanism.
+    drive): poses along the trajectory and `near` seeded random ones within 0.2 of the
+    output's size and 0.2 rad of it (those the groups can close, away from singular
+    poses), each with the output's three unit twists (kinematics/trajectory.py)."""
+    from compiler.kinematics.inverse import InverseFailure, closed_form
+    from compiler.kinematics.trajectory import output_size, target
+
+    d = mech.drive
+    assert d is not None
+    base = target(mech, d.times(along))
+    size = output_size(mech)
+    rng = np.random.default_rng(seed)
+    idx = rng.integers(0, along, near)
+    pos = base.position[idx] + 0.2 * size * (
+        rng.uniform(-1, 1, near) + 1j * rng.uniform(-1, 1, near)
+    )
+    assert base.angle is not None
+    ang = base.angle[idx] + 0.2 * rng.uniform(-1, 1, near)
+    keep = np.ones(near, dtype=bool)
+    while keep.any():
+        t = np.arange(int(keep.sum()), dtype=float)
+        try:
+            closed_form(
+                mech,
+                replace(
+                    base,
+                    t=t,
+                    position=pos[keep],
+                    angle=ang[keep],
+                    velocity=None,
+                    acceleration=None,
+                    omega=None,
+                    alpha=None,
+                ),
+                mech.dyads,
+            )
+            break
+        except InverseFailure as e:
+            keep[np.flatnonzero(keep)[e.sample]] = False
+    positions = np.concatenate([base.position, pos[keep]])
+    angles = np.concatenate([base.angle, ang[keep]])
+    n = positions.shape[0]
+    motions = []
+    for v, w in ((1.0 + 0j, 0.0), (1j, 0.0), (0j, 1.0 / size)):
+        unit = Target(
+            d.body,
+            np.arange(n, dtype=float),
+            positions,
+            angle=angles,
+            point=base.point,
+            velocity=np.full(n, v, dtype=complex),
+            omega=np.full(n, w),
+        )
+        motions.append(closed_form(mech, unit, mech.dyads, check=False).motion)
+    return States(
+        _concatenate(motions),
+        n,
+        3,
+        f"{along} poses along {d.statement} and {n - along} random ones near them, each "
+        f"with the three unit twists of {d.body} ({3 * n} states)",
+    )
+
+
+def states_of(mech: Mechanism) -> States:
+    """The states of the mechanism's drive: its inputs, or its prescribed output pose."""
+    return drive_states(mech) if mech.drive is None else pose_states(mech)
 
 
 def _solve_unit(mech: Mechanism, q: R, k: int) -> Motion:
@@ -194,6 +264,16 @@ class Stacked:
     @property
     def failing(self) -> tuple[str, ...]:
         return tuple(k for k, v in self.residual.items() if not v <= RESIDUAL_TOL * self.scale[k])
+
+    def negligible(self, j: int) -> bool:
+        """Unknown j's value changes the momentum by round-off only (NEGLIGIBLE of the
+        gross momentum): it is zero (a counterweight not needed, not a negative mass)."""
+        col = max(
+            float(np.max(np.abs(self.regressor.Y_L[:, j]), initial=0.0)),
+            float(np.max(np.abs(self.regressor.Y_H[:, j]), initial=0.0)),
+        )
+        size = max(self.scale.values(), default=1.0)
+        return abs(float(self.x[j])) * col <= NEGLIGIBLE * size
 
     def relative(self, component: str) -> float:
         """The residual of `component` relative to the original's peak (or, for a

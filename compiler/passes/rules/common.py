@@ -77,15 +77,19 @@ def add_dyad(
 
 
 def settle(before: Mechanism, after: Mechanism) -> Mechanism:
-    """`after` decomposed again and its motion checked when `before` was decomposed (a
-    mechanism driven by revolute inputs); left to the drive otherwise (a prescribed
-    output pose solves it by inverse kinematics)."""
+    """`after` decomposed again and its motion checked as the assembly pass checks it
+    (over the inputs' turn, or pose by pose along a prescribed trajectory) when `before`
+    was decomposed; left undecomposed otherwise."""
     if not before.dyads:
         return after
     from compiler.passes.assembly import check_motion
     from compiler.passes.topology import decompose
 
     out = decompose(after)
+    if out.drive is not None:  # a prescribed output pose: the trajectory's checks
+        from compiler.passes.pose_assembly import check_driven
+
+        return check_driven(out)
     check_motion(out)
     return out
 
