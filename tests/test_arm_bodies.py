@@ -136,7 +136,13 @@ def test_hand_written_bodies_match_the_dh_table(tmp_path: Path) -> None:
     dh = _load(REPO / "specs" / "serial_rrr_planar.yaml")
     bodies = _load(_planar_bodies(tmp_path))
     assert replace(bodies.arm, source_file=dh.arm.source_file) == dh.arm
-    _same_numbers(compile_spec(dh), compile_spec(bodies))
+    posed = compile_spec(bodies)
+    _same_numbers(compile_spec(dh), posed)
+    from compiler.emit.arm_latex import render_arm_derivation
+
+    tex = render_arm_derivation(posed)  # the arm as given: bodies and joints, no DH table
+    assert "Links as bodies and joints" in tex and "Denavit" not in tex
+    assert "2 & link2 & $0.9, 0, 0$ & $0, 0, 0$ & joint2 (revolute) & $0, 0, 1$; $0.5, 0, 0$" in tex
 
 
 @pytest.mark.parametrize(

@@ -285,7 +285,7 @@ def _arm_table(arm: SerialArm) -> list[str]:
     for i, lk in enumerate(arm.links, start=1):
         pos = ", ".join(_num(x) for x in lk.position)
         rpy = ", ".join(_deg(x) for x in lk.rpy)
-        axis = ", ".join(_num(x) for x in lk.joint_axis)
+        axis = ", ".join(_num(0.0 if abs(x) < 1e-12 else x) for x in lk.joint_axis)  # unit
         at = ", ".join(_num(x) for x in lk.joint_at)
         out.append(
             f"{i} & {latex_escape(lk.name)} & ${pos}$ & ${rpy}$ & {latex_escape(lk.joint)} "
