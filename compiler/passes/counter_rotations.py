@@ -37,7 +37,7 @@ from compiler.ir.derivation import Derivation, DesignValue, Equation, Step, Symb
 from compiler.ir.mechanism import GROUND, Body, CounterRotation, Mechanism
 from compiler.ir.stages import COUNTERWEIGHTS, Stage
 from compiler.ir.texnames import latex_symbol
-from compiler.model.momentum import DiscInertia
+from compiler.model.momentum import DiscInertia, Unknown
 from compiler.model.planar_symbolic import (
     angular_momentum,
     largest_varying,
@@ -46,10 +46,12 @@ from compiler.model.planar_symbolic import (
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.counterweights import synthesize
 from compiler.passes.force_system import _floats, _solve_linear, _Underdetermined
+from compiler.passes.momentum_solve import Conditions, stack, states_of
 from compiler.symbolic.planar import Symbols
 
 ZERO_REL = 1e-10  # a coefficient below this fraction of the largest needs no disc
 VARYING_REL = 1e-9  # configuration-dependent residue allowed after force balancing
+AGREE_REL = 1e-9  # the synthesis' and the symbolic disc inertias, relative to the largest
 
 
 def gear_pairs(d: CounterRotation) -> int:
@@ -162,6 +164,27 @@ def default_arrangement(mech: Mechanism, mass: float) -> tuple[CounterRotation, 
     return tuple(discs)
 
 
+def synthesised_inertias(
+    balanced: Mechanism, exact: dict[str, float], scale: float
+) -> dict[str, float]:
+    """The discs' axial inertias the design takes: solved by the momentum synthesis
+    (compiler/passes/momentum_solve.py: H = 0 for every motion, stacked at the drive's
+    sampled states, DiscInertia unknowns of the momentum model, least squares), not by the
+    symbolic solution `exact` that the derivation prints, which must agree with it to
+    round-off (both are the one momentum model, compiler/model/)."""
+    us = tuple(Unknown(d.name, (DiscInertia(d.name),)) for d in balanced.counter_rotations)
+    st = stack(balanced, states_of(balanced), us, Conditions(force=False, moment="any"))
+    out = {u.name: float(v) for u, v in zip(us, st.x, strict=True)}
+    size = max([scale, *(abs(v) for v in exact.values())])
+    worst = max((abs(out[n] - exact[n]) for n in out), default=0.0)
+    if st.failing or st.undetermined or not worst <= AGREE_REL * size:
+        raise PassOrderError(
+            f"the momentum synthesis and the symbolic solution of the disc inertias differ "
+            f"({worst:.3g} kg m^2; residual {st.residual}, free {st.undetermined})"
+        )
+    return out
+
+
 @dataclass(frozen=True)
 class DiscSolution:
     design: Mechanism
@@ -261,6 +284,7 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
                     )
                 ]
             )
+    numeric = synthesised_inertias(placed, numeric, scale)
     discs = tuple(replace(d, inertia=max(numeric[d.name], 0.0)) for d in placed.counter_rotations)
     design = replace(placed, counter_rotations=discs)
     # ---- the derivation ----
