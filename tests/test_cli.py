@@ -6,6 +6,7 @@ is the subject: the exit codes 2 and 1 of the console entry point, hash seeds, i
 
 from __future__ import annotations
 
+import contextvars
 import csv
 import difflib
 import io
@@ -580,12 +581,12 @@ def test_an_internal_error_is_one_line_and_exit_3(
     monkeypatch.setattr(documents, "compile_path", broken)
     monkeypatch.setattr(sys, "argv", ["balance", "verify", str(FOURBAR), "--no-dynamic"])
     monkeypatch.delenv("BALANCE_TRACEBACK", raising=False)
-    with pytest.raises(SystemExit) as exit_info:
-        cli.main()
+    with pytest.raises(SystemExit) as exit_info:  # in a copy of the context: the CLI's
+        contextvars.copy_context().run(cli.main)  # warning sink ends with the command
     assert exit_info.value.code == 3
     err = capsys.readouterr().err
     assert err.startswith("error: internal error (RuntimeError: simulated bug)"), err
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1
     monkeypatch.setenv("BALANCE_TRACEBACK", "1")
     with pytest.raises(RuntimeError, match="simulated bug"):
-        cli.main()
+        contextvars.copy_context().run(cli.main)
