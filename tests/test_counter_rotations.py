@@ -268,3 +268,18 @@ def test_compared_solutions_are_the_shipped_assur_designs() -> None:
         peak = float(np.abs(torque(design, solve(design, th))).max())
         assert rows[label].peak_input_torque == pytest.approx(peak, rel=1e-12)
     assert rows["counter-rotations"].gear_pairs == 2 and rows["rrr"].gear_pairs == 0
+
+
+def test_the_momentum_synthesis_checks_the_symbolic_inertias() -> None:
+    """The exact disc inertias are re-solved by the momentum synthesis (the numeric model
+    at sampled states, H = 0); an inertia off by 1e-6 is caught as an internal error."""
+    from compiler.passes.base import PassOrderError
+    from compiler.passes.counter_rotations import check_by_synthesis
+
+    r = _compile(FOURBAR)
+    exact = {d.name: d.inertia for d in r.balanced.counter_rotations}
+    assert len(exact) == 2 and min(exact.values()) > 0.01
+    check_by_synthesis(r.balanced, exact, max(exact.values()))
+    wrong = {**exact, "disc_crank": exact["disc_crank"] * (1 + 1e-6)}
+    with pytest.raises(PassOrderError, match="disc inertias differ"):
+        check_by_synthesis(r.balanced, wrong, max(exact.values()))

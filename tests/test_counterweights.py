@@ -83,3 +83,21 @@ def test_a_counterweight_that_would_not_be_a_finite_number_is_a_design_error(
     """Below the loader's range (it refuses 1e-320), the pass refuses it too."""
     with pytest.raises(DesignError, match="not a finite number"):
         synthesize(fourbar(), (request_, Req("rocker", radius=0.25)))
+
+
+def test_the_momentum_synthesis_checks_the_symbolic_masses() -> None:
+    """The exact counterweight masses are re-solved by the momentum synthesis (the numeric
+    model at sampled states); a mass off by 1e-6 is caught as an internal error."""
+    from dataclasses import replace
+
+    from compiler.passes.base import PassOrderError
+    from compiler.passes.counterweights import check_by_synthesis
+
+    m = fourbar()
+    reqs = (Req("crank", radius=0.1), Req("rocker", radius=0.25))
+    bal, _ = synthesize(m, reqs)
+    placed = list(bal.counterweights)
+    check_by_synthesis(m, reqs, placed)  # the design as synthesised passes
+    wrong = [replace(placed[0], mass=placed[0].mass * (1 + 1e-6)), *placed[1:]]
+    with pytest.raises(PassOrderError, match="counterweight masses differ"):
+        check_by_synthesis(m, reqs, wrong)

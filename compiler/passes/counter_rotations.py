@@ -164,14 +164,13 @@ def default_arrangement(mech: Mechanism, mass: float) -> tuple[CounterRotation, 
     return tuple(discs)
 
 
-def synthesised_inertias(
-    balanced: Mechanism, exact: dict[str, float], scale: float
-) -> dict[str, float]:
-    """The discs' axial inertias the design takes: solved by the momentum synthesis
-    (compiler/passes/momentum_solve.py: H = 0 for every motion, stacked at the drive's
-    sampled states, DiscInertia unknowns of the momentum model, least squares), not by the
-    symbolic solution `exact` that the derivation prints, which must agree with it to
-    round-off (both are the one momentum model, compiler/model/)."""
+def check_by_synthesis(balanced: Mechanism, exact: dict[str, float], scale: float) -> None:
+    """The exact (symbolic) disc inertias against the momentum synthesis: solved by
+    compiler/passes/momentum_solve.py (H = 0 for every motion, stacked at the drive's
+    sampled states, DiscInertia unknowns of the momentum model, least squares), they must
+    be `exact` to AGREE_REL of the largest coefficient, with no residual and no free
+    unknown. The design keeps the exact values: where the model is symbolic the synthesis
+    is solved exactly (issue 16 item 4); the least-squares values differ in the last bits."""
     us = tuple(Unknown(d.name, (DiscInertia(d.name),)) for d in balanced.counter_rotations)
     st = stack(balanced, states_of(balanced), us, Conditions(force=False, moment="any"))
     out = {u.name: float(v) for u, v in zip(us, st.x, strict=True)}
@@ -182,7 +181,6 @@ def synthesised_inertias(
             f"the momentum synthesis and the symbolic solution of the disc inertias differ "
             f"({worst:.3g} kg m^2; residual {st.residual}, free {st.undetermined})"
         )
-    return out
 
 
 @dataclass(frozen=True)
@@ -284,7 +282,7 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
                     )
                 ]
             )
-    numeric = synthesised_inertias(placed, numeric, scale)
+    check_by_synthesis(placed, numeric, scale)
     discs = tuple(replace(d, inertia=max(numeric[d.name], 0.0)) for d in placed.counter_rotations)
     design = replace(placed, counter_rotations=discs)
     # ---- the derivation ----

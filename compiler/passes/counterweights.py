@@ -36,6 +36,7 @@ from compiler.ir.derivation import (
 )
 from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.ir.texnames import latex_symbol
+from compiler.model.momentum import CounterweightMass, Unknown
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.force_system import (
     ZERO_TOL,
@@ -44,9 +45,40 @@ from compiler.passes.force_system import (
     moment_scale,
     solve_force,
 )
+from compiler.passes.momentum_solve import Conditions, stack, states_of
 from compiler.references.briot_arakelian import counterweight_comparisons
 from compiler.symbolic.planar import PlanarModel as _Model
 from compiler.symbolic.planar import orientation_symbol as _orientation_symbol
+
+AGREE_REL = 1e-9  # the synthesis' and the symbolic counterweight masses, relative
+
+
+def check_by_synthesis(
+    mech: Mechanism, requests: tuple[CounterweightRequest, ...], placed: list[Counterweight]
+) -> None:
+    """The exact (symbolic) counterweight masses against the momentum synthesis: the masses
+    of the counterweights whose radius the spec gives, solved by compiler/passes/
+    momentum_solve.py (L = 0 for every motion, stacked at the drive's sampled states,
+    CounterweightMass unknowns of the momentum model at the positions the rule chose, least
+    squares), must be the symbolic ones to AGREE_REL of the largest, with no residual and
+    no free unknown. The design keeps the exact values: where the model is symbolic the
+    synthesis is solved exactly (issue 16 item 4); the least-squares values differ from
+    them in the last bits."""
+    radius_given = {r.body for r in requests if r.radius is not None}
+    free = [c for c in placed if c.body in radius_given]
+    if not free:
+        return
+    known = mech.with_counterweights(
+        tuple(c for c in placed if c.body not in radius_given), mech.name
+    )
+    us = tuple(Unknown(c.name, (CounterweightMass(c.body, c.position),)) for c in free)
+    st = stack(known, states_of(known), us, Conditions(force=True, moment=None))
+    worst = max(abs(float(x) - c.mass) for c, x in zip(free, st.x, strict=True))
+    if st.failing or st.undetermined or not worst <= AGREE_REL * max(c.mass for c in free):
+        raise PassOrderError(
+            f"the momentum synthesis and the symbolic solution of the counterweight masses "
+            f"differ ({worst:.3g} kg; residual {st.residual}, free {st.undetermined})"
+        )
 
 
 def synthesize(
@@ -112,6 +144,7 @@ def synthesize(
                 ),
             ]
         )
+    check_by_synthesis(mech, requests, counterweights)
     balanced = mech.with_counterweights(tuple(counterweights), f"{mech.name}_balanced")
 
     steps = (
