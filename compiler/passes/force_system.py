@@ -18,6 +18,7 @@ from compiler.ir.derivation import (
 )
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.texnames import latex_symbol
+from compiler.model.planar_symbolic import mass_moment
 from compiler.passes.base import PassOrderError
 from compiler.passes.counterweight_mass import (
     MassOrderCycle,
@@ -121,7 +122,7 @@ def solve_force(
     "x_P2_rocker") that stay symbols even where their value is zero."""
     sy = _Symbols(symbolic)
     model = _model(mech, sy)
-    masses = _mass_symbols(mech, sy)
+    _mass_symbols(mech, sy)  # the bodies' symbols first (their order in the record)
     unknowns: dict[str, tuple[sp.Symbol, sp.Symbol]] = {}
     cw_mass: dict[str, sp.Symbol] = {}
     for r in requests:
@@ -160,11 +161,12 @@ def solve_force(
         "m",
         real=False,
     )
-    # Total mass moment M r_G
-    terms = []
+    # Total mass moment M r_G: the mechanism's (compiler/model/planar_symbolic.py) and the
+    # unknown counterweights'
+    if any(b.counterweights for b in mech.moving_bodies if b.name in unknowns):
+        raise PassOrderError("a body asked for a counterweight already carries one")
+    terms = [mass_moment(mech, sy, model)]
     for b in mech.moving_bodies:
-        m, com = masses[b.name]
-        terms.append(m * (model.origin[b.name] + com * model.orient[b.name]))
         if b.name in unknowns:
             wx, wy = unknowns[b.name]
             p_pivot = _point(sy, mech, b.name, model.pivot[b.name])

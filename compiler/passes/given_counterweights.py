@@ -13,7 +13,7 @@ import sympy as sp
 from compiler.ir.config import CounterweightRequest
 from compiler.ir.derivation import Derivation, DesignValue, Equation, Step
 from compiler.ir.mechanism import Counterweight, Mechanism
-from compiler.ir.texnames import latex_symbol
+from compiler.model.planar_symbolic import mass_moment
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.force_system import _coefficient_equations, _mass_symbols
 from compiler.symbolic.planar import Symbols as _Symbols
@@ -29,27 +29,8 @@ def evaluate(mech: Mechanism) -> Derivation:
         return _evaluate_driven(mech)
     sy = _Symbols()
     model = _model(mech, sy)
-    masses = _mass_symbols(mech, sy)
-    terms = []
-    for b in mech.moving_bodies:
-        m, com = masses[b.name]
-        terms.append(m * (model.origin[b.name] + com * model.orient[b.name]))
-        for c in b.counterweights:
-            mc = sy.get(
-                f"mcw_{b.name}",
-                latex_symbol("m^{cw}", b.name),
-                f"mass of the counterweight on {b.name}",
-                c.mass,
-                "kg",
-            )
-            pos = sy.planar(
-                c.position,
-                f"cw_{b.name}",
-                (latex_symbol("x^{cw}", b.name), latex_symbol("y^{cw}", b.name)),
-                f"the counterweight on {b.name}",
-            )
-            terms.append(mc * (model.origin[b.name] + pos * model.orient[b.name]))
-    total = sp.expand(sp.Add(*terms))
+    _mass_symbols(mech, sy)  # the bodies' symbols first, as the counterweight pass
+    total = mass_moment(mech, sy, model)
     variables = [v for v, _ in model.independent]
     coeffs = [sp.expand(sp.diff(total, v)) for v in variables]
     values = _floats(sy.values())
