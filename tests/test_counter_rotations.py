@@ -216,7 +216,7 @@ def test_gear_train_spin_in_the_builder_matches_the_engine() -> None:
     )
     mech = replace(r.balanced, counter_rotations=r.balanced.counter_rotations + trains)
     mech.verify()
-    from compiler.passes.counter_rotations import fold_disc_masses
+    from compiler.model.momentum import fold_disc_masses
 
     sy = Symbols()
     am = angular_momentum(fold_disc_masses(mech), sy)

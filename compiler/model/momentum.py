@@ -46,7 +46,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from compiler.ir.mechanism import Body, Mechanism, Vec2
+from compiler.ir.mechanism import GROUND, Body, CounterRotation, Mechanism, Vec2
 from compiler.kinematics.discs import disc_motion
 from compiler.kinematics.motion import C, Motion, R, vec
 
@@ -324,3 +324,31 @@ def gross_momentum(mech: Mechanism, motion: Motion) -> tuple[float, float]:
             lin += m * np.abs(v)
             ang += m * np.abs(np.imag(np.conj(r) * v)) + inertia * np.abs(bm.omega)
     return float(np.max(lin)), float(np.max(ang))
+
+
+def fold_disc_masses(mech: Mechanism) -> Mechanism:
+    """The mechanism with each disc's mass folded into its (moving) carrier as a point
+    mass at the axle, and the discs massless: the same mass moment and, with the disc's
+    spin counted by its axial inertia, the same angular momentum."""
+    extra: dict[str, list[CounterRotation]] = {}
+    for d in mech.counter_rotations:
+        if d.mass > 0 and d.carrier != GROUND:
+            extra.setdefault(d.carrier, []).append(d)
+    if not extra:
+        return mech
+    bodies: list[Body] = []
+    for b in mech.bodies:
+        ds = extra.get(b.name)
+        if not ds:
+            bodies.append(b)
+            continue
+        m = b.mass + sum(d.mass for d in ds)
+        cx = (b.mass * b.com[0] + sum(d.mass * d.position[0] for d in ds)) / m
+        cy = (b.mass * b.com[1] + sum(d.mass * d.position[1] for d in ds)) / m
+        inertia = b.inertia + b.mass * ((b.com[0] - cx) ** 2 + (b.com[1] - cy) ** 2)
+        inertia += sum(d.mass * ((d.position[0] - cx) ** 2 + (d.position[1] - cy) ** 2) for d in ds)
+        bodies.append(replace(b, mass=m, com=(cx, cy), inertia=inertia))
+    discs = tuple(
+        replace(d, mass=0.0) if d.carrier != GROUND else d for d in mech.counter_rotations
+    )
+    return replace(mech, bodies=tuple(bodies), counter_rotations=discs)

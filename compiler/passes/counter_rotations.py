@@ -34,10 +34,10 @@ import sympy as sp
 from compiler.errors import DesignError
 from compiler.ir.config import CounterRotationConfig, CounterweightRequest, DiscRequest
 from compiler.ir.derivation import Derivation, DesignValue, Equation, Step, SymbolInfo
-from compiler.ir.mechanism import GROUND, Body, CounterRotation, Mechanism
+from compiler.ir.mechanism import GROUND, CounterRotation, Mechanism
 from compiler.ir.stages import COUNTERWEIGHTS, Stage
 from compiler.ir.texnames import latex_symbol
-from compiler.model.momentum import DiscInertia, Unknown
+from compiler.model.momentum import DiscInertia, Unknown, fold_disc_masses
 from compiler.model.planar_symbolic import (
     angular_momentum,
     largest_varying,
@@ -61,34 +61,6 @@ def gear_pairs(d: CounterRotation) -> int:
     if d.ratio == 1.0:
         return 0
     return 1 if d.ratio < 0 else 2
-
-
-def fold_disc_masses(mech: Mechanism) -> Mechanism:
-    """The mechanism with each disc's mass folded into its (moving) carrier as a point
-    mass at the axle, and the discs massless: the same mass moment and, with the disc's
-    spin counted by its axial inertia, the same angular momentum."""
-    extra: dict[str, list[CounterRotation]] = {}
-    for d in mech.counter_rotations:
-        if d.mass > 0 and d.carrier != GROUND:
-            extra.setdefault(d.carrier, []).append(d)
-    if not extra:
-        return mech
-    bodies: list[Body] = []
-    for b in mech.bodies:
-        ds = extra.get(b.name)
-        if not ds:
-            bodies.append(b)
-            continue
-        m = b.mass + sum(d.mass for d in ds)
-        cx = (b.mass * b.com[0] + sum(d.mass * d.position[0] for d in ds)) / m
-        cy = (b.mass * b.com[1] + sum(d.mass * d.position[1] for d in ds)) / m
-        inertia = b.inertia + b.mass * ((b.com[0] - cx) ** 2 + (b.com[1] - cy) ** 2)
-        inertia += sum(d.mass * ((d.position[0] - cx) ** 2 + (d.position[1] - cy) ** 2) for d in ds)
-        bodies.append(replace(b, mass=m, com=(cx, cy), inertia=inertia))
-    discs = tuple(
-        replace(d, mass=0.0) if d.carrier != GROUND else d for d in mech.counter_rotations
-    )
-    return replace(mech, bodies=tuple(bodies), counter_rotations=discs)
 
 
 def _placed(mech: Mechanism, r: DiscRequest) -> CounterRotation:
