@@ -98,3 +98,18 @@ def test_a_term_the_symbolic_back_end_has_not_is_refused() -> None:
         angular_momentum(
             _fourbar(), Symbols(), {CounterweightMass("crank", (0.1, 0.0)): sp.Symbol("m")}
         )
+
+
+def test_the_numeric_back_ends_agree() -> None:
+    """compiler/model/dynamics.inertial (point masses summed) and compiler/model/momentum
+    (the body-parameter regressor) give the same L and H, discs and counterweights
+    included."""
+    from compiler.model.dynamics import inertial
+
+    mech = _fourbar()
+    motion = _motion(mech)
+    lin, ang = momentum(mech, motion)
+    ine = inertial(mech, motion)
+    assert np.min(np.abs(lin)) > 1e-3 and np.min(np.abs(ang)) > 1e-3
+    assert np.max(np.abs(ine.momentum - lin)) < 1e-12 * np.max(np.abs(lin))
+    assert np.max(np.abs(ine.angular_momentum - ang)) < 1e-12 * np.max(np.abs(ang))
