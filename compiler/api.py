@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from compiler.pipeline import AnyResult
     from compiler.spec.loader import LoadedSpec
-    from compiler.sweep import SweepSummary
+    from compiler.studies.alpha_report import SweepSummary
 
 __all__ = ["load", "compile", "artifacts", "write", "verify", "sweep"]
 

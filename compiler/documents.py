@@ -273,7 +273,7 @@ def design_name(directory: Path) -> str:
     """The name of the compiled design in `directory` (VerifyInputError if unreadable)."""
     fmt = format_of_directory(directory)
     if fmt is MECHANISM:
-        from compiler.verify.plan import design_name as mechanism_name
+        from compiler.verify.arm_check import design_name as mechanism_name
 
         return mechanism_name(directory)
     path = Path(directory) / "design.json"

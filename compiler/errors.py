@@ -92,6 +92,11 @@ def diagnostic(file: str, source: SourceMap, field: str, message: str) -> Diagno
 
 
 # ---- warnings: located like diagnostics, never fatal ------------------------------------
+class PassOrderError(Exception):
+    """A pass ran before the passes it depends on, or a model was asked for what its
+    inputs do not define: a compiler bug (exit code 3), not a user's error."""
+
+
 class SpecWarning(UserWarning):
     """A located warning (e.g. a bare number read in SI), for callers without a sink."""
 

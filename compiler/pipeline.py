@@ -63,7 +63,8 @@ def strategy_passes(spec: LoadedSpec) -> tuple[Pass, ...]:
     """The synthesis passes of the spec's balancing strategy (compiler/passes/registry.py)."""
     from compiler.passes.registry import strategy
 
-    return cast(tuple[Pass, ...], cast(Any, strategy(spec.balance.strategy).passes)(spec))
+    factory = cast(Any, strategy(spec.balance.strategy).passes)
+    return cast(tuple[Pass, ...], factory(spec, run))
 
 
 def compile_arm(spec: LoadedArmSpec) -> ArmCompileResult:

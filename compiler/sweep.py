@@ -8,7 +8,6 @@ import csv
 import io
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -28,7 +27,7 @@ from compiler.studies.alpha import (
     refine_optimum,
     run_study,
 )
-from compiler.studies.alpha_report import fmt_ranges
+from compiler.studies.alpha_report import SweepSummary, fmt_ranges
 
 
 def paper_values(spec: LoadedSpec) -> tuple[float | None, float | None]:
@@ -36,21 +35,6 @@ def paper_values(spec: LoadedSpec) -> tuple[float | None, float | None]:
     cites (balance.references), each None where it cites none."""
     refs = spec.balance.references
     return refs.get("alpha.optimum"), refs.get("alpha.peak_torque_ratio")
-
-
-@dataclass(frozen=True)
-class SweepSummary:
-    kind: str
-    optimum_deg: float
-    optimum_torque: float
-    worst_deg: float
-    worst_torque: float
-    ranges: str
-    intervals: tuple[tuple[float, float], ...] = ()  # admissible (rad); through 0: hi > 2 pi
-
-    @property
-    def ratio(self) -> float:
-        return self.worst_torque / self.optimum_torque
 
 
 def study_for(spec: LoadedSpec) -> Study:

@@ -22,7 +22,7 @@ from compiler.plot_files import new_figure, save_png
 
 if TYPE_CHECKING:
     from compiler.studies.alpha import Study, Sweep
-    from compiler.sweep import SweepSummary
+    from compiler.studies.alpha_report import SweepSummary
 
 TURN = 360.0
 SHADE = {"color": "0.85", "lw": 0, "zorder": 0}

@@ -205,7 +205,7 @@ def test_angular_momentum_is_the_sum_of_the_derived_inertias(cfg: AssurGroupConf
     against the angular momentum of the whole balanced mechanism from the kinematics engine
     (every body and counterweight, about O): an independent check of the builder's
     coefficients and of the group's kinematic identity."""
-    from compiler.passes.assur_geometry import four_bar
+    from compiler.kinematics.four_bar import four_bar
     from compiler.symbolic.group_moment import moment_model
     from compiler.symbolic.subs import floats as _floats
 

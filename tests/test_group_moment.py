@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from compiler.ir.config import AssurGroupConfig
-from compiler.passes.assur_geometry import as_complex, four_bar
+from compiler.kinematics.four_bar import as_complex, four_bar
 from compiler.studies.alpha import build_study
 from compiler.symbolic.group_moment import moment_model
 from compiler.symbolic.subs import floats

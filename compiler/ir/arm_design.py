@@ -1,6 +1,7 @@
-"""What the serial-arm passes derive, step by step (the paper's sequence): the symbolic
-model, the static balancing, the coupled model with the discs, the decoupling conditions
-and the decoupled constants k_i, and the realised design. Emitters read these records;
+"""What the serial-arm passes derive, step by step (the paper's sequence): after the
+symbolic model (compiler.symbolic.arm: it holds the spatial model, a model-layer object),
+the static balancing, the coupled model with the discs, the decoupling conditions and the
+decoupled constants k_i, and the realised design. Emitters read these records;
 expressions are sympy objects built from IR values (never from spec text).
 
 Coefficient maps are {kinematic monomial: coefficient} (compiler.symbolic.coefficients):
@@ -15,47 +16,10 @@ from typing import Literal
 import sympy as sp
 
 from compiler.ir.multibody import Inertia, MultibodySystem, Vec3
-from compiler.symbolic.coefficients import Key
-from compiler.symbolic.spatial import SpatialModel
 
+Key = tuple[int, ...]  # exponents of the kinematic generators (compiler.symbolic.coefficients)
 CoefficientMap = dict[Key, sp.Expr]
 Practicality = Literal["met", "practical", "impractical"]
-
-
-@dataclass(frozen=True)
-class ArmSymbol:
-    symbol: sp.Symbol
-    latex: str
-    meaning: str
-    unit: str
-    body: str  # the link or disc it belongs to
-    field: str  # mass, com.x, ..., inertia.ixx
-
-
-@dataclass(frozen=True)
-class SymbolicArm:
-    """The arm with every inertial parameter of its lumped links (link plus its
-    counterweights) and discs a symbol; geometry numeric (the spec's DH parameters)."""
-
-    model: SpatialModel
-    symbols: tuple[ArmSymbol, ...]
-    joints: tuple[str, ...]  # the arm's joints (independent coordinates), in order
-    moving: tuple[str, ...]  # every moving joint of the system (disc axles too)
-    kin: tuple[int, ...]  # kinematic generators of the ring
-    mass: tuple[tuple[CoefficientMap, ...], ...]  # M(q), moving x moving
-    gravity: tuple[CoefficientMap, ...]  # g(q), moving
-
-    def symbol(self, body: str, field: str) -> sp.Symbol:
-        for s in self.symbols:
-            if s.body == body and s.field == field:
-                return s.symbol
-        raise KeyError(f"{body}.{field}")
-
-    def info(self, sym: sp.Symbol) -> ArmSymbol:
-        for s in self.symbols:
-            if s.symbol == sym:
-                return s
-        raise KeyError(str(sym))
 
 
 @dataclass(frozen=True)

@@ -18,10 +18,10 @@ from dataclasses import dataclass, replace
 import sympy as sp
 
 from compiler.ir.arm import SerialArm
-from compiler.ir.arm_design import ArmSymbol, SymbolicArm
 from compiler.ir.multibody import Inertia
 from compiler.passes.arm_state import ArmState
 from compiler.passes.arm_structure import LinkMass, build_system
+from compiler.symbolic.arm import ArmSymbol, SymbolicArm
 from compiler.symbolic.coefficients import coefficient_map, kinematic_indices
 from compiler.symbolic.spatial import spatial_model
 

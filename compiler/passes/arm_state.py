@@ -12,9 +12,9 @@ from compiler.ir.arm_design import (
     CoupledModel,
     Decoupling,
     StaticBalance,
-    SymbolicArm,
 )
 from compiler.passes.base import PassOrderError
+from compiler.symbolic.arm import SymbolicArm
 
 
 @dataclass(frozen=True)

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Protocol
 
+from compiler.errors import PassOrderError
 from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
 from compiler.ir.mechanism import Mechanism
@@ -18,9 +19,7 @@ from compiler.ir.simulation import SimulationChoices
 from compiler.ir.stages import Stage
 from compiler.ir.study import AlphaStudy
 
-
-class PassOrderError(Exception):
-    """A pass ran before the passes it depends on: a pipeline bug."""
+__all__ = ["Pass", "PassOrderError", "State"]  # PassOrderError: compiler/errors.py
 
 
 @dataclass(frozen=True)

@@ -22,10 +22,11 @@ import numpy as np
 import sympy as sp
 
 from compiler.errors import DesignError, diagnostic
-from compiler.ir.arm_design import Decoupling, Practicality, Requirement, SymbolicArm
+from compiler.ir.arm_design import Decoupling, Practicality, Requirement
 from compiler.ir.multibody import Inertia
 from compiler.passes.arm_state import ArmState
 from compiler.passes.static_balancing import place_counterweights
+from compiler.symbolic.arm import SymbolicArm
 from compiler.symbolic.coefficients import clean, exact, is_constant_key
 
 _MET = 1e-9  # relative: a requirement the design already meets

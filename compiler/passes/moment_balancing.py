@@ -18,7 +18,7 @@ from compiler.ir.derivation import (
     DesignValue,
     Step,
 )
-from compiler.passes.assur_geometry import four_bar
+from compiler.kinematics.four_bar import four_bar
 from compiler.passes.base import PassOrderError, State
 from compiler.references.briot_arakelian import assur_comparisons
 from compiler.studies.alpha import bare_k_squared

@@ -24,6 +24,11 @@ if TYPE_CHECKING:
     from compiler.ir.arm_config import LoadedArmSpec
     from compiler.passes.arm_state import ArmPass
 
+# The whole pass sequence on a spec (compiler.pipeline.run), handed to a linkage strategy's
+# pass factory by the pipeline: a strategy that compares alternative designs compiles them
+# with it (the passes layer does not import the pipeline above it).
+Runner = Callable[[LoadedSpec], State]
+
 
 @dataclass(frozen=True)
 class Strategy:
@@ -32,7 +37,8 @@ class Strategy:
     # the synthesis passes, their options taken from the spec; imported lazily (sympy);
     # serial-arm strategies run on the arm state
     passes: (
-        Callable[[LoadedSpec], tuple[Pass, ...]] | Callable[[LoadedArmSpec], tuple[ArmPass, ...]]
+        Callable[[LoadedSpec, Runner], tuple[Pass, ...]]
+        | Callable[[LoadedArmSpec], tuple[ArmPass, ...]]
     )
     summary: str
     # `balance.any_motion` (a disc geared to the crank) adds shaking_moment_any_motion
@@ -45,19 +51,19 @@ class Strategy:
         return self.claims
 
 
-def _counterweights(spec: LoadedSpec) -> tuple[Pass, ...]:
+def _counterweights(spec: LoadedSpec, run: Runner) -> tuple[Pass, ...]:
     from compiler.passes.counterweights import CounterweightBalancing
 
     return (CounterweightBalancing(spec.balance.counterweights),)
 
 
-def _given(spec: LoadedSpec) -> tuple[Pass, ...]:
+def _given(spec: LoadedSpec, run: Runner) -> tuple[Pass, ...]:
     from compiler.passes.given_counterweights import GivenCounterweights
 
     return (GivenCounterweights(spec.balance.counterweights),)
 
 
-def _assur(spec: LoadedSpec) -> tuple[Pass, ...]:
+def _assur(spec: LoadedSpec, run: Runner) -> tuple[Pass, ...]:
     from compiler.passes.any_motion import AnyMotion
     from compiler.passes.assur_group import AssurGroupInsertion
     from compiler.passes.counterweights import CounterweightBalancing
@@ -73,7 +79,7 @@ def _assur(spec: LoadedSpec) -> tuple[Pass, ...]:
     )
 
 
-def _counter_rotations(spec: LoadedSpec) -> tuple[Pass, ...]:
+def _counter_rotations(spec: LoadedSpec, run: Runner) -> tuple[Pass, ...]:
     from compiler.passes.comparison import SolutionComparison
     from compiler.passes.counter_rotations import CounterRotationBalancing
 
@@ -81,9 +87,7 @@ def _counter_rotations(spec: LoadedSpec) -> tuple[Pass, ...]:
     assert cfg is not None  # the loader gives every counter-rotations spec its settings
 
     def compile_alternative(balance: BalanceConfig) -> State:
-        from compiler.pipeline import run  # the alternatives run the whole pipeline
-
-        return run(replace(spec, balance=balance))
+        return run(replace(spec, balance=balance))  # the alternatives run the whole pipeline
 
     return (
         CounterRotationBalancing(cfg, spec.balance.counterweights),

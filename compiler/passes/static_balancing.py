@@ -23,9 +23,10 @@ import numpy as np
 import sympy as sp
 
 from compiler.errors import DesignError, diagnostic
-from compiler.ir.arm_design import PlacedCounterweightRecord, StaticBalance, SymbolicArm
+from compiler.ir.arm_design import PlacedCounterweightRecord, StaticBalance
 from compiler.ir.multibody import Inertia
 from compiler.passes.arm_state import ArmState
+from compiler.symbolic.arm import SymbolicArm
 from compiler.symbolic.coefficients import clean, exact, is_constant_key
 
 # a centre of mass closer than this (relative to the link's size) to the solved one is in

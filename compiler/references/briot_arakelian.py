@@ -16,7 +16,7 @@ from compiler.ir.derivation import (
     PaperComparison,
 )
 from compiler.ir.mechanism import Mechanism
-from compiler.passes.assur_geometry import FourBar, as_complex
+from compiler.kinematics.four_bar import FourBar, as_complex
 from compiler.symbolic.group_moment import MomentModel
 from compiler.symbolic.subs import floats as _floats
 

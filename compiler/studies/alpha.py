@@ -19,7 +19,8 @@ from compiler.ir.config import AddedLink, AssurGroupConfig, CounterweightRequest
 from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.ir.study import AlphaStudy
 from compiler.kinematics import AssemblyFailure, drive, input_torque, solve
-from compiler.passes.assur_geometry import FourBar, GroupNames, as_complex, four_bar, insert_group
+from compiler.kinematics.four_bar import FourBar, as_complex, four_bar
+from compiler.passes.assur_geometry import GroupNames, insert_group
 from compiler.passes.counterweight_mass import solve_masses, solve_order
 from compiler.passes.force_system import moment_scale, solve_force
 from compiler.symbolic.group_moment import moment_model

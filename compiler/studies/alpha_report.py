@@ -1,15 +1,32 @@
 """The admissible alpha in words: ranges printed inside the admissible set (rounded
-inwards), and the design error naming the condition an alpha violates."""
+inwards), the design error naming the condition an alpha violates, and the summary of a
+sweep of alpha (`balance sweep`, its CSV and figures)."""
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from compiler.errors import DesignError
 from compiler.ir.mechanism import Mechanism
 from compiler.studies.alpha import Study, admissible_ranges
+
+
+@dataclass(frozen=True)
+class SweepSummary:
+    kind: str
+    optimum_deg: float
+    optimum_torque: float
+    worst_deg: float
+    worst_torque: float
+    ranges: str
+    intervals: tuple[tuple[float, float], ...] = ()  # admissible (rad); through 0: hi > 2 pi
+
+    @property
+    def ratio(self) -> float:
+        return self.worst_torque / self.optimum_torque
 
 
 def inward(lo: float, hi: float, digits: int) -> tuple[float, float]:

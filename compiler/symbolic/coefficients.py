@@ -22,10 +22,10 @@ from fractions import Fraction
 
 import sympy as sp
 
+from compiler.ir.arm_design import Key
 from compiler.symbolic.spatial import SpatialModel
 from compiler.symbolic.trigpoly import TrigPoly
 
-Key = tuple[int, ...]  # exponents of the kinematic generators
 CHOP = 1e-12
 
 

@@ -21,12 +21,12 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from compiler.errors import PassOrderError
 from compiler.ir.config import AssurGroupConfig
 from compiler.ir.derivation import Equation, Step, SymbolInfo
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.texnames import latex_symbol
-from compiler.passes.assur_geometry import FourBar
-from compiler.passes.base import PassOrderError
+from compiler.kinematics.four_bar import FourBar
 from compiler.symbolic.planar import Symbols
 from compiler.symbolic.planar_momentum import (
     AngularMomentum,

@@ -15,11 +15,10 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from compiler.errors import DesignError
+from compiler.errors import DesignError, PassOrderError
 from compiler.ir.derivation import Equation, SymbolInfo
 from compiler.ir.mechanism import GROUND, Mechanism
 from compiler.ir.texnames import latex_symbol
-from compiler.passes.base import PassOrderError
 
 
 class Symbols:

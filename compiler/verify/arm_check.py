@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from compiler.verify.plan import VerifyInputError
+from compiler.verify.plan import VerifyInputError, load_plan
 
 R = NDArray[np.float64]
 MODELS = ("original", "balanced")
@@ -240,3 +240,15 @@ def read_design(directory: Path) -> dict[str, Any] | None:
     except (OSError, ValueError):
         return None
     return doc if isinstance(doc, dict) else None
+
+
+def design_name(directory: Path) -> str:
+    """The design's name, once its record is known readable: from the plan of its claims
+    (a serial arm's claim decoupled_dynamics has its own plan, here; every other claim's
+    is compiler.verify.plan's)."""
+    doc = read_design(directory)
+    design = doc.get("design") if doc is not None else None
+    if isinstance(design, dict) and "decoupled_dynamics" in (design.get("claims") or ()):
+        assert doc is not None
+        return load_arm_plan(directory, doc).name
+    return load_plan(directory).name

@@ -253,16 +253,3 @@ def load_plan(directory: Path) -> VerifyPlan:
         models={m: models[m] for m in stages},
         spec_inputs=_get(doc, "spec.inputs", dict, path),
     )
-
-
-def design_name(directory: Path) -> str:
-    """The design's name, once its record is known readable: the plan of its claims
-    (a serial arm's claim decoupled_dynamics has its own, compiler.verify.arm_check)."""
-    from compiler.verify.arm_check import load_arm_plan, read_design
-
-    doc = read_design(directory)
-    design = doc.get("design") if doc is not None else None
-    if isinstance(design, dict) and "decoupled_dynamics" in (design.get("claims") or ()):
-        assert doc is not None
-        return load_arm_plan(directory, doc).name
-    return load_plan(directory).name

@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from compiler.view.motion import ViewMotion
+from compiler.view.sticks import draw_sticks, largest_mass, pose
 
 R = NDArray[np.float64]
 CYCLE = 4.0  # seconds of playback for one cycle
@@ -132,8 +133,6 @@ def build_html(motion: ViewMotion) -> tuple[str, Layout]:
     times = np.arange(frames) / fps
     meshcat.SetProperty("/Background", "top_color", [1.0, 1.0, 1.0])
     meshcat.SetProperty("/Background", "bottom_color", [0.92, 0.93, 0.95])
-    from compiler.view.sticks import largest_mass
-
     m_max = largest_mass([st.sdf for st in motion.stages])
     meshcat.StartRecording(fps, False)
     for i, st in enumerate(motion.stages):
@@ -152,15 +151,6 @@ def build_html(motion: ViewMotion) -> tuple[str, Layout]:
     html = meshcat.StaticHtml()
     del meshcat
     return html, lay
-
-
-def pose(p: Any, rot: Any = None) -> Any:
-    """RigidTransform(rot, p) (identity rotation by default), p any 3-sequence."""
-    import importlib
-
-    math_: Any = importlib.import_module("pydrake.math")  # the stubs mistype arrays
-    p = np.asarray(p, dtype=float)
-    return math_.RigidTransform(p) if rot is None else math_.RigidTransform(rot, p)
 
 
 def _shift(x: float) -> Any:
@@ -210,8 +200,6 @@ def _draw_stage(
                 g_path = f"{prefix}/{name}/{g_name.replace('::', '/')}"
                 meshcat.SetProperty(g_path, "modulated_opacity", TRANSLUCENT_ALPHA)
     if not frames:  # no illustration geometry in the file: a stick figure
-        from compiler.view.sticks import draw_sticks
-
         frames = draw_sticks(meshcat, prefix, plant, _instance(plant), sdf, size, m_max)
     x_shift = _shift(shift)
     for k in range(q.shape[0]):

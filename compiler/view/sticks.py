@@ -60,8 +60,6 @@ def draw_sticks(
     of every body drawn."""
     from pydrake.geometry import Cylinder, Rgba, Sphere
 
-    from compiler.view.scene import pose
-
     ctx = plant.CreateDefaultContext()
     points = attachment_points(plant, instance, sdf)
     radius = 0.006 * size
@@ -99,3 +97,12 @@ def _z_to(d: R) -> Any:
     yaw = math.atan2(u[1], u[0])
     pitch = math.acos(max(-1.0, min(1.0, float(u[2]))))
     return RotationMatrix.MakeZRotation(yaw).multiply(RotationMatrix.MakeYRotation(pitch))
+
+
+def pose(p: Any, rot: Any = None) -> Any:
+    """RigidTransform(rot, p) (identity rotation by default), p any 3-sequence."""
+    import importlib
+
+    math_: Any = importlib.import_module("pydrake.math")  # the stubs mistype arrays
+    p = np.asarray(p, dtype=float)
+    return math_.RigidTransform(p) if rot is None else math_.RigidTransform(rot, p)
