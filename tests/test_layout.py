@@ -222,9 +222,7 @@ def test_cycles_finds_a_cycle() -> None:
 
 
 def test_no_import_cycle() -> None:
-    graph = {
-        m: {d for d in deps if not _exempt(d)} for m, deps in GRAPH.items() if not _exempt(m)
-    }
+    graph = {m: {d for d in deps if not _exempt(d)} for m, deps in GRAPH.items() if not _exempt(m)}
     found = cycles(graph)
     assert not found, found
 
