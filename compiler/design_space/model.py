@@ -178,14 +178,56 @@ def load_study(path: str, spec_data: Any) -> Study:
 def study_from(
     data: Any, smap: dict[str, tuple[int, int]], path: str, text: str, spec_data: Any
 ) -> Study:
-    from compiler.design_space.overrides import resolve
-
     try:
         model = StudyV1.model_validate(data)
     except ValidationError as e:
         found = [diagnostic(path, smap, *_message(err)) for err in e.errors()]
         raise SpecError(sorted(found, key=lambda d: (d.line, d.column))) from None
     diags: list[Diagnostic] = []
+    params = _parameters(model, smap, path, spec_data, diags)
+    s = model.sampling
+    if s.method == "grid":
+        if s.points is not None:
+            diags.append(
+                diagnostic(path, smap, "sampling.points", "a grid's size is its steps' product")
+            )
+        points = 1
+        for q in params:
+            points *= q.steps or 1
+    else:
+        if s.points is None:
+            diags.append(diagnostic(path, smap, "sampling", f"{s.method} needs points: N"))
+        points = s.points or 0
+    if not model.parameters and "parameters" in (data or {}):
+        diags.append(diagnostic(path, smap, "parameters", "name at least one parameter"))
+    tol = _tolerance(model.tolerance, smap, path, diags)
+    if diags or tol is None:
+        raise SpecError(sorted(diags, key=lambda d: (d.line, d.column)))
+    return Study(
+        model.name,
+        path,
+        tuple(params),
+        s.method,
+        points,
+        s.seed,
+        tuple(dict.fromkeys(model.figures)),
+        model.batch_size,
+        tol,
+        text,
+    )
+
+
+def _parameters(
+    model: StudyV1,
+    smap: dict[str, tuple[int, int]],
+    path: str,
+    spec_data: Any,
+    diags: list[Diagnostic],
+) -> list[Parameter]:
+    """The study's parameters, each resolved against the spec and given its dimension;
+    what is wrong is added to `diags`."""
+    from compiler.design_space.overrides import resolve
+
     params = []
     for name, p in model.parameters.items():
         where = f"parameters.{name}"
@@ -216,22 +258,13 @@ def study_from(
                 diagnostic(path, smap, f"{where}.steps", "steps is for a grid; give points")
             )
         params.append(Parameter(name, p.path, low, high, dim, p.steps))
-    s = model.sampling
-    if s.method == "grid":
-        if s.points is not None:
-            diags.append(
-                diagnostic(path, smap, "sampling.points", "a grid's size is its steps' product")
-            )
-        points = 1
-        for q in params:
-            points *= q.steps or 1
-    else:
-        if s.points is None:
-            diags.append(diagnostic(path, smap, "sampling", f"{s.method} needs points: N"))
-        points = s.points or 0
-    if not model.parameters and "parameters" in (data or {}):
-        diags.append(diagnostic(path, smap, "parameters", "name at least one parameter"))
-    t = model.tolerance
+    return params
+
+
+def _tolerance(
+    t: ToleranceSpec, smap: dict[str, tuple[int, int]], path: str, diags: list[Diagnostic]
+) -> Tolerance | None:
+    """The manufacturing tolerances in SI (None, and a diagnostic, when they are wrong)."""
     tol = None
     try:
         tol = Tolerance(
@@ -245,20 +278,7 @@ def study_from(
             raise QuantityError("tolerances must be >= 0")
     except (QuantityError, ValueError) as e:
         diags.append(diagnostic(path, smap, "tolerance", str(e)))
-    if diags or tol is None:
-        raise SpecError(sorted(diags, key=lambda d: (d.line, d.column)))
-    return Study(
-        model.name,
-        path,
-        tuple(params),
-        s.method,
-        points,
-        s.seed,
-        tuple(dict.fromkeys(model.figures)),
-        model.batch_size,
-        tol,
-        text,
-    )
+    return tol
 
 
 def default_tolerance() -> Tolerance:

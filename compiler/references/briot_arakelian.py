@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import cmath
 import math
+from dataclasses import dataclass
 
 import sympy as sp
 
@@ -15,7 +16,7 @@ from compiler.ir.config import AssurGroupConfig, CounterweightRequest
 from compiler.ir.derivation import (
     PaperComparison,
 )
-from compiler.ir.mechanism import Mechanism
+from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.kinematics.four_bar import FourBar, as_complex
 from compiler.symbolic.group_moment import MomentModel
 from compiler.symbolic.subs import floats as _floats
@@ -60,6 +61,44 @@ def assur_comparisons(
     """The printed equations of section 2, evaluated on this design, against the derived
     values. A disagreement names the finding of docs/papers.md that explains it, and states
     it. Formulas are between backticks (typeset by the LaTeX emitter)."""
+    n = _numbers(six, fb, cfg)
+    out = _counterweight_equations(n, alpha)
+    i3 = float(mm.inertias["I3"].xreplace(_floats(values)))
+    if n.rrr:
+        out += _rrr_inertias(n, mm, values, i3)
+    else:
+        out += _rrp_inertias(n, mm, values, i3)
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class _Numbers:
+    """The design's numbers under the paper's names (crank 1, coupler 2, rocker 3, the
+    group's links 4 and 5)."""
+
+    six: Mechanism
+    fb: FourBar
+    cfg: AssurGroupConfig
+    cw: dict[str, Counterweight]
+    l1: float
+    r1: float
+    m1: float
+    m2: float
+    m3: float
+    l2: float
+    r2: float
+    l3: float
+    r3: float
+    beta: float
+    m4: float
+    r4: float
+    l4: float
+    m5: float
+    rrr: bool
+    l3p: float  # P2 (RRR) or D (RRP) at l3' from C
+
+
+def _numbers(six: Mechanism, fb: FourBar, cfg: AssurGroupConfig) -> _Numbers:
     crank, coupler, rocker = six.body(fb.crank), six.body(fb.coupler), six.body(fb.rocker)
     cw = {c.body: c for c in six.counterweights}
     a_pt = as_complex(crank.point(six.joint(fb.joint_a).point_on(fb.crank)))
@@ -74,6 +113,19 @@ def assur_comparisons(
     m4, r4, l4, m5 = link.mass, link.com, link.length, other.mass
     rrr = cfg.kind == "RRR"
     l3p = other.length if rrr else link.length
+    return _Numbers(
+        six, fb, cfg, cw, l1, r1, m1, m2, m3, l2, r2, l3, r3, beta, m4, r4, l4, m5, rrr, l3p
+    )
+
+
+def _counterweight_equations(n: _Numbers, alpha: float) -> list[PaperComparison]:
+    """Eqs. (23)-(26) (RRR) or (47)-(50) (RRP): the counterweight masses and the angle of
+    the rocker's counterweight."""
+    fb, cfg, cw, rrr = n.fb, n.cfg, n.cw, n.rrr
+    m1, m2, m3, m4, m5 = n.m1, n.m2, n.m3, n.m4, n.m5
+    l1, r1, l2, r2, l3, r3, l4, r4, l3p = n.l1, n.r1, n.l2, n.r2, n.l3, n.r3, n.l4, n.r4, n.l3p
+    link, other = cfg.link, cfg.other
+    beta = n.beta
     out: list[PaperComparison] = []
     eq = ("(23)", "(24)", "(25)", "(26)") if rrr else ("(47)", "(48)", "(49)", "(50)")
     if fb.crank in cw:
@@ -114,71 +166,90 @@ def assur_comparisons(
             else -(l4 / r_cw3) * (m4 * r4 / l4 + m5)
         )
         out.append(_cmp(f"eq. {eq[3]}", "m_cw3", printed, c3.mass, "kg"))
-    i3 = float(mm.inertias["I3"].xreplace(_floats(values)))
-    k3sq = rocker.inertia / m3
+    return out
+
+
+def _rrr_inertias(
+    n: _Numbers, mm: MomentModel, values: dict[sp.Symbol, float], i3: float
+) -> list[PaperComparison]:
+    """Eqs. (30), (33), (34): I3 and the radii of gyration of the RRR group's links."""
+    fb, cw, link, other = n.fb, n.cw, n.cfg.link, n.cfg.other
+    m2, m3, m4, m5 = n.m2, n.m3, n.m4, n.m5
+    l2, r2, l3, r3, l4, r4 = n.l2, n.r2, n.l3, n.r3, n.l4, n.r4
+    out: list[PaperComparison] = []
+    k3sq = n.six.body(fb.rocker).inertia / m3
     icw2 = cw[fb.rocker].mass * cw[fb.rocker].radius ** 2 if fb.rocker in cw else 0.0
-    if rrr:
-        printed_i3 = m3 * (k3sq + r3**2) + m2 * r2 / l2 * l3**2 + icw2 + m4 * (l4 - r4) / l4 * l3**2
-        out.append(
-            _cmp(
-                "eq. (30)",
-                "I3",
-                printed_i3,
-                i3,
-                "kg m^2",
-                f"{M4}: the last term has `l3'^2` (P2 lies at `l3'` from C)",
-            )
+    printed_i3 = m3 * (k3sq + r3**2) + m2 * r2 / l2 * l3**2 + icw2 + m4 * (l4 - r4) / l4 * l3**2
+    out.append(
+        _cmp(
+            "eq. (30)",
+            "I3",
+            printed_i3,
+            i3,
+            "kg m^2",
+            f"{M4}: the last term has `l3'^2` (P2 lies at `l3'` from C)",
         )
-        k4 = float(mm.k_squared[link.name].xreplace(_floats(values)))
+    )
+    k4 = float(mm.k_squared[link.name].xreplace(_floats(values)))
+    out.append(
+        _cmp(
+            "eq. (33)",
+            "k4^2",
+            (-i3 - r4**2 + r4 * l4) / m4,
+            k4,
+            "m^2",
+            f"{M3}: only `I3` is divided by `m4`",
+            "(-I3 - r4^2 + r4 l4)/m4",
+            "-I3/m4 - r4^2 + r4 l4",
+        )
+    )
+    k5 = float(mm.k_squared[other.name].xreplace(_floats(values)))
+    if other.name in cw:
+        r5, l5 = other.com, other.length
+        r_cw3 = -cw[other.name].radius
+        printed = (m5 * (-(r5**2) + r_cw3 * r5) + m4 * r4 / l4 * l5 * (l5 - r_cw3) + i3) / m5
         out.append(
             _cmp(
-                "eq. (33)",
-                "k4^2",
-                (-i3 - r4**2 + r4 * l4) / m4,
-                k4,
+                "eq. (34)",
+                "k5^2",
+                printed,
+                k5,
                 "m^2",
-                f"{M3}: only `I3` is divided by `m4`",
-                "(-I3 - r4^2 + r4 l4)/m4",
-                "-I3/m4 - r4^2 + r4 l4",
+                f"{M6}: from `I5 = I3` with eq. (32), the terms other than `I3` "
+                "enter with a minus sign: `k5^2 = (I3 - m5 (r5^2 - r_cw3 r5) - m4 (r4/l4) "
+                "l5 (l5 - r_cw3))/m5`",
             )
         )
-        k5 = float(mm.k_squared[other.name].xreplace(_floats(values)))
-        if other.name in cw:
-            r5, l5 = other.com, other.length
-            r_cw3 = -cw[other.name].radius
-            printed = (m5 * (-(r5**2) + r_cw3 * r5) + m4 * r4 / l4 * l5 * (l5 - r_cw3) + i3) / m5
-            out.append(
-                _cmp(
-                    "eq. (34)",
-                    "k5^2",
-                    printed,
-                    k5,
-                    "m^2",
-                    f"{M6}: from `I5 = I3` with eq. (32), the terms other than `I3` "
-                    "enter with a minus sign: `k5^2 = (I3 - m5 (r5^2 - r_cw3 r5) - m4 (r4/l4) "
-                    "l5 (l5 - r_cw3))/m5`",
-                )
-            )
-    else:
-        mcw3 = cw[link.name].mass if link.name in cw else 0.0
-        printed_i3 = (
-            m3 * (k3sq + r3**2) + m2 * r2**2 / l2 * l3**2 + icw2 + (m4 + m5 + mcw3) * l3p**2
+    return out
+
+
+def _rrp_inertias(
+    n: _Numbers, mm: MomentModel, values: dict[sp.Symbol, float], i3: float
+) -> list[PaperComparison]:
+    """Eqs. (53), (57): I3 and the radius of gyration of the RRP group's link."""
+    fb, cw, link = n.fb, n.cw, n.cfg.link
+    m2, m3, m4, m5 = n.m2, n.m3, n.m4, n.m5
+    l2, r2, l3, r3, l4, r4, l3p = n.l2, n.r2, n.l3, n.r3, n.l4, n.r4, n.l3p
+    out: list[PaperComparison] = []
+    k3sq = n.six.body(fb.rocker).inertia / m3
+    icw2 = cw[fb.rocker].mass * cw[fb.rocker].radius ** 2 if fb.rocker in cw else 0.0
+    mcw3 = cw[link.name].mass if link.name in cw else 0.0
+    printed_i3 = m3 * (k3sq + r3**2) + m2 * r2**2 / l2 * l3**2 + icw2 + (m4 + m5 + mcw3) * l3p**2
+    out.append(
+        _cmp(
+            "eq. (53)",
+            "I3",
+            printed_i3,
+            i3,
+            "kg m^2",
+            f"{M5}: `m2 (r2/l2) l3^2`, not `m2 r2^2/l2 l3^2`",
         )
-        out.append(
-            _cmp(
-                "eq. (53)",
-                "I3",
-                printed_i3,
-                i3,
-                "kg m^2",
-                f"{M5}: `m2 (r2/l2) l3^2`, not `m2 r2^2/l2 l3^2`",
-            )
-        )
-        k4 = float(mm.k_squared[link.name].xreplace(_floats(values)))
-        rcw3 = cw[link.name].radius if link.name in cw else 0.0
-        printed = (i3 - m4 * r4**2 - m5 * l4**2 - mcw3 * rcw3**2) / m4
-        out.append(_cmp("eq. (57)", "k4^2", printed, k4, "m^2"))
-    return tuple(out)
+    )
+    k4 = float(mm.k_squared[link.name].xreplace(_floats(values)))
+    rcw3 = cw[link.name].radius if link.name in cw else 0.0
+    printed = (i3 - m4 * r4**2 - m5 * l4**2 - mcw3 * rcw3**2) / m4
+    out.append(_cmp("eq. (57)", "k4^2", printed, k4, "m^2"))
+    return out
 
 
 def _inline(mech: Mechanism) -> bool:

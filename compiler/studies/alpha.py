@@ -222,6 +222,20 @@ def build_study(
             np.shape(alpha),
         )
 
+    ksq_fn = _ksq_functions(six, fb, cfg, fs, requests)
+    return Study(mech, fb, cfg, requests, names, solve_cw, ksq_fn, band)
+
+
+def _ksq_functions(
+    six: Mechanism,
+    fb: FourBar,
+    cfg: AssurGroupConfig,
+    fs: Any,
+    requests: tuple[CounterweightRequest, ...],
+) -> dict[str, Callable[..., Any]]:
+    """Each added link's k^2 as a numpy function of alpha and the counterweight masses:
+    the moment model of a probe design, its counterweights' inertias scaled with their
+    masses."""
     cw_probe = _probe_cws(six, fs, requests)
     probe = replace(
         six,
@@ -254,7 +268,7 @@ def build_study(
             return np.broadcast_to(np.asarray(v, dtype=float), np.shape(alpha)).copy()
 
         ksq_fn[body] = k_of
-    return Study(mech, fb, cfg, requests, names, solve_cw, ksq_fn, band)
+    return ksq_fn
 
 
 def _probe_cws(

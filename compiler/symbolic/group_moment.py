@@ -123,27 +123,63 @@ def moment_model(
     values = _floats(sy.values())
     if check:
         scale = max(abs(float(c.xreplace(sol).xreplace(values))) for c in coeff.values())
-        for b, c in conditions.items():
-            if not c.has(*unknowns):
-                left = abs(float(c.xreplace(values)))
-                if left > VARYING_REL * scale:
-                    raise PassOrderError(
-                        f"the coefficient of omega_{b} ({left:.3g} kg m^2) does not vanish"
-                    )
-        vary = largest_varying(am, values)
-        for b, v in vary.items():
-            if v > VARYING_REL * scale:
-                raise PassOrderError(
-                    f"the angular momentum keeps a configuration-dependent coefficient of "
-                    f"omega_{b} ({v:.3g} kg m^2) after force balancing"
-                )
+        _check_vanishing(conditions, unknowns, am, values, scale)
     k_sq = {b: sp.expand(sol[ksq[b]]) for b in group if ksq[b] in sol}
     names = {fb.rocker: "I3", cfg.link.name: "I4"}
     if cfg.other.name in omegas:
         names[cfg.other.name] = "I5"
     inertias = {n: coeff[b] for b, n in names.items()}
     pend = _pendulum(sy, six, fb)
-    steps = [
+    steps = _steps(
+        cfg, fb, pend, inertias, (w_dep, w_expr), [*sorted(inputs), *independent], conditions
+    )
+    steps.append(
+        Step(
+            "Radii of gyration of the added links",
+            "Solved with sympy (a linear system in the `k^2`) from the conditions above.",
+            tuple(Equation(ksq[b], e) for b, e in k_sq.items()),
+        )
+    )
+    return MomentModel(sy.info, steps, k_sq, inertias, pend, am)
+
+
+def _check_vanishing(
+    conditions: dict[str, sp.Expr],
+    unknowns: list[sp.Symbol],
+    am: AngularMomentum,
+    values: dict[sp.Symbol, float],
+    scale: float,
+) -> None:
+    """At the design's numbers, the coefficients without unknowns and the configuration-
+    dependent parts of H vanish (relative to `scale`): else the force balancing is wrong."""
+    for b, c in conditions.items():
+        if not c.has(*unknowns):
+            left = abs(float(c.xreplace(values)))
+            if left > VARYING_REL * scale:
+                raise PassOrderError(
+                    f"the coefficient of omega_{b} ({left:.3g} kg m^2) does not vanish"
+                )
+    vary = largest_varying(am, values)
+    for b, v in vary.items():
+        if v > VARYING_REL * scale:
+            raise PassOrderError(
+                f"the angular momentum keeps a configuration-dependent coefficient of "
+                f"omega_{b} ({v:.3g} kg m^2) after force balancing"
+            )
+
+
+def _steps(
+    cfg: AssurGroupConfig,
+    fb: FourBar,
+    pend: sp.Expr,
+    inertias: dict[str, sp.Expr],
+    dep: tuple[sp.Symbol, sp.Expr],
+    omega_order: list[str],
+    conditions: dict[str, sp.Expr],
+) -> list[Step]:
+    """The derivation's steps up to the solved radii: the pendulum coupler, H by
+    coefficient, the group's kinematic identity and the conditions it leaves."""
+    return [
         Step(
             "Physical pendulum coupler",
             "With `k2^2 = r2 (l2 - r2)` (eq. 28) the coupler's own coefficient vanishes: a "
@@ -164,20 +200,14 @@ def moment_model(
         ),
         Step(
             "Kinematic identity of the group",
-            f"The {cfg.kind} group: {IDENTITY_TEXT.get(cfg.kind, '')}, so `{w_dep} = {w_expr}`. "
+            f"The {cfg.kind} group: {IDENTITY_TEXT.get(cfg.kind, '')}, so `{dep[0]} = {dep[1]}`. "
             "With it `H = "
-            + " + ".join(f"C'_{b} omega_{b}" for b in (*sorted(inputs), *independent))
+            + " + ".join(f"C'_{b} omega_{b}" for b in omega_order)
             + "`; the input turns at constant speed, so H is constant when every other "
             "coefficient vanishes:",
-            tuple(Equation(sp.Symbol(f"C'_{b}"), conditions[b]) for b in independent),
-        ),
-        Step(
-            "Radii of gyration of the added links",
-            "Solved with sympy (a linear system in the `k^2`) from the conditions above.",
-            tuple(Equation(ksq[b], e) for b, e in k_sq.items()),
+            tuple(Equation(sp.Symbol(f"C'_{b}"), conditions[b]) for b in conditions),
         ),
     ]
-    return MomentModel(sy.info, steps, k_sq, inertias, pend, am)
 
 
 def _pendulum(sy: Symbols, six: Mechanism, fb: FourBar) -> sp.Expr:

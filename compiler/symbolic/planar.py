@@ -17,7 +17,7 @@ import sympy as sp
 
 from compiler.errors import DesignError, PassOrderError
 from compiler.ir.derivation import Equation, SymbolInfo
-from compiler.ir.mechanism import GROUND, Mechanism
+from compiler.ir.mechanism import GROUND, Dyad, Joint, Mechanism
 from compiler.ir.texnames import latex_symbol
 
 
@@ -104,83 +104,14 @@ def tex_name(name: str) -> str:
 
 
 def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
-    origin: dict[str, sp.Expr] = {GROUND: sp.Integer(0)}
-    orient: dict[str, sp.Expr] = {GROUND: sp.Integer(1)}
-    independent: list[tuple[sp.Symbol, str]] = []
-    closures: list[Equation] = []
-    pivots: dict[str, str] = {}
-
-    def world(body: str, point: str) -> sp.Expr:
-        return origin[body] + body_point(sy, mech, body, point) * orient[body]
-
-    def pivot(body: str, joint: str) -> None:
-        """Body pinned to a known body at `joint`: its orientation is an independent unit
-        vector if the known body is the ground."""
-        j = mech.joint(joint)
-        known = j.other(body)
-        e = sy.get(
-            f"e_{body}",
-            latex_symbol(r"\mathbf{e}", body),
-            f"unit vector `exp(i theta)` of the orientation of {body}",
-            None,
-            "",
-            real=False,
-        )
-        if known != GROUND:
-            raise PassOrderError("pivot() is for ground-pivoted bodies")
-        independent.append((e, f"orientation of {body} (pivoted to ground at {joint})"))
-        orient[body] = e
-        pivots[body] = j.point_on(body)
-        origin[body] = (
-            world(known, j.point_on(known)) - body_point(sy, mech, body, j.point_on(body)) * e
-        )
-
+    """Every body's origin and orientation in complex form: the inputs pivoted to ground,
+    then each dyad in solving order (its loop closure kept as an equation)."""
+    b = _ModelBuilder(mech, sy)
     for im in mech.inputs:
-        pivot(im.body, im.joint)
+        b.pivot(im.body, im.joint)
     for d in mech.dyads:
-        jl, jm, jo = mech.joint(d.joint_link), mech.joint(d.middle), mech.joint(d.joint_other)
         if d.kind == "RRR":
-            # Keep the orientation of the link pivoted to ground (the paper's choice: the
-            # rocker); eliminate the other one through the loop closure at the middle joint.
-            keep, drop = (d.other, d.link)
-            jk, jd = jo, jl
-            if jo.other(d.other) != GROUND and jl.other(d.link) == GROUND:
-                keep, drop, jk, jd = d.link, d.other, jl, jo
-            if jk.other(keep) == GROUND:
-                pivot(keep, jk.name)
-            else:
-                e = sy.get(
-                    f"e_{keep}",
-                    latex_symbol(r"\mathbf{e}", keep),
-                    f"unit vector of the orientation of {keep}",
-                    None,
-                    "",
-                    real=False,
-                )
-                independent.append((e, f"orientation of {keep}"))
-                orient[keep] = e
-                kb = jk.other(keep)
-                pivots[keep] = jk.point_on(keep)
-                origin[keep] = (
-                    world(kb, jk.point_on(kb)) - body_point(sy, mech, keep, jk.point_on(keep)) * e
-                )
-            kd = jd.other(drop)
-            outer_world = world(kd, jd.point_on(kd))
-            middle_world = world(keep, jm.point_on(keep))
-            rel = body_point(sy, mech, drop, jm.point_on(drop)) - body_point(
-                sy, mech, drop, jd.point_on(drop)
-            )
-            e_drop = orientation_symbol(sy, drop)
-            closures.append(
-                Equation(
-                    outer_world + rel * e_drop, middle_world, f"loop closure at joint {d.middle}"
-                )
-            )
-            orient[drop] = (middle_world - outer_world) / rel
-            pivots[drop] = jd.point_on(drop)
-            origin[drop] = (
-                outer_world - body_point(sy, mech, drop, jd.point_on(drop)) * orient[drop]
-            )
+            b.rrr(d)
         elif d.kind == "RPR":
             raise DesignError(
                 [
@@ -193,39 +124,124 @@ def build_model(mech: Mechanism, sy: Symbols) -> PlanarModel:
                     )
                 ]
             )
-        else:  # RRP: slider on a ground guide, link pinned to a known body
-            u_s = guide_direction(sy, jo.name, jo.axis_angle)
-            s = sy.get(
-                f"s_{jo.name}",
-                latex_symbol("s", jo.name),
-                f"travel of the slider {d.other} along guide {jo.name}",
-                None,
-                "m",
+        else:
+            b.rrp(d)
+    return PlanarModel(b.origin, b.orient, b.independent, b.closures, b.pivots)
+
+
+@dataclass
+class _ModelBuilder:
+    """The model as `build_model` fills it, body by body."""
+
+    mech: Mechanism
+    sy: Symbols
+    origin: dict[str, sp.Expr] = field(default_factory=lambda: {GROUND: sp.Integer(0)})
+    orient: dict[str, sp.Expr] = field(default_factory=lambda: {GROUND: sp.Integer(1)})
+    independent: list[tuple[sp.Symbol, str]] = field(default_factory=list)
+    closures: list[Equation] = field(default_factory=list)
+    pivots: dict[str, str] = field(default_factory=dict)
+
+    def point(self, body: str, point: str) -> sp.Expr:
+        return body_point(self.sy, self.mech, body, point)
+
+    def world(self, body: str, point: str) -> sp.Expr:
+        return self.origin[body] + self.point(body, point) * self.orient[body]
+
+    def pivot(self, body: str, joint: str) -> None:
+        """Body pinned to a known body at `joint`: its orientation is an independent unit
+        vector if the known body is the ground."""
+        j = self.mech.joint(joint)
+        known = j.other(body)
+        e = self.sy.get(
+            f"e_{body}",
+            latex_symbol(r"\mathbf{e}", body),
+            f"unit vector `exp(i theta)` of the orientation of {body}",
+            None,
+            "",
+            real=False,
+        )
+        if known != GROUND:
+            raise PassOrderError("pivot() is for ground-pivoted bodies")
+        self.independent.append((e, f"orientation of {body} (pivoted to ground at {joint})"))
+        self.orient[body] = e
+        self.pivots[body] = j.point_on(body)
+        self.origin[body] = (
+            self.world(known, j.point_on(known)) - self.point(body, j.point_on(body)) * e
+        )
+
+    def _free(self, keep: str, jk: Joint) -> None:
+        """A kept body pinned to a moving known body: its orientation independent."""
+        e = self.sy.get(
+            f"e_{keep}",
+            latex_symbol(r"\mathbf{e}", keep),
+            f"unit vector of the orientation of {keep}",
+            None,
+            "",
+            real=False,
+        )
+        self.independent.append((e, f"orientation of {keep}"))
+        self.orient[keep] = e
+        kb = jk.other(keep)
+        self.pivots[keep] = jk.point_on(keep)
+        self.origin[keep] = (
+            self.world(kb, jk.point_on(kb)) - self.point(keep, jk.point_on(keep)) * e
+        )
+
+    def _close(
+        self, body: str, outer: Joint, middle: Joint, outer_world: sp.Expr, middle_world: sp.Expr
+    ) -> None:
+        """`body` pinned at `outer` (at `outer_world`) to a known body, its orientation
+        eliminated through the loop closure at `middle` (kept as an equation)."""
+        rel = self.point(body, middle.point_on(body)) - self.point(body, outer.point_on(body))
+        self.closures.append(
+            Equation(
+                outer_world + rel * orientation_symbol(self.sy, body),
+                middle_world,
+                f"loop closure at joint {middle.name}",
             )
-            independent.append((s, f"travel of slider {d.other} along {jo.name}"))
-            orient[d.other] = u_s
-            pivots[d.other] = jo.point_b
-            p_g = world(GROUND, jo.point_a)
-            origin[d.other] = p_g + (s - body_point(sy, mech, d.other, jo.point_b)) * u_s
-            middle_world = world(d.other, jm.point_on(d.other))
-            ko = jl.other(d.link)
-            outer_world = world(ko, jl.point_on(ko))
-            rel = body_point(sy, mech, d.link, jm.point_on(d.link)) - body_point(
-                sy, mech, d.link, jl.point_on(d.link)
-            )
-            closures.append(
-                Equation(
-                    outer_world + rel * orientation_symbol(sy, d.link),
-                    middle_world,
-                    f"loop closure at joint {d.middle}",
-                )
-            )
-            orient[d.link] = (middle_world - outer_world) / rel
-            pivots[d.link] = jl.point_on(d.link)
-            origin[d.link] = (
-                outer_world - body_point(sy, mech, d.link, jl.point_on(d.link)) * orient[d.link]
-            )
-    return PlanarModel(origin, orient, independent, closures, pivots)
+        )
+        self.orient[body] = (middle_world - outer_world) / rel
+        self.pivots[body] = outer.point_on(body)
+        self.origin[body] = outer_world - self.point(body, outer.point_on(body)) * self.orient[body]
+
+    def rrr(self, d: Dyad) -> None:
+        """Keep the orientation of the link pivoted to ground (the paper's choice: the
+        rocker); eliminate the other one through the loop closure at the middle joint."""
+        mech = self.mech
+        jl, jm, jo = mech.joint(d.joint_link), mech.joint(d.middle), mech.joint(d.joint_other)
+        keep, drop = (d.other, d.link)
+        jk, jd = jo, jl
+        if jo.other(d.other) != GROUND and jl.other(d.link) == GROUND:
+            keep, drop, jk, jd = d.link, d.other, jl, jo
+        if jk.other(keep) == GROUND:
+            self.pivot(keep, jk.name)
+        else:
+            self._free(keep, jk)
+        kd = jd.other(drop)
+        outer_world = self.world(kd, jd.point_on(kd))
+        self._close(drop, jd, jm, outer_world, self.world(keep, jm.point_on(keep)))
+
+    def rrp(self, d: Dyad) -> None:
+        """A slider on a ground guide (its travel independent), the link pinned to a known
+        body and closed at the middle joint."""
+        mech, sy = self.mech, self.sy
+        jl, jm, jo = mech.joint(d.joint_link), mech.joint(d.middle), mech.joint(d.joint_other)
+        u_s = guide_direction(sy, jo.name, jo.axis_angle)
+        s = sy.get(
+            f"s_{jo.name}",
+            latex_symbol("s", jo.name),
+            f"travel of the slider {d.other} along guide {jo.name}",
+            None,
+            "m",
+        )
+        self.independent.append((s, f"travel of slider {d.other} along {jo.name}"))
+        self.orient[d.other] = u_s
+        self.pivots[d.other] = jo.point_b
+        p_g = self.world(GROUND, jo.point_a)
+        self.origin[d.other] = p_g + (s - self.point(d.other, jo.point_b)) * u_s
+        middle_world = self.world(d.other, jm.point_on(d.other))
+        ko = jl.other(d.link)
+        self._close(d.link, jl, jm, self.world(ko, jl.point_on(ko)), middle_world)
 
 
 def orientation_symbol(sy: Symbols, body: str) -> sp.Symbol:

@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from compiler.errors import DesignError
-from compiler.ir.mechanism import GROUND, CounterRotation, Mechanism
+from compiler.ir.mechanism import GROUND, Body, CounterRotation, Counterweight, Mechanism
 from compiler.ir.texnames import latex_symbol
 from compiler.symbolic.planar import (
     PlanarModel,
@@ -241,93 +241,101 @@ def mass_items(
     builder: _Builder,
     disc_inertia: dict[str, sp.Expr],
 ) -> list[MassItem]:
-    """Every mass of the design as a symbolic item (numbers as symbols with values)."""
+    """Every mass of the design as a symbolic item (numbers as symbols with values):
+    each moving body followed by its counterweights, then the discs."""
     items: list[MassItem] = []
     for b in mech.moving_bodies:
-        n = b.name
-        spin = builder.omega(n)
-        items.append(
-            MassItem(
-                n,
-                n,
-                sy.planar(
-                    b.com,
-                    f"S_{n}",
-                    (latex_symbol("x^{S}", n), latex_symbol("y^{S}", n)),
-                    f"the centre of mass of {n} (body frame)",
-                ),
-                sy.get(f"m_{n}", latex_symbol("m", n), f"mass of {n}", b.mass, "kg"),
-                sy.get(
-                    f"I_{n}",
-                    latex_symbol("I", n),
-                    f"inertia of {n} about its centre of mass",
-                    b.inertia,
-                    "kg m^2",
-                ),
-                spin,
-            )
-        )
-        for c in b.counterweights:
-            items.append(
-                MassItem(
-                    c.name,
-                    n,
-                    sy.planar(
-                        c.position,
-                        f"cw_{n}",
-                        (latex_symbol("x^{cw}", n), latex_symbol("y^{cw}", n)),
-                        f"the counterweight on {n}",
-                    ),
-                    sy.get(
-                        f"mcw_{n}",
-                        latex_symbol("m^{cw}", n),
-                        f"mass of the counterweight on {n}",
-                        c.mass,
-                        "kg",
-                    ),
-                    sy.get(
-                        f"Icw_{n}",
-                        latex_symbol("I^{cw}", n),
-                        f"inertia of the counterweight on {n} about its centre",
-                        c.inertia,
-                        "kg m^2",
-                    ),
-                    spin,
-                )
-            )
+        spin = builder.omega(b.name)
+        items.append(_body_item(sy, b, spin))
+        items.extend(_counterweight_item(sy, b.name, c, spin) for c in b.counterweights)
     for d in mech.counter_rotations:
-        ratio = sy.get(
-            f"rho_{d.name}",
-            latex_symbol(r"\rho", d.name),
-            f"gear ratio of disc {d.name}",
-            d.ratio,
-            "",
-        )
-        items.append(
-            MassItem(
-                d.name,
-                d.carrier,
-                sy.planar(
-                    d.position,
-                    f"D_{d.name}",
-                    (latex_symbol("x^{D}", d.name), latex_symbol("y^{D}", d.name)),
-                    f"the axle of disc {d.name} (carrier frame)",
-                ),
-                sy.get(
-                    f"m_{d.name}", latex_symbol("m", d.name), f"mass of disc {d.name}", d.mass, "kg"
-                ),
-                disc_inertia.get(d.name)
-                or sy.get(
-                    f"I_{d.name}",
-                    latex_symbol("I", d.name),
-                    f"axial inertia of disc {d.name}",
-                    d.inertia,
-                    "kg m^2",
-                ),
-                builder.disc_spin(d, ratio),
-            )
-        )
+        items.append(_disc_item(sy, builder, d, disc_inertia.get(d.name)))
     return items
+
+
+def _body_item(sy: Symbols, b: Body, spin: sp.Expr) -> MassItem:
+    n = b.name
+    return MassItem(
+        n,
+        n,
+        sy.planar(
+            b.com,
+            f"S_{n}",
+            (latex_symbol("x^{S}", n), latex_symbol("y^{S}", n)),
+            f"the centre of mass of {n} (body frame)",
+        ),
+        sy.get(f"m_{n}", latex_symbol("m", n), f"mass of {n}", b.mass, "kg"),
+        sy.get(
+            f"I_{n}",
+            latex_symbol("I", n),
+            f"inertia of {n} about its centre of mass",
+            b.inertia,
+            "kg m^2",
+        ),
+        spin,
+    )
+
+
+def _counterweight_item(sy: Symbols, n: str, c: Counterweight, spin: sp.Expr) -> MassItem:
+    return MassItem(
+        c.name,
+        n,
+        sy.planar(
+            c.position,
+            f"cw_{n}",
+            (latex_symbol("x^{cw}", n), latex_symbol("y^{cw}", n)),
+            f"the counterweight on {n}",
+        ),
+        sy.get(
+            f"mcw_{n}",
+            latex_symbol("m^{cw}", n),
+            f"mass of the counterweight on {n}",
+            c.mass,
+            "kg",
+        ),
+        sy.get(
+            f"Icw_{n}",
+            latex_symbol("I^{cw}", n),
+            f"inertia of the counterweight on {n} about its centre",
+            c.inertia,
+            "kg m^2",
+        ),
+        spin,
+    )
+
+
+def _disc_item(
+    sy: Symbols, builder: _Builder, d: CounterRotation, inertia: sp.Expr | None
+) -> MassItem:
+    """A disc on its carrier, spinning at the carrier's rate plus ratio x its drive's;
+    `inertia` replaces its axial inertia (an unknown) where given."""
+    ratio = sy.get(
+        f"rho_{d.name}",
+        latex_symbol(r"\rho", d.name),
+        f"gear ratio of disc {d.name}",
+        d.ratio,
+        "",
+    )
+    return MassItem(
+        d.name,
+        d.carrier,
+        sy.planar(
+            d.position,
+            f"D_{d.name}",
+            (latex_symbol("x^{D}", d.name), latex_symbol("y^{D}", d.name)),
+            f"the axle of disc {d.name} (carrier frame)",
+        ),
+        sy.get(f"m_{d.name}", latex_symbol("m", d.name), f"mass of disc {d.name}", d.mass, "kg"),
+        inertia
+        or sy.get(
+            f"I_{d.name}",
+            latex_symbol("I", d.name),
+            f"axial inertia of disc {d.name}",
+            d.inertia,
+            "kg m^2",
+        ),
+        builder.disc_spin(d, ratio),
+    )
 
 
 def angular_momentum(
