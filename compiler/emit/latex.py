@@ -59,7 +59,7 @@ from compiler.emit.tex_printer import (  # noqa: F401 (re-exported)
 )
 from compiler.emit.tex_prose import prose
 from compiler.ir.derivation import Derivation, DesignValue, Equation, SymbolInfo
-from compiler.ir.mechanism import Body, Mechanism
+from compiler.ir.mechanism import Body, Joint, Mechanism
 from compiler.kinematics import drive
 
 TEMPLATE = "derivation.tex.j2"
@@ -158,35 +158,55 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
         tag = "\\dag" if name in ch.modified_bodies else tag
         return Tex(f"$^{{{tag}}}$" if tag else "")
 
-    bodies = [
-        {
-            "name": b.name,
-            "mark": mark(b.name),
-            "mass": number(b.mass) if not b.is_ground else Tex("--"),
-            "com": vector(b.com) if not b.is_ground else Tex("--"),
-            "gyration": number(b.radius_of_gyration) if not b.is_ground else Tex("--"),
-            "points": _points_text(b),
-        }
-        for b in balanced.bodies
-    ]
-    joints = []
-    for j in balanced.joints:
-        axis = (
-            Tex(f"axis {number(turn_degrees(math.degrees(j.axis_angle)))}$^\\circ$")
-            if j.kind == "prismatic"
-            else Tex("")
-        )
-        joints.append(
-            {
-                "name": j.name,
-                "mark": mark(j.name) if j.name in ch.added_joints else Tex(""),
-                "kind": j.kind,
-                "a": f"{j.body_a}.{j.point_a}",
-                "b": f"{j.body_b}.{j.point_b}",
-                "axis": axis,
-            }
-        )
-    counterweights = [
+    inputs = _input_rows(balanced)
+    return {
+        "bodies": [_body_row(b, mark(b.name)) for b in balanced.bodies],
+        "joints": [
+            _joint_row(j, mark(j.name) if j.name in ch.added_joints else Tex(""))
+            for j in balanced.joints
+        ],
+        "added": bool(ch.added_bodies or ch.added_joints),
+        "modified": bool(ch.modified_bodies),
+        "counterweights": _counterweight_rows(balanced),
+        "dyads": _dyad_rows(balanced),
+        "cut_joints": ", ".join(balanced.cut_joints) or "none",
+        "mobility": balanced.mobility,
+        "input": inputs[0],
+        "inputs": inputs,
+        "angles0": Tex(", ".join(str(i["angle0"]) for i in inputs)),
+        "period": drive.period(balanced).statement,
+    }
+
+
+def _body_row(b: Body, mark: Tex) -> dict[str, object]:
+    return {
+        "name": b.name,
+        "mark": mark,
+        "mass": number(b.mass) if not b.is_ground else Tex("--"),
+        "com": vector(b.com) if not b.is_ground else Tex("--"),
+        "gyration": number(b.radius_of_gyration) if not b.is_ground else Tex("--"),
+        "points": _points_text(b),
+    }
+
+
+def _joint_row(j: Joint, mark: Tex) -> dict[str, object]:
+    axis = (
+        Tex(f"axis {number(turn_degrees(math.degrees(j.axis_angle)))}$^\\circ$")
+        if j.kind == "prismatic"
+        else Tex("")
+    )
+    return {
+        "name": j.name,
+        "mark": mark,
+        "kind": j.kind,
+        "a": f"{j.body_a}.{j.point_a}",
+        "b": f"{j.body_b}.{j.point_b}",
+        "axis": axis,
+    }
+
+
+def _counterweight_rows(balanced: Mechanism) -> list[dict[str, object]]:
+    return [
         {
             "name": c.name,
             "body": c.body,
@@ -197,7 +217,10 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
         }
         for c in balanced.counterweights
     ]
-    dyads = [
+
+
+def _dyad_rows(balanced: Mechanism) -> list[dict[str, object]]:
+    return [
         {
             "kind": d.kind,
             "link": d.link,
@@ -208,7 +231,10 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
         }
         for d in balanced.dyads
     ]
-    inputs = [
+
+
+def _input_rows(balanced: Mechanism) -> list[dict[str, object]]:
+    return [
         {
             "joint": inp.joint,
             "body": inp.body,
@@ -218,20 +244,6 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
         }
         for inp in balanced.inputs
     ]
-    return {
-        "bodies": bodies,
-        "joints": joints,
-        "added": bool(ch.added_bodies or ch.added_joints),
-        "modified": bool(ch.modified_bodies),
-        "counterweights": counterweights,
-        "dyads": dyads,
-        "cut_joints": ", ".join(balanced.cut_joints) or "none",
-        "mobility": balanced.mobility,
-        "input": inputs[0],
-        "inputs": inputs,
-        "angles0": Tex(", ".join(str(i["angle0"]) for i in inputs)),
-        "period": drive.period(balanced).statement,
-    }
 
 
 def _rel_difference(r: DesignValue) -> Tex:

@@ -124,150 +124,200 @@ def _sketch(
     frame: Box,
 ) -> _Sketch:
     """The TikZ drawing of `mech` at the first sample of `motion`; `paper` maps a world
-    point (m) to the page (cm), so that every number TikZ reads stays small."""
-
-    def page(z: complex) -> Tex:
-        return _coord(paper(z))
-
-    bars: list[Tex] = []
-    plates: list[Tex] = []
-    sliders: list[dict[str, Tex]] = []
-    guides: list[Tex] = []
-    obstacles: list[Obstacle] = []
-    requests: list[Request] = []
-    body_requests: list[Request] = []
-    slider_bodies = {j.body_b for j in mech.joints if j.kind == "prismatic"}
-    joint_at = {
-        j.name: _world(motion, j.body_b, mech.body(j.body_b).point(j.point_b)) for j in mech.joints
-    }
-    centre = sum(joint_at.values(), 0j) / max(len(joint_at), 1)
-    drawn = {
-        b.name: [_world(motion, b.name, p) for _, p in b.points]
-        for b in mech.moving_bodies
-        if b.name not in slider_bodies and len(b.points) > 1
-    }
-    mids = {name: sum(world, 0j) / len(world) for name, world in drawn.items()}
-    for name, world in drawn.items():
-        path = " -- ".join(page(z) for z in world)
-        pz = [paper(z) for z in world]
-        mid = mids[name]
-        if len(world) > 2:
-            plates.append(Tex(path + " -- cycle"))
-            for p0, p1 in zip(pz, pz[1:] + pz[:1], strict=True):
-                obstacles.append(Segment(p0, p1, LINK_HALF))
-            body_requests.append(Request(name, paper(mid), 0.0, 90.0))
-            continue
-        bars.append(Tex(path))
-        obstacles.append(Segment(pz[0], pz[1], LINK_HALF))
-        # beside the bar, on the side away from the nearest other bar (else from the centre)
-        others = [z for n, z in mids.items() if n != name]
-        ref = min(others, key=lambda z: (abs(z - mid), z.real, z.imag)) if others else centre
-        n = 1j * (world[1] - world[0])
-        if ((mid - ref) * n.conjugate()).real < 0:
-            n = -n
-        along = tuple(paper(world[0] + t * (world[1] - world[0])) for t in (0.3, 0.7, 0.15, 0.85))
-        body_requests.append(Request(name, paper(mid), LINK_HALF, _direction(n), also=along))
-    for j in mech.joints:
-        if j.kind != "prismatic":
-            continue
-        slider = j.body_b
-        at = _world(motion, slider, mech.body(slider).point(j.point_b))
-        a = motion[j.body_a]
-        angle = float(a.angle[0]) + j.axis_angle
-        u = complex(math.cos(angle), math.sin(angle))
-        g = _world(motion, j.body_a, mech.body(j.body_a).point(j.point_a))
-        s = ((at - g) * u.conjugate()).real
-        pad = 0.2 * max(abs(s), 0.05)  # the guide runs a little past its point and the slider
-        lo, hi = min(0.0, s) - pad, max(0.0, s) + pad
-        guides.append(Tex(f"{page(g + lo * u)} -- {page(g + hi * u)}"))
-        obstacles.append(Segment(paper(g + lo * u), paper(g + hi * u), ARM_HALF))
-        rot = math.degrees(angle)
-        sliders.append({"at": page(at), "rotate": Tex(fmt(round(rot, 6), 6))})
-        obstacles.append(Circle(paper(at), SLIDER_RADIUS))
-        body_requests.append(Request(slider, paper(at), SLIDER_RADIUS * 0.6, 90.0))
-        # the guide (the prismatic joint) named beside its middle, below it
-        mid_guide = paper(g + (lo + hi) / 2 * u)
-        requests.append(Request(j.name, mid_guide, ARM_HALF, 270.0))
-    pins = []
-    pivots = []
-    for j in mech.joints:
-        if j.kind != "revolute":
-            continue
-        at = joint_at[j.name]
-        pins.append(page(at))
-        obstacles.append(Circle(paper(at), PIN_RADIUS))
-        if GROUND in (j.body_a, j.body_b):
-            pivots.append(page(at))
-            obstacles.append(_pivot_box(paper(at)))
-            # above the pivot's triangle, on the outer side
-            prefer = 135.0 if (at - centre).real < 0 else 45.0
-        else:
-            prefer = _direction(at - centre)
-        requests.append(Request(j.name, paper(at), PIN_RADIUS, prefer))
-    arms = []
-    discs = []
-    m_max = max((c.mass for c in mech.counterweights), default=1.0)
-    cw_requests = []
-    for c in mech.counterweights:
-        body = mech.body(c.body)
-        at = _world(motion, c.body, c.position)
-        anchors = [_world(motion, c.body, p) for _, p in body.points]
-        near = min(anchors, key=lambda z: (abs(z - at), z.real, z.imag))
-        arms.append(Tex(f"{page(near)} -- {page(at)}"))
-        obstacles.append(Segment(paper(near), paper(at), ARM_HALF))
-        # disc area proportional to mass
-        r_mm = disc_scale * math.sqrt(c.mass / m_max)
-        discs.append({"at": page(at), "radius": Tex(fmt(round(r_mm, 3), 4) + "mm")})
-        obstacles.append(Circle(paper(at), r_mm / 10))
-        cw_requests.append(Request(c.name, paper(at), r_mm / 10, _direction(at - near)))
-    gears = []
-    for x in mech.counter_rotations:
-        at = _world(motion, x.carrier, x.position)
-        gears.append({"at": page(at), "radius": Tex(f"{fmt(GEAR_RADIUS * 10, 4)}mm")})
-        obstacles.append(Circle(paper(at), GEAR_RADIUS))
-        cw_requests.append(Request(x.name, paper(at), GEAR_RADIUS, _direction(at - centre)))
-    total = 0j
-    mass = 0.0
-    for b in mech.moving_bodies:
-        total += b.mass * _world(motion, b.name, b.com)
-        mass += b.mass
-        for c in b.counterweights:
-            total += c.mass * _world(motion, b.name, c.position)
-            mass += c.mass
-    com = paper(total / mass if mass > 0 else 0j)
-    obstacles.append(Circle(com, COM_RADIUS))
-    drivers = []
-    for inp in mech.inputs:
-        joint = mech.joint(inp.joint)
-        if joint.kind != "revolute":
-            continue
-        # the arrow of the input's sense of rotation, first tried behind the link
-        behind = math.degrees(float(motion[inp.body].angle[0])) + 110
-        at = paper(joint_at[joint.name])
-        start, end, marks = _arrow(at, behind, inp.speed >= 0, obstacles)
-        obstacles.extend(marks)
-        drivers.append({"at": _coord(at), "start": Tex(str(start)), "end": Tex(str(end))})
-    placed = place(requests + body_requests + cw_requests, obstacles, frame)
+    point (m) to the page (cm), so that every number TikZ reads stays small. Drawn in
+    layers (links, sliders, pins, counterweights, gears, centre of mass, drivers), each
+    adding the obstacles later labels and arrows avoid; then the labels are placed."""
+    d = _Drawing(mech, motion, paper)
+    d.links()
+    d.sliders_and_guides()
+    d.pins_and_pivots()
+    d.counterweights(disc_scale)
+    d.gears()
+    com = d.centre_of_mass()
+    d.input_arrows()
+    placed = place(d.requests + d.body_requests + d.cw_requests, d.obstacles, frame)
     labels: list[dict[str, object]] = [{"at": _coord(p.box.centre), "text": p.text} for p in placed]
     leaders = [Tex(f"{_coord(p.leader()[0])} -- {_coord(p.leader()[1])}") for p in placed if p.far]
     return _Sketch(
         name=mech.name,
-        bars=bars,
-        plates=plates,
-        arms=arms,
-        pivots=pivots,
-        guides=guides,
-        sliders=sliders,
-        pins=pins,
-        discs=discs,
-        gears=gears,
+        bars=d.bars,
+        plates=d.plates,
+        arms=d.arms,
+        pivots=d.pivots,
+        guides=d.guides,
+        sliders=d.sliders,
+        pins=d.pins,
+        discs=d.discs,
+        gears=d.gear_marks,
         labels=labels,
         leaders=leaders,
-        drivers=drivers,
+        drivers=d.drivers,
         com=_coord(com),
         placed=placed,
-        obstacles=obstacles,
+        obstacles=d.obstacles,
     )
+
+
+class _Drawing:
+    """What `_sketch` draws, element kind by element kind, in page coordinates (cm)."""
+
+    def __init__(self, mech: Mechanism, motion: Motion, paper: Callable[[complex], complex]):
+        self.mech, self.motion, self.paper = mech, motion, paper
+        self.bars: list[Tex] = []
+        self.plates: list[Tex] = []
+        self.sliders: list[dict[str, Tex]] = []
+        self.guides: list[Tex] = []
+        self.pins: list[Tex] = []
+        self.pivots: list[Tex] = []
+        self.arms: list[Tex] = []
+        self.discs: list[dict[str, Tex]] = []
+        self.gear_marks: list[dict[str, Tex]] = []
+        self.drivers: list[dict[str, Tex]] = []
+        self.obstacles: list[Obstacle] = []
+        self.requests: list[Request] = []
+        self.body_requests: list[Request] = []
+        self.cw_requests: list[Request] = []
+        self.joint_at = {
+            j.name: _world(motion, j.body_b, mech.body(j.body_b).point(j.point_b))
+            for j in mech.joints
+        }
+        self.centre = sum(self.joint_at.values(), 0j) / max(len(self.joint_at), 1)
+
+    def page(self, z: complex) -> Tex:
+        return _coord(self.paper(z))
+
+    def links(self) -> None:
+        """Bars (two points) and plates (three or more) of the moving bodies but sliders,
+        each with its label request beside it."""
+        mech, motion, paper, page = self.mech, self.motion, self.paper, self.page
+        slider_bodies = {j.body_b for j in mech.joints if j.kind == "prismatic"}
+        drawn = {
+            b.name: [_world(motion, b.name, p) for _, p in b.points]
+            for b in mech.moving_bodies
+            if b.name not in slider_bodies and len(b.points) > 1
+        }
+        mids = {name: sum(world, 0j) / len(world) for name, world in drawn.items()}
+        for name, world in drawn.items():
+            path = " -- ".join(page(z) for z in world)
+            pz = [paper(z) for z in world]
+            mid = mids[name]
+            if len(world) > 2:
+                self.plates.append(Tex(path + " -- cycle"))
+                for p0, p1 in zip(pz, pz[1:] + pz[:1], strict=True):
+                    self.obstacles.append(Segment(p0, p1, LINK_HALF))
+                self.body_requests.append(Request(name, paper(mid), 0.0, 90.0))
+                continue
+            self.bars.append(Tex(path))
+            self.obstacles.append(Segment(pz[0], pz[1], LINK_HALF))
+            # beside the bar, on the side away from the nearest other bar (else the centre)
+            others = [z for n, z in mids.items() if n != name]
+            ref = (
+                min(others, key=lambda z: (abs(z - mid), z.real, z.imag)) if others else self.centre
+            )
+            n = 1j * (world[1] - world[0])
+            if ((mid - ref) * n.conjugate()).real < 0:
+                n = -n
+            along = tuple(
+                paper(world[0] + t * (world[1] - world[0])) for t in (0.3, 0.7, 0.15, 0.85)
+            )
+            self.body_requests.append(
+                Request(name, paper(mid), LINK_HALF, _direction(n), also=along)
+            )
+
+    def sliders_and_guides(self) -> None:
+        mech, motion, paper, page = self.mech, self.motion, self.paper, self.page
+        for j in mech.joints:
+            if j.kind != "prismatic":
+                continue
+            slider = j.body_b
+            at = _world(motion, slider, mech.body(slider).point(j.point_b))
+            a = motion[j.body_a]
+            angle = float(a.angle[0]) + j.axis_angle
+            u = complex(math.cos(angle), math.sin(angle))
+            g = _world(motion, j.body_a, mech.body(j.body_a).point(j.point_a))
+            s = ((at - g) * u.conjugate()).real
+            pad = 0.2 * max(abs(s), 0.05)  # the guide runs a little past its point and slider
+            lo, hi = min(0.0, s) - pad, max(0.0, s) + pad
+            self.guides.append(Tex(f"{page(g + lo * u)} -- {page(g + hi * u)}"))
+            self.obstacles.append(Segment(paper(g + lo * u), paper(g + hi * u), ARM_HALF))
+            rot = math.degrees(angle)
+            self.sliders.append({"at": page(at), "rotate": Tex(fmt(round(rot, 6), 6))})
+            self.obstacles.append(Circle(paper(at), SLIDER_RADIUS))
+            self.body_requests.append(Request(slider, paper(at), SLIDER_RADIUS * 0.6, 90.0))
+            # the guide (the prismatic joint) named beside its middle, below it
+            mid_guide = paper(g + (lo + hi) / 2 * u)
+            self.requests.append(Request(j.name, mid_guide, ARM_HALF, 270.0))
+
+    def pins_and_pivots(self) -> None:
+        for j in self.mech.joints:
+            if j.kind != "revolute":
+                continue
+            at = self.joint_at[j.name]
+            self.pins.append(self.page(at))
+            self.obstacles.append(Circle(self.paper(at), PIN_RADIUS))
+            if GROUND in (j.body_a, j.body_b):
+                self.pivots.append(self.page(at))
+                self.obstacles.append(_pivot_box(self.paper(at)))
+                # above the pivot's triangle, on the outer side
+                prefer = 135.0 if (at - self.centre).real < 0 else 45.0
+            else:
+                prefer = _direction(at - self.centre)
+            self.requests.append(Request(j.name, self.paper(at), PIN_RADIUS, prefer))
+
+    def counterweights(self, disc_scale: float) -> None:
+        """Each counterweight a disc (area proportional to its mass) on an arm from the
+        nearest point of its body."""
+        mech, motion, paper, page = self.mech, self.motion, self.paper, self.page
+        m_max = max((c.mass for c in mech.counterweights), default=1.0)
+        for c in mech.counterweights:
+            body = mech.body(c.body)
+            at = _world(motion, c.body, c.position)
+            anchors = [_world(motion, c.body, p) for _, p in body.points]
+            near = min(anchors, key=lambda z: (abs(z - at), z.real, z.imag))
+            self.arms.append(Tex(f"{page(near)} -- {page(at)}"))
+            self.obstacles.append(Segment(paper(near), paper(at), ARM_HALF))
+            r_mm = disc_scale * math.sqrt(c.mass / m_max)
+            self.discs.append({"at": page(at), "radius": Tex(fmt(round(r_mm, 3), 4) + "mm")})
+            self.obstacles.append(Circle(paper(at), r_mm / 10))
+            self.cw_requests.append(Request(c.name, paper(at), r_mm / 10, _direction(at - near)))
+
+    def gears(self) -> None:
+        for x in self.mech.counter_rotations:
+            at = _world(self.motion, x.carrier, x.position)
+            self.gear_marks.append(
+                {"at": self.page(at), "radius": Tex(f"{fmt(GEAR_RADIUS * 10, 4)}mm")}
+            )
+            self.obstacles.append(Circle(self.paper(at), GEAR_RADIUS))
+            self.cw_requests.append(
+                Request(x.name, self.paper(at), GEAR_RADIUS, _direction(at - self.centre))
+            )
+
+    def centre_of_mass(self) -> complex:
+        """The whole mechanism's centre of mass (page), bodies and counterweights."""
+        total = 0j
+        mass = 0.0
+        for b in self.mech.moving_bodies:
+            total += b.mass * _world(self.motion, b.name, b.com)
+            mass += b.mass
+            for c in b.counterweights:
+                total += c.mass * _world(self.motion, b.name, c.position)
+                mass += c.mass
+        com = self.paper(total / mass if mass > 0 else 0j)
+        self.obstacles.append(Circle(com, COM_RADIUS))
+        return com
+
+    def input_arrows(self) -> None:
+        """The arrow of each revolute input's sense of rotation, first tried behind the
+        link, where it covers least."""
+        for inp in self.mech.inputs:
+            joint = self.mech.joint(inp.joint)
+            if joint.kind != "revolute":
+                continue
+            behind = math.degrees(float(self.motion[inp.body].angle[0])) + 110
+            at = self.paper(self.joint_at[joint.name])
+            start, end, marks = _arrow(at, behind, inp.speed >= 0, self.obstacles)
+            self.obstacles.extend(marks)
+            self.drivers.append({"at": _coord(at), "start": Tex(str(start)), "end": Tex(str(end))})
 
 
 def _schematic(original: Mechanism, balanced: Mechanism) -> dict[str, object]:

@@ -39,7 +39,7 @@ from compiler.emit.sketch_labels import (
     _extent,
     place,
 )
-from compiler.ir.multibody import WORLD, MultibodySystem
+from compiler.ir.multibody import WORLD, MbJoint, MultibodySystem, RigidBody
 
 SKETCH_PREAMBLE = r"""\usepackage{tikz}
 \tikzset{
@@ -147,115 +147,27 @@ def _hull_order(zs: list[complex]) -> list[complex]:
 def _sketch(  # type: ignore[no-untyped-def]
     s: MultibodySystem, proj, paper, frame: Box, name_joints: bool
 ) -> SystemSketch:
-    def pg(p: np.ndarray) -> complex:
-        return complex(paper(proj(p)))
-
-    lines: list[str] = []
-    obstacles: list[Obstacle] = []
-    body_req: list[Request] = []
-    joint_req: list[Request] = []
-    cw_req: list[Request] = []
-    geo = _geometry(s)
-    all_pts = [pg(p) for ps in geo.values() for p in ps]
-    centre = sum(all_pts, 0j) / max(len(all_pts), 1)
-    parts: set[str] = set()
-    for name, ps in geo.items():
-        zs = [pg(p) for p in ps]
-        parts.add(name)
-        if len(zs) > 2:
-            ring = _hull_order(zs)
-            path = " -- ".join(_coord(z) for z in ring)
-            lines.append(f"\\draw[plate] {path} -- cycle;")
-            for a, b in zip(ring, ring[1:] + ring[:1], strict=True):
-                obstacles.append(Segment(a, b, LINK_HALF))
-            inside = tuple((z + sum(zs, 0j) / len(zs)) / 2 for z in ring)
-            body_req.insert(0, Request(name, sum(zs, 0j) / len(zs), 0.0, 90.0, also=inside))
-            continue
-        if len(zs) == 1:  # a body that reaches no other point: a short stub
-            zs = [zs[0], zs[0] + 0.3]
-        a, b = zs
-        lines.append(f"\\draw[link] {_coord(a)} -- {_coord(b)};")
-        obstacles.append(Segment(a, b, LINK_HALF))
-        mid = (a + b) / 2
-        n = 1j * (b - a)
-        if ((mid - centre) * n.conjugate()).real < 0:
-            n = -n
-        along = tuple(a + t * (b - a) for t in (0.3, 0.7, 0.15, 0.85))
-        body_req.append(Request(name, mid, LINK_HALF, _direction(n), also=along))
+    """The TikZ lines of `s`: its bodies, then per joint what its child is (a counterweight,
+    a disc, a slider, a pin), the cut joints, and the labels placed clear of it all."""
+    d = _SystemDrawing(s, proj, paper, name_joints)
+    d.bodies()
     ground = {WORLD} | {b.name for b in s.bodies if b.role == "ground"}
     m_max = max((b.mass for b in s.bodies if b.role == "counterweight"), default=1.0)
-    rings: list[complex] = []
-    disc_req: set[int] = set()  # the indices of cw_req that name discs
     for j in s.joints:
         child = s.body(j.child)
-        at = pg(_world(s, j.child, j.origin))
+        at = d.pg(_world(s, j.child, j.origin))
         if child.role == "counterweight":
-            cw = pg(_world(s, j.child, child.com))
-            carrier = [pg(p) for p in geo.get(j.parent, [])] or [at]
-            near = min(carrier, key=lambda z: (abs(z - cw), z.real, z.imag))
-            r_cm = max(_DISC_MM * math.sqrt(child.mass / m_max), _DISC_MIN_MM) / 10
-            lines.append(f"\\draw[arm] {_coord(near)} -- {_coord(cw)};")
-            lines.append(f"\\fill[counterweight] {_coord(cw)} circle[radius={fmt(r_cm, 4)}];")
-            obstacles += [Segment(near, cw, ARM_HALF), Circle(cw, r_cm)]
-            cw_req.append(Request(child.name, cw, r_cm, _direction(cw - near)))
-            parts.add(child.name)
+            d.counterweight(j, child, m_max)
         elif child.role == "disc":
-            inner = sum(1 for z in rings if abs(z - at) < 1e-6)  # concentric rings before it
-            r = GEAR_RADIUS + 0.09 * inner
-            rings.append(at)
-            lines.append(f"\\draw[gear] {_coord(at)} circle[radius={fmt(r, 4)}];")
-            obstacles.append(Circle(at, r))
-            stack = [k for k, q in enumerate(cw_req) if q.anchor == at and k in disc_req]
-            if stack:  # concentric discs (an arm's discs stacked on one axle): one label
-                q = cw_req[stack[0]]
-                cw_req[stack[0]] = Request(f"{q.text}, {child.name}", at, r, q.prefer)
-            else:
-                disc_req.add(len(cw_req))
-                cw_req.append(Request(child.name, at, r, _direction(at - centre)))
-            parts.add(child.name)
+            d.disc(child, at)
         elif j.kind == "prismatic":
-            axis = child.pose.rotation() @ np.array(j.axis)
-            tip = pg(_world(s, j.child, j.origin) + 0.1 * axis)
-            end_on = abs(tip - at) < 1e-3  # along the line of sight: a small square
-            rot = 0.0 if end_on else _direction(tip - at)
-            size = ", minimum width=2.4mm, minimum height=2.4mm" if end_on else ""
-            lines.append(
-                f"\\node[slider{size}, rotate={fmt(round(rot, 6), 6)}] at {_coord(at)} {{}};"
-            )
-            radius = 0.17 if end_on else SLIDER_RADIUS
-            if j.parent in ground and not end_on:  # the guide: along the axis, spanning the
-                # projections of everything drawn on it
-                u = (tip - at) / abs(tip - at)
-                ts = [((z - at) * u.conjugate()).real for z in all_pts]
-                lo_t, hi_t = min(ts), max(ts)
-                pad = 0.1 * (hi_t - lo_t) + SLIDER_RADIUS
-                g0, g1 = at + (lo_t - pad) * u, at + (hi_t + pad) * u
-                lines.append(f"\\draw[guide] {_coord(g0)} -- {_coord(g1)};")
-                obstacles.append(Segment(g0, g1, ARM_HALF))
-            obstacles.append(Circle(at, radius))
-            if name_joints:
-                joint_req.append(Request(j.name, at, radius, rot + 90.0))
-                parts.add(j.name)
+            d.slider(j, child, at, j.parent in ground)
         elif j.kind == "revolute":
-            if j.parent in ground:
-                lines.append(f"\\pic at {_coord(at)} {{pivot}};")
-                obstacles.append(_pivot_box(at))
-                prefer = 135.0 if (at - centre).real < 0 else 45.0
-            else:
-                prefer = _direction(at - centre)
-            lines.append(f"\\filldraw[pin] {_coord(at)} circle[radius=1.4pt];")
-            obstacles.append(Circle(at, PIN_RADIUS))
-            if name_joints:
-                joint_req.append(Request(j.name, at, PIN_RADIUS, prefer))
-                parts.add(j.name)
+            d.pin(j.name, at, j.parent in ground)
     for lc in s.loop_closures:  # a cut revolute joint (a loop closed on the platform, the
         # slider): a pin where the two points meet
-        at = pg(_world(s, lc.body_a, lc.point_a))
-        lines.append(f"\\filldraw[pin] {_coord(at)} circle[radius=1.4pt];")
-        obstacles.append(Circle(at, PIN_RADIUS))
-        if name_joints:
-            joint_req.append(Request(lc.name, at, PIN_RADIUS, _direction(at - centre)))
-            parts.add(lc.name)
+        d.cut_pin(lc.name, d.pg(_world(s, lc.body_a, lc.point_a)))
+    lines = d.lines
     # pins and sliders on top of bars and discs
     order = {
         "\\draw[guide]": -1,
@@ -266,8 +178,24 @@ def _sketch(  # type: ignore[no-untyped-def]
         "\\draw[gear]": 2,
     }
     lines.sort(key=lambda ln: next((v for k, v in order.items() if ln.startswith(k)), 3))
-    # the placer is greedy: of a few fixed orders of the labels, the first that places the
-    # most labels clean (deterministic)
+    placed = _place_labels(d.joint_req, d.cw_req, d.body_req, d.obstacles, frame)
+    for p in placed:
+        if p.far:
+            a, b = p.leader()
+            lines.append(f"\\draw[leader] {_coord(a)} -- {_coord(b)};")
+        lines.append(f"\\node[lbl] at {_coord(p.box.centre)} {{{latex_escape(p.text)}}};")
+    return SystemSketch(s.name, "\n".join(lines), placed, d.obstacles, frozenset(d.parts))
+
+
+def _place_labels(
+    joint_req: list[Request],
+    cw_req: list[Request],
+    body_req: list[Request],
+    obstacles: list[Obstacle],
+    frame: Box,
+) -> list[Placed]:
+    """The placer is greedy: of a few fixed orders of the labels, the first that places
+    the most labels clean (deterministic)."""
     orders = (
         joint_req + cw_req + body_req,
         joint_req + body_req + cw_req,
@@ -283,12 +211,131 @@ def _sketch(  # type: ignore[no-untyped-def]
             placed, worst = trial, unclean
         if unclean == 0:
             break
-    for p in placed:
-        if p.far:
-            a, b = p.leader()
-            lines.append(f"\\draw[leader] {_coord(a)} -- {_coord(b)};")
-        lines.append(f"\\node[lbl] at {_coord(p.box.centre)} {{{latex_escape(p.text)}}};")
-    return SystemSketch(s.name, "\n".join(lines), placed, obstacles, frozenset(parts))
+    return placed
+
+
+class _SystemDrawing:
+    """The lines, obstacles and label requests of one system's picture (page cm)."""
+
+    def __init__(self, s: MultibodySystem, proj, paper, name_joints: bool):  # type: ignore[no-untyped-def]
+        self.s, self.proj, self.paper, self.name_joints = s, proj, paper, name_joints
+        self.lines: list[str] = []
+        self.obstacles: list[Obstacle] = []
+        self.body_req: list[Request] = []
+        self.joint_req: list[Request] = []
+        self.cw_req: list[Request] = []
+        self.parts: set[str] = set()
+        self.rings: list[complex] = []
+        self.disc_req: set[int] = set()  # the indices of cw_req that name discs
+        self.geo = _geometry(s)
+        self.all_pts = [self.pg(p) for ps in self.geo.values() for p in ps]
+        self.centre = sum(self.all_pts, 0j) / max(len(self.all_pts), 1)
+
+    def pg(self, p: np.ndarray) -> complex:
+        return complex(self.paper(self.proj(p)))
+
+    def bodies(self) -> None:
+        """Plates (three or more points, their label inside) and bars (beside them)."""
+        for name, ps in self.geo.items():
+            zs = [self.pg(p) for p in ps]
+            self.parts.add(name)
+            if len(zs) > 2:
+                ring = _hull_order(zs)
+                path = " -- ".join(_coord(z) for z in ring)
+                self.lines.append(f"\\draw[plate] {path} -- cycle;")
+                for a, b in zip(ring, ring[1:] + ring[:1], strict=True):
+                    self.obstacles.append(Segment(a, b, LINK_HALF))
+                inside = tuple((z + sum(zs, 0j) / len(zs)) / 2 for z in ring)
+                self.body_req.insert(
+                    0, Request(name, sum(zs, 0j) / len(zs), 0.0, 90.0, also=inside)
+                )
+                continue
+            if len(zs) == 1:  # a body that reaches no other point: a short stub
+                zs = [zs[0], zs[0] + 0.3]
+            a, b = zs
+            self.lines.append(f"\\draw[link] {_coord(a)} -- {_coord(b)};")
+            self.obstacles.append(Segment(a, b, LINK_HALF))
+            mid = (a + b) / 2
+            n = 1j * (b - a)
+            if ((mid - self.centre) * n.conjugate()).real < 0:
+                n = -n
+            along = tuple(a + t * (b - a) for t in (0.3, 0.7, 0.15, 0.85))
+            self.body_req.append(Request(name, mid, LINK_HALF, _direction(n), also=along))
+
+    def counterweight(self, j: MbJoint, child: RigidBody, m_max: float) -> None:
+        """A disc (area proportional to its mass) on an arm from its carrier's nearest point."""
+        at = self.pg(_world(self.s, j.child, j.origin))
+        cw = self.pg(_world(self.s, j.child, child.com))
+        carrier = [self.pg(p) for p in self.geo.get(j.parent, [])] or [at]
+        near = min(carrier, key=lambda z: (abs(z - cw), z.real, z.imag))
+        r_cm = max(_DISC_MM * math.sqrt(child.mass / m_max), _DISC_MIN_MM) / 10
+        self.lines.append(f"\\draw[arm] {_coord(near)} -- {_coord(cw)};")
+        self.lines.append(f"\\fill[counterweight] {_coord(cw)} circle[radius={fmt(r_cm, 4)}];")
+        self.obstacles += [Segment(near, cw, ARM_HALF), Circle(cw, r_cm)]
+        self.cw_req.append(Request(child.name, cw, r_cm, _direction(cw - near)))
+        self.parts.add(child.name)
+
+    def disc(self, child: RigidBody, at: complex) -> None:
+        """A gear ring; concentric discs (an arm's discs on one axle) share one label."""
+        inner = sum(1 for z in self.rings if abs(z - at) < 1e-6)  # concentric rings before
+        r = GEAR_RADIUS + 0.09 * inner
+        self.rings.append(at)
+        self.lines.append(f"\\draw[gear] {_coord(at)} circle[radius={fmt(r, 4)}];")
+        self.obstacles.append(Circle(at, r))
+        cw_req = self.cw_req
+        stack = [k for k, q in enumerate(cw_req) if q.anchor == at and k in self.disc_req]
+        if stack:
+            q = cw_req[stack[0]]
+            cw_req[stack[0]] = Request(f"{q.text}, {child.name}", at, r, q.prefer)
+        else:
+            self.disc_req.add(len(cw_req))
+            cw_req.append(Request(child.name, at, r, _direction(at - self.centre)))
+        self.parts.add(child.name)
+
+    def slider(self, j: MbJoint, child: RigidBody, at: complex, on_ground: bool) -> None:
+        """A slider block along the axis (a small square when seen end on), and for a
+        ground guide the guide spanning the projections of everything drawn on it."""
+        axis = child.pose.rotation() @ np.array(j.axis)
+        tip = self.pg(_world(self.s, j.child, j.origin) + 0.1 * axis)
+        end_on = abs(tip - at) < 1e-3  # along the line of sight: a small square
+        rot = 0.0 if end_on else _direction(tip - at)
+        size = ", minimum width=2.4mm, minimum height=2.4mm" if end_on else ""
+        self.lines.append(
+            f"\\node[slider{size}, rotate={fmt(round(rot, 6), 6)}] at {_coord(at)} {{}};"
+        )
+        radius = 0.17 if end_on else SLIDER_RADIUS
+        if on_ground and not end_on:
+            u = (tip - at) / abs(tip - at)
+            ts = [((z - at) * u.conjugate()).real for z in self.all_pts]
+            lo_t, hi_t = min(ts), max(ts)
+            pad = 0.1 * (hi_t - lo_t) + SLIDER_RADIUS
+            g0, g1 = at + (lo_t - pad) * u, at + (hi_t + pad) * u
+            self.lines.append(f"\\draw[guide] {_coord(g0)} -- {_coord(g1)};")
+            self.obstacles.append(Segment(g0, g1, ARM_HALF))
+        self.obstacles.append(Circle(at, radius))
+        if self.name_joints:
+            self.joint_req.append(Request(j.name, at, radius, rot + 90.0))
+            self.parts.add(j.name)
+
+    def pin(self, name: str, at: complex, on_ground: bool) -> None:
+        if on_ground:
+            self.lines.append(f"\\pic at {_coord(at)} {{pivot}};")
+            self.obstacles.append(_pivot_box(at))
+            prefer = 135.0 if (at - self.centre).real < 0 else 45.0
+        else:
+            prefer = _direction(at - self.centre)
+        self.lines.append(f"\\filldraw[pin] {_coord(at)} circle[radius=1.4pt];")
+        self.obstacles.append(Circle(at, PIN_RADIUS))
+        if self.name_joints:
+            self.joint_req.append(Request(name, at, PIN_RADIUS, prefer))
+            self.parts.add(name)
+
+    def cut_pin(self, name: str, at: complex) -> None:
+        self.lines.append(f"\\filldraw[pin] {_coord(at)} circle[radius=1.4pt];")
+        self.obstacles.append(Circle(at, PIN_RADIUS))
+        if self.name_joints:
+            self.joint_req.append(Request(name, at, PIN_RADIUS, _direction(at - self.centre)))
+            self.parts.add(name)
 
 
 def system_sketches(systems: list[MultibodySystem]) -> tuple[str, list[SystemSketch]]:

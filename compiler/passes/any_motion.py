@@ -34,7 +34,7 @@ from compiler.ir.texnames import latex_symbol
 from compiler.kinematics import drive, inertial, input_torque, solve
 from compiler.passes.base import PassOrderError, State
 from compiler.symbolic.planar import Symbols
-from compiler.symbolic.planar_momentum import angular_momentum
+from compiler.symbolic.planar_momentum import AngularMomentum, angular_momentum
 from compiler.symbolic.subs import floats as _floats
 
 REST_REL = 1e-9  # |H - c omega| allowed, relative to |c omega|
@@ -86,31 +86,7 @@ class AnyMotion:
         crank = im.body
         sy = Symbols()
         am = angular_momentum(mech, sy)
-        values = _floats(sy.values())
-        c_expr = am.coefficients[crank]
-        c = float(c_expr.xreplace(values))
-        # the crank's own part (its body and counterweight): the other bodies' masses zero
-        others = {
-            sy.info[f"m_{b.name}"].symbol: 0
-            for b in mech.moving_bodies
-            if b.name != crank and f"m_{b.name}" in sy.info
-        }
-        c_own = float(c_expr.xreplace(others).xreplace(values))
-        # H - c omega along a constant-speed turn (the engine's momentum, discs included)
-        theta = drive.cycle(mech, LAW_SAMPLES)
-        h = inertial(mech, solve(mech, theta)).angular_momentum
-        rest = float(np.max(np.abs(h - c * im.speed)))
-        if rest > REST_REL * max(abs(c * im.speed), 1e-300):
-            raise DesignError(
-                [
-                    mech.diagnostic(
-                        "balance.strategy",
-                        f"the angular momentum is not c * crank speed (|H - c w| reaches "
-                        f"{rest:.3g} kg m^2/s): the design is not moment-balanced at constant "
-                        "speed",
-                    )
-                ]
-            )
+        c_expr, c, c_own, rest = _crank_coefficient(mech, sy, am)
         t, th, om, al = law_states(mech)
         a_max = float(np.max(np.abs(al)))
         o_force, o_moment, o_torque, _ = _peaks(original, th, om, al)
@@ -136,41 +112,9 @@ class AnyMotion:
                 (Equation(c_sym, c_expr), Equation(h_sym, c_sym * w_sym)),
             )
         ]
-        results = [
-            DesignValue(
-                "angular_momentum.c",
-                c,
-                "kg m^2",
-                "`H = c omega` with `omega` the crank speed (before any disc), "
-                f"`c = {sp.sstr(c_expr)}`",
-            ),
-            DesignValue(
-                "angular_momentum.c_crank",
-                c_own,
-                "kg m^2",
-                "the part of c of the crank and its counterweight alone",
-            ),
-            DesignValue(
-                "law.max_crank_acceleration", a_max, "rad/s^2", f"under the spec's law: {law_text}"
-            ),
-            DesignValue(
-                "law.residual_moment",
-                c * a_max,
-                "N m",
-                "`c max |alpha|` (`alpha` the crank acceleration): the moment balanced at constant "
-                "speed leaves",
-            ),
-            DesignValue(
-                "law.original_peak_moment", o_moment, "N m", "original design, under the law"
-            ),
-            DesignValue("law.original_peak_force", o_force, "N", "original design, under the law"),
-            DesignValue(
-                "law.original_peak_input_torque", o_torque, "N m", "original, under the law"
-            ),
-            DesignValue(
-                "law.peak_input_torque_without_disc", b_torque, "N m", "under the law, no disc"
-            ),
-        ]
+        results = _law_values(
+            c, c_expr, c_own, a_max, law_text, (o_force, o_moment, o_torque), b_torque
+        )
         symbols: list[SymbolInfo] = [sy.info[k] for k in sorted(sy.info)]
         cfg = self.disc
         if cfg is not None:
@@ -192,6 +136,88 @@ class AnyMotion:
             results=deriv.results + tuple(results),
         )
         return replace(state, mechanism=mech, derivation=derivation)
+
+
+def _crank_coefficient(
+    mech: Mechanism, sy: Symbols, am: AngularMomentum
+) -> tuple[sp.Expr, float, float, float]:
+    """c of `H = c omega` (symbolic and numeric), the crank's own part of it, and the
+    largest |H - c omega| along a constant-speed turn (a located error unless it is
+    round-off: the design is not moment-balanced at constant speed)."""
+    im = mech.input
+    crank = im.body
+    values = _floats(sy.values())
+    c_expr = am.coefficients[crank]
+    c = float(c_expr.xreplace(values))
+    # the crank's own part (its body and counterweight): the other bodies' masses zero
+    others = {
+        sy.info[f"m_{b.name}"].symbol: 0
+        for b in mech.moving_bodies
+        if b.name != crank and f"m_{b.name}" in sy.info
+    }
+    c_own = float(c_expr.xreplace(others).xreplace(values))
+    # H - c omega along a constant-speed turn (the engine's momentum, discs included)
+    theta = drive.cycle(mech, LAW_SAMPLES)
+    h = inertial(mech, solve(mech, theta)).angular_momentum
+    rest = float(np.max(np.abs(h - c * im.speed)))
+    if rest > REST_REL * max(abs(c * im.speed), 1e-300):
+        raise DesignError(
+            [
+                mech.diagnostic(
+                    "balance.strategy",
+                    f"the angular momentum is not c * crank speed (|H - c w| reaches "
+                    f"{rest:.3g} kg m^2/s): the design is not moment-balanced at constant "
+                    "speed",
+                )
+            ]
+        )
+    return c_expr, c, c_own, rest
+
+
+def _law_values(
+    c: float,
+    c_expr: sp.Expr,
+    c_own: float,
+    a_max: float,
+    law_text: str,
+    original: tuple[float, float, float],
+    torque_without: float,
+) -> list[DesignValue]:
+    """c, its crank part, and what the spec's law leaves: the residual moment, the original
+    design's peaks (force, moment, input torque) and the input torque without a disc."""
+    o_force, o_moment, o_torque = original
+    b_torque = torque_without
+    return [
+        DesignValue(
+            "angular_momentum.c",
+            c,
+            "kg m^2",
+            "`H = c omega` with `omega` the crank speed (before any disc), "
+            f"`c = {sp.sstr(c_expr)}`",
+        ),
+        DesignValue(
+            "angular_momentum.c_crank",
+            c_own,
+            "kg m^2",
+            "the part of c of the crank and its counterweight alone",
+        ),
+        DesignValue(
+            "law.max_crank_acceleration", a_max, "rad/s^2", f"under the spec's law: {law_text}"
+        ),
+        DesignValue(
+            "law.residual_moment",
+            c * a_max,
+            "N m",
+            "`c max |alpha|` (`alpha` the crank acceleration): the moment balanced at constant "
+            "speed leaves",
+        ),
+        DesignValue("law.original_peak_moment", o_moment, "N m", "original design, under the law"),
+        DesignValue("law.original_peak_force", o_force, "N", "original design, under the law"),
+        DesignValue("law.original_peak_input_torque", o_torque, "N m", "original, under the law"),
+        DesignValue(
+            "law.peak_input_torque_without_disc", b_torque, "N m", "under the law, no disc"
+        ),
+    ]
 
 
 def _add_disc(
@@ -222,43 +248,12 @@ def _add_disc(
     )
     c_sym = _c_symbol(sy, c)
     k_expr = c_sym + sign * r_sym * i_sym  # the crank's coefficient with the disc
-    field = "balance.any_motion.disc"
-    if cfg.inertia is not None:
-        inertia = cfg.inertia
-        ratio = -c / (sign * inertia)
-        solved, target = sp.solve(k_expr, r_sym)[0], r_sym
-    else:
-        ratio = cfg.ratio if cfg.ratio is not None else -1.0
-        inertia = -c / (sign * ratio)
-        solved, target = sp.solve(k_expr, i_sym)[0], i_sym
-        if inertia <= 0:
-            raise DesignError(
-                [
-                    mech.diagnostic(
-                        f"{field}.ratio",
-                        f"the disc would need a negative axial inertia ({inertia:.6g} kg m^2) "
-                        f"with ratio {ratio:g}: reverse the sign of the ratio (e.g. {-ratio:g})",
-                    )
-                ]
-            )
-    disc = CounterRotation(
-        name=cfg.name,
-        carrier=GROUND,
-        position=mech.body(GROUND).point(at),
-        ratio=ratio,
-        inertia=inertia,
-        mass=cfg.mass,
-        drive_joint=im.joint,
-    )
+    inertia, ratio, solved, target = _disc_size(mech, cfg, c, sign, k_expr, (i_sym, r_sym))
+    position = mech.body(GROUND).point(at)
+    disc = CounterRotation(cfg.name, GROUND, position, ratio, inertia, cfg.mass, im.joint)
     design = replace(mech, counter_rotations=(*mech.counter_rotations, disc))
     # the disc from the builder: its spin and the crank's coefficient with it
-    sy2 = Symbols()
-    am2 = angular_momentum(design, sy2)
-    v2 = _floats(sy2.values())
-    k_num = float(am2.coefficients[im.body].xreplace(v2))
-    scale = max(abs(c), 1e-300)
-    if abs(k_num) > 1e-12 * scale:
-        raise AssertionError(f"the disc leaves {k_num:.3g} kg m^2 of the crank's coefficient")
+    _check_cancelled(design, c)
     # H along the law with the disc (the engine: discs included) and the cost
     _, peak_moment, torque, h = _peaks(design, th, om, al)
     h_peak = float(np.max(np.abs(h)))
@@ -297,9 +292,63 @@ def _add_disc(
             ),
         )
     ]
-    results = [
-        DesignValue("any_motion.disc.inertia", inertia, "kg m^2", f"axial inertia of {cfg.name}"),
-        DesignValue("any_motion.disc.ratio", ratio, "", f"gear ratio of {cfg.name} to {im.joint}"),
+    results = _disc_values(cfg.name, im.joint, inertia, ratio, torque, torque_without)
+    symbols = [sy.info[k] for k in sorted(sy.info)]
+    return design, steps, results, symbols
+
+
+def _disc_size(
+    mech: Mechanism,
+    cfg: AnyMotionConfig,
+    c: float,
+    sign: int,
+    k_expr: sp.Expr,
+    syms: tuple[sp.Symbol, sp.Symbol],
+) -> tuple[float, float, sp.Expr, sp.Symbol]:
+    """The disc's inertia and ratio (one given, the other solved so that the crank's
+    coefficient vanishes), the solved expression and the symbol it is solved for."""
+    i_sym, r_sym = syms
+    field = "balance.any_motion.disc"
+    if cfg.inertia is not None:
+        inertia = cfg.inertia
+        ratio = -c / (sign * inertia)
+        solved, target = sp.solve(k_expr, r_sym)[0], r_sym
+    else:
+        ratio = cfg.ratio if cfg.ratio is not None else -1.0
+        inertia = -c / (sign * ratio)
+        solved, target = sp.solve(k_expr, i_sym)[0], i_sym
+        if inertia <= 0:
+            raise DesignError(
+                [
+                    mech.diagnostic(
+                        f"{field}.ratio",
+                        f"the disc would need a negative axial inertia ({inertia:.6g} kg m^2) "
+                        f"with ratio {ratio:g}: reverse the sign of the ratio (e.g. {-ratio:g})",
+                    )
+                ]
+            )
+    return inertia, ratio, solved, target
+
+
+def _check_cancelled(design: Mechanism, c: float) -> None:
+    """The disc, from the momentum builder, cancels the crank's coefficient (a compiler
+    check: the sizing and the builder agree)."""
+    im = design.input
+    sy2 = Symbols()
+    am2 = angular_momentum(design, sy2)
+    v2 = _floats(sy2.values())
+    k_num = float(am2.coefficients[im.body].xreplace(v2))
+    scale = max(abs(c), 1e-300)
+    if abs(k_num) > 1e-12 * scale:
+        raise AssertionError(f"the disc leaves {k_num:.3g} kg m^2 of the crank's coefficient")
+
+
+def _disc_values(
+    name: str, joint: str, inertia: float, ratio: float, torque: float, torque_without: float
+) -> list[DesignValue]:
+    return [
+        DesignValue("any_motion.disc.inertia", inertia, "kg m^2", f"axial inertia of {name}"),
+        DesignValue("any_motion.disc.ratio", ratio, "", f"gear ratio of {name} to {joint}"),
         DesignValue(
             "any_motion.reflected_inertia",
             inertia * ratio * ratio,
@@ -314,5 +363,3 @@ def _add_disc(
             "relative increase of the peak input torque under the law by the disc",
         ),
     ]
-    symbols = [sy.info[k] for k in sorted(sy.info)]
-    return design, steps, results, symbols

@@ -42,6 +42,7 @@ from compiler.passes.counterweights import synthesize
 from compiler.passes.force_system import _floats, _solve_linear, _Underdetermined
 from compiler.symbolic.planar import Symbols
 from compiler.symbolic.planar_momentum import (
+    AngularMomentum,
     angular_momentum,
     largest_varying,
     split_identity_residual,
@@ -179,6 +180,24 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
     if split_identity_residual() != 0:
         raise PassOrderError("split-link identity failed")
     model_mech = fold_disc_masses(balanced)
+    sy0, am0, k0, scale, vary = _before_discs(balanced, model_mech)
+    sy, am, sol, numeric = _disc_inertias(balanced, model_mech, default, scale)
+    discs = tuple(replace(d, inertia=max(numeric[d.name], 0.0)) for d in balanced.counter_rotations)
+    design = replace(balanced, counter_rotations=discs)
+    steps = _steps(balanced, default, sy, am0, am, sol, max(vary.values(), default=0.0))
+    results = _results(am0, k0, discs)
+    symbols = tuple(sy0.info[k] for k in sorted(sy0.info)) + tuple(
+        sy.info[k] for k in sorted(sy.info) if k not in sy0.info
+    )
+    return DiscSolution(design, steps, tuple(results), symbols)
+
+
+def _before_discs(
+    balanced: Mechanism, model_mech: Mechanism
+) -> tuple[Symbols, AngularMomentum, dict[str, float], float, dict[str, float]]:
+    """H of the force-balanced mechanism without discs: its coefficients (numeric), their
+    scale, and the configuration-dependent parts, which must be round-off (no geared disc
+    cancels them: a located error names the body)."""
     sy0 = Symbols()
     am0 = angular_momentum(replace(model_mech, counter_rotations=()), sy0)
     v0 = _floats(sy0.values())
@@ -198,6 +217,15 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
                     )
                 ]
             )
+    return sy0, am0, k0, scale, vary
+
+
+def _disc_inertias(
+    balanced: Mechanism, model_mech: Mechanism, default: bool, scale: float
+) -> tuple[Symbols, AngularMomentum, dict[sp.Symbol, sp.Expr], dict[str, float]]:
+    """The disc inertias that make every coefficient of H vanish, solved (sympy) and
+    evaluated; a located error when they are not determined, cannot cancel a coefficient,
+    or would be negative."""
     placed = balanced
     sy = Symbols()
     unknown = {
@@ -260,22 +288,11 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
                     )
                 ]
             )
-    discs = tuple(replace(d, inertia=max(numeric[d.name], 0.0)) for d in placed.counter_rotations)
-    design = replace(placed, counter_rotations=discs)
-    # ---- the derivation ----
-    omega_syms = {b: s for b, s in am.omegas.items()}
-    h_sym = sy.get("H_O", "H_{O}", "angular momentum about the world origin", None, "kg m^2/s")
-    kd = {
-        b: sy.get(
-            f"K_{b}",
-            latex_symbol("K", b),
-            f"coefficient of the angular velocity of {b} in H, discs included (must vanish)",
-            None,
-            "kg m^2",
-        )
-        for b in am.omegas
-    }
-    tree_text = (
+    return sy, am, sol, numeric
+
+
+def _tree_text(am: AngularMomentum) -> str:
+    return (
         "Bodies carried by revolute joints from ground: "
         + ", ".join(f"{b} (from {p} at {j})" for b, (p, j) in am.tree.parent.items())
         + ". "
@@ -294,16 +311,40 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
             else ""
         )
     )
-    steps = (
+
+
+def _steps(
+    placed: Mechanism,
+    default: bool,
+    sy: Symbols,
+    am0: AngularMomentum,
+    am: AngularMomentum,
+    sol: dict[sp.Symbol, sp.Expr],
+    varying_peak: float,
+) -> tuple[Step, ...]:
+    """The derivation: H before the discs, the discs' spins, the conditions, the solution."""
+    unk = [sy.info[f"I_{d.name}"].symbol for d in placed.counter_rotations]
+    h_sym = sy.get("H_O", "H_{O}", "angular momentum about the world origin", None, "kg m^2/s")
+    kd = {
+        b: sy.get(
+            f"K_{b}",
+            latex_symbol("K", b),
+            f"coefficient of the angular velocity of {b} in H, discs included (must vanish)",
+            None,
+            "kg m^2",
+        )
+        for b in am.omegas
+    }
+    return (
         Step(
             "Angular momentum of the force-balanced mechanism",
             "`H` about the world origin, the sum of `m Im(conj(z) dz/dt) + I omega` over every "
             "mass. "
-            + tree_text
+            + _tree_text(am)
             + " H is linear in the angular velocities; the coefficients below are its "
             "constant parts (before discs). The configuration-dependent parts carry the mass "
             "moments the counterweights cancel; evaluated, the largest is "
-            f"`{max(vary.values(), default=0.0):.3g} kg m^2`.",
+            f"`{varying_peak:.3g} kg m^2`.",
             tuple(
                 Equation(
                     sy.get(
@@ -342,7 +383,7 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
             "With the discs, `H = sum_k K_k omega_k`; the shaking moment `dH/dt` vanishes for "
             "every motion when each coefficient `K_k` vanishes (then `H = 0`): one linear "
             "condition in the disc inertias per angular velocity.",
-            (Equation(h_sym, sp.Add(*(kd[b] * w for b, w in omega_syms.items()))),)
+            (Equation(h_sym, sp.Add(*(kd[b] * w for b, w in am.omegas.items()))),)
             + tuple(Equation(kd[b], am.coefficients[b]) for b in am.omegas),
         ),
         Step(
@@ -351,6 +392,11 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
             tuple(Equation(s, sp.factor_terms(sol[s])) for s in unk),
         ),
     )
+
+
+def _results(
+    am0: AngularMomentum, k0: dict[str, float], discs: tuple[CounterRotation, ...]
+) -> list[DesignValue]:
     results: list[DesignValue] = [
         DesignValue(
             f"angular_momentum.coefficient.{b}",
@@ -380,10 +426,7 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
             "gear_pairs", float(sum(gear_pairs(d) for d in discs)), "", "gear meshes of the discs"
         )
     )
-    symbols = tuple(sy0.info[k] for k in sorted(sy0.info)) + tuple(
-        sy.info[k] for k in sorted(sy.info) if k not in sy0.info
-    )
-    return DiscSolution(design, steps, tuple(results), symbols)
+    return results
 
 
 @dataclass(frozen=True)

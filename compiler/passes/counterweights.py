@@ -39,6 +39,7 @@ from compiler.ir.texnames import latex_symbol
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.force_system import (
     ZERO_TOL,
+    ForceSolution,
     _coefficient_equations,
     _require_finite,
     moment_scale,
@@ -55,66 +56,84 @@ def synthesize(
     symbolic: frozenset[str] = frozenset(),
 ) -> tuple[Mechanism, Derivation]:
     fs = solve_force(mech, requests, symbolic)
-    sy, model, total, variables, coeffs = fs.sy, fs.model, fs.total, fs.variables, fs.coeffs
-    unknowns, sol, numeric = fs.unknowns, fs.sol, fs.numeric
-    unk = [s for pair in unknowns.values() for s in pair]
-    big_m, r_g = sy.info["M"].symbol, sy.info["r_G"].symbol
     counterweights: list[Counterweight] = []
     results: list[DesignValue] = []
     negligible = ZERO_TOL * moment_scale(mech)
     for r in requests:
-        w = numeric[r.body]
-        mag = abs(w)
-        if mag < negligible:
-            results.append(
-                DesignValue(
-                    f"counterweight.{r.body}.mass", 0.0, "kg", f"{r.body} needs no counterweight"
-                )
-            )
-            continue
-        if r.radius is not None:
-            radius, mass = r.radius, fs.values[fs.cw_mass[r.body]]
-        else:
-            assert r.mass is not None
-            mass, radius = r.mass, mag / r.mass
-        _require_finite(mech, r, mag, mass if r.radius is not None else radius)
-        direction = cmath.phase(w)
-        pos = (radius * math.cos(direction), radius * math.sin(direction))
-        counterweights.append(
-            Counterweight(
-                name=f"{r.body}__cw",
-                body=r.body,
-                position=pos,
-                mass=mass,
-                inertia=mass * r.radius_of_gyration**2,
-                radius=radius,
-            )
-        )
-        results.extend(
-            [
-                DesignValue(
-                    f"counterweight.{r.body}.mass",
-                    mass,
-                    "kg",
-                    f"mass of the counterweight on {r.body}",
-                ),
-                DesignValue(
-                    f"counterweight.{r.body}.radius",
-                    radius,
-                    "m",
-                    f"distance of the counterweight from the frame origin of {r.body}",
-                ),
-                DesignValue(
-                    f"counterweight.{r.body}.angle",
-                    math.degrees(direction),
-                    "deg",
-                    f"direction of the counterweight in the frame of {r.body}",
-                ),
-            ]
-        )
+        cw, values = _placed(mech, fs, r, negligible)
+        counterweights += [cw] if cw is not None else []
+        results += values
     balanced = mech.with_counterweights(tuple(counterweights), f"{mech.name}_balanced")
+    steps = _steps(mech, fs)
+    comparisons = counterweight_comparisons(mech, requests, fs.numeric)
+    deriv = Derivation(
+        strategy="counterweights",
+        summary="Complete shaking-force balancing by counterweights (method of linearly "
+        "independent vectors).",
+        symbols=tuple(fs.sy.info[k] for k in sorted(fs.sy.info)),
+        steps=steps,
+        results=tuple(results),
+        comparisons=comparisons,
+    )
+    return balanced, deriv
 
-    steps = (
+
+def _placed(
+    mech: Mechanism, fs: ForceSolution, r: CounterweightRequest, negligible: float
+) -> tuple[Counterweight | None, list[DesignValue]]:
+    """The counterweight a request gets from its solved mass moment (none when the moment
+    is negligible) and its design values: mass, radius, angle."""
+    w = fs.numeric[r.body]
+    mag = abs(w)
+    if mag < negligible:
+        return None, [
+            DesignValue(
+                f"counterweight.{r.body}.mass", 0.0, "kg", f"{r.body} needs no counterweight"
+            )
+        ]
+    if r.radius is not None:
+        radius, mass = r.radius, fs.values[fs.cw_mass[r.body]]
+    else:
+        assert r.mass is not None
+        mass, radius = r.mass, mag / r.mass
+    _require_finite(mech, r, mag, mass if r.radius is not None else radius)
+    direction = cmath.phase(w)
+    pos = (radius * math.cos(direction), radius * math.sin(direction))
+    cw = Counterweight(
+        name=f"{r.body}__cw",
+        body=r.body,
+        position=pos,
+        mass=mass,
+        inertia=mass * r.radius_of_gyration**2,
+        radius=radius,
+    )
+    return cw, [
+        DesignValue(
+            f"counterweight.{r.body}.mass", mass, "kg", f"mass of the counterweight on {r.body}"
+        ),
+        DesignValue(
+            f"counterweight.{r.body}.radius",
+            radius,
+            "m",
+            f"distance of the counterweight from the frame origin of {r.body}",
+        ),
+        DesignValue(
+            f"counterweight.{r.body}.angle",
+            math.degrees(direction),
+            "deg",
+            f"direction of the counterweight in the frame of {r.body}",
+        ),
+    ]
+
+
+def _steps(mech: Mechanism, fs: ForceSolution) -> tuple[Step, ...]:
+    """The derivation: body poses, loop closures, the total mass moment, its coefficients
+    and the solved mass moments."""
+    sy, model, total, variables, coeffs = fs.sy, fs.model, fs.total, fs.variables, fs.coeffs
+    unk = [s for pair in fs.unknowns.values() for s in pair]
+    sol = fs.sol
+    big_m, r_g = sy.info["M"].symbol, sy.info["r_G"].symbol
+    return (
         Step(
             "Body poses",
             "Each body frame is written in complex form: a body point `p` is at `z + p e` in the "
@@ -165,17 +184,6 @@ def synthesize(
             tuple(Equation(s, sp.factor_terms(sp.together(sol[s]))) for s in unk),
         ),
     )
-    comparisons = counterweight_comparisons(mech, requests, numeric)
-    deriv = Derivation(
-        strategy="counterweights",
-        summary="Complete shaking-force balancing by counterweights (method of linearly "
-        "independent vectors).",
-        symbols=tuple(sy.info[k] for k in sorted(sy.info)),
-        steps=steps,
-        results=tuple(results),
-        comparisons=comparisons,
-    )
-    return balanced, deriv
 
 
 def _eliminated(mech: Mechanism, model: _Model) -> list[str]:

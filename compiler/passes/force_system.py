@@ -122,6 +122,49 @@ def solve_force(
     sy = _Symbols(symbolic)
     model = _model(mech, sy)
     masses = _mass_symbols(mech, sy)
+    unknowns, cw_mass = _unknowns(sy, model, requests)
+    sy.get("M", "M", "total mass of the moving links", None, "kg")
+    sy.get(
+        "r_G",
+        r"\mathbf{r}_{G}",
+        "world position of the total centre of mass",
+        None,
+        "m",
+        real=False,
+    )
+    terms = _mass_moment_terms(mech, sy, model, masses, unknowns, cw_mass)
+    total = sp.expand(sp.Add(*terms))
+    variables = [v for v, _ in model.independent]
+    coeffs = [sp.expand(sp.diff(total, v)) for v in variables]
+    constant = sp.expand(total.xreplace({v: sp.Integer(0) for v in variables}))
+    residual = sp.expand(
+        total - constant - sum(c * v for c, v in zip(coeffs, variables, strict=True))
+    )
+    if residual != 0:
+        raise PassOrderError("mass moment is not linear in the independent vectors")
+    sol = _solve_conditions(mech, sy, model, coeffs, unknowns)
+    values = sy.values()
+    masses_now, numeric = _counterweight_masses(
+        mech, model, requests, unknowns, cw_mass, sol, values
+    )
+    for bn in unknowns:
+        values[cw_mass[bn]] = masses_now[bn]
+    _check_cancelled(
+        mech, model, coeffs, sol, values, moment_scale(mech, masses_now, numeric), unknowns
+    )
+    return ForceSolution(
+        sy, model, total, variables, coeffs, unknowns, cw_mass, sol, values, numeric
+    )
+
+
+Unknowns = dict[str, tuple[sp.Symbol, sp.Symbol]]
+
+
+def _unknowns(
+    sy: _Symbols, model: _Model, requests: tuple[CounterweightRequest, ...]
+) -> tuple[Unknowns, dict[str, sp.Symbol]]:
+    """Per requested counterweight its mass moment (w_x, w_y) about its body's pivot and
+    its mass, as symbols."""
     unknowns: dict[str, tuple[sp.Symbol, sp.Symbol]] = {}
     cw_mass: dict[str, sp.Symbol] = {}
     for r in requests:
@@ -151,16 +194,18 @@ def solve_force(
             None,
             "kg",
         )
-    sy.get("M", "M", "total mass of the moving links", None, "kg")
-    sy.get(
-        "r_G",
-        r"\mathbf{r}_{G}",
-        "world position of the total centre of mass",
-        None,
-        "m",
-        real=False,
-    )
-    # Total mass moment M r_G
+    return unknowns, cw_mass
+
+
+def _mass_moment_terms(
+    mech: Mechanism,
+    sy: _Symbols,
+    model: _Model,
+    masses: dict[str, tuple[sp.Symbol, sp.Expr]],
+    unknowns: Unknowns,
+    cw_mass: dict[str, sp.Symbol],
+) -> list[sp.Expr]:
+    """The terms of the total mass moment M r_G: every moving body and counterweight."""
     terms = []
     for b in mech.moving_bodies:
         m, com = masses[b.name]
@@ -170,15 +215,14 @@ def solve_force(
             p_pivot = _point(sy, mech, b.name, model.pivot[b.name])
             terms.append(cw_mass[b.name] * (model.origin[b.name] + p_pivot * model.orient[b.name]))
             terms.append((wx + sp.I * wy) * model.orient[b.name])
-    total = sp.expand(sp.Add(*terms))
-    variables = [v for v, _ in model.independent]
-    coeffs = [sp.expand(sp.diff(total, v)) for v in variables]
-    constant = sp.expand(total.xreplace({v: sp.Integer(0) for v in variables}))
-    residual = sp.expand(
-        total - constant - sum(c * v for c, v in zip(coeffs, variables, strict=True))
-    )
-    if residual != 0:
-        raise PassOrderError("mass moment is not linear in the independent vectors")
+    return terms
+
+
+def _solve_conditions(
+    mech: Mechanism, sy: _Symbols, model: _Model, coeffs: list[sp.Expr], unknowns: Unknowns
+) -> dict[sp.Symbol, sp.Expr]:
+    """The mass moments that make every coefficient vanish (real and imaginary parts), or
+    the located error naming what the counterweights cannot cancel."""
     eqs: list[sp.Expr] = []
     for c in coeffs:
         re_c, im_c = sp.expand_complex(c).as_real_imag()
@@ -227,8 +271,19 @@ def solve_force(
                 )
             ]
         )
-    sol = solution[0]
-    values = sy.values()
+    return solution[0]
+
+
+def _counterweight_masses(
+    mech: Mechanism,
+    model: _Model,
+    requests: tuple[CounterweightRequest, ...],
+    unknowns: Unknowns,
+    cw_mass: dict[str, sp.Symbol],
+    sol: dict[sp.Symbol, sp.Expr],
+    values: dict[sp.Symbol, float],
+) -> tuple[dict[str, float], dict[str, complex]]:
+    """Each counterweight's mass and mass moment (body frame), numerically."""
     # The w_b (about each body's pivot) depend only on the masses of counterweights on
     # bodies placed later: solve body by body, each mass in closed form
     # (passes/counterweight_mass.py).
@@ -267,13 +322,24 @@ def solve_force(
         given_mass = req[bn].mass
         derived = masses_now[bn] if given_mass is None else mag / given_mass
         _require_finite(mech, req[bn], mag, derived)
-    for bn in unknowns:
-        values[cw_mass[bn]] = masses_now[bn]
+    return masses_now, numeric
+
+
+def _check_cancelled(
+    mech: Mechanism,
+    model: _Model,
+    coeffs: list[sp.Expr],
+    sol: dict[sp.Symbol, sp.Expr],
+    values: dict[sp.Symbol, float],
+    scale: float,
+    unknowns: Unknowns,
+) -> None:
+    """Every coefficient vanishes with the solution substituted, else a located error
+    names the one that stays."""
     # The remaining coefficients must vanish identically once the solution is substituted
     # (a check of the linear algebra, exact in sympy).
     # Their round-off is relative to the mass moments in them (scale invariance): a mass
     # moment is at most the total mass times the largest distance in the mechanism.
-    scale = moment_scale(mech, masses_now, numeric)
     for c, (_, desc) in zip(coeffs, model.independent, strict=True):
         left = complex(c.xreplace(sol).xreplace(_floats(values)))
         if abs(left) > 1e-9 * scale:
@@ -287,10 +353,6 @@ def solve_force(
                     )
                 ]
             )
-
-    return ForceSolution(
-        sy, model, total, variables, coeffs, unknowns, cw_mass, sol, values, numeric
-    )
 
 
 def _require_reachable(

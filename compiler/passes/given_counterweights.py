@@ -16,6 +16,7 @@ from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.ir.texnames import latex_symbol
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.force_system import _coefficient_equations, _mass_symbols
+from compiler.symbolic.planar import PlanarModel
 from compiler.symbolic.planar import Symbols as _Symbols
 from compiler.symbolic.planar import build_model as _model
 from compiler.symbolic.subs import floats as _floats
@@ -27,25 +28,7 @@ def evaluate(mech: Mechanism) -> Derivation:
     sy = _Symbols()
     model = _model(mech, sy)
     masses = _mass_symbols(mech, sy)
-    terms = []
-    for b in mech.moving_bodies:
-        m, com = masses[b.name]
-        terms.append(m * (model.origin[b.name] + com * model.orient[b.name]))
-        for c in b.counterweights:
-            mc = sy.get(
-                f"mcw_{b.name}",
-                latex_symbol("m^{cw}", b.name),
-                f"mass of the counterweight on {b.name}",
-                c.mass,
-                "kg",
-            )
-            pos = sy.planar(
-                c.position,
-                f"cw_{b.name}",
-                (latex_symbol("x^{cw}", b.name), latex_symbol("y^{cw}", b.name)),
-                f"the counterweight on {b.name}",
-            )
-            terms.append(mc * (model.origin[b.name] + pos * model.orient[b.name]))
+    terms = _mass_moments(mech, sy, model, masses)
     total = sp.expand(sp.Add(*terms))
     variables = [v for v, _ in model.independent]
     coeffs = [sp.expand(sp.diff(total, v)) for v in variables]
@@ -67,38 +50,7 @@ def evaluate(mech: Mechanism) -> Derivation:
                 f"mass of the counterweight on {c.body} (given)",
             )
         )
-    steps = (
-        Step(
-            "Body poses",
-            "Complex form of every body frame; loop closures eliminate the "
-            "orientation of one link per Assur group.",
-            tuple(model.closures),
-        ),
-        Step(
-            "Total mass moment",
-            "With the counterweights as given.",
-            (
-                Equation(
-                    sy.get("M", "M", "total mass of the moving links", None, "kg")
-                    * sy.get(
-                        "r_G",
-                        r"\mathbf{r}_{G}",
-                        "world position of the total centre of mass",
-                        None,
-                        "m",
-                        real=False,
-                    ),
-                    total,
-                ),
-            ),
-        ),
-        Step(
-            "Coefficients of the independent quantities",
-            "The design is force-balanced when every coefficient vanishes; their values "
-            "are listed in the design table.",
-            _coefficient_equations(sy, variables, coeffs),
-        ),
-    )
+    steps = _steps(sy, model, total, variables, coeffs)
     return Derivation(
         strategy="given",
         summary="Check of a design with given counterweights (no synthesis).",
@@ -133,3 +85,71 @@ class GivenCounterweights:
         return replace(
             state, mechanism=design, original=state.mechanism, derivation=evaluate(design)
         )
+
+
+def _mass_moments(
+    mech: Mechanism, sy: _Symbols, model: PlanarModel, masses: dict[str, tuple[sp.Symbol, sp.Expr]]
+) -> list[sp.Expr]:
+    """m r of every moving body and of its counterweights, in symbols."""
+    terms = []
+    for b in mech.moving_bodies:
+        m, com = masses[b.name]
+        terms.append(m * (model.origin[b.name] + com * model.orient[b.name]))
+        for c in b.counterweights:
+            mc = sy.get(
+                f"mcw_{b.name}",
+                latex_symbol("m^{cw}", b.name),
+                f"mass of the counterweight on {b.name}",
+                c.mass,
+                "kg",
+            )
+            pos = sy.planar(
+                c.position,
+                f"cw_{b.name}",
+                (latex_symbol("x^{cw}", b.name), latex_symbol("y^{cw}", b.name)),
+                f"the counterweight on {b.name}",
+            )
+            terms.append(mc * (model.origin[b.name] + pos * model.orient[b.name]))
+    return terms
+
+
+def _steps(
+    sy: _Symbols,
+    model: PlanarModel,
+    total: sp.Expr,
+    variables: list[sp.Expr],
+    coeffs: list[sp.Expr],
+) -> tuple[Step, ...]:
+    """The derivation: body poses, the total mass moment, its coefficients."""
+    return (
+        Step(
+            "Body poses",
+            "Complex form of every body frame; loop closures eliminate the "
+            "orientation of one link per Assur group.",
+            tuple(model.closures),
+        ),
+        Step(
+            "Total mass moment",
+            "With the counterweights as given.",
+            (
+                Equation(
+                    sy.get("M", "M", "total mass of the moving links", None, "kg")
+                    * sy.get(
+                        "r_G",
+                        r"\mathbf{r}_{G}",
+                        "world position of the total centre of mass",
+                        None,
+                        "m",
+                        real=False,
+                    ),
+                    total,
+                ),
+            ),
+        ),
+        Step(
+            "Coefficients of the independent quantities",
+            "The design is force-balanced when every coefficient vanishes; their values "
+            "are listed in the design table.",
+            _coefficient_equations(sy, variables, coeffs),
+        ),
+    )

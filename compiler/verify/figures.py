@@ -156,7 +156,30 @@ def figure(
     # exact zeros (a sample where the residual vanishes to the last bit) sit at a floor far
     # below round-off of the original's peak, not at 1e-300
     floor = 1e-18 * max(o.peak_force, o.peak_moment, 1e-300)
-    for m, chk in exact.items():  # every design stage (Figs. 12 and 16: before, ..., after)
+    _plot_exact(ax, exact, deg, style, floor)
+    if dyn is not None:
+        _plot_sap(ax, dyn, fold, style, floor)
+    q = _label_axes(ax, moment_balanced, dyn, kinds)
+    if law is not None:
+        _plot_law(ax, law, style)
+    _x_axes(ax, xlim, xlabel, law is not None)
+    handles, labels = [], []
+    for a in (ax["F"], ax["F_log"]):
+        h, lab = a.get_legend_handles_labels()
+        handles += h
+        labels += lab
+    fig.legend(handles, labels, loc="outside lower center", ncol=min(len(labels), 4), fontsize=8)
+    stages = ", ".join(exact)
+    fig.suptitle(f"{name}: shaking force, shaking moment and input {q}; stages: {stages}")
+    fig.axes_by_label = ax
+    return fig
+
+
+def _plot_exact(
+    ax: Any, exact: dict[str, FileCheck], deg: np.ndarray, style: dict[str, Any], floor: float
+) -> None:
+    """Every design stage's exact series (Figs. 12 and 16: before, ..., after)."""
+    for m, chk in exact.items():
         st = style[m]
         ax["F"].plot(deg, chk.force_norm, label=m, **st)
         ax["M"].plot(deg, chk.moment[:, 2], **st)
@@ -166,20 +189,29 @@ def figure(
         for i in range(n_in):  # several inputs: one line each, named in the axes' legend
             label = f"{m}, input {i + 1}" if n_in > 1 else None
             ax["T"].plot(deg, chk.input_torque[:, i], **st, lw=1.5 / (1 + i), label=label)
-    if dyn is not None:
-        for series, h, ls in ((dyn.series, dyn.dt, "-"), (dyn.series_half, dyn.dt / 2, ":")):
-            for m in ("original", "balanced"):
-                run = series.get(m)
-                if run is None:
-                    continue
-                ang = fold(run)
-                order = np.argsort(ang, kind="stable")
-                kw = {"color": style[m]["color"], "alpha": 0.5, "ls": ls, "lw": 0.8}
-                label = f"{m}, SAP simulation dt = {h:g} s"
-                f = np.hypot(run["fx"], run["fy"])[order]
-                ax["F_log"].semilogy(ang[order], np.maximum(f, floor), label=label, **kw)
-                mz = np.abs(run["mz"])[order]
-                ax["M_log"].semilogy(ang[order], np.maximum(mz, floor), **kw)
+
+
+def _plot_sap(ax: Any, dyn: DynamicCheck, fold: Any, style: dict[str, Any], floor: float) -> None:
+    """The SAP runs of the dynamic check (both time steps) on the log axes."""
+    for series, h, ls in ((dyn.series, dyn.dt, "-"), (dyn.series_half, dyn.dt / 2, ":")):
+        for m in ("original", "balanced"):
+            run = series.get(m)
+            if run is None:
+                continue
+            ang = fold(run)
+            order = np.argsort(ang, kind="stable")
+            kw = {"color": style[m]["color"], "alpha": 0.5, "ls": ls, "lw": 0.8}
+            label = f"{m}, SAP simulation dt = {h:g} s"
+            f = np.hypot(run["fx"], run["fy"])[order]
+            ax["F_log"].semilogy(ang[order], np.maximum(f, floor), label=label, **kw)
+            mz = np.abs(run["mz"])[order]
+            ax["M_log"].semilogy(ang[order], np.maximum(mz, floor), **kw)
+
+
+def _label_axes(
+    ax: Any, moment_balanced: bool, dyn: DynamicCheck | None, kinds: tuple[str, ...]
+) -> str:
+    """Axis labels and titles; returns the input effort's name (torque or force)."""
     ax["F"].set_ylabel("shaking force |F| (N)")
     ax["M"].set_ylabel("shaking moment M_z (N m)")
     ax["F_log"].set_ylabel("shaking force |F| (N), log scale")
@@ -195,20 +227,28 @@ def figure(
     runs = "" if dyn is None else " and the SAP runs"
     ax["F_log"].set_title(f"shaking force, log scale: exact (from the files){runs}", fontsize=9)
     ax["M_log"].set_title(f"shaking moment, log scale: exact{runs}", fontsize=9)
-    if law is not None:
-        ax_w, ax_l = ax["W"], ax["L"]
-        lo = law.exact["original"]
-        x = np.degrees(lo.angle - lo.angle[0])
-        ax_w.plot(x, law.crank_speed, color="tab:green")
-        ax_a = ax_w.twinx()
-        ax_a.plot(x, law.crank_acceleration, color="tab:orange", ls="--", lw=0.9)
-        ax_a.set_ylabel("crank acceleration (rad/s^2)", color="tab:orange")
-        ax_w.set_ylabel("crank speed (rad/s)", color="tab:green")
-        ax_w.set_title(textwrap.fill(f"the spec's law: {law.description}", 80), fontsize=8)
-        for m, chk in law.exact.items():
-            ax_l.plot(x, chk.moment[:, 2], **style.get(m, OTHER_STAGES[0]))
-        ax_l.set_ylabel("shaking moment M_z (N m)")
-        ax_l.set_title("shaking moment under the spec's motion law", fontsize=10)
+    return q
+
+
+def _plot_law(ax: Any, law: LawCheck, style: dict[str, Any]) -> None:
+    """The spec's motion law (speed, acceleration) and the shaking moment under it."""
+    ax_w, ax_l = ax["W"], ax["L"]
+    lo = law.exact["original"]
+    x = np.degrees(lo.angle - lo.angle[0])
+    ax_w.plot(x, law.crank_speed, color="tab:green")
+    ax_a = ax_w.twinx()
+    ax_a.plot(x, law.crank_acceleration, color="tab:orange", ls="--", lw=0.9)
+    ax_a.set_ylabel("crank acceleration (rad/s^2)", color="tab:orange")
+    ax_w.set_ylabel("crank speed (rad/s)", color="tab:green")
+    ax_w.set_title(textwrap.fill(f"the spec's law: {law.description}", 80), fontsize=8)
+    for m, chk in law.exact.items():
+        ax_l.plot(x, chk.moment[:, 2], **style.get(m, OTHER_STAGES[0]))
+    ax_l.set_ylabel("shaking moment M_z (N m)")
+    ax_l.set_title("shaking moment under the spec's motion law", fontsize=10)
+
+
+def _x_axes(ax: Any, xlim: tuple[float, float], xlabel: str, has_law: bool) -> None:
+    """The shared drive axis (the law's axes keep their own span)."""
     from matplotlib.ticker import MultipleLocator
 
     for k, a in ax.items():
@@ -223,15 +263,5 @@ def figure(
             a.set_xlabel(xlabel)
         else:
             a.tick_params(labelbottom=False)
-    if law is not None:
+    if has_law:
         ax["W"].sharex(ax["L"])
-    handles, labels = [], []
-    for a in (ax["F"], ax["F_log"]):
-        h, lab = a.get_legend_handles_labels()
-        handles += h
-        labels += lab
-    fig.legend(handles, labels, loc="outside lower center", ncol=min(len(labels), 4), fontsize=8)
-    stages = ", ".join(exact)
-    fig.suptitle(f"{name}: shaking force, shaking moment and input {q}; stages: {stages}")
-    fig.axes_by_label = ax
-    return fig

@@ -86,6 +86,16 @@ class VerifyReport:
         return tuple(self.exact)
 
     def table(self) -> str:
+        lines = self._preamble()
+        lines += self._rows()
+        lines.append("")
+        lines += [c.line() for c in self.criteria]
+        lines.append("")
+        lines += self._notes()
+        return "\n".join(lines) + "\n"
+
+    def _preamble(self) -> list[str]:
+        """What was checked: the design, the files, the exact, law and dynamic checks."""
         lines = [
             f"{self.name}: Drake verification ({self.strategy}; claims {', '.join(self.claims)})",
             f"files: {self.directory}",
@@ -105,6 +115,10 @@ class VerifyReport:
                 f"period(s) of {d.period:g} s (one turn of a single input, or the law's "
                 f"ramp) after a {d.warmup:g}-period warm-up"
             )
+        return lines
+
+    def _rows(self) -> list[str]:
+        """The before/after table: one column per design stage and the ratio."""
         stages = self.stages
         w = max(14, *(len(m) + 2 for m in stages))
         head = f"{'':34}" + "".join(f"{m:>{w}}" for m in stages) + f"{'ratio':>12}"
@@ -152,10 +166,12 @@ class VerifyReport:
                 row(f"dynamic peak |M| @{tag} (N m)", {m: r.peak_moment for m, r in runs.items()})
                 row(f"dynamic RMS |M| @{tag} (N m)", {m: r.rms_moment for m, r in runs.items()})
             row("input torque peak, simulated (N m)", {m: d.run(m).peak_torque for m in stages})
-        lines += rows
-        lines.append("")
-        lines += [c.line() for c in self.criteria]
-        lines.append("")
+        return rows
+
+    def _notes(self) -> list[str]:
+        """Closure, the comparison with the compiler, the dynamic check's convergence, the
+        times and the verdict."""
+        lines: list[str] = []
         lines.append(
             "closure from the files: max residual "
             f"{max(self.exact[m].closed.residual for m in self.stages):.2e} m "
@@ -202,7 +218,7 @@ class VerifyReport:
         )
         verdict = "PASS" if self.passed else f"FAIL ({', '.join(self.failed)})"
         lines.append(f"verdict: {verdict}")
-        return "\n".join(lines) + "\n"
+        return lines
 
     def as_dict(self) -> dict[str, Any]:
         torque: dict[str, Any] = {}
