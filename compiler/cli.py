@@ -131,10 +131,7 @@ def compile_(
     from compiler import cache, documents
     from compiler.output import (
         MANIFEST,
-        check_replaceable,
         manifest_text,
-        stale_files,
-        write_atomically,
     )
 
     if out is not None and len(specs) > 1:
@@ -157,13 +154,32 @@ def compile_(
             _distinct_names([(p, _guard(lambda p=p: documents.load(str(p)))) for p, _ in names])  # type: ignore[misc]
     if bar.on:
         bar.close()
+    docs, stale_any = _write_or_check(rendered, dict(names), check_only, as_json)
+    if as_json:
+        typer.echo(document("compile", check=check_only, up_to_date=not stale_any, specs=docs))
+    if stale_any:
+        typer.echo("run `balance compile` on these specs and commit the result", err=True)
+        raise typer.Exit(EXIT_FAILED)
+
+
+def _write_or_check(
+    rendered: list[tuple[Path, Path, dict[str, str]]],
+    names: dict[Path, str],
+    check_only: bool,
+    as_json: bool,
+) -> tuple[list[dict[str, Any]], bool]:
+    """Write every spec's outputs (each output directory checked replaceable before the
+    first is written), or with --check compare them with the disk; returns the JSON
+    entries and whether any is stale."""
+    from compiler.output import MANIFEST, check_replaceable, stale_files, write_atomically
+
     stale_any = False
     docs = []
     if not check_only:  # every output is checked before the first is written
         for _, out_dir, _ in rendered:
             _guard(lambda d=out_dir: check_replaceable(d))  # type: ignore[misc]
     for spec_path, out_dir, files in rendered:
-        name = dict(names)[spec_path]
+        name = names[spec_path]
         entry: dict[str, Any] = {"spec": str(spec_path), "name": name, "out": str(out_dir)}
         if check_only:
             stale = stale_files(out_dir, files)
@@ -180,11 +196,7 @@ def compile_(
             if not as_json:
                 typer.echo(f"{_p(spec_path)}: wrote {_p(out_dir)}/ ({', '.join(files)})")
         docs.append(entry)
-    if as_json:
-        typer.echo(document("compile", check=check_only, up_to_date=not stale_any, specs=docs))
-    if stale_any:
-        typer.echo("run `balance compile` on these specs and commit the result", err=True)
-        raise typer.Exit(EXIT_FAILED)
+    return docs, stale_any
 
 
 @app.command(short_help="Verify designs in Drake (exact and dynamic).")
@@ -229,20 +241,63 @@ def verify(
     is written: only the verdict, verification.tex and .json, that derivation.tex shows).
     One line per spec (--detail: the full report; --quiet: none). Exit 1 if any check
     fails."""
-    import json
-
-    from compiler import documents
-    from compiler.output import (
-        check_replaceable,
-        claim_directory,
-        finish_claim,
-        manifest_text,
-        write_atomically,
-    )
+    from compiler.output import check_replaceable
 
     if out is not None and len(targets) > 1:
         error("-o/--out takes a single spec or directory")
         raise typer.Exit(EXIT_BAD_INPUT)
+    jobs = _verify_jobs(targets, out)
+    for _, _, out_dir in jobs:  # every output is checked before the first is written
+        _guard(lambda d=out_dir: check_replaceable(d, results=True))  # type: ignore[misc]
+    reports = []
+    bar = _steps("verify", len(jobs))
+    for (models_at, compiled, out_dir), target in zip(jobs, targets, strict=True):
+        bar.show(_p(target))
+        report = _verify_one(models_at, compiled, out_dir, dynamic)
+        bar.step()
+        reports.append((target, out_dir, report))
+        if as_json or quiet:
+            continue
+        if detail:
+            typer.echo(report.table())
+            typer.echo(f"plots and CSV: {_p(out_dir)}/")
+            typer.echo("")
+        else:
+            typer.echo(verify_line(_p(target), report, _p(out_dir)))
+    if bar.on:
+        bar.close()
+    _verify_summary(reports, as_json, detail)
+
+
+def _verify_one(models_at: Path, compiled: Any, out_dir: Path, dynamic: bool) -> Any:
+    """One target's check into its claimed report directory: a compiled spec's models
+    written first, the verdict beside the models after; a failed check exits 1."""
+    from compiler import documents
+    from compiler.output import claim_directory, finish_claim, manifest_text, write_atomically
+    from compiler.verify.plan import VerificationError
+
+    _guard(lambda: claim_directory(out_dir, "balance verify"))
+    try:
+        if compiled is not None:
+            model = manifest_text("balance verify", compiled.files)
+            _guard(lambda: write_atomically(models_at, compiled.files, model))
+        report = _guard(lambda: documents.verify(models_at, out_dir, compiled, dynamic))
+        from compiler.verify.verdict import write_verdict
+
+        _guard(lambda: write_verdict(models_at, report))
+    except VerificationError as e:
+        typer.echo(f"{paint('FAIL', 'red', err=True)}: {_p(e)}", err=True)
+        raise typer.Exit(EXIT_FAILED) from None
+    finally:
+        finish_claim(out_dir, "balance verify")
+    return report
+
+
+def _verify_jobs(targets: list[Path], out: Path | None) -> list[tuple[Path, Any, Path]]:
+    """(models directory, compile result or None, report directory) per target: a compiled
+    directory as it is, a spec compiled first (and its errors reported) into <out>/model/."""
+    from compiler import documents
+
     jobs: list[tuple[Path, Any, Path]] = []  # (models directory, compile result, report dir)
     compiled_specs: list[tuple[Path, Any]] = []
     for target in targets:  # every spec is compiled (and its errors reported) first
@@ -262,42 +317,13 @@ def verify(
         jobs.append((out_dir / "model", compiled, out_dir))
         compiled_specs.append((target, compiled.document))
         _distinct_names(compiled_specs)
-    for _, _, out_dir in jobs:  # every output is checked before the first is written
-        _guard(lambda d=out_dir: check_replaceable(d, results=True))  # type: ignore[misc]
-    from compiler.verify.plan import VerificationError
+    return jobs
 
-    reports = []
-    bar = _steps("verify", len(jobs))
-    for (models_at, compiled, out_dir), target in zip(jobs, targets, strict=True):
-        bar.show(_p(target))
-        _guard(lambda d=out_dir: claim_directory(d, "balance verify"))  # type: ignore[misc]
-        try:
-            if compiled is not None:
-                model = manifest_text("balance verify", compiled.files)
-                _guard(lambda d=models_at, f=compiled.files, m=model: write_atomically(d, f, m))  # type: ignore[misc]
-            report = _guard(
-                lambda d=models_at, o=out_dir, c=compiled: documents.verify(d, o, c, dynamic)  # type: ignore[misc]
-            )
-            from compiler.verify.verdict import write_verdict
 
-            _guard(lambda d=models_at, r=report: write_verdict(d, r))  # type: ignore[misc]
-        except VerificationError as e:
-            typer.echo(f"{paint('FAIL', 'red', err=True)}: {_p(e)}", err=True)
-            raise typer.Exit(EXIT_FAILED) from None
-        finally:
-            finish_claim(out_dir, "balance verify")
-        bar.step()
-        reports.append((target, out_dir, report))
-        if as_json or quiet:
-            continue
-        if detail:
-            typer.echo(report.table())
-            typer.echo(f"plots and CSV: {_p(out_dir)}/")
-            typer.echo("")
-        else:
-            typer.echo(verify_line(_p(target), report, _p(out_dir)))
-    if bar.on:
-        bar.close()
+def _verify_summary(reports: list[tuple[Path, Path, Any]], as_json: bool, detail: bool) -> None:
+    """The JSON document or the summary table of several reports; exit 1 if any failed."""
+    import json
+
     if as_json:
         docs = [
             {"target": str(t), "out": str(o), "report": json.loads(r.to_json())}
@@ -376,7 +402,6 @@ def sweep(
         try:
             csv_path = out_dir / f"{loaded.name}_alpha_sweep.csv"
             _guard(lambda: csv_path.write_text(to_csv(study, sw), encoding="utf-8"))
-            paper_alpha, paper_ratio = paper_values(loaded)
             figures = _guard(lambda: plot(study, sw, summary, out_dir, loaded))
         finally:
             finish_claim(out_dir, "balance sweep")
@@ -388,8 +413,23 @@ def sweep(
             )
         )
         return
+    _print_sweep(
+        points, loaded.verify.samples, elapsed, summary, paper_values(loaded), (csv_path, *figures)
+    )
+
+
+def _print_sweep(
+    points: int,
+    samples: int,
+    elapsed: float,
+    summary: Any,
+    paper: tuple[float | None, float | None],
+    files: tuple[Path, ...],
+) -> None:
+    """The sweep's results in words, with the paper's values where the spec cites them."""
+    paper_alpha, paper_ratio = paper
     typer.echo(
-        f"swept {points} alpha values x {loaded.verify.samples} crank positions and refined "
+        f"swept {points} alpha values x {samples} crank positions and refined "
         f"the optimum in {elapsed:.3f} s"
     )
     typer.echo(f"admissible alpha: {summary.ranges}")
@@ -406,7 +446,7 @@ def sweep(
         f"reduction worst/optimum: {summary.ratio:.3g}x"
         + (f" (paper: {paper_ratio:.3g}x)" if paper_ratio is not None else "")
     )
-    for p in (csv_path, *figures):
+    for p in files:
         typer.echo(f"wrote {p}")
 
 

@@ -22,6 +22,9 @@ from compiler.emit.latex_summary import VERDICT
 from compiler.emit.system_sketch import LEGEND, SKETCH_PREAMBLE, sketch_figure, view
 from compiler.emit.tex_prose import prose
 from compiler.ir import names
+from compiler.ir.arm import SerialArm
+from compiler.ir.arm_design import CoupledModel, Decoupling, DecouplingCheck, StaticBalance
+from compiler.symbolic.arm import SymbolicArm
 
 if TYPE_CHECKING:
     from compiler.pipeline import ArmCompileResult
@@ -97,13 +100,26 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
     spec = result.spec
     arm = spec.arm
     st = result.state
-    statics = st.need_statics()
+    model = st.need_model()
     coupled = st.need_coupled()
     dec = st.need_decoupling()
     assert st.design is not None
     sn = _names(result)
-    n = len(arm.links)
-    out: list[str] = [
+    out = _front(result)
+    out += _arm_section(arm)
+    out += _model_section(model, sn)
+    out += _statics_section(st.need_statics(), sn)
+    out += _coupling_section(coupled, model, len(arm.links), sn)
+    out += _decoupling_section(dec, coupled, sn)
+    out += _decoupled_section(dec, sn)
+    out += _design_section(dec, model, st.design.check)
+    return "\n".join(out)
+
+
+def _front(result: ArmCompileResult) -> list[str]:
+    """The preamble, the title and the summary page."""
+    spec = result.spec
+    return [
         "\\documentclass[11pt]{article}",
         "\\usepackage[a4paper,margin=2.2cm]{geometry}",
         "\\usepackage{amsmath}",
@@ -120,6 +136,13 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         "\\clearpage",
         latex_paragraph(spec.description),
         "",
+    ]
+
+
+def _arm_section(arm: SerialArm) -> list[str]:
+    """The DH table and the discs."""
+    n = len(arm.links)
+    out = [
         "\\section{The arm}",
         "Standard Denavit--Hartenberg convention: frame $i$ is fixed to link $i$,",
         "$T_{i-1,i} = R_z(\\theta_i)\\,T_z(d_i)\\,T_x(a_i)\\,R_x(\\alpha_i)$; joint $i$ moves",
@@ -149,6 +172,12 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
                 f"{prose(drive)} (axle {latex_escape(names.disc_axle(d.name))})"
             )
         out += ["\\end{itemize}", ""]
+    return out
+
+
+def _model_section(model: SymbolicArm, sn: dict[sp.Symbol, str]) -> list[str]:
+    """M(q) q'' + v + g = u and the gravity term's entries in symbols."""
+    out: list[str] = []
     out += [
         "\\section{Dynamic model}",
         "$M(q)\\,\\ddot q + v(q, \\dot q) + g(q) = u$ (eq. 1), from the spatial back end:",
@@ -157,12 +186,16 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         "Christoffel form of $M$, $g = \\partial V/\\partial q$. The entries of the gravity",
         "term, with every inertial parameter a symbol:",
     ]
-    model = st.need_model()
     for row, joint in enumerate(model.moving):
         if joint not in model.joints:
             continue
         g = sp.Add(*(c * _key(model, k) for k, c in model.gravity[row].items()))
         out.append(_equation(f"g_{{{model.joints.index(joint) + 1}}}", g, sn))
+    return out
+
+
+def _statics_section(statics: StaticBalance, sn: dict[sp.Symbol, str]) -> list[str]:
+    out: list[str] = []
     out += [
         "\\section{Static balancing}",
         "Every coefficient of $g$ by configuration monomial must vanish (a prismatic joint",
@@ -179,6 +212,14 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         "$((m_0 + m_c)\\,c^\\star - m_0 c_0) / m_c$ in the link frame\n"
         "($m_0$, $c_0$: the link's own)."
     )
+    return out
+
+
+def _coupling_section(
+    coupled: CoupledModel, model: SymbolicArm, n: int, sn: dict[sp.Symbol, str]
+) -> list[str]:
+    """The coupling matrix C and the constant off-diagonal parts of M'."""
+    out: list[str] = []
     out += [
         "\\section{Coupling the discs}",
         "Orsino's subsystem coupling: $q_{\\mathrm{moving}} = C q$,",
@@ -192,6 +233,14 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         for b in range(a + 1, n):
             e = coupled.mass[a][b].get(zero, sp.Integer(0))
             out.append(_equation(f"D'_{{{a + 1}{b + 1}}}", e, sn))
+    return out
+
+
+def _decoupling_section(
+    dec: Decoupling, coupled: CoupledModel, sn: dict[sp.Symbol, str]
+) -> list[str]:
+    """The gear ratios, centres of mass and inertias the decoupling conditions fix."""
+    out: list[str] = []
     out += ["\\section{Decoupling conditions}"]
     if dec.ratios:
         out.append("$M'$ diagonal: the gear ratios")
@@ -213,6 +262,11 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
             out.append(prose(f"{r.practicality}: {r.judgement}"))
     else:
         out.append("No condition remains: $v' = 0$ follows from $M'$ diagonal.")
+    return out
+
+
+def _decoupled_section(dec: Decoupling, sn: dict[sp.Symbol, str]) -> list[str]:
+    out: list[str] = []
     out += [
         "\\section{Decoupled model}",
         "$u_i = k_i\\,\\ddot q_i$ + (constant load): the decoupled constants",
@@ -223,7 +277,12 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         if load:
             line += f", \\quad \\text{{constant load }} {_num(load)}"
         out.append(line + " \\]")
-    check = st.design.check
+    return out
+
+
+def _design_section(dec: Decoupling, model: SymbolicArm, check: DecouplingCheck) -> list[str]:
+    """The design table and the check of the arm as built."""
+    out: list[str] = []
     out += [
         "\\section{Design}",
         "\\begin{center}\\begin{tabular}{lll}\\toprule",
@@ -251,7 +310,7 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
         "\\end{document}",
         "",
     ]
-    return "\n".join(out)
+    return out
 
 
 def _small(x: float) -> str:

@@ -155,6 +155,8 @@ def _output(mech: Mechanism, target: Target, mo: Motion) -> tuple[C, C, C, R, R,
 
 
 def _newton(mech: Mechanism, target: Target, guess: R | None) -> InverseSolution:
+    """Newton on the inputs, sample by sample (each started from the last two solutions),
+    then the input velocities and accelerations from the output's."""
     m = len(mech.inputs)
     pose = target.angle is not None
     neq = 3 if pose else 2
@@ -169,22 +171,10 @@ def _newton(mech: Mechanism, target: Target, guess: R | None) -> InverseSolution
     size = max(abs(complex(z)) for b in mech.bodies for _, p in b.points for z in [complex(*p)])
     tol = TOLERANCE * max(size, 1.0)
     n = target.t.shape[0]
-    eye = np.eye(m)
     q_all = np.zeros((n, m))
     jac = np.zeros((n, neq, m))
     most = 0
-
-    def residual_and_jacobian(q: R) -> tuple[R, R]:
-        mo = solve(mech, np.repeat(q[None, :], m, axis=0), omega=eye, alpha=0.0)
-        x, v, _, ang, om, _ = _output(mech, target, mo)
-        r = [np.real(x[0] - target.position[i]), np.imag(x[0] - target.position[i])]
-        cols = [np.real(v), np.imag(v)]
-        if pose:
-            assert target.angle is not None
-            r.append(math.remainder(float(ang[0] - target.angle[i]), 2 * math.pi))
-            cols.append(om)
-        return np.array(r), np.stack(cols)
-
+    res = _Residual(mech, target, np.eye(m))
     q = np.array(
         [im.angle0 for im in mech.inputs] if guess is None else guess, dtype=float
     ).reshape(m)
@@ -194,42 +184,15 @@ def _newton(mech: Mechanism, target: Target, guess: R | None) -> InverseSolution
         elif i == 1:
             q = q_all[0].copy()
         try:
-            r, J = residual_and_jacobian(q)
+            r, J = res(q, i)
         except AssemblyFailure:
             if i == 0:
                 raise _unreachable(
                     target, i, "the mechanism does not assemble at the guess"
                 ) from None
             q = q_all[i - 1].copy()
-            r, J = residual_and_jacobian(q)
-        it = 0
-        while np.max(np.abs(r[:2])) > tol or (pose and abs(r[2]) > TOLERANCE):
-            it += 1
-            if it > MAX_ITERATIONS:
-                raise _unreachable(
-                    target,
-                    i,
-                    f"Newton on the inputs {', '.join(mech.input_joints)} did not converge in "
-                    f"{MAX_ITERATIONS} iterations (residual {np.max(np.abs(r)):.3g})",
-                )
-            step = np.linalg.lstsq(J, -r, rcond=None)[0]
-            for _ in range(30):  # backtrack while the loop cannot close or r grows
-                try:
-                    r1, J1 = residual_and_jacobian(q + step)
-                except AssemblyFailure:
-                    step = step / 2
-                    continue
-                if np.linalg.norm(r1) < np.linalg.norm(r) or np.linalg.norm(r1) <= tol:
-                    break
-                step = step / 2
-            else:
-                raise _unreachable(
-                    target,
-                    i,
-                    f"no Newton step reduces the residual ({np.max(np.abs(r)):.3g}) "
-                    "without opening a loop",
-                )
-            q, r, J = q + step, r1, J1
+            r, J = res(q, i)
+        q, J, it = _converge(res, i, q, r, J, tol)
         most = max(most, it)
         sv = np.linalg.svd(J, compute_uv=False)
         if not sv[-1] >= SINGULAR * sv[0]:
@@ -242,7 +205,73 @@ def _newton(mech: Mechanism, target: Target, guess: R | None) -> InverseSolution
             )
         q_all[i] = q
         jac[i] = J
-    # velocities, then accelerations: J qd = output velocity, J qdd = a - a(qdd = 0)
+    qd, qdd = _rates(mech, target, q_all, jac)
+    motion = solve(mech, q_all, omega=qd, alpha=qdd)
+    return InverseSolution(q_all, qd, qdd, motion, "Newton", most)
+
+
+@dataclass(frozen=True)
+class _Residual:
+    """The output's residual against sample i of the target, and its Jacobian with respect
+    to the inputs (the output's velocity under unit input rates)."""
+
+    mech: Mechanism
+    target: Target
+    eye: R
+
+    def __call__(self, q: R, i: int) -> tuple[R, R]:
+        m, target = len(self.mech.inputs), self.target
+        mo = solve(self.mech, np.repeat(q[None, :], m, axis=0), omega=self.eye, alpha=0.0)
+        x, v, _, ang, om, _ = _output(self.mech, target, mo)
+        r = [np.real(x[0] - target.position[i]), np.imag(x[0] - target.position[i])]
+        cols = [np.real(v), np.imag(v)]
+        if target.angle is not None:
+            r.append(math.remainder(float(ang[0] - target.angle[i]), 2 * math.pi))
+            cols.append(om)
+        return np.array(r), np.stack(cols)
+
+
+def _converge(res: _Residual, i: int, q: R, r: R, J: R, tol: float) -> tuple[R, R, int]:
+    """Newton steps from q until the position (and angle) residual is within tolerance,
+    each step halved while the loop cannot close or the residual grows; returns the
+    inputs, the Jacobian there and the number of steps."""
+    target, mech = res.target, res.mech
+    pose = target.angle is not None
+    it = 0
+    while np.max(np.abs(r[:2])) > tol or (pose and abs(r[2]) > TOLERANCE):
+        it += 1
+        if it > MAX_ITERATIONS:
+            raise _unreachable(
+                target,
+                i,
+                f"Newton on the inputs {', '.join(mech.input_joints)} did not converge in "
+                f"{MAX_ITERATIONS} iterations (residual {np.max(np.abs(r)):.3g})",
+            )
+        step = np.linalg.lstsq(J, -r, rcond=None)[0]
+        for _ in range(30):  # backtrack while the loop cannot close or r grows
+            try:
+                r1, J1 = res(q + step, i)
+            except AssemblyFailure:
+                step = step / 2
+                continue
+            if np.linalg.norm(r1) < np.linalg.norm(r) or np.linalg.norm(r1) <= tol:
+                break
+            step = step / 2
+        else:
+            raise _unreachable(
+                target,
+                i,
+                f"no Newton step reduces the residual ({np.max(np.abs(r)):.3g}) "
+                "without opening a loop",
+            )
+        q, r, J = q + step, r1, J1
+    return q, J, it
+
+
+def _rates(mech: Mechanism, target: Target, q_all: R, jac: R) -> tuple[R, R]:
+    """Input velocities, then accelerations: J qd = output velocity, J qdd = a - a(qdd = 0)."""
+    n = target.t.shape[0]
+    pose = target.angle is not None
     vel = [
         np.real(_zeros(target.velocity, n, complex)),
         np.imag(_zeros(target.velocity, n, complex)),
@@ -256,8 +285,7 @@ def _newton(mech: Mechanism, target: Target, guess: R | None) -> InverseSolution
     if pose:
         acc.append(_zeros(target.alpha, n) - al0)
     qdd = np.linalg.solve(jac, np.stack(acc, axis=1)[..., None])[..., 0]
-    motion = solve(mech, q_all, omega=qd, alpha=qdd)
-    return InverseSolution(q_all, qd, qdd, motion, "Newton", most)
+    return qd, qdd
 
 
 def _unreachable(target: Target, i: int, why: str) -> InverseFailure:

@@ -22,7 +22,7 @@ import numpy as np
 import sympy as sp
 
 from compiler.errors import DesignError, diagnostic
-from compiler.ir.arm_design import Decoupling, Practicality, Requirement
+from compiler.ir.arm_design import CoupledModel, Decoupling, Practicality, Requirement
 from compiler.ir.multibody import Inertia
 from compiler.passes.arm_state import ArmState
 from compiler.passes.static_balancing import place_counterweights
@@ -168,35 +168,8 @@ class DecouplingPass:
         coupled = state.need_coupled()
         arm = state.spec.arm
         n = len(arm.links)
-        eqs: list[sp.Expr] = []
-        for a in range(n):
-            for b in range(a, n):
-                for key, e in coupled.mass[a][b].items():
-                    if a != b or not is_constant_key(key):
-                        eqs.append(_numer(e))
-        eqs = [e for e in eqs if e != 0]
-        rsyms = set(coupled.ratios.values())
-        ratio_eqs = [e for e in eqs if e.free_symbols & rsyms]
-        ratio_sol: dict[sp.Symbol, sp.Expr] = {}
-        if rsyms:
-            sols = sp.solve(ratio_eqs, sorted(rsyms, key=str), dict=True) if ratio_eqs else []
-            if not sols:
-                disc = next(iter(coupled.ratios))
-                raise _error(
-                    state,
-                    f"mechanism.discs.{disc}.drive.ratio",
-                    "no gear ratio makes the coupled mass matrix M' = C^T M C diagonal "
-                    "(the discs cannot cancel the inertia coupling); give the ratio or "
-                    "change the discs' inertias",
-                )
-            ratio_sol = {k: clean(v) for k, v in sols[0].items()}
-            for disc, s in coupled.ratios.items():
-                if s not in ratio_sol:
-                    raise _error(
-                        state,
-                        f"mechanism.discs.{disc}.drive.ratio",
-                        "the decoupling conditions do not fix this ratio: give it",
-                    )
+        eqs = _conditions(coupled, n)
+        ratio_eqs, ratio_sol = _solve_ratios(state, coupled, eqs)
         rest = [_numer(e.xreplace(ratio_sol)) for e in eqs]
         rest = [e for e in rest if e != 0]
         values = dict(statics.values)
@@ -205,19 +178,7 @@ class DecouplingPass:
         candidates = list(statics.free)
         candidates += [s.symbol for f in _ORDER for s in model.symbols if s.field == f]
         chosen = _pick_unknowns(rest, candidates, provisional)
-        req_sol: dict[sp.Symbol, sp.Expr] = {}
-        if rest:
-            sols = sp.solve(rest, chosen, dict=True) if chosen else []
-            sols = [x for x in sols if len(x) == len(chosen)]
-            if not sols:
-                raise _error(
-                    state,
-                    "mechanism.discs",
-                    "the conditions for v' = 0 cannot be met by the links' centres of mass "
-                    "and the links' and discs' inertias: "
-                    + "; ".join(f"{sp.sstr(e)} = 0" for e in rest[:3]),
-                )
-            req_sol = {k: clean(v) for k, v in _closest(sols, provisional).items()}
+        req_sol = _solve_requirements(state, rest, chosen, provisional)
         com_req = {k: v for k, v in req_sol.items() if k in statics.free}
         fixed_com = {u: exact(own[u]) for u in statics.free if u not in com_req}
         com_expr = {**statics.solution, **com_req, **fixed_com}
@@ -235,21 +196,9 @@ class DecouplingPass:
             t = lumped[lk.name]
             for fld, v in zip(_ORDER, (t.ixx, t.iyy, t.izz), strict=True):
                 values[model.symbol(lk.name, fld)] = v
-        sizes = {
-            lk.name: (values[model.symbol(lk.name, "mass")], float(np.hypot(lk.a, lk.d)))
-            for lk in arm.links
-        }
-        requirements = []
-        for sym in chosen:
-            if sym in com_req:
-                continue
-            value = clean(req_sol[sym].xreplace(fixed_com))
-            given = values[sym]
-            required = float(value.xreplace(values))
-            practicality, judgement = _judge(model, sym, given, required, sizes)
-            requirements.append(
-                Requirement(sym - value, sym, value, given, required, practicality, judgement)
-            )
+        requirements = _requirements(
+            state, model, [u for u in chosen if u not in com_req], req_sol, fixed_com, values
+        )
         for r in requirements:
             values[r.symbol] = r.required
         self._check_physical(state, model, values, lumped)
@@ -260,21 +209,7 @@ class DecouplingPass:
         ratio_values = {d: float(e.xreplace(values)) for d, e in ratios.items()}
         for d, s in coupled.ratios.items():
             values[s] = ratio_values[d]
-        zero = (0,) * len(model.kin)
-        k = tuple(
-            clean(
-                coupled.mass[i][i]
-                .get(zero, sp.Integer(0))
-                .xreplace(ratio_sol)
-                .xreplace(req_sol)
-                .xreplace(fixed_com)
-            )
-            for i in range(n)
-        )
-        k_values = tuple(float(e.xreplace(values)) for e in k)
-        loads = tuple(
-            float(coupled.gravity[i].get(zero, sp.Integer(0)).xreplace(values)) for i in range(n)
-        )
+        k, loads = _constants(coupled, model, n, (ratio_sol, req_sol, fixed_com), values)
         dec = Decoupling(
             ratio_equations=tuple(ratio_eqs),
             ratios=ratios,
@@ -285,7 +220,7 @@ class DecouplingPass:
             counterweights=placed,
             lumped_inertia=lumped,
             k=k,
-            k_values=k_values,
+            k_values=tuple(float(e.xreplace(values)) for e in k),
             loads=loads,
             values=values,
         )
@@ -327,3 +262,116 @@ class DecouplingPass:
                         f"{body} (by at least {j[i] - others:.6g} kg m^2) or change the "
                         "masses and lengths",
                     )
+
+
+def _conditions(coupled: CoupledModel, n: int) -> list[sp.Expr]:
+    """The conditions for M' constant and diagonal: every off-diagonal coefficient and
+    every non-constant diagonal one must vanish (numerators, the zero ones dropped)."""
+    eqs: list[sp.Expr] = []
+    for a in range(n):
+        for b in range(a, n):
+            for key, e in coupled.mass[a][b].items():
+                if a != b or not is_constant_key(key):
+                    eqs.append(_numer(e))
+    return [e for e in eqs if e != 0]
+
+
+def _solve_ratios(
+    state: ArmState, coupled: CoupledModel, eqs: list[sp.Expr]
+) -> tuple[list[sp.Expr], dict[sp.Symbol, sp.Expr]]:
+    """The conditions in the unsolved gear ratios, and the ratios they fix (a located error
+    when none makes M' diagonal or one stays free)."""
+    rsyms = set(coupled.ratios.values())
+    ratio_eqs = [e for e in eqs if e.free_symbols & rsyms]
+    ratio_sol: dict[sp.Symbol, sp.Expr] = {}
+    if rsyms:
+        sols = sp.solve(ratio_eqs, sorted(rsyms, key=str), dict=True) if ratio_eqs else []
+        if not sols:
+            disc = next(iter(coupled.ratios))
+            raise _error(
+                state,
+                f"mechanism.discs.{disc}.drive.ratio",
+                "no gear ratio makes the coupled mass matrix M' = C^T M C diagonal "
+                "(the discs cannot cancel the inertia coupling); give the ratio or "
+                "change the discs' inertias",
+            )
+        ratio_sol = {k: clean(v) for k, v in sols[0].items()}
+        for disc, s in coupled.ratios.items():
+            if s not in ratio_sol:
+                raise _error(
+                    state,
+                    f"mechanism.discs.{disc}.drive.ratio",
+                    "the decoupling conditions do not fix this ratio: give it",
+                )
+    return ratio_eqs, ratio_sol
+
+
+def _solve_requirements(
+    state: ArmState,
+    rest: list[sp.Expr],
+    chosen: list[sp.Symbol],
+    provisional: dict[sp.Symbol, float],
+) -> dict[sp.Symbol, sp.Expr]:
+    """The chosen centres of mass and inertias solved from the remaining conditions (the
+    solution closest to the design's own values)."""
+    if not rest:
+        return {}
+    sols = sp.solve(rest, chosen, dict=True) if chosen else []
+    sols = [x for x in sols if len(x) == len(chosen)]
+    if not sols:
+        raise _error(
+            state,
+            "mechanism.discs",
+            "the conditions for v' = 0 cannot be met by the links' centres of mass "
+            "and the links' and discs' inertias: "
+            + "; ".join(f"{sp.sstr(e)} = 0" for e in rest[:3]),
+        )
+    return {k: clean(v) for k, v in _closest(sols, provisional).items()}
+
+
+def _requirements(
+    state: ArmState,
+    model: SymbolicArm,
+    inertias: list[sp.Symbol],
+    req_sol: dict[sp.Symbol, sp.Expr],
+    fixed_com: dict[sp.Symbol, sp.Expr],
+    values: dict[sp.Symbol, float],
+) -> list[Requirement]:
+    """Each solved inertia against the design's value, judged practical or not."""
+    arm = state.spec.arm
+    sizes = {
+        lk.name: (values[model.symbol(lk.name, "mass")], float(np.hypot(lk.a, lk.d)))
+        for lk in arm.links
+    }
+    requirements = []
+    for sym in inertias:
+        value = clean(req_sol[sym].xreplace(fixed_com))
+        given = values[sym]
+        required = float(value.xreplace(values))
+        practicality, judgement = _judge(model, sym, given, required, sizes)
+        requirements.append(
+            Requirement(sym - value, sym, value, given, required, practicality, judgement)
+        )
+    return requirements
+
+
+def _constants(
+    coupled: CoupledModel,
+    model: SymbolicArm,
+    n: int,
+    solutions: tuple[dict[sp.Symbol, sp.Expr], ...],
+    values: dict[sp.Symbol, float],
+) -> tuple[tuple[sp.Expr, ...], tuple[float, ...]]:
+    """The decoupled constants k_i (the constant diagonal of M', every solution applied in
+    order) and the constant generalized gravity force per joint."""
+    zero = (0,) * len(model.kin)
+    k = []
+    for i in range(n):
+        e = coupled.mass[i][i].get(zero, sp.Integer(0))
+        for sol in solutions:
+            e = e.xreplace(sol)
+        k.append(clean(e))
+    loads = tuple(
+        float(coupled.gravity[i].get(zero, sp.Integer(0)).xreplace(values)) for i in range(n)
+    )
+    return tuple(k), loads

@@ -10,14 +10,9 @@ from typing import Any, Final, Literal, TypeVar, get_args, get_origin
 from pydantic import BaseModel, ValidationError
 
 from compiler.errors import Diagnostic, SpecError, diagnostic, warn
-from compiler.spec.model import (
-    IDENTIFIER_PATTERN,
-    REFERENCE_PATTERN,
-    SpecV1,
-    allowed_keys,
-    walk_loc,
-)
+from compiler.spec.model import IDENTIFIER_PATTERN, REFERENCE_PATTERN, SpecV1
 from compiler.spec.model_base import BARE_NUMBER
+from compiler.spec.model_walk import allowed_keys, walk_loc
 from compiler.spec.units import show, si_record
 from compiler.spec.yaml_source import _parse, field_path
 

@@ -132,7 +132,7 @@ def verify_directory(
         assert doc is not None
         return verify_arm_directory(Path(directory), Path(out_dir), doc, dynamic=dynamic)
     from compiler.verify.closure import ClosureError
-    from compiler.verify.file_check import FileModel, check_file
+    from compiler.verify.law_check import check_law, law_criteria
     from compiler.verify.momentum import import_pydrake
     from compiler.verify.random_states import check_random
 
@@ -140,64 +140,24 @@ def verify_directory(
     directory, out_dir = Path(directory), Path(out_dir)
     plan = load_plan(directory)
     import_seconds = import_pydrake()
-    models = {}
-    exact = {}
-    for m in plan.models:  # every design stage, in order
-        path = directory / plan.models[m]
-        try:
-            t_model = time.perf_counter()
-            models[m] = FileModel(plan.sdf_text(m), plan.drive.joints)
-            load_seconds = time.perf_counter() - t_model
-        except (RuntimeError, ValueError) as e:
-            raise VerifyInputError(path, "", f"cannot load the model: {_one_line(e)}") from None
-        try:
-            chk = check_file(models[m], m, plan.drive)
-        except ClosureError as e:
-            raise VerificationError(f"{path}: along the drive: {e}") from None
-        exact[m] = _with_seconds(chk, chk.seconds + load_seconds)
-
-    from compiler.verify.law_check import check_law, law_criteria
-
+    models, exact = _exact_checks(directory, plan)
     try:
         law = check_law(models, plan.drive)
     except ClosureError as e:
         raise VerificationError(f"{directory}: under the drive's law: {e}") from None
-
     note = "the compiled design"
     if compiled is None:
         compiled, note = recompile(plan)
-    compared: dict[str, CompilerComparison] | None = None
-    if compiled is not None:
-        from compiler.verify.compare import compare
-
-        mechs = {s.name: s.mechanism for s in compiled.stages}
-        compared = {m: compare(models[m], exact[m], mechs[m]) for m in plan.models if m in mechs}
-        if set(compared) != set(plan.models):
-            compared = None  # the files' stages are not the compiler's: no comparison
-            note = "the design stages of the files differ from the compiler's"
-
+    compared, note = _compared(compiled, plan, models, exact, note)
     random = None
     if SHAKING_FORCE in plan.claims or SHAKING_MOMENT_ANY_MOTION in plan.claims:
         random = check_random(models, exact, plan.drive, plan.random)
-
-    dyn = None
-    torque_sim: dict[str, float] = {}
-    if dynamic:
-        from compiler.verify.dynamic import check_dynamic
-
-        dyn = check_dynamic(
-            directory, plan.tolerances.get("dynamic_time_step"), plan.cycles, tuple(plan.models)
-        )
-        for m in plan.models:
-            run = dyn.series[m]
-            torque_sim[m] = _torque_at(compiled, m, run["crank_angle"], exact[m], run)
-
+    dyn, torque_sim = _dynamic(directory, plan, compiled, exact) if dynamic else (None, {})
     criteria = compiler_criteria(compared, exact, note)
     criteria += file_criteria(plan.claims, exact, random, plan.tolerances)
     criteria += law_criteria(plan.claims, law, plan.tolerances)
     if dyn is not None:
         criteria += dynamic_criteria(dyn, plan.tolerances, torque_sim)
-
     stem = _stem(plan.name)
     files = (f"verify_{stem}.csv", f"verify_{stem}.png", f"verify_{stem}.json")
     report = VerifyReport(
@@ -218,15 +178,88 @@ def verify_directory(
         seconds=0.0,
         law=law,
     )
-    from compiler.verify.figures import write_csv, write_plot
-
-    torque = None if compared is None else {m: compared[m].kinematic_torque for m in compared}
-    kinds = tuple(i.kind for i in plan.drive.inputs)
-    write_csv(out_dir / files[0], exact, torque, kinds)
-    write_plot(out_dir / files[1], plan.name, exact, dyn, report.moment_claimed, law, kinds)
+    _write_figures(out_dir, plan, report)
     report = _finished(report, time.perf_counter() - t0)
     write_report_file(out_dir / files[2], report.to_json())
     return report
+
+
+def _exact_checks(directory: Path, plan: VerifyPlan) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Every design stage's model loaded from its file and checked exactly along the drive."""
+    from compiler.verify.closure import ClosureError
+    from compiler.verify.file_check import FileModel, check_file
+
+    models = {}
+    exact = {}
+    for m in plan.models:  # every design stage, in order
+        path = directory / plan.models[m]
+        try:
+            t_model = time.perf_counter()
+            models[m] = FileModel(plan.sdf_text(m), plan.drive.joints)
+            load_seconds = time.perf_counter() - t_model
+        except (RuntimeError, ValueError) as e:
+            raise VerifyInputError(path, "", f"cannot load the model: {_one_line(e)}") from None
+        try:
+            chk = check_file(models[m], m, plan.drive)
+        except ClosureError as e:
+            raise VerificationError(f"{path}: along the drive: {e}") from None
+        exact[m] = _with_seconds(chk, chk.seconds + load_seconds)
+    return models, exact
+
+
+def _compared(
+    compiled: CompiledDesign | None,
+    plan: VerifyPlan,
+    models: dict[str, Any],
+    exact: dict[str, Any],
+    note: str,
+) -> tuple[dict[str, CompilerComparison] | None, str]:
+    """The files against the compiler's own kinematics, stage by stage (None when there is
+    no compiled design or its stages are not the files')."""
+    if compiled is None:
+        return None, note
+    from compiler.verify.compare import compare
+
+    mechs = {s.name: s.mechanism for s in compiled.stages}
+    compared = {m: compare(models[m], exact[m], mechs[m]) for m in plan.models if m in mechs}
+    if set(compared) != set(plan.models):
+        return None, "the design stages of the files differ from the compiler's"
+    return compared, note
+
+
+def _dynamic(
+    directory: Path, plan: VerifyPlan, compiled: CompiledDesign | None, exact: dict[str, Any]
+) -> tuple[Any, dict[str, float]]:
+    """The emitted plant.py's SAP runs, and the kinematic input torque at their angles."""
+    from compiler.verify.dynamic import check_dynamic
+
+    dyn = check_dynamic(
+        directory, plan.tolerances.get("dynamic_time_step"), plan.cycles, tuple(plan.models)
+    )
+    torque_sim: dict[str, float] = {}
+    for m in plan.models:
+        run = dyn.series[m]
+        torque_sim[m] = _torque_at(compiled, m, run["crank_angle"], exact[m], run)
+    return dyn, torque_sim
+
+
+def _write_figures(out_dir: Path, plan: VerifyPlan, report: VerifyReport) -> None:
+    """The report's CSV of the exact series and its figure."""
+    from compiler.verify.figures import write_csv, write_plot
+
+    compared, exact = report.compared, report.exact
+    torque = None if compared is None else {m: compared[m].kinematic_torque for m in compared}
+    kinds = tuple(i.kind for i in plan.drive.inputs)
+    write_csv(out_dir / report.files[0], exact, torque, kinds)
+    write_plot(
+        out_dir / report.files[1],
+        plan.name,
+        exact,
+        report.dynamic,
+        report.moment_claimed,
+        report.law,
+        kinds,
+    )
 
 
 def _torque_at(
