@@ -17,13 +17,20 @@ from typing import TYPE_CHECKING
 
 import sympy as sp
 
+from compiler.emit.arm_numbers import tidy
 from compiler.emit.escape import fmt, latex_escape, latex_paragraph
 from compiler.emit.latex_summary import VERDICT
 from compiler.emit.system_sketch import LEGEND, SKETCH_PREAMBLE, sketch_figure, view
 from compiler.emit.tex_prose import prose
 from compiler.ir import names
 from compiler.ir.arm import SerialArm
-from compiler.ir.arm_design import CoupledModel, Decoupling, DecouplingCheck, StaticBalance
+from compiler.ir.arm_design import (
+    CoupledModel,
+    Decoupling,
+    DecouplingCheck,
+    PlacedCounterweightRecord,
+    StaticBalance,
+)
 from compiler.symbolic.arm import SymbolicArm
 
 if TYPE_CHECKING:
@@ -44,15 +51,17 @@ def _names(result: ArmCompileResult) -> dict[sp.Symbol, str]:
 
 
 def _tex(e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
-    return sp.latex(e, symbol_names=sn, order="lex")
+    return sp.latex(tidy(e), symbol_names=sn, order="lex")
 
 
 def _equation(lhs: str, e: sp.Expr, sn: dict[sp.Symbol, str]) -> str:
     """`lhs = e` in an aligned block, a long sum split over lines; a long quotient as
     lhs = N / D with N and D each written out."""
-    e = sp.sympify(e)
+    e = tidy(e)
     if _width(_tex(e, sn)) <= _LINE_WIDTH:
         return f"\\begin{{align*}}\n{lhs} &= {_tex(e, sn)}\n\\end{{align*}}"
+    if e.has(sp.Float):  # approximate: written out term by term, no common denominator
+        return _sum(lhs, sp.expand(e), sn, "")
     num, den = sp.fraction(sp.together(e))
     if den != 1 and _width(_tex(den, sn)) > _LINE_WIDTH // 3:
         return "\n".join(
@@ -108,7 +117,7 @@ def render_arm_derivation(result: ArmCompileResult) -> str:
     out = _front(result)
     out += _arm_section(arm)
     out += _model_section(model, sn)
-    out += _statics_section(st.need_statics(), sn)
+    out += _statics_section(st.need_statics(), dec.counterweights, sn)
     out += _coupling_section(coupled, model, len(arm.links), sn)
     out += _decoupling_section(dec, coupled, sn)
     out += _decoupled_section(dec, sn)
@@ -140,26 +149,9 @@ def _front(result: ArmCompileResult) -> list[str]:
 
 
 def _arm_section(arm: SerialArm) -> list[str]:
-    """The DH table and the discs."""
+    """The DH table (or the links as bodies and joints) and the discs."""
     n = len(arm.links)
-    out = [
-        "\\section{The arm}",
-        "Standard Denavit--Hartenberg convention: frame $i$ is fixed to link $i$,",
-        "$T_{i-1,i} = R_z(\\theta_i)\\,T_z(d_i)\\,T_x(a_i)\\,R_x(\\alpha_i)$; joint $i$ moves",
-        "link $i$ about (revolute) or along (prismatic) the $z$ axis of frame $i-1$; $q_i$ is",
-        "zero at the configuration below. Centres of mass and principal inertias are in the",
-        "link's frame. Bodies are numbered as in the paper: links 1 to $n$, then the discs.",
-        "Angles in degrees, in $[0^\\circ, 360^\\circ)$.",
-        "\\begin{center}\\begin{tabular}{llrrrrrl}\\toprule",
-        "$i$ & link & $a$ (m) & $\\alpha$ (deg) & $d$ (m) & $\\theta$ (deg) & mass (kg) & "
-        "joint \\\\ \\midrule",
-    ]
-    for i, lk in enumerate(arm.links, start=1):
-        out.append(
-            f"{i} & {latex_escape(lk.name)} & {_num(lk.a)} & {_deg(lk.alpha)} & {_num(lk.d)} & "
-            f"{_deg(lk.theta)} & {_num(lk.mass)} & {latex_escape(lk.joint)} ({lk.kind}) \\\\"
-        )
-    out += ["\\bottomrule\\end{tabular}\\end{center}", ""]
+    out = ["\\section{The arm}", *_arm_table(arm)]
     if arm.discs:
         out += ["Counter-rotating discs:", "\\begin{itemize}"]
         for j, d in enumerate(arm.discs, start=n + 1):
@@ -194,7 +186,13 @@ def _model_section(model: SymbolicArm, sn: dict[sp.Symbol, str]) -> list[str]:
     return out
 
 
-def _statics_section(statics: StaticBalance, sn: dict[sp.Symbol, str]) -> list[str]:
+def _statics_section(
+    statics: StaticBalance,
+    counterweights: tuple[PlacedCounterweightRecord, ...],
+    sn: dict[sp.Symbol, str],
+) -> list[str]:
+    """The static balancing conditions solved, how counterweights realise them, and a note
+    on each counterweight they do not need."""
     out: list[str] = []
     out += [
         "\\section{Static balancing}",
@@ -212,6 +210,11 @@ def _statics_section(statics: StaticBalance, sn: dict[sp.Symbol, str]) -> list[s
         "$((m_0 + m_c)\\,c^\\star - m_0 c_0) / m_c$ in the link frame\n"
         "($m_0$, $c_0$: the link's own)."
     )
+    out += [
+        latex_paragraph(c.note[0].upper() + c.note[1:] + ".")
+        for c in counterweights
+        if not c.needed
+    ]
     return out
 
 
@@ -291,7 +294,8 @@ def _design_section(dec: Decoupling, model: SymbolicArm, check: DecouplingCheck)
     for c in dec.counterweights:
         pos = ", ".join(f"${_num(x)}$" for x in c.position)
         out.append(
-            f"counterweight on {latex_escape(c.link)} & ${_num(c.mass)}$ at ({pos}) & "
+            f"counterweight on {latex_escape(c.link)}{' (not needed)' * (not c.needed)} & "
+            f"${_num(c.mass)}$ at ({pos}) & "
             "$\\mathrm{kg}$, $\\mathrm{m}$ \\\\"
         )
     for r in dec.requirements:
@@ -311,6 +315,50 @@ def _design_section(dec: Decoupling, model: SymbolicArm, check: DecouplingCheck)
         "",
     ]
     return out
+
+
+def _arm_table(arm: SerialArm) -> list[str]:
+    """The DH table when every link was given by a DH row, else the bodies and joints."""
+    rows = [lk.dh for lk in arm.links]
+    if all(r is not None for r in rows):
+        out = [
+            "Standard Denavit--Hartenberg convention: frame $i$ is fixed to link $i$,",
+            "$T_{i-1,i} = R_z(\\theta_i)\\,T_z(d_i)\\,T_x(a_i)\\,R_x(\\alpha_i)$; joint $i$ moves",
+            "link $i$ about (revolute) or along (prismatic) the $z$ axis of frame $i-1$; $q_i$ is",
+            "zero at the configuration below. Centres of mass and principal inertias are in the",
+            "link's frame. Bodies are numbered as in the paper: links 1 to $n$, then the discs.",
+            "Angles in degrees, in $[0^\\circ, 360^\\circ)$.",
+            "\\begin{center}\\begin{tabular}{llrrrrrl}\\toprule",
+            "$i$ & link & $a$ (m) & $\\alpha$ (deg) & $d$ (m) & $\\theta$ (deg) & mass (kg) & "
+            "joint \\\\ \\midrule",
+        ]
+        for i, (lk, r) in enumerate(zip(arm.links, rows, strict=True), start=1):
+            assert r is not None
+            out.append(
+                f"{i} & {latex_escape(lk.name)} & {_num(r.a)} & {_deg(r.alpha)} & {_num(r.d)} & "
+                f"{_deg(r.theta)} & {_num(lk.mass)} & {latex_escape(lk.joint)} ({lk.kind}) \\\\"
+            )
+        return [*out, "\\bottomrule\\end{tabular}\\end{center}", ""]
+    out = [
+        "Links as bodies and joints: each link frame's pose in the base frame at the",
+        "reference configuration (every $q_i$ zero; position, roll-pitch-yaw), and joint $i$,",
+        "which moves link $i$ about (revolute) or along (prismatic) its axis through its point",
+        "(base frame). Centres of mass and principal inertias are in the link's frame. Bodies",
+        "are numbered links 1 to $n$, then the discs. Angles in degrees.",
+        "\\begin{center}\\begin{tabular}{llllllr}\\toprule",
+        "$i$ & link & position (m) & rpy (deg) & joint & axis, point (m) & mass (kg) "
+        "\\\\ \\midrule",
+    ]
+    for i, lk in enumerate(arm.links, start=1):
+        pos = ", ".join(_num(x) for x in lk.position)
+        rpy = ", ".join(_deg(x) for x in lk.rpy)
+        axis = ", ".join(_num(x) for x in lk.joint_axis)
+        at = ", ".join(_num(x) for x in lk.joint_at)
+        out.append(
+            f"{i} & {latex_escape(lk.name)} & ${pos}$ & ${rpy}$ & {latex_escape(lk.joint)} "
+            f"({lk.kind}) & ${axis}$; ${at}$ & ${_num(lk.mass)}$ \\\\"
+        )
+    return [*out, "\\bottomrule\\end{tabular}\\end{center}", ""]
 
 
 def _small(x: float) -> str:

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any, TypeVar, Union
 
 from pydantic import BaseModel
@@ -38,6 +39,7 @@ from compiler.ir.config import (
 )
 from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint, Mechanism
 from compiler.ir.names import model_name_problems
+from compiler.spec.balance_model import MomentumBalance
 from compiler.spec.counter_rotation import check_counter_rotations, lower_counter_rotations
 from compiler.spec.drive_law import check_laws, drive_law
 from compiler.spec.model import (
@@ -53,7 +55,11 @@ from compiler.spec.model import (
     SerialArmSpec,
     SpecV1,
 )
+from compiler.spec.momentum import check_momentum, lower_momentum
+from compiler.spec.pose_drive import check_drive, lower_drive
+from compiler.spec.rules import check_rules, lower_rules
 from compiler.spec.source import read_spec
+from compiler.spec.sugar import expand, relabel
 from compiler.spec.units import show
 from compiler.spec.validation import _validate, validate_document  # noqa: F401 (re-exported)
 from compiler.spec.yaml_source import _parse, field_path  # noqa: F401 (re-exported)
@@ -146,7 +152,10 @@ def _check(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list[Di
                 f"{inp.joint} connects {ends[0]} and {ends[1]}",
             )
     check_laws(mech, err)
+    check_drive(mech, bodies, err)
     _check_balance(spec.balance, "balance", bodies, joints, err)
+    if isinstance(spec.balance, MomentumBalance):
+        check_momentum(spec.balance, mech, bodies, err)
     if isinstance(spec.balance, CounterRotationBalance):
         check_counter_rotations(spec.balance, mech, bodies, err)
         for label, alt in spec.balance.compare.items():
@@ -163,6 +172,8 @@ def _check_balance(
 ) -> None:
     """The balance section's references to bodies (`at`: its field path)."""
     added: dict[str, str] = {}  # bodies the strategy adds -> field that names them
+    if at == "balance":
+        added.update(check_rules(balance, bodies, joints, err))
     if isinstance(balance, AssurRRRBalance | AssurRRPBalance):
         g = balance.group
         if g.attach_to == GROUND or g.attach_to not in bodies:
@@ -263,11 +274,13 @@ def _lower(
     joints = []
     for jname, j in mech.joints.items():
         (ba, _, pa), (bb, _, pb) = (r.partition(".") for r in j.connects)
+        rng = None if j.range is None else (j.range[0], j.range[1])
         if isinstance(j, PrismaticJoint):
-            joints.append(Joint(jname, "prismatic", ba, pa, bb, pb, j.axis))
+            joints.append(Joint(jname, "prismatic", ba, pa, bb, pb, j.axis, rng))
         else:
-            joints.append(Joint(jname, "revolute", ba, pa, bb, pb))
-    inputs = []
+            joints.append(Joint(jname, "revolute", ba, pa, bb, pb, range=rng))
+    actuated, pose_drive = lower_drive(mech)
+    inputs = list(actuated)
     for _, inp in mech.drives:
         ends = [r.partition(".")[0] for r in mech.joints[inp.joint].connects]
         driven = ends[1] if ends[0] == GROUND else ends[0]
@@ -284,6 +297,7 @@ def _lower(
         joints=tuple(joints),
         inputs=tuple(inputs),
         assembly=tuple(hints),
+        drive=pose_drive,
         source_file=file,
         source_map=smap,
     )
@@ -312,11 +326,15 @@ def _lower(
 def _balance_config(b: Any) -> BalanceConfig:
     return BalanceConfig(
         strategy=b.strategy,
-        counterweights=tuple(_request(body, c) for body, c in b.counterweights.items()),
+        counterweights=()
+        if isinstance(b, MomentumBalance)
+        else tuple(_request(body, c) for body, c in b.counterweights.items()),
         assur=_assur(b),
         references=_references(b.references),
         counter_rotation=lower_counter_rotations(b, _balance_config),
         any_motion=_any_motion(b),
+        momentum=lower_momentum(b),
+        rules=lower_rules(b),
     )
 
 
@@ -406,21 +424,26 @@ def load_text(text: str, path: str) -> AnySpec:
     """Load a spec from its text; `path` names it in diagnostics. Raises `SpecError`
     (all problems found, one diagnostic each) and nothing else on a bad spec."""
     data, walker = _parse(text, path)
-    spec, diags = _validate(data, path, walker.smap, walker.bad)
-    diags = walker.diags + diags
+    try:
+        ex = expand(data, walker.smap, path)
+    except SpecError as e:
+        raise SpecError(_sorted(walker.diags + list(e.diagnostics))) from None
+    data, smap = ex.data, ex.smap
+    spec, diags = _validate(data, path, smap, walker.bad)
+    diags = walker.diags + relabel(diags, ex.origins)
     if diags or spec is None:
         raise SpecError(_sorted(diags) or [Diagnostic(path, 1, 1, "", "invalid spec")])
     if isinstance(spec.mechanism, SerialArmSpec):
         from compiler.spec.arm_loader import check_arm, lower_arm
 
-        problems = check_arm(spec, path, walker.smap)
+        problems = check_arm(spec, path, smap)
         if problems:
             raise SpecError(_sorted(problems))
-        return lower_arm(spec, data, path, walker.smap)
-    problems = _check(spec, path, walker.smap)
+        return lower_arm(spec, data, path, smap)
+    problems = relabel(_check(spec, path, smap), ex.origins)
     if problems:
         raise SpecError(_sorted(problems))
-    return _lower(spec, data, path, walker.smap)
+    return replace(_lower(spec, data, path, smap), origins=ex.origins)
 
 
 def parse_document(text: str, path: str) -> tuple[Any, dict[str, tuple[int, int]]]:
@@ -435,17 +458,20 @@ def parse_document(text: str, path: str) -> tuple[Any, dict[str, tuple[int, int]
 def load_data(data: Any, path: str, smap: dict[str, tuple[int, int]]) -> LoadedSpec:
     """Stages 2-4 on plain data (a parsed planar-linkage spec with some values replaced by
     a study): the same checks and diagnostics as `load_text`, located with `smap`."""
+    ex = expand(data, smap, path)
+    data, smap = ex.data, ex.smap
     spec, diags = _validate(data, path, smap, [])
+    diags = relabel(diags, ex.origins)
     if diags or spec is None:
         raise SpecError(_sorted(diags) or [Diagnostic(path, 1, 1, "", "invalid spec")])
     if isinstance(spec.mechanism, SerialArmSpec):
         raise SpecError(
             [diagnostic(path, smap, "mechanism.kind", "studies take a planar-linkage spec")]
         )
-    problems = _check(spec, path, smap)
+    problems = relabel(_check(spec, path, smap), ex.origins)
     if problems:
         raise SpecError(_sorted(problems))
-    return _lower(spec, data, path, smap)
+    return replace(_lower(spec, data, path, smap), origins=ex.origins)
 
 
 def load_spec(path: str) -> AnySpec:
