@@ -454,7 +454,7 @@ def test_a_mechanism_far_from_the_origin_verifies_as_tightly(spec: str, tmp_path
 def test_pd_gains_that_would_overflow_are_a_design_error() -> None:
     """A design too heavy to simulate is a located error, not a non-finite plant.py."""
     from compiler.errors import DesignError
-    from compiler.passes.simulation import pd_gains
+    from compiler.passes.actuators import pd_gains
 
     original, balanced = balanced_fourbar()
     heavy = replace(

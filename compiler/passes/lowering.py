@@ -69,7 +69,7 @@ def lower(mech: Mechanism, efforts: Mapping[str, float] | None = None) -> Multib
                 ln, b.name, zc, phi0, cw.mass, cw.inertia, (counterweight_visual(ln, cw),)
             )
     if efforts is None:
-        from compiler.passes.simulation import effort_limits
+        from compiler.passes.actuators import effort_limits
 
         efforts = effort_limits(mech)
     for tj in tree:

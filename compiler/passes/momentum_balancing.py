@@ -42,23 +42,16 @@ from compiler.passes.momentum_solve import (
     FORCE_FIRST,
     Candidate,
     Conditions,
+    Element,
     Stacked,
     States,
     StateSource,
+    Synthesis,
     feasible,
     removers,
     stack,
     states_of,
 )
-
-
-@dataclass(frozen=True)
-class Element:
-    """One design unknown as the spec names it: the spec field of its value and prose."""
-
-    unknown: Unknown
-    field: str
-    label: str
 
 
 def placed(mech: Mechanism, cfg: MomentumConfig) -> tuple[Mechanism, tuple[Element, ...]]:
@@ -153,15 +146,6 @@ def _mm(p: tuple[float, float]) -> str:
     """A point in mm, round-off below a nanometre shown as 0."""
     x, y = (0.0 if abs(v) < 1e-9 else v * 1e3 for v in p)
     return f"[{x:.6g} mm, {y:.6g} mm]"
-
-
-@dataclass(frozen=True)
-class Synthesis:
-    design: Mechanism
-    stacked: Stacked
-    states: States
-    elements: tuple[Element, ...]
-    unneeded: tuple[str, ...]  # counterweights solved to zero mass, left out
 
 
 def synthesize(

@@ -5,8 +5,6 @@ backticks and sympy equations only (the emitters typeset them)."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import sympy as sp
 
 from compiler.ir.claims import SHAKING_FORCE, SHAKING_MOMENT_ANY_MOTION
@@ -21,9 +19,7 @@ from compiler.model.momentum import (
     FirstMoment,
     Term,
 )
-
-if TYPE_CHECKING:
-    from compiler.passes.momentum_balancing import Synthesis
+from compiler.passes.momentum_solve import Synthesis
 
 UNITS = {"kg": "kg", "kg m^2": "kg m^2", "kg m": "kg m"}
 

@@ -460,3 +460,24 @@ def feasible(mech: Mechanism, st: Stacked) -> bool:
         if j - b.mass * (cx * cx + cy * cy) < -tol:
             return False
     return True
+
+
+@dataclass(frozen=True)
+class Element:
+    """One design unknown as the spec names it: the spec field of its value and prose."""
+
+    unknown: Unknown
+    field: str
+    label: str
+
+
+@dataclass(frozen=True)
+class Synthesis:
+    """What the momentum synthesis found: the design with its values, the stacked
+    conditions, the states, the elements and the counterweights left out."""
+
+    design: Mechanism
+    stacked: Stacked
+    states: States
+    elements: tuple[Element, ...]
+    unneeded: tuple[str, ...]  # counterweights solved to zero mass, left out

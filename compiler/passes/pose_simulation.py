@@ -23,13 +23,13 @@ import numpy as np
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.simulation import Actuator, ModelSimulation, SimulationChoices, TabulatedDrive
 from compiler.kinematics.trajectory import actuated_dynamics, follow
-from compiler.passes.base import PassOrderError
-from compiler.passes.simulation import (
+from compiler.passes.actuators import (
     EFFORT_MARGIN,
     _gains,
     _round_up,
     rounded,
 )
+from compiler.passes.base import PassOrderError
 from compiler.passes.structure import joint_states
 
 
