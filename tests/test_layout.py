@@ -45,6 +45,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
             "compiler.cli_new",
             "compiler.cli_output",
             "compiler.cli_study",
+            "compiler.cli_sweep",
             "compiler.design_space",
             "compiler.documents",
             "compiler.starters",

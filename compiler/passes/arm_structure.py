@@ -104,7 +104,7 @@ def build_system(
     fr = frames(arm)
     bodies: list[RigidBody] = []
     joints: list[MbJoint] = []
-    couplings: list[Coupling] = []
+    couplings: list[Coupling] = []  # the discs' (none without them)
     for i, lk in enumerate(arm.links, start=1):
         R, o = fr[i - 1]
         at = np.array(lk.joint_at, dtype=float)
@@ -143,36 +143,46 @@ def build_system(
             )
             joints.append(MbJoint(names.counterweight_weld(cw), "weld", lk.name, cw))
     if with_discs:
-        link_frame = {lk.name: fr[i] for i, lk in enumerate(arm.links)}
-        for d in arm.discs:
-            Rc, oc = link_frame[d.carrier]
-            Rd = Rc @ _z_to(np.array(d.axis))
-            pos = oc + Rc @ np.array(d.position)
-            radius = max(math.sqrt(2 * d.moments[2] / d.mass), 1e-3)
-            bodies.append(
-                RigidBody(
-                    d.name,
-                    "disc",
-                    Pose(_v(pos), rpy_of(Rd)),
-                    d.mass,
-                    (0.0, 0.0, 0.0),
-                    Inertia(*d.moments),
-                    (
-                        Visual(
-                            d.name, "cylinder", Pose(), (radius, 0.2 * radius, 0.0), _DISC_COLOUR
-                        ),
-                    ),
-                )
-            )
-            axle = names.disc_axle(d.name)
-            joints.append(MbJoint(axle, "revolute", d.carrier, d.name))
-            if d.belt_from is not None:
-                couplings.append(Coupling(axle, d.belt_from, 1.0))
-            else:
-                assert d.gear_from is not None
-                ratio = ratios.get(d.name, d.ratio if d.ratio is not None else 1.0)
-                couplings.append(Coupling(axle, names.disc_axle(d.gear_from), ratio))
+        disc_bodies, disc_joints, couplings = _discs(arm, fr, ratios)
+        bodies += disc_bodies
+        joints += disc_joints
     return MultibodySystem(name, tuple(bodies), tuple(joints), tuple(couplings), (), arm.gravity)
+
+
+def _discs(
+    arm: SerialArm, fr: list[tuple[R3, R3]], ratios: Mapping[str, float]
+) -> tuple[list[RigidBody], list[MbJoint], list[Coupling]]:
+    """Every disc on its carrier's axle, and its coupling: a belt from a joint, or a gear
+    from another disc (the ratio from `ratios`, else the spec's, else 1 until solved)."""
+    bodies: list[RigidBody] = []
+    joints: list[MbJoint] = []
+    couplings: list[Coupling] = []
+    link_frame = {lk.name: fr[i] for i, lk in enumerate(arm.links)}
+    for d in arm.discs:
+        Rc, oc = link_frame[d.carrier]
+        Rd = Rc @ _z_to(np.array(d.axis))
+        pos = oc + Rc @ np.array(d.position)
+        radius = max(math.sqrt(2 * d.moments[2] / d.mass), 1e-3)
+        bodies.append(
+            RigidBody(
+                d.name,
+                "disc",
+                Pose(_v(pos), rpy_of(Rd)),
+                d.mass,
+                (0.0, 0.0, 0.0),
+                Inertia(*d.moments),
+                (Visual(d.name, "cylinder", Pose(), (radius, 0.2 * radius, 0.0), _DISC_COLOUR),),
+            )
+        )
+        axle = names.disc_axle(d.name)
+        joints.append(MbJoint(axle, "revolute", d.carrier, d.name))
+        if d.belt_from is not None:
+            couplings.append(Coupling(axle, d.belt_from, 1.0))
+        else:
+            assert d.gear_from is not None
+            ratio = ratios.get(d.name, d.ratio if d.ratio is not None else 1.0)
+            couplings.append(Coupling(axle, names.disc_axle(d.gear_from), ratio))
+    return bodies, joints, couplings
 
 
 def _bar(R: R3, at: R3, o: R3, name: str) -> Visual:

@@ -41,6 +41,41 @@ def check_arm(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list
     assert isinstance(arm, SerialArmSpec) and isinstance(spec.balance, DecoupledBalance)
     links = list(arm.links)
     joints = {lk.joint.name: n for n, lk in arm.links.items()}
+    _check_names(spec, arm, err)
+    previous = WORLD
+    for n, lk in arm.links.items():
+        base = f"mechanism.links.{n}.joint"
+        if lk.joint.parent is not None and lk.joint.parent != previous:
+            err(
+                f"{base}.parent",
+                f"the parent of {n} must be {show(previous)} (a serial arm's joint connects "
+                f"a link to the previous one), got {show(lk.joint.parent)}",
+            )
+        if lk.joint.axis is not None and not any(lk.joint.axis):
+            err(f"{base}.axis", "the joint axis must not be the zero vector")
+        previous = n
+    if not any(arm.gravity):
+        err("mechanism.gravity", "gravity must not be the zero vector (give the base frame's g)")
+    for n, lk in arm.links.items():
+        _triangle(
+            err, f"mechanism.links.{n}.inertia", (lk.inertia.Jx, lk.inertia.Jy, lk.inertia.Jz)
+        )
+    _check_discs(arm, links, joints, err)
+    for n in spec.balance.counterweights:
+        if n not in arm.links:
+            err(
+                f"balance.counterweights.{n}", f"unknown link {show(n)} (links: {', '.join(links)})"
+            )
+    step = spec.verify.step
+    if step is not None and step.joint not in joints:
+        err("verify.step.joint", f"unknown joint {show(step.joint)} (joints: {', '.join(joints)})")
+    return diags
+
+
+def _check_names(spec: SpecV1, arm: SerialArmSpec, err: Any) -> None:
+    """Every name the models will hold (links, joints, discs and their axles, counterweights
+    and their welds) distinct and not reserved in SDFormat."""
+    assert isinstance(spec.balance, DecoupledBalance)
     taken: dict[str, str] = {}
 
     def claim(name: str, fld: str) -> None:
@@ -62,24 +97,10 @@ def check_arm(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list
         cw = names.counterweight_link(n)
         claim(cw, f"balance.counterweights.{n}")
         claim(names.counterweight_weld(cw), f"balance.counterweights.{n}")
-    previous = WORLD
-    for n, lk in arm.links.items():
-        base = f"mechanism.links.{n}.joint"
-        if lk.joint.parent is not None and lk.joint.parent != previous:
-            err(
-                f"{base}.parent",
-                f"the parent of {n} must be {show(previous)} (a serial arm's joint connects "
-                f"a link to the previous one), got {show(lk.joint.parent)}",
-            )
-        if lk.joint.axis is not None and not any(lk.joint.axis):
-            err(f"{base}.axis", "the joint axis must not be the zero vector")
-        previous = n
-    if not any(arm.gravity):
-        err("mechanism.gravity", "gravity must not be the zero vector (give the base frame's g)")
-    for n, lk in arm.links.items():
-        _triangle(
-            err, f"mechanism.links.{n}.inertia", (lk.inertia.Jx, lk.inertia.Jy, lk.inertia.Jz)
-        )
+
+
+def _check_discs(arm: SerialArmSpec, links: list[str], joints: dict[str, str], err: Any) -> None:
+    """Each disc's inertia, carrier, axle and drive; gear chains end at a belt."""
     for n, d in arm.discs.items():
         base = f"mechanism.discs.{n}"
         jz = d.inertia.Jz
@@ -107,15 +128,6 @@ def check_arm(spec: SpecV1, file: str, smap: dict[str, tuple[int, int]]) -> list
                 break
             seen.add(cur.drive.gear)
             cur = arm.discs[cur.drive.gear]
-    for n in spec.balance.counterweights:
-        if n not in arm.links:
-            err(
-                f"balance.counterweights.{n}", f"unknown link {show(n)} (links: {', '.join(links)})"
-            )
-    step = spec.verify.step
-    if step is not None and step.joint not in joints:
-        err("verify.step.joint", f"unknown joint {show(step.joint)} (joints: {', '.join(joints)})")
-    return diags
 
 
 def _triangle(err: Any, fld: str, j: tuple[float, float, float]) -> None:

@@ -1,0 +1,147 @@
+"""The mechanism tables of derivation.tex: the balanced design's bodies, joints,
+counterweights, Assur groups and inputs (and its prescribed trajectory), as rows the
+template prints; what the balancing added or changed is marked."""
+
+from __future__ import annotations
+
+import math
+
+from compiler.emit.escape import latex_escape
+from compiler.emit.report import changes
+from compiler.emit.tex import Tex, math_number, number, turn_degrees, vector
+from compiler.ir.mechanism import Body, Joint, Mechanism
+from compiler.kinematics import drive
+
+
+def _points_text(body: Body) -> Tex:
+    return Tex("; ".join(f"\\mbox{{{latex_escape(n)}\\,{vector(p)}}}" for n, p in body.points))
+
+
+def mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, object]:
+    """The balanced design's bodies and joints, marking what the balancing added (an Assur
+    group) or changed (a body's own data); counterweights are listed apart."""
+    ch = changes(original, balanced)
+
+    def mark(name: str) -> Tex:
+        tag = "*" if name in ch.added_bodies or name in ch.added_joints else ""
+        tag = "\\dag" if name in ch.modified_bodies else tag
+        return Tex(f"$^{{{tag}}}$" if tag else "")
+
+    inputs = _input_rows(balanced)
+    return {
+        "bodies": [_body_row(b, mark(b.name)) for b in balanced.bodies],
+        "joints": [
+            _joint_row(j, mark(j.name) if j.name in ch.added_joints else Tex(""))
+            for j in balanced.joints
+        ],
+        "added": bool(ch.added_bodies or ch.added_joints),
+        "modified": bool(ch.modified_bodies),
+        "counterweights": _counterweight_rows(balanced),
+        "dyads": _dyad_rows(balanced),
+        "cut_joints": ", ".join(balanced.cut_joints) or "none",
+        "mobility": balanced.mobility,
+        "input": inputs[0],
+        "inputs": inputs,
+        "angles0": Tex(", ".join(str(i["angle0"]) for i in inputs)),
+        "drive": _drive(balanced),
+        "period": (
+            balanced.drive.statement
+            if balanced.drive is not None
+            else drive.period(balanced).statement
+        ),
+    }
+
+
+def _body_row(b: Body, mark: Tex) -> dict[str, object]:
+    return {
+        "name": b.name,
+        "mark": mark,
+        "mass": number(b.mass) if not b.is_ground else Tex("--"),
+        "com": vector(b.com) if not b.is_ground else Tex("--"),
+        "gyration": number(b.radius_of_gyration) if not b.is_ground else Tex("--"),
+        "points": _points_text(b),
+    }
+
+
+def _joint_row(j: Joint, mark: Tex) -> dict[str, object]:
+    axis = (
+        Tex(f"axis {number(turn_degrees(math.degrees(j.axis_angle)))}$^\\circ$")
+        if j.kind == "prismatic"
+        else Tex("")
+    )
+    return {
+        "name": j.name,
+        "mark": mark,
+        "kind": j.kind,
+        "a": f"{j.body_a}.{j.point_a}",
+        "b": f"{j.body_b}.{j.point_b}",
+        "axis": axis,
+    }
+
+
+def _counterweight_rows(balanced: Mechanism) -> list[dict[str, object]]:
+    return [
+        {
+            "name": c.name,
+            "body": c.body,
+            "position": vector(c.position),
+            "mass": number(c.mass),
+            "radius": number(c.radius),
+            "gyration": number(math.sqrt(c.inertia / c.mass)),
+        }
+        for c in balanced.counterweights
+    ]
+
+
+def _dyad_rows(balanced: Mechanism) -> list[dict[str, object]]:
+    return [
+        {
+            "kind": d.kind,
+            "link": d.link,
+            "other": d.other,
+            "joints": f"{d.joint_link}, {d.middle}, {d.joint_other}",
+            "middle": d.middle,
+            "mode": Tex(f"${d.mode:+d}$"),
+        }
+        for d in balanced.dyads
+    ]
+
+
+def _input_rows(balanced: Mechanism) -> list[dict[str, object]]:
+    return [
+        {
+            "joint": inp.joint,
+            "body": inp.body,
+            "kind": balanced.joint(inp.joint).kind,
+            "start": _coordinate(balanced, inp.joint, inp.angle0),
+            "angle0": (
+                _coordinate(balanced, inp.joint, inp.angle0)
+                if balanced.drive is not None
+                else Tex(f"${math_number(turn_degrees(math.degrees(inp.angle0)))}^\\circ$")
+            ),
+            "speed": number(inp.speed),
+            "rev": number(inp.speed / (2.0 * math.pi)),
+        }
+        for inp in balanced.inputs
+    ]
+
+
+def _coordinate(mech: Mechanism, joint: str, q: float) -> Tex:
+    """A joint coordinate: a length (prismatic) or an angle in degrees (revolute)."""
+    if mech.joint(joint).kind == "prismatic":
+        return Tex(f"${math_number(q)}$~$\\mathrm{{m}}$")
+    return Tex(f"${math_number(turn_degrees(math.degrees(q)))}^\\circ$")
+
+
+def _drive(mech: Mechanism) -> dict[str, object] | None:
+    d = mech.drive
+    if d is None:
+        return None
+    return {
+        "body": d.body,
+        "point": "its frame origin" if d.point is None else f"point {d.point}",
+        "waypoints": len(d.waypoints),
+        "start": number(d.start),
+        "end": number(d.end),
+        "samples": d.samples,
+    }
