@@ -21,7 +21,6 @@ from compiler.cli_common import (
     _distinct_names,
     _guard,
     _p,
-    _spec_sha256,
     _steps,
 )
 from compiler.cli_output import (
@@ -148,30 +147,38 @@ def compile_(
     """Compile specs into SDFormat models, a pydrake plant script, a LaTeX derivation and a
     design record. Outputs of a spec compiled before by the same compiler come from the
     compile cache (compiler/cache.py; outside the repository)."""
+    import hashlib
+
     from compiler import cache, documents
-    from compiler.output import (
-        MANIFEST,
-        manifest_text,
-    )
+    from compiler.output import MANIFEST, manifest_text
+    from compiler.spec.source import read_spec_bytes, spec_text
 
     if out is not None and len(specs) > 1:
         error("-o/--out takes a single spec")
         raise typer.Exit(EXIT_BAD_INPUT)
     rendered = []
+    texts: dict[Path, str] = {}
     names: list[tuple[Path, str]] = []
     bar = _steps("compile", len(specs))
     for spec_path in specs:
         bar.show(_p(spec_path))
+        data = _guard(lambda p=spec_path: read_spec_bytes(str(p)))  # type: ignore[misc]
+        text = _guard(lambda p=spec_path, d=data: spec_text(d, str(p)))  # type: ignore[misc]
+        texts[spec_path] = text  # every input is read once (a pipe cannot be read twice)
         name, files = _guard(
-            lambda p=spec_path: cache.compiled(str(p), documents.compile_files, use=not no_cache)  # type: ignore[misc]
+            lambda p=spec_path, d=data, t=text: cache.compiled(  # type: ignore[misc]
+                str(p), d, lambda: documents.compile_text(t, str(p)), use=not no_cache
+            )
         )
-        sha = _guard(lambda p=spec_path: _spec_sha256(p))  # type: ignore[misc]
+        sha = hashlib.sha256(data).hexdigest()
         manifest = manifest_text("balance compile", files, spec={"name": name, "sha256": sha})
         rendered.append((spec_path, out or _default_out(name), {**files, MANIFEST: manifest}))
         names.append((spec_path, name))
         bar.step()
         if len({n for _, n in names}) < len(names):  # located at the spec's `name`: load it
-            _distinct_names([(p, _guard(lambda p=p: documents.load(str(p)))) for p, _ in names])  # type: ignore[misc]
+            _distinct_names(
+                [(p, _guard(lambda p=p: documents.load_text(texts[p], str(p)))) for p, _ in names]  # type: ignore[misc]
+            )
     if bar.on:
         bar.close()
     docs, stale_any = _write_or_check(rendered, dict(names), check_only, as_json)
@@ -266,14 +273,14 @@ def verify(
     if out is not None and len(targets) > 1:
         error("-o/--out takes a single spec or directory")
         raise typer.Exit(EXIT_BAD_INPUT)
-    jobs = _verify_jobs(targets, out)
+    jobs, read = _verify_jobs(targets, out)
     for _, _, out_dir in jobs:  # every output is checked before the first is written
         _guard(lambda d=out_dir: check_replaceable(d, results=True))  # type: ignore[misc]
     reports = []
     bar = _steps("verify", len(jobs))
     for (models_at, compiled, out_dir), target in zip(jobs, targets, strict=True):
         bar.show(_p(target))
-        report = _verify_one(models_at, compiled, out_dir, dynamic)
+        report = _verify_one(models_at, compiled, out_dir, dynamic, read.get(models_at))
         bar.step()
         reports.append((target, out_dir, report))
         if as_json or quiet:
@@ -289,11 +296,15 @@ def verify(
     _verify_summary(reports, as_json, detail)
 
 
-def _verify_one(models_at: Path, compiled: Any, out_dir: Path, dynamic: bool) -> Any:
+def _verify_one(
+    models_at: Path, compiled: Any, out_dir: Path, dynamic: bool, files: Any | None
+) -> Any:
     """One target's check into its claimed report directory: a compiled spec's models
-    written first, the verdict beside the models after; a failed check exits 1."""
+    written first, the checks on its files as read once (`files`, else read now), the
+    verdict beside the models after; a failed check exits 1."""
     from compiler import documents
     from compiler.output import claim_directory, finish_claim, manifest_text, write_atomically
+    from compiler.verify.files import DirectoryFiles
     from compiler.verify.plan import VerificationError
 
     _guard(lambda: claim_directory(out_dir, "balance verify"))
@@ -301,10 +312,12 @@ def _verify_one(models_at: Path, compiled: Any, out_dir: Path, dynamic: bool) ->
         if compiled is not None:
             model = manifest_text("balance verify", compiled.files)
             _guard(lambda: write_atomically(models_at, compiled.files, model))
-        report = _guard(lambda: documents.verify(models_at, out_dir, compiled, dynamic))
+        files = files or DirectoryFiles(models_at)
+        with files.active():
+            report = _guard(lambda: documents.verify(models_at, out_dir, compiled, dynamic))
         from compiler.verify.verdict import write_verdict
 
-        _guard(lambda: write_verdict(models_at, report))
+        _guard(lambda: write_verdict(files, report))
     except VerificationError as e:
         typer.echo(f"{paint('FAIL', 'red', err=True)}: {_p(e)}", err=True)
         raise typer.Exit(EXIT_FAILED) from None
@@ -313,16 +326,23 @@ def _verify_one(models_at: Path, compiled: Any, out_dir: Path, dynamic: bool) ->
     return report
 
 
-def _verify_jobs(targets: list[Path], out: Path | None) -> list[tuple[Path, Any, Path]]:
+def _verify_jobs(
+    targets: list[Path], out: Path | None
+) -> tuple[list[tuple[Path, Any, Path]], dict[Path, Any]]:
     """(models directory, compile result or None, report directory) per target: a compiled
-    directory as it is, a spec compiled first (and its errors reported) into <out>/model/."""
+    directory as it is, a spec compiled first (and its errors reported) into <out>/model/;
+    and each compiled directory's files, read once (compiler/verify/files.py)."""
     from compiler import documents
+    from compiler.verify.files import DirectoryFiles
 
     jobs: list[tuple[Path, Any, Path]] = []  # (models directory, compile result, report dir)
     compiled_specs: list[tuple[Path, Any]] = []
+    read: dict[Path, DirectoryFiles] = {}
     for target in targets:  # every spec is compiled (and its errors reported) first
         if target.is_dir():
-            name = _guard(lambda t=target: documents.design_name(t))  # type: ignore[misc]
+            files = read[target] = DirectoryFiles(target)
+            with files.active():
+                name = _guard(lambda t=target: documents.design_name(t))  # type: ignore[misc]
             report_dir = out or Path("build") / "verify" / name
             if report_dir.resolve().is_relative_to(target.resolve()):
                 error(
@@ -337,7 +357,7 @@ def _verify_jobs(targets: list[Path], out: Path | None) -> list[tuple[Path, Any,
         jobs.append((out_dir / "model", compiled, out_dir))
         compiled_specs.append((target, compiled.document))
         _distinct_names(compiled_specs)
-    return jobs
+    return jobs, read
 
 
 def _verify_summary(reports: list[tuple[Path, Path, Any]], as_json: bool, detail: bool) -> None:

@@ -24,6 +24,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
             "compiler.errors",
             "compiler.version",
             "compiler.output",
+            "compiler.ownership",
             "compiler.plot_files",
             "compiler.csv_columns",
         ),

@@ -265,3 +265,74 @@ def test_compiles_through_the_one_pipeline_with_the_drive_recorded() -> None:
     values = {v["name"]: v["value"] for v in doc["design"]["values"]}
     assert values["unbalance.x"] > 1.0  # as built: the robot is not force-balanced
     assert values["shaking_force.peak"] == pytest.approx(29.838, rel=1e-4)
+
+
+def test_a_range_is_checked_on_a_crank_driven_linkage_too() -> None:
+    text = (Path(__file__).parents[1] / "specs" / "slider_crank_force.yaml").read_text()
+    old = "guide: {type: prismatic, connects: [ground.G, slider.B], axis: 0 deg}"
+    assert old in text
+    spec = load_text(text.replace(old, old[:-1] + ", range: [-1 m, 1 mm]}"), "sc.yaml")
+    assert isinstance(spec, LoadedSpec)
+    with pytest.raises(DesignError) as e:
+        _assembled(spec.mechanism, spec)
+    msg = _error(e)
+    assert re.search(r"sc\.yaml:\d+:\d+: mechanism\.joints\.guide\.range: at input angle ", msg)
+    assert "outside its range -1 m .. 0.001 m" in msg
+    wide = load_text(text.replace(old, old[:-1] + ", range: [-1 m, 1 m]}"), "sc.yaml")
+    assert isinstance(wide, LoadedSpec)
+    _assembled(wide.mechanism, wide)  # within its range over the whole turn
+
+
+def test_the_studies_refuse_a_pose_drive_located() -> None:
+    from compiler.documents import require_mechanism
+
+    for command in ("study", "tolerance", "sweep"):
+        with pytest.raises(SpecError) as e:
+            require_mechanism(str(SPEC), command)
+        msg = _error(e)
+        assert re.search(rf"rpr3_plain\.yaml:\d+:3: mechanism\.drive: {command} takes a ", msg)
+    require_mechanism(str(Path(__file__).parents[1] / "specs" / "fivebar_force.yaml"), "study")
+
+
+def test_revolute_actuated_joints_follow_the_same_trajectory() -> None:
+    """The base pivots actuated instead of the slides: the same motion of every body; the
+    inputs are the cylinders' angles (their coordinate at the start: the leg's direction)."""
+    spec = _load(_with("actuated: [slide1, slide2, slide3]", "actuated: [A1, A2, A3]"))
+    m = _assembled(spec.mechanism, spec)
+    assert m.input_joints == ("A1", "A2", "A3") and m.cut_joints == ("C2", "C3")
+    ref = _load()
+    ours, theirs = follow(m).motion, follow(_assembled(ref.mechanism, ref)).motion
+    for body in ("platform", "cylinder2", "rod3"):
+        assert np.max(np.abs(ours[body].acceleration - theirs[body].acceleration)) < 1e-12
+    for k, im in enumerate(m.inputs):
+        angle = theirs[f"cylinder{k + 1}"].angle[0]
+        assert abs(np.angle(np.exp(1j * (im.angle0 - angle)))) < 1e-14
+        assert np.array_equal(ours.inputs[im.joint][1], ours[f"cylinder{k + 1}"].omega)
+
+
+def test_the_momentum_synthesis_samples_the_trajectory_and_finds_the_legs_cannot_balance() -> None:
+    """strategy momentum on the robot (states: poses along and near the trajectory, the
+    platform at unit twist): L = 0 is met only with negative masses: each rod's total mass
+    must vanish less a third of the platform's, -(0.37 + 1/3) kg of counterweight at its
+    tip (the platform's mass lumped at its three pins C_i, cancelled there), which is why
+    a 3-RPR needs an idler loop to be force-balanced."""
+    text = TEXT.replace(
+        "balance:\n  strategy: given\n",
+        "balance:\n  strategy: momentum\n  claims: [shaking_force]\n  counterweights:\n"
+        + "".join(
+            f"    cylinder{i}: {{at: [-50 mm, 0], mass: solve}}\n"
+            f"    rod{i}: {{at: [50 mm, 0], mass: solve}}\n"
+            for i in (1, 2, 3)
+        ),
+    )
+    from compiler.pipeline import compile_spec
+
+    with pytest.raises(DesignError) as e:
+        compile_spec(_load(text))
+    msg = _error(e)
+    for i in (1, 2, 3):
+        assert re.search(
+            rf"balance\.counterweights\.rod{i}\.mass: the mass of the counterweight on rod{i} "
+            r"at \[50 mm, 0 mm\] would be negative \(-0\.703333 kg\)",
+            msg,
+        ), msg
