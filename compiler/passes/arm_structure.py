@@ -104,7 +104,7 @@ def build_system(
     fr = frames(arm)
     bodies: list[RigidBody] = []
     joints: list[MbJoint] = []
-    couplings: list[Coupling] = []  # the discs' (none without them)
+    couplings: list[Coupling] = []
     for i, lk in enumerate(arm.links, start=1):
         R, o = fr[i - 1]
         at = np.array(lk.joint_at, dtype=float)
@@ -143,20 +143,19 @@ def build_system(
             )
             joints.append(MbJoint(names.counterweight_weld(cw), "weld", lk.name, cw))
     if with_discs:
-        disc_bodies, disc_joints, couplings = _discs(arm, fr, ratios)
-        bodies += disc_bodies
-        joints += disc_joints
+        _add_discs(arm, fr, ratios, bodies, joints, couplings)
     return MultibodySystem(name, tuple(bodies), tuple(joints), tuple(couplings), (), arm.gravity)
 
 
-def _discs(
-    arm: SerialArm, fr: list[tuple[R3, R3]], ratios: Mapping[str, float]
-) -> tuple[list[RigidBody], list[MbJoint], list[Coupling]]:
-    """Every disc on its carrier's axle, and its coupling: a belt from a joint, or a gear
-    from another disc (the ratio from `ratios`, else the spec's, else 1 until solved)."""
-    bodies: list[RigidBody] = []
-    joints: list[MbJoint] = []
-    couplings: list[Coupling] = []
+def _add_discs(
+    arm: SerialArm,
+    fr: list[tuple[R3, R3]],
+    ratios: Mapping[str, float],
+    bodies: list[RigidBody],
+    joints: list[MbJoint],
+    couplings: list[Coupling],
+) -> None:
+    """Each disc as a body on a revolute axle to its carrier, with its coupling."""
     link_frame = {lk.name: fr[i] for i, lk in enumerate(arm.links)}
     for d in arm.discs:
         Rc, oc = link_frame[d.carrier]
@@ -182,7 +181,6 @@ def _discs(
             assert d.gear_from is not None
             ratio = ratios.get(d.name, d.ratio if d.ratio is not None else 1.0)
             couplings.append(Coupling(axle, names.disc_axle(d.gear_from), ratio))
-    return bodies, joints, couplings
 
 
 def _bar(R: R3, at: R3, o: R3, name: str) -> Visual:
