@@ -16,7 +16,6 @@ from compiler.cli_common import (
     EXIT_FAILED,
     EXIT_INTERNAL,
     JsonOpt,
-    SpecArg,
     SpecsArg,
     _default_out,
     _distinct_names,
@@ -29,9 +28,7 @@ from compiler.cli_output import (
     document,
     error,
     paint,
-    progress,
     summary_table,
-    sweep_document,
     verify_line,
     warning_printer,
 )
@@ -153,13 +150,7 @@ def compile_(
     import hashlib
 
     from compiler import cache, documents
-    from compiler.output import (
-        MANIFEST,
-        check_replaceable,
-        manifest_text,
-        stale_files,
-        write_atomically,
-    )
+    from compiler.output import MANIFEST, manifest_text
     from compiler.spec.source import read_spec_bytes, spec_text
 
     if out is not None and len(specs) > 1:
@@ -190,13 +181,32 @@ def compile_(
             )
     if bar.on:
         bar.close()
+    docs, stale_any = _write_or_check(rendered, dict(names), check_only, as_json)
+    if as_json:
+        typer.echo(document("compile", check=check_only, up_to_date=not stale_any, specs=docs))
+    if stale_any:
+        typer.echo("run `balance compile` on these specs and commit the result", err=True)
+        raise typer.Exit(EXIT_FAILED)
+
+
+def _write_or_check(
+    rendered: list[tuple[Path, Path, dict[str, str]]],
+    names: dict[Path, str],
+    check_only: bool,
+    as_json: bool,
+) -> tuple[list[dict[str, Any]], bool]:
+    """Write every spec's outputs (each output directory checked replaceable before the
+    first is written), or with --check compare them with the disk; returns the JSON
+    entries and whether any is stale."""
+    from compiler.output import MANIFEST, check_replaceable, stale_files, write_atomically
+
     stale_any = False
     docs = []
     if not check_only:  # every output is checked before the first is written
         for _, out_dir, _ in rendered:
             _guard(lambda d=out_dir: check_replaceable(d))  # type: ignore[misc]
     for spec_path, out_dir, files in rendered:
-        name = dict(names)[spec_path]
+        name = names[spec_path]
         entry: dict[str, Any] = {"spec": str(spec_path), "name": name, "out": str(out_dir)}
         if check_only:
             stale = stale_files(out_dir, files)
@@ -213,11 +223,7 @@ def compile_(
             if not as_json:
                 typer.echo(f"{_p(spec_path)}: wrote {_p(out_dir)}/ ({', '.join(files)})")
         docs.append(entry)
-    if as_json:
-        typer.echo(document("compile", check=check_only, up_to_date=not stale_any, specs=docs))
-    if stale_any:
-        typer.echo("run `balance compile` on these specs and commit the result", err=True)
-        raise typer.Exit(EXIT_FAILED)
+    return docs, stale_any
 
 
 @app.command(short_help="Verify designs in Drake (exact and dynamic).")
@@ -262,25 +268,76 @@ def verify(
     is written: only the verdict, verification.tex and .json, that derivation.tex shows).
     One line per spec (--detail: the full report; --quiet: none). Exit 1 if any check
     fails."""
-    import json
-
-    from compiler import documents
-    from compiler.output import (
-        check_replaceable,
-        claim_directory,
-        finish_claim,
-        manifest_text,
-        write_atomically,
-    )
+    from compiler.output import check_replaceable
 
     if out is not None and len(targets) > 1:
         error("-o/--out takes a single spec or directory")
         raise typer.Exit(EXIT_BAD_INPUT)
+    jobs, read = _verify_jobs(targets, out)
+    for _, _, out_dir in jobs:  # every output is checked before the first is written
+        _guard(lambda d=out_dir: check_replaceable(d, results=True))  # type: ignore[misc]
+    reports = []
+    bar = _steps("verify", len(jobs))
+    for (models_at, compiled, out_dir), target in zip(jobs, targets, strict=True):
+        bar.show(_p(target))
+        report = _verify_one(models_at, compiled, out_dir, dynamic, read.get(models_at))
+        bar.step()
+        reports.append((target, out_dir, report))
+        if as_json or quiet:
+            continue
+        if detail:
+            typer.echo(report.table())
+            typer.echo(f"plots and CSV: {_p(out_dir)}/")
+            typer.echo("")
+        else:
+            typer.echo(verify_line(_p(target), report, _p(out_dir)))
+    if bar.on:
+        bar.close()
+    _verify_summary(reports, as_json, detail)
+
+
+def _verify_one(
+    models_at: Path, compiled: Any, out_dir: Path, dynamic: bool, files: Any | None
+) -> Any:
+    """One target's check into its claimed report directory: a compiled spec's models
+    written first, the checks on its files as read once (`files`, else read now), the
+    verdict beside the models after; a failed check exits 1."""
+    from compiler import documents
+    from compiler.output import claim_directory, finish_claim, manifest_text, write_atomically
+    from compiler.verify.files import DirectoryFiles
+    from compiler.verify.plan import VerificationError
+
+    _guard(lambda: claim_directory(out_dir, "balance verify"))
+    try:
+        if compiled is not None:
+            model = manifest_text("balance verify", compiled.files)
+            _guard(lambda: write_atomically(models_at, compiled.files, model))
+        files = files or DirectoryFiles(models_at)
+        with files.active():
+            report = _guard(lambda: documents.verify(models_at, out_dir, compiled, dynamic))
+        from compiler.verify.verdict import write_verdict
+
+        _guard(lambda: write_verdict(files, report))
+    except VerificationError as e:
+        typer.echo(f"{paint('FAIL', 'red', err=True)}: {_p(e)}", err=True)
+        raise typer.Exit(EXIT_FAILED) from None
+    finally:
+        finish_claim(out_dir, "balance verify")
+    return report
+
+
+def _verify_jobs(
+    targets: list[Path], out: Path | None
+) -> tuple[list[tuple[Path, Any, Path]], dict[Path, Any]]:
+    """(models directory, compile result or None, report directory) per target: a compiled
+    directory as it is, a spec compiled first (and its errors reported) into <out>/model/;
+    and each compiled directory's files, read once (compiler/verify/files.py)."""
+    from compiler import documents
     from compiler.verify.files import DirectoryFiles
 
     jobs: list[tuple[Path, Any, Path]] = []  # (models directory, compile result, report dir)
     compiled_specs: list[tuple[Path, Any]] = []
-    read: dict[Path, DirectoryFiles] = {}  # each directory's files, read once (verify/files.py)
+    read: dict[Path, DirectoryFiles] = {}
     for target in targets:  # every spec is compiled (and its errors reported) first
         if target.is_dir():
             files = read[target] = DirectoryFiles(target)
@@ -300,44 +357,13 @@ def verify(
         jobs.append((out_dir / "model", compiled, out_dir))
         compiled_specs.append((target, compiled.document))
         _distinct_names(compiled_specs)
-    for _, _, out_dir in jobs:  # every output is checked before the first is written
-        _guard(lambda d=out_dir: check_replaceable(d, results=True))  # type: ignore[misc]
-    from compiler.verify.plan import VerificationError
+    return jobs, read
 
-    reports = []
-    bar = _steps("verify", len(jobs))
-    for (models_at, compiled, out_dir), target in zip(jobs, targets, strict=True):
-        bar.show(_p(target))
-        _guard(lambda d=out_dir: claim_directory(d, "balance verify"))  # type: ignore[misc]
-        try:
-            if compiled is not None:
-                model = manifest_text("balance verify", compiled.files)
-                _guard(lambda d=models_at, f=compiled.files, m=model: write_atomically(d, f, m))  # type: ignore[misc]
-            files = read.get(models_at) or DirectoryFiles(models_at)
-            with files.active():
-                report = _guard(
-                    lambda d=models_at, o=out_dir, c=compiled: documents.verify(d, o, c, dynamic)  # type: ignore[misc]
-                )
-            from compiler.verify.verdict import write_verdict
 
-            _guard(lambda f=files, r=report: write_verdict(f, r))  # type: ignore[misc]
-        except VerificationError as e:
-            typer.echo(f"{paint('FAIL', 'red', err=True)}: {_p(e)}", err=True)
-            raise typer.Exit(EXIT_FAILED) from None
-        finally:
-            finish_claim(out_dir, "balance verify")
-        bar.step()
-        reports.append((target, out_dir, report))
-        if as_json or quiet:
-            continue
-        if detail:
-            typer.echo(report.table())
-            typer.echo(f"plots and CSV: {_p(out_dir)}/")
-            typer.echo("")
-        else:
-            typer.echo(verify_line(_p(target), report, _p(out_dir)))
-    if bar.on:
-        bar.close()
+def _verify_summary(reports: list[tuple[Path, Path, Any]], as_json: bool, detail: bool) -> None:
+    """The JSON document or the summary table of several reports; exit 1 if any failed."""
+    import json
+
     if as_json:
         docs = [
             {"target": str(t), "out": str(o), "report": json.loads(r.to_json())}
@@ -351,109 +377,12 @@ def verify(
         raise typer.Exit(EXIT_FAILED)
 
 
-@app.command(short_help="Sweep the free angle alpha: CSV and plots.")
-def sweep(
-    spec: SpecArg,
-    parameter: Annotated[
-        str, typer.Argument(help="The free parameter: alpha.", metavar="PARAMETER")
-    ],
-    out: Annotated[
-        Path | None,
-        typer.Option(
-            "-o",
-            "--out",
-            metavar="DIR",
-            help="Where CSV and plots go (default build/sweep/<name>/).",
-        ),
-    ] = None,
-    points: Annotated[
-        int | None,
-        typer.Option(
-            metavar="N", help="Alpha values over a full turn (default: the spec's sweep_points)."
-        ),
-    ] = None,
-    as_json: JsonOpt = False,
-) -> None:
-    """Sweep the free angle alpha of an added Assur group: admissible range, radii of
-    gyration, counterweight mass and peak input torque (the paper's Figs. 6-9)."""
-    import time
-
-    from compiler.output import check_replaceable, claim_directory, finish_claim
-    from compiler.spec.loader import load_spec
-    from compiler.sweep import paper_values, plot, study_for, to_csv
-    from compiler.sweep import sweep as run_sweep
-
-    if parameter != "alpha":
-        error(f"cannot sweep {parameter!r}: the sweepable parameter is alpha")
-        raise typer.Exit(EXIT_BAD_INPUT)
-    if points is not None and points < 3:
-        error("--points must be >= 3")
-        raise typer.Exit(EXIT_BAD_INPUT)
-    from compiler.documents import require_mechanism
-
-    _guard(lambda: require_mechanism(str(spec), "sweep"))
-    loaded_any = _guard(lambda: load_spec(str(spec)))
-    from compiler.ir.config import LoadedSpec
-
-    if not isinstance(loaded_any, LoadedSpec):
-        typer.echo(f"error: {_p(spec)}: a serial arm has no free angle alpha to sweep", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT)
-    loaded = loaded_any
-    out_dir = out or Path("build") / "sweep" / loaded.name
-    _guard(
-        lambda: check_replaceable(out_dir, results=True)
-    )  # before the work, again before writing
-    study = _guard(lambda: study_for(loaded))
-    points = points or study.cfg.sweep_points
-    t0 = time.perf_counter()
-    with progress("alpha sweep", points + 1) as bar:
-        sw, summary = _guard(
-            lambda: run_sweep(study, loaded.verify.samples, points, lambda n: bar.step(n=n))
-        )
-        elapsed = time.perf_counter() - t0
-        bar.show("plotting")
-        _guard(lambda: claim_directory(out_dir, "balance sweep"))
-        try:
-            csv_path = out_dir / f"{loaded.name}_alpha_sweep.csv"
-            _guard(lambda: csv_path.write_text(to_csv(study, sw), encoding="utf-8"))
-            paper_alpha, paper_ratio = paper_values(loaded)
-            figures = _guard(lambda: plot(study, sw, summary, out_dir, loaded))
-        finally:
-            finish_claim(out_dir, "balance sweep")
-        bar.step("plotted")
-    if as_json:
-        typer.echo(
-            sweep_document(
-                spec, loaded, points, elapsed, summary, paper_values(loaded), (csv_path, *figures)
-            )
-        )
-        return
-    typer.echo(
-        f"swept {points} alpha values x {loaded.verify.samples} crank positions and refined "
-        f"the optimum in {elapsed:.3f} s"
-    )
-    typer.echo(f"admissible alpha: {summary.ranges}")
-    typer.echo(
-        f"optimum alpha: {summary.optimum_deg:.2f} deg, peak input torque "
-        f"{summary.optimum_torque:.6g} N m"
-        + (f" (paper: {paper_alpha:.0f} deg)" if paper_alpha is not None else "")
-    )
-    typer.echo(
-        f"worst admissible alpha: {summary.worst_deg:.2f} deg, peak input torque "
-        f"{summary.worst_torque:.6g} N m"
-    )
-    typer.echo(
-        f"reduction worst/optimum: {summary.ratio:.3g}x"
-        + (f" (paper: {paper_ratio:.3g}x)" if paper_ratio is not None else "")
-    )
-    for p in (csv_path, *figures):
-        typer.echo(f"wrote {p}")
-
-
 from compiler.cli_new import new  # noqa: E402 (after the app it registers on)
 from compiler.cli_study import study, tolerance  # noqa: E402
+from compiler.cli_sweep import sweep  # noqa: E402
 from compiler.view.command import view_cmd  # noqa: E402
 
+app.command(short_help="Sweep the free angle alpha: CSV and plots.")(sweep)
 app.command(short_help="Write a commented starter spec (fourbar, slider-crank, fivebar).")(new)
 app.command(short_help="Run a design-space study: CSV table and plots.")(study)
 app.command(short_help="Monte Carlo over manufacturing tolerances.")(tolerance)

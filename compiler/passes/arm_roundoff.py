@@ -24,7 +24,7 @@ import numpy as np
 import sympy as sp
 
 from compiler.ir.arm import SerialArm, link_length
-from compiler.ir.arm_design import SymbolicArm
+from compiler.symbolic.arm import SymbolicArm
 from compiler.symbolic.coefficients import clean
 
 TOL = 1e-12  # relative to the size of the terms before cancellation

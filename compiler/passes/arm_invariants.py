@@ -1,4 +1,6 @@
-"""The invariants of a serial arm's pipeline state, checked after every pass.
+"""The invariants of a serial arm's pipeline state, checked after every pass (here, in
+the passes layer, beside the state: the first record, the symbolic model, is a
+model-layer object, compiler.symbolic.arm).
 
 What each record of `compiler.ir.arm_design` must satisfy, given the arm IR and the
 records before it (a pass that breaks one is a bug, `IRError`):
@@ -36,9 +38,9 @@ from compiler.ir.arm_design import (
     CoupledModel,
     Decoupling,
     StaticBalance,
-    SymbolicArm,
 )
 from compiler.ir.mechanism import IRError
+from compiler.symbolic.arm import SymbolicArm
 
 if TYPE_CHECKING:
     import sympy as sp
