@@ -86,7 +86,7 @@ def passes(spec: LoadedSpec) -> tuple[Pass, ...]:
         AssemblyPass(),
         *rule_passes(spec.balance.rules),
         *strategy_passes(spec),
-        ReferencePass(spec.balance.references),
+        ReferencePass(spec.balance.references, spec.balance.printed_references),
     )
 
 

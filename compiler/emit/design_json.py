@@ -43,10 +43,6 @@ SIGNIFICANT = 12
 # Round-off relative to the figure's own scale: digits below it are not printed (a value
 # 1e-8 of the original peak keeps 4 digits, one at 1e-3 keeps 9).
 NOISE_RELATIVE = 1e-12
-# The random-state check of `balance verify` (any-motion claims): seeded draws of input
-# positions within `spread` of the motion's range around a random sample of it, and of
-# input velocities and accelerations; at least `min_accepted` must assemble.
-RANDOM_STATES = {"seed": 20161, "draws": 64, "min_accepted": 32, "spread": 0.25}
 
 Json = dict[str, Any]
 
@@ -392,7 +388,12 @@ def _verification(result: CompileResultLike) -> Json:
             if result.balanced.drive is None
             else verification_drive(result.balanced, _table(result))
         ),
-        "random_states": dict(RANDOM_STATES),
+        "random_states": {
+            "seed": v.random_states.seed,
+            "draws": v.random_states.draws,
+            "min_accepted": v.random_states.min_accepted,
+            "spread": _plain(v.random_states.spread),
+        },
     }
 
 

@@ -151,6 +151,7 @@ class BalanceConfig:
     assur: AssurGroupConfig | None = None  # for the assur-* strategies
     # published values to compare with: design-value name -> SI value
     references: Mapping[str, float] = field(default_factory=dict)
+    printed_references: str | None = None  # a table of compiler/references/printed_tables
     counter_rotation: CounterRotationConfig | None = None  # strategy counter-rotations
     any_motion: AnyMotionConfig | None = None  # assur-*: the disc for the any-motion claim
     momentum: MomentumConfig | None = None  # strategy momentum
@@ -172,10 +173,26 @@ class Tolerances:
 
 
 @dataclass(frozen=True)
+class RandomStates:
+    """`balance verify`'s random states: `draws` seeded draws, each moving the inputs from a
+    sample of the drive by up to `spread` of each input's range of motion; at least
+    half of them must assemble."""
+
+    draws: int = 64
+    spread: float = 0.25
+    seed: int = 20161
+
+    @property
+    def min_accepted(self) -> int:
+        return self.draws // 2
+
+
+@dataclass(frozen=True)
 class VerifyConfig:
     cycles: int = 1  # crank turns simulated in the dynamic check
     samples: int = 360  # crank positions per turn in the exact check
     tolerances: Tolerances = Tolerances()
+    random_states: RandomStates = RandomStates()
 
 
 @dataclass(frozen=True)

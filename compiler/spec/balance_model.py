@@ -86,6 +86,11 @@ class ReferencesSpec(SpecModel):
         description="assur-* only: the published ratio of the peak input torque at the worst "
         "admissible alpha to that at the optimum",
     )
+    printed: Annotated[str | None, NotNull(), Field(max_length=80)] = Field(
+        default=None,
+        description="a table of printed values the compiler knows (docs/spec.md, "
+        '"references"), compared row by row with the design values it names',
+    )
 
 
 class CounterweightBalance(SpecModel):

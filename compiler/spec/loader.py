@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import asdict, replace
 from typing import TYPE_CHECKING, Any, TypeVar, Union
 
 from pydantic import BaseModel
@@ -34,6 +34,7 @@ from compiler.ir.config import (
     BalanceConfig,
     CounterweightRequest,
     LoadedSpec,
+    RandomStates,
     Tolerances,
     VerifyConfig,
 )
@@ -310,7 +311,7 @@ def _lower(
             for f in type(tol).model_fields
         }
     )
-    verify = VerifyConfig(spec.verify.cycles, spec.verify.samples, tolerances)
+    verify = VerifyConfig(spec.verify.cycles, spec.verify.samples, tolerances, _random_states(spec))
     return LoadedSpec(
         path=file,
         name=spec.name,
@@ -331,6 +332,7 @@ def _balance_config(b: Any) -> BalanceConfig:
         else tuple(_request(body, c) for body, c in b.counterweights.items()),
         assur=_assur(b),
         references=_references(b.references),
+        printed_references=b.references.printed,
         counter_rotation=lower_counter_rotations(b, _balance_config),
         any_motion=_any_motion(b),
         momentum=lower_momentum(b),
@@ -412,7 +414,21 @@ def _inputs(spec: SpecV1, raw: dict[str, Any], tolerances: Tolerances) -> dict[s
     data["verify"]["tolerances"] = {
         f: getattr(tolerances, f) for f in type(spec.verify.tolerances).model_fields
     }
+    if "random_states" in spec.verify.model_fields_set:  # (absent: the records stay as before)
+        data["verify"]["random_states"] = asdict(_random_states(spec))
+    else:
+        data["verify"].pop("random_states", None)
     return data
+
+
+def _random_states(spec: SpecV1) -> RandomStates:
+    rs, default = spec.verify.random_states, RandomStates()
+    return RandomStates(
+        **{
+            f: getattr(rs if getattr(rs, f) is not None else default, f)
+            for f in type(rs).model_fields
+        }
+    )
 
 
 # ---- entry points -------------------------------------------------------------------------------

@@ -303,6 +303,22 @@ class StepSpec(SpecModel):
     duration: PositiveTime = Field(default=2.0, description=describe("simulated time", "time"))
 
 
+class RandomStatesSpec(SpecModel):
+    """The random states of `balance verify` (absent fields: compiler.ir.config.RandomStates)."""
+
+    draws: Annotated[int | None, NotNull(), Field(ge=8, le=100000)] = Field(
+        default=None, description="random states drawn, 8 to 100000 (default 64)"
+    )
+    spread: Annotated[float | None, NotNull(), Field(gt=0, le=1)] = Field(
+        default=None,
+        description="input positions moved by up to this fraction of each input's range of "
+        "motion, > 0 and <= 1 (default 0.25)",
+    )
+    seed: Annotated[int | None, NotNull(), Field(ge=0, le=2**31 - 1)] = Field(
+        default=None, description="seed of the draws (default 20161)"
+    )
+
+
 class VerifySpec(SpecModel):
     cycles: Annotated[int, Field(ge=1, le=100)] = Field(
         default=1, description="crank turns simulated in the dynamic check, 1 to 100"
@@ -314,6 +330,10 @@ class VerifySpec(SpecModel):
     )
     tolerances: TolerancesSpec = Field(
         default_factory=TolerancesSpec, description="pass/fail thresholds of the checks"
+    )
+    random_states: RandomStatesSpec = Field(
+        default_factory=RandomStatesSpec,
+        description="linkages: the random states judged away from the drive",
     )
     # serial arms only (the linkage settings above do not apply to them)
     seed: Annotated[int | None, NotNull(), Field(ge=0, le=2**31 - 1)] = Field(
