@@ -9,9 +9,9 @@ functions returning the objects it prints from.
     report = api.verify(result, "out/verify")         # Drake; report.passed, .force_ratio
     sweep, summary = api.sweep(spec)                  # alpha sweep of an Assur design
 
-Every document format of the command line is taken (compiler.documents): a robot or
+Every document format of the command line is taken (compiler.documents): a
 Scott-Russell block spec loads, compiles, renders and verifies through the same functions
-(its compiled design: compiler.robots; `api.sweep` takes a linkage).
+(its compiled design: compiler.block; `api.sweep` takes a linkage).
 
 Errors are exceptions: `compiler.errors.CompilerError` (a bad spec or infeasible design:
 `.diagnostics`, each `file:line:col: field: message`), `compiler.output.OutputError` (an
@@ -33,7 +33,7 @@ __all__ = ["load", "compile", "artifacts", "write", "verify", "sweep"]
 
 def load(path: str | Path) -> Any:
     """The spec at `path`, parsed and type-checked (LoadedSpec or, for a serial arm,
-    LoadedArmSpec; a robot's or block's LoadedRobot); raises CompilerError with located
+    LoadedArmSpec; a block's LoadedBlock); raises CompilerError with located
     diagnostics."""
     from compiler.documents import load as load_document
 

@@ -104,7 +104,7 @@ def verify_line(target: str, report: Any, out_dir: str) -> str:
     the plots went, and the failed criteria."""
     import math
 
-    if hasattr(report, "figures_line"):  # a robot or block: its own figures
+    if hasattr(report, "figures_line"):  # a block: its own figures
         failed = "" if report.passed else f"; failed: {', '.join(report.failed)}"
         return (
             f"{target}: {verdict(report.passed)} {report.name} ({report.strategy}): "

@@ -1,19 +1,18 @@
 """The registry of document formats: which spec a YAML file is, which compiled design a
 directory holds, and the load, compile, render, describe and verify functions of each.
 
-Three formats share the command line (`balance check|compile|verify`):
+Two formats share the command line (`balance check|compile|verify`):
 
-- `mechanism`: a planar linkage or a serial arm (docs/spec.md; compiler.spec.loader,
+- `mechanism`: every linkage, robot and serial arm (docs/spec.md; compiler.spec.loader,
   compiler.pipeline, compiler.emit, compiler.verify.report);
-- `robot`: a planar parallel robot with prismatic legs (docs/robots.md; compiler.spec.robot,
-  compiler.robots.compile, compiler.emit.robot_design, compiler.verify.robot);
-- `block`: the Scott-Russell building block (compiler.spec.block, compiler.robots.block_compile,
-  compiler.emit.block_design, compiler.verify.robot).
+- `block`: the Scott-Russell building block, until the mechanism format can pass a
+  slider-crank's change points (compiler.spec.block, compiler.block.block_compile,
+  compiler.emit.block_design, compiler.verify.block).
 
-A spec is recognised by its top-level key (`mechanism:`, `robot:`, `block:`); a document with
-none of them is read as a `mechanism` spec, whose loader reports what is missing, located. A
-compiled directory is recognised by its design.json's `kind` (the robots and the block write
-one; a linkage's or an arm's record has none). This is the only place that dispatches on the
+A spec is recognised by its top-level key (`mechanism:`, `block:`); a document with
+neither is read as a `mechanism` spec, whose loader reports what is missing, located. A
+compiled directory is recognised by its design.json's `kind` (the block writes one; a
+linkage's or an arm's record has none). This is the only place that dispatches on the
 kind of a document: the command line calls the functions below. Every function imports its
 format's modules when called: compile never imports pydrake, a cache hit imports nothing heavy.
 """
@@ -102,41 +101,7 @@ def _mechanism_verify(models: Path, out: Path, compiled: Any, dynamic: bool) -> 
     return verify_directory(models, out, compiled=compiled, dynamic=dynamic)
 
 
-# ---- robot and block -------------------------------------------------------------------------
-def _robot_load(text: str, path: str) -> Any:
-    from compiler.spec.robot import load_robot_text
-
-    return load_robot_text(text, path)
-
-
-def _robot_compile(loaded: Any) -> Any:
-    from compiler.robots.compile import compile_robot
-
-    return compile_robot(loaded)
-
-
-def _robot_artifacts(compiled: Any) -> dict[str, str]:
-    from compiler.emit.robot_design import robot_artifacts
-
-    return robot_artifacts(compiled)
-
-
-def _robot_describe(c: Any) -> tuple[str, dict[str, Any], str]:
-    strategy = c.loaded.spec.balance.strategy
-    fields = {"strategy": strategy, "stages": list(c.systems)}
-    return (
-        "planar-parallel-robot",
-        fields,
-        f"3-RPR robot, stages {', '.join(c.systems)}, strategy {strategy}",
-    )
-
-
-def _robot_verify(models: Path, out: Path, compiled: Any, dynamic: bool) -> Any:
-    from compiler.verify.robot import verify_robot_directory
-
-    return verify_robot_directory(models, out, dynamic=dynamic)
-
-
+# ---- block -------------------------------------------------------------------------------
 def _block_load(text: str, path: str) -> Any:
     from compiler.spec.block import load_block_text
 
@@ -144,7 +109,7 @@ def _block_load(text: str, path: str) -> Any:
 
 
 def _block_compile(loaded: Any) -> Any:
-    from compiler.robots.block_compile import compile_block
+    from compiler.block.block_compile import compile_block
 
     return compile_block(loaded)
 
@@ -153,6 +118,12 @@ def _block_artifacts(compiled: Any) -> dict[str, str]:
     from compiler.emit.block_design import block_artifacts
 
     return block_artifacts(compiled)
+
+
+def _block_verify(models: Path, out: Path, compiled: Any, dynamic: bool) -> Any:
+    from compiler.verify.block import verify_block_directory
+
+    return verify_block_directory(models, out, dynamic=dynamic)
 
 
 def _block_describe(c: Any) -> tuple[str, dict[str, Any], str]:
@@ -174,16 +145,6 @@ MECHANISM = DocumentFormat(
     _mechanism_describe,
     _mechanism_verify,
 )
-ROBOT = DocumentFormat(
-    "robot",
-    "robot",
-    ("planar-parallel-robot",),
-    _robot_load,
-    _robot_compile,
-    _robot_artifacts,
-    _robot_describe,
-    _robot_verify,
-)
 BLOCK = DocumentFormat(
     "block",
     "block",
@@ -192,9 +153,9 @@ BLOCK = DocumentFormat(
     _block_compile,
     _block_artifacts,
     _block_describe,
-    _robot_verify,
+    _block_verify,
 )
-FORMATS = (MECHANISM, ROBOT, BLOCK)
+FORMATS = (MECHANISM, BLOCK)
 
 
 def _top_keys(text: str) -> set[str]:
@@ -298,7 +259,7 @@ def verify(directory: Path, out_dir: Path, compiled: Compiled | None, dynamic: b
 
 
 def require_mechanism(path: str, command: str) -> None:
-    """`command` takes a planar-linkage spec: a robot or block spec is a located error
+    """`command` takes a planar-linkage spec: a block spec is a located error
     (exit 2) at its top-level key, not a list of missing linkage fields."""
     text = read_spec(path)
     fmt = format_of_text(text)
@@ -320,15 +281,11 @@ def require_mechanism(path: str, command: str) -> None:
 def format_of(obj: Any) -> DocumentFormat:
     """The format a loaded spec or a compiled design (of any format) belongs to: the Python
     API's dispatch (compiler.api), as the command line's is on the document's text."""
-    from compiler.spec.robot import LoadedRobot
+    from compiler.spec.block import LoadedBlock
 
-    if isinstance(obj, LoadedRobot):
-        from compiler.spec.block import BlockSpecV1
-
-        return BLOCK if isinstance(obj.spec, BlockSpecV1) else ROBOT
+    if isinstance(obj, LoadedBlock):
+        return BLOCK
     kind = type(obj).__name__
-    if kind == "CompiledRobot" and type(obj).__module__ == "compiler.robots.compile":
-        return ROBOT
-    if kind == "CompiledBlock" and type(obj).__module__ == "compiler.robots.block_compile":
+    if kind == "CompiledBlock" and type(obj).__module__ == "compiler.block.block_compile":
         return BLOCK
     return MECHANISM

@@ -6,13 +6,14 @@ a != 0)."""
 from __future__ import annotations
 
 import json
+import math
 from typing import Any
 
+from compiler.block.block_compile import CompiledBlock
 from compiler.emit.escape import fmt_exact, latex_escape, latex_paragraph
 from compiler.emit.latex_summary import VERDICT
 from compiler.emit.sdf import render_system
 from compiler.emit.system_sketch import LEGEND, SKETCH_PREAMBLE, sketch_figure
-from compiler.robots.block_compile import CompiledBlock
 
 
 def _x(v: float) -> float:
@@ -178,10 +179,26 @@ angular momentum (the inertia condition).
 
 
 def block_artifacts(c: CompiledBlock) -> dict[str, str]:
-    from compiler.emit.robot_design import render_robot_plant
-
     out = {f"{s}.sdf": render_system(m, s) for s, m in c.systems.items()}
-    out["plant.py"] = render_robot_plant(c.loaded.spec.name, c.systems, ["O"])
+    out["plant.py"] = render_block_plant(c.loaded.spec.name, c.systems, ["O"])
     out["design.json"] = json.dumps(design_document(c), indent=2, ensure_ascii=True) + "\n"
     out["derivation.tex"] = render_derivation(c)
     return out
+
+
+def render_block_plant(name: str, systems: dict[str, Any], inputs: list[str]) -> str:
+    """plant.py: SAP runs of every stage along the tabulated drive (design.json)."""
+    from compiler.emit.templates import render
+
+    mass = max(sum(b.mass for b in m.bodies) for m in systems.values())
+    wn = 2 * math.pi * 30.0  # rad/s: the slides track well above the motion's bandwidth
+    p = mass * wn**2
+    d = 2 * 0.7 * math.sqrt(p * mass)
+    return render(
+        "block_plant.py.j2",
+        name=name,
+        models=tuple(systems),
+        inputs=list(inputs),
+        gains=(float(f"{p:.3g}"), float(f"{d:.3g}")),
+        time_step=1e-4,
+    )

@@ -134,7 +134,7 @@ class InputMotion:
     """A driven joint: a revolute joint to ground turning at constant speed. A mechanism
     has one per degree of freedom (`Mechanism.inputs`).
 
-    A prismatic joint may be an input too (the actuated leg of a 3-RPR robot): then
+    A prismatic joint may be an input too (the actuated leg of a parallel robot): then
     `body` is its slider (body_b), `angle0` its coordinate at t = 0 (m) and `speed` in m/s.
     `law` is the motion the design's users run (constant speed, a servo law, start-up or
     braking); the constant-speed checks use `speed`, the law's checks the law.
@@ -167,7 +167,7 @@ class Dyad:
     `mode` = +1 puts the middle joint ahead (along the guide direction) of the foot of the
     perpendicular from the link's outer joint, -1 behind.
     RPR: `link` and `other` are each pinned to a known body and joined by the prismatic
-    joint `middle` (the leg of a 3-RPR robot); `mode` = +1 puts the slider's pin ahead,
+    joint `middle` (the leg of a parallel robot); `mode` = +1 puts the slider's pin ahead,
     along the guide, of the foot of the perpendicular from the guide body's pin, -1 behind.
     """
 

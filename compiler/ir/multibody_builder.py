@@ -1,5 +1,5 @@
 """The assembly of a planar multibody model, shared by every lowering: the linkages'
-(compiler.passes.lowering), the robots' and the Scott-Russell block's (compiler.robots).
+(compiler.passes.lowering), and the Scott-Russell block's (compiler.block).
 
 A model is assembled in emission order: the ground welded to the world (its weld reaction
 is the shaking wrench), rigid links posed in the plane z = 0 (the planar scalar inertia as

@@ -3,7 +3,7 @@ one of its points at a prescribed position), sample by sample along a trajectory
 
 Two routes, both on the closed-form solve of each Assur group:
 - *closed form*: a full pose of the output body is prescribed and the other bodies
-  decompose into groups from the ground and the output body (the legs of a 3-RPR robot
+  decompose into groups from the ground and the output body (the legs of a parallel robot
   are RPR groups between base and platform). The groups give every body; the inputs are
   read off their joints. Velocities and accelerations come with them.
 - *Newton*: otherwise (a point target, as the output point of a five-bar), Newton's

@@ -1,12 +1,14 @@
 """Spec format of the Scott-Russell building block (a 1-dof slider-crank with a = 0 and
-l_AB = l_BC, driven by its crank), and its loader (located errors as compiler/spec/robot)."""
+l_AB = l_BC, driven by its crank), and its loader (located errors as compiler/spec/loader)."""
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from dataclasses import dataclass
+from typing import Annotated, Any, Literal
 
-from pydantic import Field
+from pydantic import BaseModel, ConfigDict, Field
 
+from compiler.errors import DesignError, SourceMap, diagnostic
 from compiler.spec.model_base import (
     DESCRIPTION_MAX_LENGTH,
     Angle,
@@ -18,7 +20,12 @@ from compiler.spec.model_base import (
     Quantity,
     SpecVersion,
 )
-from compiler.spec.robot import _M, Fraction, LoadedRobot  # the robot format's model base
+
+Fraction = Annotated[float, Quantity(None)]
+
+
+class _M(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
 
 
 class Link(_M):
@@ -84,8 +91,19 @@ class BlockSpecV1(_M):
     verify: BlockVerify = BlockVerify()
 
 
-def load_block_text(text: str, path: str) -> LoadedRobot:
+@dataclass(frozen=True)
+class LoadedBlock:
+    spec: BlockSpecV1
+    raw: dict[str, Any]  # the spec as parsed (recorded in design.json)
+    file: str
+    source_map: SourceMap
+
+    def error(self, fld: str, message: str) -> DesignError:
+        return DesignError([diagnostic(self.file, self.source_map, fld, message)])
+
+
+def load_block_text(text: str, path: str) -> LoadedBlock:
     from compiler.spec.loader import validate_document
 
     spec, data, smap = validate_document(text, path, BlockSpecV1)
-    return LoadedRobot(spec, data, path, smap)  # type: ignore[arg-type]
+    return LoadedBlock(spec, data, path, smap)

@@ -9,9 +9,9 @@ committed file equal to the generated one. Regenerate it with
 
 The schema checks the shape of a spec (keys, types, units, bounds). References between
 sections (a joint naming a body's point, ...) are checked only by the compiler. It covers
-every document format (compiler.documents): a spec is one of a mechanism spec (`mechanism:`),
-a robot spec (`robot:`) or a Scott-Russell block spec (`block:`), each closed (no other
-top-level key), so exactly one alternative of the `oneOf` matches a valid document.
+every document format (compiler.documents): a spec is one of a mechanism spec (`mechanism:`)
+and a Scott-Russell block spec (`block:`), each closed (no other top-level key), so
+exactly one alternative of the `oneOf` matches a valid document.
 """
 
 from __future__ import annotations
@@ -65,9 +65,8 @@ def json_schema() -> dict[str, Any]:
     from pydantic import TypeAdapter
 
     from compiler.spec.block import BlockSpecV1
-    from compiler.spec.robot import RobotSpecV1
 
-    union = TypeAdapter(SpecV1 | RobotSpecV1 | BlockSpecV1).json_schema(mode="validation")
+    union = TypeAdapter(SpecV1 | BlockSpecV1).json_schema(mode="validation")
     union["oneOf"] = union.pop("anyOf")
     body = _name_keyed_maps(_drop_null_defaults(union))
     with_legs(body["$defs"])

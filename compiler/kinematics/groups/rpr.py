@@ -1,5 +1,5 @@
 """RPR group: two links joined in the middle by a prismatic joint, each pinned to a known
-body (the leg of a 3-RPR robot: base pivot, actuated slide, platform pivot).
+body (the prismatic leg of a parallel robot: base pivot, actuated slide, platform pivot).
 
 The guide link G (body_a of the prismatic joint) is pinned at P_G, the slider S (body_b)
 at P_S; S turns with G (its angle is G's plus the joint's axis angle) and its point

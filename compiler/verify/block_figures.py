@@ -1,4 +1,4 @@
-"""The robot report's CSV and figure: shaking force and moment along the drive for every
+"""The block report's CSV and figure: shaking force and moment along the drive for every
 design stage (the layout of Briot and Arakelian's Figs. 12 and 16: before, with
 counterweights, with counter-rotations), from the file-closed states.
 
@@ -85,7 +85,7 @@ def figure(name: str, exact: dict[str, Any]) -> Any:
     return fig
 
 
-def write_robot_report(out_dir: Path, name: str, exact: dict[str, Any]) -> tuple[str, str]:
+def write_block_report(out_dir: Path, name: str, exact: dict[str, Any]) -> tuple[str, str]:
     csv_name, png_name = f"verify_{name}.csv", f"verify_{name}.png"
     write_report_file(out_dir / csv_name, csv_text(exact))
     save_png(figure(name, exact), out_dir / png_name)

@@ -1,13 +1,13 @@
-"""`balance verify DIR` of a compiled robot or block: checked in Drake from its files alone.
+"""`balance verify DIR` of a compiled Scott-Russell block: checked in Drake from its files alone.
 
 design.json's verification block names the models (one per design stage, original first,
-balanced last), the actuated slides and their tabulated drive (positions, rates and
+balanced last), the crank and its tabulated drive (positions, rates and
 accelerations as exact doubles). Every state is closed from each SDFormat's own numbers
 (compiler.verify.closure); the shaking force and moment are the time derivatives of
 Drake's momentum (autodiff) along the drive, and the linear and angular momentum are
-checked at random configurations near the drive and random slide velocities (a
-reactionless robot is reactionless for every motion). Criteria: balanced / original below
-the design's tolerance (1e-9 by default). The dynamic check (compiler.verify.robot_dynamic)
+checked at random configurations near the drive and random crank velocities (a
+reactionless design is reactionless for every motion). Criteria: balanced / original below
+the design's tolerance (1e-9 by default). The dynamic check (compiler.verify.block_dynamic)
 simulates the emitted plant.py, as the linkages' does; `--no-dynamic` skips it.
 """
 
@@ -65,7 +65,7 @@ class TabulatedDrive:
 
 
 @dataclass(frozen=True)
-class RobotReport:
+class BlockReport:
     name: str
     stages: tuple[str, ...]
     peaks: dict[str, dict[str, float]]  # stage -> force, moment, momentum, angular
@@ -75,7 +75,7 @@ class RobotReport:
     seconds: dict[str, float]
     files: tuple[str, ...] = ()
     strategy: str = ""
-    dynamic: dict[str, Any] | None = None  # RobotDynamic.as_dict()
+    dynamic: dict[str, Any] | None = None  # BlockDynamic.as_dict()
     claims: tuple[str, ...] = ()
 
     @property
@@ -121,7 +121,7 @@ class RobotReport:
     def to_json(self) -> str:
         doc = {
             "name": self.name,
-            "kind": "robot",
+            "kind": "block",
             "strategy": self.strategy,
             "claims": list(self.claims),
             "stages": list(self.stages),
@@ -141,7 +141,7 @@ class RobotReport:
     def table(self) -> str:
         w = max(14, *(len(s) + 2 for s in self.stages))
         head = f"{'':36}" + "".join(f"{s:>{w}}" for s in self.stages) + f"{'ratio':>12}"
-        lines = [f"{self.name}: Drake verification from the files (robot)", head]
+        lines = [f"{self.name}: Drake verification from the files (block)", head]
         lines.append("-" * len(head))
         labels = {
             "force": "trajectory peak |F| (N)",
@@ -167,15 +167,15 @@ class RobotReport:
 def _doc(directory: Path) -> dict[str, Any]:
     path = directory / "design.json"
     doc = read_record(directory)
-    if doc.get("kind") not in ("planar-parallel-robot", "scott-russell-block"):
-        raise VerifyInputError(path, "kind", "not a compiled robot")
+    if doc.get("kind") != "scott-russell-block":
+        raise VerifyInputError(path, "kind", "not a compiled Scott-Russell block")
     return doc
 
 
-def verify_robot_directory(
+def verify_block_directory(
     directory: Path, out_dir: Path | None = None, *, dynamic: bool = True
-) -> RobotReport:
-    """Check the compiled robot in `directory` (read only); the CSV, the figure of every
+) -> BlockReport:
+    """Check the compiled block in `directory` (read only); the CSV, the figure of every
     stage and the JSON report go to `out_dir` when given."""
     from compiler.verify.closure import ClosureError
     from compiler.verify.file_check import FileModel, check_file
@@ -207,7 +207,7 @@ def verify_robot_directory(
             raise ValueError("the models must run from original to balanced")
     except (KeyError, TypeError, ValueError, IndexError, AttributeError) as e:
         raise VerifyInputError(
-            directory / "design.json", "verification", f"not a robot's record: {e!r}"
+            directory / "design.json", "verification", f"not a block's record: {e!r}"
         ) from None
     models, exact = {}, {}
     t_load = time.perf_counter()
@@ -254,10 +254,10 @@ def verify_robot_directory(
     seconds["exact total"] = time.perf_counter() - t0
     dyn = None
     if dynamic:
-        from compiler.verify.robot_dynamic import check_robot_dynamic
+        from compiler.verify.block_dynamic import check_block_dynamic
 
         try:
-            dyn = check_robot_dynamic(directory)
+            dyn = check_block_dynamic(directory)
         except (OSError, RuntimeError, ValueError, KeyError) as e:
             raise VerifyInputError(directory / "plant.py", "", f"cannot simulate: {e}") from None
         crit += dyn.criteria()
@@ -265,11 +265,11 @@ def verify_robot_directory(
     files: tuple[str, ...] = ()
     if out_dir is not None:
         from compiler.output import write_report_file
-        from compiler.verify.robot_figures import write_robot_report
+        from compiler.verify.block_figures import write_block_report
 
-        files = (*write_robot_report(Path(out_dir), name, exact), f"verify_{name}.json")
+        files = (*write_block_report(Path(out_dir), name, exact), f"verify_{name}.json")
     seconds["total"] = time.perf_counter() - t0
-    report = RobotReport(
+    report = BlockReport(
         name,
         tuple(models),
         peaks,

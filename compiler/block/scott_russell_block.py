@@ -16,8 +16,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
-from compiler.robots.idler_loop import C, R, RobotDesignError
+R = NDArray[np.float64]
+C = NDArray[np.complex128]
+
+
+class BlockDesignError(ValueError):
+    """An infeasible block design (the message names the cause)."""
+
 
 UNKNOWNS = ("m_cw1", "m_cw2", "I_S2")
 
@@ -74,11 +81,11 @@ def balance(sr: ScottRussell, n: int = 48, seed: int = 3) -> dict[str, float]:
     b = -np.concatenate([np.real(L0) / sl, np.imag(L0) / sl, H0 / sh])
     x, *_ = np.linalg.lstsq(a, b, rcond=None)
     if np.linalg.matrix_rank(a) < 3 or float(np.max(np.abs(a @ x - b))) > 1e-8:
-        raise RobotDesignError("no counterweights and rod inertia balance this linkage")
+        raise BlockDesignError("no counterweights and rod inertia balance this linkage")
     values = dict(zip(UNKNOWNS, (float(v) for v in x), strict=True))
     for k, v in values.items():
         if v < 0:
-            raise RobotDesignError(
+            raise BlockDesignError(
                 f"{k} would be negative ({v:.6g}): "
                 + (
                     "the rod would need a negative inertia: lighten the crank side or "

@@ -1,5 +1,5 @@
 """Compile a Scott-Russell block spec (compiler/spec/block.py): the balancing from the
-momentum (compiler/robots/scott_russell_block.py), the two design stages as multibody
+momentum (compiler/block/scott_russell_block.py), the two design stages as multibody
 models, the crank's tabulated drive over one turn, and the conventional solution of the
 same slider-crank with a != 0 (strategy counter-rotations, compiled by the linkage
 pipeline) for the comparison.
@@ -20,20 +20,18 @@ from typing import Any
 
 import numpy as np
 
+from compiler.block.scott_russell_block import BlockDesignError, ScottRussell, balance
 from compiler.ir import names
 from compiler.ir.multibody import MbJoint, MultibodySystem
 from compiler.ir.multibody_builder import SystemBuilder
-from compiler.robots.idler_loop import RobotDesignError
-from compiler.robots.scott_russell_block import ScottRussell, balance
-from compiler.spec.block import BlockSpecV1
-from compiler.spec.robot import LoadedRobot
+from compiler.spec.block import BlockSpecV1, LoadedBlock
 
 STAGES = ("original", "balanced")
 
 
 @dataclass(frozen=True)
 class CompiledBlock:
-    loaded: LoadedRobot
+    loaded: LoadedBlock
     block: ScottRussell
     values: dict[str, float]
     systems: dict[str, MultibodySystem]
@@ -44,7 +42,7 @@ class CompiledBlock:
     conventional: dict[str, Any] | None
 
 
-def _spec(lr: LoadedRobot) -> BlockSpecV1:
+def _spec(lr: LoadedBlock) -> BlockSpecV1:
     assert isinstance(lr.spec, BlockSpecV1)
     return lr.spec
 
@@ -84,7 +82,7 @@ def _system(
     return model.build()
 
 
-def _conventional(lr: LoadedRobot) -> dict[str, Any] | None:
+def _conventional(lr: LoadedBlock) -> dict[str, Any] | None:
     spec = _spec(lr)
     cmp = spec.balance.compare
     if cmp is None:
@@ -160,7 +158,7 @@ balance:
     }
 
 
-def compile_block(lr: LoadedRobot) -> CompiledBlock:
+def compile_block(lr: LoadedBlock) -> CompiledBlock:
     spec = _spec(lr)
     b = spec.block
     sr = ScottRussell(
@@ -172,7 +170,7 @@ def compile_block(lr: LoadedRobot) -> CompiledBlock:
     )
     try:
         raw = balance(sr)
-    except RobotDesignError as e:
+    except BlockDesignError as e:
         key = str(e).split(" ", 1)[0]
         fld = {"m_cw1": "balance.counterweights.crank", "m_cw2": "balance.counterweights.rod"}
         raise lr.error(fld.get(key, "block.rod"), str(e)) from None

@@ -1,11 +1,11 @@
-"""Dynamic check of a compiled robot or block: its emitted `plant.py` simulates the original
+"""Dynamic check of a compiled Scott-Russell block: its emitted `plant.py` simulates the original
 and the balanced design (SAP, discrete time, the actuated joints PD-driven along the
 tabulated drive) at the script's time step dt and at dt / 2, as the linkages' check does
 (compiler.verify.dynamic): the peak shaking force and moment, balanced / original, at dt,
 and extrapolated to dt -> 0 (Richardson, 2 W(dt/2) - W(dt) sample by sample). SAP
 regularises the loop constraints, so the residual of a balanced design is first order in
 dt; the limits are the linkages' defaults (compiler.ir.config.Tolerances) for the force and,
-as the robots also claim a vanishing moment, the same limits for the moment."""
+as the block also claims a vanishing moment, the same limits for the moment."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ MODELS = ("original", "balanced")
 
 
 @dataclass(frozen=True)
-class RobotDynamic:
+class BlockDynamic:
     dt: float
     peaks: dict[str, tuple[float, float]]  # "<model>@dt", "<model>@dt/2" -> (|F|, |M|)
     extrapolated: dict[str, tuple[float, float]]  # model -> (|F|, |M|) of 2 W(dt/2) - W(dt)
@@ -70,7 +70,7 @@ def _peaks(run: dict[str, np.ndarray]) -> tuple[float, float]:
     return float(np.max(np.hypot(run["fx"], run["fy"]))), float(np.max(np.abs(run["mz"])))
 
 
-def check_robot_dynamic(directory: Path) -> RobotDynamic:
+def check_block_dynamic(directory: Path) -> BlockDynamic:
     """Run `directory`'s plant.py on original.sdf and balanced.sdf at dt and dt / 2."""
     t0 = time.perf_counter()
     module = load_plant_module(Path(directory) / "plant.py")
@@ -91,7 +91,7 @@ def check_robot_dynamic(directory: Path) -> RobotDynamic:
             for k in ("fx", "fy", "mz")
         }
         extrapolated[model] = _peaks(w)
-    return RobotDynamic(
+    return BlockDynamic(
         dt,
         {k: _peaks(r) for k, r in runs.items()},
         extrapolated,
