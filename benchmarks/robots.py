@@ -1,7 +1,8 @@
-"""Robot specs: compile and verification times, each as a fresh process (wall time, imports
-included): `balance compile --no-cache` (issue 8's target: < 2 s), `balance verify
---no-dynamic` (the exact checks along the trajectory and at random states: < 3 s), and the
-full `balance verify` with the dynamic check (SAP simulation of plant.py at dt and dt/2)."""
+"""Robot specs (mechanism specs: specs/rpr3_idler.yaml, specs/rpr3_scott_russell.yaml)
+and the Scott-Russell block spec: compile and verification times, each as a fresh process
+(wall time, imports included): `balance compile --no-cache`, `balance verify --no-dynamic`
+(the exact checks along the trajectory and at random states), and the full `balance verify`
+with the dynamic check (SAP simulation of plant.py at dt and dt/2)."""
 
 from __future__ import annotations
 
@@ -30,6 +31,19 @@ def _timed(*args: object) -> tuple[float, subprocess.CompletedProcess[str]]:
     return wall, r
 
 
+def _checks_time(detail: str) -> float:
+    """verify's own time for the exact checks: a mechanism's exact runs of every stage and
+    its random states (`time: exact original ... s, ...`), the block's `exact total`."""
+    own = re.search(r"exact total ([0-9.]+) s", detail)
+    if own:
+        return float(own.group(1))
+    line = re.search(r"^time: (.*)$", detail, re.M)
+    if not line:
+        return float("nan")
+    parts = re.findall(r"(exact \w+|random states) ([0-9.]+) s", line.group(1))
+    return sum(float(x) for _, x in parts) if parts else float("nan")
+
+
 def main(specs: list[str]) -> None:
     print(
         f"fresh processes, wall (CPU user + system in parentheses), load average "
@@ -48,8 +62,7 @@ def main(specs: list[str]) -> None:
                 continue
             t_exact, r = _timed("verify", "--detail", "--no-dynamic", out, "-o", Path(tmp) / "r1")
             t_full, f = _timed("verify", out, "-o", Path(tmp) / "r2")
-            own = re.search(r"exact total ([0-9.]+) s", r.stdout)
-            checks = float(own.group(1)) if own else float("nan")
+            checks = _checks_time(r.stdout)
             ok = r.returncode == 0 and f.returncode == 0
             walls = (t_compile, t_exact, t_full)
             c, e, d = (f"{w:.2f} ({u:.2f})" for w, u in zip(walls, CPU[-3:], strict=True))

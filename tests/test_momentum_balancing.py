@@ -1,13 +1,13 @@
 """The momentum synthesis (compiler/passes/momentum_balancing.py): it reproduces the
-counter-rotations strategy's four-bar and the idler-loop 3-RPR robot's masses and
-inertias, names the component and the element of an infeasible design, and a spec of
+counter-rotations strategy's four-bar and the idler-loop robot's masses and inertias
+(generated/rpr3_idler), names the component and the element of an infeasible design, and a spec of
 strategy momentum compiles and passes `balance verify`."""
 
 from __future__ import annotations
 
 import cmath
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import pytest
@@ -97,23 +97,57 @@ def _link(name: str, ln: object, ends: tuple[str, str]) -> Body:
     return Body(name, ln.mass, com, ln.inertia, points)  # type: ignore[attr-defined]
 
 
-def _rpr3_idler(robot: object) -> tuple[Mechanism, tuple[Element, ...]]:
-    """The robot of compiler/robots/idler_loop.py as a Mechanism with its real masses:
+@dataclass(frozen=True)
+class _Link:
+    mass: float
+    com: float  # idler links: fraction of the length; leg links: m from the joint
+    inertia: float
+    cw: float  # the counterweight's position, as com
+    length: float = 0.0
+
+
+@dataclass(frozen=True)
+class _IdlerRobot:
+    """The dimensions of specs/rpr3_idler.yaml (Briot & Arakelian 2016, section 3.1.2)."""
+
+    base: tuple[complex, ...]
+    platform: tuple[complex, ...]
+    pivot_e: complex = 0j
+    elbow: int = 1
+    platform_mass: float = 1.0
+    platform_inertia: float = 0.00436
+    link1: _Link = _Link(0.75, 0.025, 0.00344, -0.025)  # the cylinder
+    link2: _Link = _Link(0.37, -0.025, 0.00025, 0.025)  # the rod
+    link5: _Link = _Link(0.42, 0.5, 0.00122, -0.5, 0.15)
+    link6: _Link = _Link(0.47, 0.5, 0.00146, -0.5, 0.1581)
+    disc_mass: float = 0.1
+
+
+def _idler_robot() -> _IdlerRobot:
+    angles = [math.radians(a) for a in (-90.0, 30.0, 150.0)]
+    return _IdlerRobot(
+        tuple(0.35 * cmath.exp(1j * a) for a in angles),
+        tuple(0.1 * cmath.exp(1j * a) for a in angles),
+    )
+
+
+def _rpr3_idler(robot: _IdlerRobot) -> tuple[Mechanism, tuple[Element, ...]]:
+    """The robot of specs/rpr3_idler.yaml as a Mechanism with its real masses:
     per leg a cylinder pinned at A_i and a rod sliding in it pinned to the platform at C_i,
     the idler E-F-P, discs on the base at A_i and E, on link 6 at P and on link 5 at F,
     each geared to its joint with ratio -1; the unknowns shared by the three legs."""
     r = robot
-    l5, l6 = r.link5, r.link6  # type: ignore[attr-defined]
-    ground = [(f"A{i + 1}", _xy(a)) for i, a in enumerate(r.base)]  # type: ignore[attr-defined]
-    ground.append(("E", _xy(r.pivot_e)))  # type: ignore[attr-defined]
-    plat = [(f"C{i + 1}", _xy(c)) for i, c in enumerate(r.platform)]  # type: ignore[attr-defined]
+    l5, l6 = r.link5, r.link6
+    ground = [(f"A{i + 1}", _xy(a)) for i, a in enumerate(r.base)]
+    ground.append(("E", _xy(r.pivot_e)))
+    plat = [(f"C{i + 1}", _xy(c)) for i, c in enumerate(r.platform)]
     bodies = [
         Body(GROUND, 0.0, (0.0, 0.0), 0.0, tuple(ground)),
         Body(
             "platform",
-            r.platform_mass,  # type: ignore[attr-defined]
+            r.platform_mass,
             (0.0, 0.0),
-            r.platform_inertia,  # type: ignore[attr-defined]
+            r.platform_inertia,
             (*plat, ("P", (0.0, 0.0))),
         ),
         Body(
@@ -136,8 +170,8 @@ def _rpr3_idler(robot: object) -> tuple[Mechanism, tuple[Element, ...]]:
         Joint("F", "revolute", "link5", "F", "link6", "F"),
         Joint("P", "revolute", "link6", "P", "platform", "P"),
     ]
-    inputs, hints = [], [AssemblyHint("F", -int(r.elbow), ("E", "P"))]  # type: ignore[attr-defined]
-    c1, c2 = r.link1, r.link2  # type: ignore[attr-defined]
+    inputs, hints = [], [AssemblyHint("F", -int(r.elbow), ("E", "P"))]
+    c1, c2 = r.link1, r.link2
     for i in range(1, 4):
         bodies += [
             Body(f"cylinder{i}", c1.mass, (c1.com, 0.0), c1.inertia, (("A", (0.0, 0.0)),)),
@@ -150,14 +184,14 @@ def _rpr3_idler(robot: object) -> tuple[Mechanism, tuple[Element, ...]]:
         ]
         inputs.append(InputMotion(f"slide{i}", f"rod{i}", 0.0, 0.0))
         hints.append(AssemblyHint(f"slide{i}", 1))
-    dm = r.disc_mass  # type: ignore[attr-defined]
+    dm = r.disc_mass
     discs = [
-        CounterRotation(f"cr1_{i}", GROUND, _xy(r.base[i - 1]), -1.0, 0.0, dm, f"A{i}")  # type: ignore[attr-defined]
+        CounterRotation(f"cr1_{i}", GROUND, _xy(r.base[i - 1]), -1.0, 0.0, dm, f"A{i}")
         for i in range(1, 4)
     ] + [
         CounterRotation("cr2", "link6", (l6.length, 0.0), -1.0, 0.0, dm, "P"),
         CounterRotation("cr3", "link5", (l5.length, 0.0), -1.0, 0.0, dm, "F"),
-        CounterRotation("cr4", GROUND, _xy(r.pivot_e), -1.0, 0.0, dm, "E"),  # type: ignore[attr-defined]
+        CounterRotation("cr4", GROUND, _xy(r.pivot_e), -1.0, 0.0, dm, "E"),
     ]
     mech = Mechanism(
         "rpr3_idler", tuple(bodies), tuple(joints), tuple(inputs), (), tuple(hints), tuple(discs)
@@ -186,23 +220,37 @@ def _rpr3_idler(robot: object) -> tuple[Mechanism, tuple[Element, ...]]:
     return mech, elements
 
 
-def test_rpr3_idler_matches_the_idler_loop_balance() -> None:
-    from compiler.robots.compile import robot_of
-    from compiler.robots.idler_loop import balance
+def _idler_value(name: str) -> float:
+    """A value of the committed generated/rpr3_idler/design.json (12 digits there)."""
+    import json
 
-    lr = api.load("specs/rpr3_idler.yaml")
-    robot = robot_of(lr)
-    w0 = lr.spec.robot.trajectory.waypoints[0]
-    p0, phi0 = complex(w0.x, w0.y), w0.phi
-    reference = balance(robot, p0, phi0, n=64, seed=7).values
+    doc = json.loads(Path("generated/rpr3_idler/design.json").read_text())
+    return next(v["value"] for v in doc["design"]["values"] if v["name"] == name)
+
+
+def test_rpr3_idler_shared_unknowns_give_the_committed_values() -> None:
+    """The robot of specs/rpr3_idler.yaml built by hand as a Mechanism with one unknown
+    shared by the three legs (the spec has one per leg) and solved at states along and
+    near its trajectory: the values of generated/rpr3_idler/design.json."""
+    robot = _idler_robot()
     mech, elements = _rpr3_idler(robot)
-    states = trajectory_states(mech, "platform", p0, phi0, near=32, seed=3)
+    states = trajectory_states(mech, "platform", 0.05 + 0j, math.radians(15), near=32, seed=3)
     syn = synthesize(mech, elements, ANY, states)
     assert syn.stacked.rank == 8 and not syn.stacked.failing
     got = dict(zip((e.unknown.name for e in elements), syn.stacked.x, strict=True))
-    assert set(got) == set(reference)
-    for k, v in reference.items():
-        assert _close(got[k], v), (k, got[k], v)
+    committed = {
+        "m_cw1": "counterweight.cylinder1.mass",
+        "m_cw2": "counterweight.rod1.mass",
+        "m_cw5": "counterweight.link5.mass",
+        "m_cw6": "counterweight.link6.mass",
+        "I_cr1": "disc.cr1_1.inertia",
+        "I_cr2": "disc.cr2.inertia",
+        "I_cr3": "disc.cr3.inertia",
+        "I_cr4": "disc.cr4.inertia",
+    }
+    for k, name in committed.items():
+        ref = _idler_value(name)
+        assert abs(got[k] - ref) <= 1e-11 * abs(ref), (k, got[k], ref)  # 12 digits
 
 
 # ---- an infeasible design: the message names the component and the element ---------------
@@ -333,17 +381,12 @@ def test_rpr3_platform_joints_off_the_idler_pivot_are_named_at_the_platform() ->
     the platform joints' centroid leaves P, where the idler holds the platform, and no
     values of the eight elements balance the moment. The message names H_z (the force is
     met) at the platform, whose centre of mass would have to move."""
-    from compiler.robots.compile import robot_of
-
-    lr = api.load("specs/rpr3_idler.yaml")
-    robot = robot_of(lr)
+    robot = _idler_robot()
     plat = (*robot.platform[:2], 0.1 * cmath.exp(1j * math.radians(140.0)))
     assert abs(sum(plat) / 3) > 5e-3  # the centroid is off P = 0
     robot = replace(robot, platform=plat)
-    w0 = lr.spec.robot.trajectory.waypoints[0]
-    p0, phi0 = complex(w0.x, w0.y), w0.phi
     mech, elements = _rpr3_idler(robot)
-    states = trajectory_states(mech, "platform", p0, phi0, near=32, seed=3)
+    states = trajectory_states(mech, "platform", 0.05 + 0j, math.radians(15), near=32, seed=3)
     with pytest.raises(DesignError) as e:
         synthesize(mech, elements, ANY, states)
     (d,) = e.value.diagnostics

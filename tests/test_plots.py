@@ -209,7 +209,7 @@ def test_verify_figure_force_and_moment_on_their_own_axes_with_units() -> None:
 
 
 def test_robot_figure_and_csv() -> None:
-    from compiler.verify.robot_figures import csv_text, figure
+    from compiler.verify.block_figures import csv_text, figure
 
     exact = {
         m: _check(50, s)
@@ -259,11 +259,11 @@ def test_the_figures_do_not_import_pyplot() -> None:
     code = (
         "import sys\n"
         "from tests.test_plots import _check\n"
-        "from compiler.verify import figures, robot_figures\n"
+        "from compiler.verify import block_figures, figures\n"
         "from compiler.plot_files import png_bytes\n"
         "ex = {m: _check(30, s) for m, s in (('original', 9.0), ('balanced', 1e-12))}\n"
         "png_bytes(figures.figure('x', ex, None, True))\n"
-        "png_bytes(robot_figures.figure('x', ex))\n"
+        "png_bytes(block_figures.figure('x', ex))\n"
         "assert 'matplotlib.pyplot' not in sys.modules\n"
     )
     proc = subprocess.run(

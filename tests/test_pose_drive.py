@@ -1,7 +1,7 @@
 """A mechanism driven by a prescribed output pose (`mechanism.drive`): the 3-RPR robot of
 specs/rpr3_idler.yaml written as bodies and joints (tests/data/rpr3_plain.yaml) is loaded,
-decomposed from the ground and the platform, assembled pose by pose, and its motion equals
-the robot path's (compiler/robots/trajectory.py and leg_kinematics) on the same trajectory;
+decomposed from the ground and the platform, assembled pose by pose, and its motion is
+the legs' closed form (|A_i C_i|, angle(C_i - A_i), their rates) on the trajectory;
 bad drives, unreachable and singular poses and a leg beyond its stroke are located errors."""
 
 from __future__ import annotations
@@ -76,71 +76,63 @@ def test_decomposed_from_ground_and_platform_and_assembled() -> None:
         assert 0.05 < im.angle0 < 0.5
 
 
-def test_motion_matches_the_robot_path_on_the_same_trajectory() -> None:
-    from compiler.robots.compile import robot_of
-    from compiler.robots.leg_kinematics import platform_motion
-    from compiler.robots.trajectory import Trajectory
-    from compiler.robots.trajectory import Waypoint as RobotWaypoint
-    from compiler.spec.robot import load_robot_text
+def _legs(m: Mechanism, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Closed form of the legs at the drive's poses: C_i (world), C_i's velocity, A_i."""
+    assert m.drive is not None
+    p = m.drive.at(t)
+    assert p.angle is not None and p.velocity is not None and p.omega is not None
+    plat, ground = m.body("platform"), m.body("ground")
+    c_loc = np.array([complex(*plat.point(f"C{i}")) for i in (1, 2, 3)])
+    a = np.array([complex(*ground.point(f"A{i}")) for i in (1, 2, 3)])
+    e = np.exp(1j * p.angle)[:, None]
+    c = p.position[:, None] + e * c_loc
+    vc = p.velocity[:, None] + 1j * p.omega[:, None] * e * c_loc
+    return c, vc, a
 
-    root = Path(__file__).parents[1]
-    lr = load_robot_text((root / "specs/rpr3_idler.yaml").read_text(), "rpr3_idler.yaml")
-    robot = robot_of(lr)
-    traj = Trajectory(
-        tuple(RobotWaypoint(w.t, w.x, w.y, w.phi) for w in lr.spec.robot.trajectory.waypoints)
-    )
-    t = np.linspace(*traj.duration, lr.spec.robot.trajectory.samples)
-    st, pdd, phidd = traj.sample(t)
-    theirs = platform_motion(robot, st.p, st.phi, st.pd, st.phid, pdd, phidd, t)
 
+def test_motion_is_the_legs_closed_form_on_the_trajectory() -> None:
     spec = _load()
     m = _assembled(spec.mechanism, spec)
-    assert m.drive is not None and np.array_equal(m.drive.times(), t)
+    assert m.drive is not None
+    t = m.drive.times()
     sol = follow(m)
     ours = sol.motion
-    worst = 0.0
-    for body in ("platform", *(f"{k}{i}" for k in ("cylinder", "rod") for i in (1, 2, 3))):
-        a, b = ours[body], theirs[body]
-        for f in ("origin", "velocity", "acceleration", "omega", "alpha"):
-            x, y = getattr(a, f), getattr(b, f)
-            worst = max(worst, float(np.max(np.abs(x - y) / np.maximum(1.0, np.abs(y)))))
-        d = np.angle(np.exp(1j * (a.angle - b.angle)))
-        worst = max(worst, float(np.max(np.abs(d))))
+    c, vc, a = _legs(m, t)
     for i in (1, 2, 3):
-        for x, y in zip(ours.slider[f"slide{i}"], theirs.slider[f"slide{i}"], strict=True):
-            worst = max(worst, float(np.max(np.abs(x - y) / np.maximum(1.0, np.abs(y)))))
+        u = (c[:, i - 1] - a[i - 1]) / np.abs(c[:, i - 1] - a[i - 1])
+        cyl, rod = ours[f"cylinder{i}"], ours[f"rod{i}"]
+        assert np.max(np.abs(np.exp(1j * cyl.angle) - u)) < 1e-12
+        assert np.max(np.abs(np.exp(1j * rod.angle) - u)) < 1e-12
+        assert np.max(np.abs(rod.origin - c[:, i - 1])) < 1e-12
+        assert np.max(np.abs(rod.velocity - vc[:, i - 1])) < 1e-12
+        s, sd, _ = ours.slider[f"slide{i}"]
+        assert np.max(np.abs(s - np.abs(c[:, i - 1] - a[i - 1]))) < 1e-12
+        assert np.max(np.abs(sd - np.real(np.conj(u) * vc[:, i - 1]))) < 1e-12
+        # the leg turns at the rate of C_i's velocity across it
+        w = np.imag(np.conj(u) * vc[:, i - 1]) / np.abs(c[:, i - 1] - a[i - 1])
+        assert np.max(np.abs(cyl.omega - w)) < 1e-12
         # the actuated joints' travel is the legs' slide
-        for x, y in zip(ours.inputs[f"slide{i}"], theirs.slider[f"slide{i}"], strict=True):
-            worst = max(worst, float(np.max(np.abs(x - y) / np.maximum(1.0, np.abs(y)))))
-    assert worst < 1e-12
+        assert np.max(np.abs(ours.inputs[f"slide{i}"][0] - s)) < 1e-15
     assert sol.q.shape == (101, 3) and sol.qdd.shape == (101, 3)
 
 
-def test_the_pose_singularity_measure_is_the_robots_wrench_determinant_up_to_row_norms() -> None:
-    """The robot path's |det| of the legs' unit wrenches and ours vanish together: ours is
-    theirs divided by the rows' norms (sqrt(1 + ((C_i - P) x u_i / L)^2) for a leg)."""
-    from compiler.robots.compile import robot_of
-    from compiler.robots.idler_loop import State as RobotState
-    from compiler.robots.trajectory import leg_states, singularity
-    from compiler.spec.robot import load_robot_text
-
-    root = Path(__file__).parents[1]
-    lr = load_robot_text((root / "specs/rpr3_idler.yaml").read_text(), "rpr3_idler.yaml")
-    robot = robot_of(lr)
+def test_the_pose_singularity_measure_is_the_legs_wrench_determinant_over_row_norms() -> None:
+    """|det| of the legs' unit wrenches (u_i, (C_i - P) x u_i / L), each row divided by its
+    norm sqrt(1 + ((C_i - P) x u_i / L)^2), L the platform's size."""
     spec = _load()
     m = _assembled(spec.mechanism, spec)
-    t = m.drive.times() if m.drive else None
-    p = m.drive.at(t) if m.drive else None
-    assert p is not None
-    st = RobotState(p.position, p.angle, p.velocity, p.omega)
-    legs = leg_states(robot, st)
-    theirs = singularity(robot, st, legs)
-    u = np.exp(1j * legs.theta)
-    arm = legs.c - p.position[:, None]
-    size = max(abs(c) for c in robot.platform)
-    norms = np.prod(np.sqrt(1.0 + (np.imag(np.conj(arm) * u) / size) ** 2), axis=1)
+    assert m.drive is not None
+    t = m.drive.times()
+    p = m.drive.at(t)
+    c, _, a = _legs(m, t)
+    u = (c - a[None, :]) / np.abs(c - a[None, :])
+    arm = c - p.position[:, None]
+    size = 0.1  # the platform joints' distance from P
+    moment = np.imag(np.conj(arm) * u) / size
+    rows = np.stack([u.real, u.imag, moment], axis=2)
+    theirs = np.abs(np.linalg.det(rows)) / np.prod(np.sqrt(1.0 + moment**2), axis=1)
     ours = np.abs(pose_conditioning(m, t))
-    assert np.max(np.abs(ours - theirs / norms)) < 1e-12
+    assert np.max(np.abs(ours - theirs)) < 1e-12
 
 
 def _with(old: str, new: str) -> str:

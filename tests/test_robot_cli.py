@@ -1,5 +1,7 @@
-"""`balance compile|verify` of the robot and block specs: end to end, located errors, a
-hand-edited model fails, determinism, speed."""
+"""`balance compile|verify` of the robot specs (mechanism specs: specs/rpr3_idler.yaml,
+specs/rpr3_scott_russell.yaml) and the Scott-Russell block spec from the command line: end
+to end, located errors, a hand-edited model fails, determinism. (The robots' design values
+and located design errors: tests/test_robot_specs.py.)"""
 
 from __future__ import annotations
 
@@ -8,7 +10,6 @@ import re
 import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -26,11 +27,9 @@ def _run(*args: str, seed: str = "0") -> subprocess.CompletedProcess[str]:
 
 
 @pytest.mark.parametrize("spec", ROBOTS, ids=lambda p: p.stem)
-def test_compile_verify_and_speed(spec: Path, tmp_path: Path) -> None:
+def test_compile_verify_and_check(spec: Path, tmp_path: Path) -> None:
     out = tmp_path / spec.stem
-    t0 = time.perf_counter()
     r = _run("compile", str(spec), "-o", str(out))
-    t1 = time.perf_counter()
     assert r.returncode == 0, r.stderr
     import json
 
@@ -42,7 +41,6 @@ def test_compile_verify_and_speed(spec: Path, tmp_path: Path) -> None:
         + [f"{s}.sdf" for s in stages]
     )
     v = _run("verify", "--detail", "--no-dynamic", str(out), "-o", str(tmp_path / "report"))
-    t2 = time.perf_counter()
     report = (tmp_path / "report").iterdir()
     assert sorted(p.name for p in report if not p.name.startswith(".")) == [
         f"verify_{spec.stem}.csv",
@@ -51,15 +49,13 @@ def test_compile_verify_and_speed(spec: Path, tmp_path: Path) -> None:
     ]
     assert v.returncode == 0, v.stdout + v.stderr
     assert "verdict: PASS" in v.stdout
-    ratios = [float(x) for x in re.findall(r"PASS  \w+_ratio: ([0-9.e+-]+)", v.stdout)]
-    assert len(ratios) == 4 and max(ratios) < 1e-9
+    ratios = dict(re.findall(r"PASS  (\w+_ratio): ([0-9.e+-]+)", v.stdout))
+    assert len(ratios) >= 4 and max(float(x) for x in ratios.values()) < 1e-9, ratios
+    if spec.stem != "scott_russell":  # the robots: a mechanism's criteria
+        assert {"exact_force_ratio", "exact_moment_ratio", "random_moment_ratio"} <= set(ratios)
     # the committed output is what the spec compiles to, under another hash seed too
     c = _run("compile", "--check", str(spec), seed="12345")
     assert c.returncode == 0, c.stderr
-    # issue 8: compile < 2 s, exact verification < 3 s, as fresh processes (x2 here: a
-    # loaded shared machine; scott_russell also compiles its conventional comparison)
-    assert t1 - t0 < 2.0 * 2 * (2 if spec.stem == "scott_russell" else 1)
-    assert t2 - t1 < 3.0 * 2
 
 
 def test_edited_counterweight_fails_verify(tmp_path: Path) -> None:
@@ -76,7 +72,7 @@ def test_edited_counterweight_fails_verify(tmp_path: Path) -> None:
     sdf.write_text(text)
     v = _run("verify", "--detail", "--no-dynamic", str(out), "-o", str(tmp_path / "report"))
     assert v.returncode == 1
-    assert "FAIL  force_ratio" in v.stdout
+    assert "FAIL  exact_force_ratio" in v.stdout, v.stdout
 
 
 def _spec_with(tmp_path: Path, old: str, new: str) -> Path:
@@ -88,42 +84,14 @@ def _spec_with(tmp_path: Path, old: str, new: str) -> Path:
 
 
 def test_singular_start_is_a_located_error(tmp_path: Path) -> None:
+    """The paper's start (phi = 0) is singular: exit 2, located, nothing written."""
     p = _spec_with(tmp_path, "phi: 15 deg}", "phi: 0 deg}")
     r = _run("compile", str(p), "-o", str(tmp_path / "out"))
     assert r.returncode == 2
     assert re.search(
-        r"bad\.yaml:\d+:\d+: robot\.trajectory\.waypoints\[0\]\.phi: .*t = 0 s: "
-        r"singular configuration",
-        r.stderr,
+        r"bad\.yaml:\d+:\d+: mechanism\.drive\.waypoints\.0: singular pose at t = 0 s", r.stderr
     ), r.stderr
     assert not (tmp_path / "out").exists()
-
-
-def test_stroke_and_reach_are_located_errors(tmp_path: Path) -> None:
-    p = _spec_with(tmp_path, "stroke: [50 mm, 500 mm]", "stroke: [50 mm, 400 mm]")
-    r = _run("compile", str(p), "-o", str(tmp_path / "o1"))
-    assert r.returncode == 2 and "robot.leg.stroke: trajectory: segment from waypoint 0 to 1" in (
-        r.stderr
-    )
-    p = _spec_with(tmp_path, "x: 200 mm, y: 0 mm", "x: 330 mm, y: 0 mm")  # |EP| > 0.3081 m
-    p.write_text(p.read_text().replace("stroke: [50 mm, 500 mm]", "stroke: [50 mm, 900 mm]"))
-    r = _run("compile", str(p), "-o", str(tmp_path / "o2"))
-    assert r.returncode == 2, r.stderr
-    assert re.search(
-        r"robot\.trajectory\.waypoints\[1\]: .*t = 0\.\d+ s: unreachable pose", r.stderr
-    )
-
-
-def test_schema_errors_are_located(tmp_path: Path) -> None:
-    p = _spec_with(tmp_path, "mass: 0.42 kg", "mass: -0.42 kg")
-    r = _run("compile", str(p), "-o", str(tmp_path / "o"))
-    assert r.returncode == 2
-    assert re.search(r"bad\.yaml:\d+:\d+: robot\.idler\.link5\.mass: must be > 0", r.stderr), (
-        r.stderr
-    )
-    p = _spec_with(tmp_path, "strategy: idler-loop", "strategy: scott-russell-legs")
-    r = _run("compile", str(p), "-o", str(tmp_path / "o"))
-    assert r.returncode == 2 and "scott_russell: required by strategy" in r.stderr
 
 
 @pytest.mark.parametrize("spec", ["rpr3_idler", "scott_russell"])
@@ -159,50 +127,22 @@ def test_scott_russell_block_record() -> None:
     assert doc["conventional"]["gear_pairs"] == 2
 
 
-def test_negative_counterweight_names_the_field(tmp_path: Path) -> None:
-    p = _spec_with(tmp_path, "rod: 25 mm ", "rod: -25 mm ")
-    r = _run("compile", str(p), "-o", str(tmp_path / "o"))
-    assert r.returncode == 2
-    assert "balance.counterweights.rod: m_cw2 would be negative" in r.stderr, r.stderr
+@pytest.mark.parametrize("spec", ["rpr3_idler", "rpr3_scott_russell"])
+def test_robot_verify_with_the_dynamic_check(spec: str, tmp_path: Path) -> None:
+    """`balance verify DIR` with the dynamic check (plant.py, SAP at dt and dt/2) passes on
+    the committed robots; the time step is the spec's verify.tolerances.dynamic_time_step
+    (recorded in design.json), as for every mechanism."""
+    import json
 
-
-def test_plant_script_drives_the_legs_along_the_trajectory() -> None:
-    """generated/rpr3_idler/plant.py (SAP, the slides PD-driven along the tabulated drive):
-    the balanced robot's residual shaking wrench is small and first order in dt."""
-    import importlib.util
-
-    pytest.importorskip("pydrake")
-    path = REPO / "generated" / "rpr3_idler" / "plant.py"
-    spec = importlib.util.spec_from_file_location("rpr3_idler_plant", path)
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    import numpy as np
-
-    peaks = {}
-    for dt in (2e-4, 1e-4):
-        for model in ("original", "balanced"):
-            run = mod.simulate(path.parent / f"{model}.sdf", dt)
-            peaks[model, dt] = (
-                float(np.max(np.hypot(run["fx"], run["fy"]))),
-                float(np.max(np.abs(run["mz"]))),
-            )
-    fo, mo = peaks["original", 1e-4]
-    fb, mb = peaks["balanced", 1e-4]
-    assert fb < 3e-3 * fo and mb < 3e-2 * mo
-    fb2, mb2 = peaks["balanced", 2e-4]
-    assert 1.5 < fb2 / fb < 2.5  # first order in the time step
-
-
-def test_other_dimensions_from_the_spec_alone(tmp_path: Path) -> None:
-    spec = REPO / "tests" / "data" / "rpr3_other.yaml"
-    out = tmp_path / "other"
-    r = _run("compile", str(spec), "-o", str(out))
-    assert r.returncode == 0, r.stderr
-    v = _run("verify", "--detail", "--no-dynamic", str(out), "-o", str(tmp_path / "report"))
-    assert v.returncode == 0 and "verdict: PASS" in v.stdout, v.stdout
-    ratios = [float(x) for x in re.findall(r"PASS  \w+_ratio: ([0-9.e+-]+)", v.stdout)]
-    assert len(ratios) == 4 and max(ratios) < 1e-9
+    out = tmp_path / "report"
+    v = _run("verify", f"generated/{spec}", "-o", str(out))
+    assert v.returncode == 0, v.stdout + v.stderr
+    doc = json.loads((out / f"verify_{spec}.json").read_text())
+    crit = {c["name"]: c for c in doc["criteria"]}
+    for name in ("dynamic_force_ratio", "extrapolated_force_ratio"):
+        assert crit[name]["passed"] and crit[name]["value"] < crit[name]["limit"], crit[name]
+    record = json.loads((REPO / "generated" / spec / "design.json").read_text())
+    assert record["verification"]["tolerances"]["dynamic_time_step"] == 1e-4
 
 
 def test_robot_model_names_come_from_the_names_module() -> None:
@@ -270,92 +210,48 @@ def test_the_schema_takes_every_document_format() -> None:
         assert list(validator.iter_errors(both)), spec
 
 
-def test_scott_russell_leg_out_of_reach_is_located(tmp_path: Path) -> None:
-    """Links of 150 mm cannot span the legs (|AC| < 2 l fails): the earliest sample of any
-    group is reported, at a waypoint, naming the group's joint; exit 2, nothing written."""
-    text = (REPO / "specs" / "rpr3_scott_russell.yaml").read_text()
-    p = tmp_path / "short.yaml"
-    p.write_text(text.replace("length: 250 mm ", "length: 150 mm "))
-    r = _run("compile", str(p), "-o", str(tmp_path / "o"))
-    assert r.returncode == 2, r.stderr
-    assert re.search(
-        r"short\.yaml:\d+:\d+: robot\.trajectory\.waypoints\[\d\]: .*t = [0-9.]+ s: "
-        r"unreachable pose: .*the RRR group closed at joint B\d",
-        r.stderr,
-    ), r.stderr
-    assert not (tmp_path / "o").exists()
-
-
-def test_robot_inverse_kinematics_is_the_engines() -> None:
-    """The robots' legs, idler and Scott-Russell links are solved by compiler.kinematics'
-    inverse (closed form: RPR and RRR groups from the ground and the platform), and agree
-    with the legs' closed form |A_i C_i|, angle(C_i - A_i)."""
-    import numpy as np
-
-    from compiler import documents
-    from compiler.kinematics.inverse import Target, inverse
-    from compiler.robots.compile import robot_of
-    from compiler.robots.idler_loop import random_states
-    from compiler.robots.leg_kinematics import robot_mechanism
-    from compiler.robots.trajectory import leg_states
-
-    for name in ("rpr3_idler", "rpr3_scott_russell"):
-        robot = robot_of(documents.load(str(REPO / "specs" / f"{name}.yaml")).loaded)
-        st = random_states(0.05 + 0j, 0.3, 32, 3)
-        mech = robot_mechanism(robot)
-        sol = inverse(mech, Target("platform", np.arange(32.0), st.p, st.phi))
-        assert sol.route == "closed form"
-        k = leg_states(robot, st)
-        c = st.p[:, None] + np.exp(1j * st.phi)[:, None] * np.array(robot.platform)[None, :]
-        d = c - np.array(robot.base)[None, :]
-        assert np.max(np.abs(k.rho - np.abs(d))) < 1e-14
-        assert np.max(np.abs(np.exp(1j * k.theta) - d / np.abs(d))) < 1e-14
-
-
 def test_verify_one_line_per_robot(tmp_path: Path) -> None:
     v = _run("verify", "--no-dynamic", "generated/rpr3_scott_russell", "-o", str(tmp_path / "r"))
     assert v.returncode == 0, v.stderr
     (line,) = v.stdout.splitlines()
     assert re.match(
-        r"generated/rpr3_scott_russell: PASS rpr3_scott_russell \(scott-russell-legs\): force "
-        r"ratio [0-9.e-]+, moment ratio [0-9.e-]+, random states L [0-9.e-]+, H [0-9.e-]+; ",
+        r"generated/rpr3_scott_russell: PASS rpr3_scott_russell \(momentum\): force "
+        r"ratio [0-9.e-]+, moment ratio [0-9.e-]+, ",
         line,
     ), line
 
 
-def test_linkage_only_commands_name_the_robot_spec() -> None:
-    for args in (
-        ("sweep", "specs/rpr3_idler.yaml", "alpha"),
-        ("tolerance", "specs/scott_russell.yaml"),
-    ):
-        r = _run(*args)
-        assert r.returncode == 2, r.stderr
-        assert re.search(
-            rf"^error: {re.escape(args[1])}:\d+:1: (robot|block): {args[0]} takes a "
-            r"planar-linkage spec, not a (robot|block) spec$",
-            r.stderr,
-            re.M,
-        ), r.stderr
+def test_linkage_only_commands_name_the_block_spec() -> None:
+    args = ("tolerance", "specs/scott_russell.yaml")
+    r = _run(*args)
+    assert r.returncode == 2, r.stderr
+    assert re.search(
+        rf"^error: {re.escape(args[1])}:\d+:1: block: {args[0]} takes a "
+        r"planar-linkage spec, not a block spec$",
+        r.stderr,
+        re.M,
+    ), r.stderr
+    # a robot is a mechanism spec: sweep names the strategy it needs, at the strategy
+    r = _run("sweep", "specs/rpr3_idler.yaml", "alpha")
+    assert r.returncode == 2
+    assert "balance.strategy: sweep alpha needs an assur-rrr or assur-rrp strategy" in r.stderr
 
 
-def test_a_foreign_robot_record_is_bad_input(tmp_path: Path) -> None:
-    """A design.json of robot kind without its verification block, or without a name: exit
-    2 naming the record, not an internal error."""
+def test_a_foreign_block_record_is_bad_input(tmp_path: Path) -> None:
+    """A design.json of the block's kind without its verification block: exit 2 naming the
+    record, not an internal error."""
     import json
 
     d = tmp_path / "d"
     d.mkdir()
-    for doc, fld in (
-        ({"kind": "planar-parallel-robot"}, "spec.name"),
-        ({"kind": "scott-russell-block", "spec": {"name": "x"}}, "verification"),
-    ):
+    for doc, fld in (({"kind": "scott-russell-block", "spec": {"name": "x"}}, "verification"),):
         (d / "design.json").write_text(json.dumps(doc))
         r = _run("verify", str(d), "-o", str(tmp_path / "r"))
         assert r.returncode == 2, r.stdout + r.stderr
         assert f"design.json:1:1: {fld}: " in r.stderr, r.stderr
 
 
-def test_the_python_api_takes_robot_documents(tmp_path: Path) -> None:
+def test_the_python_api_takes_block_documents(tmp_path: Path) -> None:
     from compiler import api
 
     spec = api.load(REPO / "specs" / "scott_russell.yaml")

@@ -1,7 +1,7 @@
 """Structural rules as passes (compiler/passes/rules/): the idler dyad and the Scott-Russell
 dyad add bodies and joints to any mechanism, the result passes Mechanism.verify() and the
-kinematics engine solves it. The robots' hand-written modules (compiler/robots/) are the
-reference: the same idler links and Scott-Russell links at the same poses."""
+kinematics engine solves it along the robots' trajectory (specs/rpr3_idler.yaml,
+specs/rpr3_scott_russell.yaml): the links' closed-form geometry and rates."""
 
 from __future__ import annotations
 
@@ -16,14 +16,11 @@ from compiler.ir.mechanism import GROUND, AssemblyHint, Body, InputMotion, Joint
 from compiler.ir.rules import IdlerDyad, RuleLink, ScottRussellDyad
 from compiler.kinematics import solve
 from compiler.kinematics.inverse import Target, inverse
+from compiler.kinematics.trajectory import target
 from compiler.passes.rules.idler_dyad import add_idler_dyad
 from compiler.passes.rules.scott_russell_dyad import add_scott_russell_dyads
 from compiler.passes.topology import decompose
-from compiler.robots import idler_loop, scott_russell_legs
-from compiler.robots.compile import robot_of
-from compiler.robots.leg_kinematics import platform_motion
-from compiler.robots.trajectory import Trajectory, Waypoint
-from compiler.spec.robot import load_robot_text
+from compiler.spec.loader import load_spec
 from tests.test_sugar_legs import REPO
 
 
@@ -63,35 +60,36 @@ def rpr(base: tuple[complex, ...], platform: tuple[complex, ...], extra: tuple =
     return m
 
 
-def _poses(traj: Trajectory, n: int) -> tuple[np.ndarray, ...]:
-    t0, tf = traj.duration
-    t = np.linspace(t0, tf, n)
-    st, _, _ = traj.sample(t)
-    return t, st
+def _paper_robot() -> tuple[tuple[complex, ...], tuple[complex, ...]]:
+    """Base (350 mm) and platform (100 mm) joints at -90, 30, 150 deg (section 3.1.2)."""
+    angles = [math.radians(a) for a in (-90.0, 30.0, 150.0)]
+    return (
+        tuple(0.35 * cmath.exp(1j * a) for a in angles),
+        tuple(0.1 * cmath.exp(1j * a) for a in angles),
+    )
 
 
-def _target(t: np.ndarray, st: idler_loop.State) -> Target:
-    return Target("platform", t, st.p, angle=st.phi, velocity=st.pd, omega=st.phid)
+def _trajectory(spec_path: object) -> Target:
+    """The platform trajectory of a shipped robot spec, at its samples."""
+    return target(load_spec(str(spec_path)).mechanism)  # type: ignore[arg-type]
 
 
 IDLER_SPEC = REPO / "specs" / "rpr3_idler.yaml"
 
 
-def test_the_idler_dyad_on_a_3rpr_moves_as_the_idler_loop_robot() -> None:
-    lr = load_robot_text(IDLER_SPEC.read_text(), str(IDLER_SPEC))
-    robot = robot_of(lr)
-    assert isinstance(robot, idler_loop.IdlerRobot)
-    mech = rpr(robot.base, robot.platform, (("E", _xy(robot.pivot_e)),))
-    l5, l6 = robot.link5, robot.link6
+def test_the_idler_dyad_on_a_3rpr_closes_along_the_robots_trajectory() -> None:
+    base, platform = _paper_robot()
+    mech = rpr(base, platform, (("E", (0.0, 0.0)),))
+    l5, l6 = 0.15, 0.1581
     rule = IdlerDyad(
         "balance.rules.0.idler_dyad",
         "E",
         "platform",
         "P",
-        -1 if robot.elbow > 0 else 1,  # the robot's elbow +1 puts F right of E -> P
+        -1,  # elbow: right, as specs/rpr3_idler.yaml
         (
-            RuleLink("link5", l5.length, l5.mass, l5.com * l5.length, l5.inertia),
-            RuleLink("link6", l6.length, l6.mass, l6.com * l6.length, l6.inertia),
+            RuleLink("link5", l5, 0.42, 0.075, 0.00122),
+            RuleLink("link6", l6, 0.47, 0.07905, 0.00146),
         ),
     )
     out = add_idler_dyad(mech, rule)
@@ -100,28 +98,28 @@ def test_the_idler_dyad_on_a_3rpr_moves_as_the_idler_loop_robot() -> None:
     assert {j.name for j in out.joints} - {j.name for j in mech.joints} == {
         "link5_E", "link5_link6", "link6_platform"
     }  # fmt: skip
-    w = lr.spec.robot.trajectory.waypoints
-    traj = Trajectory(tuple(Waypoint(x.t, x.x, x.y, x.phi) for x in w))
-    t, st = _poses(traj, lr.spec.robot.trajectory.samples)
-    sol = inverse(out, _target(t, st))
+    tgt = _trajectory(IDLER_SPEC)
+    sol = inverse(out, tgt)
     assert sol.route == "closed form"
-    ref = idler_loop.inverse(robot, st)
     b5, b6 = sol.motion["link5"], sol.motion["link6"]
-    f, fd, _ = b5.point(complex(l5.length))
-    assert np.max(np.abs(f - ref.f)) < 1e-12
-    assert np.max(np.abs(fd - ref.fd)) < 1e-12
-    assert np.max(np.abs(np.exp(1j * b5.angle) - np.exp(1j * ref.t5))) < 1e-12
-    assert np.max(np.abs(np.exp(1j * b6.angle) - np.exp(1j * ref.t6))) < 1e-12
-    assert np.max(np.abs(b5.omega - ref.t5d)) < 1e-12
-    assert np.max(np.abs(b6.omega - ref.t6d)) < 1e-12
-    # the chain ends at the platform's point P
-    p_end = b6.point(complex(l6.length))[0]
-    assert np.max(np.abs(p_end - st.p)) < 1e-12
+    f, fd, _ = b5.point(complex(l5))
+    p, pd, _ = b6.point(complex(l6))
+    # the chain ends at the platform's point P, with the platform's velocity
+    assert np.max(np.abs(p - tgt.position)) < 1e-12
+    assert tgt.velocity is not None
+    assert np.max(np.abs(pd - tgt.velocity)) < 1e-12
+    # |EF| = l5 and |FP| = l6 at every sample, and the rates keep them (F's velocity
+    # perpendicular to E -> F, the relative velocity P - F perpendicular to F -> P)
+    assert np.max(np.abs(np.abs(f) - l5)) < 1e-12
+    assert np.max(np.abs(np.abs(p - f) - l6)) < 1e-12
+    assert np.max(np.abs(np.real(np.conj(f) * fd))) < 1e-12
+    assert np.max(np.abs(np.real(np.conj(p - f) * (pd - fd)))) < 1e-12
+    # elbow right: F on the right of E -> P
+    assert np.all(np.imag(np.conj(p) * f) < 0)
     # the other elbow is the mirror image of F about the line E -> P
     other = add_idler_dyad(mech, IdlerDyad(rule.at, "E", "platform", "P", -rule.elbow, rule.links))
-    f2 = inverse(other, _target(t, st)).motion["link5"].point(complex(l5.length))[0]
-    e = robot.pivot_e
-    mirrored = e + np.conj((f - e) / (st.p - e)) * (st.p - e)
+    f2 = inverse(other, tgt).motion["link5"].point(complex(l5))[0]
+    mirrored = np.conj(f / p) * p
     assert np.max(np.abs(f2 - mirrored)) < 1e-12
     assert np.min(np.abs(f2 - f)) > 1e-3
 
@@ -173,51 +171,51 @@ def test_idler_dyad_errors_are_located_at_the_rule() -> None:
 SR_SPEC = REPO / "specs" / "rpr3_scott_russell.yaml"
 
 
-def _sr_rule(robot: scott_russell_legs.ScottRusselRobot, legs: tuple[str, ...]) -> ScottRussellDyad:
-    ln = robot.link
+def _sr_rule(legs: tuple[str, ...]) -> ScottRussellDyad:
+    ln = 0.25  # l_AB = l_BC of specs/rpr3_scott_russell.yaml
     return ScottRussellDyad(
         "balance.rules.0.scott_russell_dyad",
         legs,
-        int(robot.elbow),
+        1,  # elbow: left
         (
-            RuleLink("sr_crank", ln, robot.m[0], robot.r[0] * ln, robot.inertia[0]),
-            RuleLink("sr_rod", ln, robot.m[1], robot.r[1] * ln, 0.5),
+            RuleLink("sr_crank", ln, 1.09, 0.125, 0.00738),
+            RuleLink("sr_rod", ln, 1.1, 0.125, 0.5),
         ),
     )
 
 
-def test_the_scott_russell_dyad_on_prismatic_legs_moves_as_the_robot_module_says() -> None:
-    lr = load_robot_text(SR_SPEC.read_text(), str(SR_SPEC))
-    robot = robot_of(lr)
-    assert isinstance(robot, scott_russell_legs.ScottRusselRobot)
-    mech = rpr(robot.base, robot.platform)
-    out = add_scott_russell_dyads(mech, _sr_rule(robot, ("slide1", "slide2", "slide3")))
+def test_the_scott_russell_dyad_on_prismatic_legs_is_isosceles_along_the_trajectory() -> None:
+    """Each leg A_i -> C_i at angle theta with |A_i C_i| = 2 l cos(beta): link 1 at
+    theta + beta, link 2 at theta - beta (eqs. 72-79), their rates relative to the leg
+    opposite, beta's rate that of |A_i C_i|."""
+    base, platform = _paper_robot()
+    mech = rpr(base, platform)
+    out = add_scott_russell_dyads(mech, _sr_rule(("slide1", "slide2", "slide3")))
     out.verify()
     assert len(out.bodies) == len(mech.bodies) + 6 and out.mobility == 3
     # link 1 is pinned coaxially with the cylinder, on ground at A_i; link 2 to the rod at C
     assert out.joint("sr_crank2_A2").body_a == GROUND
     assert (out.joint("sr_rod2_rod2").body_b, out.joint("sr_rod2_rod2").point_b) == ("rod2", "C")
-    w = lr.spec.robot.trajectory.waypoints
-    traj = Trajectory(tuple(Waypoint(x.t, x.x, x.y, x.phi) for x in w))
-    t, st = _poses(traj, lr.spec.robot.trajectory.samples)
-    sol = inverse(out, _target(t, st))
+    sol = inverse(out, _trajectory(SR_SPEC))
     assert sol.route == "closed form"
-    ref = scott_russell_legs.legs(robot, st)
-    hand = platform_motion(robot, st.p, st.phi, st.pd, st.phid)
+    ln = 0.25
     for i in (1, 2, 3):
-        crank, rod, cyl = (sol.motion[f"{n}{i}"] for n in ("sr_crank", "sr_rod", "cylinder"))
-        th, beta = ref.theta[:, i - 1], ref.beta[:, i - 1]
-        # link 1 at theta + beta, link 2 at theta - beta (eqs. 72-79), rates opposite
+        crank, rod, cyl, piston = (
+            sol.motion[f"{n}{i}"] for n in ("sr_crank", "sr_rod", "cylinder", "rod")
+        )
+        a = base[i - 1]
+        c, vc, _ = piston.point(0j)
+        th = np.angle(c - a)
+        dist = np.abs(c - a)
+        beta = np.arccos(dist / (2 * ln))
         assert np.max(np.abs(np.exp(1j * crank.angle) - np.exp(1j * (th + beta)))) < 1e-12
         assert np.max(np.abs(np.exp(1j * rod.angle) - np.exp(1j * (th - beta)))) < 1e-12
         w_rel = crank.omega - cyl.omega
-        assert np.max(np.abs(w_rel - ref.betad[:, i - 1])) < 1e-9
+        dist_rate = np.real(np.conj((c - a) / dist) * vc)
+        assert np.max(np.abs(w_rel + dist_rate / (2 * ln * np.sin(beta)))) < 1e-9
         assert np.max(np.abs((rod.omega - cyl.omega) + w_rel)) < 1e-9
-        b = crank.point(complex(robot.link))[0]
-        b_hand = hand[f"link1_{i}"].point(complex(robot.link))[0]
-        assert np.max(np.abs(b - b_hand)) < 1e-12
-        c_end = rod.point(complex(robot.link))[0]
-        assert np.max(np.abs(c_end - ref.c[:, i - 1])) < 1e-12
+        c_end = rod.point(complex(ln))[0]
+        assert np.max(np.abs(c_end - c)) < 1e-12
 
 
 def _slider_crank(offset_pivot: bool = True) -> Mechanism:

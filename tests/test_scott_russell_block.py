@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from compiler.robots.scott_russell_block import UNKNOWNS, ScottRussell, balance, momentum_terms
+from compiler.block.scott_russell_block import UNKNOWNS, ScottRussell, balance, momentum_terms
 
 SR = ScottRussell(0.25, (1.09, 1.1, 0.37), 0.00738, (0.5, 0.5), (-0.5, -1.0))
 DATA = Path(__file__).resolve().parent / "data"

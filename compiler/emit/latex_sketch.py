@@ -189,6 +189,10 @@ def _sketch(
         # the guide (the prismatic joint) named beside its middle, below it
         mid_guide = paper(g + (lo + hi) / 2 * u)
         requests.append(Request(j.name, mid_guide, ARM_HALF, 270.0))
+        if j.body_a != GROUND and j.body_a not in drawn:
+            # a moving body drawn as its guide alone (a leg's cylinder): named along it
+            near_start = paper(g + (lo + 0.25 * (hi - lo)) * u)
+            body_requests.append(Request(j.body_a, near_start, ARM_HALF, _direction(1j * u)))
     pins = []
     pivots = []
     for j in mech.joints:

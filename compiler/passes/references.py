@@ -76,15 +76,14 @@ def _printed(
         derived = [values[n].value for n in row.design_values]
         # printed to 3 or 4 significant digits: agreement to the printed digits
         agrees = all(math.isclose(d, row.value, rel_tol=1e-3) for d in derived)
-        shown = f"{derived[0]:.6g} {row.unit}"
-        if len(derived) > 1:
-            spread = max(derived) - min(derived)
-            shown += f" (each of {len(derived)}, within {spread:.1e})"
+        shown = f"`{row.symbol} = {derived[0]:.6g} {row.unit}`"
+        if len(derived) > 1:  # the same value on several legs (each one in the design table)
+            shown += f" (x{len(derived)})"
         out.append(
             PaperComparison(
-                table.reference,
+                f"{table.reference}, {row.symbol}",
                 f"`{row.symbol} = {row.value:.6g} {row.unit}`",
-                f"`{row.symbol} = {shown}`",
+                shown,
                 agrees,
                 row.reason,
             )

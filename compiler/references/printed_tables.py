@@ -27,7 +27,7 @@ class PrintedValue:
 
 @dataclass(frozen=True)
 class PrintedTable:
-    reference: str  # how the derivation cites it
+    reference: str  # how the derivation cites it (with each row's symbol)
     rows: tuple[PrintedValue, ...]
 
 
@@ -36,7 +36,7 @@ def _legs(pattern: str) -> tuple[str, ...]:
 
 
 _IDLER = PrintedTable(
-    "Briot & Arakelian 2016, sec. 3.1.2",
+    "sec. 3.1.2",
     (
         PrintedValue(
             "m_cw1",
@@ -100,7 +100,7 @@ _IDLER = PrintedTable(
 )
 
 _SCOTT_RUSSELL_LEGS = PrintedTable(
-    "Briot & Arakelian 2016, sec. 3.2.4",
+    "sec. 3.2.4",
     (
         PrintedValue(
             "m_cw1",
