@@ -414,15 +414,15 @@ def _inputs(spec: SpecV1, raw: dict[str, Any], tolerances: Tolerances) -> dict[s
     data["verify"]["tolerances"] = {
         f: getattr(tolerances, f) for f in type(spec.verify.tolerances).model_fields
     }
-    if "random_states" in spec.verify.model_fields_set:  # (absent: the records stay as before)
+    if spec.verify.random_states is not None:  # (absent: the records stay as before)
         data["verify"]["random_states"] = asdict(_random_states(spec))
-    else:
-        data["verify"].pop("random_states", None)
     return data
 
 
 def _random_states(spec: SpecV1) -> RandomStates:
     rs, default = spec.verify.random_states, RandomStates()
+    if rs is None:
+        return default
     return RandomStates(
         **{
             f: getattr(rs if getattr(rs, f) is not None else default, f)

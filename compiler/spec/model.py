@@ -331,9 +331,8 @@ class VerifySpec(SpecModel):
     tolerances: TolerancesSpec = Field(
         default_factory=TolerancesSpec, description="pass/fail thresholds of the checks"
     )
-    random_states: RandomStatesSpec = Field(
-        default_factory=RandomStatesSpec,
-        description="linkages: the random states judged away from the drive",
+    random_states: Annotated[RandomStatesSpec | None, NotNull()] = Field(
+        default=None, description="linkages: the random states judged away from the drive"
     )
     # serial arms only (the linkage settings above do not apply to them)
     seed: Annotated[int | None, NotNull(), Field(ge=0, le=2**31 - 1)] = Field(
