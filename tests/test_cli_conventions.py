@@ -121,7 +121,7 @@ def test_check_json() -> None:
         ("fourbar_force", "planar-linkage"),
         ("slider_crank_force", "planar-linkage"),
         ("serial_rrr_planar", "serial-arm"),
-        ("rpr3_idler", "planar-parallel-robot"),
+        ("rpr3_idler", "planar-linkage"),  # a robot is a mechanism spec
         ("scott_russell", "scott-russell-block"),
     ]
 

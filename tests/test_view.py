@@ -195,11 +195,12 @@ def test_bad_inputs_are_located(tmp_path: Path) -> None:
 
 
 def test_robot_directory_shows_every_stage(tmp_path: Path) -> None:
+    """A robot (a mechanism spec, strategy momentum): its two stages animated."""
     r = _view(GENERATED / "rpr3_idler", "-o", tmp_path / "robot.html", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    assert "3 stages" in r.stdout
+    assert "2 stages" in r.stdout
     text = (tmp_path / "robot.html").read_text(encoding="utf-8")
-    for stage in ("original", "counterweights", "balanced"):
+    for stage in ("original", "balanced"):
         assert f"<b>{stage}</b>" in text
 
 
