@@ -1,29 +1,31 @@
 """`balance compile|verify` of the robot specs (mechanism specs: specs/rpr3_idler.yaml,
 specs/rpr3_scott_russell.yaml) and the Scott-Russell block spec from the command line: end
-to end, located errors, a hand-edited model fails, determinism. (The robots' design values
-and located design errors: tests/test_robot_specs.py.)"""
+to end, located errors, a hand-edited model fails, determinism (their times:
+benchmarks/robots.py; the robots' design values and design errors: tests/test_robot_specs.py)."""
 
 from __future__ import annotations
 
-import os
 import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+
+from tests.clirun import balance, balance_process
 
 REPO = Path(__file__).resolve().parent.parent
 ROBOTS = [
     REPO / "specs" / f"{n}.yaml" for n in ("rpr3_idler", "rpr3_scott_russell", "scott_russell")
 ]
-BALANCE = str(Path(sys.executable).parent / "balance")
 
 
-def _run(*args: str, seed: str = "0") -> subprocess.CompletedProcess[str]:
-    env = dict(os.environ, PYTHONHASHSEED=seed)
-    return subprocess.run([BALANCE, *args], capture_output=True, text=True, env=env, cwd=REPO)
+def _run(*args: str, seed: str | None = None) -> subprocess.CompletedProcess[str]:
+    """`balance ARGS` from the repository: in this process, or under PYTHONHASHSEED=seed in
+    a fresh interpreter."""
+    if seed is None:
+        return balance(*args)
+    return balance_process(*args, PYTHONHASHSEED=seed)
 
 
 @pytest.mark.parametrize("spec", ROBOTS, ids=lambda p: p.stem)
@@ -150,18 +152,24 @@ def test_robot_model_names_come_from_the_names_module() -> None:
     models are named by compiler.ir.names, as the linkages' are."""
     from compiler.ir import names
 
+    models = cws = axles = 0
     for spec in ROBOTS:
         for sdf in (REPO / "generated" / spec.stem).glob("*.sdf"):
+            models += 1
             text = sdf.read_text()
             links = set(re.findall(r'<link name="([^"]+)"', text))
             joints = set(re.findall(r'<joint name="([^"]+)"', text))
             assert names.WELD_JOINT in joints
             for ln in links:
                 if ln.endswith("__cw") or "__cw" in ln:
+                    cws += 1
                     assert names.counterweight_weld(ln) in joints, (sdf, ln)
             for j in joints:
                 if j.endswith("_axle") or "axle" in j:
+                    axles += 1
                     assert any(names.disc_axle(d) == j for d in links), (sdf, j)
+    # the committed models have counterweights and discs whose names were checked
+    assert models >= 2 * len(ROBOTS) and cws > 0 and axles > 0, (models, cws, axles)
 
 
 def test_verify_a_robot_spec_with_a_linkage_and_the_dynamic_check(tmp_path: Path) -> None:

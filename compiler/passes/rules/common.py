@@ -77,9 +77,9 @@ def add_dyad(
 
 
 def settle(before: Mechanism, after: Mechanism) -> Mechanism:
-    """`after` decomposed again and its motion checked when `before` was decomposed (a
-    mechanism driven by revolute inputs); left to the drive otherwise (a prescribed
-    output pose solves it by inverse kinematics)."""
+    """`after` decomposed again and its motion checked as the assembly pass checks it
+    (over the inputs' turn, or pose by pose along a prescribed trajectory) when `before`
+    was decomposed; left undecomposed otherwise."""
     if not before.dyads:
         return after
     from compiler.passes.assembly import check_motion
