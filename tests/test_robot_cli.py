@@ -239,10 +239,14 @@ def test_linkage_only_commands_name_the_block_spec() -> None:
         r.stderr,
         re.M,
     ), r.stderr
-    # a robot is a mechanism spec: sweep names the strategy it needs, at the strategy
+    # a robot is a mechanism spec driven by a platform trajectory: located at the drive
     r = _run("sweep", "specs/rpr3_idler.yaml", "alpha")
     assert r.returncode == 2
-    assert "balance.strategy: sweep alpha needs an assur-rrr or assur-rrp strategy" in r.stderr
+    assert re.search(
+        r"rpr3_idler\.yaml:\d+:\d+: mechanism\.drive: sweep takes a linkage driven by input "
+        r"joints",
+        r.stderr,
+    ), r.stderr
 
 
 def test_a_foreign_block_record_is_bad_input(tmp_path: Path) -> None:
