@@ -421,25 +421,18 @@ def test_rpr3_idler_end_to_end_as_bodies_and_joints(tmp_path: Path) -> None:
     """tests/data/rpr3_momentum.yaml: the robot of specs/rpr3_idler.yaml written as bodies
     and joints, its idler loop added by the idler_dyad rule, its elements solved by
     strategy momentum (one unknown per leg): every leg gets the values of
-    generated/rpr3_idler/design.json (12 digits there), and balance verify passes."""
+    generated/rpr3_idler/design.json (compiled from specs/rpr3_idler.yaml, the same robot
+    written with the legs shorthand; 12 digits there), and balance verify passes."""
     import json
 
     result = api.compile("tests/data/rpr3_momentum.yaml")
     got = {v.name: v.value for v in result.derivation.results}
-    ref = json.loads(Path("generated/rpr3_idler/design.json").read_text())["design"]["values"]
-    pairs = {
-        "m_cw1": [f"counterweight.cylinder{i}.mass" for i in (1, 2, 3)],
-        "m_cw2": [f"counterweight.rod{i}.mass" for i in (1, 2, 3)],
-        "m_cw5": ["counterweight.link5.mass"],
-        "m_cw6": ["counterweight.link6.mass"],
-        "I_cr1": [f"disc.cr1_{i}.inertia" for i in (1, 2, 3)],
-        "I_cr2": ["disc.cr2.inertia"],
-        "I_cr3": ["disc.cr3.inertia"],
-        "I_cr4": ["disc.cr4.inertia"],
-    }
-    for k, names in pairs.items():
-        for n in names:
-            assert _close(got[n], ref[k]), (n, got[n], ref[k])
+    doc = json.loads(Path("generated/rpr3_idler/design.json").read_text())
+    ref = {v["name"]: v["value"] for v in doc["design"]["values"]}
+    names = [n for n in ref if n.startswith(("counterweight.", "disc."))]
+    assert len(names) == 14
+    for n in names:
+        assert abs(got[n] - ref[n]) <= 1e-11 * abs(ref[n]), (n, got[n], ref[n])  # 12 digits
     report = api.verify(result, tmp_path / "verify")
     assert report.passed, report.table()
 
@@ -454,21 +447,15 @@ def test_rpr3_scott_russell_end_to_end_as_bodies_and_joints(tmp_path: Path) -> N
 
     result = api.compile("tests/data/rpr3_sr_momentum.yaml")
     got = {v.name: v.value for v in result.derivation.results}
-    path = Path("generated/rpr3_scott_russell/design.json")
-    ref = json.loads(path.read_text())["design"]["values"]
-    legs = (1, 2, 3)
-    pairs = {
-        "m_cw1": [f"counterweight.sr_a{i}.mass" for i in legs],
-        "m_cw2": [f"counterweight.sr_b{i}.mass" for i in legs],
-        "m_cw3": [f"counterweight.rod{i}.mass" for i in legs],
-        "m_cw4": [f"counterweight.cylinder{i}.mass" for i in legs],
-        "I_S2": [f"body.sr_b{i}.inertia" for i in legs],
-        "I_cr": [f"disc.cr{i}.inertia" for i in legs],
-    }
-    assert ref["m_cw3"] == 0.0
-    for k, names in pairs.items():
-        for n in names:
-            assert _close(got[n], ref[k]), (n, got[n], ref[k])
+    doc = json.loads(Path("generated/rpr3_scott_russell/design.json").read_text())
+    ref = {v["name"]: v["value"] for v in doc["design"]["values"]}
+    names = [n for n in ref if n.startswith(("counterweight.", "disc.", "body."))]
+    assert len(names) == 18
+    for i in (1, 2, 3):
+        assert ref[f"counterweight.rod{i}.mass"] == 0.0
+        names.remove(f"counterweight.rod{i}.mass")
+    for n in names:
+        assert abs(got[n] - ref[n]) <= 1e-11 * abs(ref[n]), (n, got[n], ref[n])  # 12 digits
     assert not [c for c in result.balanced.counterweights if c.body.startswith("rod")]
     report = api.verify(result, tmp_path / "verify")
     assert report.passed, report.table()
