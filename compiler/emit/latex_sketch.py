@@ -178,6 +178,7 @@ class _Drawing:
         self.requests: list[Request] = []
         self.body_requests: list[Request] = []
         self.cw_requests: list[Request] = []
+        self.drawn: set[str] = set()
         self.joint_at = {
             j.name: _world(motion, j.body_b, mech.body(j.body_b).point(j.point_b))
             for j in mech.joints
@@ -197,6 +198,7 @@ class _Drawing:
             for b in mech.moving_bodies
             if b.name not in slider_bodies and len(b.points) > 1
         }
+        self.drawn = set(drawn)
         mids = {name: sum(world, 0j) / len(world) for name, world in drawn.items()}
         for name, world in drawn.items():
             path = " -- ".join(page(z) for z in world)
@@ -248,6 +250,12 @@ class _Drawing:
             # the guide (the prismatic joint) named beside its middle, below it
             mid_guide = paper(g + (lo + hi) / 2 * u)
             self.requests.append(Request(j.name, mid_guide, ARM_HALF, 270.0))
+            if j.body_a != GROUND and j.body_a not in self.drawn:
+                # a moving body drawn as its guide alone (a leg's cylinder): named along it
+                near_start = paper(g + (lo + 0.25 * (hi - lo)) * u)
+                self.body_requests.append(
+                    Request(j.body_a, near_start, ARM_HALF, _direction(1j * u))
+                )
 
     def pins_and_pivots(self) -> None:
         for j in self.mech.joints:
