@@ -11,13 +11,13 @@ ROOT = Path(__file__).resolve().parent.parent / "compiler"
 MAX_FUNCTION = 80
 MAX_MODULE = 500
 
-# Being deleted (issue 16: the robot and block formats, their emitters and verifier go);
-# not split meanwhile. Remove an entry with its module.
+# The Scott-Russell block's own format, emitter and verifier: not yet a spec of bodies and
+# joints (its full turns pass the change points, which needs a joint coupling in the
+# mechanism format; issue 16); not split meanwhile. Remove an entry with its module.
 EXEMPT = (
-    "robots/",
-    "emit/robot_design.py",
+    "block/",
     "emit/block_design.py",
-    "verify/robot.py",
+    "verify/block.py",
 )
 
 

@@ -60,9 +60,9 @@ RANK = {name: k for k, (name, _) in enumerate(LAYERS)}
 # Pairs the linear order would allow but the architecture forbids: (importer, imported).
 SIBLINGS = {("passes", "spec")}
 
-# Being deleted (issue 16: the robot and block formats go); their edges are not judged and
-# their cycle (compile -> idler_loop -> ...) is not counted. Remove with the modules.
-EXEMPT = ("compiler.robots",)
+# The Scott-Russell block's own path (not yet a spec of bodies and joints, issue 16): its
+# edges are not judged and its cycles not counted. Remove with the modules.
+EXEMPT = ("compiler.block",)
 
 
 def _module_name(path: Path) -> str:
