@@ -247,6 +247,8 @@ def _torque_at(
 
         t = mech.drive.start + np.clip(np.asarray(run["t"]), 0.0, mech.drive.duration)
         return float(np.max(np.abs(actuated_dynamics(mech, t)[1][:, 0])))
+    if len(mech.inputs) > 1 and any(f"angle_{im.joint}" not in run for im in mech.inputs):
+        return float(chk.peak_input_torque)  # a plant.py without these series (edited)
     if len(mech.inputs) > 1:  # plant.py's `torque` is the first input's
         q = np.stack([run[f"angle_{im.joint}"] for im in mech.inputs], axis=1)
         return float(np.max(np.abs(input_torques(mech, solve(mech, q))[:, 0])))
