@@ -31,6 +31,7 @@ VERIFY_FILES = ("verification.tex", "verification.json")
 VERDICT_TEX_HEAD = "% written by balance verify"
 _MAX_DEPTH = 4  # directories of the tool inside directories of the tool
 _MAX_READ = 4 * 2**20  # a manifest, a log, a verdict: far smaller
+_LEGACY_PART = re.compile(r"batch-\d{6}\.csv")
 _LOG_LINE = re.compile(r"([0-9a-f]{64})  ([^\n/]+)")
 # a file being written whole (compiler.output: `.NAME.tmp-XXXXXXXX`, the claim's manifest
 # `MANIFEST.tmp-PID`), stranded if its writer was killed
@@ -186,6 +187,17 @@ def _inside(directory: Path, depth: int, at: str) -> list[str]:
     if not names:
         return []
     entries = listed(directory, names)
+    if (
+        entries is None
+        and directory.name == "parts"
+        and all(
+            _LEGACY_PART.fullmatch(n)
+            and os.path.isfile(directory / n)
+            and not os.path.islink(directory / n)
+            for n in names
+        )
+    ):
+        return []  # a study's parts from before they had a manifest
     if entries is None:
         return [f"{shown} (a directory balance did not write)"]
     return foreign(directory, names, entries, depth, at)

@@ -138,3 +138,16 @@ def test_a_damaged_part_is_run_again(tmp_path: Path, damage: str) -> None:
     assert part.read_text(encoding="utf-8") == text
     doc = json.loads((out / "parts" / MANIFEST).read_text(encoding="utf-8"))
     assert doc["writer"] == "balance study" and doc["log"] == "digests.sha256"
+
+
+def test_a_study_from_before_part_digests_is_resumed_afresh(tmp_path: Path) -> None:
+    # parts/ without its manifest (an older run): still the tool's, its parts run again
+    study = _tiny_study(tmp_path, steps=2, batch=1)
+    whole = _study(tmp_path, study, tmp_path / "whole")
+    out = tmp_path / "old"
+    _study(tmp_path, study, out)
+    for name in (MANIFEST, "digests.sha256"):
+        (out / "parts" / name).unlink()
+    resumed = _study(tmp_path, study, out)
+    assert resumed.resumed_batches == 0
+    assert resumed.table.read_bytes() == whole.table.read_bytes()
