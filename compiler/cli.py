@@ -240,7 +240,12 @@ def verify(
     ] = None,
     as_json: JsonOpt = False,
     dynamic: Annotated[
-        bool, typer.Option("--dynamic/--no-dynamic", help="Also run the SAP simulation check.")
+        bool,
+        typer.Option(
+            "--dynamic/--no-dynamic",
+            help="Also run the SAP simulation check: it runs the directory's plant.py "
+            "(a subprocess, time limit $BALANCE_PLANT_TIME_LIMIT s, default 900).",
+        ),
     ] = True,
     quiet: Annotated[
         bool, typer.Option("-q", "--quiet", help="Print nothing but errors; the exit code tells.")
@@ -257,7 +262,8 @@ def verify(
 ) -> None:
     """Check designs in Drake from their files: exact (momentum along the drive and at random
     states, every joint state closed from the SDFormat's own numbers) and dynamic (SAP
-    simulation of the emitted plant.py). A spec is compiled and its artifacts written to
+    simulation of the emitted plant.py: verifying a directory executes its plant.py, which
+    --no-dynamic does not; docs/security.md). A spec is compiled and its artifacts written to
     <out>/model/ first; a compiled directory is checked as it is on disk (no artifact in it
     is written: only the verdict, verification.tex and .json, that derivation.tex shows).
     One line per spec (--detail: the full report; --quiet: none). Exit 1 if any check
