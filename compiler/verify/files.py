@@ -88,6 +88,7 @@ class DirectoryFiles:
         self.used: set[str] = set()
         self._bytes: dict[str, bytes] = {}
         self._refused: dict[str, RefusedFile] = {}
+        self._errors: dict[str, OSError] = {}  # unreadable (permission, I/O): as raised
         self._fd: int | None = None
         with parent_lock(self.directory, required=False):
             try:
@@ -108,8 +109,10 @@ class DirectoryFiles:
             self._bytes[name] = _read_at(name, self._fd, self.directory / name)
         except RefusedFile as e:
             self._refused[name] = e
-        except OSError:
-            pass  # gone, or unreadable: reported if asked for
+        except FileNotFoundError:
+            pass  # gone: reported if asked for
+        except OSError as e:
+            self._errors[name] = e
 
     def close(self) -> None:
         if self._fd is not None:
@@ -130,6 +133,8 @@ class DirectoryFiles:
             self._load(name)  # beyond the first MAX_ENTRIES
             if name in self._refused:
                 raise self._refused[name]
+        if name in self._errors:
+            raise self._errors[name]
         if name not in self._bytes:
             raise FileNotFoundError(errno.ENOENT, os.strerror(errno.ENOENT), str(shown))
         return self._bytes[name]
