@@ -18,6 +18,7 @@ from compiler.errors import Diagnostic, SpecError
 from compiler.spec.loader import load_spec, load_text
 from compiler.spec.schema import SCHEMA_PATH, json_schema, render
 from compiler.spec.units import QuantityError, parse_quantity
+from tests.clirun import under_seeds
 
 ROOT = Path(__file__).resolve().parents[1]
 FOURBAR = ROOT / "specs" / "fourbar_force.yaml"
@@ -683,7 +684,11 @@ def test_committed_schema_is_current() -> None:
     schema = json_schema()
     assert schema["$schema"] == "https://json-schema.org/draft/2020-12/schema"
     assert schema["$id"] and schema["title"]
-    assert render() == render()  # deterministic
+    # deterministic: fresh interpreters under other hash seeds render the same bytes (a
+    # set or dict order that followed str hashes would differ between them)
+    code = "import sys; from compiler.spec.schema import render; sys.stdout.write(render())"
+    out = under_seeds(code, ("0", "4242"))
+    assert out["0"] == out["4242"] == SCHEMA_PATH.read_text(encoding="utf-8")
 
 
 def test_examples_validate_against_the_schema() -> None:

@@ -7,7 +7,6 @@ import hashlib
 import json
 import math
 import re
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +15,7 @@ import pytest
 from compiler.verify.closure import ClosureError, LoopClosure, read_constraints
 from compiler.verify.file_check import FileModel, check_file, load_plant
 from compiler.verify.plan import load_plan
+from tests import shipped
 from tests.test_cli import GENERATED, SPECS, balance, no_traceback
 
 SHIPPED = [p.stem for p in SPECS]
@@ -31,10 +31,9 @@ def _tree_digest(directory: Path) -> dict[str, str]:
 
 
 def _compiled(tmp_path: Path, spec: str) -> Path:
-    """A copy of the committed compile output of `spec` (generated/ is never touched)."""
-    target = tmp_path / spec
-    shutil.copytree(GENERATED / spec, target)
-    return target
+    """A copy of specs/<spec>.yaml compiled in this session (tests/shipped.py), the test's
+    own to edit (generated/ is never touched)."""
+    return shipped.copy(spec, tmp_path / spec)
 
 
 def _edit_mass(sdf: Path, link: str, factor: float) -> tuple[float, float]:
@@ -314,14 +313,14 @@ def test_a_mimic_gear_coupling_is_closed_from_the_file() -> None:
     assert np.allclose(closed.vdot[:, jb], 2.5, rtol=0, atol=1e-15)
 
 
-def test_the_exact_check_from_the_file_is_fast() -> None:
-    """360 samples closed, differentiated and projected in well under a second a model."""
+def test_the_exact_check_from_the_file_closes_in_few_iterations() -> None:
+    """360 samples closed, differentiated and projected, the loops closed in at most three
+    Newton iterations (the time it takes: benchmarks/run.py verify)."""
     plan = load_plan(GENERATED / "fourbar_rrr")
     fm = FileModel(plan.sdf_text("balanced"), plan.drive.joints)
     chk = check_file(fm, "balanced", plan.drive)
     assert plan.drive.samples == 360
-    assert chk.seconds < 1.0
-    assert chk.closed.iterations <= 3
+    assert 1 <= chk.closed.iterations <= 3
 
 
 @pytest.mark.parametrize("case", ["ground_crank", "middle_geared"])

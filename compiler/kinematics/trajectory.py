@@ -124,7 +124,11 @@ def unit_twists(mech: Mechanism, t: R | None = None) -> list[InverseSolution]:
     unit twist (vx = 1 m/s; vy = 1 m/s; omega = 1/L rad/s), the others still, no
     acceleration: the partial velocities of every body and joint (the motion's velocities
     are linear in the output twist)."""
-    base = target(mech, t)
+    return twists_at(mech, target(mech, t))
+
+
+def twists_at(mech: Mechanism, base: Target, check: bool = False) -> list[InverseSolution]:
+    """`unit_twists` at the poses of `base` (its velocities ignored)."""
     n = base.t.shape[0]
     size = output_size(mech)
     out = []
@@ -138,7 +142,7 @@ def unit_twists(mech: Mechanism, t: R | None = None) -> list[InverseSolution]:
             velocity=np.full(n, v, dtype=complex),
             omega=np.full(n, w),
         )
-        out.append(closed_form(mech, unit, mech.dyads, check=False))
+        out.append(closed_form(mech, unit, mech.dyads, check=check))
     return out
 
 
