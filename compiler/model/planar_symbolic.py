@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from compiler.errors import DesignError
-from compiler.ir.mechanism import GROUND, CounterRotation, Mechanism
+from compiler.ir.mechanism import GROUND, Body, CounterRotation, Counterweight, Mechanism
 from compiler.ir.texnames import latex_symbol
 from compiler.model.momentum import BodyInertia, BodyMass, DiscInertia, DiscMass, Term
 from compiler.symbolic.planar import (
@@ -244,100 +244,109 @@ def mass_items(
     unknowns: Mapping[Term, sp.Expr],
 ) -> list[MassItem]:
     """Every mass of the design as a symbolic item (numbers as symbols with values; a
-    parameter named in `unknowns` is that expression instead)."""
+    parameter named in `unknowns` is that expression instead): each moving body followed
+    by its counterweights, then the discs."""
     kinds = BodyMass | BodyInertia | DiscMass | DiscInertia
     bad = [t for t in unknowns if not isinstance(t, kinds)]
     if bad:
         raise ValueError(f"not a parameter of the planar symbolic model: {bad[0]!r}")
     items: list[MassItem] = []
     for b in mech.moving_bodies:
-        n = b.name
-        spin = builder.omega(n)
-        items.append(
-            MassItem(
-                n,
-                n,
-                sy.planar(
-                    b.com,
-                    f"S_{n}",
-                    (latex_symbol("x^{S}", n), latex_symbol("y^{S}", n)),
-                    f"the centre of mass of {n} (body frame)",
-                ),
-                unknowns.get(BodyMass(n))
-                or sy.get(f"m_{n}", latex_symbol("m", n), f"mass of {n}", b.mass, "kg"),
-                unknowns.get(BodyInertia(n))
-                or sy.get(
-                    f"I_{n}",
-                    latex_symbol("I", n),
-                    f"inertia of {n} about its centre of mass",
-                    b.inertia,
-                    "kg m^2",
-                ),
-                spin,
-            )
-        )
-        for c in b.counterweights:
-            items.append(
-                MassItem(
-                    c.name,
-                    n,
-                    sy.planar(
-                        c.position,
-                        f"cw_{n}",
-                        (latex_symbol("x^{cw}", n), latex_symbol("y^{cw}", n)),
-                        f"the counterweight on {n}",
-                    ),
-                    sy.get(
-                        f"mcw_{n}",
-                        latex_symbol("m^{cw}", n),
-                        f"mass of the counterweight on {n}",
-                        c.mass,
-                        "kg",
-                    ),
-                    sy.get(
-                        f"Icw_{n}",
-                        latex_symbol("I^{cw}", n),
-                        f"inertia of the counterweight on {n} about its centre",
-                        c.inertia,
-                        "kg m^2",
-                    ),
-                    spin,
-                )
-            )
+        spin = builder.omega(b.name)
+        items.append(_body_item(sy, b, spin, unknowns))
+        items.extend(_counterweight_item(sy, b.name, c, spin) for c in b.counterweights)
     for d in mech.counter_rotations:
-        ratio = sy.get(
-            f"rho_{d.name}",
-            latex_symbol(r"\rho", d.name),
-            f"gear ratio of disc {d.name}",
-            d.ratio,
-            "",
-        )
-        items.append(
-            MassItem(
-                d.name,
-                d.carrier,
-                sy.planar(
-                    d.position,
-                    f"D_{d.name}",
-                    (latex_symbol("x^{D}", d.name), latex_symbol("y^{D}", d.name)),
-                    f"the axle of disc {d.name} (carrier frame)",
-                ),
-                unknowns.get(DiscMass(d.name))
-                or sy.get(
-                    f"m_{d.name}", latex_symbol("m", d.name), f"mass of disc {d.name}", d.mass, "kg"
-                ),
-                unknowns.get(DiscInertia(d.name))
-                or sy.get(
-                    f"I_{d.name}",
-                    latex_symbol("I", d.name),
-                    f"axial inertia of disc {d.name}",
-                    d.inertia,
-                    "kg m^2",
-                ),
-                builder.disc_spin(d, ratio),
-            )
-        )
+        items.append(_disc_item(sy, builder, d, unknowns))
     return items
+
+
+def _body_item(sy: Symbols, b: Body, spin: sp.Expr, unknowns: Mapping[Term, sp.Expr]) -> MassItem:
+    """A moving body; its mass and inertia are the unknowns' expressions where given."""
+    n = b.name
+    return MassItem(
+        n,
+        n,
+        sy.planar(
+            b.com,
+            f"S_{n}",
+            (latex_symbol("x^{S}", n), latex_symbol("y^{S}", n)),
+            f"the centre of mass of {n} (body frame)",
+        ),
+        unknowns.get(BodyMass(n))
+        or sy.get(f"m_{n}", latex_symbol("m", n), f"mass of {n}", b.mass, "kg"),
+        unknowns.get(BodyInertia(n))
+        or sy.get(
+            f"I_{n}",
+            latex_symbol("I", n),
+            f"inertia of {n} about its centre of mass",
+            b.inertia,
+            "kg m^2",
+        ),
+        spin,
+    )
+
+
+def _counterweight_item(sy: Symbols, n: str, c: Counterweight, spin: sp.Expr) -> MassItem:
+    return MassItem(
+        c.name,
+        n,
+        sy.planar(
+            c.position,
+            f"cw_{n}",
+            (latex_symbol("x^{cw}", n), latex_symbol("y^{cw}", n)),
+            f"the counterweight on {n}",
+        ),
+        sy.get(
+            f"mcw_{n}",
+            latex_symbol("m^{cw}", n),
+            f"mass of the counterweight on {n}",
+            c.mass,
+            "kg",
+        ),
+        sy.get(
+            f"Icw_{n}",
+            latex_symbol("I^{cw}", n),
+            f"inertia of the counterweight on {n} about its centre",
+            c.inertia,
+            "kg m^2",
+        ),
+        spin,
+    )
+
+
+def _disc_item(
+    sy: Symbols, builder: _Builder, d: CounterRotation, unknowns: Mapping[Term, sp.Expr]
+) -> MassItem:
+    """A disc on its carrier, spinning at the carrier's rate plus ratio x its drive's; its
+    mass and axial inertia are the unknowns' expressions where given."""
+    ratio = sy.get(
+        f"rho_{d.name}",
+        latex_symbol(r"\rho", d.name),
+        f"gear ratio of disc {d.name}",
+        d.ratio,
+        "",
+    )
+    return MassItem(
+        d.name,
+        d.carrier,
+        sy.planar(
+            d.position,
+            f"D_{d.name}",
+            (latex_symbol("x^{D}", d.name), latex_symbol("y^{D}", d.name)),
+            f"the axle of disc {d.name} (carrier frame)",
+        ),
+        unknowns.get(DiscMass(d.name))
+        or sy.get(f"m_{d.name}", latex_symbol("m", d.name), f"mass of disc {d.name}", d.mass, "kg"),
+        unknowns.get(DiscInertia(d.name))
+        or sy.get(
+            f"I_{d.name}",
+            latex_symbol("I", d.name),
+            f"axial inertia of disc {d.name}",
+            d.inertia,
+            "kg m^2",
+        ),
+        builder.disc_spin(d, ratio),
+    )
 
 
 def angular_momentum(

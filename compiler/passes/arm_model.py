@@ -18,11 +18,11 @@ from dataclasses import dataclass, replace
 import sympy as sp
 
 from compiler.ir.arm import SerialArm
-from compiler.ir.arm_design import ArmSymbol, SymbolicArm
 from compiler.ir.multibody import Inertia
 from compiler.model.spatial import spatial_model
 from compiler.passes.arm_state import ArmState
 from compiler.passes.arm_structure import LinkMass, build_system
+from compiler.symbolic.arm import ArmSymbol, SymbolicArm
 from compiler.symbolic.coefficients import coefficient_map, kinematic_indices
 
 _LINK_FIELDS = (

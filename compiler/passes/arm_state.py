@@ -6,17 +6,17 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Protocol
 
-from compiler.ir import arm_invariants as inv
 from compiler.ir.arm_config import LoadedArmSpec
 from compiler.ir.arm_design import (
     ArmDesign,
     CoupledModel,
     Decoupling,
     StaticBalance,
-    SymbolicArm,
 )
 from compiler.ir.mechanism import IRError
+from compiler.passes import arm_invariants as inv
 from compiler.passes.base import PassOrderError
+from compiler.symbolic.arm import SymbolicArm
 
 
 @dataclass(frozen=True)
@@ -30,7 +30,7 @@ class ArmState:
     seconds: dict[str, float] = field(default_factory=dict)
 
     def verify(self) -> None:
-        """The arm IR and every record present (compiler.ir.arm_invariants); a record only
+        """The arm IR and every record present (compiler.passes.arm_invariants); a record only
         with the records before it."""
         arm = self.spec.arm
         arm.verify()

@@ -28,7 +28,6 @@ from compiler.ir.arm_design import (
     Decoupling,
     Practicality,
     Requirement,
-    SymbolicArm,
 )
 from compiler.passes.arm_physical import check_physical
 from compiler.passes.arm_roundoff import (
@@ -41,6 +40,7 @@ from compiler.passes.arm_roundoff import (
 )
 from compiler.passes.arm_state import ArmState
 from compiler.passes.static_balancing import place_counterweights
+from compiler.symbolic.arm import SymbolicArm
 from compiler.symbolic.coefficients import clean, exact, is_constant_key
 
 _MET = 1e-9  # relative: a requirement the design already meets

@@ -16,6 +16,7 @@ from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.model.planar_symbolic import mass_moment
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.force_system import _coefficient_equations, _mass_symbols
+from compiler.symbolic.planar import PlanarModel
 from compiler.symbolic.planar import Symbols as _Symbols
 from compiler.symbolic.planar import build_model as _model
 from compiler.symbolic.subs import floats as _floats
@@ -51,38 +52,7 @@ def evaluate(mech: Mechanism) -> Derivation:
                 f"mass of the counterweight on {c.body} (given)",
             )
         )
-    steps = (
-        Step(
-            "Body poses",
-            "Complex form of every body frame; loop closures eliminate the "
-            "orientation of one link per Assur group.",
-            tuple(model.closures),
-        ),
-        Step(
-            "Total mass moment",
-            "With the counterweights as given.",
-            (
-                Equation(
-                    sy.get("M", "M", "total mass of the moving links", None, "kg")
-                    * sy.get(
-                        "r_G",
-                        r"\mathbf{r}_{G}",
-                        "world position of the total centre of mass",
-                        None,
-                        "m",
-                        real=False,
-                    ),
-                    total,
-                ),
-            ),
-        ),
-        Step(
-            "Coefficients of the independent quantities",
-            "The design is force-balanced when every coefficient vanishes; their values "
-            "are listed in the design table.",
-            _coefficient_equations(sy, variables, coeffs),
-        ),
-    )
+    steps = _steps(sy, model, total, variables, coeffs)
     return Derivation(
         strategy="given",
         summary="Check of a design with given counterweights (no synthesis).",
@@ -123,3 +93,45 @@ class GivenCounterweights:
         return replace(
             state, mechanism=design, original=state.mechanism, derivation=evaluate(design)
         )
+
+
+def _steps(
+    sy: _Symbols,
+    model: PlanarModel,
+    total: sp.Expr,
+    variables: list[sp.Expr],
+    coeffs: list[sp.Expr],
+) -> tuple[Step, ...]:
+    """The derivation: body poses, the total mass moment, its coefficients."""
+    return (
+        Step(
+            "Body poses",
+            "Complex form of every body frame; loop closures eliminate the "
+            "orientation of one link per Assur group.",
+            tuple(model.closures),
+        ),
+        Step(
+            "Total mass moment",
+            "With the counterweights as given.",
+            (
+                Equation(
+                    sy.get("M", "M", "total mass of the moving links", None, "kg")
+                    * sy.get(
+                        "r_G",
+                        r"\mathbf{r}_{G}",
+                        "world position of the total centre of mass",
+                        None,
+                        "m",
+                        real=False,
+                    ),
+                    total,
+                ),
+            ),
+        ),
+        Step(
+            "Coefficients of the independent quantities",
+            "The design is force-balanced when every coefficient vanishes; their values "
+            "are listed in the design table.",
+            _coefficient_equations(sy, variables, coeffs),
+        ),
+    )

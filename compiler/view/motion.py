@@ -101,7 +101,7 @@ def load_motion(directory: Path, frames: int = FRAMES) -> ViewMotion:
     design = doc.get("design")
     if isinstance(design, dict) and "decoupled_dynamics" in (design.get("claims") or ()):
         return _arm_motion(directory, doc, frames)
-    if doc.get("kind") in ("planar-parallel-robot", "scott-russell-block"):
+    if doc.get("kind") == "scott-russell-block":
         return _robot_motion(directory, doc)
     return _linkage_motion(directory, frames)
 
