@@ -21,10 +21,6 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent / "compiler"
 MODEL = "model"
 
-# Being deleted by the robot rewrite (issue 16 item 1: the robot specs become bodies and
-# joints balanced by the momentum synthesis); its three `momentum_terms` go with it.
-LEAVING = ("robots",)
-
 INERTIAL_NAME = re.compile(r"momentum|shaking|inertial|mass_matrix|mass_moment|kinetic|reaction")
 
 # module -> {function name: why it is not a computation of the model's}
@@ -34,6 +30,15 @@ NAMED_EXEMPT: dict[str, dict[str, str]] = {
         "lower_momentum": "lowers that section to the IR's MomentumConfig (settings only)",
     },
     "passes/registry.py": {"_momentum": "lists the passes of strategy `momentum`"},
+    "passes/force_system.py": {
+        "_mass_moment_terms": "planar_symbolic.mass_moment plus the unknown counterweights' "
+        "terms (the synthesis' unknowns: a mass at the pivot and its moment about it)",
+    },
+    "block/scott_russell_block.py": {
+        "momentum_terms": "the Scott-Russell block's own L and H regressor: the block keeps "
+        "its own format until a mechanism spec can pass a slider-crank's change points "
+        "(issue 16; tests/test_layout.py exempts compiler.block too); goes with the block",
+    },
     "emit/latex.py": {"_shaking": "prints the figures of passes/comparison.py (the model's)"},
     "emit/design_json.py": {
         "_shaking": "writes the figures of passes/comparison.py (the model's)",
@@ -64,7 +69,7 @@ def _modules() -> list[tuple[str, ast.Module]]:
     out = []
     for p in sorted(ROOT.rglob("*.py")):
         rel = p.relative_to(ROOT).as_posix()
-        if rel.split("/")[0] in (MODEL, *LEAVING):
+        if rel.split("/")[0] == MODEL:
             continue
         out.append((rel, ast.parse(p.read_text(encoding="utf-8"))))
     assert len(out) > 50
