@@ -1,5 +1,5 @@
 """Strategy counter-rotations: counterweights plus geared discs, checked on the motion of
-the kinematics engine (discs added by compiler.dynamics.discs), and in Drake."""
+the kinematics engine (discs included by compiler.model.dynamics), and in Drake."""
 
 from __future__ import annotations
 
@@ -9,14 +9,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from compiler.dynamics.discs import disc_motion, inertial_with_discs, input_torque_with_discs
 from compiler.errors import DesignError
 from compiler.ir.mechanism import Mechanism
 from compiler.kinematics import solve
+from compiler.kinematics.discs import disc_motion
+from compiler.model.dynamics import inertial as inertial_with_discs
+from compiler.model.dynamics import input_torque as input_torque_with_discs
+from compiler.model.planar_symbolic import angular_momentum, split_identity_residual
 from compiler.pipeline import CompileResult, compile_spec
 from compiler.spec.loader import load_text
 from compiler.symbolic.planar import Symbols
-from compiler.symbolic.planar_momentum import angular_momentum, split_identity_residual
 from tests import shipped
 
 REPO = Path(__file__).resolve().parents[1]
@@ -180,8 +182,8 @@ def test_drake_finds_force_and_moment_balanced(path: Path) -> None:
 def test_linear_momentum_builder_matches_the_engine() -> None:
     """L = d(M r_G)/dt from the builder, at the engine's angular velocities, equals the
     engine's linear momentum (original four-bar), and vanishes for the balanced one."""
+    from compiler.model.planar_symbolic import linear_momentum, omega_symbol
     from compiler.symbolic.planar import build_model
-    from compiler.symbolic.planar_momentum import linear_momentum, omega_symbol
 
     r = _compile(FOURBAR)
     th = np.linspace(0.0, 2 * np.pi, 5)
@@ -214,7 +216,7 @@ def test_gear_train_spin_in_the_builder_matches_the_engine() -> None:
     )
     mech = replace(r.balanced, counter_rotations=r.balanced.counter_rotations + trains)
     mech.verify()
-    from compiler.passes.counter_rotations import fold_disc_masses
+    from compiler.model.momentum import fold_disc_masses
 
     sy = Symbols()
     am = angular_momentum(fold_disc_masses(mech), sy)
@@ -250,7 +252,7 @@ def test_disc_names_that_clash_are_spec_errors(name: str) -> None:
 def test_compared_solutions_are_the_shipped_assur_designs() -> None:
     """balance.compare holds the balance sections of fourbar_rrr.yaml and fourbar_rrp.yaml
     (their published references aside), and the compared figures are those designs'."""
-    from compiler.dynamics.discs import input_torque_with_discs as torque
+    from compiler.model.dynamics import input_torque as torque
     from compiler.spec.loader import load_spec
 
     spec = load_spec(str(FOURBAR))
@@ -266,3 +268,18 @@ def test_compared_solutions_are_the_shipped_assur_designs() -> None:
         peak = float(np.abs(torque(design, solve(design, th))).max())
         assert rows[label].peak_input_torque == pytest.approx(peak, rel=1e-12)
     assert rows["counter-rotations"].gear_pairs == 2 and rows["rrr"].gear_pairs == 0
+
+
+def test_the_momentum_synthesis_checks_the_symbolic_inertias() -> None:
+    """The exact disc inertias are re-solved by the momentum synthesis (the numeric model
+    at sampled states, H = 0); an inertia off by 1e-6 is caught as an internal error."""
+    from compiler.passes.base import PassOrderError
+    from compiler.passes.counter_rotations import check_by_synthesis
+
+    r = _compile(FOURBAR)
+    exact = {d.name: d.inertia for d in r.balanced.counter_rotations}
+    assert len(exact) == 2 and min(exact.values()) > 0.01
+    check_by_synthesis(r.balanced, exact, max(exact.values()))
+    wrong = {**exact, "disc_crank": exact["disc_crank"] * (1 + 1e-6)}
+    with pytest.raises(PassOrderError, match="disc inertias differ"):
+        check_by_synthesis(r.balanced, wrong, max(exact.values()))

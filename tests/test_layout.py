@@ -30,7 +30,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
         ),
     ),
     ("ir", ("compiler.ir",)),
-    ("model", ("compiler.kinematics", "compiler.symbolic", "compiler.dynamics", "compiler.model")),
+    ("model", ("compiler.kinematics", "compiler.symbolic", "compiler.model")),
     ("spec", ("compiler.spec",)),
     ("passes", ("compiler.passes", "compiler.studies", "compiler.references")),
     ("pipeline", ("compiler.pipeline",)),

@@ -22,7 +22,8 @@ import numpy as np
 
 from compiler.errors import DesignError
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import drive, inertial, input_torque, input_torques, solve
+from compiler.kinematics import drive, solve
+from compiler.model.dynamics import inertial, input_torque, input_torques
 
 PD_BANDWIDTH = 50.0
 PD_DAMPING_RATIO = 1.0
@@ -112,7 +113,7 @@ def input_effort_limit(mech: Mechanism) -> float:
 
 def effort_limits(mech: Mechanism) -> dict[str, float]:
     """Effort limit of every input joint's actuator: EFFORT_MARGIN x its peak kinematic
-    torque (virtual power, kinematics.input_torques) over the period of all inputs."""
+    torque (virtual power, model.dynamics.input_torques) over the period of all inputs."""
     if len(mech.inputs) == 1:
         return {mech.input.joint: input_effort_limit(mech)}
     tau = input_torques(mech, solve(mech, drive.cycle(mech, EFFORT_SAMPLES)))

@@ -6,7 +6,7 @@ counterweights and then counter-rotating discs geared to the links.
    at its axle: for the force balance (and the angular momentum) it is folded into the
    carrier body.
 2. The angular momentum of the force-balanced mechanism about the origin, built from the
-   IR by `compiler.symbolic.planar_momentum`, is H = sum_k C_k omega_k with constant C_k
+   IR by `compiler.model.planar_symbolic`, is H = sum_k C_k omega_k with constant C_k
    (the configuration-dependent parts carry the mass moments that the counterweights
    cancel; they are evaluated and must vanish). Each disc adds I_d omega_d, omega_d =
    carrier omega + ratio * (relative angular velocity of its drive). The shaking moment
@@ -34,22 +34,25 @@ import sympy as sp
 from compiler.errors import DesignError
 from compiler.ir.config import CounterRotationConfig, CounterweightRequest, DiscRequest
 from compiler.ir.derivation import Derivation, DesignValue, Equation, Step, SymbolInfo
-from compiler.ir.mechanism import GROUND, Body, CounterRotation, Mechanism
+from compiler.ir.mechanism import GROUND, CounterRotation, Mechanism
 from compiler.ir.stages import COUNTERWEIGHTS, Stage
 from compiler.ir.texnames import latex_symbol
-from compiler.passes.base import PassOrderError, State
-from compiler.passes.counterweights import synthesize
-from compiler.passes.force_system import _floats, _solve_linear, _Underdetermined
-from compiler.symbolic.planar import Symbols
-from compiler.symbolic.planar_momentum import (
+from compiler.model.momentum import DiscInertia, Unknown, fold_disc_masses
+from compiler.model.planar_symbolic import (
     AngularMomentum,
     angular_momentum,
     largest_varying,
     split_identity_residual,
 )
+from compiler.passes.base import PassOrderError, State
+from compiler.passes.counterweights import synthesize
+from compiler.passes.force_system import _floats, _solve_linear, _Underdetermined
+from compiler.passes.momentum_solve import Conditions, stack, states_of
+from compiler.symbolic.planar import Symbols
 
 ZERO_REL = 1e-10  # a coefficient below this fraction of the largest needs no disc
 VARYING_REL = 1e-9  # configuration-dependent residue allowed after force balancing
+AGREE_REL = 1e-9  # the synthesis' and the symbolic disc inertias, relative to the largest
 
 
 def gear_pairs(d: CounterRotation) -> int:
@@ -59,34 +62,6 @@ def gear_pairs(d: CounterRotation) -> int:
     if d.ratio == 1.0:
         return 0
     return 1 if d.ratio < 0 else 2
-
-
-def fold_disc_masses(mech: Mechanism) -> Mechanism:
-    """The mechanism with each disc's mass folded into its (moving) carrier as a point
-    mass at the axle, and the discs massless: the same mass moment and, with the disc's
-    spin counted by its axial inertia, the same angular momentum."""
-    extra: dict[str, list[CounterRotation]] = {}
-    for d in mech.counter_rotations:
-        if d.mass > 0 and d.carrier != GROUND:
-            extra.setdefault(d.carrier, []).append(d)
-    if not extra:
-        return mech
-    bodies: list[Body] = []
-    for b in mech.bodies:
-        ds = extra.get(b.name)
-        if not ds:
-            bodies.append(b)
-            continue
-        m = b.mass + sum(d.mass for d in ds)
-        cx = (b.mass * b.com[0] + sum(d.mass * d.position[0] for d in ds)) / m
-        cy = (b.mass * b.com[1] + sum(d.mass * d.position[1] for d in ds)) / m
-        inertia = b.inertia + b.mass * ((b.com[0] - cx) ** 2 + (b.com[1] - cy) ** 2)
-        inertia += sum(d.mass * ((d.position[0] - cx) ** 2 + (d.position[1] - cy) ** 2) for d in ds)
-        bodies.append(replace(b, mass=m, com=(cx, cy), inertia=inertia))
-    discs = tuple(
-        replace(d, mass=0.0) if d.carrier != GROUND else d for d in mech.counter_rotations
-    )
-    return replace(mech, bodies=tuple(bodies), counter_rotations=discs)
 
 
 def _placed(mech: Mechanism, r: DiscRequest) -> CounterRotation:
@@ -162,6 +137,25 @@ def default_arrangement(mech: Mechanism, mass: float) -> tuple[CounterRotation, 
     return tuple(discs)
 
 
+def check_by_synthesis(balanced: Mechanism, exact: dict[str, float], scale: float) -> None:
+    """The exact (symbolic) disc inertias against the momentum synthesis: solved by
+    compiler/passes/momentum_solve.py (H = 0 for every motion, stacked at the drive's
+    sampled states, DiscInertia unknowns of the momentum model, least squares), they must
+    be `exact` to AGREE_REL of the largest coefficient, with no residual and no free
+    unknown. The design keeps the exact values: where the model is symbolic the synthesis
+    is solved exactly (issue 16 item 4); the least-squares values differ in the last bits."""
+    us = tuple(Unknown(d.name, (DiscInertia(d.name),)) for d in balanced.counter_rotations)
+    st = stack(balanced, states_of(balanced), us, Conditions(force=False, moment="any"))
+    out = {u.name: float(v) for u, v in zip(us, st.x, strict=True)}
+    size = max([scale, *(abs(v) for v in exact.values())])
+    worst = max((abs(out[n] - exact[n]) for n in out), default=0.0)
+    if st.failing or st.undetermined or not worst <= AGREE_REL * size:
+        raise PassOrderError(
+            f"the momentum synthesis and the symbolic solution of the disc inertias differ "
+            f"({worst:.3g} kg m^2; residual {st.residual}, free {st.undetermined})"
+        )
+
+
 @dataclass(frozen=True)
 class DiscSolution:
     design: Mechanism
@@ -182,6 +176,7 @@ def solve_discs(balanced: Mechanism, default: bool) -> DiscSolution:
     model_mech = fold_disc_masses(balanced)
     sy0, am0, k0, scale, vary = _before_discs(balanced, model_mech)
     sy, am, sol, numeric = _disc_inertias(balanced, model_mech, default, scale)
+    check_by_synthesis(balanced, numeric, scale)
     discs = tuple(replace(d, inertia=max(numeric[d.name], 0.0)) for d in balanced.counter_rotations)
     design = replace(balanced, counter_rotations=discs)
     steps = _steps(balanced, default, sy, am0, am, sol, max(vary.values(), default=0.0))
@@ -238,7 +233,7 @@ def _disc_inertias(
         )
         for d in placed.counter_rotations
     }
-    am = angular_momentum(model_mech, sy, dict(unknown))
+    am = angular_momentum(model_mech, sy, {DiscInertia(n): s for n, s in unknown.items()})
     values = _floats(sy.values())
     unk = list(unknown.values())
     # coefficients without a disc term are checked below (numerically), not solved

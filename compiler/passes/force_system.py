@@ -18,6 +18,7 @@ from compiler.ir.derivation import (
 )
 from compiler.ir.mechanism import Mechanism
 from compiler.ir.texnames import latex_symbol
+from compiler.model.planar_symbolic import mass_moment
 from compiler.passes.base import PassOrderError
 from compiler.passes.counterweight_mass import (
     MassOrderCycle,
@@ -121,7 +122,7 @@ def solve_force(
     "x_P2_rocker") that stay symbols even where their value is zero."""
     sy = _Symbols(symbolic)
     model = _model(mech, sy)
-    masses = _mass_symbols(mech, sy)
+    _mass_symbols(mech, sy)  # the bodies' symbols first (their order in the record)
     unknowns, cw_mass = _unknowns(sy, model, requests)
     sy.get("M", "M", "total mass of the moving links", None, "kg")
     sy.get(
@@ -132,7 +133,7 @@ def solve_force(
         "m",
         real=False,
     )
-    terms = _mass_moment_terms(mech, sy, model, masses, unknowns, cw_mass)
+    terms = _mass_moment_terms(mech, sy, model, unknowns, cw_mass)
     total = sp.expand(sp.Add(*terms))
     variables = [v for v, _ in model.independent]
     coeffs = [sp.expand(sp.diff(total, v)) for v in variables]
@@ -201,15 +202,15 @@ def _mass_moment_terms(
     mech: Mechanism,
     sy: _Symbols,
     model: _Model,
-    masses: dict[str, tuple[sp.Symbol, sp.Expr]],
     unknowns: Unknowns,
     cw_mass: dict[str, sp.Symbol],
 ) -> list[sp.Expr]:
-    """The terms of the total mass moment M r_G: every moving body and counterweight."""
-    terms = []
+    """The terms of the total mass moment M r_G: the mechanism's (compiler/model/
+    planar_symbolic.py) and the unknown counterweights'."""
+    if any(b.counterweights for b in mech.moving_bodies if b.name in unknowns):
+        raise PassOrderError("a body asked for a counterweight already carries one")
+    terms = [mass_moment(mech, sy, model)]
     for b in mech.moving_bodies:
-        m, com = masses[b.name]
-        terms.append(m * (model.origin[b.name] + com * model.orient[b.name]))
         if b.name in unknowns:
             wx, wy = unknowns[b.name]
             p_pivot = _point(sy, mech, b.name, model.pivot[b.name])

@@ -1,5 +1,5 @@
 """The serial arm's symbolic model, the first record of the arm passes: the spatial model
-(compiler.symbolic.spatial) with every inertial parameter of the lumped links and discs a
+(compiler.model.spatial) with every inertial parameter of the lumped links and discs a
 symbol, and M(q) and g(q) as coefficient maps by kinematic monomial
 (compiler.symbolic.coefficients). The later records are in compiler.ir.arm_design."""
 
@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from compiler.ir.arm_design import CoefficientMap
-from compiler.symbolic.spatial import SpatialModel
+from compiler.model.spatial import SpatialModel
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,7 @@ from fractions import Fraction
 import sympy as sp
 
 from compiler.ir.arm_design import Key
-from compiler.symbolic.spatial import SpatialModel
+from compiler.model.spatial import SpatialModel
 from compiler.symbolic.trigpoly import TrigPoly
 
 CHOP = 1e-12

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import cmath
 import random
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import sympy as sp
@@ -40,6 +41,7 @@ import sympy as sp
 from compiler.errors import DesignError
 from compiler.ir.mechanism import GROUND, Body, CounterRotation, Counterweight, Mechanism
 from compiler.ir.texnames import latex_symbol
+from compiler.model.momentum import BodyInertia, BodyMass, DiscInertia, DiscMass, Term
 from compiler.symbolic.planar import (
     PlanarModel,
     Symbols,
@@ -239,21 +241,27 @@ def mass_items(
     mech: Mechanism,
     sy: Symbols,
     builder: _Builder,
-    disc_inertia: dict[str, sp.Expr],
+    unknowns: Mapping[Term, sp.Expr],
 ) -> list[MassItem]:
-    """Every mass of the design as a symbolic item (numbers as symbols with values):
-    each moving body followed by its counterweights, then the discs."""
+    """Every mass of the design as a symbolic item (numbers as symbols with values; a
+    parameter named in `unknowns` is that expression instead): each moving body followed
+    by its counterweights, then the discs."""
+    kinds = BodyMass | BodyInertia | DiscMass | DiscInertia
+    bad = [t for t in unknowns if not isinstance(t, kinds)]
+    if bad:
+        raise ValueError(f"not a parameter of the planar symbolic model: {bad[0]!r}")
     items: list[MassItem] = []
     for b in mech.moving_bodies:
         spin = builder.omega(b.name)
-        items.append(_body_item(sy, b, spin))
+        items.append(_body_item(sy, b, spin, unknowns))
         items.extend(_counterweight_item(sy, b.name, c, spin) for c in b.counterweights)
     for d in mech.counter_rotations:
-        items.append(_disc_item(sy, builder, d, disc_inertia.get(d.name)))
+        items.append(_disc_item(sy, builder, d, unknowns))
     return items
 
 
-def _body_item(sy: Symbols, b: Body, spin: sp.Expr) -> MassItem:
+def _body_item(sy: Symbols, b: Body, spin: sp.Expr, unknowns: Mapping[Term, sp.Expr]) -> MassItem:
+    """A moving body; its mass and inertia are the unknowns' expressions where given."""
     n = b.name
     return MassItem(
         n,
@@ -264,8 +272,10 @@ def _body_item(sy: Symbols, b: Body, spin: sp.Expr) -> MassItem:
             (latex_symbol("x^{S}", n), latex_symbol("y^{S}", n)),
             f"the centre of mass of {n} (body frame)",
         ),
-        sy.get(f"m_{n}", latex_symbol("m", n), f"mass of {n}", b.mass, "kg"),
-        sy.get(
+        unknowns.get(BodyMass(n))
+        or sy.get(f"m_{n}", latex_symbol("m", n), f"mass of {n}", b.mass, "kg"),
+        unknowns.get(BodyInertia(n))
+        or sy.get(
             f"I_{n}",
             latex_symbol("I", n),
             f"inertia of {n} about its centre of mass",
@@ -305,10 +315,10 @@ def _counterweight_item(sy: Symbols, n: str, c: Counterweight, spin: sp.Expr) ->
 
 
 def _disc_item(
-    sy: Symbols, builder: _Builder, d: CounterRotation, inertia: sp.Expr | None
+    sy: Symbols, builder: _Builder, d: CounterRotation, unknowns: Mapping[Term, sp.Expr]
 ) -> MassItem:
-    """A disc on its carrier, spinning at the carrier's rate plus ratio x its drive's;
-    `inertia` replaces its axial inertia (an unknown) where given."""
+    """A disc on its carrier, spinning at the carrier's rate plus ratio x its drive's; its
+    mass and axial inertia are the unknowns' expressions where given."""
     ratio = sy.get(
         f"rho_{d.name}",
         latex_symbol(r"\rho", d.name),
@@ -325,8 +335,9 @@ def _disc_item(
             (latex_symbol("x^{D}", d.name), latex_symbol("y^{D}", d.name)),
             f"the axle of disc {d.name} (carrier frame)",
         ),
-        sy.get(f"m_{d.name}", latex_symbol("m", d.name), f"mass of disc {d.name}", d.mass, "kg"),
-        inertia
+        unknowns.get(DiscMass(d.name))
+        or sy.get(f"m_{d.name}", latex_symbol("m", d.name), f"mass of disc {d.name}", d.mass, "kg"),
+        unknowns.get(DiscInertia(d.name))
         or sy.get(
             f"I_{d.name}",
             latex_symbol("I", d.name),
@@ -339,13 +350,15 @@ def _disc_item(
 
 
 def angular_momentum(
-    mech: Mechanism, sy: Symbols, disc_inertia: dict[str, sp.Expr] | None = None
+    mech: Mechanism, sy: Symbols, unknowns: Mapping[Term, sp.Expr] | None = None
 ) -> AngularMomentum:
     """H about the world origin of the design `mech` (bodies, counterweights, discs);
-    `disc_inertia` replaces the axial inertia of the named discs (e.g. by unknowns)."""
+    `unknowns` replaces parameters by expressions (e.g. unknown symbols), in the momentum
+    model's vocabulary (compiler/model/momentum.py): BodyMass, BodyInertia, DiscMass,
+    DiscInertia."""
     tree = structure(mech)
     bld = _Builder(mech, sy, tree)
-    items = mass_items(mech, sy, bld, disc_inertia or {})
+    items = mass_items(mech, sy, bld, unknowns or {})
     total = sp.expand(sp.Add(*(bld.item_momentum(it) for it in items)))
     coefficients: dict[str, sp.Expr] = {}
     varying: dict[str, sp.Expr] = {}
