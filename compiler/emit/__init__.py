@@ -38,7 +38,7 @@ def arm_artifacts(result: ArmCompileResult) -> dict[str, str]:
     """A serial arm's outputs: the same five files (per-kind emitters and templates)."""
     from compiler.emit.arm_design_json import render_arm_design
     from compiler.emit.arm_latex import render_arm_derivation
-    from compiler.emit.arm_plant import render_arm_plant
+    from compiler.emit.plant import render_arm_plant
     from compiler.emit.sdf import render_system
 
     return {

@@ -10,6 +10,10 @@ the input torques.
 `compiler.verify.dynamic` imports the very same file and calls its `simulate`, so the
 artifact users run is the one verified.
 
+A serial arm (`render_arm_plant`) gets the step-response script of the same template
+(templates/plant.py.j2 with `arm`): one joint steps under a PD loop per joint, gravity on;
+`compiler.verify.arm_check` runs it.
+
 A mechanism driven by a prescribed output pose (a parallel robot) drives its actuated
 joints by their tabulated motion along the trajectory instead (the simulation pass's
 `TabulatedDrive`), from the trajectory's start at rest.
@@ -22,8 +26,9 @@ script through the `py` filter (repr); the block that holds them is fenced with
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
+from compiler.emit.escape import fmt
 from compiler.emit.templates import render
 from compiler.ir.config import LoadedSpec
 from compiler.ir.derivation import Derivation
@@ -31,6 +36,11 @@ from compiler.ir.mechanism import Mechanism
 from compiler.ir.names import WELD_JOINT
 from compiler.ir.simulation import SimulationChoices
 from compiler.ir.stages import Stage
+
+if TYPE_CHECKING:
+    from compiler.pipeline import ArmCompileResult
+
+ARM_BANDWIDTH = 12.0  # rad/s of every arm joint's PD loop (about 2 Hz)
 
 
 class CompiledDesign(Protocol):
@@ -61,6 +71,7 @@ def render_plant(result: CompiledDesign) -> str:
     models = tuple(s.name for s in result.stages)  # one model per design stage
     return render(
         "plant.py.j2",
+        arm=False,
         mechanism=result.spec.name,
         models=models,
         inputs=tuple((a.joint, a.speed, a.angle0, a.kp, a.kd) for a in sim.actuators),
@@ -75,4 +86,27 @@ def render_plant(result: CompiledDesign) -> str:
         prismatic=tuple(
             a.joint for a in sim.actuators if result.balanced.joint(a.joint).kind == "prismatic"
         ),
+    )
+
+
+def render_arm_plant(result: ArmCompileResult) -> str:
+    """The text of `plant.py` for a serial arm: a step in one joint of both arms under
+    independent PD loops per joint, tuned to the balanced arm's decoupled constants."""
+    dec = result.state.need_decoupling()
+    arm = result.spec.arm
+    v = result.spec.verify
+    return render(
+        "plant.py.j2",
+        arm=True,
+        name=arm.name,
+        joints=arm.joints,
+        units=tuple("m" if lk.kind == "prismatic" else "rad" for lk in arm.links),
+        gravity=tuple(float(g) for g in arm.gravity),
+        k=tuple(float(fmt(k)) for k in dec.k_values),
+        loads=tuple(float(fmt(x)) if x else 0.0 for x in dec.loads),
+        bandwidth=ARM_BANDWIDTH,
+        step_joint=arm.joints[v.step_joint],
+        step=v.step,
+        duration=v.duration,
+        time_step=v.time_step,
     )

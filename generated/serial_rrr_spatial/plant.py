@@ -55,9 +55,6 @@ DURATION = 2.0  # s
 TIME_STEP = 0.001  # s
 # fmt: on
 
-MAX_STEPS = 10_000_000
-MANIFEST = ".balance-manifest.json"  # what balance-compiler wrote into a directory
-
 
 def build(sdf_path: Path | str, dt: float):
     builder = DiagramBuilder()
@@ -143,17 +140,22 @@ def plot(results: dict, path: Path) -> None:
     plt.close(fig)
 
 
-def _positive(text: str) -> float:
+MAX_STEPS = 10_000_000
+MANIFEST = ".balance-manifest.json"  # what balance-compiler wrote into a directory
+
+
+def _time_step(text: str) -> float:
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
     if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0 (s), got {text!r}")
     return value
 
 
 def _listed(out: Path) -> set[str] | None:
+    """Entries the tool's manifest in `out` lists, or None without one."""
     try:
         doc = json.loads((out / MANIFEST).read_text(encoding="utf-8"))
     except (OSError, ValueError):
@@ -165,8 +167,8 @@ def _listed(out: Path) -> set[str] | None:
 
 
 def out_problem(out: Path) -> str | None:
-    """Why `out` may not receive the results: it must be missing, empty, or a directory
-    that balance-compiler wrote (every entry listed in its manifest)."""
+    """Why `out` may not receive the results, or None: it must be missing, empty, or a
+    directory that balance-compiler wrote (every entry listed in its manifest)."""
     if out.is_symlink() or (out.exists() and not out.is_dir()):
         return f"{out!s}: exists and is not a directory: refusing to write there"
     if not out.exists():
@@ -212,8 +214,8 @@ def run_models(here: Path, *args: float) -> dict | str:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--dt", type=_positive, default=TIME_STEP, help="time step (s), > 0")
-    parser.add_argument("--duration", type=_positive, default=DURATION, help="s, > 0")
+    parser.add_argument("--dt", type=_time_step, default=TIME_STEP, help="time step (s), > 0")
+    parser.add_argument("--duration", type=_time_step, default=DURATION, help="s, > 0")
     parser.add_argument(
         "--out",
         type=Path,
@@ -245,4 +247,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    raise SystemExit(main())
