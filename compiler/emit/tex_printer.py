@@ -5,12 +5,13 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable, Mapping
-from typing import Any
+from typing import Any, NamedTuple
 
 import sympy as sp
 from sympy.core.function import AppliedUndef
 from sympy.printing.latex import LatexPrinter
 
+from compiler.emit.arm_numbers import tidy
 from compiler.emit.escape import latex_escape
 from compiler.emit.tex import Tex
 from compiler.emit.tex_prose import IDENTIFIER, identifier
@@ -126,3 +127,78 @@ def _width(tex: str) -> int:
     other commands (\\theta, \\sin) one glyph, braces and index markers nothing."""
     s = _COMMAND.sub("x", _STRUCTURE.sub("", tex))
     return sum(1 for ch in s if ch not in "{}^_ ")
+
+
+class Display(NamedTuple):
+    """One displayed equation of an arm's derivation: `body` goes in an aligned block
+    (rows `lhs &= ...` and `&\\quad + ...`) or, when not `aligned`, a one-line display."""
+
+    body: Tex
+    aligned: bool = True
+
+
+_ARM_LINE = 56  # printed characters (estimated) of one line of a long sum
+
+
+class AlignedPrinter(LatexPrinter):
+    """sympy's LaTeX printer for a serial arm's derivation: symbols by the LaTeX names
+    the arm's model gives them, terms in lexicographic order, approximate numbers tidied
+    (compiler/emit/arm_numbers.py); a long equation broken into the rows of an aligned
+    block, a long quotient as lhs = N / D with N and D each written out."""
+
+    def __init__(self, names: Mapping[sp.Symbol, str]):
+        super().__init__({"symbol_names": dict(names), "order": "lex"})
+
+    def tex(self, e: sp.Basic) -> Tex:
+        return Tex(self.doprint(tidy(e)))
+
+    @staticmethod
+    def indexed(base: str, index: int | str) -> Tex:
+        """`base` (LaTeX: k, g, D') with a subscript: digits, or a name set upright."""
+        digits = isinstance(index, int) or index.isdigit()
+        sub = str(index) if digits else rf"\mathrm{{{latex_escape(index)}}}"
+        return Tex(f"{base}_{{{sub}}}")
+
+    def displays(self, lhs: sp.Basic | Tex, e: sp.Expr) -> list[Display]:
+        """`lhs = e` as one or more displays, no line longer than about _ARM_LINE glyphs;
+        `lhs` a symbol (printed by its name) or LaTeX."""
+        lhs = lhs if isinstance(lhs, Tex) else self.tex(lhs)
+        e = tidy(e)
+        if _glyphs(self.tex(e)) <= _ARM_LINE:
+            return [Display(Tex(f"{lhs} &= {self.tex(e)}"))]
+        if e.has(sp.Float):  # approximate: written out term by term, no common denominator
+            return [self._sum(lhs, sp.expand(e), "")]
+        num, den = sp.fraction(sp.together(e))
+        if den != 1 and _glyphs(self.tex(den)) > _ARM_LINE // 3:
+            return [
+                Display(Tex(f"{lhs} = N / D"), aligned=False),
+                self._sum(Tex("N"), sp.expand(num), ""),
+                self._sum(Tex("D"), sp.expand(den), ""),
+            ]
+        return [self._sum(lhs, sp.expand(num), "" if den == 1 else self.tex(den))]
+
+    def _sum(self, lhs: Tex, num: sp.Expr, den: str) -> Display:
+        """lhs = (1/den) (t1 + t2 + ...), about _ARM_LINE printed characters per row."""
+        pre = f"\\frac{{1}}{{{den}}}\\bigl(" if den else ""
+        post = "\\bigr)" if den else ""
+        lines: list[str] = []
+        line = ""
+        used = _glyphs(lhs) + _glyphs(pre)
+        for t in sp.Add.make_args(num):
+            tt = self.tex(t)
+            if line and used + _glyphs(line) + _glyphs(tt) > _ARM_LINE:
+                lines.append(line)
+                line, used = "", 0
+            line = tt if not line else (f"{line} {tt}" if tt.startswith("-") else f"{line} + {tt}")
+        lines.append(line)
+        body = lines[0] + "".join(
+            f" \\\\\n&\\quad {ln}" if ln.startswith("-") else f" \\\\\n&\\quad + {ln}"
+            for ln in lines[1:]
+        )
+        return Display(Tex(f"{lhs} &= {pre}{body}{post}"))
+
+
+def _glyphs(tex: str) -> int:
+    """Printed characters of a LaTeX math string, roughly (the arm's measure): commands
+    that print nothing, braces, and sub-/superscript markers dropped."""
+    return len(re.sub(r"\\left|\\right|\\quad|[{}\\_^ ]", "", tex))
