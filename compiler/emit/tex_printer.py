@@ -155,8 +155,9 @@ class AlignedPrinter(LatexPrinter):
     @staticmethod
     def indexed(base: str, index: int | str) -> Tex:
         """`base` (LaTeX: k, g, D') with a subscript: digits, or a name set upright."""
-        digits = isinstance(index, int) or index.isdigit()
-        sub = str(index) if digits else rf"\mathrm{{{latex_escape(index)}}}"
+        sub = str(index)
+        if not sub.isdigit():
+            sub = rf"\mathrm{{{latex_escape(sub)}}}"
         return Tex(f"{base}_{{{sub}}}")
 
     def displays(self, lhs: sp.Basic | Tex, e: sp.Expr) -> list[Display]:
