@@ -52,7 +52,13 @@ def _num(x: float) -> Tex:
 
 
 def _nums(xs: Iterable[float], angles: bool = False) -> Tex:
-    return Tex(", ".join(_deg(x) if angles else _num(x) for x in xs))
+    """A vector's components; one below 1e-12 of the vector's length is round-off (the
+    cosine of 90 degrees in a joint axis) and printed as 0, as `tex.vector` does."""
+    xs = tuple(xs)
+    if angles:
+        return Tex(", ".join(_deg(x) for x in xs))
+    floor = 1e-12 * math.hypot(*xs)
+    return Tex(", ".join(_num(0.0 if abs(x) <= floor else x) for x in xs))
 
 
 def _deg(rad: float) -> Tex:
