@@ -91,9 +91,10 @@ def test_every_input_of_the_five_bar_has_its_arrow() -> None:
 
 
 def test_no_counterweight_is_drawn_over_a_joint_or_an_input_arrow() -> None:
-    """The template draws counterweights first, then pins and arrows (on top), and the
-    arrow is turned away from every counterweight disc in every shipped sketch."""
-    tex = (REPO / "templates" / "derivation.tex.j2").read_text(encoding="utf-8")
+    """The template of every sketch's picture draws counterweights first, then pins and
+    arrows (on top), and the arrow is turned away from every counterweight disc in every
+    shipped sketch."""
+    tex = (REPO / "templates" / "derivation_picture.tex.j2").read_text(encoding="utf-8")
     assert tex.index(r"\fill[counterweight]") < tex.index(r"\filldraw[pin]")
     assert tex.index(r"\fill[counterweight]") < tex.index(r"\draw[-{Stealth")
 

@@ -23,7 +23,7 @@ from compiler.emit.escape import latex_paragraph
 from compiler.emit.latex import _environment
 from compiler.emit.latex_summary import VERDICT
 from compiler.emit.report import tool_version
-from compiler.emit.system_sketch import LEGEND, system_sketches, view
+from compiler.emit.system_sketch import LEGEND, figure, view
 from compiler.emit.tex import Tex, math_number, turn_degrees
 from compiler.emit.tex_printer import AlignedPrinter
 from compiler.emit.tex_prose import prose
@@ -223,20 +223,17 @@ def arm_derivation_context(result: ArmCompileResult) -> dict[str, object]:
     check = result.state.design.check
     printer = AlignedPrinter(_names(result))
     systems = [result.original, result.balanced]
-    box, pics = system_sketches(systems)
+    caption = (
+        "The original (left) and the balanced arm (right) at `q = 0`, to one scale, "
+        f"{view(systems)}. {LEGEND}"
+    )
     dh, links = _links(spec.arm)
     return {
         "name": spec.name,
         "version": tool_version(),
         "description": Tex(latex_paragraph(spec.description)),
         "summary": {"verdict": Tex(VERDICT)},
-        "sketch": {
-            "box": Tex(box),
-            "width": "0.49" if len(pics) > 1 else "0.98",
-            "pics": [{"tikz": Tex(p.tikz), "name": p.name} for p in pics],
-            "view": view(systems),
-            "legend": LEGEND,
-        },
+        "sketch": figure(systems, Tex(prose(caption, wrap=False))),
         "dh": dh,
         "links": links,
         "discs": _discs(result),

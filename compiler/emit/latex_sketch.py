@@ -46,7 +46,7 @@ class _Sketch:
     arms: list[Tex]  # counterweight arms
     pivots: list[Tex]  # ground pivot positions
     guides: list[Tex]  # slider guide segments
-    sliders: list[dict[str, Tex]]  # at, rotate
+    sliders: list[dict[str, object]]  # at, rotate, end_on (False: drawn along its guide)
     pins: list[Tex]  # revolute joint positions
     discs: list[dict[str, Tex]]  # counterweights: at, radius
     gears: list[dict[str, Tex]]  # counter-rotating discs: at, radius
@@ -132,7 +132,7 @@ def _sketch(
 
     bars: list[Tex] = []
     plates: list[Tex] = []
-    sliders: list[dict[str, Tex]] = []
+    sliders: list[dict[str, object]] = []
     guides: list[Tex] = []
     obstacles: list[Obstacle] = []
     requests: list[Request] = []
@@ -183,7 +183,7 @@ def _sketch(
         guides.append(Tex(f"{page(g + lo * u)} -- {page(g + hi * u)}"))
         obstacles.append(Segment(paper(g + lo * u), paper(g + hi * u), ARM_HALF))
         rot = math.degrees(angle)
-        sliders.append({"at": page(at), "rotate": Tex(fmt(round(rot, 6), 6))})
+        sliders.append({"at": page(at), "rotate": Tex(fmt(round(rot, 6), 6)), "end_on": False})
         obstacles.append(Circle(paper(at), SLIDER_RADIUS))
         body_requests.append(Request(slider, paper(at), SLIDER_RADIUS * 0.6, 90.0))
         # the guide (the prismatic joint) named beside its middle, below it

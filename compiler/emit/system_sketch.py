@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from compiler.emit.escape import fmt, latex_escape
+from compiler.emit.escape import fmt
 from compiler.emit.latex_sketch import (
     ARM_HALF,
     GEAR_RADIUS,
@@ -39,6 +39,7 @@ from compiler.emit.sketch_labels import (
     _extent,
     place,
 )
+from compiler.emit.tex import Tex
 from compiler.ir.multibody import WORLD, MultibodySystem
 
 SKETCH_PREAMBLE = r"""\usepackage{tikz}
@@ -68,15 +69,22 @@ _DISC_MIN_MM = 0.9  # the lightest drawn (a robot's leg counterweights are 1/30 
 # its discs stacked at the joints, and some labels stand well above or below it
 OFFSETS = (0.0, 0.15, 0.35, 0.6, 0.9, 1.3, 1.8, 2.3, 2.8, 3.3)
 _SAME = 1e-6  # m: two points closer than this are one
+# what a picture draws, by kind (templates/derivation_picture.tex.j2 draws them in this
+# order: guides under links, pins and labels on top)
+_DRAWN = (
+    *("guides", "plates", "bars", "arms", "sliders", "pivots", "discs", "gears", "pins"),
+    *("leaders", "labels"),
+)
 
 
 @dataclass(frozen=True)
 class SystemSketch:
-    """One picture: its TikZ body (between \\begin{tikzpicture} and \\end) and, for the
-    layout tests, its label boxes and everything drawn (page cm)."""
+    """One picture: what it draws (TikZ coordinates and paths, by kind of part, as the
+    linkage sketch's) and, for the layout tests, its label boxes and everything drawn
+    (page cm)."""
 
     name: str
-    tikz: str
+    drawing: dict[str, object]  # what templates/derivation_picture.tex.j2 draws (its `pic`)
     placed: list[Placed]
     obstacles: list[Obstacle]
     parts: frozenset[str]  # the names the picture must show (a label may name several,
@@ -150,7 +158,7 @@ def _sketch(  # type: ignore[no-untyped-def]
     def pg(p: np.ndarray) -> complex:
         return complex(paper(proj(p)))
 
-    lines: list[str] = []
+    draw: dict[str, list[object]] = {k: [] for k in _DRAWN}
     obstacles: list[Obstacle] = []
     body_req: list[Request] = []
     joint_req: list[Request] = []
@@ -165,7 +173,7 @@ def _sketch(  # type: ignore[no-untyped-def]
         if len(zs) > 2:
             ring = _hull_order(zs)
             path = " -- ".join(_coord(z) for z in ring)
-            lines.append(f"\\draw[plate] {path} -- cycle;")
+            draw["plates"].append(Tex(f"{path} -- cycle"))
             for a, b in zip(ring, ring[1:] + ring[:1], strict=True):
                 obstacles.append(Segment(a, b, LINK_HALF))
             inside = tuple((z + sum(zs, 0j) / len(zs)) / 2 for z in ring)
@@ -174,7 +182,7 @@ def _sketch(  # type: ignore[no-untyped-def]
         if len(zs) == 1:  # a body that reaches no other point: a short stub
             zs = [zs[0], zs[0] + 0.3]
         a, b = zs
-        lines.append(f"\\draw[link] {_coord(a)} -- {_coord(b)};")
+        draw["bars"].append(Tex(f"{_coord(a)} -- {_coord(b)}"))
         obstacles.append(Segment(a, b, LINK_HALF))
         mid = (a + b) / 2
         n = 1j * (b - a)
@@ -194,8 +202,8 @@ def _sketch(  # type: ignore[no-untyped-def]
             carrier = [pg(p) for p in geo.get(j.parent, [])] or [at]
             near = min(carrier, key=lambda z: (abs(z - cw), z.real, z.imag))
             r_cm = max(_DISC_MM * math.sqrt(child.mass / m_max), _DISC_MIN_MM) / 10
-            lines.append(f"\\draw[arm] {_coord(near)} -- {_coord(cw)};")
-            lines.append(f"\\fill[counterweight] {_coord(cw)} circle[radius={fmt(r_cm, 4)}];")
+            draw["arms"].append(Tex(f"{_coord(near)} -- {_coord(cw)}"))
+            draw["discs"].append({"at": _coord(cw), "radius": Tex(fmt(r_cm, 4))})
             obstacles += [Segment(near, cw, ARM_HALF), Circle(cw, r_cm)]
             cw_req.append(Request(child.name, cw, r_cm, _direction(cw - near)))
             parts.add(child.name)
@@ -203,7 +211,7 @@ def _sketch(  # type: ignore[no-untyped-def]
             inner = sum(1 for z in rings if abs(z - at) < 1e-6)  # concentric rings before it
             r = GEAR_RADIUS + 0.09 * inner
             rings.append(at)
-            lines.append(f"\\draw[gear] {_coord(at)} circle[radius={fmt(r, 4)}];")
+            draw["gears"].append({"at": _coord(at), "radius": Tex(fmt(r, 4))})
             obstacles.append(Circle(at, r))
             stack = [k for k, q in enumerate(cw_req) if q.anchor == at and k in disc_req]
             if stack:  # concentric discs (an arm's discs stacked on one axle): one label
@@ -218,10 +226,8 @@ def _sketch(  # type: ignore[no-untyped-def]
             tip = pg(_world(s, j.child, j.origin) + 0.1 * axis)
             end_on = abs(tip - at) < 1e-3  # along the line of sight: a small square
             rot = 0.0 if end_on else _direction(tip - at)
-            size = ", minimum width=2.4mm, minimum height=2.4mm" if end_on else ""
-            lines.append(
-                f"\\node[slider{size}, rotate={fmt(round(rot, 6), 6)}] at {_coord(at)} {{}};"
-            )
+            rotate = Tex(fmt(round(rot, 6), 6))
+            draw["sliders"].append({"at": _coord(at), "rotate": rotate, "end_on": end_on})
             radius = 0.17 if end_on else SLIDER_RADIUS
             if j.parent in ground and not end_on:  # the guide: along the axis, spanning the
                 # projections of everything drawn on it
@@ -230,7 +236,7 @@ def _sketch(  # type: ignore[no-untyped-def]
                 lo_t, hi_t = min(ts), max(ts)
                 pad = 0.1 * (hi_t - lo_t) + SLIDER_RADIUS
                 g0, g1 = at + (lo_t - pad) * u, at + (hi_t + pad) * u
-                lines.append(f"\\draw[guide] {_coord(g0)} -- {_coord(g1)};")
+                draw["guides"].append(Tex(f"{_coord(g0)} -- {_coord(g1)}"))
                 obstacles.append(Segment(g0, g1, ARM_HALF))
             obstacles.append(Circle(at, radius))
             if name_joints:
@@ -238,12 +244,12 @@ def _sketch(  # type: ignore[no-untyped-def]
                 parts.add(j.name)
         elif j.kind == "revolute":
             if j.parent in ground:
-                lines.append(f"\\pic at {_coord(at)} {{pivot}};")
+                draw["pivots"].append(_coord(at))
                 obstacles.append(_pivot_box(at))
                 prefer = 135.0 if (at - centre).real < 0 else 45.0
             else:
                 prefer = _direction(at - centre)
-            lines.append(f"\\filldraw[pin] {_coord(at)} circle[radius=1.4pt];")
+            draw["pins"].append(_coord(at))
             obstacles.append(Circle(at, PIN_RADIUS))
             if name_joints:
                 joint_req.append(Request(j.name, at, PIN_RADIUS, prefer))
@@ -251,21 +257,11 @@ def _sketch(  # type: ignore[no-untyped-def]
     for lc in s.loop_closures:  # a cut revolute joint (a loop closed on the platform, the
         # slider): a pin where the two points meet
         at = pg(_world(s, lc.body_a, lc.point_a))
-        lines.append(f"\\filldraw[pin] {_coord(at)} circle[radius=1.4pt];")
+        draw["pins"].append(_coord(at))
         obstacles.append(Circle(at, PIN_RADIUS))
         if name_joints:
             joint_req.append(Request(lc.name, at, PIN_RADIUS, _direction(at - centre)))
             parts.add(lc.name)
-    # pins and sliders on top of bars and discs
-    order = {
-        "\\draw[guide]": -1,
-        "\\draw[link]": 0,
-        "\\draw[plate]": 0,
-        "\\draw[arm]": 1,
-        "\\fill[counterweight]": 2,
-        "\\draw[gear]": 2,
-    }
-    lines.sort(key=lambda ln: next((v for k, v in order.items() if ln.startswith(k)), 3))
     # the placer is greedy: of a few fixed orders of the labels, the first that places the
     # most labels clean (deterministic)
     orders = (
@@ -286,9 +282,10 @@ def _sketch(  # type: ignore[no-untyped-def]
     for p in placed:
         if p.far:
             a, b = p.leader()
-            lines.append(f"\\draw[leader] {_coord(a)} -- {_coord(b)};")
-        lines.append(f"\\node[lbl] at {_coord(p.box.centre)} {{{latex_escape(p.text)}}};")
-    return SystemSketch(s.name, "\n".join(lines), placed, obstacles, frozenset(parts))
+            draw["leaders"].append(Tex(f"{_coord(a)} -- {_coord(b)}"))
+        draw["labels"].append({"at": _coord(p.box.centre), "text": p.text})
+    drawing: dict[str, object] = {"name": s.name, "com": None, "drivers": [], **draw}
+    return SystemSketch(s.name, drawing, placed, obstacles, frozenset(parts))
 
 
 def system_sketches(systems: list[MultibodySystem]) -> tuple[str, list[SystemSketch]]:
@@ -330,26 +327,26 @@ def system_sketches(systems: list[MultibodySystem]) -> tuple[str, list[SystemSke
     return box, pics
 
 
-def sketch_figure(systems: list[MultibodySystem], caption: str) -> list[str]:
-    """LaTeX lines of the figure: the systems side by side (one alone: full width)."""
-    pair = len(systems) > 1
+def figure(systems: list[MultibodySystem], caption: Tex) -> dict[str, object]:
+    """What templates/derivation_figure.tex.j2 prints: the systems' pictures at one scale
+    and the caption (LaTeX)."""
     box, pics = system_sketches(systems)
-    out = ["\\begin{center}"]
-    for pic in pics:
-        out += [
-            f"\\begin{{minipage}}[b]{{{'0.49' if pair else '0.98'}\\textwidth}}",
-            "\\centering",
-            "\\begin{tikzpicture}[x=1cm, y=1cm]",
-            f"\\useasboundingbox {box};",
-            pic.tikz,
-            "\\end{tikzpicture}",
-            "",
-            f"\\small\\texttt{{{latex_escape(pic.name)}}}",
-            "\\end{minipage}\\hfill",
-        ]
-    out += ["", "\\smallskip", f"\\parbox{{0.95\\textwidth}}{{\\footnotesize {caption}}}"]
-    out += ["\\end{center}", ""]
-    return out
+    return {
+        "unit": Tex("1cm"),
+        "box": Tex(box),
+        "width": "0.49" if len(pics) > 1 else "0.98",
+        "pics": [p.drawing for p in pics],
+        "caption": caption,
+    }
+
+
+def sketch_figure(systems: list[MultibodySystem], caption: str) -> list[str]:
+    """LaTeX lines of the figure (templates/derivation_figure.tex.j2), for an emitter that
+    writes its document in Python; `caption` is LaTeX."""
+    from compiler.emit.latex import _environment
+
+    template = _environment().get_template("derivation_figure.tex.j2")
+    return template.render(sketch=figure(systems, Tex(caption))).split("\n")
 
 
 def view(systems: list[MultibodySystem]) -> str:
