@@ -488,9 +488,23 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
     }
 
 
+def render_tex(template: str, **context: object) -> str:
+    """A LaTeX template of templates/ rendered in this module's environment (delimiters
+    `<< >>`, every text escaped unless Tex)."""
+    return _environment().get_template(template).render(**context)
+
+
 def render_derivation(result: CompileResultLike) -> str:
     """derivation.tex text: a standalone article that `latexmk -pdf` compiles."""
     return _environment().get_template(TEMPLATE).render(**derivation_context(result))
 
 
-__all__ = ["DerivationPrinter", "Tex", "derivation_context", "number", "render_derivation", "unit"]
+__all__ = [
+    "DerivationPrinter",
+    "Tex",
+    "derivation_context",
+    "number",
+    "render_derivation",
+    "render_tex",
+    "unit",
+]

@@ -19,7 +19,8 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from compiler.emit.escape import fmt, latex_escape
+from compiler.emit.latex import render_tex
+from compiler.emit.tex import Tex, math_number
 from compiler.errors import CompilerError, Diagnostic
 from compiler.output import MANIFEST, TOOL, VERIFY_FILES, parent_lock, write_report_file
 from compiler.verify.files import DirectoryFiles, RefusedFile
@@ -74,14 +75,12 @@ class ChangedWhileRead(CompilerError):
         )
 
 
-def _math(x: float) -> str:
+def _number(x: float) -> dict[str, object]:
+    """A criterion's value or limit as the template prints it: 3 significant digits, or
+    infinite (`inf` +1 or -1)."""
     if not math.isfinite(x):
-        return r"\infty" if x > 0 else r"-\infty"
-    s = fmt(x, 3)
-    if "e" in s:
-        mant, exp = s.split("e")
-        return (f"{mant[:-1]}" if mant in ("1", "-1") else f"{mant}\\times ") + f"10^{{{exp}}}"
-    return s
+        return {"inf": 1 if x > 0 else -1, "text": ""}
+    return {"inf": 0, "text": Tex(math_number(x, 3))}
 
 
 def verdict_tex(
@@ -90,48 +89,30 @@ def verdict_tex(
     sha: str,
     dynamic_run: bool = True,
 ) -> str:
+    """verification.tex (templates/verification.tex.j2): the verdict line and every
+    criterion, two to a row when there are many, so that the verdict stays on page 1."""
     rows = list(criteria)
-    passed = all(ok for *_, ok in rows)
-    failed = [n for n, *_, ok in rows if not ok]
-    head = (
-        r"\textbf{Verification:} \textbf{PASS}, all "
-        f"{len(rows)} criteria met"
-        if passed
-        else r"\textbf{Verification:} \textbf{FAIL}, "
-        + f"{len(failed)} of {len(rows)} criteria not met ("
-        + ", ".join(rf"\texttt{{{latex_escape(n)}}}" for n in failed)
-        + ")"
-    )
-    lines = [
-        "% written by balance verify: its verdict on the artifacts of this directory",
-        head
-        + r" (\texttt{balance verify}, Drake, from the files of \texttt{"
-        + latex_escape(name)
-        + r"}; \texttt{design.json} SHA-256 \texttt{"
-        + sha[:12]
-        + r"}\dots)"
-        + ("." if dynamic_run else r"; the dynamic check (SAP simulation) was not run."),
-    ]
-    # two criteria a row when there are many, so that the verdict stays on page 1
     cols = 2 if len(rows) > 8 else 1
     half = -(-len(rows) // cols)
     cells = [
-        rf"\texttt{{{latex_escape(n)}}} & ${_math(value)}$ & ${_math(limit)}$ & "
-        + ("pass" if ok else r"\textbf{fail}")
+        {"name": n, "value": _number(value), "limit": _number(limit), "ok": ok}
         for n, value, limit, ok in rows
     ]
-    lines += [
-        r"\begin{center}" + (r"\scriptsize" if cols == 2 else r"\footnotesize"),
-        r"\begin{tabular}{@{}" + r" @{\quad}".join(["l r r l"] * cols) + "@{}}",
-        r"\toprule",
-        " & ".join([r"criterion & value & limit &"] * cols) + r" \\",
-        r"\midrule",
+    table = [
+        [cells[i + k * half] if i + k * half < len(cells) else None for k in range(cols)]
+        for i in range(half)
     ]
-    for i in range(half):
-        row = [cells[i + k * half] if i + k * half < len(cells) else "& & &" for k in range(cols)]
-        lines.append(" & ".join(row) + r" \\")
-    lines += [r"\bottomrule", r"\end{tabular}", r"\end{center}", ""]
-    return "\n".join(lines)
+    return render_tex(
+        "verification.tex.j2",
+        name=name,
+        sha=sha[:12],
+        passed=all(ok for *_, ok in rows),
+        failed=[n for n, *_, ok in rows if not ok],
+        count=len(rows),
+        dynamic_run=dynamic_run,
+        cols=cols,
+        table=table,
+    )
 
 
 def write_verdict(files: DirectoryFiles | Path | str, report: Any) -> bool:
