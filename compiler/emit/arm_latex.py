@@ -37,14 +37,9 @@ TEMPLATE = "derivation_arm.tex.j2"
 
 
 def _names(result: ArmCompileResult) -> dict[sp.Symbol, str]:
-    model = result.state.need_model()
-    out = {s.symbol: s.latex for s in model.symbols}
-    n = len(result.spec.arm.links)
-    for j in range(n + 1, n + 1 + len(result.spec.arm.discs)):
-        out[sp.Symbol(f"beta_{j}", real=True)] = f"\\beta_{{{j}}}"
-    for i, q in enumerate(model.model.q, start=1):
-        out[q] = f"q_{{{i}}}"
-    return out
+    """The model's inertial symbols by their LaTeX names; the joint coordinates q1, q2, ...
+    and the disc ratios beta_j print as sympy writes them (q_{1}, \\beta_{j})."""
+    return {s.symbol: s.latex for s in result.state.need_model().symbols}
 
 
 def _num(x: float) -> Tex:
