@@ -21,7 +21,6 @@ import sympy as sp
 
 from compiler.emit.escape import latex_paragraph
 from compiler.emit.latex import _environment
-from compiler.emit.latex_summary import VERDICT
 from compiler.emit.report import tool_version
 from compiler.emit.system_sketch import LEGEND, figure, view
 from compiler.emit.tex import Tex, math_number, turn_degrees
@@ -227,7 +226,6 @@ def arm_derivation_context(result: ArmCompileResult) -> dict[str, object]:
         "name": spec.name,
         "version": tool_version(),
         "description": Tex(latex_paragraph(spec.description)),
-        "summary": {"verdict": Tex(VERDICT)},
         "sketch": figure(systems, Tex(prose(caption, wrap=False))),
         "dh": dh,
         "links": links,

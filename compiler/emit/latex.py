@@ -43,8 +43,11 @@ from compiler.emit.templates import environment
 from compiler.emit.tex import (  # noqa: F401 (re-exported: tests and callers import them here)
     DIGITS,
     Tex,
+    below,
+    degrees,
     math_number,
     math_unit,
+    metres,
     number,
     turn_degrees,
     turn_value,
@@ -144,8 +147,8 @@ def _solved_conditions(derivation: Derivation, printer: DerivationPrinter) -> li
     return out
 
 
-def _points_text(body: Body) -> Tex:
-    return Tex("; ".join(f"\\mbox{{{latex_escape(n)}\\,{vector(p)}}}" for n, p in body.points))
+def _points(body: Body) -> list[dict[str, object]]:
+    return [{"name": n, "at": vector(p)} for n, p in body.points]
 
 
 def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, object]:
@@ -153,10 +156,11 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
     group) or changed (a body's own data); counterweights are listed apart."""
     ch = changes(original, balanced)
 
-    def mark(name: str) -> Tex:
-        tag = "*" if name in ch.added_bodies or name in ch.added_joints else ""
-        tag = "\\dag" if name in ch.modified_bodies else tag
-        return Tex(f"$^{{{tag}}}$" if tag else "")
+    def mark(name: str) -> str:
+        """What the template marks: "changed" (a dagger), "added" (a star) or nothing."""
+        if name in ch.modified_bodies:
+            return "changed"
+        return "added" if name in ch.added_bodies or name in ch.added_joints else ""
 
     bodies = [
         {
@@ -165,21 +169,17 @@ def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obj
             "mass": number(b.mass) if not b.is_ground else Tex("--"),
             "com": vector(b.com) if not b.is_ground else Tex("--"),
             "gyration": number(b.radius_of_gyration) if not b.is_ground else Tex("--"),
-            "points": _points_text(b),
+            "points": _points(b),
         }
         for b in balanced.bodies
     ]
     joints = []
     for j in balanced.joints:
-        axis = (
-            Tex(f"axis {number(turn_degrees(math.degrees(j.axis_angle)))}$^\\circ$")
-            if j.kind == "prismatic"
-            else Tex("")
-        )
+        axis = number(turn_degrees(math.degrees(j.axis_angle))) if j.kind == "prismatic" else None
         joints.append(
             {
                 "name": j.name,
-                "mark": mark(j.name) if j.name in ch.added_joints else Tex(""),
+                "mark": mark(j.name) if j.name in ch.added_joints else "",
                 "kind": j.kind,
                 "a": f"{j.body_a}.{j.point_a}",
                 "b": f"{j.body_b}.{j.point_b}",
@@ -240,7 +240,7 @@ def _input_rows(balanced: Mechanism) -> list[dict[str, object]]:
             "angle0": (
                 _coordinate(balanced, inp.joint, inp.angle0)
                 if balanced.drive is not None
-                else Tex(f"${math_number(turn_degrees(math.degrees(inp.angle0)))}^\\circ$")
+                else degrees(math.degrees(inp.angle0))
             ),
             "speed": number(inp.speed),
             "rev": number(inp.speed / (2.0 * math.pi)),
@@ -252,8 +252,8 @@ def _input_rows(balanced: Mechanism) -> list[dict[str, object]]:
 def _coordinate(mech: Mechanism, joint: str, q: float) -> Tex:
     """A joint coordinate: a length (prismatic) or an angle in degrees (revolute)."""
     if mech.joint(joint).kind == "prismatic":
-        return Tex(f"${math_number(q)}$~$\\mathrm{{m}}$")
-    return Tex(f"${math_number(turn_degrees(math.degrees(q)))}^\\circ$")
+        return metres(q)
+    return degrees(math.degrees(q))
 
 
 def _drive(mech: Mechanism) -> dict[str, object] | None:
@@ -307,7 +307,7 @@ def _plots(sweep: ShakingSweep) -> dict[str, object]:
 def _figure_row(name: Tex, unit_text: str, orig: Figures, bal: Figures) -> dict[str, object]:
     def bounded(value: float) -> Tex:
         if at_roundoff(value, orig.peak):
-            return Tex(f"$<{math_number(ROUNDOFF_RELATIVE)}$\\,rel.")
+            return below(ROUNDOFF_RELATIVE, relative=True)
         return number(value)
 
     ratio = bal.peak / orig.peak if orig.peak > 0 else 0.0
@@ -318,9 +318,7 @@ def _figure_row(name: Tex, unit_text: str, orig: Figures, bal: Figures) -> dict[
         "orig_rms": number(orig.rms),
         "bal_peak": bounded(bal.peak),
         "bal_rms": bounded(bal.rms),
-        "ratio": Tex(f"$<{math_number(ROUNDOFF_RELATIVE)}$")
-        if ratio <= ROUNDOFF_RELATIVE
-        else number(ratio, 4),
+        "ratio": below(ROUNDOFF_RELATIVE) if ratio <= ROUNDOFF_RELATIVE else number(ratio, 4),
     }
 
 
@@ -367,13 +365,13 @@ def _stages(result: CompileResultLike) -> list[dict[str, object]]:
 
 def bounded_peak(value: float, reference: float) -> object:
     if at_roundoff(value, reference):
-        return Tex(f"$<{math_number(ROUNDOFF_RELATIVE * reference)}$")
+        return below(ROUNDOFF_RELATIVE * reference)
     return number(value, 6)
 
 
 def _stage_ratio(value: float, reference: float) -> object:
     if at_roundoff(value, reference):
-        return Tex(f"$<{math_number(ROUNDOFF_RELATIVE)}$")
+        return below(ROUNDOFF_RELATIVE)
     return number(value / reference, 4) if reference else Tex("--")
 
 

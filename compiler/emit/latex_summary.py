@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from compiler.emit.report import CompileResultLike, changes
-from compiler.emit.tex import Tex, number
+from compiler.emit.tex import Tex, number, unit
 from compiler.ir.claims import (
     DECOUPLED_DYNAMICS,
     SHAKING_FORCE,
@@ -43,6 +43,8 @@ STRATEGY_WORDS = {
     "values solved so that the momentum of the mechanism meets the claims in every state.",
 }
 
+# page 1's verdict line, for the robot emitters that write their documents in Python (the
+# derivation template family has it in templates/derivation_base.tex.j2): goes with them
 VERDICT = (
     r"\IfFileExists{verification.tex}{\input{verification.tex}}{\textbf{Verification:} "
     r"not yet verified. Run \texttt{balance verify} on this directory; it writes the "
@@ -68,8 +70,8 @@ def _peak_torques(mech: Mechanism, theta: np.ndarray) -> list[float]:
 def _effort(mech: Mechanism, joint: str) -> dict[str, object]:
     """What drives the input joint: a force (N) for a prismatic one, else a torque."""
     if mech.joint(joint).kind == "prismatic":
-        return {"what": "force", "unit": Tex(r"$\mathrm{N}$")}
-    return {"what": "torque", "unit": Tex(r"$\mathrm{N\,m}$")}
+        return {"what": "force", "unit": unit("N")}
+    return {"what": "torque", "unit": unit("N m")}
 
 
 def _peak_driven(mech: Mechanism) -> list[float]:
@@ -151,7 +153,6 @@ def summary(result: CompileResultLike, shaking: dict[str, object]) -> dict[str, 
         "modified": ", ".join(ch.modified_bodies),
         "torques": torques,
         "rows": shaking["rows"],
-        "verdict": Tex(VERDICT),
     }
 
 

@@ -39,6 +39,21 @@ def vector(p: tuple[float, float], digits: int = DIGITS) -> Tex:
     return Tex(f"$({math_number(x, digits)},\\ {math_number(y, digits)})$")
 
 
+def degrees(deg: float) -> Tex:
+    """An angle in degrees for text mode, normalised to one turn."""
+    return Tex(f"${math_number(turn_degrees(deg))}^\\circ$")
+
+
+def metres(value: float) -> Tex:
+    """A length for text mode, with its unit."""
+    return Tex(f"${math_number(value)}$~$\\mathrm{{m}}$")
+
+
+def below(bound: float, relative: bool = False) -> Tex:
+    """An upper bound for a value at round-off (`relative`: of the original's peak)."""
+    return Tex(f"$<{math_number(bound)}$" + ("\\,rel." if relative else ""))
+
+
 def turn_degrees(deg: float) -> float:
     """An angle in degrees normalised to one turn, [0, 360) (round-off next to a whole
     turn printed as 0)."""
