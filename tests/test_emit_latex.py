@@ -193,3 +193,14 @@ def test_mechanism_table_marks_what_the_balancing_changed() -> None:
     )
     tex = render_derivation(replace(r, balanced=balanced))
     assert r"\texttt{rocker}$^{\dag}$" in tex and "changed by the balancing" in tex
+
+
+def test_an_evaluated_condition_shows_its_unit_and_a_disagreeing_table_value() -> None:
+    m = sp.Symbol("m_cw", positive=True)
+    printer = DerivationPrinter([SymbolInfo(m, "m_{c}", "a mass", 2.0, "kg")])
+    eq = Equation(m, sp.Integer(3) / 2)
+    agrees = printer.evaluated(eq, 1.5, "kg")
+    assert agrees == r"m_{c} = \frac{3}{2} = 1.5\ \mathrm{kg}"
+    differs = printer.evaluated(eq, 1.5, "kg m^2", table=2.0)
+    assert differs.endswith(r"= 1.5\ \mathrm{kg\,m^{2}}\quad\text{(symbol table: }2\text{)}")
+    assert printer.evaluated(eq, 1.5, "") == r"m_{c} = \frac{3}{2} = 1.5"

@@ -139,11 +139,10 @@ def _solved_conditions(derivation: Derivation, printer: DerivationPrinter) -> li
     out = []
     for name, (eq, value) in last.items():
         si = info[name]
-        u = math_unit(si.unit) if si.unit else None
-        quantity = math_number(value) + (rf"\ {u}" if u else "")
-        if si.value is not None and not math.isclose(value, si.value, rel_tol=1e-9, abs_tol=0.0):
-            quantity += rf"\quad\text{{(symbol table: }}{math_number(si.value)}\text{{)}}"
-        out.append(printer.equation(eq, f" = {quantity}"))
+        table = si.value
+        if table is not None and math.isclose(value, table, rel_tol=1e-9, abs_tol=0.0):
+            table = None  # agrees: not shown
+        out.append(printer.evaluated(eq, value, si.unit, table))
     return out
 
 

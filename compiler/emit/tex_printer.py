@@ -13,7 +13,7 @@ from sympy.printing.latex import LatexPrinter
 
 from compiler.emit.arm_numbers import tidy
 from compiler.emit.escape import latex_escape
-from compiler.emit.tex import Tex
+from compiler.emit.tex import Tex, math_number, math_unit
 from compiler.emit.tex_prose import IDENTIFIER, identifier
 from compiler.ir.derivation import Equation, SymbolInfo
 
@@ -82,6 +82,14 @@ class DerivationPrinter(LatexPrinter):
         rows += [r"&\quad{} " + " ".join(line) for line in lines[1:]]
         body = " \\\\\n".join(rows) + suffix
         return Tex("\\begin{split}\n" + body + "\n\\end{split}")
+
+    def evaluated(self, eq: Equation, value: float, unit: str, table: float | None = None) -> Tex:
+        """`lhs = rhs = value unit`; `table`, a symbol table's value that disagrees, beside."""
+        u = math_unit(unit) if unit else None
+        quantity = math_number(value) + (rf"\ {u}" if u else "")
+        if table is not None:
+            quantity += rf"\quad\text{{(symbol table: }}{math_number(table)}\text{{)}}"
+        return self.equation(eq, f" = {quantity}")
 
     def _rhs_pieces(self, expr: sp.Basic) -> list[str]:
         if isinstance(expr, sp.Add):
