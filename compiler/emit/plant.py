@@ -36,11 +36,10 @@ from compiler.ir.mechanism import Mechanism
 from compiler.ir.names import WELD_JOINT
 from compiler.ir.simulation import SimulationChoices
 from compiler.ir.stages import Stage
+from compiler.passes.simulation import ARM_PD_BANDWIDTH
 
 if TYPE_CHECKING:
     from compiler.pipeline import ArmCompileResult
-
-ARM_BANDWIDTH = 12.0  # rad/s of every arm joint's PD loop (about 2 Hz)
 
 
 class CompiledDesign(Protocol):
@@ -104,7 +103,7 @@ def render_arm_plant(result: ArmCompileResult) -> str:
         gravity=tuple(float(g) for g in arm.gravity),
         k=tuple(float(fmt(k)) for k in dec.k_values),
         loads=tuple(float(fmt(x)) if x else 0.0 for x in dec.loads),
-        bandwidth=ARM_BANDWIDTH,
+        bandwidth=ARM_PD_BANDWIDTH,
         step_joint=arm.joints[v.step_joint],
         step=v.step,
         duration=v.duration,

@@ -12,6 +12,8 @@
   constraint forces, about 30 deg of crank at the paper's speeds, has decayed before the
   recorded periods begin at angle0).
 - Time step and recorded periods: the spec's verify settings.
+- A serial arm's step response (its plant.py): every joint's PD loop critically damped at
+  ARM_PD_BANDWIDTH on the balanced arm's decoupled constant k_i.
 
 Computed numbers are rounded (`rounded`) so that a last-bit difference of the
 trigonometry between machines does not change the emitted files.
@@ -33,6 +35,7 @@ from compiler.passes.base import PassOrderError, State
 from compiler.passes.structure import joint_states
 
 PD_BANDWIDTH = 50.0
+ARM_PD_BANDWIDTH = 12.0  # rad/s of every serial-arm joint's PD loop (about 2 Hz)
 PD_DAMPING_RATIO = 1.0
 GAIN_SAMPLES = 360
 WARMUP_TURNS = 0.25
