@@ -107,9 +107,6 @@ def _environment() -> jinja2.Environment:
     )
 
 
-# ---- numbers and units ----------------------------------------------------------------
-
-
 # ---- the document's parts -------------------------------------------------------------
 
 
@@ -496,12 +493,4 @@ def render_derivation(result: CompileResultLike) -> str:
     return _environment().get_template(TEMPLATE).render(**derivation_context(result))
 
 
-__all__ = [
-    "DerivationPrinter",
-    "Tex",
-    "derivation_context",
-    "number",
-    "render_derivation",
-    "render_tex",
-    "unit",
-]
+__all__ = ["DerivationPrinter", "Tex", "derivation_context", "number", "render_derivation", "unit"]
