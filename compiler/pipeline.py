@@ -64,7 +64,8 @@ def strategy_passes(spec: LoadedSpec) -> tuple[Pass, ...]:
     """The synthesis passes of the spec's balancing strategy (compiler/passes/registry.py)."""
     from compiler.passes.registry import strategy
 
-    return cast(tuple[Pass, ...], cast(Any, strategy(spec.balance.strategy).passes)(spec))
+    factory = cast(Any, strategy(spec.balance.strategy).passes)
+    return cast(tuple[Pass, ...], factory(spec, run))
 
 
 def compile_arm(spec: LoadedArmSpec) -> ArmCompileResult:
@@ -86,7 +87,7 @@ def passes(spec: LoadedSpec) -> tuple[Pass, ...]:
         AssemblyPass(),
         *rule_passes(spec.balance.rules),
         *strategy_passes(spec),
-        ReferencePass(spec.balance.references),
+        ReferencePass(spec.balance.references, spec.balance.printed_references),
     )
 
 

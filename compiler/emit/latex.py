@@ -28,13 +28,13 @@ import sympy as sp
 from compiler.emit.escape import fmt, latex_escape, latex_paragraph
 from compiler.emit.latex_sketch import _schematic
 from compiler.emit.latex_summary import summary
+from compiler.emit.latex_tables import mechanism_tables
 from compiler.emit.report import (
     ROUNDOFF_RELATIVE,
     CompileResultLike,
     Figures,
     ShakingSweep,
     at_roundoff,
-    changes,
     figures,
     one_turn,
     tool_version,
@@ -44,10 +44,8 @@ from compiler.emit.tex import (  # noqa: F401 (re-exported: tests and callers im
     DIGITS,
     Tex,
     below,
-    degrees,
     math_number,
     math_unit,
-    metres,
     number,
     turn_degrees,
     turn_value,
@@ -62,8 +60,6 @@ from compiler.emit.tex_printer import (  # noqa: F401 (re-exported)
 )
 from compiler.emit.tex_prose import prose
 from compiler.ir.derivation import Derivation, DesignValue, Equation, SymbolInfo
-from compiler.ir.mechanism import Body, Mechanism
-from compiler.kinematics import drive
 
 TEMPLATE = "derivation.tex.j2"
 PLOT_SAMPLES = 145  # one point every 2.5 degrees of input angle, both ends included
@@ -107,6 +103,9 @@ def _environment() -> jinja2.Environment:
     )
 
 
+# ---- numbers and units ----------------------------------------------------------------
+
+
 # ---- the document's parts -------------------------------------------------------------
 
 
@@ -141,129 +140,6 @@ def _solved_conditions(derivation: Derivation, printer: DerivationPrinter) -> li
             table = None  # agrees: not shown
         out.append(printer.evaluated(eq, value, si.unit, table))
     return out
-
-
-def _points(body: Body) -> list[dict[str, object]]:
-    return [{"name": n, "at": vector(p)} for n, p in body.points]
-
-
-def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, object]:
-    """The balanced design's bodies and joints, marking what the balancing added (an Assur
-    group) or changed (a body's own data); counterweights are listed apart."""
-    ch = changes(original, balanced)
-
-    def mark(name: str) -> str:
-        """What the template marks: "changed" (a dagger), "added" (a star) or nothing."""
-        if name in ch.modified_bodies:
-            return "changed"
-        return "added" if name in ch.added_bodies or name in ch.added_joints else ""
-
-    bodies = [
-        {
-            "name": b.name,
-            "mark": mark(b.name),
-            "mass": number(b.mass) if not b.is_ground else Tex("--"),
-            "com": vector(b.com) if not b.is_ground else Tex("--"),
-            "gyration": number(b.radius_of_gyration) if not b.is_ground else Tex("--"),
-            "points": _points(b),
-        }
-        for b in balanced.bodies
-    ]
-    joints = []
-    for j in balanced.joints:
-        axis = number(turn_degrees(math.degrees(j.axis_angle))) if j.kind == "prismatic" else None
-        joints.append(
-            {
-                "name": j.name,
-                "mark": mark(j.name) if j.name in ch.added_joints else "",
-                "kind": j.kind,
-                "a": f"{j.body_a}.{j.point_a}",
-                "b": f"{j.body_b}.{j.point_b}",
-                "axis": axis,
-            }
-        )
-    counterweights = [
-        {
-            "name": c.name,
-            "body": c.body,
-            "position": vector(c.position),
-            "mass": number(c.mass),
-            "radius": number(c.radius),
-            "gyration": number(math.sqrt(c.inertia / c.mass)),
-        }
-        for c in balanced.counterweights
-    ]
-    dyads = [
-        {
-            "kind": d.kind,
-            "link": d.link,
-            "other": d.other,
-            "joints": f"{d.joint_link}, {d.middle}, {d.joint_other}",
-            "middle": d.middle,
-            "mode": Tex(f"${d.mode:+d}$"),
-        }
-        for d in balanced.dyads
-    ]
-    inputs = _input_rows(balanced)
-    return {
-        "bodies": bodies,
-        "joints": joints,
-        "added": bool(ch.added_bodies or ch.added_joints),
-        "modified": bool(ch.modified_bodies),
-        "counterweights": counterweights,
-        "dyads": dyads,
-        "cut_joints": ", ".join(balanced.cut_joints) or "none",
-        "mobility": balanced.mobility,
-        "input": inputs[0],
-        "inputs": inputs,
-        "angles0": Tex(", ".join(str(i["angle0"]) for i in inputs)),
-        "drive": _drive(balanced),
-        "period": (
-            balanced.drive.statement
-            if balanced.drive is not None
-            else drive.period(balanced).statement
-        ),
-    }
-
-
-def _input_rows(balanced: Mechanism) -> list[dict[str, object]]:
-    return [
-        {
-            "joint": inp.joint,
-            "body": inp.body,
-            "kind": balanced.joint(inp.joint).kind,
-            "start": _coordinate(balanced, inp.joint, inp.angle0),
-            "angle0": (
-                _coordinate(balanced, inp.joint, inp.angle0)
-                if balanced.drive is not None
-                else degrees(math.degrees(inp.angle0))
-            ),
-            "speed": number(inp.speed),
-            "rev": number(inp.speed / (2.0 * math.pi)),
-        }
-        for inp in balanced.inputs
-    ]
-
-
-def _coordinate(mech: Mechanism, joint: str, q: float) -> Tex:
-    """A joint coordinate: a length (prismatic) or an angle in degrees (revolute)."""
-    if mech.joint(joint).kind == "prismatic":
-        return metres(q)
-    return degrees(math.degrees(q))
-
-
-def _drive(mech: Mechanism) -> dict[str, object] | None:
-    d = mech.drive
-    if d is None:
-        return None
-    return {
-        "body": d.body,
-        "point": "its frame origin" if d.point is None else f"point {d.point}",
-        "waypoints": len(d.waypoints),
-        "start": number(d.start),
-        "end": number(d.end),
-        "samples": d.samples,
-    }
 
 
 def _rel_difference(r: DesignValue) -> Tex:
@@ -445,7 +321,7 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
         "version": tool_version(),
         "strategy": d.strategy,
         "summary_text": Tex(prose(d.summary)),
-        "mechanism": _mechanism_tables(result.original, result.balanced),
+        "mechanism": mechanism_tables(result.original, result.balanced),
         "symbols": _symbols(d.symbols),
         "steps": steps,
         "conditions": _solved_conditions(d, printer),

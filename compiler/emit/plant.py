@@ -36,7 +36,7 @@ from compiler.ir.mechanism import Mechanism
 from compiler.ir.names import WELD_JOINT
 from compiler.ir.simulation import SimulationChoices
 from compiler.ir.stages import Stage
-from compiler.passes.simulation import ARM_PD_BANDWIDTH
+from compiler.passes.actuators import ARM_PD_BANDWIDTH
 
 if TYPE_CHECKING:
     from compiler.pipeline import ArmCompileResult

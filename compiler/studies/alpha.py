@@ -19,7 +19,8 @@ from compiler.ir.config import AddedLink, AssurGroupConfig, CounterweightRequest
 from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.ir.study import AlphaStudy
 from compiler.kinematics import AssemblyFailure, drive, input_torque, solve
-from compiler.passes.assur_geometry import FourBar, GroupNames, as_complex, four_bar, insert_group
+from compiler.kinematics.four_bar import FourBar, as_complex, four_bar
+from compiler.passes.assur_geometry import GroupNames, insert_group
 from compiler.passes.counterweight_mass import solve_masses, solve_order
 from compiler.passes.force_system import moment_scale, solve_force
 from compiler.symbolic.group_moment import moment_model
@@ -221,6 +222,20 @@ def build_study(
             np.shape(alpha),
         )
 
+    ksq_fn = _ksq_functions(six, fb, cfg, fs, requests)
+    return Study(mech, fb, cfg, requests, names, solve_cw, ksq_fn, band)
+
+
+def _ksq_functions(
+    six: Mechanism,
+    fb: FourBar,
+    cfg: AssurGroupConfig,
+    fs: Any,
+    requests: tuple[CounterweightRequest, ...],
+) -> dict[str, Callable[..., Any]]:
+    """Each added link's k^2 as a numpy function of alpha and the counterweight masses:
+    the moment model of a probe design, its counterweights' inertias scaled with their
+    masses."""
     cw_probe = _probe_cws(six, fs, requests)
     probe = replace(
         six,
@@ -253,7 +268,7 @@ def build_study(
             return np.broadcast_to(np.asarray(v, dtype=float), np.shape(alpha)).copy()
 
         ksq_fn[body] = k_of
-    return Study(mech, fb, cfg, requests, names, solve_cw, ksq_fn, band)
+    return ksq_fn
 
 
 def _probe_cws(
