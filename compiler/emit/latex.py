@@ -43,6 +43,7 @@ from compiler.emit.templates import environment
 from compiler.emit.tex import (  # noqa: F401 (re-exported: tests and callers import them here)
     DIGITS,
     Tex,
+    below,
     math_number,
     math_unit,
     number,
@@ -134,11 +135,10 @@ def _solved_conditions(derivation: Derivation, printer: DerivationPrinter) -> li
     out = []
     for name, (eq, value) in last.items():
         si = info[name]
-        u = math_unit(si.unit) if si.unit else None
-        quantity = math_number(value) + (rf"\ {u}" if u else "")
-        if si.value is not None and not math.isclose(value, si.value, rel_tol=1e-9, abs_tol=0.0):
-            quantity += rf"\quad\text{{(symbol table: }}{math_number(si.value)}\text{{)}}"
-        out.append(printer.equation(eq, f" = {quantity}"))
+        table = si.value
+        if table is not None and math.isclose(value, table, rel_tol=1e-9, abs_tol=0.0):
+            table = None  # agrees: not shown
+        out.append(printer.evaluated(eq, value, si.unit, table))
     return out
 
 
@@ -179,7 +179,7 @@ def _plots(sweep: ShakingSweep) -> dict[str, object]:
 def _figure_row(name: Tex, unit_text: str, orig: Figures, bal: Figures) -> dict[str, object]:
     def bounded(value: float) -> Tex:
         if at_roundoff(value, orig.peak):
-            return Tex(f"$<{math_number(ROUNDOFF_RELATIVE)}$\\,rel.")
+            return below(ROUNDOFF_RELATIVE, relative=True)
         return number(value)
 
     ratio = bal.peak / orig.peak if orig.peak > 0 else 0.0
@@ -190,9 +190,7 @@ def _figure_row(name: Tex, unit_text: str, orig: Figures, bal: Figures) -> dict[
         "orig_rms": number(orig.rms),
         "bal_peak": bounded(bal.peak),
         "bal_rms": bounded(bal.rms),
-        "ratio": Tex(f"$<{math_number(ROUNDOFF_RELATIVE)}$")
-        if ratio <= ROUNDOFF_RELATIVE
-        else number(ratio, 4),
+        "ratio": below(ROUNDOFF_RELATIVE) if ratio <= ROUNDOFF_RELATIVE else number(ratio, 4),
     }
 
 
@@ -239,13 +237,13 @@ def _stages(result: CompileResultLike) -> list[dict[str, object]]:
 
 def bounded_peak(value: float, reference: float) -> object:
     if at_roundoff(value, reference):
-        return Tex(f"$<{math_number(ROUNDOFF_RELATIVE * reference)}$")
+        return below(ROUNDOFF_RELATIVE * reference)
     return number(value, 6)
 
 
 def _stage_ratio(value: float, reference: float) -> object:
     if at_roundoff(value, reference):
-        return Tex(f"$<{math_number(ROUNDOFF_RELATIVE)}$")
+        return below(ROUNDOFF_RELATIVE)
     return number(value / reference, 4) if reference else Tex("--")
 
 
@@ -358,6 +356,12 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
         "summary": summary(result, shaking),
         "stages": _stages(result),
     }
+
+
+def render_tex(template: str, **context: object) -> str:
+    """A LaTeX template of templates/ rendered in this module's environment (delimiters
+    `<< >>`, every text escaped unless Tex)."""
+    return _environment().get_template(template).render(**context)
 
 
 def render_derivation(result: CompileResultLike) -> str:

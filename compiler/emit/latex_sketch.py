@@ -46,7 +46,7 @@ class _Sketch:
     arms: list[Tex]  # counterweight arms
     pivots: list[Tex]  # ground pivot positions
     guides: list[Tex]  # slider guide segments
-    sliders: list[dict[str, Tex]]  # at, rotate
+    sliders: list[dict[str, object]]  # at, rotate, end_on (False: drawn along its guide)
     pins: list[Tex]  # revolute joint positions
     discs: list[dict[str, Tex]]  # counterweights: at, radius
     gears: list[dict[str, Tex]]  # counter-rotating discs: at, radius
@@ -166,7 +166,7 @@ class _Drawing:
         self.mech, self.motion, self.paper = mech, motion, paper
         self.bars: list[Tex] = []
         self.plates: list[Tex] = []
-        self.sliders: list[dict[str, Tex]] = []
+        self.sliders: list[dict[str, object]] = []
         self.guides: list[Tex] = []
         self.pins: list[Tex] = []
         self.pivots: list[Tex] = []
@@ -244,7 +244,9 @@ class _Drawing:
             self.guides.append(Tex(f"{page(g + lo * u)} -- {page(g + hi * u)}"))
             self.obstacles.append(Segment(paper(g + lo * u), paper(g + hi * u), ARM_HALF))
             rot = math.degrees(angle)
-            self.sliders.append({"at": page(at), "rotate": Tex(fmt(round(rot, 6), 6))})
+            self.sliders.append(
+                {"at": page(at), "rotate": Tex(fmt(round(rot, 6), 6)), "end_on": False}
+            )
             self.obstacles.append(Circle(paper(at), SLIDER_RADIUS))
             self.body_requests.append(Request(slider, paper(at), SLIDER_RADIUS * 0.6, 90.0))
             # the guide (the prismatic joint) named beside its middle, below it

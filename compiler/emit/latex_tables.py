@@ -6,15 +6,14 @@ from __future__ import annotations
 
 import math
 
-from compiler.emit.escape import latex_escape
 from compiler.emit.report import changes
-from compiler.emit.tex import Tex, math_number, number, turn_degrees, vector
+from compiler.emit.tex import Tex, degrees, metres, number, turn_degrees, vector
 from compiler.ir.mechanism import Body, Joint, Mechanism
 from compiler.kinematics import drive
 
 
-def _points_text(body: Body) -> Tex:
-    return Tex("; ".join(f"\\mbox{{{latex_escape(n)}\\,{vector(p)}}}" for n, p in body.points))
+def _points(body: Body) -> list[dict[str, object]]:
+    return [{"name": n, "at": vector(p)} for n, p in body.points]
 
 
 def mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, object]:
@@ -22,16 +21,17 @@ def mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obje
     group) or changed (a body's own data); counterweights are listed apart."""
     ch = changes(original, balanced)
 
-    def mark(name: str) -> Tex:
-        tag = "*" if name in ch.added_bodies or name in ch.added_joints else ""
-        tag = "\\dag" if name in ch.modified_bodies else tag
-        return Tex(f"$^{{{tag}}}$" if tag else "")
+    def mark(name: str) -> str:
+        """What the template marks: "changed" (a dagger), "added" (a star) or nothing."""
+        if name in ch.modified_bodies:
+            return "changed"
+        return "added" if name in ch.added_bodies or name in ch.added_joints else ""
 
     inputs = _input_rows(balanced)
     return {
         "bodies": [_body_row(b, mark(b.name)) for b in balanced.bodies],
         "joints": [
-            _joint_row(j, mark(j.name) if j.name in ch.added_joints else Tex(""))
+            _joint_row(j, mark(j.name) if j.name in ch.added_joints else "")
             for j in balanced.joints
         ],
         "added": bool(ch.added_bodies or ch.added_joints),
@@ -52,23 +52,19 @@ def mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, obje
     }
 
 
-def _body_row(b: Body, mark: Tex) -> dict[str, object]:
+def _body_row(b: Body, mark: str) -> dict[str, object]:
     return {
         "name": b.name,
         "mark": mark,
         "mass": number(b.mass) if not b.is_ground else Tex("--"),
         "com": vector(b.com) if not b.is_ground else Tex("--"),
         "gyration": number(b.radius_of_gyration) if not b.is_ground else Tex("--"),
-        "points": _points_text(b),
+        "points": _points(b),
     }
 
 
-def _joint_row(j: Joint, mark: Tex) -> dict[str, object]:
-    axis = (
-        Tex(f"axis {number(turn_degrees(math.degrees(j.axis_angle)))}$^\\circ$")
-        if j.kind == "prismatic"
-        else Tex("")
-    )
+def _joint_row(j: Joint, mark: str) -> dict[str, object]:
+    axis = number(turn_degrees(math.degrees(j.axis_angle))) if j.kind == "prismatic" else None
     return {
         "name": j.name,
         "mark": mark,
@@ -117,7 +113,7 @@ def _input_rows(balanced: Mechanism) -> list[dict[str, object]]:
             "angle0": (
                 _coordinate(balanced, inp.joint, inp.angle0)
                 if balanced.drive is not None
-                else Tex(f"${math_number(turn_degrees(math.degrees(inp.angle0)))}^\\circ$")
+                else degrees(math.degrees(inp.angle0))
             ),
             "speed": number(inp.speed),
             "rev": number(inp.speed / (2.0 * math.pi)),
@@ -129,8 +125,8 @@ def _input_rows(balanced: Mechanism) -> list[dict[str, object]]:
 def _coordinate(mech: Mechanism, joint: str, q: float) -> Tex:
     """A joint coordinate: a length (prismatic) or an angle in degrees (revolute)."""
     if mech.joint(joint).kind == "prismatic":
-        return Tex(f"${math_number(q)}$~$\\mathrm{{m}}$")
-    return Tex(f"${math_number(turn_degrees(math.degrees(q)))}^\\circ$")
+        return metres(q)
+    return degrees(math.degrees(q))
 
 
 def _drive(mech: Mechanism) -> dict[str, object] | None:

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from compiler.emit.escape import fmt, latex_escape
+from compiler.emit.escape import fmt
 from compiler.emit.latex_sketch import (
     ARM_HALF,
     GEAR_RADIUS,
@@ -39,6 +39,7 @@ from compiler.emit.sketch_labels import (
     _extent,
     place,
 )
+from compiler.emit.tex import Tex
 from compiler.ir.multibody import WORLD, MbJoint, MultibodySystem, RigidBody
 
 SKETCH_PREAMBLE = r"""\usepackage{tikz}
@@ -68,15 +69,22 @@ _DISC_MIN_MM = 0.9  # the lightest drawn (a robot's leg counterweights are 1/30 
 # its discs stacked at the joints, and some labels stand well above or below it
 OFFSETS = (0.0, 0.15, 0.35, 0.6, 0.9, 1.3, 1.8, 2.3, 2.8, 3.3)
 _SAME = 1e-6  # m: two points closer than this are one
+# what a picture draws, by kind (templates/derivation_picture.tex.j2 draws them in this
+# order: guides under links, pins and labels on top)
+_DRAWN = (
+    *("guides", "plates", "bars", "arms", "sliders", "pivots", "discs", "gears", "pins"),
+    *("leaders", "labels"),
+)
 
 
 @dataclass(frozen=True)
 class SystemSketch:
-    """One picture: its TikZ body (between \\begin{tikzpicture} and \\end) and, for the
-    layout tests, its label boxes and everything drawn (page cm)."""
+    """One picture: what it draws (TikZ coordinates and paths, by kind of part, as the
+    linkage sketch's) and, for the layout tests, its label boxes and everything drawn
+    (page cm)."""
 
     name: str
-    tikz: str
+    drawing: dict[str, object]  # what templates/derivation_picture.tex.j2 draws (its `pic`)
     placed: list[Placed]
     obstacles: list[Obstacle]
     parts: frozenset[str]  # the names the picture must show (a label may name several,
@@ -147,7 +155,7 @@ def _hull_order(zs: list[complex]) -> list[complex]:
 def _sketch(  # type: ignore[no-untyped-def]
     s: MultibodySystem, proj, paper, frame: Box, name_joints: bool
 ) -> SystemSketch:
-    """The TikZ lines of `s`: its bodies, then per joint what its child is (a counterweight,
+    """What the picture of `s` draws: its bodies, then per joint what its child is (a counterweight,
     a disc, a slider, a pin), the cut joints, and the labels placed clear of it all."""
     d = _SystemDrawing(s, proj, paper, name_joints)
     d.bodies()
@@ -167,24 +175,15 @@ def _sketch(  # type: ignore[no-untyped-def]
     for lc in s.loop_closures:  # a cut revolute joint (a loop closed on the platform, the
         # slider): a pin where the two points meet
         d.cut_pin(lc.name, d.pg(_world(s, lc.body_a, lc.point_a)))
-    lines = d.lines
-    # pins and sliders on top of bars and discs
-    order = {
-        "\\draw[guide]": -1,
-        "\\draw[link]": 0,
-        "\\draw[plate]": 0,
-        "\\draw[arm]": 1,
-        "\\fill[counterweight]": 2,
-        "\\draw[gear]": 2,
-    }
-    lines.sort(key=lambda ln: next((v for k, v in order.items() if ln.startswith(k)), 3))
+    draw = d.draw
     placed = _place_labels(d.joint_req, d.cw_req, d.body_req, d.obstacles, frame)
     for p in placed:
         if p.far:
             a, b = p.leader()
-            lines.append(f"\\draw[leader] {_coord(a)} -- {_coord(b)};")
-        lines.append(f"\\node[lbl] at {_coord(p.box.centre)} {{{latex_escape(p.text)}}};")
-    return SystemSketch(s.name, "\n".join(lines), placed, d.obstacles, frozenset(d.parts))
+            draw["leaders"].append(Tex(f"{_coord(a)} -- {_coord(b)}"))
+        draw["labels"].append({"at": _coord(p.box.centre), "text": p.text})
+    drawing: dict[str, object] = {"name": s.name, "com": None, "drivers": [], **draw}
+    return SystemSketch(s.name, drawing, placed, d.obstacles, frozenset(d.parts))
 
 
 def _place_labels(
@@ -215,11 +214,11 @@ def _place_labels(
 
 
 class _SystemDrawing:
-    """The lines, obstacles and label requests of one system's picture (page cm)."""
+    """What one system's picture draws, its obstacles and label requests (page cm)."""
 
     def __init__(self, s: MultibodySystem, proj, paper, name_joints: bool):  # type: ignore[no-untyped-def]
         self.s, self.proj, self.paper, self.name_joints = s, proj, paper, name_joints
-        self.lines: list[str] = []
+        self.draw: dict[str, list[object]] = {k: [] for k in _DRAWN}
         self.obstacles: list[Obstacle] = []
         self.body_req: list[Request] = []
         self.joint_req: list[Request] = []
@@ -242,7 +241,7 @@ class _SystemDrawing:
             if len(zs) > 2:
                 ring = _hull_order(zs)
                 path = " -- ".join(_coord(z) for z in ring)
-                self.lines.append(f"\\draw[plate] {path} -- cycle;")
+                self.draw["plates"].append(Tex(f"{path} -- cycle"))
                 for a, b in zip(ring, ring[1:] + ring[:1], strict=True):
                     self.obstacles.append(Segment(a, b, LINK_HALF))
                 inside = tuple((z + sum(zs, 0j) / len(zs)) / 2 for z in ring)
@@ -253,7 +252,7 @@ class _SystemDrawing:
             if len(zs) == 1:  # a body that reaches no other point: a short stub
                 zs = [zs[0], zs[0] + 0.3]
             a, b = zs
-            self.lines.append(f"\\draw[link] {_coord(a)} -- {_coord(b)};")
+            self.draw["bars"].append(Tex(f"{_coord(a)} -- {_coord(b)}"))
             self.obstacles.append(Segment(a, b, LINK_HALF))
             mid = (a + b) / 2
             n = 1j * (b - a)
@@ -269,8 +268,8 @@ class _SystemDrawing:
         carrier = [self.pg(p) for p in self.geo.get(j.parent, [])] or [at]
         near = min(carrier, key=lambda z: (abs(z - cw), z.real, z.imag))
         r_cm = max(_DISC_MM * math.sqrt(child.mass / m_max), _DISC_MIN_MM) / 10
-        self.lines.append(f"\\draw[arm] {_coord(near)} -- {_coord(cw)};")
-        self.lines.append(f"\\fill[counterweight] {_coord(cw)} circle[radius={fmt(r_cm, 4)}];")
+        self.draw["arms"].append(Tex(f"{_coord(near)} -- {_coord(cw)}"))
+        self.draw["discs"].append({"at": _coord(cw), "radius": Tex(fmt(r_cm, 4))})
         self.obstacles += [Segment(near, cw, ARM_HALF), Circle(cw, r_cm)]
         self.cw_req.append(Request(child.name, cw, r_cm, _direction(cw - near)))
         self.parts.add(child.name)
@@ -280,7 +279,7 @@ class _SystemDrawing:
         inner = sum(1 for z in self.rings if abs(z - at) < 1e-6)  # concentric rings before
         r = GEAR_RADIUS + 0.09 * inner
         self.rings.append(at)
-        self.lines.append(f"\\draw[gear] {_coord(at)} circle[radius={fmt(r, 4)}];")
+        self.draw["gears"].append({"at": _coord(at), "radius": Tex(fmt(r, 4))})
         self.obstacles.append(Circle(at, r))
         cw_req = self.cw_req
         stack = [k for k, q in enumerate(cw_req) if q.anchor == at and k in self.disc_req]
@@ -299,10 +298,8 @@ class _SystemDrawing:
         tip = self.pg(_world(self.s, j.child, j.origin) + 0.1 * axis)
         end_on = abs(tip - at) < 1e-3  # along the line of sight: a small square
         rot = 0.0 if end_on else _direction(tip - at)
-        size = ", minimum width=2.4mm, minimum height=2.4mm" if end_on else ""
-        self.lines.append(
-            f"\\node[slider{size}, rotate={fmt(round(rot, 6), 6)}] at {_coord(at)} {{}};"
-        )
+        rotate = Tex(fmt(round(rot, 6), 6))
+        self.draw["sliders"].append({"at": _coord(at), "rotate": rotate, "end_on": end_on})
         radius = 0.17 if end_on else SLIDER_RADIUS
         if on_ground and not end_on:
             u = (tip - at) / abs(tip - at)
@@ -310,7 +307,7 @@ class _SystemDrawing:
             lo_t, hi_t = min(ts), max(ts)
             pad = 0.1 * (hi_t - lo_t) + SLIDER_RADIUS
             g0, g1 = at + (lo_t - pad) * u, at + (hi_t + pad) * u
-            self.lines.append(f"\\draw[guide] {_coord(g0)} -- {_coord(g1)};")
+            self.draw["guides"].append(Tex(f"{_coord(g0)} -- {_coord(g1)}"))
             self.obstacles.append(Segment(g0, g1, ARM_HALF))
         self.obstacles.append(Circle(at, radius))
         if self.name_joints:
@@ -319,19 +316,19 @@ class _SystemDrawing:
 
     def pin(self, name: str, at: complex, on_ground: bool) -> None:
         if on_ground:
-            self.lines.append(f"\\pic at {_coord(at)} {{pivot}};")
+            self.draw["pivots"].append(_coord(at))
             self.obstacles.append(_pivot_box(at))
             prefer = 135.0 if (at - self.centre).real < 0 else 45.0
         else:
             prefer = _direction(at - self.centre)
-        self.lines.append(f"\\filldraw[pin] {_coord(at)} circle[radius=1.4pt];")
+        self.draw["pins"].append(_coord(at))
         self.obstacles.append(Circle(at, PIN_RADIUS))
         if self.name_joints:
             self.joint_req.append(Request(name, at, PIN_RADIUS, prefer))
             self.parts.add(name)
 
     def cut_pin(self, name: str, at: complex) -> None:
-        self.lines.append(f"\\filldraw[pin] {_coord(at)} circle[radius=1.4pt];")
+        self.draw["pins"].append(_coord(at))
         self.obstacles.append(Circle(at, PIN_RADIUS))
         if self.name_joints:
             self.joint_req.append(Request(name, at, PIN_RADIUS, _direction(at - self.centre)))
@@ -377,26 +374,26 @@ def system_sketches(systems: list[MultibodySystem]) -> tuple[str, list[SystemSke
     return box, pics
 
 
-def sketch_figure(systems: list[MultibodySystem], caption: str) -> list[str]:
-    """LaTeX lines of the figure: the systems side by side (one alone: full width)."""
-    pair = len(systems) > 1
+def figure(systems: list[MultibodySystem], caption: Tex) -> dict[str, object]:
+    """What templates/derivation_figure.tex.j2 prints: the systems' pictures at one scale
+    and the caption (LaTeX)."""
     box, pics = system_sketches(systems)
-    out = ["\\begin{center}"]
-    for pic in pics:
-        out += [
-            f"\\begin{{minipage}}[b]{{{'0.49' if pair else '0.98'}\\textwidth}}",
-            "\\centering",
-            "\\begin{tikzpicture}[x=1cm, y=1cm]",
-            f"\\useasboundingbox {box};",
-            pic.tikz,
-            "\\end{tikzpicture}",
-            "",
-            f"\\small\\texttt{{{latex_escape(pic.name)}}}",
-            "\\end{minipage}\\hfill",
-        ]
-    out += ["", "\\smallskip", f"\\parbox{{0.95\\textwidth}}{{\\footnotesize {caption}}}"]
-    out += ["\\end{center}", ""]
-    return out
+    return {
+        "unit": Tex("1cm"),
+        "box": Tex(box),
+        "width": "0.49" if len(pics) > 1 else "0.98",
+        "pics": [p.drawing for p in pics],
+        "caption": caption,
+    }
+
+
+def sketch_figure(systems: list[MultibodySystem], caption: str) -> list[str]:
+    """LaTeX lines of the figure (templates/derivation_figure.tex.j2), for an emitter that
+    writes its document in Python; `caption` is LaTeX."""
+    from compiler.emit.latex import _environment
+
+    template = _environment().get_template("derivation_figure.tex.j2")
+    return template.render(sketch=figure(systems, Tex(caption))).split("\n")
 
 
 def view(systems: list[MultibodySystem]) -> str:

@@ -8,6 +8,8 @@ designs:
 - Effort limit of every input's actuator, per model: EFFORT_MARGIN x its peak kinematic
   input torque over the period (SAP enforces effort limits on PD-controlled actuators),
   rounded up to two significant digits.
+- A serial arm's step response (its plant.py): every joint's PD loop critically damped at
+  ARM_PD_BANDWIDTH on the balanced arm's decoupled constant k_i.
 
 Computed numbers are rounded (`rounded`) so that a last-bit difference of the
 trigonometry between machines does not change the emitted files.
@@ -26,6 +28,7 @@ from compiler.kinematics import drive, solve
 from compiler.model.dynamics import inertial, input_torque, input_torques
 
 PD_BANDWIDTH = 50.0
+ARM_PD_BANDWIDTH = 12.0  # rad/s of every serial-arm joint's PD loop (about 2 Hz)
 PD_DAMPING_RATIO = 1.0
 GAIN_SAMPLES = 360
 EFFORT_MARGIN = 10.0
