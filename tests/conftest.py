@@ -45,3 +45,15 @@ def shipped_copy() -> Callable[[str, Path], Path]:
     from tests import shipped
 
     return shipped.copy
+
+
+@pytest.fixture(autouse=True)
+def _no_leaked_warning_sink() -> Any:
+    """Each test starts without the CLI's warning sink: a command run in this process sets
+    it for the rest of its context (compiler.errors.set_warning_sink), which would swallow
+    the located warnings a later test expects as Python warnings."""
+    from compiler.errors import _SINK
+
+    token = _SINK.set(None)
+    yield
+    _SINK.reset(token)

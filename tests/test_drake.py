@@ -367,7 +367,7 @@ def test_plant_script_starts_the_warm_up_on_the_motion(spec: str) -> None:
             (pa, va), (pb, vb) = ends
             assert np.linalg.norm(pa - pb) < 1e-9, (model, cut.name)
             fastest = max(abs(im.speed) for im in mech.inputs)
-            assert np.linalg.norm(va - vb) < 1e-8 * fastest, (model, cut.name)
+            assert np.linalg.norm(va - vb) <= 1e-8 * fastest, (model, cut.name)
 
 
 @pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())

@@ -190,7 +190,7 @@ def test_negative_mass() -> None:
 def test_unknown_key() -> None:
     assert error(edit(FOURBAR_TEXT, "  samples: 360", "  samples: 360\n  foo: 2")) == (
         "specs/x.yaml:55:3: verify.foo: unknown key 'foo' "
-        "(expected one of: cycles, samples, tolerances, seed, step)"
+        "(expected one of: cycles, samples, tolerances, random_states, seed, step)"
     )
     assert error(edit(FOURBAR_TEXT, "spec_version: 1", "spec_version: 1\nversion: 2")) == (
         "specs/x.yaml:6:1: version: unknown key 'version' (expected one of: spec_version, "
@@ -485,7 +485,7 @@ def test_several_problems_give_several_diagnostics_in_file_order() -> None:
         "specs/x.yaml:16:7: mechanism.bodies.crank.mass: must be > 0, got '-1 kg'",
         "specs/x.yaml:54:3: verify.cycles: duplicate key 'cycles' (first given on line 53)",
         "specs/x.yaml:56:3: verify.bogus: unknown key 'bogus' "
-        "(expected one of: cycles, samples, tolerances, seed, step)",
+        "(expected one of: cycles, samples, tolerances, random_states, seed, step)",
     ]
 
 
