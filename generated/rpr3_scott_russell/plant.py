@@ -598,8 +598,8 @@ def table_motion(t):
         (-4 * s**3 + 7 * s**4 - 3 * s**5, -12 * s**2 + 28 * s**3 - 15 * s**4),
         (10 * s**3 - 15 * s**4 + 6 * s**5, 30 * s**2 - 60 * s**3 + 30 * s**4),
     )
-    pos = sum(b * e for (b, _), e in zip(basis, ends))
-    rate = sum(d * e for (_, d), e in zip(basis, ends)) / h
+    pos = sum(b * e for (b, _), e in zip(basis, ends, strict=True))
+    rate = sum(d * e for (_, d), e in zip(basis, ends, strict=True)) / h
     return pos, rate
 
 
@@ -625,13 +625,10 @@ def build(sdf_path: Path | str, dt: float, duration: float):
     # Desired state [q..., v...] in actuator order, input k at q0_k + SPEED_k t.
     # SAP imposes the desired state read at the start of a step on the state at its end,
     # so the trajectory is fed one step ahead: otherwise the input lags by SPEED dt.
-    speed = {joint: w for joint, w, _, _, _ in INPUTS}
     order = [
         plant.get_joint_actuator(a).joint().name() for a in plant.GetJointActuatorIndices(instance)
     ]
     end = duration + 10.0 * dt
-    q0 = np.array([state[j][0] for j in order])
-    w = np.array([speed[j] for j in order])
     # the tabulated drive sampled at every step, one step ahead, held at its end
     cols = [[j[0] for j in INPUTS].index(name) for name in order]
     times = np.arange(round(end / dt) + 1) * dt
