@@ -283,3 +283,20 @@ def test_the_momentum_synthesis_checks_the_symbolic_inertias() -> None:
     wrong = {**exact, "disc_crank": exact["disc_crank"] * (1 + 1e-6)}
     with pytest.raises(PassOrderError, match="disc inertias differ"):
         check_by_synthesis(r.balanced, wrong, max(exact.values()))
+
+
+def test_offset_coupler_centre_is_named_at_the_coupler_not_the_rocker() -> None:
+    """Issue 16 item 8: the coupler's centre of mass 20 mm off its joint line leaves a
+    configuration-dependent coefficient of the rocker's angular velocity; the error names
+    the cause (mechanism.bodies.coupler.com, at its line in the spec), not the rocker."""
+    path = REPO / "specs" / "fourbar_counter_rotation.yaml"
+    text = path.read_text(encoding="utf-8")
+    assert text.count("com: [135 mm, 0]") == 1
+    text = text.replace("com: [135 mm, 0]", "com: [135 mm, 20 mm]")
+    with pytest.raises(DesignError) as e:
+        compile_spec(load_text(text, "offset.yaml"))
+    (d,) = e.value.diagnostics
+    assert d.field == "mechanism.bodies.coupler.com"
+    line = next(i for i, s in enumerate(text.splitlines(), 1) if "135 mm, 20 mm" in s)
+    assert d.line == line
+    assert "20 mm off the line of its joints" in d.message and "rocker" not in d.message

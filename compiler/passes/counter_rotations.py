@@ -48,6 +48,7 @@ from compiler.passes.base import PassOrderError, State
 from compiler.passes.counterweights import synthesize
 from compiler.passes.force_system import _floats, _solve_linear, _Underdetermined
 from compiler.passes.momentum_solve import Conditions, stack, states_of
+from compiler.passes.off_line_centre import raise_off_line_centre
 from compiler.symbolic.planar import Symbols
 
 ZERO_REL = 1e-10  # a coefficient below this fraction of the largest needs no disc
@@ -201,6 +202,7 @@ def _before_discs(
     vary = largest_varying(am0, v0)
     for b, v in vary.items():
         if v > VARYING_REL * max(scale, 1e-300):
+            raise_off_line_centre(balanced, v)
             raise DesignError(
                 [
                     balanced.diagnostic(
