@@ -21,6 +21,7 @@ from compiler.cli_common import (
     _default_out,
     _distinct_names,
     _guard,
+    _kind_of,
     _p,
     _spec_sha256,
     _steps,
@@ -246,7 +247,7 @@ def verify(
     jobs: list[tuple[Path, Any, Path]] = []  # (models directory, compile result, report dir)
     compiled_specs: list[tuple[Path, Any]] = []
     for target in targets:  # every spec is compiled (and its errors reported) first
-        if target.is_dir():
+        if _kind_of(target) == "dir":
             name = _guard(lambda t=target: documents.design_name(t))  # type: ignore[misc]
             report_dir = out or Path("build") / "verify" / name
             if report_dir.resolve().is_relative_to(target.resolve()):

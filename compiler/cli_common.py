@@ -36,6 +36,22 @@ def _guard(fn: Callable[[], T]) -> T:
         raise typer.Exit(EXIT_BAD_INPUT) from None
 
 
+def _kind_of(path: Path) -> str:
+    """ "dir", "file" (anything else that exists) or "" (nothing there); a path the system
+    cannot even look up (a name too long, a loop of symlinks) is exit 2, located."""
+    import stat
+
+    try:
+        st = path.stat()
+    except (FileNotFoundError, NotADirectoryError):
+        return ""
+    except OSError as e:
+        err = e
+        _guard(lambda: _raise(err))
+        raise
+    return "dir" if stat.S_ISDIR(st.st_mode) else "file"
+
+
 def _p(path: object) -> str:
     """A path or name for one terminal line (control characters escaped)."""
     from compiler.errors import printable

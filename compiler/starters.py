@@ -67,6 +67,8 @@ def target_of(name: str) -> tuple[str, Path]:
     path = Path(name)
     if path.suffix in (".yaml", ".yml"):
         return path.stem, path
+    if not NAME.fullmatch(path.name):  # "", ".", "..", "/": no name to give the file
+        raise _bad(f"the name must be an ASCII identifier (letters, digits, _), got {name!r}")
     return path.name, path.with_name(path.name + ".yaml")
 
 

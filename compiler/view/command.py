@@ -33,17 +33,18 @@ def view_cmd(
     side by side over one cycle: the shaking force as an arrow at the frame, the shaking
     moment as a disc, the centre of mass and its path. A compiled directory is read, never
     written; a spec is compiled in memory."""
-    from compiler.cli_common import EXIT_BAD_INPUT, _guard, _p
+    from compiler.cli_common import EXIT_BAD_INPUT, _guard, _kind_of, _p
     from compiler.cli_output import error, progress
     from compiler.output import write_report_file
     from compiler.view.page import check_page_path
     from compiler.view.run import steps, view
 
-    if not target.exists():
+    kind = _kind_of(target)
+    if not kind:
         error(f"{_p(target)}: no such spec or directory")
         raise typer.Exit(EXIT_BAD_INPUT)
     if out is not None:
-        if target.is_dir() and out.resolve().is_relative_to(target.resolve()):
+        if kind == "dir" and out.resolve().is_relative_to(target.resolve()):
             error(
                 f"{_p(out)}: inside the viewed directory {_p(target)}, which view "
                 "never writes into; choose another -o"
