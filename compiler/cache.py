@@ -16,8 +16,10 @@ Only successful compiles are stored. An entry is one JSON file written to a temp
 name and renamed into place (atomic: concurrent compiles of one spec write the same bytes,
 and a reader sees a whole entry or none); it carries its key and a digest of its
 artifacts, and anything that does not parse or match is a miss, recompiled and
-overwritten. A cache that cannot be read or written (permissions, a full disk) is skipped:
-the compile never fails because of it.
+overwritten: so is an entry that is not a regular file (a FIFO, a symlink to /dev/zero),
+larger than compiler.limits.MAX_RECORD_BYTES or nested deeper than MAX_JSON_DEPTH. A
+cache that cannot be read or written (permissions, a full disk) is skipped: the compile
+never fails because of it.
 
 This module imports nothing heavy: a hit costs no sympy, numpy or pydantic import.
 """
@@ -88,9 +90,10 @@ def _digest(name: str, files: dict[str, str]) -> str:
 
 def load(k: str) -> tuple[str, dict[str, str]] | None:
     """The (spec name, artifacts) stored under key `k`, or None."""
-    try:
-        with open(directory() / f"{k}.json", encoding="utf-8") as f:
-            entry = json.load(f)
+    from compiler.limits import MAX_RECORD_BYTES, loads_json, read_bytes
+
+    try:  # a regular file, not a symlink, FIFO or device; bounded in size and nesting
+        entry = loads_json(read_bytes(directory() / f"{k}.json", MAX_RECORD_BYTES, regular=True))
         name, files = entry["name"], entry["files"]
         ok = (
             entry.get("format") == FORMAT
@@ -100,7 +103,7 @@ def load(k: str) -> tuple[str, dict[str, str]] | None:
             and all(isinstance(a, str) and isinstance(b, str) for a, b in files.items())
             and entry.get("digest") == _digest(name, files)
         )
-    except (OSError, ValueError, KeyError, TypeError):
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
         return None
     return (name, files) if ok else None
 
@@ -138,8 +141,10 @@ def compiled(
     errors propagate, uncached), stored for next time."""
     if not (use and enabled()):
         return compile_fn(spec_path)
+    from compiler.limits import MAX_SPEC_BYTES, read_bytes
+
     try:
-        data = Path(spec_path).read_bytes()
+        data = read_bytes(spec_path, MAX_SPEC_BYTES)
     except OSError:
         return compile_fn(spec_path)  # the loader reports it, located
     k = key(spec_path, data)
@@ -156,7 +161,7 @@ def compiled(
         return name, files
     # the spec may have changed while it compiled: keep the entry only for the bytes read
     try:
-        unchanged = Path(spec_path).read_bytes() == data
+        unchanged = read_bytes(spec_path, MAX_SPEC_BYTES) == data
     except OSError:
         unchanged = False
     if unchanged:

@@ -17,6 +17,7 @@ from compiler.cli_common import (
     _p,
     _raise,
 )
+from compiler.spec.source import read_spec
 
 WorkersOpt = Annotated[
     int | None,
@@ -90,7 +91,7 @@ def study(
     from compiler.spec.loader import load_text, parse_document
 
     addr = _scheduler(scheduler, workers)
-    spec_text = _guard(lambda: spec.read_text(encoding="utf-8"))
+    spec_text = _guard(lambda: read_spec(str(spec)))
     from compiler.documents import require_mechanism
 
     _guard(lambda: require_mechanism(str(spec), "study"))
@@ -168,7 +169,7 @@ def tolerance(
     _linkage(loaded, spec)
     tol = default_tolerance()
     if study_file is not None:
-        text = _guard(lambda: spec.read_text(encoding="utf-8"))
+        text = _guard(lambda: read_spec(str(spec)))
         data, _ = _guard(lambda: parse_document(text, str(spec)))
         tol = _guard(lambda: load_study(str(study_file), data)).tolerance
     if samples is not None:

@@ -202,7 +202,7 @@ def _top_keys(text: str) -> set[str]:
 
     try:
         root = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.YAMLError:
+    except (yaml.YAMLError, RecursionError):
         return set()  # the mechanism loader reports it, located
     if not isinstance(root, yaml.MappingNode):
         return set()

@@ -103,17 +103,19 @@ def manifest_text(
 
 def _listed(directory: Path, names: set[str]) -> set[str] | None:
     """The entries the tool's manifest in `directory` lists, or None if it has none."""
-    try:
-        with open(directory / MANIFEST, encoding="utf-8") as f:
-            doc = json.load(f)
+    from compiler.limits import MAX_MANIFEST_BYTES, MAX_RECORD_BYTES, loads_json, read_bytes
+
+    try:  # a regular file, bounded in size and nesting (else: not the tool's)
+        doc = loads_json(read_bytes(directory / MANIFEST, MAX_MANIFEST_BYTES, regular=True))
     except (OSError, ValueError):
         doc = None
     if isinstance(doc, dict) and doc.get("tool") == TOOL and isinstance(doc.get("entries"), dict):
         return {str(n) for n in doc["entries"]}
     if MANIFEST not in names and names <= _LEGACY and "design.json" in names:
         try:  # a compile output written before manifests existed
-            with open(directory / "design.json", encoding="utf-8") as f:
-                legacy = json.load(f)
+            legacy = loads_json(
+                read_bytes(directory / "design.json", MAX_RECORD_BYTES, regular=True)
+            )
         except (OSError, ValueError):
             return None
         if isinstance(legacy, dict) and (legacy.get("tool") or {}).get("name") == TOOL:

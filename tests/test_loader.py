@@ -567,7 +567,7 @@ def test_counterweight_references() -> None:
             "(expected a single document in the stream)",
         ),
         ("a: \x07\n", "1:4: YAML syntax error: unacceptable character #x0007"),
-        ("[" * 3000, "1:1: YAML nested too deeply"),
+        ("[" * 3000, "1:65: nested more than 64 levels deep"),
         ("? [a]\n: 1\n", "1:3: a mapping key must be a name, not a list or mapping"),
     ],
 )

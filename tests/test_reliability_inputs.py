@@ -5,8 +5,10 @@ command line (typer's CliRunner); each test failed on the code before the fix.""
 
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
+from typing import Any
 
 import pytest
 from typer.testing import CliRunner
@@ -53,3 +55,92 @@ def test_a_file_name_too_long_is_exit_2(command: str, tmp_path: Path) -> None:
     code, _, err = run(command, tmp_path / LONG)
     assert code == 2, err
     assert "File name too long" in one_error(err)
+
+
+# ---- item 9: deep nesting, endless files, non-regular files the tool reads ---------------
+FOURBAR = REPO / "specs" / "fourbar_force.yaml"
+
+
+@pytest.mark.parametrize(
+    ("text", "line"),
+    [
+        ("".join(" " * i + "k:\n" for i in range(1000)), 65),  # block mappings
+        ("a: " + "[" * 1000 + "]" * 1000 + "\n", 1),  # flow sequences
+        ('{"a":' * 1000 + "1" + "}" * 1000 + "\n", 1),  # JSON is YAML
+    ],
+)
+def test_a_spec_nested_1000_levels_is_a_located_error(text: str, line: int, tmp_path: Path) -> None:
+    spec = tmp_path / "deep.yaml"
+    spec.write_text(text, encoding="utf-8")
+    for command in ("check", "compile"):
+        code, _, err = run(command, spec, *(["-o", tmp_path / "o"] if command == "compile" else []))
+        assert code == 2, err
+        assert f"deep.yaml:{line}:" in err and "nested more than 64 levels deep" in one_error(err)
+    assert not (tmp_path / "o").exists()
+
+
+def test_check_of_an_endless_file_stops_at_the_size_limit() -> None:
+    code, _, err = run("check", "/dev/zero")
+    assert code == 2, err
+    assert "/dev/zero:1:1: cannot read the spec: larger than 16 MiB" in one_error(err)
+
+
+def _hang_guarded(fn: Any) -> Any:
+    """fn() in a thread: a read that blocks forever (a FIFO) fails the test, not the run."""
+    import threading
+
+    box: list[Any] = []
+    t = threading.Thread(target=lambda: box.append(fn()), daemon=True)
+    t.start()
+    t.join(120)
+    assert box, "blocked (the read waits on a FIFO)"
+    return box[0]
+
+
+@pytest.mark.parametrize("damage", ["fifo", "symlink_zero", "deep", "directory", "not_a_dict"])
+def test_a_damaged_cache_entry_is_a_miss(
+    damage: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from compiler import cache
+
+    monkeypatch.setenv("BALANCE_CACHE_DIR", str(tmp_path / "cache"))
+    spec = tmp_path / "s.yaml"
+    spec.write_bytes(FOURBAR.read_bytes())
+    k = cache.key(str(spec), spec.read_bytes())
+    entry = tmp_path / "cache" / f"{k}.json"
+    entry.parent.mkdir()
+    if damage == "fifo":
+        os.mkfifo(entry)
+    elif damage == "symlink_zero":
+        entry.symlink_to("/dev/zero")
+    elif damage == "deep":
+        entry.write_text("[" * 100_000 + "]" * 100_000, encoding="utf-8")
+    elif damage == "directory":
+        entry.mkdir()
+    else:
+        entry.write_text('["format", 1]', encoding="utf-8")
+    assert _hang_guarded(lambda: cache.load(k)) is None
+    code, _, err = _hang_guarded(lambda: run("compile", spec, "-o", tmp_path / "o"))
+    assert code == 0, err
+    assert (tmp_path / "o" / "design.json").is_file()
+
+
+@pytest.mark.parametrize("kind", ["deep", "fifo", "huge"])
+def test_an_odd_manifest_is_not_the_tools(kind: str, tmp_path: Path) -> None:
+    """A deeply nested, non-regular or huge .balance-manifest.json in an output directory:
+    the directory is not recognised as the tool's (exit 2, nothing replaced)."""
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "notes.txt").write_bytes(b"mine")
+    manifest = out / ".balance-manifest.json"
+    if kind == "deep":
+        manifest.write_text("[" * 100_000 + "]" * 100_000, encoding="utf-8")
+    elif kind == "fifo":
+        os.mkfifo(manifest)
+    else:
+        doc = {"tool": "balance-compiler", "entries": {"notes.txt": None}, "pad": "x" * 2**21}
+        manifest.write_text(json.dumps(doc), encoding="utf-8")
+    code, _, err = _hang_guarded(lambda: run("compile", FOURBAR, "-o", out))
+    assert code == 2, err
+    one_error(err)
+    assert (out / "notes.txt").read_bytes() == b"mine"

@@ -164,11 +164,11 @@ def _quantity(value: object, dimension: str) -> float:
 def load_study(path: str, spec_data: Any) -> Study:
     """The study file at `path`, checked against the spec's plain data `spec_data` (every
     parameter path must name a number or point of the spec). Raises `SpecError`."""
+    from compiler.limits import MAX_SPEC_BYTES, read_text
     from compiler.spec.loader import parse_document
 
     try:
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
+        text = read_text(path, MAX_SPEC_BYTES)
     except (OSError, UnicodeDecodeError) as e:
         raise SpecError([Diagnostic(path, 1, 1, "", f"cannot read the study file: {e}")]) from None
     data, smap = parse_document(text, path)

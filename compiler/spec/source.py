@@ -5,12 +5,15 @@ which format's modules to import."""
 from __future__ import annotations
 
 from compiler.errors import Diagnostic, SpecError
+from compiler.limits import MAX_SPEC_BYTES, read_text
 
 
 def read_spec(path: str) -> str:
+    """The text of the spec (or study) file at `path`, at most MAX_SPEC_BYTES (16 MiB:
+    `balance check /dev/zero` is refused, not read until memory runs out); a pipe is read
+    as a file is."""
     try:
-        with open(path, encoding="utf-8") as f:
-            return f.read()
+        return read_text(path, MAX_SPEC_BYTES)
     except UnicodeDecodeError as e:
         raise SpecError([Diagnostic(path, 1, 1, "", f"not UTF-8 text: {e.reason}")]) from None
     except OSError as e:

@@ -211,13 +211,32 @@ def _yaml_error(file: str, text: str, e: yaml.YAMLError) -> Diagnostic:
     return Diagnostic(file, line, col, "", f"YAML syntax error: {message}")
 
 
+def _too_deep(text: str, file: str) -> Diagnostic:
+    """Where `text` first nests more than _MAX_DEPTH levels (YAML events: no recursion)."""
+    level, line, col = 0, 1, 1
+    try:
+        for ev in yaml.parse(text, Loader=yaml.SafeLoader):
+            if isinstance(ev, yaml.MappingStartEvent | yaml.SequenceStartEvent):
+                level += 1
+                if level > _MAX_DEPTH:
+                    mark = ev.start_mark
+                    if mark is not None:
+                        line, col = mark.line + 1, mark.column + 1
+                    break
+            elif isinstance(ev, yaml.MappingEndEvent | yaml.SequenceEndEvent):
+                level -= 1
+    except yaml.YAMLError:
+        pass  # a syntax error past the depth the composer reached: the depth is the error
+    return Diagnostic(file, line, col, "", f"nested more than {_MAX_DEPTH} levels deep")
+
+
 def _parse(text: str, file: str) -> tuple[Any, _Walker]:
     try:
         root = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.YAMLError as e:
         raise SpecError([_yaml_error(file, text, e)]) from None
-    except RecursionError:
-        raise SpecError([Diagnostic(file, 1, 1, "", "YAML nested too deeply")]) from None
+    except RecursionError:  # the composer recurses: locate the first level too deep
+        raise SpecError([_too_deep(text, file)]) from None
     if root is None:
         raise SpecError([Diagnostic(file, 1, 1, "", "empty spec: expected a mapping")])
     w = _Walker(file)

@@ -39,8 +39,10 @@ def _criteria(report: Any) -> list[tuple[str, float, float, bool]]:
 
 
 def _claims_verify_files(directory: Path) -> bool:
+    from compiler.limits import MAX_MANIFEST_BYTES, loads_json, read_bytes
+
     try:
-        doc = json.loads((directory / MANIFEST).read_text(encoding="utf-8"))
+        doc = loads_json(read_bytes(directory / MANIFEST, MAX_MANIFEST_BYTES, regular=True))
     except (OSError, ValueError):
         return False
     entries = doc.get("entries") if isinstance(doc, dict) else None
