@@ -20,7 +20,6 @@ format's modules when called: compile never imports pydrake, a cache hit imports
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -258,9 +257,11 @@ def compile_files(path: str) -> tuple[str, dict[str, str]]:
 def format_of_directory(directory: Path) -> DocumentFormat:
     """The format of the compiled design in `directory`, from its design.json's `kind`
     (an unreadable record is the mechanism verifier's to report, located)."""
+    from compiler.verify.plan import VerifyInputError, read_record
+
     try:
-        doc = json.loads((Path(directory) / "design.json").read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, ValueError):
+        doc = read_record(Path(directory))
+    except VerifyInputError:
         return MECHANISM
     kind = doc.get("kind") if isinstance(doc, dict) else None
     for fmt in FORMATS:
@@ -276,15 +277,10 @@ def design_name(directory: Path) -> str:
         from compiler.verify.plan import design_name as mechanism_name
 
         return mechanism_name(directory)
-    path = Path(directory) / "design.json"
-    doc = json.loads(path.read_text(encoding="utf-8"))  # readable: format_of_directory
-    spec = doc.get("spec")
-    name = spec.get("name") if isinstance(spec, dict) else None
-    if not isinstance(name, str) or not name:
-        from compiler.verify.plan import VerifyInputError
+    from compiler.verify.robot import robot_record
 
-        raise VerifyInputError(path, "spec.name", "no design name: not a compiled design")
-    return name
+    # the whole record is checked before anything is written under the name it gives
+    return str(robot_record(Path(directory))["spec"]["name"])  # an identifier
 
 
 def verify(directory: Path, out_dir: Path, compiled: Compiled | None, dynamic: bool) -> Any:

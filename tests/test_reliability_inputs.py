@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 from pathlib import Path
 from typing import Any
 
@@ -144,3 +145,132 @@ def test_an_odd_manifest_is_not_the_tools(kind: str, tmp_path: Path) -> None:
     assert code == 2, err
     one_error(err)
     assert (out / "notes.txt").read_bytes() == b"mine"
+
+
+# ---- items 4 and 7: a crafted design.json is bounded as a spec is -----------------------
+def _set(doc: Any, dotted: str, value: Any) -> None:
+    *parents, last = dotted.split(".")
+    for p in parents:
+        doc = doc[int(p)] if isinstance(doc, list) else doc[p]
+    if isinstance(doc, list):
+        doc[int(last)] = value
+    else:
+        doc[last] = value
+
+
+DEEP = "[" * 100_000 + "]" * 100_000
+LINKAGE_EDITS = [
+    ("spec.name", "/tmp/relB_abs_name", "spec.name"),
+    ("spec.name", "../../../x", "spec.name"),
+    ("spec.name", "fourbar\nerror: forged", "spec.name"),
+    ("spec.name", "x" * 65, "spec.name"),
+    ("design.strategy", "counterweights\nerror: forged", "design.strategy"),
+    ("design.claims", ["shaking_force\nerror: x"], "design.claims[0]"),
+    ("verification.samples", 0.5, "verification.samples"),
+    ("verification.samples", 1e12, "verification.samples"),
+    ("verification.samples", 10**12, "verification.samples"),
+    ("verification.samples", 1, "verification.samples"),
+    ("verification.samples", True, "verification.samples"),
+    ("verification.cycles", 10**9, "verification.cycles"),
+    ("verification.random_states.seed", -5, "verification.random_states.seed"),
+    ("verification.random_states.draws", 1e9, "verification.random_states.draws"),
+    ("verification.random_states.draws", 10**9, "verification.random_states.draws"),
+    ("verification.random_states.min_accepted", 65, "verification.random_states.min_accepted"),
+    ("verification.random_states.spread", float("nan"), "verification.random_states.spread"),
+    ("verification.tolerances", {}, "verification.tolerances.force_ratio"),
+    ("verification.tolerances", "1e-9", "verification.tolerances"),
+    ("verification.tolerances.force_ratio", "1e-9", "verification.tolerances.force_ratio"),
+    ("verification.tolerances.dynamic_time_step", 0, "verification.tolerances.dynamic_time_step"),
+    ("verification.drive.duration", 1e-300, "verification.drive.duration"),
+    ("verification.drive.duration", 1e300, "verification.drive.duration"),
+    ("verification.drive.inputs.0.joint", "O\nerror: x", "verification.drive.inputs[0].joint"),
+    ("verification.drive.inputs.0.rate", float("inf"), "verification.drive.inputs[0].rate"),
+    ("verification.drive.inputs.0.rate", 0.0, "verification.drive.inputs[0].rate"),
+    ("verification.drive.inputs", [], "verification.drive.inputs"),
+    ("verification.models.balanced", "../balanced.sdf", "verification.models.balanced"),
+    ("verification.models.balanced", "/etc/passwd", "verification.models.balanced"),
+    ("verification.models", DEEP, "design.json"),
+]
+
+
+def _crafted(tmp_path: Path, name: str, dotted: str, value: Any) -> Path:
+    d = tmp_path / name
+    shutil.copytree(GENERATED / name, d)
+    (d / "verification.json").unlink(missing_ok=True)
+    record = d / "design.json"
+    doc = json.loads(record.read_text(encoding="utf-8"))
+    if value is DEEP:
+        _set(doc, dotted, "@DEEP@")
+        record.write_text(json.dumps(doc).replace('"@DEEP@"', DEEP), encoding="utf-8")
+    else:
+        _set(doc, dotted, value)
+        record.write_text(json.dumps(doc), encoding="utf-8")
+    return d
+
+
+def _refused(d: Path, where: str, tmp_path: Path, command: str = "verify") -> None:
+    before = sorted(p.name for p in d.iterdir())
+    report = tmp_path / "report"
+    args = ("-o", report, "--no-dynamic") if command == "verify" else ("-o", tmp_path / "v.html")
+    code, out, err = run(command, d, *args)
+    assert code == 2, (out, err)
+    one_error(err)
+    assert f"design.json:1:1: {where}" in err or where == "design.json", err
+    assert not any(line.startswith(("error: forged", "error: x")) for line in err.splitlines())
+    assert sorted(p.name for p in d.iterdir()) == before  # no verdict written
+    assert not report.exists() and not (tmp_path / "v.html").exists()
+    assert not Path("/tmp/relB_abs_name").exists()
+
+
+@pytest.mark.parametrize(("dotted", "value", "where"), LINKAGE_EDITS)
+def test_a_crafted_linkage_record_is_refused_located(
+    dotted: str, value: Any, where: str, tmp_path: Path
+) -> None:
+    _refused(_crafted(tmp_path, "fourbar_force", dotted, value), where, tmp_path)
+
+
+@pytest.mark.parametrize(
+    ("dotted", "value", "where"),
+    [
+        ("spec.name", "../../x", "spec.name"),
+        ("spec.name", "arm\nerror: forged", "spec.name"),
+        ("verification.samples", 0.5, "verification.samples"),
+        ("verification.samples", 10**12, "verification.samples"),
+        ("verification.seed", -5, "verification.seed"),
+        ("verification.tolerance", "1e-9", "verification.tolerance"),
+        ("verification.tolerance", {}, "verification.tolerance"),
+        ("verification.joints", [], "verification.joints"),
+        ("verification.gravity", [0, 0], "verification.gravity"),
+        ("verification.joints", DEEP, "design.json"),
+        ("design.decoupled.joint1.k", 0.0, "design.decoupled.joint1.k"),
+        ("design.decoupled", {}, "design.decoupled.joint1"),
+    ],
+)
+def test_a_crafted_arm_record_is_refused_located(
+    dotted: str, value: Any, where: str, tmp_path: Path
+) -> None:
+    _refused(_crafted(tmp_path, "serial_rrr_planar", dotted, value), where, tmp_path)
+
+
+@pytest.mark.parametrize(
+    ("dotted", "value", "where"),
+    [
+        ("spec.name", "/tmp/relB_abs_name", "spec.name"),
+        ("verification.random_states.draws", 10**9, "verification.random_states.draws"),
+        ("verification.random_states.seed", -5, "verification.random_states.seed"),
+        ("verification.tolerance", "x", "verification.tolerance"),
+        ("verification.drive.t", [0.0, 1.0], "verification.drive.t"),
+        ("verification.drive.t.1", float("nan"), "verification.drive.t[1]"),
+        ("verification.inputs.0", "slide1\nerror: x", "verification.inputs[0]"),
+    ],
+)
+def test_a_crafted_robot_record_is_refused_located(
+    dotted: str, value: Any, where: str, tmp_path: Path
+) -> None:
+    _refused(_crafted(tmp_path, "rpr3_idler", dotted, value), where, tmp_path)
+
+
+@pytest.mark.parametrize("name", ["fourbar\nerror: forged", "../../x", "/tmp/relB_abs_name"])
+def test_view_refuses_a_crafted_name(name: str, tmp_path: Path) -> None:
+    d = _crafted(tmp_path, "fourbar_force", "spec.name", name)
+    _refused(d, "spec.name", tmp_path, command="view")

@@ -346,7 +346,8 @@ def test_a_foreign_robot_record_is_bad_input(tmp_path: Path) -> None:
     d = tmp_path / "d"
     d.mkdir()
     for doc, fld in (
-        ({"kind": "planar-parallel-robot"}, "spec.name"),
+        ({"kind": "planar-parallel-robot"}, "spec"),
+        ({"kind": "planar-parallel-robot", "spec": {}}, "spec.name"),
         ({"kind": "scott-russell-block", "spec": {"name": "x"}}, "verification"),
     ):
         (d / "design.json").write_text(json.dumps(doc))

@@ -17,7 +17,6 @@ joints' largest excursion over the step.
 
 from __future__ import annotations
 
-import json
 import time
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -51,35 +50,37 @@ class ArmPlan:
 
 
 def load_arm_plan(directory: Path, doc: dict[str, Any]) -> ArmPlan:
+    """The serial arm's check plan, its design.json bounded as its spec is
+    (compiler.verify.record.ArmRecord: located exit 2 on a field out of bounds)."""
+    from compiler.verify.record import ArmRecord, validated
+
     path = directory / "design.json"
-    try:
-        ver = doc["verification"]
-        design = doc["design"]
-        models = {m: str(ver["models"][m]) for m in MODELS}
-        plan = ArmPlan(
-            directory=directory,
-            name=str(doc["spec"]["name"]),
-            strategy=str(design["strategy"]),
-            claims=tuple(design["claims"]),
-            joints=tuple(str(j) for j in ver["joints"]),
-            samples=int(ver["samples"]),
-            seed=int(ver["seed"]),
-            tolerance=float(ver["tolerance"]),
-            gravity=tuple(float(g) for g in ver["gravity"]),  # type: ignore[arg-type]
-            loads={str(k): float(v) for k, v in ver["constant_loads"].items()},
-            k={str(j): float(v["k"]) for j, v in design["decoupled"].items()},
-            models=models,
-        )
-    except (KeyError, TypeError, ValueError) as e:
-        raise VerifyInputError(
-            path, "verification", f"not a serial-arm design record: {e}"
-        ) from None
+    rec = validated(ArmRecord, doc, path)
+    ver, design = rec.verification, rec.design
+    for m in MODELS:
+        if m not in ver.models:
+            raise VerifyInputError(path, f"verification.models.{m}", "missing")
+    for j in ver.joints:
+        if j not in design.decoupled:
+            raise VerifyInputError(path, f"design.decoupled.{j}", "missing (a joint's k)")
+    plan = ArmPlan(
+        directory=directory,
+        name=rec.spec.name,
+        strategy=design.strategy,
+        claims=tuple(design.claims),
+        joints=tuple(ver.joints),
+        samples=ver.samples,
+        seed=ver.seed,
+        tolerance=ver.tolerance,
+        gravity=(ver.gravity[0], ver.gravity[1], ver.gravity[2]),
+        loads=dict(ver.constant_loads),
+        k={j: d.k for j, d in design.decoupled.items()},
+        models={m: ver.models[m] for m in MODELS},
+    )
     for m in MODELS:
         name = plan.models[m]
-        if Path(name).name != name or not (directory / name).is_file():
+        if not (directory / name).is_file():
             raise VerifyInputError(path, f"verification.models.{m}", f"no file {name!r} here")
-    if not plan.joints or plan.samples < 1:
-        raise VerifyInputError(path, "verification.joints", "no joints or no samples")
     return plan
 
 
@@ -235,8 +236,10 @@ def check_step(directory: Path) -> StepFigures:
 def read_design(directory: Path) -> dict[str, Any] | None:
     """design.json as data, or None when it cannot be read (the linkage plan loader then
     reports why)."""
+    from compiler.verify.plan import read_record
+
     try:
-        doc = json.loads((directory / "design.json").read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        doc = read_record(directory)
+    except VerifyInputError:
         return None
     return doc if isinstance(doc, dict) else None

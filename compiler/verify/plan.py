@@ -11,7 +11,6 @@ is a `VerifyInputError`: one located line, exit 2.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,7 +21,7 @@ from numpy.typing import NDArray
 
 from compiler.errors import CompilerError, Diagnostic
 from compiler.ir.claims import ALL_CLAIMS, LEGACY_CLAIMS, Claim
-from compiler.ir.drive_law import CONSTANT, LAW_KINDS, DriveLaw
+from compiler.ir.drive_law import CONSTANT, DriveLaw
 
 R = NDArray[np.float64]
 DESIGN = "design.json"
@@ -158,11 +157,14 @@ def _motion(item: Any, path: Path, base: str) -> DriveLaw:
     if kind != "servo":
         return DriveLaw(kind, ramp_time=_number(rec, "ramp_time", path, positive=True))  # type: ignore[arg-type]
     harmonics = []
-    for k, h in enumerate(_get(rec, "harmonics", list, path)):
+    listed = _get(rec, "harmonics", list, path)
+    if not 1 <= len(listed) <= 64:
+        raise VerifyInputError(path, f"{base}.motion_law.harmonics", "1 to 64 harmonics")
+    for k, h in enumerate(listed):
         h = {"h": h}
         order = _get(h, "h.order", int, path)
-        if order < 1:
-            raise VerifyInputError(path, f"{base}.motion_law.harmonics[{k}].order", "must be >= 1")
+        if not 1 <= order <= 64:
+            raise VerifyInputError(path, f"{base}.motion_law.harmonics[{k}].order", "1 to 64")
         harmonics.append((order, _number(h, "h.cos", path), _number(h, "h.sin", path)))
     law = DriveLaw("servo", _number(rec, "a0", path), tuple(harmonics))
     if law.ratio_range()[0] <= 0:
@@ -172,85 +174,102 @@ def _motion(item: Any, path: Path, base: str) -> DriveLaw:
 
 def read_record(directory: Path) -> Any:
     """The compiled directory's design.json as JSON data (VerifyInputError, located, when
-    it is missing or unreadable). Every verifier and `balance view` read it through here."""
+    it is missing, unreadable, larger than MAX_RECORD_BYTES, nested deeper than
+    MAX_JSON_DEPTH or without a design name that is an identifier: compiler.limits,
+    compiler.verify.record). Every verifier and `balance view` read it through here."""
+    from compiler.limits import MAX_RECORD_BYTES, loads_json, read_bytes
+    from compiler.verify.record import Header, validated
+
     path = directory / DESIGN
     try:
-        return json.loads(path.read_text(encoding="utf-8"))
+        doc = loads_json(read_bytes(path, MAX_RECORD_BYTES, regular=True))
     except FileNotFoundError:
         raise VerifyInputError(path, "", "no design.json: not a compiled directory") from None
     except (OSError, UnicodeDecodeError, ValueError) as e:
-        raise VerifyInputError(path, "", f"cannot read: {e}") from None
+        raise VerifyInputError(path, "", f"cannot read: {_reason(e)}") from None
+    if not isinstance(doc, dict):
+        raise VerifyInputError(path, "", "not a design record (expected a JSON object)")
+    validated(Header, doc, path)
+    return doc
+
+
+def _reason(e: Exception) -> str:
+    from compiler.errors import printable
+
+    return printable(e.strerror if isinstance(e, OSError) and e.strerror else e)
+
+
+def _duration(drive: Drive, path: Path) -> None:
+    """The sampled span must cover one turn of the slowest input (the drive's period, at
+    least: compiler.kinematics.drive.period) and at most 10^6 turns of the fastest."""
+    slow = min(abs(i.rate) for i in drive.inputs)
+    fast = max(abs(i.rate) for i in drive.inputs)
+    turn = 2 * math.pi / slow if slow > 0 else math.inf
+    if not (turn * (1 - 1e-9) <= drive.duration <= 1e6 * 2 * math.pi / fast):
+        raise VerifyInputError(
+            path,
+            "verification.drive.duration",
+            f"must span one turn of the slowest input ({turn:.9g} s) to 10^6 turns, "
+            f"got {drive.duration!r}",
+        )
 
 
 def load_plan(directory: Path) -> VerifyPlan:
     """The verification plan of the compiled directory (design.json, read only)."""
+    from compiler.verify.record import LinkageRecord, validated
+
     path = directory / DESIGN
     doc = read_record(directory)
-    claims = [LEGACY_CLAIMS.get(c, c) for c in _get(doc, "design.claims", list, path)]
+    rec = validated(LinkageRecord, doc, path)
+    ver = rec.verification
+    claims: list[Any] = [LEGACY_CLAIMS.get(c, c) for c in rec.design.claims]
     for c in claims:
         if c not in ALL_CLAIMS:
             raise VerifyInputError(path, "design.claims", f"unknown claim {c!r}")
     if not claims:
         raise VerifyInputError(path, "design.claims", "the design claims nothing to verify")
-    samples = int(_number(doc, "verification.samples", path, positive=True))
     inputs = []
-    for i, raw in enumerate(_get(doc, "verification.drive.inputs", list, path)):
+    for i, (raw, inp) in enumerate(
+        zip(doc["verification"]["drive"]["inputs"], ver.drive.inputs, strict=True)
+    ):
         base = f"verification.drive.inputs[{i}]"
-        item = {"x": raw}
-        law = _get(item, "x.law", str, path)
-        if law not in LAW_KINDS:
-            raise VerifyInputError(path, f"{base}.law", f"unknown drive law {law!r}")
-        motion = CONSTANT if law == "constant_speed" else _motion(item, path, base)
-        if motion.kind != law:
-            raise VerifyInputError(path, f"{base}.motion_law.kind", f"is not {law!r}")
+        motion = CONSTANT if inp.law == "constant_speed" else _motion({"x": raw}, path, base)
+        if motion.kind != inp.law:
+            raise VerifyInputError(path, f"{base}.motion_law.kind", f"is not {inp.law!r}")
+        if inp.rate == 0 or inp.speed == 0:
+            raise VerifyInputError(path, f"{base}.rate", "the input does not move (rate 0)")
         inputs.append(
             DriveInput(
-                joint=_get(item, "x.joint", str, path),
-                kind=_get(item, "x.kind", str, path),
-                law=law,
-                position0=_number(item, "x.position0", path),
-                rate=_number(item, "x.rate", path),
-                angle0=_number(item, "x.angle0", path),
-                speed=_number(item, "x.speed", path),
-                motion=motion,
+                inp.joint, inp.kind, inp.law, inp.position0, inp.rate, inp.angle0, inp.speed, motion
             )
         )
     if len(inputs) > 1 and any(not i.motion.constant for i in inputs):
         raise VerifyInputError(path, "verification.drive.inputs", "a law needs one input")
-    if not inputs:
-        raise VerifyInputError(path, "verification.drive.inputs", "no input joint")
-    drive = Drive(
-        tuple(inputs), _number(doc, "verification.drive.duration", path, positive=True), samples
-    )
-    rnd = _get(doc, "verification.random_states", dict, path)
-    tol = _get(doc, "verification.tolerances", dict, path)
-    models = _get(doc, "verification.models", dict, path)
-    for m in MODELS:
-        _get(models, m, str, path)
-    stages = list(models)
+    drive = Drive(tuple(inputs), ver.drive.duration, ver.samples)
+    _duration(drive, path)
+    stages = list(ver.models)
     if stages[0] != MODELS[0] or stages[-1] != MODELS[-1]:
         raise VerifyInputError(
             path, "verification.models", f"design stages {stages}: original first, balanced last"
         )
-    for m in stages:
-        name = _get(models, m, str, path)
-        if Path(name).name != name or not (directory / name).is_file():
+    for m, name in ver.models.items():
+        if not (directory / name).is_file():
             raise VerifyInputError(path, f"verification.models.{m}", f"no file {name!r} here")
+    rnd = ver.random_states
+    if rnd.min_accepted > rnd.draws:
+        raise VerifyInputError(
+            path, "verification.random_states.min_accepted", f"more than the {rnd.draws} draws"
+        )
     return VerifyPlan(
         directory=directory,
-        name=_get(doc, "spec.name", str, path),
-        strategy=_get(doc, "design.strategy", str, path),
+        name=rec.spec.name,
+        strategy=rec.design.strategy,
         claims=tuple(claims),
         drive=drive,
-        cycles=int(_number(doc, "verification.cycles", path, positive=True)),
-        tolerances={k: float(v) for k, v in tol.items() if isinstance(v, int | float)},
-        random=RandomStates(
-            seed=int(_number(rnd, "seed", path)),
-            draws=int(_number(rnd, "draws", path, positive=True)),
-            min_accepted=int(_number(rnd, "min_accepted", path, positive=True)),
-            spread=_number(rnd, "spread", path, positive=True),
-        ),
-        models={m: models[m] for m in stages},
+        cycles=ver.cycles,
+        tolerances=ver.tolerances.model_dump(),
+        random=RandomStates(rnd.seed, rnd.draws, rnd.min_accepted, rnd.spread),
+        models=dict(ver.models),
         spec_inputs=_get(doc, "spec.inputs", dict, path),
     )
 

@@ -164,11 +164,14 @@ class RobotReport:
         return "\n".join(lines) + "\n"
 
 
-def _doc(directory: Path) -> dict[str, Any]:
+def robot_record(directory: Path) -> dict[str, Any]:
     path = directory / "design.json"
     doc = read_record(directory)
     if doc.get("kind") not in ("planar-parallel-robot", "scott-russell-block"):
         raise VerifyInputError(path, "kind", "not a compiled robot")
+    from compiler.verify.record import RobotRecord, validated
+
+    validated(RobotRecord, doc, path)  # bounded as the robot spec's fields are
     return doc
 
 
@@ -183,7 +186,7 @@ def verify_robot_directory(
 
     t0 = time.perf_counter()
     directory = Path(directory)
-    doc = _doc(directory)
+    doc = robot_record(directory)
     try:  # the record's shape: a hand-edited or foreign design.json is bad input, located
         ver = doc["verification"]
         d = ver["drive"]
