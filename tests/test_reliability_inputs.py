@@ -274,3 +274,28 @@ def test_a_crafted_robot_record_is_refused_located(
 def test_view_refuses_a_crafted_name(name: str, tmp_path: Path) -> None:
     d = _crafted(tmp_path, "fourbar_force", "spec.name", name)
     _refused(d, "spec.name", tmp_path, command="view")
+
+
+# ---- item 8: a serial arm's broken model file is bad input, as a linkage's --------------
+@pytest.mark.parametrize("name", ["serial_rrr_planar", "fourbar_force"])
+@pytest.mark.parametrize("damage", ["empty", "nan_mass", "not_xml"])
+def test_an_empty_or_nan_mass_model_is_a_located_error(
+    name: str, damage: str, tmp_path: Path
+) -> None:
+    d = tmp_path / name
+    shutil.copytree(GENERATED / name, d)
+    (d / "verification.json").unlink(missing_ok=True)
+    sdf = d / "balanced.sdf"
+    text = sdf.read_text(encoding="utf-8")
+    if damage == "empty":
+        sdf.write_text("", encoding="utf-8")
+    elif damage == "nan_mass":
+        start = text.index("<mass>")
+        end = text.index("</mass>", start)
+        sdf.write_text(text[:start] + "<mass>nan" + text[end:], encoding="utf-8")
+    else:
+        sdf.write_text(text[: len(text) // 2], encoding="utf-8")
+    code, out, err = run("verify", d, "--no-dynamic", "-o", tmp_path / "report")
+    assert code == 2, (out, err)
+    assert "balanced.sdf:1:1: cannot load the model" in one_error(err)
+    assert not (d / "verification.json").exists()

@@ -35,6 +35,7 @@ from compiler.verify.arm_check import (
     load_arm_plan,
 )
 from compiler.verify.criteria import CONSISTENCY, Criterion, criterion, finite
+from compiler.verify.plan import VerifyInputError
 
 STEP_DISTURBANCE = 1e-3
 
@@ -202,8 +203,13 @@ def verify_arm_directory(
     import_pydrake()
     figs = {}
     for m in MODELS:
-        text = (directory / plan.models[m]).read_text(encoding="utf-8")
-        figs[m] = check_model(text, m, plan)
+        path = directory / plan.models[m]
+        try:  # an empty, broken or non-physical file (a NaN mass) is bad input, as linkages'
+            text = path.read_text(encoding="utf-8")
+            figs[m] = check_model(text, m, plan)
+        except (OSError, UnicodeDecodeError, RuntimeError, ValueError, SyntaxError) as e:
+            reason = " ".join(str(e).split())[:400]
+            raise VerifyInputError(path, "", f"cannot load the model: {reason}") from None
     step = check_step(directory) if dynamic else None
     criteria = arm_criteria(plan, figs, step)
     stem = "".join(ch if ch.isalnum() or ch in "_.-" else "_" for ch in plan.name) or "design"
