@@ -299,3 +299,27 @@ def test_an_empty_or_nan_mass_model_is_a_located_error(
     assert code == 2, (out, err)
     assert "balanced.sdf:1:1: cannot load the model" in one_error(err)
     assert not (d / "verification.json").exists()
+
+
+# ---- item 15: a study's own values are SI and silent ------------------------------------
+def _study_file(tmp_path: Path, sampling: str, **params: str) -> Path:
+    lines = ["study_version: 1", "name: s", "parameters:"]
+    for name, body in params.items():
+        lines.append(f"  {name}: {body}")
+    lines += ["sampling:", *(f"  {x}" for x in sampling.split(";")), "batch_size: 2"]
+    path = tmp_path / "study.yaml"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def test_a_study_over_a_mass_warns_nothing(tmp_path: Path) -> None:
+    study = _study_file(
+        tmp_path,
+        "method: grid",
+        crank_mass="{path: mechanism.bodies.crank.mass, range: [0.5 kg, 2 kg], steps: 3}",
+    )
+    code, out, err = run("study", FOURBAR, study, "-o", tmp_path / "o")
+    assert code == 0, (out, err)
+    assert "has no unit" not in err and "warning" not in err, err
+    table = (tmp_path / "o" / "table.csv").read_text(encoding="utf-8").splitlines()
+    assert len(table) == 4  # the header and the 3 points, each compiled with its mass

@@ -65,9 +65,13 @@ def evaluate_point(spec_data: Any, spec_path: str, smap: dict[str, Any], values:
     from compiler.passes.comparison import figures
     from compiler.pipeline import compile_spec
     from compiler.spec.loader import load_data
+    from compiler.spec.units import si_record
 
     try:
-        spec = load_data(apply(spec_data, values), spec_path, smap)
+        # the point's values are SI numbers (overrides.apply): read as SI, without the
+        # bare-number warning a spec author gets (the spec's own were warned at its load)
+        with si_record():
+            spec = load_data(apply(spec_data, values), spec_path, smap)
         result = compile_spec(spec)
     except CompilerError as e:
         reason = "; ".join(
