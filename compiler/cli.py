@@ -347,8 +347,13 @@ def sweep(
     if parameter != "alpha":
         error(f"cannot sweep {parameter!r}: the sweepable parameter is alpha")
         raise typer.Exit(EXIT_BAD_INPUT)
-    if points is not None and points < 3:
-        error("--points must be >= 3")
+    from compiler.spec.balance_model import SWEEP_POINTS_MAX
+
+    if points is not None and not 3 <= points <= SWEEP_POINTS_MAX:
+        error(
+            f"--points: 3 to {SWEEP_POINTS_MAX} alpha values (as the spec's sweep_points), "
+            f"got {points}"
+        )
         raise typer.Exit(EXIT_BAD_INPUT)
     from compiler.documents import require_mechanism
 

@@ -323,3 +323,50 @@ def test_a_study_over_a_mass_warns_nothing(tmp_path: Path) -> None:
     assert "has no unit" not in err and "warning" not in err, err
     table = (tmp_path / "o" / "table.csv").read_text(encoding="utf-8").splitlines()
     assert len(table) == 4  # the header and the 3 points, each compiled with its mass
+
+
+# ---- item 10: huge counts are refused at a stated cap, located --------------------------
+GRID = "{path: mechanism.bodies.crank.mass, range: [0.5 kg, 2 kg], steps: %d}"
+GRID2 = "{path: mechanism.bodies.coupler.mass, range: [0.5 kg, 2 kg], steps: %d}"
+GRID3 = "{path: mechanism.bodies.rocker.mass, range: [0.5 kg, 2 kg], steps: %d}"
+SAMPLED = "{path: mechanism.bodies.crank.mass, range: [0.5 kg, 2 kg]}"
+
+
+@pytest.mark.parametrize(
+    ("sampling", "params", "where"),
+    [
+        ("method: grid", {"a": GRID % 40000, "b": GRID2 % 40000}, "study.yaml:3:1: parameters"),
+        (
+            "method: grid",
+            {"a": GRID % 100000, "b": GRID2 % 100000, "c": GRID3 % 100000},
+            "study.yaml:3:1: parameters",
+        ),
+        ("method: sobol;points: 10000000", {"a": SAMPLED}, "sampling.points"),
+        ("method: random;points: 10000000", {"a": SAMPLED}, "sampling.points"),
+        ("method: latin-hypercube;points: 100001", {"a": SAMPLED}, "sampling.points"),
+    ],
+)
+def test_a_study_over_the_point_cap_is_refused(
+    sampling: str, params: dict[str, str], where: str, tmp_path: Path
+) -> None:
+    study = _study_file(tmp_path, sampling, **params)
+    code, out, err = run("study", FOURBAR, study, "-o", tmp_path / "o")
+    assert code == 2, (out, err)
+    assert where in one_error(err)
+    assert "100000" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_sweep_over_the_point_cap_is_refused(tmp_path: Path) -> None:
+    code, out, err = run(
+        "sweep",
+        REPO / "specs" / "fourbar_rrr.yaml",
+        "alpha",
+        "--points",
+        100_000_000,
+        "-o",
+        tmp_path / "o",
+    )
+    assert code == 2, (out, err)
+    assert "--points: 3 to 10001 alpha values" in one_error(err)
+    assert not (tmp_path / "o").exists()

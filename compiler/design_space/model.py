@@ -58,6 +58,11 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True)
 
 
+# The most points a study runs (a grid's steps multiplied, or sampling.points): every point
+# is a whole compile, the design matrix and the table are held in memory (docs/studies.md)
+MAX_POINTS = 100_000
+
+
 class ParameterSpec(_Strict):
     path: str = Field(min_length=1, max_length=300)
     range: list[float | int | str] = Field(min_length=2, max_length=2)
@@ -66,7 +71,7 @@ class ParameterSpec(_Strict):
 
 class SamplingSpec(_Strict):
     method: Method = "grid"
-    points: int | None = Field(default=None, ge=1, le=10_000_000)
+    points: int | None = Field(default=None, ge=1, le=MAX_POINTS)
     seed: int = Field(default=0, ge=0, le=2**63 - 1)
 
 
@@ -225,6 +230,17 @@ def study_from(
         points = 1
         for q in params:
             points *= q.steps or 1
+        if points > MAX_POINTS:
+            steps = " x ".join(str(q.steps) for q in params)
+            diags.append(
+                diagnostic(
+                    path,
+                    smap,
+                    "parameters",
+                    f"a grid of {steps} = {points} points: at most {MAX_POINTS} points "
+                    "(fewer steps, or a sampled study)",
+                )
+            )
     else:
         if s.points is None:
             diags.append(diagnostic(path, smap, "sampling", f"{s.method} needs points: N"))

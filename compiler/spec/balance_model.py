@@ -68,6 +68,10 @@ class CounterweightSpec(SpecModel):
         return self
 
 
+# the most alpha values of a sweep (balance.sweep_points, `balance sweep --points`)
+SWEEP_POINTS_MAX = 10_001
+
+
 class ReferencesSpec(SpecModel):
     """Published values to compare the design with (e.g. a paper's printed results): the
     derivation lists each next to the derived value and their relative difference."""
@@ -278,7 +282,7 @@ class _AssurBalance(SpecModel):
     references: ReferencesSpec = Field(
         default_factory=ReferencesSpec, description="published values to compare with"
     )
-    sweep_points: Annotated[int, Field(ge=3, le=10001)] = Field(
+    sweep_points: Annotated[int, Field(ge=3, le=SWEEP_POINTS_MAX)] = Field(
         default=181, description="alpha values of the study that picks or checks alpha"
     )
 
