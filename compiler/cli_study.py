@@ -47,10 +47,12 @@ def _scheduler(scheduler: str | None, workers: int | None) -> str | None:
         typer.echo("error: give --workers or --scheduler, not both", err=True)
         raise typer.Exit(EXIT_BAD_INPUT)
     if scheduler is not None or workers is not None:  # before anything is written
-        from compiler.design_space.backend import BackendError, dask_available
+        from compiler.design_space.backend import BackendError, check_address, dask_available
 
         if not dask_available():
             _guard(lambda: _raise(BackendError("")))
+        if scheduler is not None:
+            _guard(lambda: check_address(scheduler))
     return scheduler
 
 

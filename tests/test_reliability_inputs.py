@@ -370,3 +370,125 @@ def test_a_sweep_over_the_point_cap_is_refused(tmp_path: Path) -> None:
     assert code == 2, (out, err)
     assert "--points: 3 to 10001 alpha values" in one_error(err)
     assert not (tmp_path / "o").exists()
+
+
+# ---- item 11: Dask addresses, a lost scheduler, no worker left ---------------------------
+STUDY = REPO / "specs" / "studies" / "fourbar_rrr_geometry.yaml"
+RRR = REPO / "specs" / "fourbar_rrr.yaml"
+
+
+@pytest.mark.parametrize(
+    "address", ["garbage", "http://127.0.0.1:8786", "ucx://127.0.0.1:8786", "inproc://x", ""]
+)
+def test_a_bad_scheduler_address_is_exit_2_naming_it(address: str, tmp_path: Path) -> None:
+    pytest.importorskip("distributed")
+    code, out, err = run("study", RRR, STUDY, "--scheduler", address, "-o", tmp_path / "o")
+    assert code == 2, (out, err)
+    assert f"--scheduler {address!r}: not a Dask scheduler address" in one_error(err)
+    assert not (tmp_path / "o").exists()
+
+
+def _cluster(tmp_path: Path) -> tuple[Any, Any, str]:
+    """A Dask scheduler and one single-threaded worker, each its own process."""
+    import subprocess
+    import sys
+    import time
+
+    info = tmp_path / "scheduler.json"
+    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+    cli = [sys.executable, "-m"]
+    sched = subprocess.Popen(
+        [
+            *cli[:2],
+            "distributed.cli.dask_scheduler",
+            "--host",
+            "127.0.0.1",
+            "--port",
+            "0",
+            "--scheduler-file",
+            str(info),
+            "--no-dashboard",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        env=env,
+    )
+    for _ in range(600):
+        if info.exists() and info.stat().st_size:
+            break
+        time.sleep(0.1)
+    address = json.loads(info.read_text(encoding="utf-8"))["address"]
+    worker = subprocess.Popen(
+        [
+            *cli[:2],
+            "distributed.cli.dask_worker",
+            address,
+            "--nthreads",
+            "1",
+            "--nworkers",
+            "1",
+            "--no-dashboard",
+            "--no-nanny",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        env=env,
+        cwd=REPO,
+    )
+    return sched, worker, address
+
+
+def _study_until_a_part(tmp_path: Path, address: str, **env: str) -> Any:
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "o"
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "compiler.cli",
+            "study",
+            str(RRR),
+            str(STUDY),
+            "--scheduler",
+            address,
+            "-o",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=REPO,
+        env={**os.environ, **env},
+    )
+    for _ in range(3000):  # until the first batch is written (a bounded wait, not a timing)
+        if list((out / "parts").glob("*")) or proc.poll() is not None:
+            break
+        time.sleep(0.1)
+    assert proc.poll() is None, proc.communicate()
+    return proc
+
+
+@pytest.mark.parametrize("killed", ["scheduler", "worker"])
+def test_a_lost_scheduler_or_worker_is_exit_2_rerun_to_resume(killed: str, tmp_path: Path) -> None:
+    pytest.importorskip("distributed")
+    sched, worker, address = _cluster(tmp_path)
+    try:
+        proc = _study_until_a_part(tmp_path, address, BALANCE_DASK_WAIT="4")
+        (worker if killed == "worker" else sched).kill()
+        _, err = proc.communicate(timeout=300)
+        assert proc.returncode == 2, err
+        assert "Traceback" not in err and "internal error" not in err, err
+        assert "rerun the same command to resume" in err, err
+        if killed == "worker":
+            assert f"warning: dask: no worker left on the scheduler {address}" in err, err
+            assert f"no worker on the Dask scheduler {address} for 4 s" in err, err
+        else:
+            assert f"lost the Dask scheduler {address}" in err, err
+        assert list((tmp_path / "o" / "parts").glob("*"))  # what was done is kept
+    finally:
+        for p in (worker, sched):
+            p.kill()
+            p.wait()
