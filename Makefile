@@ -44,10 +44,11 @@ bench: setup
 	$(BIN)/python benchmarks/studies.py
 
 # The robustness property tests at 20x their CI size: 5,640 in-process compiles and
-# verifications, 10,000 command-line runs (counted in the output), 300 scaled designs.
+# verifications, 10,000 command-line runs (counted in the output: 8,000 spec compiles and
+# checks, 2,000 crafted directories, study files and odd command lines), 300 scaled designs.
 fuzz: setup
 	BALANCE_FUZZ_SCALE=20 $(BIN)/python -m pytest -q tests/test_robustness.py \
-		tests/test_reliability_scale.py
+		tests/test_robustness_inputs.py tests/test_reliability_scale.py
 
 clean:
 	rm -rf build .pytest_cache .mypy_cache .ruff_cache

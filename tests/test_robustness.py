@@ -166,8 +166,9 @@ def test_every_accepted_redesign_verifies_in_drake() -> None:
 # length scaled, and output paths of every kind (new, empty, the tool's own, holding a user
 # file, a regular file, under a regular file, a symlink, a name with a newline). Never a
 # traceback or an exception (exit 3); exit 0 or 2, every error line `error: ...`; the user's
-# files untouched. `make fuzz` runs 10,000 of these (CI 100).
-CLI_EXAMPLES = 100 if SCALE == 1 else 500 * SCALE
+# files untouched. `make fuzz` runs 8,000 of these (CI 100), and 2,000 of
+# tests/test_robustness_inputs.py: 10,000 command lines.
+CLI_EXAMPLES = 100 if SCALE == 1 else 400 * SCALE
 CHEAP = ("fourbar_force", "slider_crank_force")
 ODD_NAMES = (
     "world",
