@@ -166,6 +166,12 @@ LINKAGE_EDITS = [
     ("spec.name", "x" * 65, "spec.name"),
     ("design.strategy", "counterweights\nerror: forged", "design.strategy"),
     ("design.claims", ["shaking_force\nerror: x"], "design.claims[0]"),
+    (
+        "design.claims",
+        0.5,
+        "design.claims",
+    ),  # found by make fuzz: a TypeError choosing the verifier
+    ("design", [], "design"),
     ("verification.samples", 0.5, "verification.samples"),
     ("verification.samples", 1e12, "verification.samples"),
     ("verification.samples", 10**12, "verification.samples"),
@@ -262,6 +268,8 @@ def test_a_crafted_arm_record_is_refused_located(
         ("verification.drive.t", [0.0, 1.0], "verification.drive.t"),
         ("verification.drive.t.1", float("nan"), "verification.drive.t[1]"),
         ("verification.inputs.0", "slide1\nerror: x", "verification.inputs[0]"),
+        ("design.claims", 0.5, "design.claims"),  # found by make fuzz (a TypeError)
+        ("design.strategy", "a\nerror: x", "design.strategy"),
     ],
 )
 def test_a_crafted_robot_record_is_refused_located(

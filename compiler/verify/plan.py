@@ -280,8 +280,14 @@ def design_name(directory: Path) -> str:
     from compiler.verify.arm_check import load_arm_plan, read_design
 
     doc = read_design(directory)
-    design = doc.get("design") if doc is not None else None
-    if isinstance(design, dict) and "decoupled_dynamics" in (design.get("claims") or ()):
-        assert doc is not None
+    if doc is not None and "decoupled_dynamics" in claims_of(doc):
         return load_arm_plan(directory, doc).name
     return load_plan(directory).name
+
+
+def claims_of(doc: Any) -> tuple[str, ...]:
+    """The claims a record makes, to choose its verifier (its own validation then says
+    what is wrong with a list that is not a list of names)."""
+    design = doc.get("design") if isinstance(doc, dict) else None
+    claims = design.get("claims") if isinstance(design, dict) else None
+    return tuple(c for c in claims if isinstance(c, str)) if isinstance(claims, list) else ()

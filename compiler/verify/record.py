@@ -166,8 +166,14 @@ class RobotVerification(_Record):
     tolerance: Positive
 
 
+class RobotDesign(_Record):
+    strategy: Strategy
+    claims: list[Name] = Field(max_length=16)
+
+
 class RobotRecord(Header):
     kind: Literal["planar-parallel-robot", "scott-russell-block"]
+    design: RobotDesign
     verification: RobotVerification
 
 

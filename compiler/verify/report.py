@@ -123,10 +123,10 @@ def verify_directory(
     The criteria follow the claims: a design claiming decoupled_dynamics (a serial arm)
     is checked by that claim's criterion set (compiler.verify.arm_report)."""
     from compiler.verify.arm_check import read_design
+    from compiler.verify.plan import claims_of
 
     doc = read_design(Path(directory))
-    design = doc.get("design") if doc is not None else None
-    if isinstance(design, dict) and DECOUPLED_DYNAMICS in (design.get("claims") or ()):
+    if doc is not None and DECOUPLED_DYNAMICS in claims_of(doc):
         from compiler.verify.arm_report import verify_arm_directory
 
         assert doc is not None

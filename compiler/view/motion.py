@@ -98,8 +98,9 @@ def load_motion(directory: Path, frames: int = FRAMES) -> ViewMotion:
     """The motion of every stage of the compiled design in `directory` (read only)."""
     directory = Path(directory)
     doc = _read(directory)
-    design = doc.get("design")
-    if isinstance(design, dict) and "decoupled_dynamics" in (design.get("claims") or ()):
+    from compiler.verify.plan import claims_of
+
+    if "decoupled_dynamics" in claims_of(doc):
         return _arm_motion(directory, doc, frames)
     if doc.get("kind") in ("planar-parallel-robot", "scott-russell-block"):
         return _robot_motion(directory, doc)
