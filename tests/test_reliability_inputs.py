@@ -500,3 +500,20 @@ def test_a_lost_scheduler_or_worker_is_exit_2_rerun_to_resume(killed: str, tmp_p
         for p in (worker, sched):
             p.kill()
             p.wait()
+
+
+@pytest.mark.parametrize("command", ["verify", "view"])
+def test_a_model_file_that_is_not_utf8_is_a_located_error(command: str, tmp_path: Path) -> None:
+    """Found by make fuzz: view read the linkage's models raw (UnicodeDecodeError)."""
+    d = tmp_path / "fourbar_force"
+    shutil.copytree(GENERATED / "fourbar_force", d)
+    sdf = d / "balanced.sdf"
+    sdf.write_bytes(b"\xff\xfe" + sdf.read_bytes())
+    out = (
+        ["-o", tmp_path / "r", "--no-dynamic"]
+        if command == "verify"
+        else ["-o", tmp_path / "p.html"]
+    )
+    code, _, err = run(command, d, *out)
+    assert code == 2, err
+    assert "balanced.sdf:1:1: cannot" in one_error(err)

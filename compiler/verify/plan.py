@@ -122,7 +122,11 @@ class VerifyPlan:
     spec_inputs: dict[str, Any]  # the spec as recorded (to recompile for the comparison)
 
     def sdf_text(self, model: str) -> str:
-        return (self.directory / self.models[model]).read_text(encoding="utf-8")
+        path = self.directory / self.models[model]
+        try:
+            return path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as e:  # not UTF-8 (view showed a traceback)
+            raise VerifyInputError(path, "", f"cannot read the model: {_reason(e)}") from None
 
 
 def _get(doc: Any, path: str, kind: type | tuple[type, ...], where: Path) -> Any:
