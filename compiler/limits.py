@@ -1,12 +1,12 @@
-"""The limits on what balance-compiler reads (docs/security.md, "Input limits"): every file is
-read through here with a size cap, so that `/dev/zero`, a huge or endless file cannot
-exhaust memory; files the tool wrote itself (the compile cache, a directory's manifest and
-design.json) must be regular files (a FIFO or a device there is refused without blocking
-on it); JSON is parsed with a bound on its nesting. Light: the standard library only.
+"""The limits on what balance-compiler reads (docs/security.md, "Limits on input sizes"):
+spec and study files are read through here with a size cap, so that `/dev/zero` or a huge
+or endless file cannot exhaust memory; entries of the compile cache must be regular files
+(a FIFO or a device there is refused without blocking on it); JSON is parsed with a bound
+on its nesting. Light: the standard library only. (A compiled directory's files:
+compiler.verify.files, 64 MiB each; manifests: compiler.ownership, 4 MiB.)
 
 - a spec or study file: at most MAX_SPEC_BYTES (it may be a pipe: `<(cat spec.yaml)`);
-- design.json of a compiled directory, a cache entry: at most MAX_RECORD_BYTES;
-- an output directory's manifest: at most MAX_MANIFEST_BYTES;
+- a cache entry: at most MAX_RECORD_BYTES;
 - JSON nested at most MAX_JSON_DEPTH levels (YAML: compiler.spec.yaml_source, 64 too).
 """
 
@@ -21,7 +21,6 @@ from typing import Any, Final
 MIB: Final = 2**20
 MAX_SPEC_BYTES: Final = 16 * MIB
 MAX_RECORD_BYTES: Final = 64 * MIB
-MAX_MANIFEST_BYTES: Final = 1 * MIB
 MAX_JSON_DEPTH: Final = 64
 
 

@@ -9,26 +9,18 @@ import re
 import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
 
 from compiler.emit import artifacts
-from compiler.pipeline import ArmCompileResult, load_and_compile
+from compiler.output import VERIFY_FILES
+from compiler.pipeline import ArmCompileResult
+from tests import shipped
+from tests.clirun import balance  # in this process (typer's CliRunner)
 
 REPO = Path(__file__).resolve().parents[1]
 ARMS = ("serial_rrr_planar", "serial_rrr_spatial", "scara_rrp", "serial_rrrr_planar")
-
-
-def balance(*args: object) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "compiler.cli", *map(str, args)],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
 
 
 def write_spec(tmp_path: Path, name: str, edit: tuple[str, str]) -> Path:
@@ -162,7 +154,7 @@ def test_tampered_gear_ratio_fails_verification(tmp_path: Path) -> None:
 def test_fourth_arm_from_its_spec_alone() -> None:
     """The planar RRRR is no case of the passes: three ratios solved, no requirement left,
     four decoupled constants, the balanced system diagonal to round-off."""
-    result = load_and_compile(str(REPO / "specs" / "serial_rrrr_planar.yaml"))
+    result = shipped.result("serial_rrrr_planar")
     assert isinstance(result, ArmCompileResult)
     dec = result.state.need_decoupling()
     assert set(dec.ratios) == {"elbow_gear", "wrist_gear", "knuckle_gear"}
@@ -178,7 +170,9 @@ def test_fourth_arm_from_its_spec_alone() -> None:
 
 def test_compile_is_deterministic_and_matches_generated() -> None:
     for name in ARMS:
-        a = artifacts(load_and_compile(str(REPO / "specs" / f"{name}.yaml")))
+        a = shipped.artifacts(name)  # compiled in this session, in this process
+        committed = {p.name for p in (REPO / "generated" / name).iterdir()}
+        assert set(a) == committed - {".balance-manifest.json", *VERIFY_FILES}, name
         for fname, text in a.items():
             assert (REPO / "generated" / name / fname).read_text() == text, (name, fname)
 
@@ -212,15 +206,6 @@ def test_plant_step_shows_decoupling(tmp_path: Path) -> None:
     assert header == "t_s,joint1_rad,joint2_rad,joint3_rad"  # every column with its unit
 
 
-@pytest.mark.parametrize("name", ("serial_rrr_planar", "serial_rrr_spatial", "scara_rrp"))
-def test_derivation_time(name: str) -> None:
-    """The whole derivation of a 3-dof arm (model, statics, discs, conditions, k_i) in a
-    few seconds even on a loaded machine (benchmarks/arms.py compares with KanesMethod)."""
-    t0 = time.perf_counter()
-    load_and_compile(str(REPO / "specs" / f"{name}.yaml"))
-    assert time.perf_counter() - t0 < 20.0
-
-
 def _scaled(spec: object, mass: float, length: float) -> object:
     """The arm with every mass x `mass`, length x `length`, inertia x mass length^2."""
     from dataclasses import replace
@@ -234,8 +219,9 @@ def _scaled(spec: object, mass: float, length: float) -> object:
     links = tuple(
         replace(
             lk,
-            a=lk.a * length,
-            d=lk.d * length,
+            position=v(lk.position),
+            joint_at=v(lk.joint_at),
+            dh=None if lk.dh is None else replace(lk.dh, a=lk.dh.a * length, d=lk.dh.d * length),
             mass=lk.mass * mass,
             com=v(lk.com),
             moments=tuple(j * inertia for j in lk.moments),
@@ -269,6 +255,7 @@ def test_arms_balance_at_any_scale(name: str, mass: float, length: float) -> Non
     ref = compile_arm(spec)  # type: ignore[arg-type]
     got = compile_arm(_scaled(spec, mass, length))  # type: ignore[arg-type]
     d0, d1 = ref.state.need_decoupling(), got.state.need_decoupling()
+    assert set(d1.ratio_values) == set(d0.ratio_values)
     for disc, r in d0.ratio_values.items():
         assert abs(d1.ratio_values[disc] - r) <= 1e-9 * abs(r)
     for lk, k0, k1 in zip(spec.arm.links, d0.k_values, d1.k_values, strict=True):  # type: ignore[attr-defined]

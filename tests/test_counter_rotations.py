@@ -17,6 +17,7 @@ from compiler.pipeline import CompileResult, compile_spec
 from compiler.spec.loader import load_text
 from compiler.symbolic.planar import Symbols
 from compiler.symbolic.planar_momentum import angular_momentum, split_identity_residual
+from tests import shipped
 
 REPO = Path(__file__).resolve().parents[1]
 FOURBAR = REPO / "specs" / "fourbar_counter_rotation.yaml"
@@ -250,7 +251,6 @@ def test_compared_solutions_are_the_shipped_assur_designs() -> None:
     """balance.compare holds the balance sections of fourbar_rrr.yaml and fourbar_rrp.yaml
     (their published references aside), and the compared figures are those designs'."""
     from compiler.dynamics.discs import input_torque_with_discs as torque
-    from compiler.pipeline import load_and_compile
     from compiler.spec.loader import load_spec
 
     spec = load_spec(str(FOURBAR))
@@ -259,9 +259,9 @@ def test_compared_solutions_are_the_shipped_assur_designs() -> None:
     r = _compile(FOURBAR)
     rows = {f.label: f for f in r.derivation.solutions}
     for label, name in (("rrr", "fourbar_rrr"), ("rrp", "fourbar_rrp")):
-        shipped = load_spec(str(REPO / "specs" / f"{name}.yaml"))
-        assert compare[label] == replace(shipped.balance, references={})
-        design = load_and_compile(str(REPO / "specs" / f"{name}.yaml")).balanced
+        as_shipped = load_spec(str(REPO / "specs" / f"{name}.yaml"))
+        assert compare[label] == replace(as_shipped.balance, references={})
+        design = shipped.result(name).balanced
         th = np.linspace(0.0, 2 * np.pi, 360, endpoint=False)
         peak = float(np.abs(torque(design, solve(design, th))).max())
         assert rows[label].peak_input_torque == pytest.approx(peak, rel=1e-12)

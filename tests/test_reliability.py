@@ -4,6 +4,7 @@ on the code before the issue was fixed (noted per test)."""
 
 from __future__ import annotations
 
+import contextvars
 import errno
 import hashlib
 import json
@@ -19,6 +20,7 @@ from typer.testing import CliRunner
 import compiler.output
 from compiler.cli import app
 from compiler.output import MANIFEST
+from tests import shipped
 
 REPO = Path(__file__).resolve().parents[1]
 FOURBAR = REPO / "specs" / "fourbar_force.yaml"
@@ -29,7 +31,8 @@ GENERATED = REPO / "generated"
 def run(*args: object) -> tuple[int, str, str]:
     """`balance ARGS` in this process: (exit code, stdout, stderr); an exception that
     escapes the command (a bug: exit 3 from main()) fails the test."""
-    r = CliRunner().invoke(app, [str(a) for a in args])
+    argv = [str(a) for a in args]
+    r = contextvars.copy_context().run(CliRunner().invoke, app, argv)  # the sink ends with it
     if r.exception is not None and not isinstance(r.exception, SystemExit):
         raise r.exception
     return r.exit_code, r.stdout, r.stderr
@@ -199,12 +202,13 @@ def test_without_rename_exchange_the_fallback_still_replaces_whole(
 def test_a_stranded_temporary_directory_is_removed_by_the_next_compile(tmp_path: Path) -> None:
     out = tmp_path / "out"
     assert run("compile", FOURBAR, "-o", out)[0] == 0
-    stranded = tmp_path / ".out.tmp-killed"  # what a kill -9 after the swap leaves
+    # named as mkdtemp names them (eight characters; issue 20: the name is checked too)
+    stranded = tmp_path / ".out.tmp-killed00"  # what a kill -9 after the swap leaves
     shutil.copytree(out, stranded)
-    (tmp_path / ".out.tmp-empty").mkdir()  # ... or before the first file
-    (tmp_path / ".out.tmp-part").mkdir()  # ... or while the manifest was written
-    (tmp_path / ".out.tmp-part" / (MANIFEST + ".part")).write_text('{"to', encoding="utf-8")
-    shutil.copytree(out, tmp_path / ".out.tmp-aside" / "old")  # ... or in the fallback swap
+    (tmp_path / ".out.tmp-empty000").mkdir()  # ... or before the first file
+    (tmp_path / ".out.tmp-partial0").mkdir()  # ... or while the manifest was written
+    (tmp_path / ".out.tmp-partial0" / (MANIFEST + ".part")).write_text('{"to', encoding="utf-8")
+    shutil.copytree(out, tmp_path / ".out.tmp-aside000" / "old")  # ... or in the fallback swap
     user = tmp_path / ".out.tmp-mine"  # not the tool's: kept
     user.mkdir()
     (user / "x").write_text("x\n", encoding="utf-8")
@@ -336,14 +340,14 @@ def test_every_generated_sdf_name_comes_from_the_names_module() -> None:
 
     from compiler import documents
     from compiler.ir import names
-    from compiler.pipeline import ArmCompileResult, load_and_compile
+    from compiler.pipeline import ArmCompileResult
 
     for d in sorted(p for p in GENERATED.iterdir() if p.is_dir()):
         spec = REPO / "specs" / f"{d.name}.yaml"
         assert spec.exists(), d
         if documents.format_of_text(spec.read_text()) is not documents.MECHANISM:
             continue  # a robot or block: tests/test_robot_cli.py checks its names
-        result = load_and_compile(str(REPO / "specs" / f"{d.name}.yaml"))
+        result = shipped.result(d.name)
         sdf = (d / "balanced.sdf").read_text(encoding="utf-8")
         found = set(re.findall(r'<(?:link|joint) name="([^"]+)"', sdf))
         if isinstance(result, ArmCompileResult):  # a serial arm: spec names and generated

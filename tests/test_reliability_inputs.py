@@ -139,7 +139,7 @@ def test_an_odd_manifest_is_not_the_tools(kind: str, tmp_path: Path) -> None:
     elif kind == "fifo":
         os.mkfifo(manifest)
     else:
-        doc = {"tool": "balance-compiler", "entries": {"notes.txt": None}, "pad": "x" * 2**21}
+        doc = {"tool": "balance-compiler", "entries": {"notes.txt": None}, "pad": "x" * 5 * 2**20}
         manifest.write_text(json.dumps(doc), encoding="utf-8")
     code, _, err = _hang_guarded(lambda: run("compile", FOURBAR, "-o", out))
     assert code == 2, err
@@ -472,7 +472,7 @@ def _study_until_a_part(tmp_path: Path, address: str, **env: str) -> Any:
         env={**os.environ, **env},
     )
     for _ in range(3000):  # until the first batch is written (a bounded wait, not a timing)
-        if list((out / "parts").glob("*")) or proc.poll() is not None:
+        if list((out / "parts").glob("batch-*.csv")) or proc.poll() is not None:
             break
         time.sleep(0.1)
     assert proc.poll() is None, proc.communicate()
@@ -495,7 +495,7 @@ def test_a_lost_scheduler_or_worker_is_exit_2_rerun_to_resume(killed: str, tmp_p
             assert f"no worker on the Dask scheduler {address} for 4 s" in err, err
         else:
             assert f"lost the Dask scheduler {address}" in err, err
-        assert list((tmp_path / "o" / "parts").glob("*"))  # what was done is kept
+        assert list((tmp_path / "o" / "parts").glob("batch-*.csv"))  # what was done is kept
     finally:
         for p in (worker, sched):
             p.kill()

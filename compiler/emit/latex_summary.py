@@ -39,6 +39,8 @@ STRATEGY_WORDS = {
     "the shaking force and, at constant input speed, the shaking moment.",
     "counter-rotations": "Counterweights cancel the shaking force; counter-rotating discs, "
     "geared to the links, cancel the angular momentum and so the shaking moment.",
+    "momentum": "The designer's counterweights, discs and chosen inertias, their unknown "
+    "values solved so that the momentum of the mechanism meets the claims in every state.",
 }
 
 VERDICT = (
@@ -60,6 +62,20 @@ def _turn_inputs(mech: Mechanism, samples: int) -> np.ndarray:
 
 def _peak_torques(mech: Mechanism, theta: np.ndarray) -> list[float]:
     tau = input_torques(mech, solve(mech, theta))
+    return [float(np.max(np.abs(tau[:, k]))) for k in range(tau.shape[1])]
+
+
+def _effort(mech: Mechanism, joint: str) -> dict[str, object]:
+    """What drives the input joint: a force (N) for a prismatic one, else a torque."""
+    if mech.joint(joint).kind == "prismatic":
+        return {"what": "force", "unit": Tex(r"$\mathrm{N}$")}
+    return {"what": "torque", "unit": Tex(r"$\mathrm{N\,m}$")}
+
+
+def _peak_driven(mech: Mechanism) -> list[float]:
+    from compiler.kinematics.trajectory import actuated_dynamics
+
+    tau = actuated_dynamics(mech)[1]
     return [float(np.max(np.abs(tau[:, k]))) for k in range(tau.shape[1])]
 
 
@@ -110,12 +126,16 @@ def summary(result: CompileResultLike, shaking: dict[str, object]) -> dict[str, 
     d = result.derivation
     parts = added_parts(result)
     samples = max(result.spec.verify.samples, 2)
-    theta = _turn_inputs(result.original, samples)
-    before = _peak_torques(result.original, theta)
-    after = _peak_torques(result.balanced, theta)
+    if result.original.drive is not None:  # along the trajectory's samples
+        before, after = (_peak_driven(m) for m in (result.original, result.balanced))
+    else:
+        theta = _turn_inputs(result.original, samples)
+        before = _peak_torques(result.original, theta)
+        after = _peak_torques(result.balanced, theta)
     torques = [
         {
             "joint": inp.joint,
+            **_effort(result.balanced, inp.joint),
             "original": number(o),
             "balanced": number(a),
             "ratio": number(a / o, 4) if o > 0 else Tex("--"),

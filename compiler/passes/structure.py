@@ -19,7 +19,8 @@ import numpy as np
 
 from compiler.ir import names as generated
 from compiler.ir.mechanism import GROUND, CounterRotation, IRError, Joint, Mechanism
-from compiler.kinematics import Motion, R, drive, solve
+from compiler.kinematics import Motion, R
+from compiler.kinematics.trajectory import initial_motion
 
 
 @dataclass(frozen=True)
@@ -46,8 +47,9 @@ class TreeJoint:
 
 
 def reference_motion(mech: Mechanism) -> Motion:
-    """The reference (assembled) configuration: every tree coordinate is zero here."""
-    return solve(mech, drive.initial(mech))
+    """The reference (assembled) configuration: every tree coordinate is zero here (with a
+    pose drive: the trajectory's start)."""
+    return initial_motion(mech)
 
 
 def spanning_tree(mech: Mechanism) -> tuple[TreeJoint, ...]:

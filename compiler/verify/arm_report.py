@@ -35,6 +35,7 @@ from compiler.verify.arm_check import (
     load_arm_plan,
 )
 from compiler.verify.criteria import CONSISTENCY, Criterion, criterion, finite
+from compiler.verify.files import model_text
 from compiler.verify.plan import VerifyInputError
 
 STEP_DISTURBANCE = 1e-3
@@ -204,10 +205,10 @@ def verify_arm_directory(
     figs = {}
     for m in MODELS:
         path = directory / plan.models[m]
+        text = model_text(path)  # refused (exit 2): a link, a device, <include>, not UTF-8
         try:  # an empty, broken or non-physical file (a NaN mass) is bad input, as linkages'
-            text = path.read_text(encoding="utf-8")
             figs[m] = check_model(text, m, plan)
-        except (OSError, UnicodeDecodeError, RuntimeError, ValueError, SyntaxError) as e:
+        except (RuntimeError, ValueError, SyntaxError) as e:
             reason = " ".join(str(e).split())[:400]
             raise VerifyInputError(path, "", f"cannot load the model: {reason}") from None
     step = check_step(directory) if dynamic else None

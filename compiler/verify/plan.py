@@ -26,6 +26,7 @@ from compiler.ir.drive_law import CONSTANT, DriveLaw
 R = NDArray[np.float64]
 DESIGN = "design.json"
 MODELS = ("original", "balanced")
+TABULATED = "tabulated"  # the law of a pose drive's actuated joints (their motion tabulated)
 
 
 class VerificationError(Exception):
@@ -60,20 +61,38 @@ class DriveInput:
 
 
 @dataclass(frozen=True)
+class Table:
+    """A pose drive's actuated joints, tabulated along the trajectory (design.json's
+    verification.drive.tabulated): times from its start, and per sample and input the
+    joint coordinate (zero at the start), rate and acceleration."""
+
+    t: R  # (n,)
+    position: R  # (n, m)
+    rate: R
+    acceleration: R
+
+
+@dataclass(frozen=True)
 class Drive:
     inputs: tuple[DriveInput, ...]
-    duration: float  # s, the sampled span (one turn of the first input)
+    duration: float  # s, the sampled span (one turn of the first input, or the trajectory)
     samples: int
+    table: Table | None = None  # a pose drive: the inputs' motion, tabulated
 
     @property
     def joints(self) -> tuple[str, ...]:
         return tuple(i.joint for i in self.inputs)
 
     def times(self) -> R:
+        if self.table is not None:
+            return self.table.t
         return np.linspace(0.0, self.duration, self.samples, endpoint=False)
 
     def states(self) -> tuple[R, R, R]:
         """Input joint positions, velocities, accelerations, each (samples, inputs)."""
+        if self.table is not None:
+            tab = self.table
+            return tab.position.copy(), tab.rate.copy(), tab.acceleration.copy()
         t = self.times()[:, None]
         rate = np.array([i.rate for i in self.inputs])[None, :]
         q0 = np.array([i.position0 for i in self.inputs])[None, :]
@@ -95,8 +114,11 @@ class Drive:
         return t, theta, alpha, q[:, None], v[:, None], a[:, None]
 
     def input_angles(self) -> R:
-        """The first input's spec angle (rad) at the samples: the report's x axis."""
+        """The first input's spec angle (rad) at the samples: the report's x axis (a pose
+        drive: the first actuated joint's coordinate)."""
         first = self.inputs[0]
+        if self.table is not None:
+            return first.angle0 + self.table.position[:, 0]
         return first.angle0 + first.speed * self.times()
 
 
@@ -122,9 +144,11 @@ class VerifyPlan:
     spec_inputs: dict[str, Any]  # the spec as recorded (to recompile for the comparison)
 
     def sdf_text(self, model: str) -> str:
+        from compiler.verify.files import model_text
+
         path = self.directory / self.models[model]
         try:
-            return path.read_text(encoding="utf-8")
+            return model_text(path)
         except (OSError, UnicodeDecodeError) as e:  # not UTF-8 (view showed a traceback)
             raise VerifyInputError(path, "", f"cannot read the model: {_reason(e)}") from None
 
@@ -176,17 +200,44 @@ def _motion(item: Any, path: Path, base: str) -> DriveLaw:
     return law
 
 
+def _table(doc: Any, m: int, path: Path) -> Table | None:
+    """verification.drive.tabulated, if the record has one (a pose drive)."""
+    drive = _get(doc, "verification.drive", dict, path)
+    if "tabulated" not in drive:
+        return None
+    base = "verification.drive.tabulated"
+    rec = _get(doc, base, dict, path)
+    t = np.array([float(x) for x in _get(rec, "t", list, path)], dtype=float)
+    if t.shape[0] < 2 or not (np.all(np.isfinite(t)) and np.all(np.diff(t) > 0)):
+        raise VerifyInputError(path, f"{base}.t", "expected at least two increasing times")
+    cols = []
+    for key in ("position", "rate", "acceleration"):
+        rows = _get(rec, key, list, path)
+        try:
+            arr = np.array(rows, dtype=float)
+        except (TypeError, ValueError):
+            arr = np.zeros(0)
+        if arr.shape != (t.shape[0], m) or not np.all(np.isfinite(arr)):
+            raise VerifyInputError(
+                path, f"{base}.{key}", f"expected {t.shape[0]} rows of {m} finite numbers"
+            )
+        cols.append(arr)
+    return Table(t, cols[0], cols[1], cols[2])
+
+
 def read_record(directory: Path) -> Any:
     """The compiled directory's design.json as JSON data (VerifyInputError, located, when
-    it is missing, unreadable, larger than MAX_RECORD_BYTES, nested deeper than
-    MAX_JSON_DEPTH or without a design name that is an identifier: compiler.limits,
-    compiler.verify.record). Every verifier and `balance view` read it through here."""
-    from compiler.limits import MAX_RECORD_BYTES, loads_json, read_bytes
+    it is missing, unreadable, not a regular file of the directory, larger than its
+    limit, nested deeper than MAX_JSON_DEPTH or without a design name that is an
+    identifier: compiler.verify.files, compiler.limits, compiler.verify.record). Every
+    verifier and `balance view` read it through here."""
+    from compiler.limits import loads_json
+    from compiler.verify.files import read_bytes
     from compiler.verify.record import Header, validated
 
     path = directory / DESIGN
     try:
-        doc = loads_json(read_bytes(path, MAX_RECORD_BYTES, regular=True))
+        doc = loads_json(read_bytes(path))
     except FileNotFoundError:
         raise VerifyInputError(path, "", "no design.json: not a compiled directory") from None
     except (OSError, UnicodeDecodeError, ValueError) as e:
@@ -220,6 +271,7 @@ def _duration(drive: Drive, path: Path) -> None:
 
 def load_plan(directory: Path) -> VerifyPlan:
     """The verification plan of the compiled directory (design.json, read only)."""
+    from compiler.verify.files import is_file
     from compiler.verify.record import LinkageRecord, validated
 
     path = directory / DESIGN
@@ -237,10 +289,17 @@ def load_plan(directory: Path) -> VerifyPlan:
         zip(doc["verification"]["drive"]["inputs"], ver.drive.inputs, strict=True)
     ):
         base = f"verification.drive.inputs[{i}]"
-        motion = CONSTANT if inp.law == "constant_speed" else _motion({"x": raw}, path, base)
-        if motion.kind != inp.law:
+        tabulated = inp.law == TABULATED and ver.drive.tabulated is not None
+        if inp.law == TABULATED and not tabulated:
+            raise VerifyInputError(path, f"{base}.law", "tabulated, but no drive.tabulated")
+        motion = (
+            CONSTANT
+            if inp.law == "constant_speed" or tabulated
+            else _motion({"x": raw}, path, base)
+        )
+        if motion.kind != inp.law and not tabulated:
             raise VerifyInputError(path, f"{base}.motion_law.kind", f"is not {inp.law!r}")
-        if inp.rate == 0 or inp.speed == 0:
+        if not tabulated and (inp.rate == 0 or inp.speed == 0):
             raise VerifyInputError(path, f"{base}.rate", "the input does not move (rate 0)")
         inputs.append(
             DriveInput(
@@ -249,15 +308,22 @@ def load_plan(directory: Path) -> VerifyPlan:
         )
     if len(inputs) > 1 and any(not i.motion.constant for i in inputs):
         raise VerifyInputError(path, "verification.drive.inputs", "a law needs one input")
-    drive = Drive(tuple(inputs), ver.drive.duration, ver.samples)
-    _duration(drive, path)
+    table = _table(doc, len(inputs), path)
+    drive = Drive(
+        tuple(inputs),
+        ver.drive.duration,
+        ver.samples if table is None else table.t.shape[0],
+        table,
+    )
+    if table is None:
+        _duration(drive, path)
     stages = list(ver.models)
     if stages[0] != MODELS[0] or stages[-1] != MODELS[-1]:
         raise VerifyInputError(
             path, "verification.models", f"design stages {stages}: original first, balanced last"
         )
     for m, name in ver.models.items():
-        if not (directory / name).is_file():
+        if not is_file(directory / name):
             raise VerifyInputError(path, f"verification.models.{m}", f"no file {name!r} here")
     rnd = ver.random_states
     if rnd.min_accepted > rnd.draws:

@@ -75,7 +75,7 @@ class Tolerances(_Record):
 class InputRecord(_Record):
     joint: Name
     kind: Literal["revolute", "prismatic"]
-    law: Literal["constant_speed", "servo", "start_up", "braking"]
+    law: Literal["constant_speed", "servo", "start_up", "braking", "tabulated"]
     position0: Finite
     rate: Speed
     angle0: Finite
@@ -83,9 +83,20 @@ class InputRecord(_Record):
     motion_law: dict[str, Any] | None = None  # compiler.verify.plan._motion reads it
 
 
+class PoseTable(_Record):
+    """A pose drive's actuated joints, tabulated (compiler.verify.plan._table checks the
+    shapes and that the times increase)."""
+
+    t: Annotated[list[Finite], Field(min_length=2, max_length=MAX_TABLE)]
+    position: Annotated[list[list[Finite]], Field(min_length=2, max_length=MAX_TABLE)]
+    rate: Annotated[list[list[Finite]], Field(min_length=2, max_length=MAX_TABLE)]
+    acceleration: Annotated[list[list[Finite]], Field(min_length=2, max_length=MAX_TABLE)]
+
+
 class DriveRecord(_Record):
     duration: Positive
     inputs: list[InputRecord] = Field(min_length=1, max_length=MAX_INPUTS)
+    tabulated: PoseTable | None = None
 
 
 class RandomStatesRecord(_Record):
