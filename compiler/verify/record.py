@@ -184,8 +184,8 @@ class RobotDesign(_Record):
 
 class RobotRecord(Header):
     kind: Literal["planar-parallel-robot", "scott-russell-block"]
-    design: RobotDesign
     verification: RobotVerification
+    design: RobotDesign
 
 
 # ---- errors ------------------------------------------------------------------------------
