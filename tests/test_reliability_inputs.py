@@ -502,11 +502,15 @@ def test_a_lost_scheduler_or_worker_is_exit_2_rerun_to_resume(killed: str, tmp_p
             p.wait()
 
 
+@pytest.mark.parametrize("name", ["fourbar_force", "serial_rrr_planar"])
 @pytest.mark.parametrize("command", ["verify", "view"])
-def test_a_model_file_that_is_not_utf8_is_a_located_error(command: str, tmp_path: Path) -> None:
-    """Found by make fuzz: view read the linkage's models raw (UnicodeDecodeError)."""
-    d = tmp_path / "fourbar_force"
-    shutil.copytree(GENERATED / "fourbar_force", d)
+def test_a_model_file_that_is_not_utf8_is_a_located_error(
+    command: str, name: str, tmp_path: Path
+) -> None:
+    """Found by make fuzz: view read the linkage's models raw, verify the arm's
+    (UnicodeDecodeError)."""
+    d = tmp_path / name
+    shutil.copytree(GENERATED / name, d)
     sdf = d / "balanced.sdf"
     sdf.write_bytes(b"\xff\xfe" + sdf.read_bytes())
     out = (

@@ -205,10 +205,10 @@ def verify_arm_directory(
     figs = {}
     for m in MODELS:
         path = directory / plan.models[m]
-        text = model_text(path)  # refused (exit 2): a link, a device, <include>, not UTF-8
-        try:  # an empty, broken or non-physical file (a NaN mass) is bad input, as linkages'
-            figs[m] = check_model(text, m, plan)
-        except (RuntimeError, ValueError, SyntaxError) as e:
+        try:  # refused (exit 2): a link, a device, <include>; not UTF-8, empty, broken,
+            # non-physical (a NaN mass): bad input, as a linkage's
+            figs[m] = check_model(model_text(path), m, plan)
+        except (OSError, RuntimeError, ValueError, SyntaxError) as e:
             reason = " ".join(str(e).split())[:400]
             raise VerifyInputError(path, "", f"cannot load the model: {reason}") from None
     step = check_step(directory) if dynamic else None
