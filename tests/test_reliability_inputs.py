@@ -521,3 +521,14 @@ def test_a_model_file_that_is_not_utf8_is_a_located_error(
     code, _, err = run(command, d, *out)
     assert code == 2, err
     assert "balanced.sdf:1:1: cannot" in one_error(err)
+
+
+@pytest.mark.parametrize("spec", ["rpr3_idler", "scott_russell"])
+def test_a_robot_spec_seed_is_bounded_as_the_record_is(spec: str, tmp_path: Path) -> None:
+    """A robot's seed of -5 compiled, and its verify then failed (numpy takes seeds >= 0)."""
+    text = (REPO / "specs" / f"{spec}.yaml").read_text(encoding="utf-8")
+    path = tmp_path / f"{spec}.yaml"
+    path.write_text(text.replace("  seed: 1\n", "  seed: -5\n"), encoding="utf-8")
+    code, _, err = run("check", path)
+    assert code == 2, err
+    assert "verify.seed" in one_error(err)

@@ -71,7 +71,7 @@ class BlockVerify(_M):
     samples: int = Field(default=360, ge=8, le=100000)
     random_states: int = Field(default=64, ge=8, le=100000)
     spread: Annotated[float, Quantity("angle", gt=0)] = 0.5
-    seed: int = 1
+    seed: int = Field(default=1, ge=0, le=2**63 - 1)  # numpy seeds are >= 0
     tolerance: Annotated[float, Quantity(None, gt=0)] = 1e-9
 
 

@@ -138,7 +138,7 @@ class RobotBalance(_M):
 class RobotVerify(_M):
     random_states: int = Field(default=64, ge=8, le=100000)
     spread: PositiveLength = 0.01
-    seed: int = 1
+    seed: int = Field(default=1, ge=0, le=2**63 - 1)  # numpy seeds are >= 0
     tolerance: Annotated[float, Quantity(None, gt=0)] = 1e-9
 
 
