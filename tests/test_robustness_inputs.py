@@ -38,7 +38,7 @@ ODD_VALUES: tuple[Any, ...] = (
 )  # fmt: skip
 # the parts of a record `verify DIR` and `view DIR` read
 READ = ("verification", "spec.name", "design.claims", "design.strategy", "design.decoupled")
-SDF_DAMAGE = ("empty", "truncate", "nan_mass", "huge_number", "not_utf8")
+SDF_DAMAGE = ("empty", "truncate", "nan_mass", "huge_number", "not_utf8", "include", "symlink")
 _RUNS = {"runs": 0}
 
 
@@ -113,6 +113,14 @@ def _damage_sdf(d: Path, damage: str) -> None:
         sdf.write_text(
             text[:a] + "<mass>1e400" + text[text.index("</mass>", a) :], encoding="utf-8"
         )
+    elif damage == "include":
+        a = text.index("<model")
+        uri = "<include><uri>file:///etc/passwd</uri></include>"
+        sdf.write_text(text[:a] + uri + text[a:], encoding="utf-8")
+    elif damage == "symlink":
+        (d / "elsewhere.sdf").write_text(text, encoding="utf-8")
+        sdf.unlink()
+        sdf.symlink_to(d / "elsewhere.sdf")
     else:
         sdf.write_bytes(b"\xff\xfe" + text.encode("utf-8"))
 
