@@ -192,6 +192,8 @@ LINKAGE_EDITS = [
     ("verification.drive.inputs.0.joint", "O\nerror: x", "verification.drive.inputs[0].joint"),
     ("verification.drive.inputs.0.rate", float("inf"), "verification.drive.inputs[0].rate"),
     ("verification.drive.inputs.0.rate", 0.0, "verification.drive.inputs[0].rate"),
+    # found by make fuzz: the closure walked from 0 to 1e12 rad (hung for minutes)
+    ("verification.drive.inputs.0.position0", 1e12, "verification.drive.inputs[0].position0"),
     ("verification.drive.inputs", [], "verification.drive.inputs"),
     ("verification.models.balanced", "../balanced.sdf", "verification.models.balanced"),
     ("verification.models.balanced", "/etc/passwd", "verification.models.balanced"),

@@ -76,7 +76,9 @@ class InputRecord(_Record):
     joint: Name
     kind: Literal["revolute", "prismatic"]
     law: Literal["constant_speed", "servo", "start_up", "braking", "tabulated"]
-    position0: Finite
+    # the joint coordinate at t = 0, from the emitted configuration (the compiler writes
+    # 0): within one turn, as the closure follows the drive from there (1e6: minutes)
+    position0: Annotated[float, Field(allow_inf_nan=False, ge=-2 * math.pi, le=2 * math.pi)]
     rate: Speed
     angle0: Finite
     speed: Speed
