@@ -21,7 +21,8 @@ import pytest
 from compiler.emit.plant import render_plant
 from compiler.emit.sdf import render_sdf
 from compiler.ir.mechanism import Mechanism
-from compiler.kinematics import inertial, solve
+from compiler.kinematics import solve
+from compiler.model.dynamics import inertial
 from compiler.passes.structure import joint_states, spanning_tree
 from compiler.verify.dynamic import check_dynamic
 from compiler.verify.momentum import check_momentum, load_plant
@@ -366,7 +367,7 @@ def test_plant_script_starts_the_warm_up_on_the_motion(spec: str) -> None:
             (pa, va), (pb, vb) = ends
             assert np.linalg.norm(pa - pb) < 1e-9, (model, cut.name)
             fastest = max(abs(im.speed) for im in mech.inputs)
-            assert np.linalg.norm(va - vb) < 1e-8 * fastest, (model, cut.name)
+            assert np.linalg.norm(va - vb) <= 1e-8 * fastest, (model, cut.name)
 
 
 @pytest.mark.parametrize("build", BUILDERS.values(), ids=BUILDERS.keys())
@@ -374,7 +375,7 @@ def test_drake_inverse_dynamics_gives_the_lagrangian_input_torque(build) -> None
     """Drake's M vdot + C v of the tree, projected onto the motion, is the torque of the
     kinematics engine's Lagrangian; a model whose coupler (connecting rod) inertia differs
     by 10 % in the SDFormat alone is told apart."""
-    from compiler.kinematics import input_torque
+    from compiler.model.dynamics import input_torque
 
     for mech in build():
         chk = check_momentum(mech, samples=120)
@@ -440,7 +441,7 @@ def test_a_mechanism_far_from_the_origin_verifies_as_tightly(spec: str, tmp_path
 def test_pd_gains_that_would_overflow_are_a_design_error() -> None:
     """A design too heavy to simulate is a located error, not a non-finite plant.py."""
     from compiler.errors import DesignError
-    from compiler.passes.simulation import pd_gains
+    from compiler.passes.actuators import pd_gains
 
     original, balanced = balanced_fourbar()
     heavy = replace(

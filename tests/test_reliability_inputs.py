@@ -269,7 +269,7 @@ def test_a_crafted_arm_record_is_refused_located(
         ("verification.tolerance", "x", "verification.tolerance"),
         ("verification.drive.t", [0.0, 1.0], "verification.drive.t"),
         ("verification.drive.t.1", float("nan"), "verification.drive.t[1]"),
-        ("verification.inputs.0", "slide1\nerror: x", "verification.inputs[0]"),
+        ("verification.inputs.0", "O\nerror: x", "verification.inputs[0]"),
         ("design.claims", 0.5, "design.claims"),  # found by make fuzz (a TypeError)
         ("design.strategy", "a\nerror: x", "design.strategy"),
     ],
@@ -277,7 +277,7 @@ def test_a_crafted_arm_record_is_refused_located(
 def test_a_crafted_robot_record_is_refused_located(
     dotted: str, value: Any, where: str, tmp_path: Path
 ) -> None:
-    _refused(_crafted(tmp_path, "rpr3_idler", dotted, value), where, tmp_path)
+    _refused(_crafted(tmp_path, "scott_russell", dotted, value), where, tmp_path)
 
 
 @pytest.mark.parametrize("name", ["fourbar\nerror: forged", "../../x", "/tmp/relB_abs_name"])
@@ -525,7 +525,7 @@ def test_a_model_file_that_is_not_utf8_is_a_located_error(
     assert "balanced.sdf:1:1: cannot" in one_error(err)
 
 
-@pytest.mark.parametrize("spec", ["rpr3_idler", "scott_russell"])
+@pytest.mark.parametrize("spec", ["scott_russell"])
 def test_a_robot_spec_seed_is_bounded_as_the_record_is(spec: str, tmp_path: Path) -> None:
     """A robot's seed of -5 compiled, and its verify then failed (numpy takes seeds >= 0)."""
     text = (REPO / "specs" / f"{spec}.yaml").read_text(encoding="utf-8")

@@ -354,31 +354,25 @@ def test_a_pose_driven_robot_written_with_legs_is_the_robot_written_out() -> Non
     assert sugar.body("ground").point("A2") != plain.body("ground").point("A2")
 
 
-def test_the_robot_with_legs_and_an_idler_rule_compiles_and_moves_as_the_idler_robot() -> None:
+def test_the_robot_with_legs_and_an_idler_rule_compiles_and_closes_the_idler() -> None:
+    """Along the trajectory of specs/rpr3_idler.yaml the idler E-F-P closes: |EF| = l5,
+    |FP| = l6, F on the right of E -> P (elbow right)."""
     import numpy as np
 
-    from compiler.kinematics.inverse import Target, inverse
+    from compiler.kinematics.inverse import inverse
+    from compiler.kinematics.trajectory import target
     from compiler.pipeline import run
-    from compiler.robots import idler_loop
-    from compiler.robots.compile import robot_of
-    from compiler.robots.trajectory import Trajectory, Waypoint
-    from compiler.spec.robot import load_robot_text
 
     spec = load_text(RPR_LEGS.read_text(), str(RPR_LEGS))
     state = run(spec)  # type: ignore[arg-type]
     mech = state.mechanism
     assert {"link5", "link6"} <= {b.name for b in mech.bodies}
-    ref_spec = REPO / "specs" / "rpr3_idler.yaml"
-    lr = load_robot_text(ref_spec.read_text(), str(ref_spec))
-    robot = robot_of(lr)
-    w = lr.spec.robot.trajectory.waypoints
-    traj = Trajectory(tuple(Waypoint(x.t, x.x, x.y, x.phi) for x in w))
-    t = np.linspace(*traj.duration, 101)
-    st, _, _ = traj.sample(t)
-    target = Target("platform", t, st.p, angle=st.phi, velocity=st.pd, omega=st.phid)
-    f = inverse(mech, target).motion["link5"].point(0.15 + 0j)[0]
-    ref = idler_loop.inverse(robot, st)  # type: ignore[arg-type]
-    assert np.max(np.abs(f - ref.f)) < 1e-12
+    tgt = target(mech)
+    f = inverse(mech, tgt).motion["link5"].point(0.15 + 0j)[0]
+    p = tgt.position
+    assert np.max(np.abs(np.abs(f) - 0.15)) < 1e-12  # E = O
+    assert np.max(np.abs(np.abs(p - f) - 0.1581)) < 1e-12
+    assert np.all(np.imag(np.conj(p) * f) < 0)
 
 
 def test_overrides_of_a_template_point_and_of_a_joint_change_that_leg_only() -> None:

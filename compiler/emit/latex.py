@@ -28,13 +28,13 @@ import sympy as sp
 from compiler.emit.escape import fmt, latex_escape, latex_paragraph
 from compiler.emit.latex_sketch import _schematic
 from compiler.emit.latex_summary import summary
+from compiler.emit.latex_tables import mechanism_tables
 from compiler.emit.report import (
     ROUNDOFF_RELATIVE,
     CompileResultLike,
     Figures,
     ShakingSweep,
     at_roundoff,
-    changes,
     figures,
     one_turn,
     tool_version,
@@ -43,6 +43,7 @@ from compiler.emit.templates import environment
 from compiler.emit.tex import (  # noqa: F401 (re-exported: tests and callers import them here)
     DIGITS,
     Tex,
+    below,
     math_number,
     math_unit,
     number,
@@ -59,8 +60,6 @@ from compiler.emit.tex_printer import (  # noqa: F401 (re-exported)
 )
 from compiler.emit.tex_prose import prose
 from compiler.ir.derivation import Derivation, DesignValue, Equation, SymbolInfo
-from compiler.ir.mechanism import Body, Mechanism
-from compiler.kinematics import drive
 
 TEMPLATE = "derivation.tex.j2"
 PLOT_SAMPLES = 145  # one point every 2.5 degrees of input angle, both ends included
@@ -136,138 +135,11 @@ def _solved_conditions(derivation: Derivation, printer: DerivationPrinter) -> li
     out = []
     for name, (eq, value) in last.items():
         si = info[name]
-        u = math_unit(si.unit) if si.unit else None
-        quantity = math_number(value) + (rf"\ {u}" if u else "")
-        if si.value is not None and not math.isclose(value, si.value, rel_tol=1e-9, abs_tol=0.0):
-            quantity += rf"\quad\text{{(symbol table: }}{math_number(si.value)}\text{{)}}"
-        out.append(printer.equation(eq, f" = {quantity}"))
+        table = si.value
+        if table is not None and math.isclose(value, table, rel_tol=1e-9, abs_tol=0.0):
+            table = None  # agrees: not shown
+        out.append(printer.evaluated(eq, value, si.unit, table))
     return out
-
-
-def _points_text(body: Body) -> Tex:
-    return Tex("; ".join(f"\\mbox{{{latex_escape(n)}\\,{vector(p)}}}" for n, p in body.points))
-
-
-def _mechanism_tables(original: Mechanism, balanced: Mechanism) -> dict[str, object]:
-    """The balanced design's bodies and joints, marking what the balancing added (an Assur
-    group) or changed (a body's own data); counterweights are listed apart."""
-    ch = changes(original, balanced)
-
-    def mark(name: str) -> Tex:
-        tag = "*" if name in ch.added_bodies or name in ch.added_joints else ""
-        tag = "\\dag" if name in ch.modified_bodies else tag
-        return Tex(f"$^{{{tag}}}$" if tag else "")
-
-    bodies = [
-        {
-            "name": b.name,
-            "mark": mark(b.name),
-            "mass": number(b.mass) if not b.is_ground else Tex("--"),
-            "com": vector(b.com) if not b.is_ground else Tex("--"),
-            "gyration": number(b.radius_of_gyration) if not b.is_ground else Tex("--"),
-            "points": _points_text(b),
-        }
-        for b in balanced.bodies
-    ]
-    joints = []
-    for j in balanced.joints:
-        axis = (
-            Tex(f"axis {number(turn_degrees(math.degrees(j.axis_angle)))}$^\\circ$")
-            if j.kind == "prismatic"
-            else Tex("")
-        )
-        joints.append(
-            {
-                "name": j.name,
-                "mark": mark(j.name) if j.name in ch.added_joints else Tex(""),
-                "kind": j.kind,
-                "a": f"{j.body_a}.{j.point_a}",
-                "b": f"{j.body_b}.{j.point_b}",
-                "axis": axis,
-            }
-        )
-    counterweights = [
-        {
-            "name": c.name,
-            "body": c.body,
-            "position": vector(c.position),
-            "mass": number(c.mass),
-            "radius": number(c.radius),
-            "gyration": number(math.sqrt(c.inertia / c.mass)),
-        }
-        for c in balanced.counterweights
-    ]
-    dyads = [
-        {
-            "kind": d.kind,
-            "link": d.link,
-            "other": d.other,
-            "joints": f"{d.joint_link}, {d.middle}, {d.joint_other}",
-            "middle": d.middle,
-            "mode": Tex(f"${d.mode:+d}$"),
-        }
-        for d in balanced.dyads
-    ]
-    inputs = _input_rows(balanced)
-    return {
-        "bodies": bodies,
-        "joints": joints,
-        "added": bool(ch.added_bodies or ch.added_joints),
-        "modified": bool(ch.modified_bodies),
-        "counterweights": counterweights,
-        "dyads": dyads,
-        "cut_joints": ", ".join(balanced.cut_joints) or "none",
-        "mobility": balanced.mobility,
-        "input": inputs[0],
-        "inputs": inputs,
-        "angles0": Tex(", ".join(str(i["angle0"]) for i in inputs)),
-        "drive": _drive(balanced),
-        "period": (
-            balanced.drive.statement
-            if balanced.drive is not None
-            else drive.period(balanced).statement
-        ),
-    }
-
-
-def _input_rows(balanced: Mechanism) -> list[dict[str, object]]:
-    return [
-        {
-            "joint": inp.joint,
-            "body": inp.body,
-            "kind": balanced.joint(inp.joint).kind,
-            "start": _coordinate(balanced, inp.joint, inp.angle0),
-            "angle0": (
-                _coordinate(balanced, inp.joint, inp.angle0)
-                if balanced.drive is not None
-                else Tex(f"${math_number(turn_degrees(math.degrees(inp.angle0)))}^\\circ$")
-            ),
-            "speed": number(inp.speed),
-            "rev": number(inp.speed / (2.0 * math.pi)),
-        }
-        for inp in balanced.inputs
-    ]
-
-
-def _coordinate(mech: Mechanism, joint: str, q: float) -> Tex:
-    """A joint coordinate: a length (prismatic) or an angle in degrees (revolute)."""
-    if mech.joint(joint).kind == "prismatic":
-        return Tex(f"${math_number(q)}$~$\\mathrm{{m}}$")
-    return Tex(f"${math_number(turn_degrees(math.degrees(q)))}^\\circ$")
-
-
-def _drive(mech: Mechanism) -> dict[str, object] | None:
-    d = mech.drive
-    if d is None:
-        return None
-    return {
-        "body": d.body,
-        "point": "its frame origin" if d.point is None else f"point {d.point}",
-        "waypoints": len(d.waypoints),
-        "start": number(d.start),
-        "end": number(d.end),
-        "samples": d.samples,
-    }
 
 
 def _rel_difference(r: DesignValue) -> Tex:
@@ -307,7 +179,7 @@ def _plots(sweep: ShakingSweep) -> dict[str, object]:
 def _figure_row(name: Tex, unit_text: str, orig: Figures, bal: Figures) -> dict[str, object]:
     def bounded(value: float) -> Tex:
         if at_roundoff(value, orig.peak):
-            return Tex(f"$<{math_number(ROUNDOFF_RELATIVE)}$\\,rel.")
+            return below(ROUNDOFF_RELATIVE, relative=True)
         return number(value)
 
     ratio = bal.peak / orig.peak if orig.peak > 0 else 0.0
@@ -318,9 +190,7 @@ def _figure_row(name: Tex, unit_text: str, orig: Figures, bal: Figures) -> dict[
         "orig_rms": number(orig.rms),
         "bal_peak": bounded(bal.peak),
         "bal_rms": bounded(bal.rms),
-        "ratio": Tex(f"$<{math_number(ROUNDOFF_RELATIVE)}$")
-        if ratio <= ROUNDOFF_RELATIVE
-        else number(ratio, 4),
+        "ratio": below(ROUNDOFF_RELATIVE) if ratio <= ROUNDOFF_RELATIVE else number(ratio, 4),
     }
 
 
@@ -367,13 +237,13 @@ def _stages(result: CompileResultLike) -> list[dict[str, object]]:
 
 def bounded_peak(value: float, reference: float) -> object:
     if at_roundoff(value, reference):
-        return Tex(f"$<{math_number(ROUNDOFF_RELATIVE * reference)}$")
+        return below(ROUNDOFF_RELATIVE * reference)
     return number(value, 6)
 
 
 def _stage_ratio(value: float, reference: float) -> object:
     if at_roundoff(value, reference):
-        return Tex(f"$<{math_number(ROUNDOFF_RELATIVE)}$")
+        return below(ROUNDOFF_RELATIVE)
     return number(value / reference, 4) if reference else Tex("--")
 
 
@@ -451,7 +321,7 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
         "version": tool_version(),
         "strategy": d.strategy,
         "summary_text": Tex(prose(d.summary)),
-        "mechanism": _mechanism_tables(result.original, result.balanced),
+        "mechanism": mechanism_tables(result.original, result.balanced),
         "symbols": _symbols(d.symbols),
         "steps": steps,
         "conditions": _solved_conditions(d, printer),
@@ -486,6 +356,12 @@ def derivation_context(result: CompileResultLike) -> dict[str, object]:
         "summary": summary(result, shaking),
         "stages": _stages(result),
     }
+
+
+def render_tex(template: str, **context: object) -> str:
+    """A LaTeX template of templates/ rendered in this module's environment (delimiters
+    `<< >>`, every text escaped unless Tex)."""
+    return _environment().get_template(template).render(**context)
 
 
 def render_derivation(result: CompileResultLike) -> str:

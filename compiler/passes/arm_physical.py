@@ -15,10 +15,11 @@ from __future__ import annotations
 import sympy as sp
 
 from compiler.errors import DesignError, diagnostic
-from compiler.ir.arm_design import Requirement, SymbolicArm
+from compiler.ir.arm_design import Requirement
 from compiler.ir.multibody import Inertia
 from compiler.passes.arm_roundoff import show
 from compiler.passes.arm_state import ArmState
+from compiler.symbolic.arm import SymbolicArm
 
 _ORDER = ("inertia.ixx", "inertia.iyy", "inertia.izz")
 _AXES = "xyz"

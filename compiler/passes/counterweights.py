@@ -36,17 +36,50 @@ from compiler.ir.derivation import (
 )
 from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.ir.texnames import latex_symbol
+from compiler.model.momentum import CounterweightMass, Unknown
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.force_system import (
     ZERO_TOL,
+    ForceSolution,
     _coefficient_equations,
     _require_finite,
     moment_scale,
     solve_force,
 )
+from compiler.passes.momentum_solve import Conditions, stack, states_of
 from compiler.references.briot_arakelian import counterweight_comparisons
 from compiler.symbolic.planar import PlanarModel as _Model
 from compiler.symbolic.planar import orientation_symbol as _orientation_symbol
+
+AGREE_REL = 1e-9  # the synthesis' and the symbolic counterweight masses, relative
+
+
+def check_by_synthesis(
+    mech: Mechanism, requests: tuple[CounterweightRequest, ...], placed: list[Counterweight]
+) -> None:
+    """The exact (symbolic) counterweight masses against the momentum synthesis: the masses
+    of the counterweights whose radius the spec gives, solved by compiler/passes/
+    momentum_solve.py (L = 0 for every motion, stacked at the drive's sampled states,
+    CounterweightMass unknowns of the momentum model at the positions the rule chose, least
+    squares), must be the symbolic ones to AGREE_REL of the largest, with no residual and
+    no free unknown. The design keeps the exact values: where the model is symbolic the
+    synthesis is solved exactly (issue 16 item 4); the least-squares values differ from
+    them in the last bits."""
+    radius_given = {r.body for r in requests if r.radius is not None}
+    free = [c for c in placed if c.body in radius_given]
+    if not free:
+        return
+    known = mech.with_counterweights(
+        tuple(c for c in placed if c.body not in radius_given), mech.name
+    )
+    us = tuple(Unknown(c.name, (CounterweightMass(c.body, c.position),)) for c in free)
+    st = stack(known, states_of(known), us, Conditions(force=True, moment=None))
+    worst = max(abs(float(x) - c.mass) for c, x in zip(free, st.x, strict=True))
+    if st.failing or st.undetermined or not worst <= AGREE_REL * max(c.mass for c in free):
+        raise PassOrderError(
+            f"the momentum synthesis and the symbolic solution of the counterweight masses "
+            f"differ ({worst:.3g} kg; residual {st.residual}, free {st.undetermined})"
+        )
 
 
 def synthesize(
@@ -55,66 +88,85 @@ def synthesize(
     symbolic: frozenset[str] = frozenset(),
 ) -> tuple[Mechanism, Derivation]:
     fs = solve_force(mech, requests, symbolic)
-    sy, model, total, variables, coeffs = fs.sy, fs.model, fs.total, fs.variables, fs.coeffs
-    unknowns, sol, numeric = fs.unknowns, fs.sol, fs.numeric
-    unk = [s for pair in unknowns.values() for s in pair]
-    big_m, r_g = sy.info["M"].symbol, sy.info["r_G"].symbol
     counterweights: list[Counterweight] = []
     results: list[DesignValue] = []
     negligible = ZERO_TOL * moment_scale(mech)
     for r in requests:
-        w = numeric[r.body]
-        mag = abs(w)
-        if mag < negligible:
-            results.append(
-                DesignValue(
-                    f"counterweight.{r.body}.mass", 0.0, "kg", f"{r.body} needs no counterweight"
-                )
-            )
-            continue
-        if r.radius is not None:
-            radius, mass = r.radius, fs.values[fs.cw_mass[r.body]]
-        else:
-            assert r.mass is not None
-            mass, radius = r.mass, mag / r.mass
-        _require_finite(mech, r, mag, mass if r.radius is not None else radius)
-        direction = cmath.phase(w)
-        pos = (radius * math.cos(direction), radius * math.sin(direction))
-        counterweights.append(
-            Counterweight(
-                name=f"{r.body}__cw",
-                body=r.body,
-                position=pos,
-                mass=mass,
-                inertia=mass * r.radius_of_gyration**2,
-                radius=radius,
-            )
-        )
-        results.extend(
-            [
-                DesignValue(
-                    f"counterweight.{r.body}.mass",
-                    mass,
-                    "kg",
-                    f"mass of the counterweight on {r.body}",
-                ),
-                DesignValue(
-                    f"counterweight.{r.body}.radius",
-                    radius,
-                    "m",
-                    f"distance of the counterweight from the frame origin of {r.body}",
-                ),
-                DesignValue(
-                    f"counterweight.{r.body}.angle",
-                    math.degrees(direction),
-                    "deg",
-                    f"direction of the counterweight in the frame of {r.body}",
-                ),
-            ]
-        )
+        cw, values = _placed(mech, fs, r, negligible)
+        counterweights += [cw] if cw is not None else []
+        results += values
+    check_by_synthesis(mech, requests, counterweights)
     balanced = mech.with_counterweights(tuple(counterweights), f"{mech.name}_balanced")
+    steps = _steps(mech, fs)
+    comparisons = counterweight_comparisons(mech, requests, fs.numeric)
+    deriv = Derivation(
+        strategy="counterweights",
+        summary="Complete shaking-force balancing by counterweights (method of linearly "
+        "independent vectors).",
+        symbols=tuple(fs.sy.info[k] for k in sorted(fs.sy.info)),
+        steps=steps,
+        results=tuple(results),
+        comparisons=comparisons,
+    )
+    return balanced, deriv
 
-    steps = (
+
+def _placed(
+    mech: Mechanism, fs: ForceSolution, r: CounterweightRequest, negligible: float
+) -> tuple[Counterweight | None, list[DesignValue]]:
+    """The counterweight a request gets from its solved mass moment (none when the moment
+    is negligible) and its design values: mass, radius, angle."""
+    w = fs.numeric[r.body]
+    mag = abs(w)
+    if mag < negligible:
+        return None, [
+            DesignValue(
+                f"counterweight.{r.body}.mass", 0.0, "kg", f"{r.body} needs no counterweight"
+            )
+        ]
+    if r.radius is not None:
+        radius, mass = r.radius, fs.values[fs.cw_mass[r.body]]
+    else:
+        assert r.mass is not None
+        mass, radius = r.mass, mag / r.mass
+    _require_finite(mech, r, mag, mass if r.radius is not None else radius)
+    direction = cmath.phase(w)
+    pos = (radius * math.cos(direction), radius * math.sin(direction))
+    cw = Counterweight(
+        name=f"{r.body}__cw",
+        body=r.body,
+        position=pos,
+        mass=mass,
+        inertia=mass * r.radius_of_gyration**2,
+        radius=radius,
+    )
+    return cw, [
+        DesignValue(
+            f"counterweight.{r.body}.mass", mass, "kg", f"mass of the counterweight on {r.body}"
+        ),
+        DesignValue(
+            f"counterweight.{r.body}.radius",
+            radius,
+            "m",
+            f"distance of the counterweight from the frame origin of {r.body}",
+        ),
+        DesignValue(
+            f"counterweight.{r.body}.angle",
+            math.degrees(direction),
+            "deg",
+            f"direction of the counterweight in the frame of {r.body}",
+        ),
+    ]
+
+
+def _steps(mech: Mechanism, fs: ForceSolution) -> tuple[Step, ...]:
+    """The derivation: body poses, loop closures, the total mass moment, its coefficients
+    and the solved mass moments."""
+    sy, model, total, variables, coeffs = fs.sy, fs.model, fs.total, fs.variables, fs.coeffs
+    unk = [s for pair in fs.unknowns.values() for s in pair]
+    sol = fs.sol
+    big_m, r_g = sy.info["M"].symbol, sy.info["r_G"].symbol
+    return (
         Step(
             "Body poses",
             "Each body frame is written in complex form: a body point `p` is at `z + p e` in the "
@@ -165,17 +217,6 @@ def synthesize(
             tuple(Equation(s, sp.factor_terms(sp.together(sol[s]))) for s in unk),
         ),
     )
-    comparisons = counterweight_comparisons(mech, requests, numeric)
-    deriv = Derivation(
-        strategy="counterweights",
-        summary="Complete shaking-force balancing by counterweights (method of linearly "
-        "independent vectors).",
-        symbols=tuple(sy.info[k] for k in sorted(sy.info)),
-        steps=steps,
-        results=tuple(results),
-        comparisons=comparisons,
-    )
-    return balanced, deriv
 
 
 def _eliminated(mech: Mechanism, model: _Model) -> list[str]:

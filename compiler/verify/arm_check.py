@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 
 from compiler.errors import CompilerError
 from compiler.verify.files import is_file
-from compiler.verify.plan import VerifyInputError
+from compiler.verify.plan import VerifyInputError, claims_of, load_plan
 
 R = NDArray[np.float64]
 MODELS = ("original", "balanced")
@@ -247,3 +247,13 @@ def read_design(directory: Path) -> dict[str, Any] | None:
     except CompilerError:  # unreadable or refused: the linkage plan loader reports why
         return None
     return doc if isinstance(doc, dict) else None
+
+
+def design_name(directory: Path) -> str:
+    """The design's name, once its record is known readable: from the plan of its claims
+    (a serial arm's claim decoupled_dynamics has its own plan, here; every other claim's
+    is compiler.verify.plan's)."""
+    doc = read_design(directory)
+    if doc is not None and "decoupled_dynamics" in claims_of(doc):
+        return load_arm_plan(directory, doc).name
+    return load_plan(directory).name

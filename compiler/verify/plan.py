@@ -344,17 +344,6 @@ def load_plan(directory: Path) -> VerifyPlan:
     )
 
 
-def design_name(directory: Path) -> str:
-    """The design's name, once its record is known readable: the plan of its claims
-    (a serial arm's claim decoupled_dynamics has its own, compiler.verify.arm_check)."""
-    from compiler.verify.arm_check import load_arm_plan, read_design
-
-    doc = read_design(directory)
-    if doc is not None and "decoupled_dynamics" in claims_of(doc):
-        return load_arm_plan(directory, doc).name
-    return load_plan(directory).name
-
-
 def claims_of(doc: Any) -> tuple[str, ...]:
     """The claims a record makes, to choose its verifier (its own validation then says
     what is wrong with a list that is not a list of names)."""

@@ -153,7 +153,7 @@ class ArmRecord(Header):
     verification: ArmVerification
 
 
-# ---- robots and blocks (compiler.verify.robot) ------------------------------------------
+# ---- blocks (compiler.verify.block) -----------------------------------------------------
 Row = Annotated[list[Finite], Field(min_length=1, max_length=MAX_INPUTS)]
 Table = Annotated[list[Row], Field(min_length=3, max_length=MAX_TABLE)]
 

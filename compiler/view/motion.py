@@ -102,7 +102,7 @@ def load_motion(directory: Path, frames: int = FRAMES) -> ViewMotion:
 
     if "decoupled_dynamics" in claims_of(doc):
         return _arm_motion(directory, doc, frames)
-    if doc.get("kind") in ("planar-parallel-robot", "scott-russell-block"):
+    if doc.get("kind") == "scott-russell-block":
         return _robot_motion(directory, doc)
     return _linkage_motion(directory, frames)
 
