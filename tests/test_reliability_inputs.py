@@ -271,6 +271,8 @@ def test_a_crafted_arm_record_is_refused_located(
         ("verification.drive.t.1", float("nan"), "verification.drive.t[1]"),
         ("verification.inputs.0", "O\nerror: x", "verification.inputs[0]"),
         ("design.claims", 0.5, "design.claims"),  # found by make fuzz (a TypeError)
+        ("verification.drive.t", list(range(360)), "verification.drive"),  # make fuzz too
+        ("verification.drive.t.2", 0.0, "verification.drive"),
         ("design.strategy", "a\nerror: x", "design.strategy"),
     ],
 )

@@ -16,7 +16,14 @@ import math
 from pathlib import Path
 from typing import Annotated, Any, Literal, TypeVar
 
-from pydantic import BaseModel, ConfigDict, Field, StringConstraints, ValidationError
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    StringConstraints,
+    ValidationError,
+    model_validator,
+)
 
 from compiler.spec.model_base import (
     IDENTIFIER_PATTERN,
@@ -163,6 +170,17 @@ class TabulatedRecord(_Record):
     position: Table
     rate: Table
     acceleration: Table
+
+    @model_validator(mode="after")
+    def _one_row_per_time(self) -> TabulatedRecord:
+        n, width = len(self.t), len(self.position[0])
+        for name in ("position", "rate", "acceleration"):
+            rows = getattr(self, name)
+            if len(rows) != n or any(len(r) != width for r in rows):
+                raise ValueError(f"{name}: expected {n} rows of {width} numbers, one per time")
+        if any(b <= a for a, b in zip(self.t, self.t[1:], strict=False)):
+            raise ValueError("t: the times must increase")
+        return self
 
 
 class RobotRandomStates(_Record):
