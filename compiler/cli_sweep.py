@@ -47,14 +47,7 @@ def sweep(
     if parameter != "alpha":
         error(f"cannot sweep {parameter!r}: the sweepable parameter is alpha")
         raise typer.Exit(EXIT_BAD_INPUT)
-    from compiler.spec.balance_model import SWEEP_POINTS_MAX
-
-    if points is not None and not 3 <= points <= SWEEP_POINTS_MAX:
-        error(
-            f"--points: 3 to {SWEEP_POINTS_MAX} alpha values (as the spec's sweep_points), "
-            f"got {points}"
-        )
-        raise typer.Exit(EXIT_BAD_INPUT)
+    _check_points(points)
     from compiler.documents import require_mechanism
 
     _guard(lambda: require_mechanism(str(spec), "sweep"))
@@ -128,3 +121,15 @@ def _print_sweep(
     )
     for p in files:
         typer.echo(f"wrote {p}")
+
+
+def _check_points(points: int | None) -> None:
+    """--points: 3 to SWEEP_POINTS_MAX alpha values, as the spec's sweep_points (exit 2)."""
+    from compiler.spec.balance_model import SWEEP_POINTS_MAX
+
+    if points is not None and not 3 <= points <= SWEEP_POINTS_MAX:
+        error(
+            f"--points: 3 to {SWEEP_POINTS_MAX} alpha values (as the spec's sweep_points), "
+            f"got {points}"
+        )
+        raise typer.Exit(EXIT_BAD_INPUT)
