@@ -20,6 +20,7 @@ from compiler.cli_common import (
     _default_out,
     _distinct_names,
     _guard,
+    _kind_of,
     _p,
     _steps,
 )
@@ -345,7 +346,7 @@ def _verify_jobs(
     compiled_specs: list[tuple[Path, Any]] = []
     read: dict[Path, DirectoryFiles] = {}
     for target in targets:  # every spec is compiled (and its errors reported) first
-        if target.is_dir():
+        if _kind_of(target) == "dir":
             files = read[target] = DirectoryFiles(target)
             with files.active():
                 name = _guard(lambda t=target: documents.design_name(t))  # type: ignore[misc]

@@ -19,7 +19,6 @@ format's modules when called: compile never imports pydrake, a cache hit imports
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -163,7 +162,7 @@ def _top_keys(text: str) -> set[str]:
 
     try:
         root = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.YAMLError:
+    except (yaml.YAMLError, RecursionError):
         return set()  # the mechanism loader reports it, located
     if not isinstance(root, yaml.MappingNode):
         return set()
@@ -225,11 +224,12 @@ def compile_text(text: str, path: str) -> tuple[str, dict[str, str]]:
 def format_of_directory(directory: Path) -> DocumentFormat:
     """The format of the compiled design in `directory`, from its design.json's `kind`
     (an unreadable record is the mechanism verifier's to report, located)."""
-    from compiler.verify.files import read_text
+    from compiler.errors import CompilerError
+    from compiler.verify.plan import read_record
 
     try:
-        doc = json.loads(read_text(Path(directory) / "design.json"))
-    except (OSError, UnicodeDecodeError, ValueError):
+        doc = read_record(Path(directory))
+    except CompilerError:  # unreadable, refused (a link), out of bounds: reported there
         return MECHANISM
     kind = doc.get("kind") if isinstance(doc, dict) else None
     for fmt in FORMATS:
@@ -245,17 +245,10 @@ def design_name(directory: Path) -> str:
         from compiler.verify.arm_check import design_name as mechanism_name
 
         return mechanism_name(directory)
-    from compiler.verify.files import read_text
+    from compiler.verify.block import robot_record
 
-    path = Path(directory) / "design.json"
-    doc = json.loads(read_text(path))  # readable: format_of_directory
-    spec = doc.get("spec")
-    name = spec.get("name") if isinstance(spec, dict) else None
-    if not isinstance(name, str) or not name:
-        from compiler.verify.plan import VerifyInputError
-
-        raise VerifyInputError(path, "spec.name", "no design name: not a compiled design")
-    return name
+    # the whole record is checked before anything is written under the name it gives
+    return str(robot_record(Path(directory))["spec"]["name"])  # an identifier
 
 
 def verify(directory: Path, out_dir: Path, compiled: Compiled | None, dynamic: bool) -> Any:

@@ -256,7 +256,11 @@ def test_a_foreign_block_record_is_bad_input(tmp_path: Path) -> None:
 
     d = tmp_path / "d"
     d.mkdir()
-    for doc, fld in (({"kind": "scott-russell-block", "spec": {"name": "x"}}, "verification"),):
+    for doc, fld in (
+        ({"kind": "scott-russell-block"}, "spec"),
+        ({"kind": "scott-russell-block", "spec": {}}, "spec.name"),
+        ({"kind": "scott-russell-block", "spec": {"name": "x"}}, "verification"),
+    ):
         (d / "design.json").write_text(json.dumps(doc))
         r = _run("verify", str(d), "-o", str(tmp_path / "r"))
         assert r.returncode == 2, r.stdout + r.stderr

@@ -58,6 +58,11 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True)
 
 
+# The most points a study runs (a grid's steps multiplied, or sampling.points): every point
+# is a whole compile, the design matrix and the table are held in memory (docs/studies.md)
+MAX_POINTS = 100_000
+
+
 class ParameterSpec(_Strict):
     path: str = Field(min_length=1, max_length=300)
     range: list[float | int | str] = Field(min_length=2, max_length=2)
@@ -66,7 +71,7 @@ class ParameterSpec(_Strict):
 
 class SamplingSpec(_Strict):
     method: Method = "grid"
-    points: int | None = Field(default=None, ge=1, le=10_000_000)
+    points: int | None = Field(default=None, ge=1, le=MAX_POINTS)
     seed: int = Field(default=0, ge=0, le=2**63 - 1)
 
 
@@ -164,11 +169,11 @@ def _quantity(value: object, dimension: str) -> float:
 def load_study(path: str, spec_data: Any) -> Study:
     """The study file at `path`, checked against the spec's plain data `spec_data` (every
     parameter path must name a number or point of the spec). Raises `SpecError`."""
+    from compiler.limits import MAX_SPEC_BYTES, read_text
     from compiler.spec.loader import parse_document
 
     try:
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
+        text = read_text(path, MAX_SPEC_BYTES)
     except (OSError, UnicodeDecodeError) as e:
         raise SpecError([Diagnostic(path, 1, 1, "", f"cannot read the study file: {e}")]) from None
     data, smap = parse_document(text, path)
@@ -194,6 +199,17 @@ def study_from(
         points = 1
         for q in params:
             points *= q.steps or 1
+        if points > MAX_POINTS:
+            steps = " x ".join(str(q.steps) for q in params)
+            diags.append(
+                diagnostic(
+                    path,
+                    smap,
+                    "parameters",
+                    f"a grid of {steps} = {points} points: at most {MAX_POINTS} points "
+                    "(fewer steps, or a sampled study)",
+                )
+            )
     else:
         if s.points is None:
             diags.append(diagnostic(path, smap, "sampling", f"{s.method} needs points: N"))

@@ -5,6 +5,7 @@ which format's modules to import."""
 from __future__ import annotations
 
 from compiler.errors import Diagnostic, SpecError
+from compiler.limits import MAX_SPEC_BYTES, read_bytes
 
 
 def read_spec(path: str) -> str:
@@ -13,10 +14,11 @@ def read_spec(path: str) -> str:
 
 def read_spec_bytes(path: str) -> bytes:
     """The spec file's bytes, read once: a pipe (`<(cat spec.yaml)`) cannot be read twice,
-    so whoever needs them (the cache key, the manifest's hash, the loader) shares these."""
+    so whoever needs them (the cache key, the manifest's hash, the loader) shares these.
+    At most MAX_SPEC_BYTES (16 MiB): `balance check /dev/zero` is refused, not read until
+    memory runs out."""
     try:
-        with open(path, "rb") as f:
-            return f.read()
+        return read_bytes(path, MAX_SPEC_BYTES)
     except OSError as e:
         raise SpecError(
             [Diagnostic(path, 1, 1, "", f"cannot read the spec: {e.strerror}")]

@@ -36,6 +36,7 @@ from compiler.verify.arm_check import (
 )
 from compiler.verify.criteria import CONSISTENCY, Criterion, criterion, finite
 from compiler.verify.files import model_text
+from compiler.verify.plan import VerifyInputError
 
 STEP_DISTURBANCE = 1e-3
 
@@ -203,8 +204,13 @@ def verify_arm_directory(
     import_pydrake()
     figs = {}
     for m in MODELS:
-        text = model_text(directory / plan.models[m])
-        figs[m] = check_model(text, m, plan)
+        path = directory / plan.models[m]
+        try:  # refused (exit 2): a link, a device, <include>; not UTF-8, empty, broken,
+            # non-physical (a NaN mass): bad input, as a linkage's
+            figs[m] = check_model(model_text(path), m, plan)
+        except (OSError, RuntimeError, ValueError, SyntaxError) as e:
+            reason = " ".join(str(e).split())[:400]
+            raise VerifyInputError(path, "", f"cannot load the model: {reason}") from None
     step = check_step(directory) if dynamic else None
     criteria = arm_criteria(plan, figs, step)
     stem = "".join(ch if ch.isalnum() or ch in "_.-" else "_" for ch in plan.name) or "design"

@@ -165,11 +165,14 @@ class BlockReport:
         return "\n".join(lines) + "\n"
 
 
-def _doc(directory: Path) -> dict[str, Any]:
+def robot_record(directory: Path) -> dict[str, Any]:
     path = directory / "design.json"
     doc = read_record(directory)
     if doc.get("kind") != "scott-russell-block":
         raise VerifyInputError(path, "kind", "not a compiled Scott-Russell block")
+    from compiler.verify.record import RobotRecord, validated
+
+    validated(RobotRecord, doc, path)  # bounded as the block spec's fields are
     return doc
 
 
@@ -184,7 +187,7 @@ def verify_block_directory(
 
     t0 = time.perf_counter()
     directory = Path(directory)
-    doc = _doc(directory)
+    doc = robot_record(directory)
     try:  # the record's shape: a hand-edited or foreign design.json is bad input, located
         ver = doc["verification"]
         d = ver["drive"]

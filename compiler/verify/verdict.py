@@ -41,8 +41,10 @@ def _criteria(report: Any) -> list[tuple[str, float, float, bool]]:
 
 
 def _claims_verify_files(files: DirectoryFiles) -> bool:
+    from compiler.limits import loads_json
+
     try:
-        doc = json.loads(files.read_bytes(MANIFEST))
+        doc = loads_json(files.read_bytes(MANIFEST))
     except (OSError, ValueError, RefusedFile):
         return False
     entries = doc.get("entries") if isinstance(doc, dict) else None
