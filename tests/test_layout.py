@@ -25,6 +25,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
             "compiler.version",
             "compiler.output",
             "compiler.ownership",
+            "compiler.limits",
             "compiler.plot_files",
             "compiler.csv_columns",
         ),

@@ -19,9 +19,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from compiler.errors import CompilerError, Diagnostic
 from compiler.ir.claims import ALL_CLAIMS, LEGACY_CLAIMS, Claim
 from compiler.ir.drive_law import CONSTANT, DriveLaw
+from compiler.verify.record import VerifyInputError
 
 R = NDArray[np.float64]
 DESIGN = "design.json"
@@ -32,13 +32,6 @@ TABULATED = "tabulated"  # the law of a pose drive's actuated joints (their moti
 class VerificationError(Exception):
     """The files cannot be checked along their drive (a loop that does not close): the
     verification fails (exit code 1), with the file and the sample named."""
-
-
-class VerifyInputError(CompilerError):
-    """A directory `balance verify` cannot read as a compiled design (exit code 2)."""
-
-    def __init__(self, path: Path | str, field: str, message: str):
-        super().__init__([Diagnostic(str(path), 1, 1, field, message)])
 
 
 @dataclass(frozen=True)

@@ -25,6 +25,7 @@ from pydantic import (
     model_validator,
 )
 
+from compiler.errors import CompilerError, Diagnostic
 from compiler.spec.model_base import (
     IDENTIFIER_PATTERN,
     MAX_MAGNITUDE,
@@ -68,6 +69,13 @@ class Header(_Record):
     """What every compiled directory's design.json has: the design's name."""
 
     spec: SpecRecord
+
+
+class VerifyInputError(CompilerError):
+    """A directory `balance verify` cannot read as a compiled design (exit code 2)."""
+
+    def __init__(self, path: Path | str, field: str, message: str):
+        super().__init__([Diagnostic(str(path), 1, 1, field, message)])
 
 
 # ---- linkages (compiler.verify.plan) -----------------------------------------------------
@@ -228,8 +236,6 @@ def _shown(value: Any) -> str:
 def validated(model: type[M], doc: Any, path: Path) -> M:
     """`doc` (design.json's data) as `model`; the first error raised as VerifyInputError,
     at its field path, with the value found (shown short and escaped)."""
-    from compiler.verify.plan import VerifyInputError
-
     try:
         return model.model_validate(doc)
     except ValidationError as e:
