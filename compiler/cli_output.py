@@ -123,10 +123,15 @@ def verify_line(target: str, report: Any, out_dir: str) -> str:
         f", moment ratio {report.moment_ratio:.2e}" if math.isfinite(report.moment_ratio) else ""
     )
     failed = "" if report.passed else f"; failed: {', '.join(report.failed)}"
+    effort, unit = (
+        ("input force", "N")
+        if getattr(report, "first_input", "revolute") == "prismatic"
+        else ("input torque", "N m")
+    )
     return (
         f"{target}: {verdict(report.passed)} {report.name} ({report.strategy}): force ratio "
-        f"{report.force_ratio:.2e}{moment}, peak input torque "
-        f"{report.torque_peak('original'):.4g} -> {report.torque_peak('balanced'):.4g} N m; "
+        f"{report.force_ratio:.2e}{moment}, peak {effort} "
+        f"{report.torque_peak('original'):.4g} -> {report.torque_peak('balanced'):.4g} {unit}; "
         f"{out_dir}/{failed}"
     )
 

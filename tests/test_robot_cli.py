@@ -224,9 +224,9 @@ def test_verify_one_line_per_robot(tmp_path: Path) -> None:
     (line,) = v.stdout.splitlines()
     assert re.match(
         r"generated/rpr3_scott_russell: PASS rpr3_scott_russell \(momentum\): force "
-        r"ratio [0-9.e-]+, moment ratio [0-9.e-]+, ",
+        r"ratio [0-9.e-]+, moment ratio [0-9.e-]+, peak input force [0-9.e+]+ -> [0-9.e+]+ N; ",
         line,
-    ), line
+    ), line  # prismatic actuators: a force in N, not a torque in N m
 
 
 def test_linkage_only_commands_name_the_block_spec() -> None:

@@ -177,6 +177,7 @@ def verify_directory(
         pydrake_import_seconds=import_seconds,
         seconds=0.0,
         law=law,
+        first_input=plan.drive.inputs[0].kind if plan.drive.inputs else "revolute",
     )
     _write_figures(out_dir, plan, report)
     report = _finished(report, time.perf_counter() - t0)

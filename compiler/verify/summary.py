@@ -40,6 +40,8 @@ class VerifyReport:
     pydrake_import_seconds: float
     seconds: float
     law: LawCheck | None = None  # the exact check under the spec's motion law
+    # the first input's joint kind: its peak effort is a torque (N m) or a force (N)
+    first_input: str = "revolute"
 
     @property
     def passed(self) -> bool:
