@@ -300,3 +300,18 @@ def test_offset_coupler_centre_is_named_at_the_coupler_not_the_rocker() -> None:
     line = next(i for i, s in enumerate(text.splitlines(), 1) if "135 mm, 20 mm" in s)
     assert d.line == line
     assert "20 mm off the line of its joints" in d.message and "rocker" not in d.message
+
+
+def test_coincident_ground_pivots_are_a_located_error_not_an_internal_one() -> None:
+    """Found by `make fuzz`: with C on O the discs geared to crank and rocker are not
+    determined by H = 0 (both turn about one point), so the synthesis' cross-check of the
+    exact disc inertias must check that they meet the claim, not that least squares picked
+    the same values (it raised an internal error, exit 3); the design error is located."""
+    path = REPO / "specs" / "fourbar_counter_rotation.yaml"
+    text = path.read_text(encoding="utf-8")
+    assert text.count("        C: [300 mm, 0]") == 1
+    text = text.replace("        C: [300 mm, 0]", "        C: [0.0 mm, 0]")
+    with pytest.raises(DesignError) as e:
+        compile_spec(load_text(text, "coincident.yaml"))
+    (d,) = e.value.diagnostics
+    assert d.field == "mechanism.bodies.ground" and "O and C coincide" in d.message

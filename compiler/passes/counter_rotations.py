@@ -47,7 +47,7 @@ from compiler.model.planar_symbolic import (
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.counterweights import synthesize
 from compiler.passes.force_system import _floats, _solve_linear, _Underdetermined
-from compiler.passes.momentum_solve import Conditions, stack, states_of
+from compiler.passes.momentum_solve import Conditions, meets, stack, states_of
 from compiler.passes.off_line_centre import raise_off_line_centre
 from compiler.symbolic.planar import Symbols
 
@@ -147,6 +147,8 @@ def check_by_synthesis(balanced: Mechanism, exact: dict[str, float], scale: floa
     is solved exactly (issue 16 item 4); the least-squares values differ in the last bits."""
     us = tuple(Unknown(d.name, (DiscInertia(d.name),)) for d in balanced.counter_rotations)
     st = stack(balanced, states_of(balanced), us, Conditions(force=False, moment="any"))
+    if st.undetermined and not st.failing and meets(st, [exact[u.name] for u in us], ["H_z"]):
+        return  # the geometry leaves discs free (e.g. two pivots at one point): one of many
     out = {u.name: float(v) for u, v in zip(us, st.x, strict=True)}
     size = max([scale, *(abs(v) for v in exact.values())])
     worst = max((abs(out[n] - exact[n]) for n in out), default=0.0)

@@ -46,7 +46,7 @@ from compiler.passes.force_system import (
     moment_scale,
     solve_force,
 )
-from compiler.passes.momentum_solve import Conditions, stack, states_of
+from compiler.passes.momentum_solve import Conditions, meets, stack, states_of
 from compiler.references.briot_arakelian import counterweight_comparisons
 from compiler.symbolic.planar import PlanarModel as _Model
 from compiler.symbolic.planar import orientation_symbol as _orientation_symbol
@@ -74,6 +74,8 @@ def check_by_synthesis(
     )
     us = tuple(Unknown(c.name, (CounterweightMass(c.body, c.position),)) for c in free)
     st = stack(known, states_of(known), us, Conditions(force=True, moment=None))
+    if st.undetermined and not st.failing and meets(st, [c.mass for c in free], ["L_x", "L_y"]):
+        return  # the geometry leaves masses free: the exact ones are one of many solutions
     worst = max(abs(float(x) - c.mass) for c, x in zip(free, st.x, strict=True))
     if st.failing or st.undetermined or not worst <= AGREE_REL * max(c.mass for c in free):
         raise PassOrderError(

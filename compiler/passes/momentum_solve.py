@@ -284,6 +284,20 @@ class Stacked:
         return self.residual[component] / ref
 
 
+def meets(st: Stacked, x: Sequence[float], components: Sequence[str]) -> bool:
+    """Values `x` of the stacked unknowns meet the conditions of `components` (L_x, L_y,
+    H_z) to round-off at every finite state: how an exact solution is checked where the
+    conditions leave unknowns free (a degenerate geometry), so that least squares picked
+    one of many solutions."""
+    lin, ang = st.regressor.momentum(np.asarray(x, dtype=float))
+    parts = {"L_x": np.real(lin), "L_y": np.imag(lin), "H_z": ang}
+    for name in components:
+        v = parts[name][np.isfinite(parts[name])]
+        if not float(np.max(np.abs(v), initial=0.0)) <= RESIDUAL_TOL * st.scale[name]:
+            return False
+    return True
+
+
 def stack(
     mech: Mechanism,
     states: States,
