@@ -16,6 +16,7 @@ from compiler.ir.mechanism import Counterweight, Mechanism
 from compiler.model.planar_symbolic import mass_moment
 from compiler.passes.base import PassOrderError, State
 from compiler.passes.force_system import _coefficient_equations, _mass_symbols
+from compiler.passes.given_driven import evaluate_driven, given_counterweight_values
 from compiler.symbolic.planar import PlanarModel
 from compiler.symbolic.planar import Symbols as _Symbols
 from compiler.symbolic.planar import build_model as _model
@@ -27,7 +28,7 @@ def evaluate(mech: Mechanism) -> Derivation:
     coefficient of each independent quantity, evaluated. All zero = force-balanced. A
     mechanism driven by a prescribed output pose is evaluated along its trajectory."""
     if mech.drive is not None:
-        return _evaluate_driven(mech)
+        return evaluate_driven(mech)
     sy = _Symbols()
     model = _model(mech, sy)
     _mass_symbols(mech, sy)  # the bodies' symbols first, as the counterweight pass
@@ -43,15 +44,7 @@ def evaluate(mech: Mechanism) -> Derivation:
                 f"unbalance.{v}", abs(k), "kg m", f"|coefficient| of the {desc} in the mass moment"
             )
         )
-    for c in mech.counterweights:
-        results.append(
-            DesignValue(
-                f"counterweight.{c.body}.mass",
-                c.mass,
-                "kg",
-                f"mass of the counterweight on {c.body} (given)",
-            )
-        )
+    results += given_counterweight_values(mech)
     steps = _steps(sy, model, total, variables, coeffs)
     return Derivation(
         strategy="given",
@@ -60,12 +53,6 @@ def evaluate(mech: Mechanism) -> Derivation:
         steps=steps,
         results=tuple(results),
     )
-
-
-def _evaluate_driven(mech: Mechanism) -> Derivation:
-    from compiler.passes.given_driven import evaluate_driven
-
-    return evaluate_driven(mech)
 
 
 @dataclass(frozen=True)

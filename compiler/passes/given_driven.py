@@ -17,6 +17,20 @@ from compiler.kinematics.trajectory import follow, output_size, unit_twists
 from compiler.model.dynamics import inertial
 
 
+def given_counterweight_values(mech: Mechanism) -> list[DesignValue]:
+    """The design record's rows of the counterweights a design carries as given (strategy
+    `given`, with a crank or a trajectory drive)."""
+    return [
+        DesignValue(
+            f"counterweight.{c.body}.mass",
+            c.mass,
+            "kg",
+            f"mass of the counterweight on {c.body} (given)",
+        )
+        for c in mech.counterweights
+    ]
+
+
 def evaluate_driven(mech: Mechanism) -> Derivation:
     assert mech.drive is not None
     d = mech.drive
@@ -43,15 +57,7 @@ def evaluate_driven(mech: Mechanism) -> Derivation:
             "peak shaking force along the trajectory",
         )
     )
-    for c in mech.counterweights:
-        results.append(
-            DesignValue(
-                f"counterweight.{c.body}.mass",
-                c.mass,
-                "kg",
-                f"mass of the counterweight on {c.body} (given)",
-            )
-        )
+    results += given_counterweight_values(mech)
     steps = (
         Step(
             "Motion along the trajectory",
